@@ -1,0 +1,54 @@
+//! clap definitions and one function per subcommand. `anyhow` lives only
+//! here, at the edge; the library returns [`aag::Error`].
+
+use clap::{Parser, Subcommand};
+
+/// Approximate aspect graphs (AAGs) from noisy feature detectors.
+#[derive(Debug, Parser)]
+#[command(name = "aag", version, about, long_about = None)]
+pub struct Cli {
+    #[command(flatten)]
+    pub global: GlobalArgs,
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Options shared by every subcommand.
+#[derive(Debug, clap::Args)]
+pub struct GlobalArgs {
+    /// No progress bars or chatter on standard error.
+    #[arg(long, short, global = true)]
+    pub quiet: bool,
+    /// Worker threads (default: all cores).
+    #[arg(long, global = true, value_name = "N")]
+    pub threads: Option<usize>,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {}
+
+/// Runs the parsed command line.
+pub fn run(cli: Cli) -> anyhow::Result<()> {
+    if let Some(n) = cli.global.threads {
+        // A second initialisation (tests calling run twice) is harmless.
+        let _ = rayon::ThreadPoolBuilder::new()
+            .num_threads(n.max(1))
+            .build_global();
+    }
+    match cli.command {}
+}
+
+/// Exit code for an error: 2 when the user's input is at fault.
+pub fn exit_code(e: &anyhow::Error) -> i32 {
+    match e.downcast_ref::<aag::Error>() {
+        Some(err) if err.is_bad_input() => 2,
+        Some(_) => 1,
+        None => {
+            if e.chain().any(|c| c.downcast_ref::<clap::Error>().is_some()) {
+                2
+            } else {
+                1
+            }
+        }
+    }
+}
