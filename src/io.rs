@@ -111,3 +111,16 @@ pub fn write_all_atomic(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
     }
     Ok(())
 }
+
+/// Loads a polyhedral mesh (OBJ, STL or OFF, by extension) and validates
+/// it; errors name the file.
+pub fn load_mesh(path: &Path) -> Result<crate::cad::Polyhedron> {
+    use crate::cad::{parse_mesh, MeshFormat, Polyhedron, PolyhedronConfig};
+    let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
+    let format = MeshFormat::from_extension(ext)
+        .ok_or_else(|| Error::bad_file(path, "unknown mesh format: expected .obj, .stl or .off"))?;
+    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    parse_mesh(&bytes, format)
+        .and_then(|m| Polyhedron::from_mesh(&m, &PolyhedronConfig::default()))
+        .map_err(|e| Error::bad_file(path, e.reason))
+}

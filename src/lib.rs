@@ -9,6 +9,7 @@
 //! Stages are plain functions over plain data with a config struct; only
 //! [`io`] (and the CLI) touch the file system. See `ARCHITECTURE.md`.
 
+pub mod cad;
 pub mod error;
 pub mod io;
 pub mod labels;
