@@ -15,3 +15,4 @@ pub mod labels;
 
 pub use error::{Error, LabelsError, Result};
 pub use labels::{ClassCandidate, FeatureScale, FeatureVector, ModelBase, RawAspectData, Topology};
+pub mod aag;

@@ -1,0 +1,155 @@
+//! The ASSOC_TABLE (Section III-B.1): `counts[observed][actual]`, the
+//! relative count of the number of times class-candidate `actual` is
+//! observed as `observed`, and the estimates P(actual | observed) it gives.
+//!
+//! Reading (docs/algorithm.md): a count is a number of *sites*; each site of
+//! the model base is counted at most once — Phase I counts the sites of
+//! prominent candidates, Phase II the sites it merges (and the valid
+//! candidates around them not yet counted), Phase III's logical pass the
+//! rest. After Phase III the table is the confusion matrix of raw data
+//! against the logical pass's labels.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+use crate::labels::ClassCandidate;
+
+/// Sparse ASSOC_TABLE over the class-candidates of a model base.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct AssocTable {
+    rows: Vec<BTreeMap<u32, u64>>,
+    totals: Vec<u64>,
+}
+
+impl AssocTable {
+    /// An empty table over `n` class-candidates.
+    pub fn new(n: usize) -> Self {
+        AssocTable {
+            rows: vec![BTreeMap::new(); n],
+            totals: vec![0; n],
+        }
+    }
+
+    /// Number of class-candidates N_C.
+    pub fn len(&self) -> usize {
+        self.rows.len()
+    }
+
+    /// True when N_C = 0.
+    pub fn is_empty(&self) -> bool {
+        self.rows.is_empty()
+    }
+
+    /// Adds `n` to ASSOC[observed][actual].
+    pub fn add(&mut self, observed: u32, actual: u32, n: u64) {
+        if n == 0 {
+            return;
+        }
+        let o = observed as usize;
+        *self.rows[o].entry(actual).or_insert(0) += n;
+        self.totals[o] += n;
+    }
+
+    /// ASSOC[observed][actual].
+    pub fn count(&self, observed: u32, actual: u32) -> u64 {
+        self.rows[observed as usize]
+            .get(&actual)
+            .copied()
+            .unwrap_or(0)
+    }
+
+    /// P(actual | observed) = ASSOC[o][a] / Σ_a' ASSOC[o][a']; 0 for a row
+    /// with no counts (nothing is known about `observed` yet).
+    pub fn p(&self, actual: u32, observed: u32) -> f64 {
+        let t = self.totals[observed as usize];
+        if t == 0 {
+            0.0
+        } else {
+            self.count(observed, actual) as f64 / t as f64
+        }
+    }
+
+    /// Non-zero entries `(observed, actual, count)` in index order.
+    pub fn entries(&self) -> impl Iterator<Item = (u32, u32, u64)> + '_ {
+        self.rows
+            .iter()
+            .enumerate()
+            .flat_map(|(o, row)| row.iter().map(move |(&a, &n)| (o as u32, a, n)))
+    }
+
+    /// Dense form for output, with the class vectors.
+    pub fn to_output(&self, classes: &[ClassCandidate]) -> AssocOutput {
+        let n = self.len();
+        let mut counts = vec![vec![0u64; n]; n];
+        for (o, a, c) in self.entries() {
+            counts[o as usize][a as usize] = c;
+        }
+        AssocOutput {
+            classes: classes.to_vec(),
+            counts,
+        }
+    }
+}
+
+/// The ASSOC_TABLE as written to an AAG file: `counts[observed][actual]`
+/// over `classes` (class-candidate index → feature vector).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AssocOutput {
+    /// The class-candidates of the model base, in index order.
+    pub classes: Vec<ClassCandidate>,
+    /// `counts[observed][actual]`.
+    pub counts: Vec<Vec<u64>>,
+}
+
+/// "Correctness" of Phase II estimates (Table I): the percentage of
+/// ASSOC_TABLE entries whose side of T1 — P(actual | observed) ≥ T1 or
+/// below — after Phase II is the same after Phase III. Entries are the
+/// (observed, actual) pairs with a non-zero count in either table. 100 when
+/// there are no entries.
+pub fn correctness(after_phase2: &AssocTable, after_phase3: &AssocTable, t1: f64) -> f64 {
+    let mut pairs: Vec<(u32, u32)> = after_phase2
+        .entries()
+        .chain(after_phase3.entries())
+        .map(|(o, a, _)| (o, a))
+        .collect();
+    pairs.sort_unstable();
+    pairs.dedup();
+    if pairs.is_empty() {
+        return 100.0;
+    }
+    let same = pairs
+        .iter()
+        .filter(|&&(o, a)| (after_phase2.p(a, o) >= t1) == (after_phase3.p(a, o) >= t1))
+        .count();
+    100.0 * same as f64 / pairs.len() as f64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn probabilities_are_row_normalised() {
+        let mut t = AssocTable::new(3);
+        t.add(0, 0, 6);
+        t.add(0, 1, 2);
+        t.add(2, 1, 1);
+        assert_eq!(t.p(0, 0), 0.75);
+        assert_eq!(t.p(1, 0), 0.25);
+        assert_eq!(t.p(1, 2), 1.0);
+        assert_eq!(t.p(0, 1), 0.0, "an empty row knows nothing");
+    }
+
+    #[test]
+    fn correctness_counts_entries_that_keep_their_side() {
+        let mut a = AssocTable::new(2);
+        a.add(1, 0, 3); // P(0|1) = 1 ≥ 0.5
+        a.add(0, 0, 10);
+        let mut b = a.clone();
+        b.add(1, 1, 7); // P(0|1) = 0.3 < 0.5, P(1|1) = 0.7 (new entry, was 0)
+                        // Entries: (0,0) same side; (1,0) flips; (1,1) flips (0 → 0.7).
+        let c = correctness(&a, &b, 0.5);
+        assert!((c - 100.0 / 3.0).abs() < 1e-9, "{c}");
+    }
+}

@@ -1,0 +1,188 @@
+//! Single decision boundaries (Section III-B.4, Case 1 and step 5 of
+//! Fig. 7): a region of δ sites between a left aspect-candidate of class L
+//! and a right one of class R is split at one position b ∈ [0, δ]: sites
+//! before b take L, the rest R. With prefix sums of the per-site costs each
+//! boundary is O(δ) (the paper's O(δ²) is the naive bound).
+//!
+//! Costs of giving class x to a site observed as o:
+//! * the minimum-square-error boundary uses d(o, x)² against the raw data;
+//! * the minimum-error boundary "considering ASSOC_TABLE info" uses a cost
+//!   discounted by the association estimate P(x | o) (see [`DecisionRule`]).
+//!
+//! Of the two boundaries the one with the smaller error is taken (Fig. 7,
+//! step b). Both are judged by the ASSOC-aware cost, which never exceeds the
+//! square error; a tie keeps the square-error boundary.
+
+use serde::{Deserialize, Serialize};
+
+use super::assoc::AssocTable;
+use super::candidates::MISSING;
+
+/// How ASSOC_TABLE estimates enter a decision boundary: the readings of a
+/// vague passage of the paper, compared against ground truth in
+/// `docs/algorithm.md`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum DecisionRule {
+    /// Minimum square error against the raw data only; ASSOC unused.
+    SquareError,
+    /// Cost (1 − P(x | o))·d(o, x)²: an association explains away part of
+    /// the disagreement with the raw data.
+    #[default]
+    AssocWeighted,
+    /// Cost 0 when P(x | o) ≥ T1 (a known association), else d(o, x)².
+    AssocThreshold,
+    /// Cost (1 − P(x | o))·[o ≠ x]: counts disagreeing sites, not distances.
+    Mismatch,
+}
+
+/// What a decision boundary needs to know besides the region.
+pub struct CostModel<'a> {
+    /// d(i, j)² between class-candidate indices.
+    pub dist_sq: &'a dyn Fn(u32, u32) -> f64,
+    /// Current ASSOC_TABLE estimates.
+    pub assoc: &'a AssocTable,
+    /// The reading in use.
+    pub rule: DecisionRule,
+    /// T1, for [`DecisionRule::AssocThreshold`].
+    pub t1: f64,
+}
+
+impl CostModel<'_> {
+    /// Square error of class `x` at a site observed as `o`.
+    pub fn square(&self, o: u32, x: u32) -> f64 {
+        if o == MISSING || o == x {
+            0.0
+        } else {
+            (self.dist_sq)(o, x)
+        }
+    }
+
+    /// ASSOC-aware error of class `x` at a site observed as `o`.
+    pub fn with_assoc(&self, o: u32, x: u32) -> f64 {
+        if o == MISSING || o == x {
+            return 0.0;
+        }
+        let p = self.assoc.p(x, o);
+        match self.rule {
+            DecisionRule::SquareError => self.square(o, x),
+            DecisionRule::AssocWeighted => (1.0 - p) * self.square(o, x),
+            DecisionRule::AssocThreshold => {
+                if p >= self.t1 {
+                    0.0
+                } else {
+                    self.square(o, x)
+                }
+            }
+            DecisionRule::Mismatch => 1.0 - p,
+        }
+    }
+}
+
+/// The boundary position minimising Σ_{k<b} cost(o_k, L) + Σ_{k≥b}
+/// cost(o_k, R); ties go to the position nearest the middle of the region
+/// (then the smaller b), which keeps the result independent of where the
+/// circle starts. Returns (b, cost).
+pub fn best_split(
+    obs: &[u32],
+    left: u32,
+    right: u32,
+    cost: impl Fn(u32, u32) -> f64,
+) -> (usize, f64) {
+    let d = obs.len();
+    // prefix_l[b] = Σ_{k<b} cost(o_k, L); suffix part via the total of R.
+    let mut prefix_l = Vec::with_capacity(d + 1);
+    let mut prefix_r = Vec::with_capacity(d + 1);
+    prefix_l.push(0.0);
+    prefix_r.push(0.0);
+    for &o in obs {
+        prefix_l.push(prefix_l.last().copied().unwrap_or(0.0) + cost(o, left));
+        prefix_r.push(prefix_r.last().copied().unwrap_or(0.0) + cost(o, right));
+    }
+    let total_r = prefix_r[d];
+    let mut best = (0usize, f64::INFINITY);
+    for b in 0..=d {
+        let c = prefix_l[b] + (total_r - prefix_r[b]);
+        let better = c < best.1 - 1e-12
+            || ((c - best.1).abs() <= 1e-12 && (2 * b).abs_diff(d) < (2 * best.0).abs_diff(d));
+        if better {
+            best = (b, c);
+        }
+    }
+    best
+}
+
+/// A single decision boundary over `obs` between classes `left` and
+/// `right` (Fig. 7, steps a–c). Returns the position b and whether the
+/// ASSOC boundary was the one taken.
+pub fn decision_boundary(obs: &[u32], left: u32, right: u32, model: &CostModel) -> (usize, bool) {
+    let (b_sq, _) = best_split(obs, left, right, |o, x| model.square(o, x));
+    if model.rule == DecisionRule::SquareError {
+        return (b_sq, false);
+    }
+    let (b_a, e_a) = best_split(obs, left, right, |o, x| model.with_assoc(o, x));
+    // Judge both by the ASSOC-aware error; ties keep the square-error one.
+    let e_sq_judged: f64 = obs[..b_sq]
+        .iter()
+        .map(|&o| model.with_assoc(o, left))
+        .chain(obs[b_sq..].iter().map(|&o| model.with_assoc(o, right)))
+        .sum();
+    if e_a < e_sq_judged - 1e-12 {
+        (b_a, true)
+    } else {
+        (b_sq, false)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn unit(a: u32, b: u32) -> f64 {
+        let d = a as f64 - b as f64;
+        d * d
+    }
+
+    #[test]
+    fn split_follows_the_data() {
+        // L=0, R=4; observations 0 1 3 4 → boundary between 1 and 3 (b=2).
+        let (b, c) = best_split(&[0, 1, 3, 4], 0, 4, unit);
+        assert_eq!(b, 2);
+        assert_eq!(c, 2.0);
+    }
+
+    #[test]
+    fn ties_go_to_the_middle() {
+        // All missing: every b costs 0; δ = 4 → b = 2.
+        let (b, _) = best_split(&[MISSING; 4], 0, 1, |o, x| {
+            if o == MISSING {
+                0.0
+            } else {
+                unit(o, x)
+            }
+        });
+        assert_eq!(b, 2);
+    }
+
+    #[test]
+    fn assoc_moves_the_boundary() {
+        // Region between L=0 and R=9, observed 8 8 9 9. Square error puts all
+        // sites with R (b=0). If ASSOC says 8 is what 0 looks like
+        // (P(0|8) = 1), the ASSOC boundary gives the two 8s to L (b=2).
+        let mut assoc = AssocTable::new(10);
+        assoc.add(8, 0, 5);
+        let d = |a: u32, b: u32| unit(a, b);
+        let model = CostModel {
+            dist_sq: &d,
+            assoc: &assoc,
+            rule: DecisionRule::AssocWeighted,
+            t1: 0.5,
+        };
+        assert_eq!(decision_boundary(&[8, 8, 9, 9], 0, 9, &model), (2, true));
+        let plain = CostModel {
+            rule: DecisionRule::SquareError,
+            ..model
+        };
+        assert_eq!(decision_boundary(&[8, 8, 9, 9], 0, 9, &plain), (0, false));
+    }
+}

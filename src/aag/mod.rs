@@ -1,0 +1,120 @@
+//! The AAG builder (Section III-B): Phases I–III with the ASSOC_TABLE, and
+//! the error census of Types I–V (Section II-A).
+//!
+//! [`build_model_base`] runs the 1-DOF algorithm over a model base of
+//! circle-topology objects. The ASSOC_TABLE is shared by the model base, as
+//! the paper's 𝒜 and 𝒞 are: Phase I runs over every object, then Phase II,
+//! then Phase III's logical pass, then its actual pass.
+
+pub mod assoc;
+pub mod boundary;
+pub mod candidates;
+pub mod census;
+pub mod circle;
+
+use serde::{Deserialize, Serialize};
+
+pub use assoc::{AssocOutput, AssocTable};
+pub use boundary::DecisionRule;
+pub use census::{Census, ErrorType};
+pub use circle::{build_model_base, Aspect, BuildOutput, Link, ObjectAag, Phase3Stats};
+
+use crate::error::{Error, Result};
+
+/// Parameters of the AAG construction algorithm (Section II-A, III-B).
+/// Defaults are for 200 sites; `docs/algorithm.md` says how they were chosen.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct BuilderConfig {
+    /// Θmin: minimum extent (sites) of a *valid* aspect-candidate.
+    pub theta_min: usize,
+    /// Θp: minimum extent of a *prominent* aspect-candidate (Θp ≥ Θmin).
+    pub theta_p: usize,
+    /// N_min: a class-candidate observed at fewer sites over the model base,
+    /// with no valid aspect-candidate, is not a valid class-candidate.
+    pub n_min: usize,
+    /// T1: association threshold on P(c'_actual | c_observed) (Type II vs
+    /// Type III, and the Correctness metric), 0 < T1 < 1.
+    pub t1: f64,
+    /// T2: Phase III rule 1, the histogram maximum needed to merge a whole
+    /// large region into its (equal-class) neighbours.
+    pub t2: f64,
+    /// T3: Phase III rule 2, the histogram entry for a neighbour's class
+    /// needed to give the region to the neighbours.
+    pub t3: f64,
+    /// T4: Phase III rule 3, the histogram entry needed to try region
+    /// growing for a class inside the region.
+    pub t4: f64,
+    /// Largest gap (sites) that rule 3's region growing bridges between two
+    /// candidates of one class (the blank in Fig. 7, "gap(a_k, a_l) ≤ _");
+    /// `None` means Θmin.
+    pub rule3_gap: Option<usize>,
+    /// How ASSOC_TABLE estimates enter a decision boundary.
+    pub decision_rule: DecisionRule,
+    /// Radius (sites) of the neighbourhood 𝒢_α of a candidate in the Type
+    /// IV/V test of the census; `None` means Θmin.
+    pub census_neighbourhood: Option<usize>,
+}
+
+impl Default for BuilderConfig {
+    fn default() -> Self {
+        BuilderConfig {
+            theta_min: 4,
+            theta_p: 8,
+            n_min: 8,
+            t1: 0.5,
+            t2: 0.6,
+            t3: 0.3,
+            t4: 0.2,
+            rule3_gap: None,
+            decision_rule: DecisionRule::default(),
+            census_neighbourhood: None,
+        }
+    }
+}
+
+impl BuilderConfig {
+    /// Rejects parameters outside their meaning.
+    pub fn validate(&self) -> Result<()> {
+        let cfg = |name, reason: String| Err(Error::Config { name, reason });
+        if self.theta_min == 0 {
+            return cfg("--theta-min", "Θmin must be at least 1".into());
+        }
+        if self.theta_p < self.theta_min {
+            return cfg(
+                "--theta-p",
+                format!(
+                    "Θp ({}) must be at least Θmin ({})",
+                    self.theta_p, self.theta_min
+                ),
+            );
+        }
+        for (name, v, open) in [
+            ("--t1", self.t1, true),
+            ("--t2", self.t2, false),
+            ("--t3", self.t3, false),
+            ("--t4", self.t4, false),
+        ] {
+            let ok = if open {
+                v > 0.0 && v < 1.0
+            } else {
+                v > 0.0 && v <= 1.0
+            };
+            if !ok || !v.is_finite() {
+                let range = if open { "0 < T < 1" } else { "0 < T ≤ 1" };
+                return cfg(name, format!("{v} is outside {range}"));
+            }
+        }
+        Ok(())
+    }
+
+    /// The rule-3 gap in force.
+    pub fn rule3_gap(&self) -> usize {
+        self.rule3_gap.unwrap_or(self.theta_min)
+    }
+
+    /// The census neighbourhood radius in force.
+    pub fn census_neighbourhood(&self) -> usize {
+        self.census_neighbourhood.unwrap_or(self.theta_min)
+    }
+}
