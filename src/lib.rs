@@ -9,10 +9,13 @@
 //! Stages are plain functions over plain data with a config struct; only
 //! [`io`] (and the CLI) touch the file system. See `ARCHITECTURE.md`.
 
+pub mod aag;
 pub mod error;
+pub mod experiment;
 pub mod io;
 pub mod labels;
+pub mod metrics;
+pub mod sim;
 
 pub use error::{Error, LabelsError, Result};
 pub use labels::{ClassCandidate, FeatureScale, FeatureVector, ModelBase, RawAspectData, Topology};
-pub mod aag;

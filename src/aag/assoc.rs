@@ -70,6 +70,11 @@ impl AssocTable {
         }
     }
 
+    /// Σ_a ASSOC[observed][a]: how many sites the row's estimates rest on.
+    pub fn support(&self, observed: u32) -> u64 {
+        self.totals[observed as usize]
+    }
+
     /// Non-zero entries `(observed, actual, count)` in index order.
     pub fn entries(&self) -> impl Iterator<Item = (u32, u32, u64)> + '_ {
         self.rows
@@ -104,17 +109,11 @@ pub struct AssocOutput {
 
 /// "Correctness" of Phase II estimates (Table I): the percentage of
 /// ASSOC_TABLE entries whose side of T1 — P(actual | observed) ≥ T1 or
-/// below — after Phase II is the same after Phase III. Entries are the
-/// (observed, actual) pairs with a non-zero count in either table. 100 when
-/// there are no entries.
+/// below — after Phase II is the same after Phase III. The entries judged
+/// are the estimates Phase II made: the (observed, actual) pairs with a
+/// non-zero count after Phase II. 100 when there are none.
 pub fn correctness(after_phase2: &AssocTable, after_phase3: &AssocTable, t1: f64) -> f64 {
-    let mut pairs: Vec<(u32, u32)> = after_phase2
-        .entries()
-        .chain(after_phase3.entries())
-        .map(|(o, a, _)| (o, a))
-        .collect();
-    pairs.sort_unstable();
-    pairs.dedup();
+    let pairs: Vec<(u32, u32)> = after_phase2.entries().map(|(o, a, _)| (o, a)).collect();
     if pairs.is_empty() {
         return 100.0;
     }

@@ -28,12 +28,32 @@ pub enum DecisionRule {
     SquareError,
     /// Cost (1 − P(x | o))·d(o, x)²: an association explains away part of
     /// the disagreement with the raw data.
-    #[default]
     AssocWeighted,
     /// Cost 0 when P(x | o) ≥ T1 (a known association), else d(o, x)².
     AssocThreshold,
-    /// Cost (1 − P(x | o))·[o ≠ x]: counts disagreeing sites, not distances.
+    /// Cost [o ≠ x]: counts disagreeing sites, not distances; ASSOC unused.
     Mismatch,
+    /// Cost [o ≠ x], discounted to 1 − P(x | o) where the association is
+    /// established (P(x | o) ≥ T1): disagreeing sites, of which known
+    /// associations count less. The default: best against ground truth
+    /// with ASSOC in use (docs/algorithm.md).
+    #[default]
+    AssocMismatch,
+}
+
+impl DecisionRule {
+    /// True when the rule uses ASSOC_TABLE estimates.
+    pub fn uses_assoc(self) -> bool {
+        !matches!(self, DecisionRule::SquareError | DecisionRule::Mismatch)
+    }
+
+    /// The same cost without ASSOC_TABLE estimates (for Err. redn.).
+    pub fn without_assoc(self) -> DecisionRule {
+        match self {
+            DecisionRule::Mismatch | DecisionRule::AssocMismatch => DecisionRule::Mismatch,
+            _ => DecisionRule::SquareError,
+        }
+    }
 }
 
 /// What a decision boundary needs to know besides the region.
@@ -46,13 +66,22 @@ pub struct CostModel<'a> {
     pub rule: DecisionRule,
     /// T1, for [`DecisionRule::AssocThreshold`].
     pub t1: f64,
+    /// Fewest counted sites of an observed class before its row's
+    /// estimates are used (rows resting on fewer sites count as unknown).
+    pub min_support: u64,
 }
 
 impl CostModel<'_> {
-    /// Square error of class `x` at a site observed as `o`.
+    /// The plain (ASSOC-free) error of class `x` at a site observed as
+    /// `o`: d(o, x)², or [o ≠ x] for the mismatch rules.
     pub fn square(&self, o: u32, x: u32) -> f64 {
         if o == MISSING || o == x {
             0.0
+        } else if matches!(
+            self.rule,
+            DecisionRule::Mismatch | DecisionRule::AssocMismatch
+        ) {
+            1.0
         } else {
             (self.dist_sq)(o, x)
         }
@@ -63,9 +92,13 @@ impl CostModel<'_> {
         if o == MISSING || o == x {
             return 0.0;
         }
-        let p = self.assoc.p(x, o);
+        let p = if self.assoc.support(o) >= self.min_support {
+            self.assoc.p(x, o)
+        } else {
+            0.0
+        };
         match self.rule {
-            DecisionRule::SquareError => self.square(o, x),
+            DecisionRule::SquareError | DecisionRule::Mismatch => self.square(o, x),
             DecisionRule::AssocWeighted => (1.0 - p) * self.square(o, x),
             DecisionRule::AssocThreshold => {
                 if p >= self.t1 {
@@ -74,7 +107,13 @@ impl CostModel<'_> {
                     self.square(o, x)
                 }
             }
-            DecisionRule::Mismatch => 1.0 - p,
+            DecisionRule::AssocMismatch => {
+                if p >= self.t1 {
+                    1.0 - p
+                } else {
+                    1.0
+                }
+            }
         }
     }
 }
@@ -117,7 +156,7 @@ pub fn best_split(
 /// ASSOC boundary was the one taken.
 pub fn decision_boundary(obs: &[u32], left: u32, right: u32, model: &CostModel) -> (usize, bool) {
     let (b_sq, _) = best_split(obs, left, right, |o, x| model.square(o, x));
-    if model.rule == DecisionRule::SquareError {
+    if !model.rule.uses_assoc() {
         return (b_sq, false);
     }
     let (b_a, e_a) = best_split(obs, left, right, |o, x| model.with_assoc(o, x));

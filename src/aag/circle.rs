@@ -12,7 +12,7 @@ use std::collections::BTreeMap;
 use serde::{Deserialize, Serialize};
 
 use super::assoc::AssocTable;
-use super::boundary::{decision_boundary, CostModel, DecisionRule};
+use super::boundary::{decision_boundary, CostModel};
 use super::candidates::{circular_runs, gap_sites, valid_runs, Run, MISSING};
 use super::census::{census, Census, ClassStats};
 use super::BuilderConfig;
@@ -210,6 +210,7 @@ pub fn build_model_base(mb: &ModelBase, cfg: &BuilderConfig) -> Result<BuildOutp
             assoc: &assoc_phase2,
             rule: cfg.decision_rule,
             t1: cfg.t1,
+            min_support: cfg.assoc_min_support() as u64,
         };
         let (logical, _) = phase3(l2, cfg, &model);
         for (s, (&o, &a)) in raw[i].iter().zip(&logical).enumerate() {
@@ -230,10 +231,11 @@ pub fn build_model_base(mb: &ModelBase, cfg: &BuilderConfig) -> Result<BuildOutp
             assoc: &assoc,
             rule: cfg.decision_rule,
             t1: cfg.t1,
+            min_support: cfg.assoc_min_support() as u64,
         };
         let (labels, s3) = phase3(l2, cfg, &model);
         let plain = CostModel {
-            rule: DecisionRule::SquareError,
+            rule: cfg.decision_rule.without_assoc(),
             ..model
         };
         let (labels_without_assoc, _) = phase3(l2, cfg, &plain);

@@ -11,6 +11,7 @@ pub mod boundary;
 pub mod candidates;
 pub mod census;
 pub mod circle;
+pub mod document;
 
 use serde::{Deserialize, Serialize};
 
@@ -51,6 +52,9 @@ pub struct BuilderConfig {
     pub rule3_gap: Option<usize>,
     /// How ASSOC_TABLE estimates enter a decision boundary.
     pub decision_rule: DecisionRule,
+    /// Fewest sites an observed class-candidate's ASSOC_TABLE row must rest
+    /// on before a decision boundary uses its estimates; `None` means N_min.
+    pub assoc_min_support: Option<usize>,
     /// Radius (sites) of the neighbourhood 𝒢_α of a candidate in the Type
     /// IV/V test of the census; `None` means Θmin.
     pub census_neighbourhood: Option<usize>,
@@ -68,6 +72,7 @@ impl Default for BuilderConfig {
             t4: 0.2,
             rule3_gap: None,
             decision_rule: DecisionRule::default(),
+            assoc_min_support: None,
             census_neighbourhood: None,
         }
     }
@@ -111,6 +116,11 @@ impl BuilderConfig {
     /// The rule-3 gap in force.
     pub fn rule3_gap(&self) -> usize {
         self.rule3_gap.unwrap_or(self.theta_min)
+    }
+
+    /// The ASSOC row support in force.
+    pub fn assoc_min_support(&self) -> usize {
+        self.assoc_min_support.unwrap_or(self.n_min)
     }
 
     /// The census neighbourhood radius in force.

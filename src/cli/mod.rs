@@ -3,6 +3,12 @@
 
 use clap::{Parser, Subcommand};
 
+pub mod args;
+pub mod build;
+pub mod demo;
+pub mod inspect;
+pub mod table;
+
 /// Approximate aspect graphs (AAGs) from noisy feature detectors.
 #[derive(Debug, Parser)]
 #[command(name = "aag", version, about, long_about = None)]
@@ -24,8 +30,16 @@ pub struct GlobalArgs {
     pub threads: Option<usize>,
 }
 
+/// The subcommands.
 #[derive(Debug, Subcommand)]
-pub enum Command {}
+pub enum Command {
+    /// Build AAGs from labels files (raw aspect data).
+    Build(build::BuildArgs),
+    /// Print a readable summary of an AAG file.
+    Inspect(inspect::InspectArgs),
+    /// Run the whole path on built-in simulated data.
+    Demo(demo::DemoArgs),
+}
 
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> anyhow::Result<()> {
@@ -35,7 +49,11 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
             .num_threads(n.max(1))
             .build_global();
     }
-    match cli.command {}
+    match cli.command {
+        Command::Build(a) => build::run(a, &cli.global),
+        Command::Inspect(a) => inspect::run(a),
+        Command::Demo(a) => demo::run(a, &cli.global),
+    }
 }
 
 /// Exit code for an error: 2 when the user's input is at fault.

@@ -1,0 +1,87 @@
+//! Argument groups shared by several subcommands.
+
+use aag::aag::{BuilderConfig, DecisionRule};
+use aag::metrics::DemeritConfig;
+
+/// The AAG builder's parameters (Section II-A, III-B); defaults are for
+/// 200 sites.
+#[derive(Debug, Clone, clap::Args)]
+#[command(next_help_heading = "Builder parameters")]
+pub struct BuilderArgs {
+    /// Θmin: minimum extent (sites) of a valid aspect-candidate.
+    #[arg(long, value_name = "SITES", default_value_t = BuilderConfig::default().theta_min)]
+    pub theta_min: usize,
+    /// Θp: minimum extent of a prominent aspect-candidate (≥ Θmin).
+    #[arg(long, value_name = "SITES", default_value_t = BuilderConfig::default().theta_p)]
+    pub theta_p: usize,
+    /// N_min: fewest sites (over the model base) of a valid class-candidate
+    /// that has no valid aspect-candidate.
+    #[arg(long, value_name = "SITES", default_value_t = BuilderConfig::default().n_min)]
+    pub n_min: usize,
+    /// T1: association threshold on P(actual | observed), 0 < T1 < 1.
+    #[arg(long, default_value_t = BuilderConfig::default().t1)]
+    pub t1: f64,
+    /// T2: Phase III rule 1 threshold (histogram maximum).
+    #[arg(long, default_value_t = BuilderConfig::default().t2)]
+    pub t2: f64,
+    /// T3: Phase III rule 2 threshold (neighbour's histogram entry).
+    #[arg(long, default_value_t = BuilderConfig::default().t3)]
+    pub t3: f64,
+    /// T4: Phase III rule 3 threshold (region growing).
+    #[arg(long, default_value_t = BuilderConfig::default().t4)]
+    pub t4: f64,
+    /// Largest gap bridged by rule 3's region growing [default: Θmin].
+    #[arg(long, value_name = "SITES")]
+    pub rule3_gap: Option<usize>,
+    /// How ASSOC_TABLE estimates enter a single decision boundary.
+    #[arg(long, value_enum, default_value_t = DecisionRule::default())]
+    pub decision_rule: DecisionRule,
+    /// Fewest sites an ASSOC_TABLE row must rest on before decision
+    /// boundaries use it [default: N_min].
+    #[arg(long, value_name = "SITES")]
+    pub assoc_min_support: Option<usize>,
+    /// Radius of the neighbourhood 𝒢_α in the Type IV/V census [default: Θmin].
+    #[arg(long, value_name = "SITES")]
+    pub census_neighbourhood: Option<usize>,
+    /// τ: steps with d > τ are prominent discontinuities (η's ρ).
+    #[arg(long, default_value_t = DemeritConfig::default().tau, help_heading = "Demerit Coefficient η")]
+    pub tau: f64,
+    /// μ: weight of small steps in η.
+    #[arg(long, default_value_t = DemeritConfig::default().mu, help_heading = "Demerit Coefficient η")]
+    pub mu: f64,
+    /// ν: weight of the distance to the raw data in η.
+    #[arg(long, default_value_t = DemeritConfig::default().nu, help_heading = "Demerit Coefficient η")]
+    pub nu: f64,
+    /// σ: weight of the number of prominent discontinuities in η.
+    #[arg(long, default_value_t = DemeritConfig::default().sigma, help_heading = "Demerit Coefficient η")]
+    pub sigma: f64,
+}
+
+impl BuilderArgs {
+    /// The builder configuration.
+    pub fn builder(&self) -> BuilderConfig {
+        BuilderConfig {
+            theta_min: self.theta_min,
+            theta_p: self.theta_p,
+            n_min: self.n_min,
+            t1: self.t1,
+            t2: self.t2,
+            t3: self.t3,
+            t4: self.t4,
+            rule3_gap: self.rule3_gap,
+            decision_rule: self.decision_rule,
+            assoc_min_support: self.assoc_min_support,
+            census_neighbourhood: self.census_neighbourhood,
+        }
+    }
+
+    /// The η constants.
+    pub fn demerit(&self) -> DemeritConfig {
+        DemeritConfig {
+            tau: self.tau,
+            mu: self.mu,
+            nu: self.nu,
+            sigma: self.sigma,
+        }
+    }
+}

@@ -1,0 +1,168 @@
+//! `aag demo`: the whole path on built-in simulated data.
+
+use std::path::PathBuf;
+
+use aag::aag::build_model_base;
+use aag::aag::document::{documents, file_stem};
+use aag::experiment::{
+    census_rows, run_simulated, table_rows, SimExperiment, PAPER_TABLE_II_MB1, PAPER_TABLE_I_MB1,
+};
+use aag::io;
+use aag::sim::{simulate, ErrorRates, SimConfig};
+use anyhow::Context;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+use super::args::BuilderArgs;
+use super::build::summary_markdown;
+use super::table::summary_table;
+use super::GlobalArgs;
+
+/// Run the whole path on built-in simulated data and print a Table-I-style
+/// summary (mean and variance over data sets, beside the paper's Model Base
+/// I values), the error census (Table II) and scores against the truth.
+#[derive(Debug, clap::Args)]
+#[command(
+    after_help = "Examples:\n  aag demo\n  aag demo --datasets 100 --level 1.5 --out out/demo\n  aag demo --decision-rule square-error --seed 7"
+)]
+pub struct DemoArgs {
+    /// Number of simulated data sets (seeds SEED, SEED+1, …).
+    #[arg(long, default_value_t = 20)]
+    pub datasets: usize,
+    /// Seed of the first data set.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Error level of the simulator (0 = clean, 1 = default, 2 = very noisy).
+    #[arg(long, default_value_t = 1.0)]
+    pub level: f64,
+    /// Fraction of missing views (null sites) to simulate.
+    #[arg(long, default_value_t = 0.0)]
+    pub missing: f64,
+    /// Objects in the simulated model base.
+    #[arg(long, default_value_t = 7)]
+    pub objects: usize,
+    /// Sites per object.
+    #[arg(long, default_value_t = 200)]
+    pub sites: usize,
+    /// Also write the first data set (labels, AAGs, summary) and the
+    /// tables to this folder.
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub params: BuilderArgs,
+}
+
+/// Runs `aag demo`.
+pub fn run(args: DemoArgs, global: &GlobalArgs) -> anyhow::Result<()> {
+    if args.datasets == 0 || args.objects == 0 || args.sites < 2 {
+        return Err(aag::Error::Config {
+            name: "--datasets/--objects/--sites",
+            reason: "need at least one data set, one object and two sites".into(),
+        }
+        .into());
+    }
+    if !(0.0..=1.0).contains(&args.missing) || !args.level.is_finite() || args.level < 0.0 {
+        return Err(aag::Error::Config {
+            name: "--level/--missing",
+            reason: "the level must be ≥ 0 and the missing fraction within [0, 1]".into(),
+        }
+        .into());
+    }
+    let sim = SimConfig {
+        objects: args.objects,
+        sites: args.sites,
+        seed: args.seed,
+        theta_min: args.params.theta_min,
+        rates: ErrorRates {
+            missing: args.missing,
+            ..ErrorRates::level(args.level)
+        },
+        ..SimConfig::default()
+    };
+    let exp = SimExperiment {
+        sim: sim.clone(),
+        datasets: args.datasets,
+        builder: args.params.builder(),
+        demerit: args.params.demerit(),
+    };
+    let bar = if global.quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::with_draw_target(Some(args.datasets as u64), ProgressDrawTarget::stderr())
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} data sets ({elapsed})")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar.set_message("demo");
+    let start = std::time::Instant::now();
+    let sets = run_simulated(&exp, &|| bar.inc(1))?;
+    bar.finish_and_clear();
+    let rows = table_rows(&sets, &PAPER_TABLE_I_MB1);
+    let census = census_rows(&sets, Some(&PAPER_TABLE_II_MB1));
+    let mut text = format!(
+        "aag demo: {} simulated data sets of {} objects × {} sites (error level {}, seeds {}..{}), built in {:.2} s\n\n",
+        args.datasets,
+        args.objects,
+        args.sites,
+        args.level,
+        args.seed,
+        args.seed + args.datasets as u64 - 1,
+        start.elapsed().as_secs_f64()
+    );
+    text.push_str("Table I (AAG construction performance; paper: Model Base I, real images)\n\n");
+    text.push_str(&summary_table(&rows, true));
+    text.push_str("\nTable II (error census, % of sites; paper: Model Base I)\n\n");
+    text.push_str(&summary_table(&census, true));
+    let d = &exp.demerit;
+    let n = sets.len() as f64;
+    let term =
+        |f: &dyn Fn(&aag::metrics::ModelBaseMetrics) -> f64| sets.iter().map(f).sum::<f64>() / n;
+    text.push_str(&format!(
+        "\nη = μ·Σ(1−ρ)d + ν·Σd(c,D) + σ·Σρ with τ {} μ {} ν {} σ {}; mean terms (unweighted):\n  input:  smooth {:.2}  fidelity {:.2}  jumps {:.2}\n  output: smooth {:.2}  fidelity {:.2}  jumps {:.2}\n",
+        d.tau,
+        d.mu,
+        d.nu,
+        d.sigma,
+        term(&|m| m.eta_terms_in.smooth),
+        term(&|m| m.eta_terms_in.fidelity),
+        term(&|m| m.eta_terms_in.jumps),
+        term(&|m| m.eta_terms_out.smooth),
+        term(&|m| m.eta_terms_out.fidelity),
+        term(&|m| m.eta_terms_out.jumps),
+    ));
+    print!("{text}");
+    if let Some(dir) = &args.out {
+        let first = simulate(&sim);
+        let out = build_model_base(&first.model_base, &exp.builder)?;
+        let (docs, summary) = documents(&first.model_base, &out, &exp.demerit);
+        let mut files = Vec::new();
+        for (o, doc) in first.model_base.objects.iter().zip(&docs) {
+            let stem = file_stem(&o.object);
+            files.push((
+                dir.join("labels").join(format!("{stem}.json")),
+                o.to_json().into_bytes(),
+            ));
+            files.push((
+                dir.join(format!("{stem}.aag.json")),
+                serde_json::to_vec_pretty(doc).context("serialising an AAG")?,
+            ));
+        }
+        files.push((
+            dir.join("summary.json"),
+            serde_json::to_vec_pretty(&summary).context("serialising the summary")?,
+        ));
+        files.push((
+            dir.join("summary.md"),
+            summary_markdown(&summary).into_bytes(),
+        ));
+        files.push((dir.join("demo-tables.md"), text.into_bytes()));
+        io::write_all_atomic(&files)?;
+        if !global.quiet {
+            eprintln!(
+                "Wrote the first data set and the tables to {}",
+                dir.display()
+            );
+        }
+    }
+    Ok(())
+}

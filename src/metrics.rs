@@ -1,0 +1,439 @@
+//! The paper's measures of an AAG (Sections III and IV) and, where the
+//! truth is known, measures against it.
+//!
+//! With M objects, G sites, c the labels judged and D the raw data:
+//! S = (1/M) Σ_i Σ_j d(c_ij, c_i,j+1); E = (1/M) Σ_i Σ_j d(c_ij, D_ij);
+//! η = μ Σ_j (1−ρ_ij) d(c_ij, c_i,j+1) + ν Σ_j d(c_ij, D_ij) + σ Σ_j ρ_ij
+//! with ρ_ij = 1 where d(c_ij, c_i,j+1) > τ. Missing raw sites contribute
+//! nothing to terms that need D.
+
+use serde::{Deserialize, Serialize};
+
+use crate::aag::candidates::{circular_runs, MISSING};
+use crate::aag::{assoc, BuildOutput, ErrorType, ObjectAag};
+use crate::labels::{ClassCandidate, ModelBase};
+
+/// Constants of the Demerit Coefficient η (Section III-A).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default)]
+pub struct DemeritConfig {
+    /// τ: a step d(c_j, c_j+1) > τ is a prominent discontinuity (ρ = 1).
+    pub tau: f64,
+    /// μ: weight of the small steps (piecewise smoothness).
+    pub mu: f64,
+    /// ν: weight of the distance to the raw data (fidelity).
+    pub nu: f64,
+    /// σ: weight of the number of prominent discontinuities.
+    pub sigma: f64,
+}
+
+impl Default for DemeritConfig {
+    /// Chosen so the three terms have the same order on the demo model
+    /// base (docs/algorithm.md, `aag demo --show-eta-terms`).
+    fn default() -> Self {
+        DemeritConfig {
+            tau: DEFAULT_TAU,
+            mu: 10.0,
+            nu: 1.0,
+            sigma: 1.0,
+        }
+    }
+}
+
+/// Default τ: just above the step of one count in one feature whose range
+/// is 4 (d = 0.25), so single-count flickers are "small" steps.
+pub const DEFAULT_TAU: f64 = 0.3;
+
+/// Tolerance (sites) within which a boundary matches a true one (F1).
+pub const BOUNDARY_TOLERANCE: usize = 2;
+
+/// The three terms of η, and η.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Demerit {
+    /// Σ (1−ρ) d(c_j, c_j+1).
+    pub smooth: f64,
+    /// Σ d(c_j, D_j).
+    pub fidelity: f64,
+    /// Σ ρ_j.
+    pub jumps: f64,
+    /// μ·smooth + ν·fidelity + σ·jumps.
+    pub eta: f64,
+}
+
+/// Measures against the true labels.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct TruthScores {
+    /// Percentage of sites whose raw label is the true one.
+    pub accuracy_raw: f64,
+    /// Percentage of sites whose cleaned label is the true one.
+    pub accuracy_out: f64,
+    /// Number of true aspects.
+    pub aspects_truth: usize,
+    /// |aspects(raw) − aspects(truth)|.
+    pub aspect_error_raw: usize,
+    /// |aspects(AAG) − aspects(truth)|.
+    pub aspect_error_out: usize,
+    /// Boundary F1 (±2 sites) of the raw data.
+    pub boundary_f1_raw: f64,
+    /// Boundary F1 (±2 sites) of the AAG.
+    pub boundary_f1_out: f64,
+}
+
+/// The measures of one object's AAG.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct ObjectMetrics {
+    /// S(I): smoothness of the raw data.
+    pub s_in: f64,
+    /// S(O): smoothness of the AAG.
+    pub s_out: f64,
+    /// E: distance of the AAG to the raw data.
+    pub e: f64,
+    /// E when decision boundaries ignore the ASSOC_TABLE.
+    pub e_without_assoc: f64,
+    /// Aspect-candidates in the raw data.
+    pub aspects_in: usize,
+    /// Aspects of the AAG.
+    pub aspects: usize,
+    /// η(I) with its terms.
+    pub eta_in: Demerit,
+    /// η(O) with its terms.
+    pub eta_out: Demerit,
+    /// O.D.B.: percentage of sites where a single decision boundary was
+    /// taken.
+    pub odb: f64,
+    /// Error census: percentage of sites of Type I … V.
+    pub census: [f64; 5],
+    /// Against the truth, when known.
+    pub truth: Option<TruthScores>,
+}
+
+/// The measures of a model base (one data set): Table I's rows.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct ModelBaseMetrics {
+    /// S(I) = (1/M) Σ_i S_i(I).
+    pub s_in: f64,
+    /// S(O).
+    pub s_out: f64,
+    /// E(A).
+    pub e: f64,
+    /// Total number of aspects over the model base.
+    pub aspects: usize,
+    /// η(I) of the model base (mean over objects).
+    pub eta_in: f64,
+    /// η(O).
+    pub eta_out: f64,
+    /// Mean over objects of the terms of η(I).
+    pub eta_terms_in: Demerit,
+    /// Mean over objects of the terms of η(O).
+    pub eta_terms_out: Demerit,
+    /// O.D.B. over all sites of the model base (%).
+    pub odb: f64,
+    /// Correctness of Phase II ASSOC_TABLE estimates (%).
+    pub correctness: f64,
+    /// Err. redn.: reduction of E(A) when decision boundaries use the
+    /// ASSOC_TABLE (%; negative when E grows).
+    pub err_redn: f64,
+    /// Table II: percentage of all sites of Type I … V.
+    pub census: [f64; 5],
+    /// Mean over objects of the truth scores, when every object has truth.
+    pub truth: Option<TruthScores>,
+}
+
+/// S of one circular label sequence of class indices (missing sites break
+/// the sum: pairs with a missing site are skipped).
+pub fn smoothness(labels: &[u32], d: impl Fn(u32, u32) -> f64) -> f64 {
+    let g = labels.len();
+    (0..g)
+        .map(|j| (labels[j], labels[(j + 1) % g]))
+        .filter(|&(a, b)| a != MISSING && b != MISSING && g > 1)
+        .map(|(a, b)| d(a, b))
+        .sum()
+}
+
+/// E of labels against raw data.
+pub fn error_to_raw(labels: &[u32], raw: &[u32], d: impl Fn(u32, u32) -> f64) -> f64 {
+    labels
+        .iter()
+        .zip(raw)
+        .filter(|&(&c, &o)| c != MISSING && o != MISSING)
+        .map(|(&c, &o)| d(c, o))
+        .sum()
+}
+
+/// η of labels against raw data.
+pub fn demerit(
+    labels: &[u32],
+    raw: &[u32],
+    cfg: &DemeritConfig,
+    d: impl Fn(u32, u32) -> f64,
+) -> Demerit {
+    let g = labels.len();
+    let (mut smooth, mut jumps) = (0.0, 0.0);
+    for j in 0..g {
+        let (a, b) = (labels[j], labels[(j + 1) % g]);
+        if a == MISSING || b == MISSING || g < 2 {
+            continue;
+        }
+        let step = d(a, b);
+        if step > cfg.tau {
+            jumps += 1.0;
+        } else {
+            smooth += step;
+        }
+    }
+    let fidelity = error_to_raw(labels, raw, &d);
+    Demerit {
+        smooth,
+        fidelity,
+        jumps,
+        eta: cfg.mu * smooth + cfg.nu * fidelity + cfg.sigma * jumps,
+    }
+}
+
+/// Number of aspect(-candidate)s of a circular sequence.
+pub fn aspect_count(labels: &[u32]) -> usize {
+    circular_runs(labels).len()
+}
+
+/// Boundary positions j (between site j and j+1) of a circular sequence.
+fn boundaries<T: PartialEq>(labels: &[T]) -> Vec<usize> {
+    let g = labels.len();
+    (0..g)
+        .filter(|&j| g > 1 && labels[j] != labels[(j + 1) % g])
+        .collect()
+}
+
+/// F1 of predicted boundaries against true ones, a prediction matching a
+/// true boundary within `tol` sites (circularly), each used once.
+pub fn boundary_f1<T: PartialEq>(pred: &[T], truth: &[T], tol: usize) -> f64 {
+    let g = truth.len();
+    let p = boundaries(pred);
+    let t = boundaries(truth);
+    if p.is_empty() && t.is_empty() {
+        return 1.0;
+    }
+    if p.is_empty() || t.is_empty() {
+        return 0.0;
+    }
+    let mut is_true = vec![false; g];
+    for &j in &t {
+        is_true[j] = true;
+    }
+    let mut used = vec![false; g];
+    let mut pred_used = vec![false; p.len()];
+    let mut matched = 0usize;
+    // Nearest first: offsets 0, -1, +1, -2, +2, ...
+    let mut offsets: Vec<isize> = vec![0];
+    for k in 1..=tol as isize {
+        offsets.push(-k);
+        offsets.push(k);
+    }
+    for &off in &offsets {
+        for (pi, &j) in p.iter().enumerate() {
+            let q = (j as isize + off).rem_euclid(g as isize) as usize;
+            if !pred_used[pi] && is_true[q] && !used[q] {
+                used[q] = true;
+                pred_used[pi] = true;
+                matched += 1;
+            }
+        }
+    }
+    let precision = matched as f64 / p.len() as f64;
+    let recall = matched as f64 / t.len() as f64;
+    if matched == 0 {
+        0.0
+    } else {
+        2.0 * precision * recall / (precision + recall)
+    }
+}
+
+/// Percentage of sites where `labels` equals `truth`.
+pub fn site_accuracy<T: PartialEq>(labels: &[T], truth: &[T]) -> f64 {
+    if truth.is_empty() {
+        return 100.0;
+    }
+    let ok = labels.iter().zip(truth).filter(|(a, b)| a == b).count();
+    100.0 * ok as f64 / truth.len() as f64
+}
+
+/// Scores of a label sequence against the truth.
+pub fn truth_scores(
+    raw: &[Option<ClassCandidate>],
+    out: &[ClassCandidate],
+    truth: &[ClassCandidate],
+) -> TruthScores {
+    let raw_opt: Vec<Option<&ClassCandidate>> = raw.iter().map(|x| x.as_ref()).collect();
+    let truth_opt: Vec<Option<&ClassCandidate>> = truth.iter().map(Some).collect();
+    let out_opt: Vec<Option<&ClassCandidate>> = out.iter().map(Some).collect();
+    let aspects_truth = runs_of(&truth_opt);
+    TruthScores {
+        accuracy_raw: site_accuracy(&raw_opt, &truth_opt),
+        accuracy_out: site_accuracy(&out_opt, &truth_opt),
+        aspects_truth,
+        aspect_error_raw: runs_of(&raw_opt).abs_diff(aspects_truth),
+        aspect_error_out: runs_of(&out_opt).abs_diff(aspects_truth),
+        boundary_f1_raw: boundary_f1(&raw_opt, &truth_opt, BOUNDARY_TOLERANCE),
+        boundary_f1_out: boundary_f1(&out_opt, &truth_opt, BOUNDARY_TOLERANCE),
+    }
+}
+
+fn runs_of<T: PartialEq>(labels: &[T]) -> usize {
+    let b = boundaries(labels).len();
+    if b == 0 {
+        1
+    } else {
+        b
+    }
+}
+
+/// Measures one object's AAG.
+pub fn object_metrics(
+    out: &BuildOutput,
+    o: &ObjectAag,
+    truth: Option<&[ClassCandidate]>,
+    raw: &[Option<ClassCandidate>],
+    cfg: &DemeritConfig,
+) -> ObjectMetrics {
+    let d = |a: u32, b: u32| out.distance(a, b);
+    let g = o.raw.len().max(1);
+    let cleaned: Vec<ClassCandidate> = o.labels.iter().map(|&c| out.class(c).clone()).collect();
+    ObjectMetrics {
+        s_in: smoothness(&o.raw, d),
+        s_out: smoothness(&o.labels, d),
+        e: error_to_raw(&o.labels, &o.raw, d),
+        e_without_assoc: error_to_raw(&o.labels_without_assoc, &o.raw, d),
+        aspects_in: aspect_count(&o.raw),
+        aspects: o.aspects.len(),
+        eta_in: demerit(&o.raw, &o.raw, cfg, d),
+        eta_out: demerit(&o.labels, &o.raw, cfg, d),
+        odb: 100.0 * o.stats.odb_sites as f64 / g as f64,
+        census: ErrorType::ALL.map(|t| o.census.percent(t)),
+        truth: truth.map(|t| truth_scores(raw, &cleaned, t)),
+    }
+}
+
+/// Measures every object and the model base (one data set).
+pub fn evaluate(
+    mb: &ModelBase,
+    out: &BuildOutput,
+    cfg: &DemeritConfig,
+) -> (Vec<ObjectMetrics>, ModelBaseMetrics) {
+    let per: Vec<ObjectMetrics> = mb
+        .objects
+        .iter()
+        .zip(&out.objects)
+        .map(|(raw, o)| object_metrics(out, o, raw.truth.as_deref(), &raw.sites, cfg))
+        .collect();
+    let m = per.len().max(1) as f64;
+    let mean = |f: &dyn Fn(&ObjectMetrics) -> f64| per.iter().map(f).sum::<f64>() / m;
+    let total_sites: usize = out.objects.iter().map(|o| o.raw.len()).sum();
+    let odb_sites: usize = out.objects.iter().map(|o| o.stats.odb_sites).sum();
+    let e = mean(&|x| x.e);
+    let e0 = mean(&|x| x.e_without_assoc);
+    let mut census = [0.0; 5];
+    for t in ErrorType::ALL {
+        let n: usize = out.objects.iter().map(|o| o.census.count(t)).sum();
+        census[t as usize] = 100.0 * n as f64 / total_sites.max(1) as f64;
+    }
+    let truth = if per.iter().all(|x| x.truth.is_some()) && !per.is_empty() {
+        let ts: Vec<&TruthScores> = per.iter().filter_map(|x| x.truth.as_ref()).collect();
+        let mf = |f: &dyn Fn(&TruthScores) -> f64| ts.iter().map(|t| f(t)).sum::<f64>() / m;
+        Some(TruthScores {
+            accuracy_raw: mf(&|t| t.accuracy_raw),
+            accuracy_out: mf(&|t| t.accuracy_out),
+            aspects_truth: ts.iter().map(|t| t.aspects_truth).sum(),
+            aspect_error_raw: ts.iter().map(|t| t.aspect_error_raw).sum(),
+            aspect_error_out: ts.iter().map(|t| t.aspect_error_out).sum(),
+            boundary_f1_raw: mf(&|t| t.boundary_f1_raw),
+            boundary_f1_out: mf(&|t| t.boundary_f1_out),
+        })
+    } else {
+        None
+    };
+    let mbm = ModelBaseMetrics {
+        s_in: mean(&|x| x.s_in),
+        s_out: mean(&|x| x.s_out),
+        e,
+        aspects: per.iter().map(|x| x.aspects).sum(),
+        eta_in: mean(&|x| x.eta_in.eta),
+        eta_out: mean(&|x| x.eta_out.eta),
+        eta_terms_in: mean_demerit(per.iter().map(|x| &x.eta_in), m),
+        eta_terms_out: mean_demerit(per.iter().map(|x| &x.eta_out), m),
+        odb: 100.0 * odb_sites as f64 / total_sites.max(1) as f64,
+        correctness: assoc::correctness(&out.assoc_phase2, &out.assoc, out.config.t1),
+        err_redn: if e0 > 0.0 { 100.0 * (e0 - e) / e0 } else { 0.0 },
+        census,
+        truth,
+    };
+    (per, mbm)
+}
+
+fn mean_demerit<'a>(xs: impl Iterator<Item = &'a Demerit>, m: f64) -> Demerit {
+    let mut t = Demerit::default();
+    for x in xs {
+        t.smooth += x.smooth / m;
+        t.fidelity += x.fidelity / m;
+        t.jumps += x.jumps / m;
+        t.eta += x.eta / m;
+    }
+    t
+}
+
+/// Mean and sample variance (n − 1; 0 for one value).
+pub fn mean_var(xs: &[f64]) -> (f64, f64) {
+    let n = xs.len();
+    if n == 0 {
+        return (0.0, 0.0);
+    }
+    let mean = xs.iter().sum::<f64>() / n as f64;
+    if n == 1 {
+        return (mean, 0.0);
+    }
+    let var = xs.iter().map(|x| (x - mean) * (x - mean)).sum::<f64>() / (n - 1) as f64;
+    (mean, var)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn unit(a: u32, b: u32) -> f64 {
+        (a as f64 - b as f64).abs()
+    }
+
+    #[test]
+    fn smoothness_is_circular() {
+        // 0 0 1 1: steps 0,1,0,1 (the last wraps to the first).
+        assert_eq!(smoothness(&[0, 0, 1, 1], unit), 2.0);
+    }
+
+    #[test]
+    fn demerit_splits_small_and_prominent_steps() {
+        let cfg = DemeritConfig {
+            tau: 1.5,
+            mu: 1.0,
+            nu: 10.0,
+            sigma: 100.0,
+        };
+        // labels 0 1 3 3 vs raw 0 1 3 2: steps 1 (small), 2 (jump), 0, 3 (jump).
+        let d = demerit(&[0, 1, 3, 3], &[0, 1, 3, 2], &cfg, unit);
+        assert_eq!((d.smooth, d.jumps, d.fidelity), (1.0, 2.0, 1.0));
+        assert_eq!(d.eta, 1.0 + 10.0 + 200.0);
+    }
+
+    #[test]
+    fn boundary_f1_tolerates_two_sites() {
+        let truth = [0, 0, 0, 0, 1, 1, 1, 1, 1, 1];
+        // Boundaries of truth at 3 (0→1) and 9 (1→0, wrap).
+        let near = [0, 0, 0, 0, 0, 0, 1, 1, 1, 1]; // at 5 and 9: both within 2
+        assert_eq!(boundary_f1(&near, &truth, 2), 1.0);
+        let far = [0, 0, 0, 0, 0, 0, 0, 1, 1, 1]; // at 6 (3 away) and 9
+        assert!((boundary_f1(&far, &truth, 2) - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn mean_and_sample_variance() {
+        assert_eq!(mean_var(&[1.0, 3.0]), (2.0, 2.0));
+        assert_eq!(mean_var(&[5.0]), (5.0, 0.0));
+    }
+}
