@@ -216,6 +216,7 @@ mod tests {
             assoc: &assoc,
             rule: DecisionRule::AssocWeighted,
             t1: 0.5,
+            min_support: 1,
         };
         assert_eq!(decision_boundary(&[8, 8, 9, 9], 0, 9, &model), (2, true));
         let plain = CostModel {
