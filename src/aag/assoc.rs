@@ -146,9 +146,10 @@ mod tests {
         a.add(1, 0, 3); // P(0|1) = 1 ≥ 0.5
         a.add(0, 0, 10);
         let mut b = a.clone();
-        b.add(1, 1, 7); // P(0|1) = 0.3 < 0.5, P(1|1) = 0.7 (new entry, was 0)
-                        // Entries: (0,0) same side; (1,0) flips; (1,1) flips (0 → 0.7).
+        b.add(1, 1, 7); // P(0|1) = 0.3 < 0.5; (1,1) is new in Phase III
+                        // Phase II's entries: (0,0) keeps its side, (1,0) flips; (1,1) is
+                        // not a Phase II estimate and is not judged.
         let c = correctness(&a, &b, 0.5);
-        assert!((c - 100.0 / 3.0).abs() < 1e-9, "{c}");
+        assert!((c - 50.0).abs() < 1e-9, "{c}");
     }
 }
