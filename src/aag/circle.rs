@@ -516,3 +516,224 @@ pub fn aspects_of(labels: &[u32], classes: &[ClassCandidate]) -> Vec<Aspect> {
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::aag::DecisionRule;
+    use crate::labels::{FeatureVector, RawAspectData};
+
+    /// One object whose sites are the one-feature vectors ⟨x⟩ (None for
+    /// a missing view).
+    fn object(sites: &[Option<u32>]) -> ModelBase {
+        ModelBase::new(vec![RawAspectData {
+            object: "t".into(),
+            features: vec!["x".into()],
+            topology: Topology::Circle { sites: sites.len() },
+            sites: sites
+                .iter()
+                .map(|s| s.map(|x| FeatureVector(vec![x])))
+                .collect(),
+            truth: None,
+            directions: None,
+            source: None,
+        }])
+        .unwrap()
+    }
+
+    fn seq(parts: &[(u32, usize)]) -> Vec<Option<u32>> {
+        parts
+            .iter()
+            .flat_map(|&(c, k)| std::iter::repeat_n(Some(c), k))
+            .collect()
+    }
+
+    /// Cleaned labels as feature values.
+    fn clean(mb: &ModelBase, cfg: &BuilderConfig) -> (Vec<u32>, BuildOutput) {
+        let out = build_model_base(mb, cfg).unwrap();
+        let v = out.objects[0]
+            .labels
+            .iter()
+            .map(|&c| out.class(c).0[0])
+            .collect();
+        (v, out)
+    }
+
+    fn flat(parts: &[(u32, usize)]) -> Vec<u32> {
+        seq(parts).into_iter().flatten().collect()
+    }
+
+    #[test]
+    fn type_i_transition_gets_one_boundary() {
+        // Fig. 4(a): A=⟨0⟩ ×10, a 2-site transition ⟨1⟩, B=⟨5⟩ ×10. With
+        // the square-error rule ⟨1⟩ is nearer A, so both sites join A.
+        let mb = object(&seq(&[(0, 10), (1, 2), (5, 10)]));
+        let cfg = BuilderConfig {
+            decision_rule: DecisionRule::SquareError,
+            ..BuilderConfig::default()
+        };
+        let (v, out) = clean(&mb, &cfg);
+        assert_eq!(v, flat(&[(0, 12), (5, 10)]));
+        assert_eq!(out.objects[0].stats.boundaries, 1);
+        assert_eq!(out.objects[0].stats.odb_sites, 2);
+        assert_eq!(out.objects[0].census.counts, [2, 0, 0, 0, 0]);
+        // The mismatch rule sees a tie (each site disagrees with both) and
+        // puts the boundary in the middle of the region.
+        let (v, _) = clean(&mb, &BuilderConfig::default());
+        assert_eq!(v, flat(&[(0, 11), (5, 11)]));
+    }
+
+    #[test]
+    fn isolated_region_is_merged_in_phase_ii() {
+        // Fig. 4(b) / region A of Fig. 6: A ×10, X, A ×10, B ×10. Phase II
+        // merges X into A and records ASSOC[X][A] = 1, so P(A | X) = 1 ≥ T1
+        // and X is a Type II error (X is seen once: not a valid class).
+        let mb = object(&seq(&[(0, 10), (7, 1), (0, 10), (3, 10)]));
+        let (v, out) = clean(&mb, &BuilderConfig::default());
+        assert_eq!(v, flat(&[(0, 21), (3, 10)]));
+        let x = out.classes.iter().position(|c| c.0 == vec![7]).unwrap() as u32;
+        let a = out.classes.iter().position(|c| c.0 == vec![0]).unwrap() as u32;
+        assert_eq!(out.assoc_phase2.count(x, a), 1);
+        assert_eq!(out.objects[0].stats.phase2_merges, 1);
+        assert_eq!(out.objects[0].census.counts, [0, 1, 0, 0, 0]);
+    }
+
+    #[test]
+    fn large_region_of_the_neighbours_class_is_merged_by_rule_1() {
+        // Fig. 4(c): A ×10 | X A A Y A A A Z | A ×10 | B ×10. The region has
+        // 8 sites (≥ Θmin), A is 5/8 = 0.625 ≥ T2 of it, and both
+        // neighbours are A: rule 1 merges everything.
+        let mb = object(&seq(&[
+            (0, 10),
+            (7, 1),
+            (0, 2),
+            (8, 1),
+            (0, 3),
+            (9, 1),
+            (0, 10),
+            (3, 10),
+        ]));
+        let (v, out) = clean(&mb, &BuilderConfig::default());
+        assert_eq!(v, flat(&[(0, 28), (3, 10)]));
+        assert_eq!(out.objects[0].stats.rule1, 1);
+    }
+
+    #[test]
+    fn rule_3_grows_an_aspect_inside_a_region() {
+        // Region D of Fig. 6: A ×10 | C C X C C Y C C | B ×10. C (6/8) is
+        // neither neighbour's class, so rules 1 and 2 fail; rule 3 chains
+        // the C fragments across 1-site gaps into an 8-site aspect.
+        let mb = object(&seq(&[
+            (0, 10),
+            (2, 2),
+            (7, 1),
+            (2, 2),
+            (8, 1),
+            (2, 2),
+            (5, 10),
+        ]));
+        let (v, out) = clean(&mb, &BuilderConfig::default());
+        assert_eq!(v, flat(&[(0, 10), (2, 8), (5, 10)]));
+        assert_eq!(out.objects[0].stats.rule3_grown, 1);
+        assert_eq!(out.objects[0].aspects.len(), 3);
+    }
+
+    #[test]
+    fn rule_3_undoes_growth_that_stays_small() {
+        // A ×10 | C X Y Z W V C | B ×10: the two C sites are 5 apart (more
+        // than the rule-3 gap Θmin = 4), each stays below Θmin and is
+        // undone; one decision boundary splits the region between A and B.
+        let mb = object(&seq(&[
+            (0, 10),
+            (2, 1),
+            (11, 1),
+            (12, 1),
+            (13, 1),
+            (14, 1),
+            (15, 1),
+            (2, 1),
+            (5, 10),
+        ]));
+        let (v, out) = clean(&mb, &BuilderConfig::default());
+        assert_eq!(out.objects[0].stats.rule3_grown, 0);
+        assert_eq!(out.objects[0].stats.boundaries, 1);
+        assert!(v.iter().all(|&x| x == 0 || x == 5));
+        assert_eq!(out.objects[0].aspects.len(), 2);
+    }
+
+    #[test]
+    fn rule_2_gives_a_region_to_its_neighbours() {
+        // A ×10 | X A Y A Z W | B ×10: A is 2/6 ≥ T3 of the region (rule 1
+        // needs T2 = 0.6), so the region goes to A and B, split by one
+        // boundary; no aspect is grown inside.
+        let mb = object(&seq(&[
+            (0, 10),
+            (7, 1),
+            (0, 1),
+            (8, 1),
+            (0, 1),
+            (9, 1),
+            (10, 1),
+            (5, 10),
+        ]));
+        let (v, out) = clean(&mb, &BuilderConfig::default());
+        assert_eq!(out.objects[0].stats.rule2, 1);
+        assert!(v.iter().all(|&x| x == 0 || x == 5));
+        assert_eq!(out.objects[0].aspects.len(), 2);
+    }
+
+    #[test]
+    fn error_across_the_wrap_is_cleaned() {
+        // The isolated X sits at site 0, between the last A run and the
+        // first: the circle joins them.
+        let mut s = vec![Some(7)];
+        s.extend(seq(&[(0, 10), (3, 10), (0, 10)]));
+        let (v, out) = clean(&object(&s), &BuilderConfig::default());
+        assert_eq!(v[0], 0);
+        assert_eq!(&v[1..], flat(&[(0, 10), (3, 10), (0, 10)]).as_slice());
+        assert_eq!(out.objects[0].aspects.len(), 2);
+        let ext: usize = out.objects[0].aspects.iter().map(|a| a.extent).sum();
+        assert_eq!(ext, 31);
+    }
+
+    #[test]
+    fn missing_views_are_filled() {
+        let mut s = seq(&[(0, 10)]);
+        s.extend([None, None]);
+        s.extend(seq(&[(5, 10)]));
+        let (v, out) = clean(&object(&s), &BuilderConfig::default());
+        assert_eq!(out.objects[0].filled(), vec![10, 11]);
+        assert_eq!(v, flat(&[(0, 11), (5, 11)]));
+        assert_eq!(out.objects[0].census.missing, 2);
+    }
+
+    #[test]
+    fn no_valid_candidate_falls_back_to_the_longest() {
+        let (v, out) = clean(
+            &object(&seq(&[(1, 2), (2, 1), (3, 2), (4, 1)])),
+            &BuilderConfig::default(),
+        );
+        assert!(out.objects[0].stats.fallback_anchor);
+        assert!(v.iter().all(|&x| x == 1 || x == 3), "{v:?}");
+    }
+
+    #[test]
+    fn rejects_bad_parameters_and_sphere_data() {
+        let mb = object(&seq(&[(0, 10)]));
+        let bad = BuilderConfig {
+            theta_p: 2,
+            ..BuilderConfig::default()
+        };
+        assert!(matches!(
+            build_model_base(&mb, &bad),
+            Err(Error::Config {
+                name: "--theta-p",
+                ..
+            })
+        ));
+        let mut sphere = mb.clone();
+        sphere.objects[0].topology = Topology::Geodesic { frequency: 1 };
+        sphere.objects[0].sites = vec![Some(FeatureVector(vec![0])); 12];
+        assert!(build_model_base(&sphere, &BuilderConfig::default()).is_err());
+    }
+}
