@@ -9,10 +9,14 @@
 //! Stages are plain functions over plain data with a config struct; only
 //! [`io`] (and the CLI) touch the file system. See `ARCHITECTURE.md`.
 
+pub mod aag;
 pub mod cad;
 pub mod error;
+pub mod experiment;
 pub mod io;
 pub mod labels;
+pub mod metrics;
+pub mod sim;
 pub mod viewspace;
 
 pub use error::{Error, LabelsError, Result};
