@@ -12,6 +12,7 @@ pub mod candidates;
 pub mod census;
 pub mod circle;
 pub mod document;
+pub mod sphere;
 
 use serde::{Deserialize, Serialize};
 
