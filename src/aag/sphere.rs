@@ -56,12 +56,14 @@ use crate::metrics::{Demerit, DemeritConfig};
 use crate::viewspace::GeodesicSphere;
 
 /// Default parameters for the sphere at Q = 14 (1962 sites, about 60
-/// aspects of about 30 sites): Ω_min 6, Ω_p 12, N_min 12; T1–T4 as in 1-DOF.
+/// aspects): Ω_min 4, Ω_p 8, N_min 8, T1–T4 as in 1-DOF — chosen by the
+/// sweep in docs/sphere.md (site accuracy against the clean data above the
+/// raw data's at every noise level, on five seeds).
 pub fn sphere_defaults() -> BuilderConfig {
     BuilderConfig {
-        theta_min: 6,
-        theta_p: 12,
-        n_min: 12,
+        theta_min: 4,
+        theta_p: 8,
+        n_min: 8,
         ..BuilderConfig::default()
     }
 }
@@ -206,11 +208,47 @@ fn links(comp: &[u32], n_comps: usize, sphere: &GeodesicSphere) -> Vec<Vec<(u32,
     out
 }
 
-/// Builds the 3-DOF AAG of `data` (geodesic topology matching `sphere`).
+/// Readings of the 3-DOF algorithm where the paper leaves a choice
+/// (compared in `docs/sphere.md`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct SphereReading {
+    /// When true, a small candidate (ω < Ω_min) whose class-candidate is
+    /// *valid* (observed at ≥ N_min sites, or with a valid candidate
+    /// somewhere) is not an error but an anchor like a valid candidate:
+    /// error regions are then made only of candidates of non-valid
+    /// classes (the paper's condition 1–2 of a Type II error, applied to
+    /// every type). When false, every candidate with ω < Ω_min is an error.
+    pub anchor_valid_classes: bool,
+}
+
+impl Default for SphereReading {
+    /// `anchor_valid_classes: true`: on the built-in object it keeps the
+    /// exact small aspects of the clean data (accidental views exactly
+    /// edge-on to a face) and beats the raw data's site accuracy at every
+    /// noise level (docs/sphere.md).
+    fn default() -> Self {
+        SphereReading {
+            anchor_valid_classes: true,
+        }
+    }
+}
+
+/// Builds the 3-DOF AAG of `data` (geodesic topology matching `sphere`)
+/// with the default [`SphereReading`].
 pub fn build_sphere(
     data: &RawAspectData,
     sphere: &GeodesicSphere,
     cfg: &BuilderConfig,
+) -> Result<SphereAag> {
+    build_sphere_with(data, sphere, cfg, SphereReading::default())
+}
+
+/// Builds the 3-DOF AAG of `data` with an explicit reading.
+pub fn build_sphere_with(
+    data: &RawAspectData,
+    sphere: &GeodesicSphere,
+    cfg: &BuilderConfig,
+    reading: SphereReading,
 ) -> Result<SphereAag> {
     cfg.validate()?;
     data.validate()?;
@@ -250,6 +288,22 @@ pub fn build_sphere(
         .iter()
         .map(|(c, s)| *c != MISSING && s.len() >= cfg.theta_min)
         .collect();
+    if reading.anchor_valid_classes {
+        // Valid class-candidates: total extent ≥ N_min or a valid candidate.
+        let mut total = vec![0usize; classes.len()];
+        let mut has_valid = vec![false; classes.len()];
+        for (k, (c, s)) in cands.iter().enumerate() {
+            if *c != MISSING {
+                total[*c as usize] += s.len();
+                has_valid[*c as usize] |= valid[k];
+            }
+        }
+        for (k, (c, _)) in cands.iter().enumerate() {
+            if *c != MISSING && (total[*c as usize] >= cfg.n_min || has_valid[*c as usize]) {
+                valid[k] = true;
+            }
+        }
+    }
     let mut stats = SphereStats {
         candidates: cands.len(),
         ..Default::default()
@@ -1046,7 +1100,8 @@ mod tests {
                     .iter()
                     .all(|&b| !flipped.contains(&(b as usize)))
             {
-                lab[s] = 2;
+                // A distinct class per error: each is a non-valid class.
+                lab[s] = 10 + flipped.len() as u32;
                 flipped.push(s);
             }
         }

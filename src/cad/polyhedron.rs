@@ -341,3 +341,32 @@ impl Polyhedron {
             .sum()
     }
 }
+
+impl Polyhedron {
+    /// The same polyhedron turned by the rotation with Euler angles
+    /// (roll, pitch, yaw) in degrees (nalgebra's convention): vertices and
+    /// face normals rotate; topology, faces, edges and corners are
+    /// unchanged.
+    pub fn rotated(&self, roll_pitch_yaw_deg: [f64; 3]) -> Polyhedron {
+        let [r, p, y] = roll_pitch_yaw_deg.map(f64::to_radians);
+        let rot = nalgebra::Rotation3::from_euler_angles(r, p, y);
+        let turn = |v: [f64; 3]| {
+            let w = rot * nalgebra::Vector3::new(v[0], v[1], v[2]);
+            [w.x, w.y, w.z]
+        };
+        let mut out = self.clone();
+        for v in out.vertices.iter_mut() {
+            *v = turn(*v);
+        }
+        for f in out.faces.iter_mut() {
+            f.normal = turn(f.normal);
+        }
+        out
+    }
+}
+
+/// A generic pose for CAD objects on the sphere (roll, pitch, yaw in
+/// degrees): no face normal of an axis-aligned object lies in one of the
+/// geodesic grid's planes of sites, so no site sees a face exactly edge-on
+/// (an accidental view that an AAG removes as a one-site "aspect").
+pub const GENERIC_POSE: [f64; 3] = [17.0, 23.0, 31.0];

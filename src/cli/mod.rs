@@ -7,6 +7,7 @@ pub mod args;
 pub mod build;
 pub mod demo;
 pub mod inspect;
+pub mod sphere;
 pub mod table;
 
 /// Approximate aspect graphs (AAGs) from noisy feature detectors.
@@ -39,6 +40,8 @@ pub enum Command {
     Inspect(inspect::InspectArgs),
     /// Run the whole path on built-in simulated data.
     Demo(demo::DemoArgs),
+    /// The 3-DOF case: a CAD polyhedron on the geodesic viewing sphere (Table III).
+    Sphere(sphere::SphereArgs),
 }
 
 /// Runs the parsed command line.
@@ -53,6 +56,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Build(a) => build::run(a, &cli.global),
         Command::Inspect(a) => inspect::run(a),
         Command::Demo(a) => demo::run(a, &cli.global),
+        Command::Sphere(a) => sphere::run(a, &cli.global),
     }
 }
 
