@@ -61,6 +61,15 @@ fn parse_obj(bytes: &[u8]) -> Result<Mesh, MeshError> {
                 .map(|c| [c[0] as f64, c[1] as f64, c[2] as f64]),
         );
         let n = pos.len() / 3;
+        if let Some(k) = mesh.vertices[base..]
+            .iter()
+            .position(|v| v.iter().any(|x| !x.is_finite()))
+        {
+            return Err(MeshError::new(format!(
+                "OBJ vertex {} has a non-finite coordinate",
+                k + 1
+            )));
+        }
         let idx = &m.mesh.indices;
         let arities: Vec<usize> = if m.mesh.face_arities.is_empty() {
             vec![3; idx.len() / 3]
@@ -149,6 +158,11 @@ fn parse_off(bytes: &[u8]) -> Result<Mesh, MeshError> {
         if xs.len() < 3 {
             return Err(MeshError::new(format!(
                 "line {ln}: vertex {v} is not three numbers"
+            )));
+        }
+        if xs.iter().any(|x| !x.is_finite()) {
+            return Err(MeshError::new(format!(
+                "line {ln}: vertex {v} has a non-finite coordinate"
             )));
         }
         mesh.vertices.push([xs[0], xs[1], xs[2]]);

@@ -1,0 +1,316 @@
+//! The 3-DOF case end to end: mesh files (good and bad), features on the
+//! geodesic sphere, noise injection, the 3-DOF builder, and `aag sphere`.
+
+use std::path::Path;
+
+use aag::aag::sphere::{build_sphere, sphere_defaults, sphere_metrics};
+use aag::cad::builtin::l_block;
+use aag::cad::polyhedron::GENERIC_POSE;
+use aag::cad::{inject_noise, sphere_labels, view_features, FeatureConfig};
+use aag::metrics::DemeritConfig;
+use aag::viewspace::GeodesicSphere;
+use aag::{io, Error};
+use assert_cmd::Command;
+use proptest::prelude::*;
+
+const CUBE_V: [[f64; 3]; 8] = [
+    [0.0, 0.0, 0.0],
+    [1.0, 0.0, 0.0],
+    [0.0, 1.0, 0.0],
+    [1.0, 1.0, 0.0],
+    [0.0, 0.0, 1.0],
+    [1.0, 0.0, 1.0],
+    [0.0, 1.0, 1.0],
+    [1.0, 1.0, 1.0],
+];
+/// Outward quads of the unit cube (counter-clockwise seen from outside).
+const CUBE_Q: [[usize; 4]; 6] = [
+    [0, 2, 3, 1],
+    [4, 5, 7, 6],
+    [0, 1, 5, 4],
+    [2, 6, 7, 3],
+    [0, 4, 6, 2],
+    [1, 3, 7, 5],
+];
+
+fn cube_tris() -> Vec<[usize; 3]> {
+    CUBE_Q
+        .iter()
+        .flat_map(|q| [[q[0], q[1], q[2]], [q[0], q[2], q[3]]])
+        .collect()
+}
+
+fn off(v: &[[f64; 3]], faces: &[Vec<usize>]) -> String {
+    let mut s = format!("OFF\n{} {} 0\n", v.len(), faces.len());
+    for p in v {
+        s += &format!("{} {} {}\n", p[0], p[1], p[2]);
+    }
+    for f in faces {
+        s += &format!("{}", f.len());
+        for i in f {
+            s += &format!(" {i}");
+        }
+        s += "\n";
+    }
+    s
+}
+
+fn stl(v: &[[f64; 3]], tris: &[[usize; 3]]) -> String {
+    let mut s = "solid t\n".to_string();
+    for t in tris {
+        s += " facet normal 0 0 0\n  outer loop\n";
+        for &i in t {
+            s += &format!("   vertex {} {} {}\n", v[i][0], v[i][1], v[i][2]);
+        }
+        s += "  endloop\n endfacet\n";
+    }
+    s + "endsolid t\n"
+}
+
+fn write(dir: &Path, name: &str, text: &str) -> std::path::PathBuf {
+    let p = dir.join(name);
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
+fn bad(dir: &Path, name: &str, text: &str) -> String {
+    let p = write(dir, name, text);
+    match io::load_mesh(&p) {
+        Ok(_) => panic!("{name} was accepted"),
+        Err(e) => {
+            assert!(e.is_bad_input(), "{e}");
+            assert!(matches!(e, Error::BadFile { .. }), "{e:?}");
+            let msg = e.to_string();
+            assert!(msg.contains(name), "error does not name the file: {msg}");
+            msg
+        }
+    }
+}
+
+#[test]
+fn the_three_formats_give_the_same_cube() {
+    let dir = tempfile::tempdir().unwrap();
+    let quads: Vec<Vec<usize>> = CUBE_Q.iter().map(|q| q.to_vec()).collect();
+    let a = io::load_mesh(&write(dir.path(), "c.off", &off(&CUBE_V, &quads))).unwrap();
+    let mut obj = String::new();
+    for p in CUBE_V {
+        obj += &format!("v {} {} {}\n", p[0], p[1], p[2]);
+    }
+    for q in CUBE_Q {
+        obj += &format!("f {} {} {} {}\n", q[0] + 1, q[1] + 1, q[2] + 1, q[3] + 1);
+    }
+    let b = io::load_mesh(&write(dir.path(), "c.obj", &obj)).unwrap();
+    let c = io::load_mesh(&write(dir.path(), "c.stl", &stl(&CUBE_V, &cube_tris()))).unwrap();
+    let d = [0.3, -0.5, 0.81];
+    for p in [&a, &b, &c] {
+        // Triangulated squares merge back into six faces.
+        assert_eq!(p.faces.len(), 6);
+        assert_eq!(p.corners.len(), 8);
+        assert_eq!(
+            view_features(p, d, &FeatureConfig::default()),
+            [3, 4, 0, 0, 3]
+        );
+    }
+}
+
+#[test]
+fn inward_orientation_is_flipped() {
+    let dir = tempfile::tempdir().unwrap();
+    let inward: Vec<Vec<usize>> = CUBE_Q
+        .iter()
+        .map(|q| q.iter().rev().copied().collect())
+        .collect();
+    let p = io::load_mesh(&write(dir.path(), "in.off", &off(&CUBE_V, &inward))).unwrap();
+    assert!((p.volume() - 1.0).abs() < 1e-12);
+    assert_eq!(
+        view_features(&p, [0.0, 0.0, 1.0], &FeatureConfig::default()),
+        [4, 0, 0, 0, 1]
+    );
+}
+
+#[test]
+fn bad_meshes_are_clear_errors() {
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    let quads: Vec<Vec<usize>> = CUBE_Q.iter().map(|q| q.to_vec()).collect();
+    // Empty.
+    assert!(bad(d, "empty.off", "OFF\n0 0 0\n").contains("empty"));
+    // Unreadable.
+    assert!(bad(d, "junk.stl", "not an stl at all").contains("STL"));
+    assert!(bad(d, "junk.off", "OFF\n3 1 0\n0 0\n").contains("line"));
+    // Unknown format.
+    assert!(bad(d, "cube.ply", "ply").contains("unknown mesh format"));
+    // Open: the cube without its top.
+    let open: Vec<Vec<usize>> = quads.iter().filter(|q| q[0] != 4).cloned().collect();
+    assert!(bad(d, "open.off", &off(&CUBE_V, &open)).contains("open mesh"));
+    // Non-manifold edge: the cube plus a fin on edge 0–1.
+    let mut v = CUBE_V.to_vec();
+    v.push([0.5, -1.0, -1.0]);
+    let mut fin = quads.clone();
+    fin.push(vec![0, 1, 8]);
+    fin.push(vec![1, 0, 8]);
+    assert!(bad(d, "fin.off", &off(&v, &fin)).contains("non-manifold"));
+    // Degenerate: a zero-area triangle (collinear corners).
+    let mut v = CUBE_V.to_vec();
+    v.push([0.5, 0.0, 0.0]);
+    let tris: Vec<Vec<usize>> = vec![vec![0, 8, 1]];
+    let mut faces = quads.clone();
+    faces.extend(tris);
+    assert!(bad(d, "degenerate.off", &off(&v, &faces)).contains("degenerate"));
+    // Inconsistent orientation: one face reversed.
+    let mut flipped = quads.clone();
+    flipped[0].reverse();
+    assert!(bad(d, "flip.off", &off(&CUBE_V, &flipped)).contains("inconsistently oriented"));
+    // Non-finite coordinate.
+    let mut v = CUBE_V.to_vec();
+    v[3] = [f64::NAN, 1.0, 0.0];
+    assert!(bad(d, "nan.off", &off(&v, &quads)).contains("non-finite"));
+    // Index out of range.
+    let mut faces = quads.clone();
+    faces[2][1] = 99;
+    assert!(bad(d, "index.off", &off(&CUBE_V, &faces)).contains("vertex 99"));
+    // Non-manifold vertex: two cubes touching at one corner.
+    let mut v = CUBE_V.to_vec();
+    v.extend(CUBE_V.iter().map(|p| [p[0] + 1.0, p[1] + 1.0, p[2] + 1.0]));
+    let mut two = quads.clone();
+    two.extend(
+        quads
+            .iter()
+            .map(|q| q.iter().map(|i| i + 8).collect::<Vec<_>>()),
+    );
+    // Weld the shared corner (1,1,1) = vertex 7 = vertex 8.
+    assert!(bad(d, "bowtie.off", &off(&v, &two)).contains("non-manifold vertex"));
+    // Missing file: an IO error, still bad input.
+    let e = io::load_mesh(&d.join("nope.off")).unwrap_err();
+    assert!(
+        e.is_bad_input() && e.to_string().contains("nope.off"),
+        "{e}"
+    );
+}
+
+#[test]
+fn builtin_object_aag_improves_on_noisy_data() {
+    // Q = 14 as in the paper; one noise level keeps the test short.
+    let sphere = GeodesicSphere::new(14).unwrap();
+    let poly = l_block().rotated(GENERIC_POSE);
+    let clean = sphere_labels("lblock", &poly, &sphere, &FeatureConfig::default());
+    for d in clean.directions.as_ref().unwrap() {
+        assert!(((d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt() - 1.0).abs() < 1e-12);
+    }
+    let truth = clean.truth.clone().unwrap();
+    let noisy = inject_noise(&clean, 10.0, 7).unwrap();
+    let aag = build_sphere(&noisy.data, &sphere, &sphere_defaults()).unwrap();
+    let m = sphere_metrics(&aag, &sphere, &DemeritConfig::default(), Some(&truth));
+    assert!(m.eta_out.eta < 0.9 * m.eta_in.eta, "{m:?}");
+    assert!(m.s_out < m.s_in);
+    assert!(
+        m.accuracy_out.unwrap() > m.accuracy_raw.unwrap() + 3.0,
+        "{m:?}"
+    );
+}
+
+#[test]
+fn cli_writes_everything_deterministically_and_rejects_bad_meshes() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |out: &Path| {
+        Command::cargo_bin("aag")
+            .unwrap()
+            .args([
+                "-q",
+                "sphere",
+                "builtin",
+                "--frequency",
+                "4",
+                "--noise",
+                "0,10",
+                "--seed",
+                "3",
+                "--out",
+            ])
+            .arg(out)
+            .assert()
+            .success();
+    };
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    run(&a);
+    run(&b);
+    for f in [
+        "features.json",
+        "noise_0.json",
+        "noise_10.json",
+        "aag_0.json",
+        "aag_10.json",
+        "aag_10.dot",
+        "table3.md",
+        "table3.json",
+    ] {
+        let x = std::fs::read(a.join(f)).unwrap_or_else(|_| panic!("{f} missing"));
+        assert_eq!(
+            x,
+            std::fs::read(b.join(f)).unwrap(),
+            "{f} differs between runs"
+        );
+    }
+    // The labels files are valid raw aspect data on the sphere.
+    let feats = io::load_labels(&a.join("features.json")).unwrap();
+    assert_eq!(feats[0].sites.len(), 162);
+    assert_eq!(feats[0].features, ["n2", "n3", "n4", "n5", "f"]);
+    let noisy = io::load_labels(&a.join("noise_10.json")).unwrap();
+    let differ = noisy[0]
+        .sites
+        .iter()
+        .zip(&feats[0].sites)
+        .filter(|(x, y)| x != y)
+        .count();
+    assert!(
+        differ > 0 && differ <= 16,
+        "round(0.1·162) = 16 sites redrawn, {differ} differ"
+    );
+    // A bad mesh: exit code 2, nothing written.
+    let bad = dir.path().join("bad.off");
+    std::fs::write(&bad, "OFF\n0 0 0\n").unwrap();
+    let out = dir.path().join("c");
+    Command::cargo_bin("aag")
+        .unwrap()
+        .args(["-q", "sphere"])
+        .arg(&bad)
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .code(2)
+        .stderr(predicates::str::contains("bad.off"));
+    assert!(!out.exists());
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(24))]
+
+    /// On any sphere the builder labels every site with an observed class,
+    /// keeps every valid candidate's sites, and its aspects partition the
+    /// sites with symmetric links.
+    #[test]
+    fn builder_invariants(q in 1usize..5, seed in 0u64..1000, k in 0.0f64..40.0) {
+        let sphere = GeodesicSphere::new(q).unwrap();
+        let poly = l_block().rotated(GENERIC_POSE);
+        let clean = sphere_labels("lblock", &poly, &sphere, &FeatureConfig::default());
+        let noisy = inject_noise(&clean, k, seed).unwrap();
+        // Exactly the chosen sites may differ.
+        for s in 0..sphere.len() {
+            if noisy.chosen.binary_search(&s).is_err() {
+                prop_assert_eq!(&noisy.data.sites[s], &clean.sites[s]);
+            }
+        }
+        let aag = build_sphere(&noisy.data, &sphere, &sphere_defaults()).unwrap();
+        prop_assert_eq!(aag.labels.len(), sphere.len());
+        prop_assert!(aag.labels.iter().all(|&c| (c as usize) < aag.classes.len()));
+        let total: usize = aag.aspects.iter().map(|a| a.extent).sum();
+        prop_assert_eq!(total, sphere.len());
+        for a in &aag.aspects {
+            for l in &a.neighbours {
+                let back = aag.aspects[l.aspect].neighbours.iter().find(|m| m.aspect == a.id);
+                prop_assert_eq!(back.map(|m| m.weight), Some(l.weight));
+                prop_assert!(l.weight >= 1.0);
+            }
+        }
+    }
+}
