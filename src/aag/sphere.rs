@@ -539,9 +539,23 @@ impl Ctx<'_> {
                 in_region[s] = true;
                 labels[s] = MISSING;
             }
-            self.resolve(reg, &mut labels, &mut in_region, &model, &mut st);
+            self.resolve(reg, &mut labels, &in_region, &model, &mut st);
             for &s in &reg.sites {
                 in_region[s] = false;
+            }
+        }
+        // Safety net: a site left unlabelled (a region with no labelled
+        // border, which well-formed input does not produce) takes the
+        // class of the nearest labelled site; with none at all, class 0.
+        let rest: Vec<usize> = (0..labels.len())
+            .filter(|&s| labels[s] == MISSING)
+            .collect();
+        if !rest.is_empty() {
+            self.grow_from_border(&rest, &mut labels, |_| true);
+            for l in labels.iter_mut() {
+                if *l == MISSING {
+                    *l = 0;
+                }
             }
         }
         (labels, st)
@@ -552,7 +566,7 @@ impl Ctx<'_> {
         &self,
         reg: &Region,
         labels: &mut [u32],
-        in_region: &mut [bool],
+        in_region: &[bool],
         model: &CostModel,
         st: &mut SphereStats,
     ) {
@@ -599,7 +613,7 @@ impl Ctx<'_> {
             .filter(|&c| h(c) >= cfg.t3)
             .collect();
         if !grow.is_empty() {
-            self.grow_from_border(&reg.sites, labels, in_region, |c| grow.contains(&c));
+            self.grow_from_border(&reg.sites, labels, |c| grow.contains(&c));
             st.rule2 += 1;
             return;
         }
@@ -688,13 +702,7 @@ impl Ctx<'_> {
     /// Breadth-first growth into the `MISSING` sites of `sites` from the
     /// labelled sites around them whose class passes `allow`; sites the
     /// growth cannot reach stay `MISSING`.
-    fn grow_from_border(
-        &self,
-        sites: &[usize],
-        labels: &mut [u32],
-        in_region: &[bool],
-        allow: impl Fn(u32) -> bool,
-    ) {
+    fn grow_from_border(&self, sites: &[usize], labels: &mut [u32], allow: impl Fn(u32) -> bool) {
         let mut queue = VecDeque::new();
         for &s in sites {
             if labels[s] != MISSING {
@@ -734,7 +742,7 @@ impl Ctx<'_> {
             for &(s, _) in &assigned {
                 for &b in self.sphere.neighbours(s) {
                     let b = b as usize;
-                    if in_region[b] && labels[b] == MISSING && sites.binary_search(&b).is_ok() {
+                    if labels[b] == MISSING && sites.binary_search(&b).is_ok() {
                         next.push_back(b);
                     }
                 }
@@ -782,17 +790,13 @@ impl Ctx<'_> {
                 .map(|(&s, &x)| judge(self.raw[s], x))
                 .sum()
         };
-        // (b) split by growth from the borders.
-        let in_piece: Vec<bool> = {
-            let mut v = vec![false; labels.len()];
-            for &s in sites {
-                v[s] = true;
-            }
-            v
-        };
-        let mut split_labels = labels.to_vec();
-        self.grow_from_border(sites, &mut split_labels, &in_piece, |_| true);
-        let split: Vec<u32> = sites.iter().map(|&s| split_labels[s]).collect();
+        // (b) split by growth from the borders (written into `labels`,
+        // read back, and undone: the piece's sites are MISSING again).
+        self.grow_from_border(sites, labels, |_| true);
+        let split: Vec<u32> = sites.iter().map(|&s| labels[s]).collect();
+        for &s in sites {
+            labels[s] = MISSING;
+        }
         let mut best = (cost_of(&split), split, false);
         // (a) the whole piece to each adjacent class, heaviest link first.
         let mut by_weight: Vec<(u32, usize)> = weight.iter().map(|(&c, &w)| (c, w)).collect();

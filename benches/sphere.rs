@@ -1,0 +1,42 @@
+//! Criterion benchmarks of the 3-DOF case: the AAG builder at Q = 14 (the
+//! paper's 1962 sites) and at Q = 316 (998 562 sites, about 10⁶), on the
+//! built-in object's features with 10 % noise; and the feature computation
+//! at Q = 14.
+
+use aag::aag::sphere::{build_sphere, sphere_defaults};
+use aag::cad::builtin::l_block;
+use aag::cad::polyhedron::GENERIC_POSE;
+use aag::cad::{inject_noise, sphere_labels, FeatureConfig};
+use aag::viewspace::GeodesicSphere;
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+
+fn builder(c: &mut Criterion) {
+    let mut g = c.benchmark_group("sphere_builder");
+    g.sample_size(10);
+    let poly = l_block().rotated(GENERIC_POSE);
+    for q in [14usize, 316] {
+        let sphere = GeodesicSphere::new(q).expect("valid frequency");
+        let clean = sphere_labels("lblock", &poly, &sphere, &FeatureConfig::default());
+        let noisy = inject_noise(&clean, 10.0, 1).expect("valid noise");
+        g.throughput(Throughput::Elements(sphere.len() as u64));
+        g.bench_with_input(BenchmarkId::from_parameter(q), &noisy.data, |b, d| {
+            b.iter(|| build_sphere(d, &sphere, &sphere_defaults()).expect("builds"))
+        });
+    }
+    g.finish();
+}
+
+fn features(c: &mut Criterion) {
+    let mut g = c.benchmark_group("sphere_features");
+    g.sample_size(10);
+    let poly = l_block().rotated(GENERIC_POSE);
+    let sphere = GeodesicSphere::new(14).expect("valid frequency");
+    g.throughput(Throughput::Elements(sphere.len() as u64));
+    g.bench_function("14", |b| {
+        b.iter(|| sphere_labels("lblock", &poly, &sphere, &FeatureConfig::default()))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, builder, features);
+criterion_main!(benches);
