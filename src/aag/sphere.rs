@@ -56,14 +56,14 @@ use crate::metrics::{Demerit, DemeritConfig};
 use crate::viewspace::GeodesicSphere;
 
 /// Default parameters for the sphere at Q = 14 (1962 sites, about 60
-/// aspects): Ω_min 4, Ω_p 8, N_min 8, T1–T4 as in 1-DOF — chosen by the
-/// sweep in docs/sphere.md (site accuracy against the clean data above the
-/// raw data's at every noise level, on five seeds).
+/// aspects): Ω_min 2, Ω_p 6, N_min 6, T1–T4 as in 1-DOF — chosen by the
+/// sweep in docs/sphere.md: the best site accuracy against the clean data
+/// at every noise level on five seeds, above the raw data's everywhere.
 pub fn sphere_defaults() -> BuilderConfig {
     BuilderConfig {
-        theta_min: 4,
-        theta_p: 8,
-        n_min: 8,
+        theta_min: 2,
+        theta_p: 6,
+        n_min: 6,
         ..BuilderConfig::default()
     }
 }

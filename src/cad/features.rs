@@ -232,7 +232,7 @@ impl<'a> View<'a> {
             let inv = 1.0 / det;
             let s = sub(o, a);
             let bu = dot(s, pv) * inv;
-            if bu < -BARY_EPS || bu > 1.0 + BARY_EPS {
+            if !(-BARY_EPS..=1.0 + BARY_EPS).contains(&bu) {
                 continue;
             }
             let qv = cross(s, e1);
@@ -264,7 +264,7 @@ fn features_with(
 ) -> [u32; 5] {
     let l = dot(dir, dir).sqrt();
     let mut out = [0u32; 5];
-    if !(l > 0.0) || !l.is_finite() {
+    if l.is_nan() || l <= 0.0 || !l.is_finite() {
         return out;
     }
     let v = dir.map(|x| x / l);

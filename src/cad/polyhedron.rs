@@ -158,7 +158,7 @@ impl Polyhedron {
             }
         }
         let scale = norm(sub(hi, lo));
-        if !(scale > 0.0) || !scale.is_finite() {
+        if scale.is_nan() || scale <= 0.0 || !scale.is_finite() {
             return Err(MeshError::new(
                 "the mesh has no extent (all vertices coincide)",
             ));
@@ -265,7 +265,7 @@ impl Polyhedron {
         let mut face_of_root: HashMap<usize, usize> = HashMap::new();
         let mut triangle_face = vec![0; triangles.len()];
         let mut faces: Vec<Face> = Vec::new();
-        for t in 0..triangles.len() {
+        for (t, tf) in triangle_face.iter_mut().enumerate() {
             let r = find(&mut parent, t);
             let f = *face_of_root.entry(r).or_insert_with(|| {
                 faces.push(Face {
@@ -274,7 +274,7 @@ impl Polyhedron {
                 });
                 faces.len() - 1
             });
-            triangle_face[t] = f;
+            *tf = f;
             faces[f].triangles.push(t);
         }
         for face in faces.iter_mut() {
