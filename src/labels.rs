@@ -19,7 +19,7 @@ pub type Feature = u32;
 
 /// A feature vector, e.g. ⟨h v c⟩. Ordered lexicographically, which gives the
 /// class-candidates of a model base a stable, data-independent numbering.
-#[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
+#[derive(Debug, Clone, Default, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize, Deserialize)]
 #[serde(transparent)]
 pub struct FeatureVector(pub Vec<Feature>);
 
@@ -362,12 +362,6 @@ fn parse_object(v: Value, at: &str) -> Result<RawAspectData, LabelsError> {
     };
     validate_object(&data, at)?;
     Ok(data)
-}
-
-impl Default for FeatureVector {
-    fn default() -> Self {
-        FeatureVector(Vec::new())
-    }
 }
 
 /// Parses an array of feature vectors; `null` entries allowed when

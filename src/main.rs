@@ -10,9 +10,16 @@ fn main() {
     match cli::run(cli) {
         Ok(()) => {}
         Err(e) => {
-            eprintln!("error: {e}");
+            // The library's messages already end with their cause; print a
+            // cause only when the message above does not contain it.
+            let mut shown = e.to_string();
+            eprintln!("error: {shown}");
             for cause in e.chain().skip(1) {
-                eprintln!("  caused by: {cause}");
+                let c = cause.to_string();
+                if !shown.contains(&c) {
+                    eprintln!("  caused by: {c}");
+                    shown = c;
+                }
             }
             std::process::exit(cli::exit_code(&e));
         }

@@ -34,7 +34,7 @@ impl Default for DemeritConfig {
         DemeritConfig {
             tau: DEFAULT_TAU,
             mu: 10.0,
-            nu: 1.0,
+            nu: 0.5,
             sigma: 1.0,
         }
     }

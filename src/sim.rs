@@ -273,7 +273,10 @@ fn inject(
             continue;
         }
         let s = b - left_part;
-        if !free(&touched, s, width) || w[0].1 < left_part + tm || w[1].1 < width - left_part + tm {
+        if !free(&touched, s.saturating_sub(tm), width + 2 * tm)
+            || w[0].1 < left_part + tm
+            || w[1].1 < width - left_part + tm
+        {
             continue;
         }
         let (x, y) = (&pool[w[0].2], &pool[w[1].2]);
@@ -299,7 +302,7 @@ fn inject(
                 continue;
             }
             let at = s + tm + rng.random_range(0..=len - n - 2 * tm);
-            if free(touched, at.saturating_sub(1), n + 2) {
+            if free(touched, at.saturating_sub(tm), n + 2 * tm) {
                 return Some((at, c));
             }
         }
@@ -388,12 +391,21 @@ fn inject(
                 j += len;
                 noisy = !noisy;
             }
-            // The region must end with noise; if it ended on a fragment,
-            // the fragment joins the enclosing aspect and is no error.
+            // The region must end with noise (else its last fragment would
+            // join the enclosing aspect): a trailing fragment becomes noise.
             let mut s = at + n;
             while s > at && kind[s - 1] == Some(ErrorType::TypeIV) {
-                kind[s - 1] = None;
                 s -= 1;
+            }
+            if s < at + n {
+                let mut v = random_vector(rng, fmax);
+                while v == pool[c] {
+                    v = random_vector(rng, fmax);
+                }
+                for j in s..at + n {
+                    raw[j] = Some(v.clone());
+                    kind[j] = Some(ErrorType::TypeV);
+                }
             }
         }
     }

@@ -217,7 +217,7 @@ mod tests {
     fn seq(parts: &[(u32, usize)]) -> Vec<u32> {
         parts
             .iter()
-            .flat_map(|&(c, k)| std::iter::repeat(c).take(k))
+            .flat_map(|&(c, k)| std::iter::repeat_n(c, k))
             .collect()
     }
 

@@ -1,0 +1,149 @@
+//! Property tests of the 1-DOF builder, and its behaviour on the
+//! simulator's data.
+
+use aag::aag::{build_model_base, BuilderConfig};
+use aag::labels::FeatureVector;
+use aag::metrics::{evaluate, DemeritConfig};
+use aag::sim::{simulate, ErrorRates, SimConfig};
+use proptest::prelude::*;
+
+use crate::helpers::{model_base, object};
+
+/// A circular sequence: runs of (class, length), cut to at most 150 sites.
+fn sequence() -> impl Strategy<Value = Vec<u32>> {
+    prop::collection::vec((0u32..6, 1usize..14), 1..30).prop_map(|runs| {
+        let mut v: Vec<u32> = runs
+            .iter()
+            .flat_map(|&(c, k)| std::iter::repeat_n(c, k))
+            .collect();
+        v.truncate(150);
+        v
+    })
+}
+
+fn cleaned(sites: &[u32], cfg: &BuilderConfig) -> Vec<FeatureVector> {
+    let mb = model_base(vec![object("p", sites)]);
+    let out = build_model_base(&mb, cfg).expect("builds");
+    out.objects[0]
+        .labels
+        .iter()
+        .map(|&c| out.class(c).clone())
+        .collect()
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 128, ..ProptestConfig::default() })]
+
+    #[test]
+    fn rotating_the_input_rotates_the_output(sites in sequence(), r in 0usize..150) {
+        let cfg = BuilderConfig::default();
+        let r = r % sites.len();
+        let mut rotated = sites.clone();
+        rotated.rotate_left(r);
+        let mut expect = cleaned(&sites, &cfg);
+        expect.rotate_left(r);
+        prop_assert_eq!(cleaned(&rotated, &cfg), expect);
+    }
+
+    #[test]
+    fn runs_at_least_theta_p_come_out_unchanged(runs in prop::collection::vec((0u32..5, 8usize..20), 1..10)) {
+        // Adjacent runs of one class would join: make them differ.
+        let mut sites = Vec::new();
+        let mut prev = None;
+        for (c, k) in runs {
+            let c = if Some(c) == prev { (c + 1) % 5 } else { c };
+            sites.extend(std::iter::repeat_n(c, k));
+            prev = Some(c);
+        }
+        let expect: Vec<FeatureVector> = sites.iter().map(|&x| FeatureVector(vec![x])).collect();
+        prop_assert_eq!(cleaned(&sites, &BuilderConfig::default()), expect);
+    }
+
+    #[test]
+    fn output_labels_are_input_class_candidates_and_aspects_partition(sites in sequence()) {
+        let cfg = BuilderConfig::default();
+        let mb = model_base(vec![object("p", &sites)]);
+        let out = build_model_base(&mb, &cfg).expect("builds");
+        let o = &out.objects[0];
+        let g = sites.len();
+        for &c in &o.labels {
+            prop_assert!(sites.contains(&out.class(c).0[0]), "label {:?} not in the input", out.class(c));
+        }
+        // Aspects tile the circle in order, adjacent aspects differ, and
+        // each has extent ≥ Θmin unless no candidate was valid.
+        let total: usize = o.aspects.iter().map(|a| a.extent).sum();
+        prop_assert_eq!(total, g);
+        for (k, a) in o.aspects.iter().enumerate() {
+            let next = &o.aspects[(k + 1) % o.aspects.len()];
+            if o.aspects.len() > 1 {
+                prop_assert_eq!((a.start + a.extent) % g, next.start);
+                prop_assert_ne!(a.class_index, next.class_index);
+            }
+            for s in 0..a.extent {
+                prop_assert_eq!(o.labels[(a.start + s) % g], a.class_index);
+            }
+            if !o.stats.fallback_anchor && o.aspects.len() > 1 {
+                prop_assert!(a.extent >= cfg.theta_min, "aspect {} has extent {}", a.id, a.extent);
+            }
+        }
+    }
+
+    #[test]
+    fn same_input_same_output(sites in sequence()) {
+        let cfg = BuilderConfig::default();
+        let mb = model_base(vec![object("p", &sites)]);
+        prop_assert_eq!(build_model_base(&mb, &cfg).unwrap(), build_model_base(&mb, &cfg).unwrap());
+    }
+}
+
+#[test]
+fn aag_beats_raw_data_on_the_simulator_at_several_error_rates() {
+    let cfg = BuilderConfig::default();
+    let demerit = DemeritConfig::default();
+    for level in [0.5, 1.0, 2.0, 3.0] {
+        for seed in 1..=3 {
+            let sim = simulate(&SimConfig {
+                seed,
+                rates: ErrorRates::level(level),
+                ..SimConfig::default()
+            });
+            let out = build_model_base(&sim.model_base, &cfg).unwrap();
+            let (_, m) = evaluate(&sim.model_base, &out, &demerit);
+            let t = m.truth.expect("the simulator gives truth");
+            assert!(
+                m.eta_out < 0.85 * m.eta_in,
+                "level {level} seed {seed}: η(O) {} vs η(I) {}",
+                m.eta_out,
+                m.eta_in
+            );
+            assert!(
+                m.s_out < m.s_in,
+                "level {level} seed {seed}: S(O) {} vs S(I) {}",
+                m.s_out,
+                m.s_in
+            );
+            assert!(
+                t.accuracy_out > t.accuracy_raw + 5.0 * level,
+                "level {level} seed {seed}: accuracy {} vs raw {}",
+                t.accuracy_out,
+                t.accuracy_raw
+            );
+            assert!(t.boundary_f1_out > t.boundary_f1_raw);
+        }
+    }
+}
+
+#[test]
+fn clean_data_is_left_alone() {
+    let sim = simulate(&SimConfig {
+        rates: ErrorRates::none(),
+        ..SimConfig::default()
+    });
+    let out = build_model_base(&sim.model_base, &BuilderConfig::default()).unwrap();
+    let (_, m) = evaluate(&sim.model_base, &out, &DemeritConfig::default());
+    let t = m.truth.unwrap();
+    assert_eq!(t.accuracy_raw, 100.0);
+    assert_eq!(t.accuracy_out, 100.0);
+    assert_eq!(m.e, 0.0);
+    assert_eq!(m.census, [0.0; 5]);
+}

@@ -1,0 +1,215 @@
+//! The command line: build, inspect, demo, and bad input.
+
+use predicates::prelude::*;
+
+use crate::helpers::{aag, object};
+
+fn write_labels(dir: &std::path::Path, name: &str, sites: &[u32]) -> std::path::PathBuf {
+    let p = dir.join(format!("{name}.json"));
+    std::fs::write(&p, object(name, sites).to_json()).unwrap();
+    p
+}
+
+fn seq(parts: &[(u32, usize)]) -> Vec<u32> {
+    parts
+        .iter()
+        .flat_map(|&(c, k)| std::iter::repeat_n(c, k))
+        .collect()
+}
+
+#[test]
+fn build_writes_one_aag_per_object_and_a_summary_and_inspect_reads_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = write_labels(
+        dir.path(),
+        "first",
+        &seq(&[(0, 10), (7, 1), (0, 10), (3, 10)]),
+    );
+    let b = write_labels(dir.path(), "second", &seq(&[(1, 12), (2, 12)]));
+    let out = dir.path().join("out");
+    aag()
+        .args(["build"])
+        .arg(&a)
+        .arg(&b)
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("S(I)"));
+    for f in [
+        "first.aag.json",
+        "second.aag.json",
+        "summary.json",
+        "summary.md",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("first.aag.json")).unwrap())
+            .unwrap();
+    assert_eq!(doc["format"], "aag/1");
+    assert_eq!(doc["aspects"].as_array().unwrap().len(), 2);
+    assert_eq!(doc["labels"].as_array().unwrap().len(), 31);
+    assert_eq!(doc["assoc"]["classes"].as_array().unwrap().len(), 5);
+    assert_eq!(doc["census"]["counts"][1], 1, "one Type II site");
+    aag()
+        .arg("inspect")
+        .arg(out.join("first.aag.json"))
+        .assert()
+        .success()
+        .stdout(predicate::str::contains("2 aspects").and(predicate::str::contains("extent   21")));
+}
+
+#[test]
+fn bad_labels_give_one_line_exit_2_and_no_output() {
+    let dir = tempfile::tempdir().unwrap();
+    let good = write_labels(dir.path(), "good", &seq(&[(0, 10)]));
+    let cases = [
+        (
+            r#"{"object":"x","features":["h"],"topology":{"kind":"circle","sites":2},"sites":[[1],[-1]]}"#,
+            "sites[1][0]",
+        ),
+        (
+            r#"{"object":"x","features":["h"],"topology":{"kind":"circle","sites":3},"sites":[[1],[1]]}"#,
+            "has 2 sites",
+        ),
+        (
+            r#"{"object":"x","features":["h"],"topology":{"kind":"circle","sites":2},"sites":[[1],[1.5]]}"#,
+            "non-integer",
+        ),
+        (
+            r#"{"object":"x","features":["h","v"],"topology":{"kind":"circle","sites":1},"sites":[[1]]}"#,
+            "expected 2",
+        ),
+        (
+            r#"{"object":"x","features":["h"],"topology":{"kind":"circle","sites":1},"sites":[]}"#,
+            "empty",
+        ),
+        (r#"not json"#, "not valid JSON"),
+    ];
+    for (k, (text, needle)) in cases.iter().enumerate() {
+        let bad = dir.path().join(format!("bad{k}.json"));
+        std::fs::write(&bad, text).unwrap();
+        let out = dir.path().join(format!("out{k}"));
+        let assert = aag()
+            .arg("build")
+            .arg(&good)
+            .arg(&bad)
+            .arg("--out")
+            .arg(&out)
+            .assert()
+            .code(2);
+        let err = String::from_utf8_lossy(&assert.get_output().stderr).to_string();
+        assert!(
+            err.contains(needle) && err.contains(&format!("bad{k}.json")),
+            "case {k}: {err}"
+        );
+        assert_eq!(
+            err.trim().lines().count(),
+            1,
+            "case {k}: one line, got {err}"
+        );
+        assert!(!out.exists(), "case {k}: output written");
+    }
+    // Mixed feature lists across files.
+    let other = dir.path().join("other.json");
+    let mut o = object("other", &[1, 1]);
+    o.features = vec!["r".into()];
+    std::fs::write(&other, o.to_json()).unwrap();
+    aag()
+        .arg("build")
+        .arg(&good)
+        .arg(&other)
+        .arg("--out")
+        .arg(dir.path().join("o"))
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("feature list"));
+    // A missing file and bad parameters.
+    aag()
+        .arg("build")
+        .arg(dir.path().join("nope.json"))
+        .arg("--out")
+        .arg(dir.path().join("o"))
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("nope.json"));
+    aag()
+        .arg("build")
+        .arg(&good)
+        .args(["--theta-p", "2"])
+        .arg("--out")
+        .arg(dir.path().join("o"))
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("Θp"));
+    assert!(!dir.path().join("o").exists());
+}
+
+#[test]
+fn inspect_rejects_a_file_that_is_not_an_aag() {
+    let dir = tempfile::tempdir().unwrap();
+    let f = write_labels(dir.path(), "labels", &[1, 2, 3]);
+    aag()
+        .arg("inspect")
+        .arg(&f)
+        .assert()
+        .code(2)
+        .stderr(predicate::str::contains("not an AAG file"));
+}
+
+#[test]
+fn demo_prints_table_i_and_writes_its_first_data_set() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("demo");
+    aag()
+        .args([
+            "demo",
+            "--datasets",
+            "2",
+            "--objects",
+            "3",
+            "--quiet",
+            "--out",
+        ])
+        .arg(&out)
+        .assert()
+        .success()
+        .stdout(
+            predicate::str::contains("Table I")
+                .and(predicate::str::contains("Site accuracy, AAG"))
+                .and(predicate::str::contains("Type V")),
+        );
+    assert!(out.join("summary.json").is_file());
+    assert!(out.join("labels").join("sim_0.json").is_file());
+    assert!(out.join("sim_2.aag.json").is_file());
+    // The written labels are valid input for `aag build`.
+    aag()
+        .arg("build")
+        .arg(out.join("labels").join("sim_0.json"))
+        .arg("--out")
+        .arg(dir.path().join("again"))
+        .arg("--quiet")
+        .assert()
+        .success();
+}
+
+#[test]
+fn demo_is_deterministic() {
+    let run = || {
+        aag()
+            .args(["demo", "--datasets", "3", "--quiet"])
+            .output()
+            .unwrap()
+            .stdout
+    };
+    let strip = |b: Vec<u8>| {
+        String::from_utf8(b)
+            .unwrap()
+            .lines()
+            .skip(1)
+            .collect::<Vec<_>>()
+            .join("\n")
+    };
+    assert_eq!(strip(run()), strip(run()));
+}

@@ -1,0 +1,29 @@
+//! Shared helpers for the integration tests.
+
+use aag::labels::{FeatureVector, ModelBase, RawAspectData, Topology};
+
+/// A one-object model base with one-feature sites ⟨x⟩.
+pub fn object(name: &str, sites: &[u32]) -> RawAspectData {
+    RawAspectData {
+        object: name.into(),
+        features: vec!["x".into()],
+        topology: Topology::Circle { sites: sites.len() },
+        sites: sites
+            .iter()
+            .map(|&x| Some(FeatureVector(vec![x])))
+            .collect(),
+        truth: None,
+        directions: None,
+        source: None,
+    }
+}
+
+/// A model base of the given objects.
+pub fn model_base(objects: Vec<RawAspectData>) -> ModelBase {
+    ModelBase::new(objects).expect("valid model base")
+}
+
+/// The `aag` binary.
+pub fn aag() -> assert_cmd::Command {
+    assert_cmd::Command::cargo_bin("aag").expect("the aag binary")
+}

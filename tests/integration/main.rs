@@ -1,0 +1,6 @@
+//! One integration-test binary, a module per area.
+
+mod builder;
+mod census;
+mod cli;
+mod helpers;
