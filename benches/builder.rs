@@ -31,7 +31,9 @@ fn bench(c: &mut Criterion) {
             g.sample_size(10);
         }
         g.throughput(Throughput::Elements(sites as u64));
-        g.bench_with_input(BenchmarkId::from_parameter(sites), &mb, |b, mb| b.iter(|| build_model_base(mb, &cfg).expect("builds")));
+        g.bench_with_input(BenchmarkId::from_parameter(sites), &mb, |b, mb| {
+            b.iter(|| build_model_base(mb, &cfg).expect("builds"))
+        });
     }
     g.finish();
 }

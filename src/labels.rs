@@ -91,6 +91,21 @@ impl Topology {
     }
 }
 
+impl std::fmt::Display for Topology {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match *self {
+            Topology::Circle { sites } => write!(f, "circle of {sites} sites"),
+            Topology::Geodesic { frequency } => {
+                write!(
+                    f,
+                    "geodesic sphere of frequency {frequency} ({} sites)",
+                    self.site_count()
+                )
+            }
+        }
+    }
+}
+
 /// Raw aspect data of one object: the class-candidate observed at each site.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RawAspectData {
@@ -136,11 +151,40 @@ impl RawAspectData {
         validate_object(self, "")
     }
 
-    /// Serialises to pretty JSON (the labels format).
+    /// Serialises to JSON (the labels format): one field a line, one site
+    /// a line.
     pub fn to_json(&self) -> String {
         // Serialising plain data with string keys cannot fail.
-        serde_json::to_string_pretty(self).unwrap_or_default()
+        let v = serde_json::to_value(self).unwrap_or(Value::Null);
+        compact_lines(&v)
     }
+}
+
+/// JSON with each top-level field on a line and each element of a
+/// top-level array on a line of its own.
+pub fn compact_lines(v: &Value) -> String {
+    let Some(map) = v.as_object() else {
+        return v.to_string();
+    };
+    let mut out = String::from("{\n");
+    for (i, (k, val)) in map.iter().enumerate() {
+        out.push_str(&format!("  {}: ", Value::String(k.clone())));
+        match val {
+            Value::Array(items) if items.iter().any(|x| x.is_array() || x.is_null()) => {
+                out.push_str("[\n");
+                for (j, it) in items.iter().enumerate() {
+                    out.push_str("    ");
+                    out.push_str(&it.to_string());
+                    out.push_str(if j + 1 < items.len() { ",\n" } else { "\n" });
+                }
+                out.push_str("  ]");
+            }
+            other => out.push_str(&other.to_string()),
+        }
+        out.push_str(if i + 1 < map.len() { ",\n" } else { "\n" });
+    }
+    out.push_str("}\n");
+    out
 }
 
 /// A model base: objects sharing one feature list (Section II: 𝒜 and 𝒞 are
@@ -567,6 +611,15 @@ mod tests {
         // A constant feature gets range 1.
         let s = FeatureScale::from_data(2, [&a, &a]);
         assert_eq!(s.ranges, vec![1.0, 1.0]);
+    }
+
+    #[test]
+    fn to_json_round_trips() {
+        let mut o = parse_labels(&doc("[[1,2],null,[0,0]]")).unwrap().remove(0);
+        o.truth = Some(vec![FeatureVector(vec![1, 2]); 3]);
+        let text = o.to_json();
+        assert!(text.contains("\n    [1,2],\n    null,\n"), "{text}");
+        assert_eq!(parse_labels(&text).unwrap(), vec![o]);
     }
 
     #[test]

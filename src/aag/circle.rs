@@ -141,7 +141,7 @@ pub fn build_model_base(mb: &ModelBase, cfg: &BuilderConfig) -> Result<BuildOutp
             return Err(Error::Config {
                 name: "topology",
                 reason: format!(
-                    "object `{}` has topology {:?}: the 1-DOF builder needs a circle",
+                    "object `{}` is on a {}: the 1-DOF builder needs a circle",
                     o.object, o.topology
                 ),
             });

@@ -11,7 +11,13 @@ pub mod table;
 
 /// Approximate aspect graphs (AAGs) from noisy feature detectors.
 #[derive(Debug, Parser)]
-#[command(name = "aag", version, about, long_about = None)]
+#[command(
+    name = "aag",
+    version,
+    about,
+    long_about = None,
+    after_help = "Examples:\n  aag demo                                   simulated model base → AAGs → Table I\n  aag build labels/*.json --out out/         raw aspect data → one AAG per object\n  aag inspect out/plane_2.aag.json           aspects, text Gantt chart, metrics\n\nExit codes: 0 success, 2 bad input (the message names the file and the reason), 1 internal failure."
+)]
 pub struct Cli {
     #[command(flatten)]
     pub global: GlobalArgs,
