@@ -499,7 +499,7 @@ fn validate_object(o: &RawAspectData, at: &str) -> Result<(), LabelsError> {
         return Err(LabelsError::new(
             join(at, "sites"),
             format!(
-                "has {} sites but the topology {:?} has {expected}",
+                "has {} sites but the topology is a {}",
                 o.sites.len(),
                 o.topology
             ),
