@@ -38,13 +38,13 @@ for rule in square-error assoc-weighted assoc-threshold mismatch assoc-mismatch;
   done
 done
 echo
-echo "## ASSOC row support (aag demo --datasets $n --seed 1 --level L --assoc-min-support K)"
+echo "## ASSOC row support (aag demo --datasets $n --seed 1 --level L --decision-rule assoc-mismatch --assoc-min-support K)"
 echo
 printf '| Support | Level | Site acc. AAG %% | Boundary F1 AAG | Err. redn. %% |\n'
 printf '|---:|---:|---:|---:|---:|\n'
 for k in 1 4 8 16; do
   for level in 1 2; do
-    out=$($aag demo --quiet --datasets "$n" --seed 1 --level "$level" --assoc-min-support "$k")
+    out=$($aag demo --quiet --datasets "$n" --seed 1 --level "$level" --decision-rule assoc-mismatch --assoc-min-support "$k")
     get() { echo "$out" | grep -F "| $1 " | head -1 | awk -F'|' '{gsub(/ /,"",$3); print $3}'; }
     printf '| %s | %s | %s | %s | %s |\n' "$k" "$level" "$(get 'Site accuracy, AAG (%)')" "$(get 'Boundary F1 ±2, AAG')" "$(get 'Err. redn. (%)')"
   done

@@ -24,8 +24,9 @@ pub const PAPER_TABLE_I_MB1: [Option<(f64, f64)>; 9] = [
     Some((9.18, 2.08)),
 ];
 
-/// Table II of the paper, Model Base I (mean % of sites), Types I–V.
-pub const PAPER_TABLE_II_MB1: [f64; 5] = [1.03, 1.19, 1.87, 11.60, 19.38];
+/// Table II of the paper, Model Base I (mean and variance of the % of
+/// sites), Types I–V.
+pub const PAPER_TABLE_II_MB1: [(f64, f64); 5] = [(1.03, 0.19), (1.19, 0.27), (1.87, 1.26), (11.60, 1.45), (19.38, 0.62)];
 
 /// One row of a summary table: mean and variance over data sets.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -91,7 +92,7 @@ pub fn table_rows(sets: &[ModelBaseMetrics], paper: &[Option<(f64, f64)>]) -> Ve
 
 /// Table II's rows: mean and variance of the percentage of sites of each
 /// error type.
-pub fn census_rows(sets: &[ModelBaseMetrics], paper: Option<&[f64; 5]>) -> Vec<TableRow> {
+pub fn census_rows(sets: &[ModelBaseMetrics], paper: Option<&[(f64, f64); 5]>) -> Vec<TableRow> {
     ErrorType::ALL
         .iter()
         .map(|&t| {
@@ -101,7 +102,7 @@ pub fn census_rows(sets: &[ModelBaseMetrics], paper: Option<&[f64; 5]>) -> Vec<T
                 name: format!("Type {}", t.roman()),
                 mean,
                 var,
-                paper: paper.map(|p| (p[t as usize], f64::NAN)),
+                paper: paper.map(|p| p[t as usize]),
             }
         })
         .collect()

@@ -32,12 +32,12 @@ pub enum DecisionRule {
     /// Cost 0 when P(x | o) ≥ T1 (a known association), else d(o, x)².
     AssocThreshold,
     /// Cost [o ≠ x]: counts disagreeing sites, not distances; ASSOC unused.
+    /// The default: best against ground truth (docs/algorithm.md).
+    #[default]
     Mismatch,
     /// Cost [o ≠ x], discounted to 1 − P(x | o) where the association is
     /// established (P(x | o) ≥ T1): disagreeing sites, of which known
-    /// associations count less. The default: best against ground truth
-    /// with ASSOC in use (docs/algorithm.md).
-    #[default]
+    /// associations count less.
     AssocMismatch,
 }
 
