@@ -26,7 +26,13 @@ pub const PAPER_TABLE_I_MB1: [Option<(f64, f64)>; 9] = [
 
 /// Table II of the paper, Model Base I (mean and variance of the % of
 /// sites), Types I–V.
-pub const PAPER_TABLE_II_MB1: [(f64, f64); 5] = [(1.03, 0.19), (1.19, 0.27), (1.87, 1.26), (11.60, 1.45), (19.38, 0.62)];
+pub const PAPER_TABLE_II_MB1: [(f64, f64); 5] = [
+    (1.03, 0.19),
+    (1.19, 0.27),
+    (1.87, 1.26),
+    (11.60, 1.45),
+    (19.38, 0.62),
+];
 
 /// One row of a summary table: mean and variance over data sets.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

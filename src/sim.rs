@@ -174,6 +174,16 @@ fn random_vector(rng: &mut ChaCha8Rng, fmax: &[Feature]) -> FeatureVector {
     FeatureVector(fmax.iter().map(|&m| rng.random_range(0..=m)).collect())
 }
 
+/// A random vector different from `not`.
+fn random_other(rng: &mut ChaCha8Rng, fmax: &[Feature], not: &FeatureVector) -> FeatureVector {
+    loop {
+        let v = random_vector(rng, fmax);
+        if &v != not {
+            return v;
+        }
+    }
+}
+
 fn class_pool(rng: &mut ChaCha8Rng, fmax: &[Feature], n: usize) -> Vec<FeatureVector> {
     let space: u64 = fmax.iter().map(|&m| m as u64 + 1).product();
     let n = (n as u64).min(space) as usize;
@@ -345,10 +355,7 @@ fn inject(
     for _ in 0..per100(cfg.rates.type_iii, rng) {
         let n = rng.random_range(1..=3.min(tm - 1));
         if let Some((at, c)) = place(rng, &touched, n) {
-            let mut v = random_vector(rng, fmax);
-            while v == pool[c] {
-                v = random_vector(rng, fmax);
-            }
+            let v = random_other(rng, fmax, &pool[c]);
             for j in at..at + n {
                 raw[j] = Some(v.clone());
                 kind[j] = Some(ErrorType::TypeIII);
@@ -371,10 +378,7 @@ fn inject(
                 };
                 let len = len.min(at + n - j);
                 let v = if noisy {
-                    let mut v = random_vector(rng, fmax);
-                    while v == pool[c] {
-                        v = random_vector(rng, fmax);
-                    }
+                    let v = random_other(rng, fmax, &pool[c]);
                     Some(v)
                 } else {
                     None
@@ -398,10 +402,7 @@ fn inject(
                 s -= 1;
             }
             if s < at + n {
-                let mut v = random_vector(rng, fmax);
-                while v == pool[c] {
-                    v = random_vector(rng, fmax);
-                }
+                let v = random_other(rng, fmax, &pool[c]);
                 for j in s..at + n {
                     raw[j] = Some(v.clone());
                     kind[j] = Some(ErrorType::TypeV);

@@ -2,7 +2,7 @@
 
 use predicates::prelude::*;
 
-use crate::helpers::{aag, object};
+use crate::helpers::{aag, object, seq};
 
 fn write_labels(dir: &std::path::Path, name: &str, sites: &[u32]) -> std::path::PathBuf {
     let p = dir.join(format!("{name}.json"));

@@ -27,3 +27,11 @@ pub fn model_base(objects: Vec<RawAspectData>) -> ModelBase {
 pub fn aag() -> assert_cmd::Command {
     assert_cmd::Command::cargo_bin("aag").expect("the aag binary")
 }
+
+/// A sequence from runs of (value, length).
+pub fn seq(parts: &[(u32, usize)]) -> Vec<u32> {
+    parts
+        .iter()
+        .flat_map(|&(c, k)| std::iter::repeat_n(c, k))
+        .collect()
+}
