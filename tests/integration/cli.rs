@@ -10,13 +10,6 @@ fn write_labels(dir: &std::path::Path, name: &str, sites: &[u32]) -> std::path::
     p
 }
 
-fn seq(parts: &[(u32, usize)]) -> Vec<u32> {
-    parts
-        .iter()
-        .flat_map(|&(c, k)| std::iter::repeat_n(c, k))
-        .collect()
-}
-
 #[test]
 fn build_writes_one_aag_per_object_and_a_summary_and_inspect_reads_it() {
     let dir = tempfile::tempdir().unwrap();
