@@ -174,6 +174,16 @@ fn random_vector(rng: &mut ChaCha8Rng, fmax: &[Feature]) -> FeatureVector {
     FeatureVector(fmax.iter().map(|&m| rng.random_range(0..=m)).collect())
 }
 
+/// A random vector different from `not`.
+fn random_other(rng: &mut ChaCha8Rng, fmax: &[Feature], not: &FeatureVector) -> FeatureVector {
+    loop {
+        let v = random_vector(rng, fmax);
+        if &v != not {
+            return v;
+        }
+    }
+}
+
 fn class_pool(rng: &mut ChaCha8Rng, fmax: &[Feature], n: usize) -> Vec<FeatureVector> {
     let space: u64 = fmax.iter().map(|&m| m as u64 + 1).product();
     let n = (n as u64).min(space) as usize;
@@ -273,7 +283,10 @@ fn inject(
             continue;
         }
         let s = b - left_part;
-        if !free(&touched, s, width) || w[0].1 < left_part + tm || w[1].1 < width - left_part + tm {
+        if !free(&touched, s.saturating_sub(tm), width + 2 * tm)
+            || w[0].1 < left_part + tm
+            || w[1].1 < width - left_part + tm
+        {
             continue;
         }
         let (x, y) = (&pool[w[0].2], &pool[w[1].2]);
@@ -299,7 +312,7 @@ fn inject(
                 continue;
             }
             let at = s + tm + rng.random_range(0..=len - n - 2 * tm);
-            if free(touched, at.saturating_sub(1), n + 2) {
+            if free(touched, at.saturating_sub(tm), n + 2 * tm) {
                 return Some((at, c));
             }
         }
@@ -342,10 +355,7 @@ fn inject(
     for _ in 0..per100(cfg.rates.type_iii, rng) {
         let n = rng.random_range(1..=3.min(tm - 1));
         if let Some((at, c)) = place(rng, &touched, n) {
-            let mut v = random_vector(rng, fmax);
-            while v == pool[c] {
-                v = random_vector(rng, fmax);
-            }
+            let v = random_other(rng, fmax, &pool[c]);
             for j in at..at + n {
                 raw[j] = Some(v.clone());
                 kind[j] = Some(ErrorType::TypeIII);
@@ -368,10 +378,7 @@ fn inject(
                 };
                 let len = len.min(at + n - j);
                 let v = if noisy {
-                    let mut v = random_vector(rng, fmax);
-                    while v == pool[c] {
-                        v = random_vector(rng, fmax);
-                    }
+                    let v = random_other(rng, fmax, &pool[c]);
                     Some(v)
                 } else {
                     None
@@ -388,12 +395,18 @@ fn inject(
                 j += len;
                 noisy = !noisy;
             }
-            // The region must end with noise; if it ended on a fragment,
-            // the fragment joins the enclosing aspect and is no error.
+            // The region must end with noise (else its last fragment would
+            // join the enclosing aspect): a trailing fragment becomes noise.
             let mut s = at + n;
             while s > at && kind[s - 1] == Some(ErrorType::TypeIV) {
-                kind[s - 1] = None;
                 s -= 1;
+            }
+            if s < at + n {
+                let v = random_other(rng, fmax, &pool[c]);
+                for j in s..at + n {
+                    raw[j] = Some(v.clone());
+                    kind[j] = Some(ErrorType::TypeV);
+                }
             }
         }
     }
