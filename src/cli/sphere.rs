@@ -271,7 +271,7 @@ fn table3_markdown(
             header.push("paper".into());
         }
     }
-    let rows_def: [(&str, fn(&SphereMetrics) -> f64, usize); 9] = [
+    let rows_def: [(&str, Measure, usize); 9] = [
         ("S(I)", |m| m.s_in, 0),
         ("S(O)", |m| m.s_out, 1),
         ("E(A)", |m| m.e, 2),
@@ -296,7 +296,7 @@ fn table3_markdown(
     for (label, f) in [
         (
             "accuracy raw %",
-            (|m: &SphereMetrics| m.accuracy_raw.unwrap_or(f64::NAN)) as fn(&SphereMetrics) -> f64,
+            (|m: &SphereMetrics| m.accuracy_raw.unwrap_or(f64::NAN)) as Measure,
         ),
         ("accuracy AAG %", |m: &SphereMetrics| {
             m.accuracy_out.unwrap_or(f64::NAN)
@@ -326,6 +326,9 @@ fn table3_markdown(
         markdown(&h, &rows)
     )
 }
+
+/// A measure read from a column's metrics.
+type Measure = fn(&SphereMetrics) -> f64;
 
 fn paper_column(k: f64) -> Option<usize> {
     PAPER_NOISE.iter().position(|&p| p == k)
