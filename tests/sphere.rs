@@ -241,6 +241,7 @@ fn cli_writes_everything_deterministically_and_rejects_bad_meshes() {
         "aag_0.json",
         "aag_10.json",
         "aag_10.dot",
+        "array_10.png",
         "table3.md",
         "table3.json",
     ] {

@@ -53,7 +53,8 @@ pub const PAPER_NOISE: [f64; 8] = [0.0, 1.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0];
 /// L-block), `builtin:lblock`, `builtin:lprism`, `builtin:cube`. Writes
 /// OUT/features.json (clean raw aspect data with each site's unit view
 /// direction), OUT/noise_K.json (noisy data sets, truth = clean),
-/// OUT/aag_K.json and OUT/aag_K.dot (3-DOF AAGs) and OUT/table3.md,
+/// OUT/aag_K.json and OUT/aag_K.dot (3-DOF AAGs), OUT/array_K.png (the
+/// spherical array of the raw data above the AAG's, Fig. 16), OUT/table3.md,
 /// OUT/table3.json (Table III, with the paper's values and the site
 /// accuracy of raw and cleaned data against the 0 % data).
 #[derive(Debug, clap::Args)]
@@ -210,6 +211,10 @@ pub fn run(args: SphereArgs, global: &GlobalArgs) -> anyhow::Result<()> {
             args.out.join(format!("aag_{tag}.dot")),
             aag.to_dot().into_bytes(),
         ));
+        files.push((
+            args.out.join(format!("array_{tag}.png")),
+            array_png(&sphere, &[&aag.raw, &aag.labels])?,
+        ));
         columns.push(Column {
             noise: k,
             seed,
@@ -332,4 +337,68 @@ type Measure = fn(&SphereMetrics) -> f64;
 
 fn paper_column(k: f64) -> Option<usize> {
     PAPER_NOISE.iter().position(|&p| p == k)
+}
+
+/// Colour of class index `c` (golden-angle hues; missing = black).
+fn colour(c: u32) -> image::Rgb<u8> {
+    if c == u32::MAX {
+        return image::Rgb([0, 0, 0]);
+    }
+    let h = (c as f64 * 0.618_033_988_75).fract() * 6.0;
+    let (s, v) = (0.65, if c % 2 == 0 { 0.95 } else { 0.75 });
+    let k = h.floor();
+    let f = h - k;
+    let (p, q, t) = (v * (1.0 - s), v * (1.0 - s * f), v * (1.0 - s * (1.0 - f)));
+    let (r, g, b) = match k as i32 {
+        0 => (v, t, p),
+        1 => (q, v, p),
+        2 => (p, v, t),
+        3 => (p, q, v),
+        4 => (t, p, v),
+        _ => (v, p, q),
+    };
+    image::Rgb([(r * 255.0) as u8, (g * 255.0) as u8, (b * 255.0) as u8])
+}
+
+/// The spherical array (Fig. 16) of each label set, stacked vertically:
+/// the 10 rhombi of Q×Q sites drawn as squares (row i, column j) in the
+/// staircase net where they join edge to edge — north rhombus k at block
+/// (4 − k, k), south rhombus k to its right at (4 − k, k + 1) — and the
+/// poles as the top-left (N) and bottom-right (S) cells.
+fn array_png(sphere: &GeodesicSphere, sets: &[&[u32]]) -> anyhow::Result<Vec<u8>> {
+    let q = sphere.frequency() as u32;
+    let cell = (280 / (5 * q)).clamp(1, 8);
+    let (w, h1) = (6 * q * cell, 5 * q * cell + cell);
+    let gap = 4 * cell;
+    let h = h1 * sets.len() as u32 + gap * (sets.len() as u32).saturating_sub(1);
+    let mut img = image::RgbImage::from_pixel(w, h, image::Rgb([255, 255, 255]));
+    let array = sphere.spherical_array();
+    for (n, labels) in sets.iter().enumerate() {
+        let y0 = n as u32 * (h1 + gap);
+        let mut paint = |x: u32, y: u32, c: u32| {
+            for dy in 0..cell {
+                for dx in 0..cell {
+                    img.put_pixel(x * cell + dx, y0 + y * cell + dy, colour(c));
+                }
+            }
+        };
+        for (r, rh) in array.rhombi.iter().enumerate() {
+            let k = (r % 5) as u32;
+            let (br, bc) = if r < 5 { (4 - k, k) } else { (4 - k, k + 1) };
+            for (i, row) in rh.iter().enumerate() {
+                for (j, &s) in row.iter().enumerate() {
+                    paint(bc * q + j as u32, br * q + i as u32, labels[s]);
+                }
+            }
+        }
+        paint(0, 0, labels[array.north]);
+        paint(6 * q - 1, 5 * q, labels[array.south]);
+    }
+    let mut bytes = Vec::new();
+    img.write_to(
+        &mut std::io::Cursor::new(&mut bytes),
+        image::ImageFormat::Png,
+    )
+    .context("encoding the spherical array picture")?;
+    Ok(bytes)
 }
