@@ -6,7 +6,10 @@ use std::path::Path;
 use aag::aag::sphere::{build_sphere, sphere_defaults, sphere_metrics};
 use aag::cad::builtin::l_block;
 use aag::cad::polyhedron::GENERIC_POSE;
-use aag::cad::{inject_noise, sphere_labels, view_features, FeatureConfig};
+use aag::cad::{
+    inject_noise, parse_mesh, sphere_labels, view_features, FeatureConfig, MeshFormat, Polyhedron,
+    PolyhedronConfig,
+};
 use aag::metrics::DemeritConfig;
 use aag::viewspace::GeodesicSphere;
 use aag::{io, Error};
@@ -311,6 +314,45 @@ proptest! {
                 let back = aag.aspects[l.aspect].neighbours.iter().find(|m| m.aspect == a.id);
                 prop_assert_eq!(back.map(|m| m.weight), Some(l.weight));
                 prop_assert!(l.weight >= 1.0);
+            }
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(200))]
+
+    /// Arbitrary bytes in any format: an error or a valid polyhedron,
+    /// never a panic.
+    #[test]
+    fn arbitrary_mesh_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..400)) {
+        for fmt in [MeshFormat::Obj, MeshFormat::Stl, MeshFormat::Off] {
+            if let Ok(m) = parse_mesh(&bytes, fmt) {
+                let _ = Polyhedron::from_mesh(&m, &PolyhedronConfig::default());
+            }
+        }
+    }
+
+    /// OFF-shaped text with random counts, coordinates and indices.
+    #[test]
+    fn random_off_text_never_panics(
+        v in proptest::collection::vec((-3i8..3, -3i8..3, -3i8..3), 0..9),
+        f in proptest::collection::vec(proptest::collection::vec(0usize..10, 0..6), 0..10),
+    ) {
+        let mut s = format!("OFF\n{} {} 0\n", v.len(), f.len());
+        for (x, y, z) in &v {
+            s += &format!("{x} {y} {z}\n");
+        }
+        for face in &f {
+            s += &format!("{}", face.len());
+            for i in face {
+                s += &format!(" {i}");
+            }
+            s += "\n";
+        }
+        if let Ok(m) = parse_mesh(s.as_bytes(), MeshFormat::Off) {
+            if let Ok(p) = Polyhedron::from_mesh(&m, &PolyhedronConfig::default()) {
+                let _ = view_features(&p, [0.3, 0.4, 0.5], &FeatureConfig::default());
             }
         }
     }
