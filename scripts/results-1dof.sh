@@ -13,15 +13,17 @@ aag=target/release/aag
 
 echo "## Error levels (aag demo --datasets $n --seed 1001 --level L)"
 echo
-printf '| Level | S(I) | S(O) | η(I) | η(O) | Site acc. raw %% | Site acc. AAG %% | Boundary F1 raw | Boundary F1 AAG | Aspect-count error raw | Aspect-count error AAG |\n'
-printf '|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n'
+printf '| Level | S(I) | S(O) | η(I) | η(O) | Site acc. raw %% | Site acc. AAG %% | Site acc. mode filter %% | Site acc. Potts %% | Boundary F1 raw | Boundary F1 AAG | Boundary F1 mode | Boundary F1 Potts | Aspect-count error raw | Aspect-count error AAG |\n'
+printf '|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n'
 for level in 0.5 1 2 3; do
   out=$($aag demo --quiet --datasets "$n" --seed 1001 --level "$level")
   get() { echo "$out" | grep -F "| $1 " | head -1 | awk -F'|' '{gsub(/ /,"",$3); print $3}'; }
-  printf '| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n' "$level" \
+  printf '| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |\n' "$level" \
     "$(get 'S(I)')" "$(get 'S(O)')" "$(get 'η (input data)')" "$(get 'η (output data)')" \
     "$(get 'Site accuracy, raw (%)')" "$(get 'Site accuracy, AAG (%)')" \
+    "$(get 'Site accuracy, mode filter (%)')" "$(get 'Site accuracy, Potts (%)')" \
     "$(get 'Boundary F1 ±2, raw')" "$(get 'Boundary F1 ±2, AAG')" \
+    "$(get 'Boundary F1 ±2, mode filter')" "$(get 'Boundary F1 ±2, Potts')" \
     "$(get 'Aspect-count error, raw')" "$(get 'Aspect-count error, AAG')"
 done
 echo

@@ -5,9 +5,14 @@
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::aag::{build_model_base, BuilderConfig, ErrorType};
+use crate::aag::{build_model_base, BuildOutput, BuilderConfig, ErrorType};
+use crate::baseline::{mode_filter, potts_circle, BaselineConfig};
 use crate::error::Result;
-use crate::metrics::{evaluate, mean_var, DemeritConfig, ModelBaseMetrics};
+use crate::labels::{ClassCandidate, ModelBase};
+use crate::metrics::{
+    boundary_f1, evaluate, mean_var, site_accuracy, DemeritConfig, ModelBaseMetrics,
+    BOUNDARY_TOLERANCE,
+};
 use crate::sim::{simulate, SimConfig};
 
 /// Table I of the paper, Model Base I column (mean, variance), in the order
@@ -114,6 +119,79 @@ pub fn census_rows(sets: &[ModelBaseMetrics], paper: Option<&[(f64, f64); 5]>) -
         .collect()
 }
 
+/// Scores of the baselines against the truth (means over objects).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct BaselineScores {
+    /// Site accuracy of the mode filter (%).
+    pub mode_accuracy: f64,
+    /// Boundary F1 of the mode filter.
+    pub mode_f1: f64,
+    /// Site accuracy of the Potts model (%).
+    pub potts_accuracy: f64,
+    /// Boundary F1 of the Potts model.
+    pub potts_f1: f64,
+}
+
+/// Runs the baselines on a model base's raw data and scores them against
+/// its truth; `None` when an object has no truth.
+pub fn baseline_scores(
+    mb: &ModelBase,
+    out: &BuildOutput,
+    cfg: &BaselineConfig,
+) -> Option<BaselineScores> {
+    let m = mb.objects.len().max(1) as f64;
+    let mut s = BaselineScores::default();
+    for (raw, o) in mb.objects.iter().zip(&out.objects) {
+        let truth: &[ClassCandidate] = raw.truth.as_deref()?;
+        let t: Vec<Option<&ClassCandidate>> = truth.iter().map(Some).collect();
+        let as_vec = |labels: Vec<u32>| -> Vec<Option<&ClassCandidate>> {
+            labels
+                .into_iter()
+                .map(|c| out.classes.get(c as usize))
+                .collect()
+        };
+        let mode = as_vec(mode_filter(&o.raw, cfg.mode_window));
+        let potts = as_vec(potts_circle(&o.raw, cfg.potts_lambda));
+        s.mode_accuracy += site_accuracy(&mode, &t) / m;
+        s.mode_f1 += boundary_f1(&mode, &t, BOUNDARY_TOLERANCE) / m;
+        s.potts_accuracy += site_accuracy(&potts, &t) / m;
+        s.potts_f1 += boundary_f1(&potts, &t, BOUNDARY_TOLERANCE) / m;
+    }
+    Some(s)
+}
+
+/// One data set's results: the paper's metrics and the baselines' scores.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DataSetResult {
+    /// Table I's rows and more.
+    pub metrics: ModelBaseMetrics,
+    /// Baselines against the truth.
+    pub baselines: Option<BaselineScores>,
+}
+
+/// Rows for the baselines: mean and variance over data sets.
+pub fn baseline_rows(sets: &[DataSetResult]) -> Vec<TableRow> {
+    type Getter = fn(&BaselineScores) -> f64;
+    let rows: [(&str, Getter); 4] = [
+        ("Site accuracy, mode filter (%)", |b| b.mode_accuracy),
+        ("Site accuracy, Potts (%)", |b| b.potts_accuracy),
+        ("Boundary F1 ±2, mode filter", |b| b.mode_f1),
+        ("Boundary F1 ±2, Potts", |b| b.potts_f1),
+    ];
+    rows.iter()
+        .filter_map(|(name, f)| {
+            let xs: Option<Vec<f64>> = sets.iter().map(|d| d.baselines.as_ref().map(f)).collect();
+            let (mean, var) = mean_var(&xs?);
+            Some(TableRow {
+                name: name.to_string(),
+                mean,
+                var,
+                paper: None,
+            })
+        })
+        .collect()
+}
+
 /// Settings of a simulated experiment.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SimExperiment {
@@ -125,6 +203,8 @@ pub struct SimExperiment {
     pub builder: BuilderConfig,
     /// η constants.
     pub demerit: DemeritConfig,
+    /// Baseline parameters.
+    pub baselines: BaselineConfig,
 }
 
 /// Runs a simulated experiment, data sets in parallel; `progress` is called
@@ -132,7 +212,7 @@ pub struct SimExperiment {
 pub fn run_simulated(
     exp: &SimExperiment,
     progress: &(dyn Fn() + Sync),
-) -> Result<Vec<ModelBaseMetrics>> {
+) -> Result<Vec<DataSetResult>> {
     exp.builder.validate()?;
     (0..exp.datasets)
         .into_par_iter()
@@ -143,9 +223,10 @@ pub fn run_simulated(
             };
             let data = simulate(&sim);
             let out = build_model_base(&data.model_base, &exp.builder)?;
-            let (_, m) = evaluate(&data.model_base, &out, &exp.demerit);
+            let (_, metrics) = evaluate(&data.model_base, &out, &exp.demerit);
+            let baselines = baseline_scores(&data.model_base, &out, &exp.baselines);
             progress();
-            Ok(m)
+            Ok(DataSetResult { metrics, baselines })
         })
         .collect()
 }

@@ -10,6 +10,7 @@
 //! [`io`] (and the CLI) touch the file system. See `ARCHITECTURE.md`.
 
 pub mod aag;
+pub mod baseline;
 pub mod error;
 pub mod experiment;
 pub mod io;

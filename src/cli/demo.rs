@@ -4,8 +4,10 @@ use std::path::PathBuf;
 
 use aag::aag::build_model_base;
 use aag::aag::document::{documents, file_stem};
+use aag::baseline::BaselineConfig;
 use aag::experiment::{
-    census_rows, run_simulated, table_rows, SimExperiment, PAPER_TABLE_II_MB1, PAPER_TABLE_I_MB1,
+    baseline_rows, census_rows, run_simulated, table_rows, SimExperiment, PAPER_TABLE_II_MB1,
+    PAPER_TABLE_I_MB1,
 };
 use aag::io;
 use aag::sim::{simulate, ErrorRates, SimConfig};
@@ -43,6 +45,12 @@ pub struct DemoArgs {
     /// Sites per object.
     #[arg(long, default_value_t = 200)]
     pub sites: usize,
+    /// Window of the mode-filter baseline (sites).
+    #[arg(long, default_value_t = BaselineConfig::default().mode_window)]
+    pub mode_window: usize,
+    /// λ of the Potts baseline.
+    #[arg(long, default_value_t = BaselineConfig::default().potts_lambda)]
+    pub potts_lambda: f64,
     /// Also write the first data set (labels, AAGs, summary) and the
     /// tables to this folder.
     #[arg(long, value_name = "DIR")]
@@ -83,6 +91,10 @@ pub fn run(args: DemoArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         datasets: args.datasets,
         builder: args.params.builder(),
         demerit: args.params.demerit(),
+        baselines: BaselineConfig {
+            mode_window: args.mode_window,
+            potts_lambda: args.potts_lambda,
+        },
     };
     let bar = if global.quiet {
         ProgressBar::hidden()
@@ -95,9 +107,12 @@ pub fn run(args: DemoArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     );
     bar.set_message("demo");
     let start = std::time::Instant::now();
-    let sets = run_simulated(&exp, &|| bar.inc(1))?;
+    let results = run_simulated(&exp, &|| bar.inc(1))?;
     bar.finish_and_clear();
-    let rows = table_rows(&sets, &PAPER_TABLE_I_MB1);
+    let sets: Vec<aag::metrics::ModelBaseMetrics> =
+        results.iter().map(|r| r.metrics.clone()).collect();
+    let mut rows = table_rows(&sets, &PAPER_TABLE_I_MB1);
+    rows.extend(baseline_rows(&results));
     let census = census_rows(&sets, Some(&PAPER_TABLE_II_MB1));
     let mut text = format!(
         "aag demo: {} simulated data sets of {} objects × {} sites (error level {}, seeds {}..{}), built in {:.2} s\n\n",
