@@ -345,7 +345,7 @@ fn colour(c: u32) -> image::Rgb<u8> {
         return image::Rgb([0, 0, 0]);
     }
     let h = (c as f64 * 0.618_033_988_75).fract() * 6.0;
-    let (s, v) = (0.65, if c % 2 == 0 { 0.95 } else { 0.75 });
+    let (s, v) = (0.65, if c.is_multiple_of(2) { 0.95 } else { 0.75 });
     let k = h.floor();
     let f = h - k;
     let (p, q, t) = (v * (1.0 - s), v * (1.0 - s * f), v * (1.0 - s * (1.0 - f)));
