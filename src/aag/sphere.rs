@@ -138,6 +138,9 @@ pub struct SphereAag {
     pub assoc_phase2: AssocTable,
     /// ASSOC_TABLE after Phase III's logical pass (final).
     pub assoc: AssocTable,
+    /// Error census of the raw data: sites of Type I … V (see
+    /// [`census_of`]).
+    pub census: [usize; 5],
     /// What the phases did (actual pass).
     pub stats: SphereStats,
     /// Parameters used.
@@ -369,6 +372,7 @@ pub fn build_sphere_with(
         classes.sort_unstable();
         classes.dedup();
         regions.push(Region {
+            members,
             sites,
             adjacent: adjacent.into_iter().collect(),
             classes,
@@ -403,6 +407,7 @@ pub fn build_sphere_with(
         }
     }
     let assoc_phase2 = assoc.clone();
+    let census = census_of(&cands, &valid, &regions, &assoc_phase2, cfg);
     let after2 = labels;
 
     // Phase III: logical pass with the Phase II table, counting...
@@ -459,6 +464,7 @@ pub fn build_sphere_with(
         aspects,
         assoc_phase2,
         assoc: assoc_final,
+        census,
         stats,
         config: cfg.clone(),
     })
@@ -492,9 +498,65 @@ pub fn aspects_of(
         .collect()
 }
 
+/// The 3-DOF error census (Section II-A; the paper gives only pictures,
+/// Fig. 5): every observed site of a candidate inside an error region R
+/// is of
+/// - Type I when |R| < Ω_min and R touches anchors of several classes;
+/// - Type II / III when |R| ≤ Ω_min and R touches one class c′ only:
+///   II when P(c′ | c) ≥ T1 by the ASSOC_TABLE after Phase II, else III;
+/// - Type IV otherwise (a large region) when its class c has a valid
+///   candidate somewhere and another candidate of c lies in the same
+///   region (the neighbourhood 𝒢_α of the definition);
+/// - Type V otherwise.
+fn census_of(
+    cands: &[(u32, Vec<usize>)],
+    valid: &[bool],
+    regions: &[Region],
+    assoc: &AssocTable,
+    cfg: &BuilderConfig,
+) -> [usize; 5] {
+    let n_classes = assoc.len();
+    let mut has_valid = vec![false; n_classes];
+    for (k, (c, _)) in cands.iter().enumerate() {
+        if *c != MISSING && valid[k] && cands[k].1.len() >= cfg.theta_min {
+            has_valid[*c as usize] = true;
+        }
+    }
+    let mut out = [0usize; 5];
+    for reg in regions {
+        let size = reg.sites.len();
+        for &m in &reg.members {
+            let (c, sites) = &cands[m];
+            if *c == MISSING {
+                continue;
+            }
+            let t = if size < cfg.theta_min && reg.classes.len() > 1 {
+                0
+            } else if size <= cfg.theta_min && reg.classes.len() == 1 {
+                if assoc.p(reg.classes[0], *c) >= cfg.t1 {
+                    1
+                } else {
+                    2
+                }
+            } else {
+                let twin = reg.members.iter().any(|&o| o != m && cands[o].0 == *c);
+                if has_valid[*c as usize] && twin {
+                    3
+                } else {
+                    4
+                }
+            };
+            out[t] += sites.len();
+        }
+    }
+    out
+}
+
 /// An error region: its sites and its adjacent valid candidates with the
 /// summed link weights.
 struct Region {
+    /// Its raw candidates.
+    members: Vec<usize>,
     sites: Vec<usize>,
     adjacent: Vec<(u32, u32)>,
     /// The distinct classes of the adjacent valid candidates.
@@ -872,6 +934,8 @@ pub struct SphereMetrics {
     pub correctness: f64,
     /// Err. redn. (%): reduction of E due to the ASSOC_TABLE.
     pub err_redn: f64,
+    /// Error census: percentage of sites of Type I … V.
+    pub census: [f64; 5],
     /// Site accuracy of the raw data against the truth (%), when known.
     pub accuracy_raw: Option<f64>,
     /// Site accuracy of the AAG against the truth (%), when known.
@@ -964,6 +1028,7 @@ pub fn sphere_metrics(
         } else {
             0.0
         },
+        census: aag.census.map(|n| 100.0 * n as f64 / g),
         accuracy_raw: acc(&aag.raw),
         accuracy_out: acc(&aag.labels),
     }
@@ -1112,6 +1177,9 @@ mod tests {
         assert!(flipped.len() > 5);
         let aag = build_sphere(&data(6, &lab), &g, &sphere_defaults()).unwrap();
         assert_eq!(aag.stats.phase2_regions, flipped.len());
+        // Each is a one-site region inside one class, and Phase II counts
+        // it as (its class → the surrounding class): P = 1 ≥ T1, Type II.
+        assert_eq!(aag.census, [0, flipped.len(), 0, 0, 0]);
         assert_eq!(aag.aspects.len(), 2);
         let clean = hemispheres(&g);
         let out: Vec<u32> = aag

@@ -309,6 +309,11 @@ fn table3_markdown(
         ("aspect-candidates (raw)", |m: &SphereMetrics| {
             m.aspects_in as f64
         }),
+        ("Type I % (census)", |m: &SphereMetrics| m.census[0]),
+        ("Type II %", |m: &SphereMetrics| m.census[1]),
+        ("Type III %", |m: &SphereMetrics| m.census[2]),
+        ("Type IV %", |m: &SphereMetrics| m.census[3]),
+        ("Type V %", |m: &SphereMetrics| m.census[4]),
     ] {
         let mut r = vec![label.to_string()];
         for c in cols {
