@@ -58,6 +58,14 @@ pub enum Error {
         /// Why it is rejected.
         reason: String,
     },
+    /// Drawing a figure failed (a plotting backend error: a bug, not input).
+    #[error("drawing {what}: {reason}")]
+    Render {
+        /// The figure.
+        what: String,
+        /// The backend's reason.
+        reason: String,
+    },
     /// Reading or writing a file failed.
     #[error("{}: {source}", path.display())]
     Io {
@@ -78,6 +86,7 @@ impl Error {
             | Error::InvalidData(_)
             | Error::BadFile { .. }
             | Error::Config { .. } => true,
+            Error::Render { .. } => false,
             Error::Io { source, .. } => matches!(
                 source.kind(),
                 std::io::ErrorKind::NotFound

@@ -12,6 +12,7 @@
 pub mod error;
 pub mod io;
 pub mod labels;
+pub mod report;
 
 pub use error::{Error, LabelsError, Result};
 pub use labels::{ClassCandidate, FeatureScale, FeatureVector, ModelBase, RawAspectData, Topology};

@@ -3,6 +3,8 @@
 
 use clap::{Parser, Subcommand};
 
+pub mod report;
+
 /// Approximate aspect graphs (AAGs) from noisy feature detectors.
 #[derive(Debug, Parser)]
 #[command(name = "aag", version, about, long_about = None)]
@@ -25,7 +27,10 @@ pub struct GlobalArgs {
 }
 
 #[derive(Debug, Subcommand)]
-pub enum Command {}
+pub enum Command {
+    /// Draw the HTML report (plots, tables, DOT graphs) of a run folder.
+    Report(report::ReportArgs),
+}
 
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> anyhow::Result<()> {
@@ -35,7 +40,9 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
             .num_threads(n.max(1))
             .build_global();
     }
-    match cli.command {}
+    match cli.command {
+        Command::Report(args) => report::run(args, &cli.global),
+    }
 }
 
 /// Exit code for an error: 2 when the user's input is at fault.

@@ -1,0 +1,65 @@
+//! `aag report RUN_DIR`: (re)draws the report of a run from its
+//! `report-input.json` into `RUN_DIR/report/`.
+
+use std::path::PathBuf;
+
+use anyhow::Context;
+
+use aag::report::{self, ModelBaseView, ReportConfig};
+
+use super::GlobalArgs;
+
+/// The file of a run folder the report is drawn from.
+pub const REPORT_INPUT: &str = "report-input.json";
+
+/// Draw the HTML report (plots, tables, DOT graphs) of a run folder.
+#[derive(Debug, clap::Args)]
+pub struct ReportArgs {
+    /// Run folder holding `report-input.json`.
+    pub run_dir: PathBuf,
+    /// Output folder [default: RUN_DIR/report].
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Do not write PNG copies of the figures (HTML pages keep inline SVG).
+    #[arg(long)]
+    pub no_png: bool,
+    /// First write a synthetic sample input with N objects of 200 sites to
+    /// RUN_DIR/report-input.json (to try the report without a build).
+    #[arg(long, value_name = "N")]
+    pub sample: Option<usize>,
+}
+
+/// Runs `aag report`.
+pub fn run(args: ReportArgs, global: &GlobalArgs) -> anyhow::Result<()> {
+    let input = args.run_dir.join(REPORT_INPUT);
+    if let Some(n) = args.sample {
+        let v = report::sample::sample_model_base(n, 200, 100, 1);
+        aag::io::write_atomic(&input, v.to_json().as_bytes())?;
+    }
+    let text = aag::io::read_text(&input)?;
+    let view = ModelBaseView::from_json(&text).map_err(|e| aag::Error::BadFile {
+        path: input.clone(),
+        reason: e.to_string(),
+    })?;
+    let cfg = ReportConfig {
+        png: !args.no_png,
+        ..ReportConfig::default()
+    };
+    let files = report::render(&view, &cfg).context("drawing the report")?;
+    let out = args.out.unwrap_or_else(|| args.run_dir.join("report"));
+    let files: Vec<(PathBuf, Vec<u8>)> = files
+        .into_iter()
+        .map(|f| (out.join(f.path), f.bytes))
+        .collect();
+    aag::io::write_all_atomic(&files)?;
+    if !global.quiet {
+        eprintln!(
+            "report: {} objects, {} files in {}",
+            view.objects.len(),
+            files.len(),
+            out.display()
+        );
+    }
+    println!("{}", out.join("index.html").display());
+    Ok(())
+}
