@@ -12,6 +12,11 @@ use super::GlobalArgs;
 /// The file of a run folder the report is drawn from.
 pub const REPORT_INPUT: &str = "report-input.json";
 
+/// Frequency Q of the sample sphere object (Fig. 16: Q = 14, 1962 sites).
+const SAMPLE_Q: usize = 14;
+/// Fraction of relabelled raw sites of the sample sphere (Fig. 16: 30%).
+const SAMPLE_NOISE: f64 = 0.3;
+
 /// Draw the HTML report (plots, tables, DOT graphs) of a run folder.
 #[derive(Debug, clap::Args)]
 pub struct ReportArgs {
@@ -23,8 +28,9 @@ pub struct ReportArgs {
     /// Do not write PNG copies of the figures (HTML pages keep inline SVG).
     #[arg(long)]
     pub no_png: bool,
-    /// First write a synthetic sample input with N objects of 200 sites to
-    /// RUN_DIR/report-input.json (to try the report without a build).
+    /// First write a synthetic sample input to RUN_DIR/report-input.json (to
+    /// try the report without a build): N objects, N−1 of 200 sites on the
+    /// circle and (for N ≥ 2) one spherical array with Q = 14.
     #[arg(long, value_name = "N")]
     pub sample: Option<usize>,
 }
@@ -33,7 +39,15 @@ pub struct ReportArgs {
 pub fn run(args: ReportArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     let input = args.run_dir.join(REPORT_INPUT);
     if let Some(n) = args.sample {
-        let v = report::sample::sample_model_base(n, 200, 100, 1);
+        let mut v = report::sample::sample_model_base(n.saturating_sub(1).max(1), 200, 100, 1);
+        if n >= 2 {
+            v.objects.push(report::sample::sample_sphere_object(
+                "sphere",
+                SAMPLE_Q,
+                SAMPLE_NOISE,
+                1,
+            ));
+        }
         aag::io::write_atomic(&input, v.to_json().as_bytes())?;
     }
     let text = aag::io::read_text(&input)?;

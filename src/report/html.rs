@@ -33,7 +33,8 @@ table{border-collapse:collapse;margin:8px 0}td,th{border:1px solid #ccc;padding:
 th{background:#f3f3f3}td:first-child,th:first-child{text-align:left}\
 .fig svg{max-width:100%;height:auto;display:block;margin:8px 0}\
 .grid{display:grid;grid-template-columns:repeat(auto-fill,minmax(330px,1fr));gap:8px}\
-.grid svg{max-width:100%;height:auto}.thumb{width:320px;height:auto;border:1px solid #ddd}\
+.grid svg{max-width:100%;height:auto}\
+.grid2{display:grid;grid-template-columns:repeat(auto-fill,minmax(480px,1fr));gap:8px}.thumb{width:320px;height:auto;border:1px solid #ddd}\
 .note{color:#666;font-size:.9em}.scroll{overflow-x:auto}";
 
 fn page(title: &str, body: &str) -> String {
@@ -53,12 +54,13 @@ fn inline_svg(svg: &str) -> &str {
     }
 }
 
-fn summary_table(rows: &[SummaryRow], percent_note: &str) -> String {
+fn summary_table(rows: &[SummaryRow], first: &str) -> String {
     if rows.is_empty() {
         return "<p class=\"note\">No rows.</p>\n".into();
     }
-    let mut o = String::from(
-        "<table>\n<tr><th>Parameter</th><th>Mean</th><th>Var.</th><th>Paper (mean)</th></tr>\n",
+    let mut o = format!(
+        "<table>\n<tr><th>{}</th><th>Mean</th><th>Var.</th><th>Paper (mean)</th></tr>\n",
+        esc(first)
     );
     for r in rows {
         let _ = writeln!(
@@ -71,9 +73,6 @@ fn summary_table(rows: &[SummaryRow], percent_note: &str) -> String {
         );
     }
     o.push_str("</table>\n");
-    if !percent_note.is_empty() {
-        let _ = writeln!(o, "<p class=\"note\">{}</p>", esc(percent_note));
-    }
     o
 }
 
@@ -125,10 +124,10 @@ Tables: <a href=\"summary.md\">summary.md</a>, <a href=\"summary.csv\">summary.c
         b.push_str("</table>\n");
     }
     b.push_str("<h2>Summary (Table I layout)</h2>\n");
-    b.push_str(&summary_table(&v.summary_rows, ""));
+    b.push_str(&summary_table(&v.summary_rows, "Parameter"));
     b.push_str("<h2>Error census (Table II layout, percent of sites)</h2>\n");
-    b.push_str(&summary_table(&v.census_rows, ""));
-    b.push_str("<h2>Figs. 12–14: one point per data set</h2>\n<div class=\"grid fig\">\n");
+    b.push_str(&summary_table(&v.census_rows, "Error type"));
+    b.push_str("<h2>Figs. 12–14: one point per data set</h2>\n<div class=\"grid2 fig\">\n");
     for s in parts.scatter_svgs {
         b.push_str(inline_svg(s));
         b.push('\n');

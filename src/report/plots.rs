@@ -344,7 +344,7 @@ impl Figure for Gantt<'_> {
             if b - a >= 26 {
                 root.draw_text(
                     &format!("a{id}"),
-                    &font(11.0).pos(Pos::new(HPos::Center, VPos::Center)),
+                    &font(13.0).pos(Pos::new(HPos::Center, VPos::Center)),
                     ((a + b) / 2, (y0 + y1) / 2),
                 )?;
             }
@@ -357,13 +357,13 @@ impl Figure for Gantt<'_> {
             root.draw(&PathElement::new(vec![(x, y1), (x, ya)], BLACK))?;
             root.draw_text(
                 &format!("{site}"),
-                &font(11.0).pos(Pos::new(HPos::Center, VPos::Top)),
+                &font(13.0).pos(Pos::new(HPos::Center, VPos::Top)),
                 (x, ya + 2),
             )?;
         }
         root.draw_text(
             "site",
-            &font(12.0).pos(Pos::new(HPos::Right, VPos::Top)),
+            &font(14.0).pos(Pos::new(HPos::Right, VPos::Top)),
             (x0 + span, ya + 16),
         )?;
         // Legend.
@@ -382,7 +382,7 @@ impl Figure for Gantt<'_> {
             };
             root.draw_text(
                 &label,
-                &font(12.0).pos(Pos::new(HPos::Left, VPos::Center)),
+                &font(14.0).pos(Pos::new(HPos::Left, VPos::Center)),
                 (x + 19, y + 10),
             )?;
         }
@@ -489,7 +489,7 @@ impl Figure for AssocHeatMap<'_> {
         root.draw_text(
             "actual",
             &font(13.0).pos(Pos::new(HPos::Center, VPos::Top)),
-            (gx + (n as i32 * cell) / 2, 30),
+            (gx + (n as i32 * cell) / 2, (gy - m - 18).max(28)),
         )?;
         for (r, row) in a.counts.iter().enumerate() {
             let total: f64 = row.iter().sum();
