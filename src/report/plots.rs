@@ -13,6 +13,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::model::{DataSetPoint, ObjectView, SphereView};
+use super::raster::text_width;
 use super::style::{class_colour, font, no_data, Figure, DATA_ALPHA, FONT, MISSING};
 use crate::labels::FeatureVector;
 
@@ -86,15 +87,10 @@ struct Panel<'a> {
 fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel<'_>) -> DrawResult<DB> {
     let g = p.labels.len() as f64;
     let nc = p.axis.len().max(1);
-    let y_area = if p.axis.len() <= MAX_VECTOR_LABELS {
-        let longest = (0..p.axis.len())
-            .map(|i| class_label(i, p.axis).chars().count())
-            .max()
-            .unwrap_or(2);
-        (longest as u32) * 7 + 20
-    } else {
-        40
-    };
+    let y_area = (0..p.axis.len())
+        .map(|i| text_width(&class_label(i, p.axis), 12.0))
+        .fold(14.0, f64::max) as u32
+        + 30;
     let mut chart = ChartBuilder::on(area)
         .caption(&p.title, (FONT, 17))
         .margin(8)
@@ -410,17 +406,15 @@ impl AssocHeatMap<'_> {
     }
 
     fn label_margin(&self) -> u32 {
-        let longest = self
-            .obj
+        let lp = self.label_px();
+        self.obj
             .assoc
             .classes
             .iter()
             .enumerate()
-            .map(|(i, v)| format!("{i} {v}").chars().count())
-            .max()
-            .unwrap_or(4) as u32;
-        let font_px = self.label_px();
-        (longest as f64 * font_px * 0.56) as u32 + 10
+            .map(|(i, v)| text_width(&format!("{i} {v}"), lp))
+            .fold(20.0, f64::max) as u32
+            + 10
     }
 
     fn label_px(&self) -> f64 {

@@ -17,6 +17,28 @@ use plotters_backend::{
 
 use super::style::FONT_BYTES;
 
+/// Width in pixels of `text` at plotters text size `size` in the embedded
+/// font (what both the PNG and, up to the browser's font, the SVG draw).
+pub fn text_width(text: &str, size: f64) -> f64 {
+    let Ok(font) = FontRef::try_from_slice(FONT_BYTES) else {
+        return 0.6 * size * text.chars().count() as f64;
+    };
+    let em = (size / 1.24) as f32;
+    let upem = font.units_per_em().unwrap_or(2048.0);
+    let f = font.as_scaled(PxScale::from(em * font.height_unscaled() / upem));
+    let mut w = 0.0;
+    let mut prev = None;
+    for c in text.chars() {
+        let id = f.glyph_id(c);
+        if let Some(p) = prev {
+            w += f.kern(p, id);
+        }
+        w += f.h_advance(id);
+        prev = Some(id);
+    }
+    w as f64
+}
+
 /// A bitmap backend that draws text with the embedded font.
 pub struct PngCanvas<'a> {
     inner: BitMapBackend<'a>,

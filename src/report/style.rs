@@ -65,7 +65,7 @@ pub fn class_colour(i: usize) -> RGBColor {
     }
     let k = (i - BASE.len()) as f64;
     let h = (k * 0.618_033_988_75).fract();
-    let l = if (i % 2) == 0 { 0.45 } else { 0.62 };
+    let l = if i.is_multiple_of(2) { 0.45 } else { 0.62 };
     let c = HSLColor(h, 0.65, l).to_rgba();
     RGBColor(c.0, c.1, c.2)
 }
