@@ -1,7 +1,7 @@
 //! `aag report RUN_DIR`: (re)draws the report of a run from its
 //! `report-input.json` into `RUN_DIR/report/`.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use anyhow::Context;
 
@@ -59,21 +59,27 @@ pub fn run(args: ReportArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         png: !args.no_png,
         ..ReportConfig::default()
     };
-    let files = report::render(&view, &cfg).context("drawing the report")?;
     let out = args.out.unwrap_or_else(|| args.run_dir.join("report"));
-    let files: Vec<(PathBuf, Vec<u8>)> = files
-        .into_iter()
-        .map(|f| (out.join(f.path), f.bytes))
-        .collect();
-    aag::io::write_all_atomic(&files)?;
+    let n = write_report(&view, &out, &cfg)?;
     if !global.quiet {
         eprintln!(
-            "report: {} objects, {} files in {}",
+            "report: {} objects, {n} files in {}",
             view.objects.len(),
-            files.len(),
             out.display()
         );
     }
     println!("{}", out.join("index.html").display());
     Ok(())
+}
+
+/// Renders `view` and writes the report into `out` (all files or none).
+/// For `aag run` / `aag demo` too. Returns the number of files written.
+pub fn write_report(view: &ModelBaseView, out: &Path, cfg: &ReportConfig) -> anyhow::Result<usize> {
+    let files = report::render(view, cfg).context("drawing the report")?;
+    let files: Vec<(PathBuf, Vec<u8>)> = files
+        .into_iter()
+        .map(|f| (out.join(f.path), f.bytes))
+        .collect();
+    aag::io::write_all_atomic(&files)?;
+    Ok(files.len())
 }

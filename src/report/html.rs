@@ -30,7 +30,7 @@ pub fn esc(s: &str) -> String {
 const CSS: &str = "body{font-family:'DejaVu Sans',sans-serif;margin:24px auto;max-width:1100px;color:#222;padding:0 12px}\
 h1{font-size:1.6em}h2{font-size:1.25em;margin-top:1.6em;border-bottom:1px solid #ddd}\
 table{border-collapse:collapse;margin:8px 0}td,th{border:1px solid #ccc;padding:3px 8px;text-align:right}\
-th{background:#f3f3f3}td:first-child,th:first-child{text-align:left}\
+th{background:#f3f3f3;white-space:nowrap}td:first-child,th:first-child{text-align:left}\
 .fig svg{max-width:100%;height:auto;display:block;margin:8px 0}\
 .grid{display:grid;grid-template-columns:repeat(auto-fill,minmax(330px,1fr));gap:8px}\
 .grid svg{max-width:100%;height:auto}\

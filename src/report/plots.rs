@@ -25,6 +25,12 @@ pub const MAX_VECTOR_LABELS: usize = 16;
 
 /// Half the height of a class bar, in class-index units.
 const BAR_HALF_HEIGHT: f64 = 0.36;
+/// Least half height of a class bar in pixels (many classes).
+const MIN_BAR_HALF_PX: f64 = 2.0;
+/// Pixels per class a panel grows to, up to 600 high.
+const MIN_CLASS_PX: u32 = 6;
+/// Pixels of a panel that are not plot area (caption, axis, margins).
+const PANEL_CHROME: u32 = 84;
 
 /// Runs of equal consecutive labels of a linear sequence (the flattened
 /// circle): (start, length, label). `None` labels form runs too.
@@ -51,6 +57,10 @@ fn class_label(i: usize, axis: &[FeatureVector]) -> String {
     }
 }
 
+/// The truth's step line: black, a little transparent so thin bars under
+/// it stay visible.
+const TRUTH: RGBAColor = RGBAColor(0, 0, 0, 0.7);
+
 fn data_style(c: RGBColor) -> ShapeStyle {
     c.mix(DATA_ALPHA).filled()
 }
@@ -67,12 +77,14 @@ pub struct ClassDistribution<'a> {
 }
 
 impl<'a> ClassDistribution<'a> {
-    /// With the default size (1000 × 2·300).
+    /// With the default size: 1000 wide, each panel 300 high, taller for
+    /// many classes (at least [`MIN_CLASS_PX`] per class, at most 600).
     pub fn new(obj: &'a ObjectView) -> Self {
+        let nc = obj.class_axis().len() as u32;
         ClassDistribution {
             obj,
             width: 1000,
-            panel_height: 300,
+            panel_height: (PANEL_CHROME + MIN_CLASS_PX * nc).clamp(300, 600),
         }
     }
 }
@@ -121,6 +133,8 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel<'_>) 
         .axis_desc_style((FONT, 13))
         .draw()?;
 
+    let plot_px = area.dim_in_pixel().1.saturating_sub(PANEL_CHROME).max(1) as f64;
+    let half = BAR_HALF_HEIGHT.max(MIN_BAR_HALF_PX * nc as f64 / plot_px);
     let rs = runs(&p.labels);
     // Thin grey connectors between consecutive observed runs, so the bars
     // read as one class-distribution curve.
@@ -138,8 +152,8 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel<'_>) 
         c.map(|c| {
             Rectangle::new(
                 [
-                    (s as f64, c as f64 - BAR_HALF_HEIGHT),
-                    ((s + len) as f64, c as f64 + BAR_HALF_HEIGHT),
+                    (s as f64, c as f64 - half),
+                    ((s + len) as f64, c as f64 + half),
                 ],
                 data_style(class_colour(c)),
             )
@@ -169,9 +183,9 @@ fn draw_panel<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, p: &Panel<'_>) 
             .flat_map(|(j, &c)| [(j as f64, c as f64), ((j + 1) as f64, c as f64)])
             .collect();
         chart
-            .draw_series(LineSeries::new(pts, BLACK.stroke_width(1)))?
+            .draw_series(LineSeries::new(pts, TRUTH.stroke_width(1)))?
             .label("truth")
-            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], BLACK.stroke_width(1)));
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], TRUTH.stroke_width(1)));
     }
     if !missing.is_empty() || p.truth.is_some() {
         chart
