@@ -512,3 +512,78 @@ fn html_report_loads_every_image_in_headless_chromium() {
         std::fs::copy(&shot, keep).unwrap();
     }
 }
+
+// ---------------------------------------------------------------------------
+// Invariants over random inputs.
+
+mod props {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// An object over classes {⟨0⟩, ⟨1⟩, ⟨2⟩} from raw labels (None =
+    /// missing) and cleaned labels, with arbitrary (maybe invalid) aspects.
+    fn object(
+        raw: Vec<Option<u32>>,
+        cleaned: Vec<u32>,
+        aspects: Vec<(usize, usize, usize, usize)>,
+    ) -> ObjectView {
+        ObjectView {
+            name: "p".into(),
+            features: vec!["x".into()],
+            raw: raw.iter().map(|r| r.map(|c| fv(&[c]))).collect(),
+            cleaned: cleaned.iter().map(|&c| fv(&[c])).collect(),
+            truth: None,
+            aspects: aspects
+                .into_iter()
+                .enumerate()
+                .map(|(id, (class_index, start, extent, nb))| AspectView {
+                    id,
+                    class_index,
+                    start,
+                    extent,
+                    neighbours: vec![(nb, 1.0)],
+                })
+                .collect(),
+            assoc: AssocView {
+                classes: (0..3).map(|c| fv(&[c])).collect(),
+                counts: vec![vec![1.0; 3]; 3],
+            },
+            metrics: vec![],
+            census: vec![],
+            sphere: None,
+            json: None,
+        }
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(24))]
+
+        /// One bar per run of equal observed labels in each panel.
+        #[test]
+        fn bars_equal_runs(labels in proptest::collection::vec((proptest::option::weighted(0.9, 0u32..3), 0u32..3), 1..60)) {
+            let raw: Vec<Option<u32>> = labels.iter().map(|l| l.0).collect();
+            let cleaned: Vec<u32> = labels.iter().map(|l| l.1).collect();
+            let o = object(raw.clone(), cleaned.clone(), vec![]);
+            let svg = to_svg(&ClassDistribution::new(&o)).unwrap();
+            let runs_raw = aag::report::plots::runs(&raw).iter().filter(|r| r.2.is_some()).count();
+            let runs_clean = aag::report::plots::runs(&cleaned).len();
+            prop_assert_eq!(marks(&svg), runs_raw + runs_clean);
+        }
+
+        /// Whatever the aspects say, rendering returns Ok or an error: no panic.
+        #[test]
+        fn render_never_panics(
+            g in 1usize..20,
+            aspects in proptest::collection::vec((0usize..5, 0usize..25, 0usize..25, 0usize..5), 0..5),
+        ) {
+            let raw: Vec<Option<u32>> = (0..g).map(|j| Some((j % 3) as u32)).collect();
+            let cleaned: Vec<u32> = (0..g).map(|j| (j / 4 % 3) as u32).collect();
+            let v = view(vec![object(raw, cleaned, aspects)], vec![]);
+            let cfg = ReportConfig { png: false, svg_files: false };
+            match render(&v, &cfg) {
+                Ok(files) => prop_assert!(files.iter().any(|f| f.path == Path::new("index.html"))),
+                Err(e) => prop_assert!(e.is_bad_input(), "{}", e),
+            }
+        }
+    }
+}
