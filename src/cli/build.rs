@@ -5,6 +5,8 @@ use std::path::PathBuf;
 use aag::aag::document::{documents, file_stem, SummaryDocument};
 use aag::aag::{build_model_base, ErrorType};
 use aag::io;
+use aag::report::adapter::model_base_view;
+use aag::report::ReportConfig;
 use anyhow::Context;
 
 use super::args::BuilderArgs;
@@ -15,8 +17,9 @@ use super::GlobalArgs;
 ///
 /// All LABELS files together form one model base (one shared feature list;
 /// a file may hold one object or a model base `{"objects": [...]}`). Writes
-/// OUT/<object>.aag.json for each object, OUT/summary.json and
-/// OUT/summary.md. Nothing is written when any input is invalid.
+/// OUT/<object>.aag.json for each object, OUT/summary.json,
+/// OUT/summary.md and the HTML report OUT/report/index.html. Nothing is
+/// written when any input is invalid.
 #[derive(Debug, clap::Args)]
 #[command(
     after_help = "Examples:\n  aag build fixtures/labels/plane_2.json --out out/plane\n  aag build data/*.json --out out/mb1 --theta-min 5 --decision-rule square-error"
@@ -28,6 +31,9 @@ pub struct BuildArgs {
     /// Output folder.
     #[arg(long, short, value_name = "DIR")]
     pub out: PathBuf,
+    /// Do not draw the HTML report (OUT/report/) and its input.
+    #[arg(long)]
+    pub no_report: bool,
     #[command(flatten)]
     pub params: BuilderArgs,
 }
@@ -52,6 +58,14 @@ pub fn run(args: BuildArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     ));
     let md = summary_markdown(&summary);
     files.push((args.out.join("summary.md"), md.clone().into_bytes()));
+    if !args.no_report {
+        let view = model_base_view("Model base", &summary, &docs, None);
+        files.extend(super::report::run_report_files(
+            &view,
+            &args.out,
+            &ReportConfig::default(),
+        )?);
+    }
     io::write_all_atomic(&files)?;
     if !global.quiet {
         print!("{md}");

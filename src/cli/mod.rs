@@ -7,6 +7,7 @@ pub mod args;
 pub mod build;
 pub mod demo;
 pub mod inspect;
+pub mod report;
 pub mod table;
 
 /// Approximate aspect graphs (AAGs) from noisy feature detectors.
@@ -45,6 +46,8 @@ pub enum Command {
     Inspect(inspect::InspectArgs),
     /// Run the whole path on built-in simulated data.
     Demo(demo::DemoArgs),
+    /// Draw the HTML report (plots, tables, DOT graphs) of a run folder.
+    Report(report::ReportArgs),
 }
 
 /// Runs the parsed command line.
@@ -59,6 +62,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Build(a) => build::run(a, &cli.global),
         Command::Inspect(a) => inspect::run(a),
         Command::Demo(a) => demo::run(a, &cli.global),
+        Command::Report(args) => report::run(args, &cli.global),
     }
 }
 
