@@ -379,7 +379,14 @@ window.addEventListener('load', function () {
 });
 </script>"#;
 
+/// The browser: `AAG_CHROMIUM` when set (absent if that file does not
+/// exist), else the first of chromium, chromium-browser, google-chrome on
+/// the PATH.
 fn find_chromium() -> Option<PathBuf> {
+    if let Some(p) = std::env::var_os("AAG_CHROMIUM") {
+        let p = PathBuf::from(p);
+        return p.exists().then_some(p);
+    }
     for name in ["chromium", "chromium-browser", "google-chrome"] {
         let out = Command::new("sh")
             .arg("-c")
@@ -490,6 +497,24 @@ fn html_report_loads_every_image_in_headless_chromium() {
         assert_eq!(flat, 0, "{page}: {flat} SVGs of zero size");
         assert_eq!(broken, "[]", "{page}: broken images {broken}");
     }
+    // The check itself sees a broken image (so the passes above mean
+    // something): a page with a missing PNG.
+    let bad = report.join("check-broken.html");
+    std::fs::write(
+        &bad,
+        format!("<html><body><img src=\"nope.png\"><svg width=\"5\" height=\"5\"></svg>{CHECK_SCRIPT}</body></html>"),
+    )
+    .unwrap();
+    let out = chromium(
+        &bin,
+        profile.path(),
+        &["--dump-dom".into()],
+        &format!("file://{}", bad.display()),
+    );
+    let (imgs, _, _, broken) =
+        parse_check(&String::from_utf8_lossy(&out.stdout)).expect("check result");
+    assert_eq!(imgs, 1);
+    assert!(broken.contains("nope.png"), "{broken}");
     // A screenshot of the index: a PNG of the window size.
     let shot = dir.path().join("index.png");
     let out = chromium(
