@@ -127,6 +127,34 @@ fn heat_map_has_one_cell_per_nonzero_count() {
 }
 
 #[test]
+fn heat_map_of_many_classes_stays_bounded() {
+    // 300 classes, counts on the diagonal only: 300 cells, no labels (cells
+    // below 5 px), picture at most 560 + margins wide.
+    let mut o = tiny();
+    let n = 300u32;
+    o.features = vec!["x".into()];
+    o.raw = vec![Some(fv(&[0]))];
+    o.cleaned = vec![fv(&[0])];
+    o.truth = None;
+    o.aspects.clear();
+    o.assoc.classes = (0..n).map(|k| fv(&[k])).collect();
+    o.assoc.counts = (0..n as usize)
+        .map(|r| {
+            (0..n as usize)
+                .map(|c| if r == c { 1.0 } else { 0.0 })
+                .collect()
+        })
+        .collect();
+    view(vec![o.clone()], vec![]).validate().unwrap();
+    let fig = AssocHeatMap { obj: &o };
+    let (w, h) = aag::report::style::Figure::size(&fig);
+    assert!(w <= 1000 && h <= 1000, "{w}×{h}");
+    let svg = to_svg(&fig).unwrap();
+    assert_eq!(marks(&svg), 300);
+    assert!(!svg.contains("299 ⟨299⟩"));
+}
+
+#[test]
 fn scatter_plots_have_one_point_per_data_set() {
     let p = |s: f64| DataSetPoint {
         s_in: s,

@@ -11,6 +11,10 @@ use serde::{Deserialize, Serialize};
 use crate::error::LabelsError;
 use crate::labels::FeatureVector;
 
+/// Largest row or column of a spherical-array layout (Q = 14 needs 28 × 77;
+/// the limit keeps the picture's size bounded).
+pub const MAX_LAYOUT: usize = 2000;
+
 /// One aspect of an AAG (a node of the aspect graph).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct AspectView {
@@ -317,8 +321,14 @@ impl ObjectView {
                     format!("a class index is not below the {sc} classes"),
                 ));
             }
-            if s.layout.iter().any(|&(r, c)| r > 100_000 || c > 100_000) {
-                return Err(err("sphere.layout", "cell beyond 100000".into()));
+            if s.layout
+                .iter()
+                .any(|&(r, c)| r >= MAX_LAYOUT || c >= MAX_LAYOUT)
+            {
+                return Err(err(
+                    "sphere.layout",
+                    format!("a row or column beyond {MAX_LAYOUT}"),
+                ));
             }
         }
         Ok(())

@@ -410,16 +410,21 @@ pub struct AssocHeatMap<'a> {
 
 /// Target side of the cell grid in pixels.
 const HEAT_GRID: u32 = 560;
+/// Smallest heat-map cell (pixels) that gets row and column labels.
+const MIN_LABELLED_CELL: i32 = 5;
 /// Number of shades in the heat map's colour bar.
 const COLOUR_BAR_STEPS: i32 = 40;
 
 impl AssocHeatMap<'_> {
     fn cell(&self) -> u32 {
         let n = self.obj.assoc.classes.len().max(1) as u32;
-        (HEAT_GRID / n).clamp(6, 34)
+        (HEAT_GRID / n).clamp(2, 34)
     }
 
     fn label_margin(&self) -> u32 {
+        if (self.cell() as i32) < MIN_LABELLED_CELL {
+            return 20;
+        }
         let lp = self.label_px();
         self.obj
             .assoc
@@ -473,6 +478,9 @@ impl Figure for AssocHeatMap<'_> {
         let gy = 50 + m;
         let lp = self.label_px();
         for (i, v) in a.classes.iter().enumerate() {
+            if cell < MIN_LABELLED_CELL {
+                break;
+            }
             let label = format!("{i} {v}");
             // Row labels, right-aligned left of the grid.
             root.draw_text(
@@ -523,11 +531,20 @@ impl Figure for AssocHeatMap<'_> {
                         )?;
                     }
                 }
-                root.draw(&Rectangle::new(
-                    rect,
-                    RGBColor(225, 225, 225).stroke_width(1),
-                ))?;
             }
+        }
+        // Grid lines (n + 1 each way, not one outline per cell).
+        let side = n as i32 * cell;
+        for k in 0..=n as i32 {
+            let g = RGBColor(225, 225, 225);
+            root.draw(&PathElement::new(
+                vec![(gx, gy + k * cell), (gx + side, gy + k * cell)],
+                g,
+            ))?;
+            root.draw(&PathElement::new(
+                vec![(gx + k * cell, gy), (gx + k * cell, gy + side)],
+                g,
+            ))?;
         }
         // Colour bar.
         let bx = gx + n as i32 * cell + 24;
