@@ -642,11 +642,11 @@ fn draw_scatter<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, s: &Scatter) 
     let xr = padded_range(all.iter().map(|p| p.0));
     let yr = padded_range(all.iter().map(|p| p.1));
     let mut chart = ChartBuilder::on(area)
-        .caption(&s.title, (FONT, 15))
+        .caption(&s.title, (FONT, 18))
         .margin(10)
         .margin_right(18)
-        .x_label_area_size(40)
-        .y_label_area_size(56)
+        .x_label_area_size(46)
+        .y_label_area_size(64)
         .build_cartesian_2d(xr, yr)?;
     chart
         .configure_mesh()
@@ -656,8 +656,8 @@ fn draw_scatter<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, s: &Scatter) 
         .y_labels(6)
         .x_desc(s.x_desc.as_str())
         .y_desc(s.y_desc.as_str())
-        .label_style((FONT, 11))
-        .axis_desc_style((FONT, 12))
+        .label_style((FONT, 14))
+        .axis_desc_style((FONT, 15))
         .draw()?;
     if all.is_empty() {
         return no_data(area, "no data sets");
@@ -681,7 +681,7 @@ fn draw_scatter<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, s: &Scatter) 
             .position(SeriesLabelPosition::MiddleRight)
             .background_style(WHITE.mix(0.85))
             .border_style(RGBColor(160, 160, 160))
-            .label_font((FONT, 11))
+            .label_font((FONT, 14))
             .draw()?;
     }
     Ok(())
