@@ -127,6 +127,34 @@ fn heat_map_has_one_cell_per_nonzero_count() {
 }
 
 #[test]
+fn heat_map_of_many_classes_stays_bounded() {
+    // 300 classes, counts on the diagonal only: 300 cells, no labels (cells
+    // below 5 px), picture at most 560 + margins wide.
+    let mut o = tiny();
+    let n = 300u32;
+    o.features = vec!["x".into()];
+    o.raw = vec![Some(fv(&[0]))];
+    o.cleaned = vec![fv(&[0])];
+    o.truth = None;
+    o.aspects.clear();
+    o.assoc.classes = (0..n).map(|k| fv(&[k])).collect();
+    o.assoc.counts = (0..n as usize)
+        .map(|r| {
+            (0..n as usize)
+                .map(|c| if r == c { 1.0 } else { 0.0 })
+                .collect()
+        })
+        .collect();
+    view(vec![o.clone()], vec![]).validate().unwrap();
+    let fig = AssocHeatMap { obj: &o };
+    let (w, h) = aag::report::style::Figure::size(&fig);
+    assert!(w <= 1000 && h <= 1000, "{w}×{h}");
+    let svg = to_svg(&fig).unwrap();
+    assert_eq!(marks(&svg), 300);
+    assert!(!svg.contains("299 ⟨299⟩"));
+}
+
+#[test]
 fn scatter_plots_have_one_point_per_data_set() {
     let p = |s: f64| DataSetPoint {
         s_in: s,
@@ -379,7 +407,14 @@ window.addEventListener('load', function () {
 });
 </script>"#;
 
+/// The browser: `AAG_CHROMIUM` when set (absent if that file does not
+/// exist), else the first of chromium, chromium-browser, google-chrome on
+/// the PATH.
 fn find_chromium() -> Option<PathBuf> {
+    if let Some(p) = std::env::var_os("AAG_CHROMIUM") {
+        let p = PathBuf::from(p);
+        return p.exists().then_some(p);
+    }
     for name in ["chromium", "chromium-browser", "google-chrome"] {
         let out = Command::new("sh")
             .arg("-c")
@@ -490,6 +525,24 @@ fn html_report_loads_every_image_in_headless_chromium() {
         assert_eq!(flat, 0, "{page}: {flat} SVGs of zero size");
         assert_eq!(broken, "[]", "{page}: broken images {broken}");
     }
+    // The check itself sees a broken image (so the passes above mean
+    // something): a page with a missing PNG.
+    let bad = report.join("check-broken.html");
+    std::fs::write(
+        &bad,
+        format!("<html><body><img src=\"nope.png\"><svg width=\"5\" height=\"5\"></svg>{CHECK_SCRIPT}</body></html>"),
+    )
+    .unwrap();
+    let out = chromium(
+        &bin,
+        profile.path(),
+        &["--dump-dom".into()],
+        &format!("file://{}", bad.display()),
+    );
+    let (imgs, _, _, broken) =
+        parse_check(&String::from_utf8_lossy(&out.stdout)).expect("check result");
+    assert_eq!(imgs, 1);
+    assert!(broken.contains("nope.png"), "{broken}");
     // A screenshot of the index: a PNG of the window size.
     let shot = dir.path().join("index.png");
     let out = chromium(

@@ -410,16 +410,21 @@ pub struct AssocHeatMap<'a> {
 
 /// Target side of the cell grid in pixels.
 const HEAT_GRID: u32 = 560;
+/// Smallest heat-map cell (pixels) that gets row and column labels.
+const MIN_LABELLED_CELL: i32 = 5;
 /// Number of shades in the heat map's colour bar.
 const COLOUR_BAR_STEPS: i32 = 40;
 
 impl AssocHeatMap<'_> {
     fn cell(&self) -> u32 {
         let n = self.obj.assoc.classes.len().max(1) as u32;
-        (HEAT_GRID / n).clamp(6, 34)
+        (HEAT_GRID / n).clamp(2, 34)
     }
 
     fn label_margin(&self) -> u32 {
+        if (self.cell() as i32) < MIN_LABELLED_CELL {
+            return 20;
+        }
         let lp = self.label_px();
         self.obj
             .assoc
@@ -473,6 +478,9 @@ impl Figure for AssocHeatMap<'_> {
         let gy = 50 + m;
         let lp = self.label_px();
         for (i, v) in a.classes.iter().enumerate() {
+            if cell < MIN_LABELLED_CELL {
+                break;
+            }
             let label = format!("{i} {v}");
             // Row labels, right-aligned left of the grid.
             root.draw_text(
@@ -523,11 +531,20 @@ impl Figure for AssocHeatMap<'_> {
                         )?;
                     }
                 }
-                root.draw(&Rectangle::new(
-                    rect,
-                    RGBColor(225, 225, 225).stroke_width(1),
-                ))?;
             }
+        }
+        // Grid lines (n + 1 each way, not one outline per cell).
+        let side = n as i32 * cell;
+        for k in 0..=n as i32 {
+            let g = RGBColor(225, 225, 225);
+            root.draw(&PathElement::new(
+                vec![(gx, gy + k * cell), (gx + side, gy + k * cell)],
+                g,
+            ))?;
+            root.draw(&PathElement::new(
+                vec![(gx + k * cell, gy), (gx + k * cell, gy + side)],
+                g,
+            ))?;
         }
         // Colour bar.
         let bx = gx + n as i32 * cell + 24;
@@ -625,11 +642,11 @@ fn draw_scatter<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, s: &Scatter) 
     let xr = padded_range(all.iter().map(|p| p.0));
     let yr = padded_range(all.iter().map(|p| p.1));
     let mut chart = ChartBuilder::on(area)
-        .caption(&s.title, (FONT, 15))
+        .caption(&s.title, (FONT, 18))
         .margin(10)
         .margin_right(18)
-        .x_label_area_size(40)
-        .y_label_area_size(56)
+        .x_label_area_size(46)
+        .y_label_area_size(64)
         .build_cartesian_2d(xr, yr)?;
     chart
         .configure_mesh()
@@ -639,8 +656,8 @@ fn draw_scatter<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, s: &Scatter) 
         .y_labels(6)
         .x_desc(s.x_desc.as_str())
         .y_desc(s.y_desc.as_str())
-        .label_style((FONT, 11))
-        .axis_desc_style((FONT, 12))
+        .label_style((FONT, 14))
+        .axis_desc_style((FONT, 15))
         .draw()?;
     if all.is_empty() {
         return no_data(area, "no data sets");
@@ -664,7 +681,7 @@ fn draw_scatter<DB: DrawingBackend>(area: &DrawingArea<DB, Shift>, s: &Scatter) 
             .position(SeriesLabelPosition::MiddleRight)
             .background_style(WHITE.mix(0.85))
             .border_style(RGBColor(160, 160, 160))
-            .label_font((FONT, 11))
+            .label_font((FONT, 14))
             .draw()?;
     }
     Ok(())
