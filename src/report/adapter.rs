@@ -71,7 +71,7 @@ pub fn object_view(doc: &AagDocument) -> ObjectView {
             })
             .collect(),
         sphere: None,
-        json: Some(format!("../{}.aag.json", file_stem(&doc.object))),
+        json: Some(format!("{}.aag.json", file_stem(&doc.object))),
     }
 }
 

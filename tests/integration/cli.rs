@@ -206,3 +206,63 @@ fn demo_is_deterministic() {
     };
     assert_eq!(strip(run()), strip(run()));
 }
+
+#[test]
+fn build_draws_the_report_and_report_redraws_it() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = write_labels(
+        dir.path(),
+        "first",
+        &seq(&[(0, 10), (7, 1), (0, 10), (3, 10)]),
+    );
+    let out = dir.path().join("out");
+    aag()
+        .arg("build")
+        .arg(&a)
+        .arg("--out")
+        .arg(&out)
+        .arg("--quiet")
+        .assert()
+        .success();
+    let index = std::fs::read_to_string(out.join("report").join("index.html")).unwrap();
+    assert!(index.contains("first"), "the index lists the object");
+    let page =
+        std::fs::read_to_string(out.join("report").join("objects").join("first.html")).unwrap();
+    assert!(
+        page.contains("href=\"../../first.aag.json\""),
+        "the object page links its AAG file"
+    );
+    assert!(out
+        .join("report")
+        .join("objects")
+        .join("first")
+        .join("gantt.svg")
+        .is_file());
+    assert!(out.join("report-input.json").is_file());
+    // `aag report` redraws the same report from the run folder.
+    let again = dir.path().join("again");
+    aag()
+        .arg("report")
+        .arg(&out)
+        .arg("--out")
+        .arg(&again)
+        .arg("--quiet")
+        .assert()
+        .success();
+    assert_eq!(
+        std::fs::read(again.join("index.html")).unwrap(),
+        index.into_bytes()
+    );
+    // --no-report skips it.
+    let bare = dir.path().join("bare");
+    aag()
+        .arg("build")
+        .arg(&a)
+        .arg("--out")
+        .arg(&bare)
+        .arg("--quiet")
+        .arg("--no-report")
+        .assert()
+        .success();
+    assert!(!bare.join("report").exists());
+}
