@@ -17,6 +17,7 @@ pub mod experiment;
 pub mod io;
 pub mod labels;
 pub mod metrics;
+pub mod report;
 pub mod sim;
 pub mod viewspace;
 

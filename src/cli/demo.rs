@@ -10,6 +10,8 @@ use aag::experiment::{
     PAPER_TABLE_I_MB1,
 };
 use aag::io;
+use aag::report::adapter::model_base_view;
+use aag::report::ReportConfig;
 use aag::sim::{simulate, ErrorRates, SimConfig};
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -171,6 +173,17 @@ pub fn run(args: DemoArgs, global: &GlobalArgs) -> anyhow::Result<()> {
             summary_markdown(&summary).into_bytes(),
         ));
         files.push((dir.join("demo-tables.md"), text.into_bytes()));
+        let view = model_base_view(
+            "aag demo: simulated model base",
+            &summary,
+            &docs,
+            Some((&sets, &rows, &census)),
+        );
+        files.extend(super::report::run_report_files(
+            &view,
+            dir,
+            &ReportConfig::default(),
+        )?);
         io::write_all_atomic(&files)?;
         if !global.quiet {
             eprintln!(

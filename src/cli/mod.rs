@@ -7,6 +7,7 @@ pub mod args;
 pub mod build;
 pub mod demo;
 pub mod inspect;
+pub mod report;
 pub mod sphere;
 pub mod table;
 
@@ -46,6 +47,8 @@ pub enum Command {
     Inspect(inspect::InspectArgs),
     /// Run the whole path on built-in simulated data.
     Demo(demo::DemoArgs),
+    /// Draw the HTML report (plots, tables, DOT graphs) of a run folder.
+    Report(report::ReportArgs),
     /// The 3-DOF case: a CAD polyhedron on the geodesic viewing sphere (Table III).
     Sphere(sphere::SphereArgs),
 }
@@ -62,6 +65,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Build(a) => build::run(a, &cli.global),
         Command::Inspect(a) => inspect::run(a),
         Command::Demo(a) => demo::run(a, &cli.global),
+        Command::Report(args) => report::run(args, &cli.global),
         Command::Sphere(a) => sphere::run(a, &cli.global),
     }
 }

@@ -1,0 +1,157 @@
+//! From the builder's documents (what `aag build` writes) to the report's
+//! input: one [`ObjectView`] per AAG file, and the summary's Table I and II
+//! rows; with many data sets (`aag demo`), their rows and scatter points.
+
+use crate::aag::document::{file_stem, AagDocument, SummaryDocument};
+use crate::aag::ErrorType;
+use crate::experiment::TableRow;
+use crate::metrics::ModelBaseMetrics;
+
+use super::model::{AspectView, AssocView, DataSetPoint, ModelBaseView, ObjectView, SummaryRow};
+
+/// The report view of one AAG document.
+pub fn object_view(doc: &AagDocument) -> ObjectView {
+    let m = &doc.metrics;
+    let mut metrics = vec![
+        ("S(I)".to_string(), m.s_in),
+        ("S(O)".into(), m.s_out),
+        ("E".into(), m.e),
+        ("aspect-candidates".into(), m.aspects_in as f64),
+        ("aspects".into(), m.aspects as f64),
+        ("η(I)".into(), m.eta_in.eta),
+        ("η(O)".into(), m.eta_out.eta),
+        ("O.D.B. (%)".into(), m.odb),
+        ("missing views filled".into(), doc.filled.len() as f64),
+    ];
+    if let Some(t) = &m.truth {
+        metrics.extend([
+            ("site accuracy, raw (%)".to_string(), t.accuracy_raw),
+            ("site accuracy, AAG (%)".into(), t.accuracy_out),
+            ("true aspects".into(), t.aspects_truth as f64),
+            ("aspect-count error, raw".into(), t.aspect_error_raw as f64),
+            ("aspect-count error, AAG".into(), t.aspect_error_out as f64),
+            ("boundary F1 ±2, raw".into(), t.boundary_f1_raw),
+            ("boundary F1 ±2, AAG".into(), t.boundary_f1_out),
+        ]);
+    }
+    ObjectView {
+        name: doc.object.clone(),
+        features: doc.features.clone(),
+        raw: doc.raw.clone(),
+        cleaned: doc.labels.clone(),
+        truth: doc.truth.clone(),
+        aspects: doc
+            .aspects
+            .iter()
+            .map(|a| AspectView {
+                id: a.id,
+                class_index: a.class_index as usize,
+                start: a.start,
+                extent: a.extent,
+                neighbours: a.neighbours.iter().map(|l| (l.aspect, l.weight)).collect(),
+            })
+            .collect(),
+        assoc: AssocView {
+            classes: doc.assoc.classes.clone(),
+            counts: doc
+                .assoc
+                .counts
+                .iter()
+                .map(|r| r.iter().map(|&c| c as f64).collect())
+                .collect(),
+        },
+        metrics,
+        census: ErrorType::ALL
+            .iter()
+            .map(|&t| {
+                (
+                    format!("Type {}", t.roman()),
+                    doc.census.percent[t as usize],
+                )
+            })
+            .collect(),
+        sphere: None,
+        json: Some(format!("{}.aag.json", file_stem(&doc.object))),
+    }
+}
+
+/// One scatter point of Figs. 12–14.
+pub fn dataset_point(m: &ModelBaseMetrics, objects: usize) -> DataSetPoint {
+    DataSetPoint {
+        s_in: m.s_in,
+        s_out: m.s_out,
+        e: m.e,
+        aspects: m.aspects as f64 / objects.max(1) as f64,
+        eta_in: m.eta_in,
+        eta_out: m.eta_out,
+        odb: m.odb,
+        correctness: m.correctness,
+        err_redn: m.err_redn,
+    }
+}
+
+fn rows(rows: &[TableRow]) -> Vec<SummaryRow> {
+    rows.iter()
+        .map(|r| SummaryRow {
+            name: r.name.clone(),
+            mean: r.mean,
+            var: r.var,
+            paper: r.paper.map(|p| p.0),
+        })
+        .collect()
+}
+
+/// The report view of a build: its objects, and Table I/II rows. With
+/// `sets` (one entry per data set, as `aag demo` makes) the rows are mean
+/// and variance over them and the scatter plots get one point per set;
+/// otherwise the one data set of `summary` gives the rows (variance 0).
+pub fn model_base_view(
+    title: &str,
+    summary: &SummaryDocument,
+    docs: &[AagDocument],
+    sets: Option<(&[ModelBaseMetrics], &[TableRow], &[TableRow])>,
+) -> ModelBaseView {
+    let objects: Vec<ObjectView> = docs.iter().map(object_view).collect();
+    let (summary_rows, census_rows, datasets) = match sets {
+        Some((ms, table, census)) => (
+            rows(table),
+            rows(census),
+            ms.iter().map(|m| dataset_point(m, docs.len())).collect(),
+        ),
+        None => {
+            let one = std::slice::from_ref(&summary.model_base);
+            (
+                rows(&crate::experiment::table_rows(
+                    one,
+                    &crate::experiment::PAPER_TABLE_I_MB1.map(|_| None),
+                )),
+                rows(&crate::experiment::census_rows(one, None)),
+                vec![dataset_point(&summary.model_base, docs.len())],
+            )
+        }
+    };
+    let b = &summary.parameters.builder;
+    let d = &summary.parameters.demerit;
+    let parameters = vec![
+        ("Θmin".to_string(), b.theta_min.to_string()),
+        ("Θp".into(), b.theta_p.to_string()),
+        ("N_min".into(), b.n_min.to_string()),
+        ("T1".into(), b.t1.to_string()),
+        ("T2".into(), b.t2.to_string()),
+        ("T3".into(), b.t3.to_string()),
+        ("T4".into(), b.t4.to_string()),
+        ("decision rule".into(), format!("{:?}", b.decision_rule)),
+        ("τ".into(), d.tau.to_string()),
+        ("μ".into(), d.mu.to_string()),
+        ("ν".into(), d.nu.to_string()),
+        ("σ".into(), d.sigma.to_string()),
+    ];
+    ModelBaseView {
+        title: title.to_string(),
+        objects,
+        summary_rows,
+        census_rows,
+        datasets,
+        parameters,
+    }
+}
