@@ -244,7 +244,8 @@ fn cli_writes_everything_deterministically_and_rejects_bad_meshes() {
         "aag_0.json",
         "aag_10.json",
         "aag_10.dot",
-        "array_10.png",
+        "report/index.html",
+        "report/objects/lblock_10/sphere.png",
         "table3.md",
         "table3.json",
     ] {

@@ -11,6 +11,8 @@ use aag::cad::builtin::{builtin, BUILTIN_NAMES};
 use aag::cad::polyhedron::GENERIC_POSE;
 use aag::cad::{inject_noise, sphere_labels, FeatureConfig};
 use aag::metrics::DemeritConfig;
+use aag::report::adapter::sphere_object_view;
+use aag::report::{ModelBaseView, ReportConfig};
 use aag::viewspace::GeodesicSphere;
 use aag::{io, Error};
 use anyhow::Context;
@@ -191,6 +193,7 @@ pub fn run(args: SphereArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     let mut files: Vec<(PathBuf, Vec<u8>)> =
         vec![(args.out.join("features.json"), clean.to_json().into_bytes())];
     let mut columns = Vec::new();
+    let mut views = Vec::new();
     for (i, &k) in args.noise.iter().enumerate() {
         bar.set_message(format!("noise {k}%"));
         let seed = args.seed.wrapping_add(i as u64);
@@ -211,10 +214,31 @@ pub fn run(args: SphereArgs, global: &GlobalArgs) -> anyhow::Result<()> {
             args.out.join(format!("aag_{tag}.dot")),
             aag.to_dot().into_bytes(),
         ));
-        files.push((
-            args.out.join(format!("array_{tag}.png")),
-            array_png(&sphere, &[&aag.raw, &aag.labels])?,
-        ));
+        let mut shown = vec![
+            ("noise (%)".to_string(), k),
+            ("S(I)".into(), m.s_in),
+            ("S(O)".into(), m.s_out),
+            ("E".into(), m.e),
+            ("aspects".into(), m.aspects as f64),
+            ("η(I)".into(), m.eta_in.eta),
+            ("η(O)".into(), m.eta_out.eta),
+            ("O.D.B. (%)".into(), m.odb),
+            ("Correctness (%)".into(), m.correctness),
+        ];
+        if let (Some(a), Some(b)) = (m.accuracy_raw, m.accuracy_out) {
+            shown.push(("site accuracy vs 0% data, raw (%)".into(), a));
+            shown.push(("site accuracy vs 0% data, AAG (%)".into(), b));
+        }
+        let mut view = sphere_object_view(
+            &format!("{name}_{tag}"),
+            &clean.features,
+            &aag,
+            &sphere,
+            shown,
+            m.census,
+        );
+        view.json = Some(format!("aag_{tag}.json"));
+        views.push(view);
         columns.push(Column {
             noise: k,
             seed,
@@ -247,10 +271,37 @@ pub fn run(args: SphereArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         }))
         .context("serialising Table III")?,
     ));
+    let view = ModelBaseView {
+        title: format!(
+            "aag sphere: {name}, Q = {} ({} sites)",
+            args.frequency,
+            sphere.len()
+        ),
+        objects: views,
+        summary_rows: Vec::new(),
+        census_rows: Vec::new(),
+        datasets: Vec::new(),
+        parameters: vec![
+            ("Ω_min".into(), cfg.theta_min.to_string()),
+            ("Ω_p".into(), cfg.theta_p.to_string()),
+            ("N_min".into(), cfg.n_min.to_string()),
+            ("seed".into(), args.seed.to_string()),
+        ],
+    };
+    files.extend(super::report::run_report_files(
+        &view,
+        &args.out,
+        &ReportConfig::default(),
+    )?);
     io::write_all_atomic(&files)?;
     if !global.quiet {
         print!("{md}");
-        println!("\nWrote {} file(s) to {}", files.len(), args.out.display());
+        println!(
+            "\nWrote {} file(s) to {}; report: {}",
+            files.len(),
+            args.out.display(),
+            args.out.join("report").join("index.html").display()
+        );
     }
     Ok(())
 }
@@ -342,68 +393,4 @@ type Measure = fn(&SphereMetrics) -> f64;
 
 fn paper_column(k: f64) -> Option<usize> {
     PAPER_NOISE.iter().position(|&p| p == k)
-}
-
-/// Colour of class index `c` (golden-angle hues; missing = black).
-fn colour(c: u32) -> image::Rgb<u8> {
-    if c == u32::MAX {
-        return image::Rgb([0, 0, 0]);
-    }
-    let h = (c as f64 * 0.618_033_988_75).fract() * 6.0;
-    let (s, v) = (0.65, if c.is_multiple_of(2) { 0.95 } else { 0.75 });
-    let k = h.floor();
-    let f = h - k;
-    let (p, q, t) = (v * (1.0 - s), v * (1.0 - s * f), v * (1.0 - s * (1.0 - f)));
-    let (r, g, b) = match k as i32 {
-        0 => (v, t, p),
-        1 => (q, v, p),
-        2 => (p, v, t),
-        3 => (p, q, v),
-        4 => (t, p, v),
-        _ => (v, p, q),
-    };
-    image::Rgb([(r * 255.0) as u8, (g * 255.0) as u8, (b * 255.0) as u8])
-}
-
-/// The spherical array (Fig. 16) of each label set, stacked vertically:
-/// the 10 rhombi of Q×Q sites drawn as squares (row i, column j) in the
-/// staircase net where they join edge to edge — north rhombus k at block
-/// (4 − k, k), south rhombus k to its right at (4 − k, k + 1) — and the
-/// poles as the top-left (N) and bottom-right (S) cells.
-fn array_png(sphere: &GeodesicSphere, sets: &[&[u32]]) -> anyhow::Result<Vec<u8>> {
-    let q = sphere.frequency() as u32;
-    let cell = (280 / (5 * q)).clamp(1, 8);
-    let (w, h1) = (6 * q * cell, 5 * q * cell + cell);
-    let gap = 4 * cell;
-    let h = h1 * sets.len() as u32 + gap * (sets.len() as u32).saturating_sub(1);
-    let mut img = image::RgbImage::from_pixel(w, h, image::Rgb([255, 255, 255]));
-    let array = sphere.spherical_array();
-    for (n, labels) in sets.iter().enumerate() {
-        let y0 = n as u32 * (h1 + gap);
-        let mut paint = |x: u32, y: u32, c: u32| {
-            for dy in 0..cell {
-                for dx in 0..cell {
-                    img.put_pixel(x * cell + dx, y0 + y * cell + dy, colour(c));
-                }
-            }
-        };
-        for (r, rh) in array.rhombi.iter().enumerate() {
-            let k = (r % 5) as u32;
-            let (br, bc) = if r < 5 { (4 - k, k) } else { (4 - k, k + 1) };
-            for (i, row) in rh.iter().enumerate() {
-                for (j, &s) in row.iter().enumerate() {
-                    paint(bc * q + j as u32, br * q + i as u32, labels[s]);
-                }
-            }
-        }
-        paint(0, 0, labels[array.north]);
-        paint(6 * q - 1, 5 * q, labels[array.south]);
-    }
-    let mut bytes = Vec::new();
-    img.write_to(
-        &mut std::io::Cursor::new(&mut bytes),
-        image::ImageFormat::Png,
-    )
-    .context("encoding the spherical array picture")?;
-    Ok(bytes)
 }

@@ -155,3 +155,89 @@ pub fn model_base_view(
         parameters,
     }
 }
+
+/// Cell (row, column) of each site of a geodesic sphere in the flattened
+/// spherical array (Fig. 16): the 10 rhombi of Q×Q sites as squares in the
+/// staircase net where they join edge to edge — north rhombus k at block
+/// (4 − k, k), south rhombus k to its right at (4 − k, k + 1) — and the
+/// poles as the top-left (N) and bottom-right (S) cells.
+pub fn spherical_array_layout(sphere: &crate::viewspace::GeodesicSphere) -> Vec<(usize, usize)> {
+    let q = sphere.frequency();
+    let array = sphere.spherical_array();
+    let mut layout = vec![(0, 0); sphere.len()];
+    for (r, rh) in array.rhombi.iter().enumerate() {
+        let k = r % 5;
+        let (br, bc) = if r < 5 { (4 - k, k) } else { (4 - k, k + 1) };
+        for (i, row) in rh.iter().enumerate() {
+            for (j, &s) in row.iter().enumerate() {
+                layout[s] = (br * q + i, bc * q + j);
+            }
+        }
+    }
+    layout[array.north] = (0, 0);
+    layout[array.south] = (5 * q, 6 * q - 1);
+    layout
+}
+
+/// The report view of a 3-DOF AAG: its spherical array raw and cleaned,
+/// its aspects (with their link weights) and ASSOC_TABLE, and `metrics`.
+pub fn sphere_object_view(
+    name: &str,
+    features: &[String],
+    aag: &crate::aag::sphere::SphereAag,
+    sphere: &crate::viewspace::GeodesicSphere,
+    metrics: Vec<(String, f64)>,
+    census: [f64; 5],
+) -> ObjectView {
+    use crate::aag::candidates::MISSING;
+    let class = |c: u32| aag.classes.get(c as usize).cloned().unwrap_or_default();
+    ObjectView {
+        name: name.to_string(),
+        features: features.to_vec(),
+        raw: aag
+            .raw
+            .iter()
+            .map(|&c| (c != MISSING).then(|| class(c)))
+            .collect(),
+        cleaned: aag.labels.iter().map(|&c| class(c)).collect(),
+        truth: None,
+        aspects: aag
+            .aspects
+            .iter()
+            .map(|a| AspectView {
+                id: a.id,
+                class_index: a.class_index as usize,
+                start: a.sites.first().copied().unwrap_or(0),
+                extent: a.extent,
+                neighbours: a.neighbours.iter().map(|l| (l.aspect, l.weight)).collect(),
+            })
+            .collect(),
+        assoc: AssocView {
+            classes: aag.classes.clone(),
+            counts: aag
+                .assoc
+                .to_output(&aag.classes)
+                .counts
+                .iter()
+                .map(|r| r.iter().map(|&c| c as f64).collect())
+                .collect(),
+        },
+        metrics,
+        census: ErrorType::ALL
+            .iter()
+            .map(|&t| (format!("Type {}", t.roman()), census[t as usize]))
+            .collect(),
+        sphere: Some(super::model::SphereView {
+            q: sphere.frequency(),
+            classes: aag.classes.clone(),
+            raw: aag
+                .raw
+                .iter()
+                .map(|&c| (c != MISSING).then_some(c as usize))
+                .collect(),
+            cleaned: aag.labels.iter().map(|&c| c as usize).collect(),
+            layout: spherical_array_layout(sphere),
+        }),
+        json: None,
+    }
+}
