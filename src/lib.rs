@@ -10,8 +10,10 @@
 //! [`io`] (and the CLI) touch the file system. See `ARCHITECTURE.md`.
 
 pub mod error;
+pub mod features;
 pub mod io;
 pub mod labels;
+pub mod synth;
 
 pub use error::{Error, LabelsError, Result};
 pub use labels::{ClassCandidate, FeatureScale, FeatureVector, ModelBase, RawAspectData, Topology};

@@ -3,6 +3,8 @@
 
 use clap::{Parser, Subcommand};
 
+pub mod synth;
+
 /// Approximate aspect graphs (AAGs) from noisy feature detectors.
 #[derive(Debug, Parser)]
 #[command(name = "aag", version, about, long_about = None)]
@@ -25,7 +27,10 @@ pub struct GlobalArgs {
 }
 
 #[derive(Debug, Subcommand)]
-pub enum Command {}
+pub enum Command {
+    /// Render the synthetic model bases as turntable image folders with exact ground truth.
+    Synth(synth::SynthArgs),
+}
 
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> anyhow::Result<()> {
@@ -35,7 +40,9 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
             .num_threads(n.max(1))
             .build_global();
     }
-    match cli.command {}
+    match cli.command {
+        Command::Synth(args) => synth::run(args, &cli.global),
+    }
 }
 
 /// Exit code for an error: 2 when the user's input is at fault.

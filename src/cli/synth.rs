@@ -1,0 +1,393 @@
+//! `aag synth`: render the built-in synthetic model bases as turntable image
+//! folders with exact ground truth.
+//!
+//! Writes `OUT/<object>/img_000.png …`, `OUT/<object>/truth.json` (a labels
+//! file whose `sites` and `truth` are the ideal features) and
+//! `OUT/manifest.json`. Everything is first written under a staging folder
+//! in OUT and moved into place at the end, so a failed run leaves no
+//! half-written object folder; bad arguments are rejected before anything
+//! is written.
+
+use std::path::{Path, PathBuf};
+
+use aag::features::config::DetectorConfig;
+use aag::synth::{self, Model, ModelBaseKind, NoiseLevel, SensorNoise, TurntableCamera};
+use anyhow::Context;
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use serde_json::json;
+
+use super::GlobalArgs;
+
+/// Arguments of `aag synth`.
+#[derive(Debug, clap::Args)]
+pub struct SynthArgs {
+    /// What to render: `aircraft` (Model Base I), `polyhedra` (Model Base
+    /// II), or object names (heli_1 … biplane, O1 … O8) of one model base.
+    #[arg(value_name = "aircraft|polyhedra|OBJECT", default_value = "aircraft")]
+    pub targets: Vec<String>,
+    /// Output folder.
+    #[arg(long, short, default_value = "synth")]
+    pub out: PathBuf,
+    /// Seed of the data set (sensor noise, jitter).
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Image size, WIDTHxHEIGHT.
+    #[arg(long, default_value = "320x240")]
+    pub size: String,
+    /// Turntable steps per turn (sites).
+    #[arg(long, default_value_t = 200)]
+    pub steps: u32,
+    /// Camera elevation above the turntable, degrees.
+    #[arg(long, default_value_t = 30.0)]
+    pub elevation: f64,
+    /// Named noise level: none, low, medium, high (the knobs below override
+    /// its settings).
+    #[arg(long, default_value = "medium")]
+    pub noise: String,
+    /// Gaussian pixel noise, standard deviation in grey levels.
+    #[arg(long, value_name = "SIGMA")]
+    pub gaussian: Option<f64>,
+    /// Gaussian blur, standard deviation in pixels (0 = sharp).
+    #[arg(long, value_name = "SIGMA")]
+    pub blur: Option<f64>,
+    /// Per-frame key-light intensity jitter (relative standard deviation).
+    #[arg(long, value_name = "FRACTION")]
+    pub light_jitter: Option<f64>,
+    /// Per-frame key-light direction jitter, degrees.
+    #[arg(long, value_name = "DEG")]
+    pub light_direction_jitter: Option<f64>,
+    /// Turntable position jitter, degrees (standard deviation).
+    #[arg(long, value_name = "DEG")]
+    pub table_jitter: Option<f64>,
+    /// JPEG round trip at this quality (1–100); 0 = none.
+    #[arg(long, value_name = "QUALITY")]
+    pub jpeg: Option<u8>,
+    /// Supersampling factor per axis (1 = no anti-aliasing).
+    #[arg(long, default_value_t = 2)]
+    pub supersample: u32,
+    /// Detector tolerances for the ground truth (JSON of
+    /// `DetectorConfig`; missing fields take their defaults).
+    #[arg(long, value_name = "FILE")]
+    pub detector: Option<PathBuf>,
+    /// Write only truth.json and the manifest, no images.
+    #[arg(long)]
+    pub no_images: bool,
+    /// Also write OUT/contact_sheet.png: a grid of N views of each object.
+    #[arg(long, value_name = "N", num_args = 0..=1, default_missing_value = "8")]
+    pub sheet: Option<u32>,
+}
+
+fn config_error(name: &'static str, reason: impl Into<String>) -> anyhow::Error {
+    aag::Error::Config {
+        name,
+        reason: reason.into(),
+    }
+    .into()
+}
+
+/// Parses `WIDTHxHEIGHT`.
+fn parse_size(s: &str) -> anyhow::Result<(u32, u32)> {
+    let bad = || config_error("--size", format!("`{s}` is not WIDTHxHEIGHT, e.g. 320x240"));
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    Ok((
+        w.trim().parse().map_err(|_| bad())?,
+        h.trim().parse().map_err(|_| bad())?,
+    ))
+}
+
+/// Resolves the targets into models of one model base.
+fn resolve_targets(targets: &[String]) -> anyhow::Result<(ModelBaseKind, Vec<Model>)> {
+    let mut models: Vec<Model> = Vec::new();
+    for t in targets {
+        let found = match t.as_str() {
+            "aircraft" => ModelBaseKind::Aircraft.models(),
+            "polyhedra" => ModelBaseKind::Polyhedra.models(),
+            name => vec![synth::model_by_name(name).ok_or_else(|| {
+                config_error(
+                    "OBJECT",
+                    format!(
+                        "`{name}` is not aircraft, polyhedra or a built-in object ({})",
+                        synth::model_names().join(", ")
+                    ),
+                )
+            })?],
+        };
+        for m in found {
+            if !models.iter().any(|x| x.name == m.name) {
+                models.push(m);
+            }
+        }
+    }
+    let base = models
+        .first()
+        .map(|m| m.base)
+        .ok_or_else(|| config_error("OBJECT", "nothing to render"))?;
+    if let Some(m) = models.iter().find(|m| m.base != base) {
+        return Err(config_error(
+            "OBJECT",
+            format!(
+                "`{}` belongs to {} but the others to {}: one run renders one model base (one feature list)",
+                m.name,
+                m.base.name(),
+                base.name()
+            ),
+        ));
+    }
+    Ok((base, models))
+}
+
+fn noise_from(args: &SynthArgs) -> anyhow::Result<SensorNoise> {
+    let level: NoiseLevel = args.noise.parse()?;
+    let mut n = SensorNoise::level(level);
+    if let Some(x) = args.gaussian {
+        n.gaussian_sigma = x;
+    }
+    if let Some(x) = args.blur {
+        n.blur_sigma = x;
+    }
+    if let Some(x) = args.light_jitter {
+        n.light_intensity_jitter = x;
+    }
+    if let Some(x) = args.light_direction_jitter {
+        n.light_direction_jitter_deg = x;
+    }
+    if let Some(x) = args.table_jitter {
+        n.turntable_jitter_deg = x;
+    }
+    if let Some(q) = args.jpeg {
+        n.jpeg_quality = (q > 0).then_some(q);
+    }
+    n.validate()?;
+    Ok(n)
+}
+
+fn png_bytes(img: &image::RgbImage) -> anyhow::Result<Vec<u8>> {
+    let mut out = Vec::new();
+    let enc = image::codecs::png::PngEncoder::new_with_quality(
+        &mut out,
+        image::codecs::png::CompressionType::Fast,
+        image::codecs::png::FilterType::Adaptive,
+    );
+    img.write_with_encoder(enc).context("encoding PNG")?;
+    Ok(out)
+}
+
+/// Image file name of a step, zero-padded to at least three digits.
+pub fn image_name(step: u32, steps: u32) -> String {
+    let digits = (steps.saturating_sub(1)).to_string().len().max(3);
+    format!("img_{step:0digits$}.png")
+}
+
+/// Runs `aag synth`.
+pub fn run(args: SynthArgs, global: &GlobalArgs) -> anyhow::Result<()> {
+    // Everything that can be wrong with the arguments is checked before
+    // anything is written.
+    let (base, models) = resolve_targets(&args.targets)?;
+    let (width, height) = parse_size(&args.size)?;
+    let camera = TurntableCamera {
+        width,
+        height,
+        steps: args.steps,
+        elevation_deg: args.elevation,
+        supersample: args.supersample,
+        ..TurntableCamera::default()
+    };
+    camera.validate()?;
+    let noise = noise_from(&args)?;
+    let detector = match &args.detector {
+        None => DetectorConfig::default(),
+        Some(p) => {
+            let text = aag::io::read_text(p)?;
+            let cfg: DetectorConfig = serde_json::from_str(&text)
+                .map_err(|e| aag::Error::bad_file(p, format!("not a detector config: {e}")))?;
+            cfg.validate()?;
+            cfg
+        }
+    };
+    if let Some(n) = args.sheet {
+        if n == 0 || n > camera.steps {
+            return Err(config_error(
+                "--sheet",
+                format!("{n} views: must be within 1..={}", camera.steps),
+            ));
+        }
+    }
+    if args.out.exists() && !args.out.is_dir() {
+        return Err(aag::Error::bad_file(&args.out, "exists and is not a folder").into());
+    }
+
+    let staging = args
+        .out
+        .join(format!(".aag-synth-tmp-{}", std::process::id()));
+    let result = render_all(&args, global, &camera, &noise, &detector, &models, &staging);
+    let result = result.and_then(|census| {
+        publish(&args, base, &camera, &noise, &detector, &models, &staging)?;
+        Ok(census)
+    });
+    let _ = std::fs::remove_dir_all(&staging);
+    let census = result?;
+    if !global.quiet {
+        println!(
+            "object\taspects\tclasses\t(true aspects over {} steps)",
+            camera.steps
+        );
+        for (name, (aspects, classes)) in models.iter().map(|m| &m.name).zip(census) {
+            println!("{name}\t{aspects}\t{classes}");
+        }
+    }
+    Ok(())
+}
+
+fn progress(global: &GlobalArgs, total: u64) -> ProgressBar {
+    if global.quiet {
+        return ProgressBar::hidden();
+    }
+    let pb = ProgressBar::new(total);
+    if let Ok(style) =
+        ProgressStyle::with_template("{msg:>10} [{bar:40}] {pos}/{len} views ({eta})")
+    {
+        pb.set_style(style.progress_chars("=> "));
+    }
+    pb
+}
+
+/// Renders every object into the staging folder; returns the aspect census
+/// (aspects, classes) of each object's truth.
+fn render_all(
+    args: &SynthArgs,
+    global: &GlobalArgs,
+    camera: &TurntableCamera,
+    noise: &SensorNoise,
+    detector: &DetectorConfig,
+    models: &[Model],
+    staging: &Path,
+) -> anyhow::Result<Vec<(usize, usize)>> {
+    let per_object = if args.no_images {
+        0
+    } else {
+        camera.steps as u64
+    };
+    let pb = progress(global, per_object * models.len() as u64);
+    let mut census = Vec::new();
+    let mut sheet_rows = Vec::new();
+    for model in models {
+        pb.set_message(model.name.clone());
+        let dir = staging.join(&model.name);
+        std::fs::create_dir_all(&dir).map_err(|e| aag::Error::io(&dir, e))?;
+        let images: Vec<String> = (0..camera.steps)
+            .map(|s| image_name(s, camera.steps))
+            .collect();
+        if !args.no_images {
+            (0..camera.steps).into_par_iter().try_for_each(|s| {
+                let img = synth::render_view(model, camera, s, noise, args.seed)?;
+                aag::io::write_atomic(&dir.join(&images[s as usize]), &png_bytes(&img)?)?;
+                pb.inc(1);
+                anyhow::Ok(())
+            })?;
+        }
+        if let Some(n) = args.sheet {
+            let row: Vec<image::RgbImage> = (0..n)
+                .into_par_iter()
+                .map(|k| {
+                    let s = (k as u64 * camera.steps as u64 / n as u64) as u32;
+                    synth::render_view(model, camera, s, noise, args.seed)
+                })
+                .collect::<Result<_, _>>()?;
+            sheet_rows.push(row);
+        }
+        let truth = synth::truth_sequence(model, camera, detector);
+        census.push(synth::aspect_census(&truth));
+        let source = json!({
+            "generator": "aag synth",
+            "model_base": model.base.name(),
+            "seed": args.seed,
+            "images": if args.no_images { serde_json::Value::Null } else { json!(images) },
+            "camera": camera,
+            "noise": noise,
+            "detector": detector,
+        });
+        let labels = synth::truth_labels(model, camera, truth, source);
+        labels.validate().map_err(aag::Error::from)?;
+        aag::io::write_atomic(&dir.join("truth.json"), labels.to_json().as_bytes())?;
+    }
+    pb.finish_and_clear();
+    if !sheet_rows.is_empty() {
+        let sheet = contact_sheet(&sheet_rows);
+        aag::io::write_atomic(&staging.join("contact_sheet.png"), &png_bytes(&sheet)?)?;
+    }
+    Ok(census)
+}
+
+/// Tiles rows of equally sized views into one image.
+fn contact_sheet(rows: &[Vec<image::RgbImage>]) -> image::RgbImage {
+    let (w, h) = rows
+        .first()
+        .and_then(|r| r.first())
+        .map(|i| i.dimensions())
+        .unwrap_or((1, 1));
+    let cols = rows.iter().map(|r| r.len()).max().unwrap_or(1) as u32;
+    let mut sheet =
+        image::RgbImage::from_pixel(cols * w, rows.len() as u32 * h, image::Rgb([255, 255, 255]));
+    for (r, row) in rows.iter().enumerate() {
+        for (c, img) in row.iter().enumerate() {
+            image::imageops::replace(&mut sheet, img, c as i64 * w as i64, r as i64 * h as i64);
+        }
+    }
+    sheet
+}
+
+/// Moves the staged object folders into OUT and writes the manifest last.
+fn publish(
+    args: &SynthArgs,
+    base: ModelBaseKind,
+    camera: &TurntableCamera,
+    noise: &SensorNoise,
+    detector: &DetectorConfig,
+    models: &[Model],
+    staging: &Path,
+) -> anyhow::Result<()> {
+    for m in models {
+        let to = args.out.join(&m.name);
+        if to.exists() {
+            std::fs::remove_dir_all(&to).map_err(|e| aag::Error::io(&to, e))?;
+        }
+        std::fs::rename(staging.join(&m.name), &to).map_err(|e| aag::Error::io(&to, e))?;
+    }
+    let sheet = staging.join("contact_sheet.png");
+    if sheet.exists() {
+        let to = args.out.join("contact_sheet.png");
+        std::fs::rename(&sheet, &to).map_err(|e| aag::Error::io(&to, e))?;
+    }
+    let objects: Vec<serde_json::Value> = models
+        .iter()
+        .map(|m| {
+            let images: Vec<String> = if args.no_images {
+                Vec::new()
+            } else {
+                (0..camera.steps)
+                    .map(|s| image_name(s, camera.steps))
+                    .collect()
+            };
+            json!({
+                "object": m.name,
+                "folder": m.name,
+                "truth": format!("{}/truth.json", m.name),
+                "images": images,
+            })
+        })
+        .collect();
+    let manifest = json!({
+        "generator": "aag synth",
+        "model_base": base.name(),
+        "features": base.features(),
+        "seed": args.seed,
+        "camera": camera,
+        "noise": noise,
+        "detector": detector,
+        "objects": objects,
+    });
+    let text = serde_json::to_string_pretty(&manifest).context("serialising the manifest")?;
+    aag::io::write_atomic(&args.out.join("manifest.json"), text.as_bytes())?;
+    Ok(())
+}

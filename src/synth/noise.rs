@@ -1,0 +1,159 @@
+//! The sensor model: everything that makes a rendered view look like a
+//! photograph from a real rig, all drawn from a seeded generator. None of it
+//! touches the ground truth.
+
+use image::RgbImage;
+use rand::Rng;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+
+/// Named noise levels (`--noise`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum NoiseLevel {
+    /// A perfect sensor and turntable.
+    None,
+    /// A good camera in a controlled lab.
+    Low,
+    /// The default: a webcam-class camera, some flicker, a worn turntable.
+    Medium,
+    /// Poor light, cheap optics, heavy compression.
+    High,
+}
+
+impl std::str::FromStr for NoiseLevel {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "none" => Ok(NoiseLevel::None),
+            "low" => Ok(NoiseLevel::Low),
+            "medium" => Ok(NoiseLevel::Medium),
+            "high" => Ok(NoiseLevel::High),
+            _ => Err(Error::Config {
+                name: "--noise",
+                reason: format!("`{s}` is not one of none, low, medium, high"),
+            }),
+        }
+    }
+}
+
+/// Sensor and rig imperfections of one data set.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SensorNoise {
+    /// Standard deviation of additive Gaussian pixel noise, grey levels
+    /// (0–255), per channel.
+    pub gaussian_sigma: f64,
+    /// Standard deviation of the Gaussian blur (optics, focus), pixels;
+    /// 0 = sharp.
+    pub blur_sigma: f64,
+    /// Per-frame relative jitter of the key light's intensity (standard
+    /// deviation; 0.1 = ±10 %).
+    pub light_intensity_jitter: f64,
+    /// Per-frame jitter of the key light's direction, degrees (standard
+    /// deviation, in azimuth and in elevation).
+    pub light_direction_jitter_deg: f64,
+    /// Turntable position error, degrees (standard deviation; one step of
+    /// a 200-step table is 1.8°).
+    pub turntable_jitter_deg: f64,
+    /// JPEG quality (1–100) of a compression round trip; `None` = none.
+    pub jpeg_quality: Option<u8>,
+}
+
+impl SensorNoise {
+    /// The settings of a named level.
+    pub fn level(level: NoiseLevel) -> Self {
+        let (g, b, li, ld, t, q) = match level {
+            NoiseLevel::None => (0.0, 0.0, 0.0, 0.0, 0.0, None),
+            NoiseLevel::Low => (2.0, 0.5, 0.03, 2.0, 0.3, None),
+            NoiseLevel::Medium => (5.0, 0.8, 0.08, 5.0, 0.6, Some(85)),
+            NoiseLevel::High => (10.0, 1.2, 0.15, 10.0, 1.0, Some(60)),
+        };
+        SensorNoise {
+            gaussian_sigma: g,
+            blur_sigma: b,
+            light_intensity_jitter: li,
+            light_direction_jitter_deg: ld,
+            turntable_jitter_deg: t,
+            jpeg_quality: q,
+        }
+    }
+
+    /// No noise at all.
+    pub fn none() -> Self {
+        Self::level(NoiseLevel::None)
+    }
+
+    /// Checks every knob; errors name the CLI option.
+    pub fn validate(&self) -> Result<()> {
+        let check = |name: &'static str, x: f64, hi: f64| {
+            if x.is_finite() && (0.0..=hi).contains(&x) {
+                Ok(())
+            } else {
+                Err(Error::Config {
+                    name,
+                    reason: format!("{x} is outside [0, {hi}]"),
+                })
+            }
+        };
+        check("--gaussian", self.gaussian_sigma, 128.0)?;
+        check("--blur", self.blur_sigma, 20.0)?;
+        check("--light-jitter", self.light_intensity_jitter, 1.0)?;
+        check(
+            "--light-direction-jitter",
+            self.light_direction_jitter_deg,
+            45.0,
+        )?;
+        check("--table-jitter", self.turntable_jitter_deg, 180.0)?;
+        if let Some(q) = self.jpeg_quality {
+            if !(1..=100).contains(&q) {
+                return Err(Error::Config {
+                    name: "--jpeg",
+                    reason: format!("quality {q} is outside 1..=100"),
+                });
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A standard normal sample (Box–Muller; written by hand to avoid a
+/// `rand_distr` dependency for one function).
+pub fn standard_normal(rng: &mut ChaCha8Rng) -> f64 {
+    let u1: f64 = 1.0 - rng.random::<f64>(); // (0, 1]
+    let u2: f64 = rng.random::<f64>();
+    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+}
+
+/// Applies the image-side part of the sensor model in camera order: blur
+/// (optics), additive noise (sensor), JPEG round trip (encoder).
+pub fn apply_sensor(img: RgbImage, noise: &SensorNoise, rng: &mut ChaCha8Rng) -> Result<RgbImage> {
+    let mut img = if noise.blur_sigma > 0.0 {
+        imageproc::filter::gaussian_blur_f32(&img, noise.blur_sigma as f32)
+    } else {
+        img
+    };
+    if noise.gaussian_sigma > 0.0 {
+        for v in img.iter_mut() {
+            let x = *v as f64 + noise.gaussian_sigma * standard_normal(rng);
+            *v = x.round().clamp(0.0, 255.0) as u8;
+        }
+    }
+    if let Some(q) = noise.jpeg_quality {
+        let mut bytes = Vec::new();
+        let enc = image::codecs::jpeg::JpegEncoder::new_with_quality(&mut bytes, q);
+        img.write_with_encoder(enc).map_err(|e| Error::Config {
+            name: "--jpeg",
+            reason: format!("JPEG encoding failed: {e}"),
+        })?;
+        img = image::load_from_memory_with_format(&bytes, image::ImageFormat::Jpeg)
+            .map_err(|e| Error::Config {
+                name: "--jpeg",
+                reason: format!("JPEG decoding failed: {e}"),
+            })?
+            .to_rgb8();
+    }
+    Ok(img)
+}

@@ -1,0 +1,252 @@
+//! Shading: a key light with cast shadows (a shadow map), a fill light,
+//! ambient light, Lambert and Blinn–Phong specular terms, a ground plane
+//! (the turntable top) and a studio backdrop; supersampled anti-aliasing.
+
+use image::RgbImage;
+
+use super::camera::{Projector, TurntableCamera};
+use super::mesh::Vec3;
+use super::raster::{Buffers, NONE};
+use super::Model;
+
+/// Id of the ground plane in the sample buffers.
+const GROUND: u32 = u32::MAX - 1;
+/// Side of the (square) shadow map, texels.
+const SHADOW_MAP_SIZE: usize = 384;
+/// Depth bias of the shadow test, in shadow-map texels.
+const SHADOW_BIAS_TEXELS: f64 = 2.0;
+/// Half-side of the ground plane, in bounding-sphere radii.
+const GROUND_EXTENT: f64 = 8.0;
+/// Key light: azimuth from the camera direction (positive = camera's left)
+/// and elevation, degrees; intensity.
+const KEY_AZIMUTH_DEG: f64 = 35.0;
+const KEY_ELEVATION_DEG: f64 = 55.0;
+const KEY_INTENSITY: f32 = 0.95;
+/// Fill light (no shadows): from the camera's right, low.
+const FILL_AZIMUTH_DEG: f64 = -60.0;
+const FILL_ELEVATION_DEG: f64 = 20.0;
+const FILL_INTENSITY: f32 = 0.30;
+/// Ambient (sky) light.
+const AMBIENT: f32 = 0.18;
+/// Albedo of the turntable cloth.
+const GROUND_ALBEDO: [f32; 3] = [0.62, 0.62, 0.60];
+/// Backdrop colour at the top and bottom of the frame (linear).
+const BACKDROP_TOP: [f32; 3] = [0.30, 0.33, 0.38];
+const BACKDROP_BOTTOM: [f32; 3] = [0.45, 0.47, 0.50];
+
+/// The lights of one frame (directions towards the light, turntable frame).
+#[derive(Debug, Clone, Copy)]
+pub struct Lighting {
+    /// Towards the key light.
+    pub key_dir: Vec3,
+    /// Key light intensity.
+    pub key: f32,
+    /// Towards the fill light.
+    pub fill_dir: Vec3,
+    /// Fill light intensity.
+    pub fill: f32,
+}
+
+fn direction(azimuth_deg: f64, elevation_deg: f64) -> Vec3 {
+    // Azimuth 0 = towards the camera (−y); positive turns to the camera's
+    // left (−x).
+    let (a, e) = (azimuth_deg.to_radians(), elevation_deg.to_radians());
+    Vec3::new(-a.sin() * e.cos(), -a.cos() * e.cos(), e.sin())
+}
+
+impl Lighting {
+    /// The studio lights, with the key light turned by the given jitter
+    /// (degrees) and scaled by `key_gain`.
+    pub fn studio(d_azimuth: f64, d_elevation: f64, key_gain: f64) -> Self {
+        Lighting {
+            key_dir: direction(
+                KEY_AZIMUTH_DEG + d_azimuth,
+                (KEY_ELEVATION_DEG + d_elevation).clamp(5.0, 89.0),
+            ),
+            key: KEY_INTENSITY * key_gain.max(0.0) as f32,
+            fill_dir: direction(FILL_AZIMUTH_DEG, FILL_ELEVATION_DEG),
+            fill: FILL_INTENSITY,
+        }
+    }
+}
+
+struct ShadowMap {
+    buf: Buffers,
+    u: Vec3,
+    v: Vec3,
+    w: Vec3,
+    half: f64,
+    bias: f32,
+}
+
+impl ShadowMap {
+    fn build(model: &Model, turned: &[Vec3], light: Vec3) -> Self {
+        let w = light.normalize();
+        let u = Vec3::z().cross(&w);
+        let u = if u.norm() < 1e-6 {
+            Vec3::x()
+        } else {
+            u.normalize()
+        };
+        let v = w.cross(&u);
+        let half = model.radius * 1.05;
+        let n = SHADOW_MAP_SIZE;
+        let texel = 2.0 * half / n as f64;
+        let mut sm = ShadowMap {
+            buf: Buffers::new(n, n),
+            u,
+            v,
+            w,
+            half,
+            bias: (SHADOW_BIAS_TEXELS * texel) as f32,
+        };
+        let pts: Vec<[f32; 3]> = turned.iter().map(|q| sm.to_map(q)).collect();
+        for tri in &model.mesh.triangles {
+            let p = tri.v.map(|i| pts[i as usize]);
+            sm.buf.draw(p, 0);
+        }
+        sm
+    }
+
+    fn to_map(&self, q: &Vec3) -> [f32; 3] {
+        let n = SHADOW_MAP_SIZE as f64;
+        [
+            ((q.dot(&self.u) + self.half) / (2.0 * self.half) * n) as f32,
+            ((self.half - q.dot(&self.v)) / (2.0 * self.half) * n) as f32,
+            (-q.dot(&self.w)) as f32,
+        ]
+    }
+
+    /// Fraction of the key light reaching `q` (2×2 percentage-closer
+    /// filtering).
+    fn light(&self, q: &Vec3) -> f32 {
+        let [x, y, d] = self.to_map(q);
+        let (fx, fy) = (x - 0.5, y - 0.5);
+        let (ix, iy) = (fx.floor(), fy.floor());
+        let (tx, ty) = (fx - ix, fy - iy);
+        let n = SHADOW_MAP_SIZE as i64;
+        let lit = |i: i64, j: i64| -> f32 {
+            if i < 0 || j < 0 || i >= n || j >= n {
+                return 1.0;
+            }
+            let z = self.buf.depth[(j * n + i) as usize];
+            if d - self.bias <= z {
+                1.0
+            } else {
+                0.0
+            }
+        };
+        let (ix, iy) = (ix as i64, iy as i64);
+        let top = lit(ix, iy) * (1.0 - tx) + lit(ix + 1, iy) * tx;
+        let bot = lit(ix, iy + 1) * (1.0 - tx) + lit(ix + 1, iy + 1) * tx;
+        top * (1.0 - ty) + bot * ty
+    }
+}
+
+/// Linear [0, 1] → 8-bit with a display gamma of 2.2, by table.
+struct Gamma([u8; 4097]);
+
+impl Gamma {
+    fn new() -> Self {
+        let mut t = [0u8; 4097];
+        for (i, v) in t.iter_mut().enumerate() {
+            *v = ((i as f32 / 4096.0).powf(1.0 / 2.2) * 255.0).round() as u8;
+        }
+        Gamma(t)
+    }
+    fn apply(&self, x: f32) -> u8 {
+        self.0[(x.clamp(0.0, 1.0) * 4096.0) as usize]
+    }
+}
+
+/// Renders one noise-free view at turntable angle `theta` (radians).
+pub fn shade_view(model: &Model, cam: &TurntableCamera, theta: f64, light: &Lighting) -> RgbImage {
+    let ss = cam.supersample.max(1);
+    let proj = Projector::new(cam, theta, model.centre, model.radius, ss);
+    let (w, h) = ((cam.width * ss) as usize, (cam.height * ss) as usize);
+    let mesh = &model.mesh;
+    let turned: Vec<Vec3> = mesh.vertices.iter().map(|v| proj.turn(v)).collect();
+    let screen: Vec<[f32; 3]> = turned
+        .iter()
+        .map(|q| proj.project(q).map(|x| x as f32))
+        .collect();
+    let shadow = ShadowMap::build(model, &turned, light.key_dir);
+
+    let mut buf = Buffers::new(w, h);
+    let zg = model.min_z - model.centre.z;
+    let g = GROUND_EXTENT * model.radius;
+    let corners = [
+        Vec3::new(-g, -g, zg),
+        Vec3::new(g, -g, zg),
+        Vec3::new(g, g, zg),
+        Vec3::new(-g, g, zg),
+    ]
+    .map(|q| proj.project(&q).map(|x| x as f32));
+    buf.draw([corners[0], corners[1], corners[2]], GROUND);
+    buf.draw([corners[0], corners[2], corners[3]], GROUND);
+    let view = proj.toward_camera();
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        if proj.turn_vector(&model.face_normals[t]).dot(&view) <= 0.0 {
+            continue;
+        }
+        buf.draw(tri.v.map(|i| screen[i as usize]), t as u32);
+    }
+
+    let key_dir = light.key_dir.normalize();
+    let fill_dir = light.fill_dir.normalize();
+    let half_vec = (key_dir + view).normalize();
+    let ground_key = key_dir.z.max(0.0) as f32 * light.key;
+    let ground_fill = fill_dir.z.max(0.0) as f32 * light.fill;
+    let gamma = Gamma::new();
+    let inv = 1.0 / (ss * ss) as f32;
+    let mut img = RgbImage::new(cam.width, cam.height);
+    for (py, row) in img.rows_mut().enumerate() {
+        for (px, pixel) in row.enumerate() {
+            let mut acc = [0.0f32; 3];
+            for sy in 0..ss as usize {
+                let y = py * ss as usize + sy;
+                for sx in 0..ss as usize {
+                    let x = px * ss as usize + sx;
+                    let i = y * w + x;
+                    let id = buf.id[i];
+                    let c = if id == NONE {
+                        let t = y as f32 / h as f32;
+                        [0, 1, 2].map(|k| BACKDROP_TOP[k] * (1.0 - t) + BACKDROP_BOTTOM[k] * t)
+                    } else {
+                        let q = proj.unproject(x as f64 + 0.5, y as f64 + 0.5, buf.depth[i] as f64);
+                        let lit = shadow.light(&q);
+                        if id == GROUND {
+                            let e = AMBIENT + lit * ground_key + ground_fill;
+                            GROUND_ALBEDO.map(|a| a * e)
+                        } else {
+                            let t = id as usize;
+                            let tri = &mesh.triangles[t];
+                            let [b1, b2] = buf.bary[i];
+                            let b0 = 1.0 - b1 - b2;
+                            let n =
+                                tri.n[0] * b0 as f64 + tri.n[1] * b1 as f64 + tri.n[2] * b2 as f64;
+                            let n = proj.turn_vector(&n).normalize();
+                            let m = &mesh.materials[model.tri_material[t]];
+                            let diff = AMBIENT * (0.6 + 0.4 * n.z.max(0.0) as f32)
+                                + lit * light.key * n.dot(&key_dir).max(0.0) as f32
+                                + light.fill * n.dot(&fill_dir).max(0.0) as f32;
+                            let spec = if n.dot(&key_dir) > 0.0 {
+                                lit * light.key
+                                    * m.specular
+                                    * (n.dot(&half_vec).max(0.0) as f32).powf(m.shininess)
+                            } else {
+                                0.0
+                            };
+                            m.albedo.map(|a| a * diff + spec)
+                        }
+                    };
+                    for k in 0..3 {
+                        acc[k] += c[k];
+                    }
+                }
+            }
+            *pixel = image::Rgb(acc.map(|a| gamma.apply(a * inv)));
+        }
+    }
+    img
+}

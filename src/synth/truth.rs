@@ -1,0 +1,380 @@
+//! Exact ground truth: the feature vector an ideal detector would report,
+//! computed from the scene geometry, never from the rendered pixels.
+//!
+//! - h, v: visible crease and silhouette edges of the mesh, projected;
+//!   collinear pieces merged into one image line; a line counts when it is
+//!   within the angle tolerance of horizontal or vertical and at least the
+//!   minimum length ([`DetectorConfig`]).
+//! - c: declared circular rims seen nearly face-on, mostly visible, and not
+//!   too small.
+//! - r: connected visible surface patches (from a face-id buffer rendered
+//!   from the geometry) of at least the minimum area.
+//!
+//! Visibility of an edge sample is decided against a depth buffer of the
+//! object at the image's own resolution: a sample is visible when some
+//! pixel within one pixel of it is not nearer than the sample (minus a small
+//! tolerance). This makes silhouettes visible (background next to them) and
+//! hides edges behind a surface.
+
+use image::{ImageBuffer, Luma};
+use imageproc::region_labelling::{connected_components, Connectivity};
+use serde::{Deserialize, Serialize};
+
+use super::camera::{Projector, TurntableCamera};
+use super::mesh::Vec3;
+use super::raster::{Buffers, NONE};
+use super::Model;
+use crate::features::config::DetectorConfig;
+
+/// Spacing of the visibility samples along an edge, pixels.
+const SAMPLE_SPACING_PX: f64 = 0.75;
+/// Depth tolerance of the visibility test, in pixels (converted to model
+/// units by the view's scale).
+const VISIBILITY_DEPTH_TOLERANCE_PX: f64 = 2.0;
+/// Visible edge pieces shorter than this are dropped before merging.
+const MIN_PIECE_PX: f64 = 0.5;
+/// Samples taken on a rim to measure its visible fraction.
+const RIM_SAMPLES: usize = 48;
+
+/// A 2-D image segment, pixel coordinates (y down).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Segment {
+    /// One end.
+    pub a: [f64; 2],
+    /// The other end.
+    pub b: [f64; 2],
+}
+
+impl Segment {
+    /// Length, pixels.
+    pub fn length(&self) -> f64 {
+        ((self.b[0] - self.a[0]).powi(2) + (self.b[1] - self.a[1]).powi(2)).sqrt()
+    }
+
+    /// Image angle in degrees in [0, 180): 0 = horizontal, 90 = vertical.
+    pub fn angle_deg(&self) -> f64 {
+        let a = (self.b[1] - self.a[1])
+            .atan2(self.b[0] - self.a[0])
+            .to_degrees();
+        a.rem_euclid(180.0)
+    }
+
+    /// Within `tol` degrees of horizontal.
+    pub fn is_horizontal(&self, tol: f64) -> bool {
+        let a = self.angle_deg();
+        a.min(180.0 - a) <= tol
+    }
+
+    /// Within `tol` degrees of vertical.
+    pub fn is_vertical(&self, tol: f64) -> bool {
+        (self.angle_deg() - 90.0).abs() <= tol
+    }
+}
+
+/// Merges collinear segment pieces into lines (what a Hough line detector
+/// reports for them): pieces whose directions differ by at most
+/// `line_merge_angle_deg`, whose ends lie within `line_merge_distance_px`
+/// of the longer one's line, and that overlap or leave a gap of at most
+/// `line_merge_gap_px` along it, become one line spanning both. Repeated
+/// until nothing merges; the result does not depend on the input order
+/// beyond ties in length.
+pub fn merge_collinear(pieces: &[Segment], cfg: &DetectorConfig) -> Vec<Segment> {
+    let mut lines: Vec<Segment> = pieces.to_vec();
+    lines.sort_by(|x, y| y.length().total_cmp(&x.length()));
+    let max_angle = cfg.line_merge_angle_deg;
+    loop {
+        let mut merged_any = false;
+        let mut i = 0;
+        while i < lines.len() {
+            let mut j = i + 1;
+            while j < lines.len() {
+                if let Some(m) = try_merge(&lines[i], &lines[j], max_angle, cfg) {
+                    lines[i] = m;
+                    lines.remove(j);
+                    merged_any = true;
+                } else {
+                    j += 1;
+                }
+            }
+            i += 1;
+        }
+        if !merged_any {
+            break;
+        }
+        lines.sort_by(|x, y| y.length().total_cmp(&x.length()));
+    }
+    lines
+}
+
+fn try_merge(l: &Segment, s: &Segment, max_angle: f64, cfg: &DetectorConfig) -> Option<Segment> {
+    let (long, short) = if l.length() >= s.length() {
+        (l, s)
+    } else {
+        (s, l)
+    };
+    let len = long.length();
+    if len <= 0.0 {
+        return None;
+    }
+    let d = long.angle_deg() - short.angle_deg();
+    let d = d.rem_euclid(180.0);
+    if d.min(180.0 - d) > max_angle {
+        return None;
+    }
+    let u = [(long.b[0] - long.a[0]) / len, (long.b[1] - long.a[1]) / len];
+    let along = |p: &[f64; 2]| (p[0] - long.a[0]) * u[0] + (p[1] - long.a[1]) * u[1];
+    let across = |p: &[f64; 2]| ((p[0] - long.a[0]) * u[1] - (p[1] - long.a[1]) * u[0]).abs();
+    if across(&short.a) > cfg.line_merge_distance_px
+        || across(&short.b) > cfg.line_merge_distance_px
+    {
+        return None;
+    }
+    let (s0, s1) = {
+        let (p, q) = (along(&short.a), along(&short.b));
+        (p.min(q), p.max(q))
+    };
+    let gap = (s0 - len).max(-s1).max(0.0);
+    if gap > cfg.line_merge_gap_px {
+        return None;
+    }
+    let (t0, t1) = (s0.min(0.0), s1.max(len));
+    let at = |t: f64| [long.a[0] + t * u[0], long.a[1] + t * u[1]];
+    Some(Segment {
+        a: at(t0),
+        b: at(t1),
+    })
+}
+
+/// The ground truth of one view, with the geometry behind the counts.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TruthDetail {
+    /// Merged visible image lines (all directions, all lengths).
+    pub lines: Vec<Segment>,
+    /// h: lines within the tolerance of horizontal and long enough.
+    pub horizontal: u32,
+    /// v: lines within the tolerance of vertical and long enough.
+    pub vertical: u32,
+    /// c: rims seen nearly face-on.
+    pub circles: u32,
+    /// r: visible connected surface regions of at least the minimum area.
+    pub regions: u32,
+    /// Areas (pixels) of all visible connected regions, largest first.
+    pub region_areas: Vec<u32>,
+}
+
+struct Visibility<'a> {
+    buf: &'a Buffers,
+    eps: f64,
+}
+
+impl Visibility<'_> {
+    fn visible(&self, p: [f64; 3]) -> bool {
+        let (w, h) = (self.buf.w as i64, self.buf.h as i64);
+        let (cx, cy) = (p[0].floor() as i64, p[1].floor() as i64);
+        for dy in -1..=1 {
+            for dx in -1..=1 {
+                let (x, y) = (cx + dx, cy + dy);
+                if x < 0 || y < 0 || x >= w || y >= h {
+                    return true;
+                }
+                let z = self.buf.depth[(y * w + x) as usize] as f64;
+                if z >= p[2] - self.eps {
+                    return true;
+                }
+            }
+        }
+        false
+    }
+}
+
+/// Computes the ground truth of `model` at turntable step `step`.
+pub fn truth_detail(
+    model: &Model,
+    cam: &TurntableCamera,
+    step: u32,
+    cfg: &DetectorConfig,
+) -> TruthDetail {
+    let proj = Projector::new(cam, cam.angle(step), model.centre, model.radius, 1);
+    let mesh = &model.mesh;
+    let view = proj.toward_camera();
+    let screen: Vec<[f64; 3]> = mesh
+        .vertices
+        .iter()
+        .map(|v| proj.project(&proj.turn(v)))
+        .collect();
+    let front: Vec<bool> = model
+        .face_normals
+        .iter()
+        .map(|n| proj.turn_vector(n).dot(&view) > 1e-9)
+        .collect();
+    let mut buf = Buffers::new(cam.width as usize, cam.height as usize);
+    for (t, tri) in mesh.triangles.iter().enumerate() {
+        if front[t] {
+            buf.draw(
+                tri.v.map(|i| screen[i as usize].map(|x| x as f32)),
+                t as u32,
+            );
+        }
+    }
+    let vis = Visibility {
+        buf: &buf,
+        eps: VISIBILITY_DEPTH_TOLERANCE_PX / proj.scale,
+    };
+
+    // Lines.
+    let mut pieces = Vec::new();
+    for e in &model.edges {
+        let f0 = front[e.t0 as usize];
+        let feature = match e.t1 {
+            None => true,
+            Some(t1) => {
+                let f1 = front[t1 as usize];
+                if e.crease {
+                    f0 || f1
+                } else {
+                    f0 != f1
+                }
+            }
+        };
+        if !feature {
+            continue;
+        }
+        let (a, b) = (screen[e.a as usize], screen[e.b as usize]);
+        let len = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
+        let n = ((len / SAMPLE_SPACING_PX).ceil() as usize).max(1) + 1;
+        let at = |k: usize| {
+            let t = k as f64 / (n - 1) as f64;
+            [0, 1, 2].map(|i| a[i] + t * (b[i] - a[i]))
+        };
+        let mut run: Option<usize> = None;
+        for k in 0..=n {
+            let v = k < n && vis.visible(at(k));
+            match (v, run) {
+                (true, None) => run = Some(k),
+                (false, Some(s)) => {
+                    let (p, q) = (at(s), at(k - 1));
+                    let seg = Segment {
+                        a: [p[0], p[1]],
+                        b: [q[0], q[1]],
+                    };
+                    if seg.length() >= MIN_PIECE_PX {
+                        pieces.push(seg);
+                    }
+                    run = None;
+                }
+                _ => {}
+            }
+        }
+    }
+    let lines = merge_collinear(&pieces, cfg);
+    let long: Vec<&Segment> = lines
+        .iter()
+        .filter(|l| l.length() >= cfg.min_line_length_px)
+        .collect();
+    let tol = cfg.line_angle_tolerance_deg;
+    let horizontal = long.iter().filter(|l| l.is_horizontal(tol)).count() as u32;
+    let vertical = long.iter().filter(|l| l.is_vertical(tol)).count() as u32;
+
+    // Circles.
+    let mut circles = 0;
+    for rim in &mesh.rims {
+        let n = proj.turn_vector(&rim.normal);
+        if n.dot(&view) < cfg.circle_min_axis_ratio
+            || rim.radius * proj.scale < cfg.circle_min_radius_px
+        {
+            continue;
+        }
+        let helper = if rim.normal.x.abs() < 0.9 {
+            Vec3::x()
+        } else {
+            Vec3::y()
+        };
+        let e1 = rim.normal.cross(&helper).normalize();
+        let e2 = rim.normal.cross(&e1);
+        let seen = (0..RIM_SAMPLES)
+            .filter(|&k| {
+                let a = std::f64::consts::TAU * k as f64 / RIM_SAMPLES as f64;
+                let p = rim.centre + rim.radius * (a.cos() * e1 + a.sin() * e2);
+                vis.visible(proj.project(&proj.turn(&p)))
+            })
+            .count();
+        if seen as f64 >= cfg.circle_min_visible_fraction * RIM_SAMPLES as f64 {
+            circles += 1;
+        }
+    }
+
+    // Regions: connected components of equal patch id.
+    let ids: ImageBuffer<Luma<u32>, Vec<u32>> =
+        ImageBuffer::from_fn(cam.width, cam.height, |x, y| {
+            let id = buf.id[y as usize * buf.w + x as usize];
+            Luma([if id == NONE {
+                0
+            } else {
+                mesh.triangles[id as usize].patch + 1
+            }])
+        });
+    let labels = connected_components(&ids, Connectivity::Four, Luma([0u32]));
+    let mut areas = std::collections::BTreeMap::<u32, u32>::new();
+    for p in labels.pixels() {
+        if p[0] != 0 {
+            *areas.entry(p[0]).or_default() += 1;
+        }
+    }
+    let mut region_areas: Vec<u32> = areas.into_values().collect();
+    region_areas.sort_unstable_by(|a, b| b.cmp(a));
+    let regions = region_areas
+        .iter()
+        .filter(|&&a| a >= cfg.min_region_area_px)
+        .count() as u32;
+
+    TruthDetail {
+        lines,
+        horizontal,
+        vertical,
+        circles,
+        regions,
+        region_areas,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn seg(a: [f64; 2], b: [f64; 2]) -> Segment {
+        Segment { a, b }
+    }
+
+    #[test]
+    fn collinear_pieces_merge_and_others_do_not() {
+        let cfg = DetectorConfig::default();
+        // Two pieces of the line y = 10 with a 3 px gap (≤ 4): one line
+        // from x = 0 to x = 23. A parallel line 5 px away (> 2) and a
+        // vertical one stay apart.
+        let pieces = [
+            seg([0.0, 10.0], [10.0, 10.0]),
+            seg([13.0, 10.2], [23.0, 10.2]),
+            seg([0.0, 15.0], [20.0, 15.0]),
+            seg([5.0, 0.0], [5.0, 30.0]),
+        ];
+        let lines = merge_collinear(&pieces, &cfg);
+        assert_eq!(lines.len(), 3);
+        let h: Vec<_> = lines.iter().filter(|l| l.is_horizontal(5.0)).collect();
+        assert_eq!(h.len(), 2);
+        assert!(h.iter().any(|l| (l.length() - 23.0).abs() < 0.1));
+        // A gap of 6 px (> 4) keeps pieces apart.
+        let apart = merge_collinear(
+            &[seg([0.0, 0.0], [10.0, 0.0]), seg([16.0, 0.0], [26.0, 0.0])],
+            &cfg,
+        );
+        assert_eq!(apart.len(), 2);
+    }
+
+    #[test]
+    fn segment_angles() {
+        assert!(seg([0.0, 0.0], [10.0, 0.5]).is_horizontal(5.0));
+        assert!(seg([10.0, 0.5], [0.0, 0.0]).is_horizontal(5.0));
+        assert!(seg([0.0, 0.0], [0.5, -10.0]).is_vertical(5.0));
+        assert!(!seg([0.0, 0.0], [10.0, 10.0]).is_vertical(5.0));
+    }
+}
