@@ -136,9 +136,18 @@ pub fn apply_sensor(img: RgbImage, noise: &SensorNoise, rng: &mut ChaCha8Rng) ->
         img
     };
     if noise.gaussian_sigma > 0.0 {
+        // Per-pixel noise is approximately Gaussian: the Irwin–Hall sum of
+        // four uniforms (16 bits each, one 64-bit draw), scaled to unit
+        // variance — indistinguishable here and ten times cheaper than
+        // Box–Muller.
+        const SCALE: f32 = 1.732_050_8 / 65535.0; // √3 = 1/σ(sum of 4 U(0,1))
+        let sigma = noise.gaussian_sigma as f32 * SCALE;
         for v in img.iter_mut() {
-            let x = *v as f64 + noise.gaussian_sigma * standard_normal(rng);
-            *v = x.round().clamp(0.0, 255.0) as u8;
+            let r: u64 = rng.random();
+            let sum = (r & 0xffff) + ((r >> 16) & 0xffff) + ((r >> 32) & 0xffff) + (r >> 48);
+            let z = sum as f32 - 2.0 * 65535.0;
+            let x = *v as f32 + 0.5 + sigma * z;
+            *v = x.clamp(0.0, 255.0) as u8;
         }
     }
     if let Some(q) = noise.jpeg_quality {

@@ -7,7 +7,8 @@
 /// Id of "no triangle" in [`Buffers::id`].
 pub const NONE: u32 = u32::MAX;
 
-/// Per-sample depth, triangle id and barycentric coordinates.
+/// Per-sample depth and triangle id (the id buffer may be left out, for
+/// shadow maps).
 #[derive(Debug, Clone)]
 pub struct Buffers {
     /// Width in samples.
@@ -16,10 +17,9 @@ pub struct Buffers {
     pub h: usize,
     /// Depth (smaller is nearer); +∞ where nothing was drawn.
     pub depth: Vec<f32>,
-    /// Id passed to [`Buffers::draw`], or [`NONE`].
+    /// Id passed to [`Buffers::draw`], or [`NONE`]; empty for a depth-only
+    /// buffer.
     pub id: Vec<u32>,
-    /// Barycentric weights of the triangle's second and third corners.
-    pub bary: Vec<[f32; 2]>,
 }
 
 impl Buffers {
@@ -30,7 +30,16 @@ impl Buffers {
             h,
             depth: vec![f32::INFINITY; w * h],
             id: vec![NONE; w * h],
-            bary: vec![[0.0; 2]; w * h],
+        }
+    }
+
+    /// An empty depth-only buffer.
+    pub fn depth_only(w: usize, h: usize) -> Self {
+        Buffers {
+            w,
+            h,
+            depth: vec![f32::INFINITY; w * h],
+            id: Vec::new(),
         }
     }
 
@@ -39,6 +48,14 @@ impl Buffers {
     /// are drawn (both triangles of a shared edge may cover them; the depth
     /// test decides).
     pub fn draw(&mut self, p: [[f32; 3]; 3], id: u32) {
+        if self.id.is_empty() {
+            self.draw_impl::<false>(p, id)
+        } else {
+            self.draw_impl::<true>(p, id)
+        }
+    }
+
+    fn draw_impl<const ID: bool>(&mut self, p: [[f32; 3]; 3], id: u32) {
         let [a, b, c] = p;
         let area = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
         if !area.is_finite() || area.abs() < 1e-12 {
@@ -79,8 +96,9 @@ impl Buffers {
                     let i = row + x;
                     if z < self.depth[i] {
                         self.depth[i] = z;
-                        self.id[i] = id;
-                        self.bary[i] = [w1, w2];
+                        if ID {
+                            self.id[i] = id;
+                        }
                     }
                 }
                 w1 += dx1;
@@ -106,7 +124,7 @@ mod tests {
     }
 
     #[test]
-    fn nearer_triangle_wins_and_barycentrics_interpolate() {
+    fn nearer_triangle_wins_and_depth_interpolates() {
         let mut b = Buffers::new(10, 10);
         let far = [[0.0, 0.0, 5.0], [10.0, 0.0, 5.0], [0.0, 10.0, 5.0]];
         let near = [[0.0, 0.0, 1.0], [10.0, 0.0, 3.0], [0.0, 10.0, 1.0]];
@@ -115,7 +133,6 @@ mod tests {
         // Pixel (4, 0): x = 4.5 → weight of corner b is 0.45, depth 1.9.
         let i = 4;
         assert_eq!(b.id[i], 1);
-        assert!((b.bary[i][0] - 0.45).abs() < 1e-5);
         assert!((b.depth[i] - 1.9).abs() < 1e-5);
     }
 }

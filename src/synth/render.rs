@@ -93,7 +93,7 @@ impl ShadowMap {
         let n = SHADOW_MAP_SIZE;
         let texel = 2.0 * half / n as f64;
         let mut sm = ShadowMap {
-            buf: Buffers::new(n, n),
+            buf: Buffers::depth_only(n, n),
             u,
             v,
             w,
@@ -117,13 +117,31 @@ impl ShadowMap {
         ]
     }
 
-    /// Fraction of the key light reaching `q` (2×2 percentage-closer
+    /// The affine map from image sample (x, y, depth) to shadow-map
+    /// (x, y, depth): unprojection and light projection are both affine.
+    fn affine_from(&self, proj: &Projector) -> [[f32; 4]; 3] {
+        let o = self.to_map(&proj.unproject(0.0, 0.0, 0.0));
+        let ex = self.to_map(&proj.unproject(1.0, 0.0, 0.0));
+        let ey = self.to_map(&proj.unproject(0.0, 1.0, 0.0));
+        let ed = self.to_map(&proj.unproject(0.0, 0.0, 1.0));
+        [0, 1, 2].map(|k| [ex[k] - o[k], ey[k] - o[k], ed[k] - o[k], o[k]])
+    }
+
+    /// Fraction of the key light reaching the image sample at (x, y,
+    /// depth), through the affine map `m` (2×2 percentage-closer
     /// filtering).
-    fn light(&self, q: &Vec3) -> f32 {
-        let [x, y, d] = self.to_map(q);
-        let (fx, fy) = (x - 0.5, y - 0.5);
-        let (ix, iy) = (fx.floor(), fy.floor());
-        let (tx, ty) = (fx - ix, fy - iy);
+    fn light(&self, m: &[[f32; 4]; 3], x: f32, y: f32, depth: f32) -> f32 {
+        let [x, y, d] = m.map(|r| r[0] * x + r[1] * y + r[2] * depth + r[3]);
+        // Shifted by a positive offset so that truncation is floor (no libm
+        // call in the hot loop).
+        const OFF: f32 = 4096.0;
+        let (fx, fy) = (x - 0.5 + OFF, y - 0.5 + OFF);
+        if !(fx > 0.0 && fy > 0.0) {
+            return 1.0;
+        }
+        let (ix, iy) = (fx as i64, fy as i64);
+        let (tx, ty) = (fx - ix as f32, fy - iy as f32);
+        let (ix, iy) = (ix - OFF as i64, iy - OFF as i64);
         let n = SHADOW_MAP_SIZE as i64;
         let lit = |i: i64, j: i64| -> f32 {
             if i < 0 || j < 0 || i >= n || j >= n {
@@ -136,7 +154,6 @@ impl ShadowMap {
                 0.0
             }
         };
-        let (ix, iy) = (ix as i64, iy as i64);
         let top = lit(ix, iy) * (1.0 - tx) + lit(ix + 1, iy) * tx;
         let bot = lit(ix, iy + 1) * (1.0 - tx) + lit(ix + 1, iy + 1) * tx;
         top * (1.0 - ty) + bot * ty
@@ -198,6 +215,13 @@ pub fn shade_view(model: &Model, cam: &TurntableCamera, theta: f64, light: &Ligh
     let ground_key = key_dir.z.max(0.0) as f32 * light.key;
     let ground_fill = fill_dir.z.max(0.0) as f32 * light.fill;
     let gamma = Gamma::new();
+    let to_shadow = shadow.affine_from(&proj);
+    let backdrop: Vec<[f32; 3]> = (0..h)
+        .map(|y| {
+            let t = y as f32 / h as f32;
+            [0, 1, 2].map(|k| BACKDROP_TOP[k] * (1.0 - t) + BACKDROP_BOTTOM[k] * t)
+        })
+        .collect();
     let inv = 1.0 / (ss * ss) as f32;
     let mut img = RgbImage::new(cam.width, cam.height);
     for (py, row) in img.rows_mut().enumerate() {
@@ -210,18 +234,23 @@ pub fn shade_view(model: &Model, cam: &TurntableCamera, theta: f64, light: &Ligh
                     let i = y * w + x;
                     let id = buf.id[i];
                     let c = if id == NONE {
-                        let t = y as f32 / h as f32;
-                        [0, 1, 2].map(|k| BACKDROP_TOP[k] * (1.0 - t) + BACKDROP_BOTTOM[k] * t)
+                        backdrop[y]
                     } else {
-                        let q = proj.unproject(x as f64 + 0.5, y as f64 + 0.5, buf.depth[i] as f64);
-                        let lit = shadow.light(&q);
+                        let (sxp, syp) = (x as f32 + 0.5, y as f32 + 0.5);
+                        let lit = shadow.light(&to_shadow, sxp, syp, buf.depth[i]);
                         if id == GROUND {
                             let e = AMBIENT + lit * ground_key + ground_fill;
                             GROUND_ALBEDO.map(|a| a * e)
                         } else {
                             let t = id as usize;
                             let tri = &mesh.triangles[t];
-                            let [b1, b2] = buf.bary[i];
+                            let [a, b, c] = tri.v.map(|v| screen[v as usize]);
+                            let area =
+                                (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+                            let b1 = ((sxp - a[0]) * (c[1] - a[1]) - (syp - a[1]) * (c[0] - a[0]))
+                                / area;
+                            let b2 = ((b[0] - a[0]) * (syp - a[1]) - (b[1] - a[1]) * (sxp - a[0]))
+                                / area;
                             let b0 = 1.0 - b1 - b2;
                             let n =
                                 tri.n[0] * b0 as f64 + tri.n[1] * b1 as f64 + tri.n[2] * b2 as f64;

@@ -79,17 +79,18 @@ impl Segment {
 /// until nothing merges; the result does not depend on the input order
 /// beyond ties in length.
 pub fn merge_collinear(pieces: &[Segment], cfg: &DetectorConfig) -> Vec<Segment> {
-    let mut lines: Vec<Segment> = pieces.to_vec();
-    lines.sort_by(|x, y| y.length().total_cmp(&x.length()));
-    let max_angle = cfg.line_merge_angle_deg;
+    // (segment, length, angle), longest first.
+    let key = |s: Segment| (s, s.length(), s.angle_deg());
+    let mut lines: Vec<(Segment, f64, f64)> = pieces.iter().copied().map(key).collect();
+    lines.sort_by(|x, y| y.1.total_cmp(&x.1));
     loop {
         let mut merged_any = false;
         let mut i = 0;
         while i < lines.len() {
             let mut j = i + 1;
             while j < lines.len() {
-                if let Some(m) = try_merge(&lines[i], &lines[j], max_angle, cfg) {
-                    lines[i] = m;
+                if let Some(m) = try_merge(&lines[i], &lines[j], cfg) {
+                    lines[i] = key(m);
                     lines.remove(j);
                     merged_any = true;
                 } else {
@@ -101,24 +102,23 @@ pub fn merge_collinear(pieces: &[Segment], cfg: &DetectorConfig) -> Vec<Segment>
         if !merged_any {
             break;
         }
-        lines.sort_by(|x, y| y.length().total_cmp(&x.length()));
+        lines.sort_by(|x, y| y.1.total_cmp(&x.1));
     }
-    lines
+    lines.into_iter().map(|l| l.0).collect()
 }
 
-fn try_merge(l: &Segment, s: &Segment, max_angle: f64, cfg: &DetectorConfig) -> Option<Segment> {
-    let (long, short) = if l.length() >= s.length() {
-        (l, s)
-    } else {
-        (s, l)
-    };
-    let len = long.length();
-    if len <= 0.0 {
+fn try_merge(
+    l: &(Segment, f64, f64),
+    s: &(Segment, f64, f64),
+    cfg: &DetectorConfig,
+) -> Option<Segment> {
+    let d = (l.2 - s.2).rem_euclid(180.0);
+    if d.min(180.0 - d) > cfg.line_merge_angle_deg {
         return None;
     }
-    let d = long.angle_deg() - short.angle_deg();
-    let d = d.rem_euclid(180.0);
-    if d.min(180.0 - d) > max_angle {
+    let ((long, len, _), (short, _, _)) = if l.1 >= s.1 { (l, s) } else { (s, l) };
+    let len = *len;
+    if len <= 0.0 {
         return None;
     }
     let u = [(long.b[0] - long.a[0]) / len, (long.b[1] - long.a[1]) / len];
@@ -170,7 +170,13 @@ struct Visibility<'a> {
 impl Visibility<'_> {
     fn visible(&self, p: [f64; 3]) -> bool {
         let (w, h) = (self.buf.w as i64, self.buf.h as i64);
-        let (cx, cy) = (p[0].floor() as i64, p[1].floor() as i64);
+        if !(p[0].is_finite() && p[1].is_finite()) {
+            return false;
+        }
+        let (cx, cy) = (
+            (p[0] + 1e6) as i64 - 1_000_000,
+            (p[1] + 1e6) as i64 - 1_000_000,
+        );
         for dy in -1..=1 {
             for dx in -1..=1 {
                 let (x, y) = (cx + dx, cy + dy);
