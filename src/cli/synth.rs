@@ -163,10 +163,17 @@ fn noise_from(args: &SynthArgs) -> anyhow::Result<SensorNoise> {
 }
 
 fn png_bytes(img: &image::RgbImage) -> anyhow::Result<Vec<u8>> {
+    png_encode(img, image::codecs::png::CompressionType::Fast)
+}
+
+fn png_encode(
+    img: &image::RgbImage,
+    level: image::codecs::png::CompressionType,
+) -> anyhow::Result<Vec<u8>> {
     let mut out = Vec::new();
     let enc = image::codecs::png::PngEncoder::new_with_quality(
         &mut out,
-        image::codecs::png::CompressionType::Fast,
+        level,
         image::codecs::png::FilterType::Adaptive,
     );
     img.write_with_encoder(enc).context("encoding PNG")?;
@@ -314,7 +321,10 @@ fn render_all(
     pb.finish_and_clear();
     if !sheet_rows.is_empty() {
         let sheet = contact_sheet(&sheet_rows);
-        aag::io::write_atomic(&staging.join("contact_sheet.png"), &png_bytes(&sheet)?)?;
+        aag::io::write_atomic(
+            &staging.join("contact_sheet.png"),
+            &png_encode(&sheet, image::codecs::png::CompressionType::Best)?,
+        )?;
     }
     Ok(census)
 }

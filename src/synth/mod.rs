@@ -256,3 +256,57 @@ pub fn aspect_census(seq: &[FeatureVector]) -> (usize, usize) {
         .count();
     (changes.max(1), classes)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn v(x: u32) -> FeatureVector {
+        FeatureVector(vec![x])
+    }
+
+    #[test]
+    fn aspect_census_joins_the_ends_of_the_circle() {
+        // a a b b a: the last run joins the first → 2 aspects, 2 classes.
+        let s = [v(1), v(1), v(2), v(2), v(1)];
+        assert_eq!(aspect_census(&s), (2, 2));
+        // a b c: 3 aspects.
+        assert_eq!(aspect_census(&[v(1), v(2), v(3)]), (3, 3));
+        // Constant: one aspect.
+        assert_eq!(aspect_census(&[v(4), v(4)]), (1, 1));
+        assert_eq!(aspect_census(&[]), (0, 0));
+    }
+
+    #[test]
+    fn view_seeds_differ_by_object_step_and_seed() {
+        let a = view_seed(1, "O1", 0);
+        assert_eq!(a, view_seed(1, "O1", 0));
+        assert_ne!(a, view_seed(2, "O1", 0));
+        assert_ne!(a, view_seed(1, "O2", 0));
+        assert_ne!(a, view_seed(1, "O1", 1));
+    }
+
+    #[test]
+    fn models_are_found_by_name_and_stand_on_the_table() {
+        assert_eq!(model_names().len(), 15);
+        for name in model_names() {
+            let m = model_by_name(&name).unwrap();
+            assert_eq!(m.name, name);
+            assert!(m.mesh.triangles.len() >= 8, "{name}");
+            assert!(
+                m.radius > 0.5 && m.radius < 5.0,
+                "{name}: radius {}",
+                m.radius
+            );
+        }
+        assert!(model_by_name("O9").is_none());
+        assert_eq!(
+            model_by_name("O3").unwrap().base.features(),
+            ["h", "v", "r"]
+        );
+        assert_eq!(
+            model_by_name("biplane").unwrap().base.features(),
+            ["h", "v", "c"]
+        );
+    }
+}

@@ -9,8 +9,6 @@ use super::mesh::Vec3;
 use super::raster::{Buffers, NONE};
 use super::Model;
 
-/// Id of the ground plane in the sample buffers.
-const GROUND: u32 = u32::MAX - 1;
 /// Side of the (square) shadow map, texels.
 const SHADOW_MAP_SIZE: usize = 384;
 /// Depth bias of the shadow test, in shadow-map texels.
@@ -190,17 +188,22 @@ pub fn shade_view(model: &Model, cam: &TurntableCamera, theta: f64, light: &Ligh
     let shadow = ShadowMap::build(model, &turned, light.key_dir);
 
     let mut buf = Buffers::new(w, h);
+    // The ground plane (the turntable top, z = lowest point) is not
+    // rasterized: where no triangle is drawn, its depth follows from the
+    // plane equation, and it never hides the object standing on it.
     let zg = model.min_z - model.centre.z;
     let g = GROUND_EXTENT * model.radius;
-    let corners = [
-        Vec3::new(-g, -g, zg),
-        Vec3::new(g, -g, zg),
-        Vec3::new(g, g, zg),
-        Vec3::new(-g, g, zg),
-    ]
-    .map(|q| proj.project(&q).map(|x| x as f32));
-    buf.draw([corners[0], corners[1], corners[2]], GROUND);
-    buf.draw([corners[0], corners[2], corners[3]], GROUND);
+    let e = cam.elevation_deg.to_radians();
+    let (sin_e, cos_e) = (e.sin(), e.cos());
+    let ground_depth = |x: f64, y: f64| -> Option<f32> {
+        if sin_e < 1e-3 {
+            return None;
+        }
+        let up = (h as f64 / 2.0 - y) / proj.scale;
+        let d = (up * cos_e - zg) / sin_e;
+        let q = proj.unproject(x, y, d);
+        (q.x.abs() <= g && q.y.abs() <= g).then_some(d as f32)
+    };
     let view = proj.toward_camera();
     for (t, tri) in mesh.triangles.iter().enumerate() {
         if proj.turn_vector(&model.face_normals[t]).dot(&view) <= 0.0 {
@@ -223,51 +226,69 @@ pub fn shade_view(model: &Model, cam: &TurntableCamera, theta: f64, light: &Ligh
         })
         .collect();
     let inv = 1.0 / (ss * ss) as f32;
+    let background = |x: f32, y: f32| -> [f32; 3] {
+        match ground_depth(x as f64, y as f64) {
+            Some(d) => {
+                let lit = shadow.light(&to_shadow, x, y, d);
+                let e = AMBIENT + lit * ground_key + ground_fill;
+                GROUND_ALBEDO.map(|a| a * e)
+            }
+            None => backdrop[(y.max(0.0) as usize).min(h - 1)],
+        }
+    };
+    let ssu = ss as usize;
     let mut img = RgbImage::new(cam.width, cam.height);
     for (py, row) in img.rows_mut().enumerate() {
         for (px, pixel) in row.enumerate() {
+            // A pixel without any object sample is shaded once, at its
+            // centre (the background is smooth); others per sample.
+            let empty = (0..ssu).all(|sy| {
+                let i = (py * ssu + sy) * w + px * ssu;
+                buf.id[i..i + ssu].iter().all(|&id| id == NONE)
+            });
+            if empty {
+                let c = background(
+                    ((px as f32) + 0.5) * ss as f32,
+                    ((py as f32) + 0.5) * ss as f32,
+                );
+                *pixel = image::Rgb(c.map(|a| gamma.apply(a)));
+                continue;
+            }
             let mut acc = [0.0f32; 3];
-            for sy in 0..ss as usize {
-                let y = py * ss as usize + sy;
-                for sx in 0..ss as usize {
-                    let x = px * ss as usize + sx;
+            for sy in 0..ssu {
+                let y = py * ssu + sy;
+                for sx in 0..ssu {
+                    let x = px * ssu + sx;
                     let i = y * w + x;
                     let id = buf.id[i];
+                    let (sxp, syp) = (x as f32 + 0.5, y as f32 + 0.5);
                     let c = if id == NONE {
-                        backdrop[y]
+                        background(sxp, syp)
                     } else {
-                        let (sxp, syp) = (x as f32 + 0.5, y as f32 + 0.5);
                         let lit = shadow.light(&to_shadow, sxp, syp, buf.depth[i]);
-                        if id == GROUND {
-                            let e = AMBIENT + lit * ground_key + ground_fill;
-                            GROUND_ALBEDO.map(|a| a * e)
+                        let t = id as usize;
+                        let tri = &mesh.triangles[t];
+                        let [a, b, c] = tri.v.map(|v| screen[v as usize]);
+                        let area = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+                        let b1 =
+                            ((sxp - a[0]) * (c[1] - a[1]) - (syp - a[1]) * (c[0] - a[0])) / area;
+                        let b2 =
+                            ((b[0] - a[0]) * (syp - a[1]) - (b[1] - a[1]) * (sxp - a[0])) / area;
+                        let b0 = 1.0 - b1 - b2;
+                        let n = tri.n[0] * b0 as f64 + tri.n[1] * b1 as f64 + tri.n[2] * b2 as f64;
+                        let n = proj.turn_vector(&n).normalize();
+                        let m = &mesh.materials[model.tri_material[t]];
+                        let diff = AMBIENT * (0.6 + 0.4 * n.z.max(0.0) as f32)
+                            + lit * light.key * n.dot(&key_dir).max(0.0) as f32
+                            + light.fill * n.dot(&fill_dir).max(0.0) as f32;
+                        let spec = if n.dot(&key_dir) > 0.0 && m.specular > 0.0 {
+                            lit * light.key
+                                * m.specular
+                                * (n.dot(&half_vec).max(0.0) as f32).powf(m.shininess)
                         } else {
-                            let t = id as usize;
-                            let tri = &mesh.triangles[t];
-                            let [a, b, c] = tri.v.map(|v| screen[v as usize]);
-                            let area =
-                                (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
-                            let b1 = ((sxp - a[0]) * (c[1] - a[1]) - (syp - a[1]) * (c[0] - a[0]))
-                                / area;
-                            let b2 = ((b[0] - a[0]) * (syp - a[1]) - (b[1] - a[1]) * (sxp - a[0]))
-                                / area;
-                            let b0 = 1.0 - b1 - b2;
-                            let n =
-                                tri.n[0] * b0 as f64 + tri.n[1] * b1 as f64 + tri.n[2] * b2 as f64;
-                            let n = proj.turn_vector(&n).normalize();
-                            let m = &mesh.materials[model.tri_material[t]];
-                            let diff = AMBIENT * (0.6 + 0.4 * n.z.max(0.0) as f32)
-                                + lit * light.key * n.dot(&key_dir).max(0.0) as f32
-                                + light.fill * n.dot(&fill_dir).max(0.0) as f32;
-                            let spec = if n.dot(&key_dir) > 0.0 {
-                                lit * light.key
-                                    * m.specular
-                                    * (n.dot(&half_vec).max(0.0) as f32).powf(m.shininess)
-                            } else {
-                                0.0
-                            };
-                            m.albedo.map(|a| a * diff + spec)
-                        }
+                            0.0
+                        };
+                        m.albedo.map(|a| a * diff + spec)
                     };
                     for k in 0..3 {
                         acc[k] += c[k];
