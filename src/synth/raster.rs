@@ -82,14 +82,37 @@ impl Buffers {
         let e1 = |x: f32, y: f32| ((x - a[0]) * (c[1] - a[1]) - (y - a[1]) * (c[0] - a[0])) * inv;
         let e2 = |x: f32, y: f32| ((b[0] - a[0]) * (y - a[1]) - (b[1] - a[1]) * (x - a[0])) * inv;
         let (dx1, dx2) = ((c[1] - a[1]) * inv, -(b[1] - a[1]) * inv);
-        let eps = -1e-6;
+        let eps = -1e-6f32;
+        let dx0 = -dx1 - dx2;
         for y in y0..=y1 {
             let py = y as f32 + 0.5;
-            let px = x0 as f32 + 0.5;
-            let mut w1 = e1(px, py);
-            let mut w2 = e2(px, py);
+            let px0 = x0 as f32 + 0.5;
+            let r1 = e1(px0, py);
+            let r2 = e2(px0, py);
+            let r0 = 1.0 - r1 - r2;
+            // The samples of this row inside all three half-planes form one
+            // span: bound it from the edge functions (linear in x), widened
+            // by a sample for rounding; the exact test below decides.
+            let (mut lo, mut hi) = (0.0f32, (x1 - x0) as f32);
+            let mut empty = false;
+            for (r, d) in [(r0, dx0), (r1, dx1), (r2, dx2)] {
+                if d > 0.0 {
+                    lo = lo.max((eps - r) / d);
+                } else if d < 0.0 {
+                    hi = hi.min((eps - r) / d);
+                } else if r < eps {
+                    empty = true;
+                }
+            }
+            if empty || !(lo <= hi + 1.0) {
+                continue;
+            }
+            let xs = x0 + (lo - 1.0).max(0.0) as usize;
+            let xe = x1.min(x0 + (hi + 1.0).max(0.0) as usize);
+            let mut w1 = r1 + dx1 * (xs - x0) as f32;
+            let mut w2 = r2 + dx2 * (xs - x0) as f32;
             let row = y * self.w;
-            for x in x0..=x1 {
+            for x in xs..=xe {
                 let w0 = 1.0 - w1 - w2;
                 if w0 >= eps && w1 >= eps && w2 >= eps {
                     let z = a[2] + w1 * (b[2] - a[2]) + w2 * (c[2] - a[2]);
@@ -119,8 +142,8 @@ mod tests {
         b.draw([[2.0, 1.0, 1.0], [6.0, 1.0, 1.0], [6.0, 5.0, 1.0]], 7);
         b.draw([[2.0, 1.0, 1.0], [2.0, 5.0, 1.0], [6.0, 5.0, 1.0]], 7);
         assert_eq!(b.id.iter().filter(|&&i| i == 7).count(), 16);
-        assert_eq!(b.id[1 * 8 + 2], 7);
-        assert_eq!(b.id[1 * 8 + 1], NONE);
+        assert_eq!(b.id[8 + 2], 7);
+        assert_eq!(b.id[8 + 1], NONE);
     }
 
     #[test]

@@ -236,21 +236,52 @@ pub fn shade_view(model: &Model, cam: &TurntableCamera, theta: f64, light: &Ligh
             None => backdrop[(y.max(0.0) as usize).min(h - 1)],
         }
     };
+    let shade_object = |t: usize, sxp: f32, syp: f32, depth: f32| -> [f32; 3] {
+        let lit = shadow.light(&to_shadow, sxp, syp, depth);
+        let tri = &mesh.triangles[t];
+        let [a, b, c] = tri.v.map(|v| screen[v as usize]);
+        let area = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
+        let b1 = ((sxp - a[0]) * (c[1] - a[1]) - (syp - a[1]) * (c[0] - a[0])) / area;
+        let b2 = ((b[0] - a[0]) * (syp - a[1]) - (b[1] - a[1]) * (sxp - a[0])) / area;
+        let b0 = 1.0 - b1 - b2;
+        let n = tri.n[0] * b0 as f64 + tri.n[1] * b1 as f64 + tri.n[2] * b2 as f64;
+        let n = proj.turn_vector(&n).normalize();
+        let m = &mesh.materials[model.tri_material[t]];
+        let diff = AMBIENT * (0.6 + 0.4 * n.z.max(0.0) as f32)
+            + lit * light.key * n.dot(&key_dir).max(0.0) as f32
+            + light.fill * n.dot(&fill_dir).max(0.0) as f32;
+        let spec = if n.dot(&key_dir) > 0.0 && m.specular > 0.0 {
+            lit * light.key * m.specular * (n.dot(&half_vec).max(0.0) as f32).powf(m.shininess)
+        } else {
+            0.0
+        };
+        m.albedo.map(|a| a * diff + spec)
+    };
     let ssu = ss as usize;
     let mut img = RgbImage::new(cam.width, cam.height);
     for (py, row) in img.rows_mut().enumerate() {
         for (px, pixel) in row.enumerate() {
-            // A pixel without any object sample is shaded once, at its
-            // centre (the background is smooth); others per sample.
-            let empty = (0..ssu).all(|sy| {
+            // A pixel whose samples all see the background, or all the same
+            // triangle, is shaded once at its centre (shading varies
+            // smoothly inside a triangle); edge pixels per sample.
+            let first = buf.id[py * ssu * w + px * ssu];
+            let mut uniform = true;
+            let mut depth_sum = 0.0f32;
+            for sy in 0..ssu {
                 let i = (py * ssu + sy) * w + px * ssu;
-                buf.id[i..i + ssu].iter().all(|&id| id == NONE)
-            });
-            if empty {
-                let c = background(
+                uniform &= buf.id[i..i + ssu].iter().all(|&id| id == first);
+                depth_sum += buf.depth[i..i + ssu].iter().sum::<f32>();
+            }
+            if uniform {
+                let (cx, cy) = (
                     ((px as f32) + 0.5) * ss as f32,
                     ((py as f32) + 0.5) * ss as f32,
                 );
+                let c = if first == NONE {
+                    background(cx, cy)
+                } else {
+                    shade_object(first as usize, cx, cy, depth_sum * inv)
+                };
                 *pixel = image::Rgb(c.map(|a| gamma.apply(a)));
                 continue;
             }
@@ -265,30 +296,7 @@ pub fn shade_view(model: &Model, cam: &TurntableCamera, theta: f64, light: &Ligh
                     let c = if id == NONE {
                         background(sxp, syp)
                     } else {
-                        let lit = shadow.light(&to_shadow, sxp, syp, buf.depth[i]);
-                        let t = id as usize;
-                        let tri = &mesh.triangles[t];
-                        let [a, b, c] = tri.v.map(|v| screen[v as usize]);
-                        let area = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
-                        let b1 =
-                            ((sxp - a[0]) * (c[1] - a[1]) - (syp - a[1]) * (c[0] - a[0])) / area;
-                        let b2 =
-                            ((b[0] - a[0]) * (syp - a[1]) - (b[1] - a[1]) * (sxp - a[0])) / area;
-                        let b0 = 1.0 - b1 - b2;
-                        let n = tri.n[0] * b0 as f64 + tri.n[1] * b1 as f64 + tri.n[2] * b2 as f64;
-                        let n = proj.turn_vector(&n).normalize();
-                        let m = &mesh.materials[model.tri_material[t]];
-                        let diff = AMBIENT * (0.6 + 0.4 * n.z.max(0.0) as f32)
-                            + lit * light.key * n.dot(&key_dir).max(0.0) as f32
-                            + light.fill * n.dot(&fill_dir).max(0.0) as f32;
-                        let spec = if n.dot(&key_dir) > 0.0 && m.specular > 0.0 {
-                            lit * light.key
-                                * m.specular
-                                * (n.dot(&half_vec).max(0.0) as f32).powf(m.shininess)
-                        } else {
-                            0.0
-                        };
-                        m.albedo.map(|a| a * diff + spec)
+                        shade_object(id as usize, sxp, syp, buf.depth[i])
                     };
                     for k in 0..3 {
                         acc[k] += c[k];
