@@ -303,9 +303,21 @@ fn cli_rejects_bad_arguments_with_exit_2_and_writes_nothing() {
         &["synth", "O1", "heli_1"],
         &["synth", "O1", "--sheet", "0"],
     ];
+    let bad_detector = dir.path().join("detector.json");
+    std::fs::write(&bad_detector, r#"{"min_line_length_px": -3}"#).unwrap();
+    let not_json = dir.path().join("not.json");
+    std::fs::write(&not_json, "min_line_length_px = 3").unwrap();
+    let d1 = ["synth", "O1", "--detector", bad_detector.to_str().unwrap()];
+    let d2 = ["synth", "O1", "--detector", not_json.to_str().unwrap()];
+    let d3 = ["synth", "O1", "--detector", "/no/such/detector.json"];
+    let bad: Vec<&[&str]> = bad
+        .iter()
+        .copied()
+        .chain([&d1[..], &d2[..], &d3[..]])
+        .collect();
     for args in bad {
         aag()
-            .args(*args)
+            .args(args)
             .arg("--out")
             .arg(&out)
             .arg("--quiet")

@@ -104,7 +104,7 @@ impl Buffers {
                     empty = true;
                 }
             }
-            if empty || !(lo <= hi + 1.0) {
+            if empty || lo.is_nan() || hi.is_nan() || lo > hi + 1.0 {
                 continue;
             }
             let xs = x0 + (lo - 1.0).max(0.0) as usize;

@@ -376,6 +376,41 @@ mod tests {
         assert_eq!(apart.len(), 2);
     }
 
+    proptest::proptest! {
+        /// A line cut into collinear pieces with gaps no larger than the
+        /// merge gap merges back into one line with the original ends.
+        #[test]
+        fn cut_lines_merge_back(
+            x0 in 0.0f64..100.0, y0 in 0.0f64..100.0,
+            angle in 0.0f64..180.0, len in 30.0f64..200.0,
+            cuts in proptest::collection::vec((0.05f64..0.95, 0.0f64..3.5), 0..6),
+        ) {
+            let cfg = DetectorConfig::default();
+            let (dx, dy) = (angle.to_radians().cos(), angle.to_radians().sin());
+            let at = |t: f64| [x0 + t * dx, y0 + t * dy];
+            let mut ts: Vec<(f64, f64)> = cuts.iter().map(|&(f, g)| (f * len, g)).collect();
+            ts.sort_by(|a, b| a.0.total_cmp(&b.0));
+            let mut pieces = Vec::new();
+            let mut start = 0.0;
+            for (t, gap) in ts {
+                if t > start + 1.0 {
+                    pieces.push(seg(at(start), at(t)));
+                    start = (t + gap).min(len);
+                }
+            }
+            if len > start + 1.0 {
+                pieces.push(seg(at(start), at(len)));
+            }
+            let lines = merge_collinear(&pieces, &cfg);
+            proptest::prop_assert_eq!(lines.len(), 1);
+            let total = lines[0].length();
+            let first = pieces.first().map(|p| p.a).unwrap_or(at(0.0));
+            let last = pieces.last().map(|p| p.b).unwrap_or(at(len));
+            let expect = seg(first, last).length();
+            proptest::prop_assert!((total - expect).abs() < 1e-6, "{} vs {}", total, expect);
+        }
+    }
+
     #[test]
     fn segment_angles() {
         assert!(seg([0.0, 0.0], [10.0, 0.5]).is_horizontal(5.0));
