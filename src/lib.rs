@@ -14,11 +14,13 @@ pub mod baseline;
 pub mod cad;
 pub mod error;
 pub mod experiment;
+pub mod features;
 pub mod io;
 pub mod labels;
 pub mod metrics;
 pub mod report;
 pub mod sim;
+pub mod synth;
 pub mod viewspace;
 
 pub use error::{Error, LabelsError, Result};

@@ -9,6 +9,7 @@ pub mod demo;
 pub mod inspect;
 pub mod report;
 pub mod sphere;
+pub mod synth;
 pub mod table;
 
 /// Approximate aspect graphs (AAGs) from noisy feature detectors.
@@ -51,6 +52,8 @@ pub enum Command {
     Report(report::ReportArgs),
     /// The 3-DOF case: a CAD polyhedron on the geodesic viewing sphere (Table III).
     Sphere(sphere::SphereArgs),
+    /// Render the synthetic model bases as turntable image folders with exact ground truth.
+    Synth(synth::SynthArgs),
 }
 
 /// Runs the parsed command line.
@@ -67,6 +70,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Demo(a) => demo::run(a, &cli.global),
         Command::Report(args) => report::run(args, &cli.global),
         Command::Sphere(a) => sphere::run(a, &cli.global),
+        Command::Synth(args) => synth::run(args, &cli.global),
     }
 }
 
