@@ -6,4 +6,4 @@ if ! command -v chromium >/dev/null 2>&1; then
   apt-get update
   apt-get install -y chromium
 fi
-AAG_REQUIRE_CHROMIUM=1 cargo test --test report html_report_loads_every_image_in_headless_chromium -- --nocapture
+AAG_REQUIRE_CHROMIUM=1 cargo test --test integration report::html_report_loads_every_image_in_headless_chromium -- --nocapture

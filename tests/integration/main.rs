@@ -4,3 +4,6 @@ mod builder;
 mod census;
 mod cli;
 mod helpers;
+mod report;
+mod sphere;
+mod synth;
