@@ -12,10 +12,12 @@
 pub mod aag;
 pub mod error;
 pub mod experiment;
+pub mod features;
 pub mod io;
 pub mod labels;
 pub mod metrics;
 pub mod sim;
+pub mod synth;
 
 pub use error::{Error, LabelsError, Result};
 pub use labels::{ClassCandidate, FeatureScale, FeatureVector, ModelBase, RawAspectData, Topology};

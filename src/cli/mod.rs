@@ -8,6 +8,7 @@ pub mod build;
 pub mod demo;
 pub mod inspect;
 pub mod table;
+pub mod synth;
 
 /// Approximate aspect graphs (AAGs) from noisy feature detectors.
 #[derive(Debug, Parser)]
@@ -45,6 +46,8 @@ pub enum Command {
     Inspect(inspect::InspectArgs),
     /// Run the whole path on built-in simulated data.
     Demo(demo::DemoArgs),
+    /// Render the synthetic model bases as turntable image folders with exact ground truth.
+    Synth(synth::SynthArgs),
 }
 
 /// Runs the parsed command line.
@@ -59,6 +62,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Build(a) => build::run(a, &cli.global),
         Command::Inspect(a) => inspect::run(a),
         Command::Demo(a) => demo::run(a, &cli.global),
+        Command::Synth(args) => synth::run(args, &cli.global),
     }
 }
 
