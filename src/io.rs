@@ -111,3 +111,16 @@ pub fn write_all_atomic(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
     }
     Ok(())
 }
+
+/// The entries (files and folders) of a folder, unsorted; an error names
+/// the folder.
+pub fn list_folder(dir: &Path) -> Result<Vec<PathBuf>> {
+    let rd = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
+    rd.map(|e| e.map(|e| e.path()).map_err(|err| Error::io(dir, err)))
+        .collect()
+}
+
+/// Reads a whole file as bytes, naming the file on failure.
+pub fn read_bytes(path: &Path) -> Result<Vec<u8>> {
+    std::fs::read(path).map_err(|e| Error::io(path, e))
+}

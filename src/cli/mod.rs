@@ -6,9 +6,11 @@ use clap::{Parser, Subcommand};
 pub mod args;
 pub mod build;
 pub mod demo;
+pub mod extract;
 pub mod inspect;
-pub mod table;
+pub mod run;
 pub mod synth;
+pub mod table;
 
 /// Approximate aspect graphs (AAGs) from noisy feature detectors.
 #[derive(Debug, Parser)]
@@ -48,6 +50,10 @@ pub enum Command {
     Demo(demo::DemoArgs),
     /// Render the synthetic model bases as turntable image folders with exact ground truth.
     Synth(synth::SynthArgs),
+    /// Extract feature vectors from a folder of turntable images (labels file).
+    Extract(extract::ExtractArgs),
+    /// Images → features → AAGs: one object folder or a folder of object folders.
+    Run(run::RunArgs),
 }
 
 /// Runs the parsed command line.
@@ -63,6 +69,8 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Inspect(a) => inspect::run(a),
         Command::Demo(a) => demo::run(a, &cli.global),
         Command::Synth(args) => synth::run(args, &cli.global),
+        Command::Extract(a) => extract::run(a, &cli.global),
+        Command::Run(a) => run::run(a, &cli.global),
     }
 }
 

@@ -1,4 +1,280 @@
-//! Image → feature vector: the feature detectors (lines, circles, regions)
-//! and the tolerances they share with the renderer's ground truth.
+//! Image → feature vector (paper, Section IV-A): the number of horizontal
+//! lines ⟨h⟩, vertical lines ⟨v⟩, circles ⟨c⟩ and non-background segmented
+//! regions ⟨r⟩ of one view, by Hough-transform line and circle detectors and
+//! sequential labelling of a thresholded gradient image.
+//!
+//! - [`config`]: the tolerances shared with the renderer's ground truth
+//!   (owned by the synth stage; what is counted).
+//! - [`tuning`]: the detectors' own thresholds (how it is found).
+//! - [`edges`]: grey conversion, smoothing, Sobel gradients, Canny.
+//! - [`lines`], [`circles`], [`regions`]: the three detectors of the
+//!   pure-Rust backend.
+//! - `opencv` (cargo feature `opencv`): the same detectors on OpenCV.
+//! - [`folder`]: image-folder helpers (natural order, manifests, decoding
+//!   with limits) as pure functions; the file reads are in [`crate::io`].
+//!
+//! Everything here is a plain, deterministic function of the image and the
+//! configuration; no file system access.
 
+pub mod circles;
 pub mod config;
+pub mod edges;
+pub mod folder;
+pub mod lines;
+#[cfg(feature = "opencv")]
+pub mod opencv;
+pub mod regions;
+pub mod tuning;
+
+use image::GrayImage;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::labels::FeatureVector;
+use config::DetectorConfig;
+use tuning::DetectorTuning;
+
+/// One feature of a class-candidate.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+pub enum Feature {
+    /// ⟨h⟩: number of horizontal lines.
+    H,
+    /// ⟨v⟩: number of vertical lines.
+    V,
+    /// ⟨c⟩: number of circles.
+    C,
+    /// ⟨r⟩: number of non-background segmented regions.
+    R,
+}
+
+impl Feature {
+    /// The feature's name in labels files (`h`, `v`, `c`, `r`).
+    pub fn name(&self) -> &'static str {
+        match self {
+            Feature::H => "h",
+            Feature::V => "v",
+            Feature::C => "c",
+            Feature::R => "r",
+        }
+    }
+}
+
+/// Parses a feature list: `hvc`, `hvr`, `h,v,c,r` (letters, optionally
+/// separated by commas or spaces). Each feature at most once, at least one.
+pub fn parse_features(s: &str) -> Result<Vec<Feature>> {
+    let bad = |reason: String| Error::Config {
+        name: "--features",
+        reason,
+    };
+    let mut out = Vec::new();
+    for ch in s.chars().filter(|c| !matches!(c, ',' | ' ')) {
+        let f = match ch.to_ascii_lowercase() {
+            'h' => Feature::H,
+            'v' => Feature::V,
+            'c' => Feature::C,
+            'r' => Feature::R,
+            other => return Err(bad(format!("`{other}` in `{s}` is not one of h, v, c, r"))),
+        };
+        if out.contains(&f) {
+            return Err(bad(format!("`{}` appears twice in `{s}`", f.name())));
+        }
+        out.push(f);
+    }
+    if out.is_empty() {
+        return Err(bad("no feature given (e.g. hvc, hvr, h,v,c,r)".into()));
+    }
+    Ok(out)
+}
+
+/// Which implementation of the detectors runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Backend {
+    /// image + imageproc + our own circle Hough transform (always built).
+    #[default]
+    Rust,
+    /// OpenCV's imgproc (cargo feature `opencv`).
+    OpenCv,
+}
+
+impl std::str::FromStr for Backend {
+    type Err = Error;
+    fn from_str(s: &str) -> Result<Self> {
+        match s {
+            "rust" => Ok(Backend::Rust),
+            "opencv" => Ok(Backend::OpenCv),
+            _ => Err(Error::Config {
+                name: "--backend",
+                reason: format!("`{s}` is not one of rust, opencv"),
+            }),
+        }
+    }
+}
+
+impl Backend {
+    /// `rust` or `opencv`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Backend::Rust => "rust",
+            Backend::OpenCv => "opencv",
+        }
+    }
+
+    /// True when this build can run the backend.
+    pub fn available(&self) -> bool {
+        match self {
+            Backend::Rust => true,
+            Backend::OpenCv => cfg!(feature = "opencv"),
+        }
+    }
+}
+
+/// The whole configuration of feature extraction: what counts (shared
+/// with the ground truth) and how it is found.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ExtractorConfig {
+    /// Tolerances shared with the renderer's ground truth.
+    pub detector: DetectorConfig,
+    /// The detectors' own thresholds.
+    pub tuning: DetectorTuning,
+}
+
+impl ExtractorConfig {
+    /// Checks both parts.
+    pub fn validate(&self) -> Result<()> {
+        self.detector.validate()?;
+        self.tuning.validate()
+    }
+}
+
+/// All four counts of one view (each detector run only when asked for).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct FeatureCounts {
+    /// ⟨h⟩.
+    pub h: u32,
+    /// ⟨v⟩.
+    pub v: u32,
+    /// ⟨c⟩.
+    pub c: u32,
+    /// ⟨r⟩.
+    pub r: u32,
+}
+
+impl FeatureCounts {
+    /// The feature vector in the order of `features`.
+    pub fn vector(&self, features: &[Feature]) -> FeatureVector {
+        FeatureVector(
+            features
+                .iter()
+                .map(|f| match f {
+                    Feature::H => self.h,
+                    Feature::V => self.v,
+                    Feature::C => self.c,
+                    Feature::R => self.r,
+                })
+                .collect(),
+        )
+    }
+}
+
+/// Smallest image side the detectors analyse; smaller images have no
+/// features (every count 0).
+pub const MIN_IMAGE_SIDE: u32 = 8;
+
+/// Runs the detectors asked for on one grey image with the pure-Rust
+/// backend.
+pub fn detect_rust(img: &GrayImage, features: &[Feature], cfg: &ExtractorConfig) -> FeatureCounts {
+    let mut out = FeatureCounts::default();
+    if img.width() < MIN_IMAGE_SIDE || img.height() < MIN_IMAGE_SIDE {
+        return out;
+    }
+    let want = |f: Feature| features.contains(&f);
+    let needs_edges = want(Feature::H) || want(Feature::V) || want(Feature::C);
+    let smooth = edges::smooth(img, cfg.tuning.smoothing_sigma);
+    let grad = edges::sobel(&smooth);
+    if needs_edges {
+        let edge = edges::canny(img, &cfg.tuning);
+        if want(Feature::H) || want(Feature::V) {
+            let (h, v) = lines::count_hv(&edge, &grad, &cfg.detector, &cfg.tuning);
+            out.h = h;
+            out.v = v;
+        }
+        if want(Feature::C) {
+            out.c = circles::detect(&edge, &grad, &cfg.detector, &cfg.tuning).len() as u32;
+        }
+    }
+    if want(Feature::R) {
+        out.r = regions::count(&grad, &cfg.detector, &cfg.tuning);
+    }
+    out
+}
+
+/// Runs the detectors with the chosen backend. An error only when the
+/// backend is not built in (or OpenCV itself fails).
+pub fn detect(
+    img: &GrayImage,
+    features: &[Feature],
+    cfg: &ExtractorConfig,
+    backend: Backend,
+) -> Result<FeatureCounts> {
+    match backend {
+        Backend::Rust => Ok(detect_rust(img, features, cfg)),
+        #[cfg(feature = "opencv")]
+        Backend::OpenCv => opencv::detect(img, features, cfg),
+        #[cfg(not(feature = "opencv"))]
+        Backend::OpenCv => Err(Error::Config {
+            name: "--backend",
+            reason: "this build has no OpenCV backend (rebuild with `--features opencv`)".into(),
+        }),
+    }
+}
+
+/// The feature vector of one view.
+pub fn feature_vector(
+    img: &GrayImage,
+    features: &[Feature],
+    cfg: &ExtractorConfig,
+    backend: Backend,
+) -> Result<FeatureVector> {
+    Ok(detect(img, features, cfg, backend)?.vector(features))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn feature_lists_parse() {
+        use Feature::*;
+        assert_eq!(parse_features("hvc").unwrap(), vec![H, V, C]);
+        assert_eq!(parse_features("h,v,c,r").unwrap(), vec![H, V, C, R]);
+        assert_eq!(parse_features("HVR").unwrap(), vec![H, V, R]);
+        assert!(parse_features("hvx").is_err());
+        assert!(parse_features("hh").is_err());
+        assert!(parse_features(",").is_err());
+    }
+
+    #[test]
+    fn counts_follow_the_feature_order() {
+        let c = FeatureCounts {
+            h: 1,
+            v: 2,
+            c: 3,
+            r: 4,
+        };
+        use Feature::*;
+        assert_eq!(c.vector(&[R, H]).0, vec![4, 1]);
+    }
+
+    #[test]
+    fn tiny_images_have_no_features() {
+        let img = GrayImage::new(3, 3);
+        let c = detect_rust(
+            &img,
+            &[Feature::H, Feature::C, Feature::R],
+            &Default::default(),
+        );
+        assert_eq!(c, FeatureCounts::default());
+    }
+}

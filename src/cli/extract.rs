@@ -1,0 +1,384 @@
+//! `aag extract`: a folder of turntable images of one object → a labels
+//! file (raw aspect data), one site per image.
+
+use std::path::{Path, PathBuf};
+
+use aag::features::{self, folder, Backend, ExtractorConfig, Feature};
+use aag::labels::{FeatureVector, RawAspectData, Topology};
+use aag::{io, Error};
+use anyhow::Context;
+use indicatif::{ProgressBar, ProgressStyle};
+use rayon::prelude::*;
+use serde_json::json;
+
+use super::GlobalArgs;
+
+/// Views per turn of the paper's turntable (Section IV-A).
+pub const EXPECTED_VIEWS: usize = 200;
+
+/// Extract ⟨h v c⟩ / ⟨h v r⟩ feature vectors from a folder of turntable
+/// images (one object, one image per turntable step).
+///
+/// Images are taken in natural order of their names (img_2 before img_10),
+/// or in the order of a manifest (`--manifest`, or `manifest.txt` /
+/// `images.txt` in the folder). Every format the `image` crate reads is
+/// accepted, colour or grey.
+#[derive(Debug, Clone, clap::Args)]
+#[command(
+    after_help = "Examples:\n  aag extract synth/plane_2 --features hvc --out plane_2.json\n  aag extract photos/cube --features hvr --backend opencv --skip-unreadable --out cube.json"
+)]
+pub struct ExtractArgs {
+    /// Folder of images of one object.
+    #[arg(value_name = "FOLDER")]
+    pub folder: PathBuf,
+    /// Output labels file.
+    #[arg(long, short, value_name = "FILE")]
+    pub out: PathBuf,
+    #[command(flatten)]
+    pub opts: ExtractOptions,
+}
+
+/// The options of extraction shared by `aag extract` and `aag run`.
+#[derive(Debug, Clone, clap::Args)]
+#[command(next_help_heading = "Feature extraction")]
+pub struct ExtractOptions {
+    /// Features, in order: hvc, hvr or a list like h,v,c,r [default: hvc;
+    /// `aag run` takes the `features` of a model base's manifest.json].
+    #[arg(long)]
+    pub features: Option<String>,
+    /// Detector implementation: rust, or opencv (needs a build with
+    /// `--features opencv`).
+    #[arg(long, default_value = "rust")]
+    pub backend: String,
+    /// File listing the images in order (one name a line, or a JSON array).
+    #[arg(long, value_name = "FILE")]
+    pub manifest: Option<PathBuf>,
+    /// Record an unreadable or corrupt image as a missing (null) site and
+    /// list it in the output, instead of failing.
+    #[arg(long)]
+    pub skip_unreadable: bool,
+    /// Resize every image to the size of the first one (otherwise mixed
+    /// sizes are an error).
+    #[arg(long)]
+    pub resize: bool,
+    /// Detector configuration (JSON of `ExtractorConfig`: `detector` and
+    /// `tuning`; missing fields take their defaults).
+    #[arg(long, value_name = "FILE")]
+    pub config: Option<PathBuf>,
+    /// Object name [default: the folder's name].
+    #[arg(long)]
+    pub object: Option<String>,
+    /// A labels file whose `truth` (exact feature vectors, e.g. from `aag
+    /// synth`) is copied into the output.
+    #[arg(long, value_name = "FILE")]
+    pub truth: Option<PathBuf>,
+}
+
+/// What an extraction produced, besides the labels.
+#[derive(Debug, Clone)]
+pub struct ExtractReport {
+    /// The raw aspect data.
+    pub labels: RawAspectData,
+    /// Files recorded as null sites.
+    pub skipped: Vec<String>,
+}
+
+fn config_error(name: &'static str, reason: impl Into<String>) -> anyhow::Error {
+    Error::Config {
+        name,
+        reason: reason.into(),
+    }
+    .into()
+}
+
+/// The parsed, checked options.
+pub struct Prepared {
+    features: Vec<Feature>,
+    backend: Backend,
+    config: ExtractorConfig,
+}
+
+impl ExtractOptions {
+    /// Parses features, backend and config; all bad values are rejected
+    /// before any image is read.
+    pub fn prepare(&self) -> anyhow::Result<Prepared> {
+        let features = features::parse_features(self.features.as_deref().unwrap_or("hvc"))?;
+        let backend: Backend = self.backend.parse()?;
+        if !backend.available() {
+            return Err(config_error(
+                "--backend",
+                "this build has no OpenCV backend (rebuild with `cargo build --features opencv`)",
+            ));
+        }
+        let config: ExtractorConfig = match &self.config {
+            Some(p) => {
+                let text = io::read_text(p)?;
+                serde_json::from_str(&text)
+                    .map_err(|e| Error::bad_file(p, format!("not a detector configuration: {e}")))?
+            }
+            None => ExtractorConfig::default(),
+        };
+        config.validate()?;
+        Ok(Prepared {
+            features,
+            backend,
+            config,
+        })
+    }
+}
+
+/// The images of an object folder, in order: from the manifest when given
+/// (or found in the folder), else the image files in natural order.
+pub fn list_images(dir: &Path, manifest: Option<&Path>) -> anyhow::Result<Vec<PathBuf>> {
+    let meta = std::fs::metadata(dir).map_err(|e| Error::io(dir, e))?;
+    if !meta.is_dir() {
+        return Err(Error::bad_file(dir, "not a folder").into());
+    }
+    let found = folder::MANIFEST_NAMES
+        .iter()
+        .map(|n| dir.join(n))
+        .find(|p| p.is_file());
+    if let Some(m) = manifest.map(Path::to_path_buf).or(found) {
+        let names = folder::parse_manifest(&m, &io::read_text(&m)?)?;
+        let base = m
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_else(|| dir.to_path_buf());
+        return Ok(names.iter().map(|n| base.join(n)).collect());
+    }
+    let entries = io::list_folder(dir)?;
+    if entries.is_empty() {
+        return Err(Error::bad_file(dir, "the folder is empty").into());
+    }
+    let files: Vec<PathBuf> = entries.into_iter().filter(|p| p.is_file()).collect();
+    let images = folder::image_files(&files);
+    if images.is_empty() {
+        return Err(Error::bad_file(
+            dir,
+            "the folder holds no images (PNG, JPEG, BMP, TIFF, GIF, PNM)",
+        )
+        .into());
+    }
+    Ok(images)
+}
+
+fn progress(quiet: bool, total: u64, msg: String) -> ProgressBar {
+    if quiet {
+        return ProgressBar::hidden();
+    }
+    let pb = ProgressBar::new(total);
+    if let Ok(style) =
+        ProgressStyle::with_template("{msg:>10} [{bar:40}] {pos}/{len} images ({eta})")
+    {
+        pb.set_style(style.progress_chars("=> "));
+    }
+    pb.set_message(msg);
+    pb
+}
+
+/// Extracts the raw aspect data of one object folder.
+pub fn extract_object(
+    dir: &Path,
+    opts: &ExtractOptions,
+    quiet: bool,
+) -> anyhow::Result<ExtractReport> {
+    let prep = opts.prepare()?;
+    let images = list_images(dir, opts.manifest.as_deref())?;
+    let object = match &opts.object {
+        Some(o) => o.clone(),
+        None => {
+            folder::file_name(&std::fs::canonicalize(dir).unwrap_or_else(|_| dir.to_path_buf()))
+        }
+    };
+    let object = if object.is_empty() {
+        "object".to_string()
+    } else {
+        object
+    };
+    let skip = opts.skip_unreadable;
+
+    // Pass 1: headers (sizes), in parallel; unreadable files fail or skip.
+    let headers: Vec<Result<(u32, u32), Error>> = images
+        .par_iter()
+        .map(|p| io::read_bytes(p).and_then(|b| folder::image_dimensions(p, &b)))
+        .collect();
+    let mut size: Option<(u32, u32)> = None;
+    for (p, h) in images.iter().zip(&headers) {
+        match h {
+            Ok(d) => match size {
+                None => size = Some(*d),
+                Some(s) if s != *d && !opts.resize => {
+                    return Err(Error::bad_file(
+                        p,
+                        format!(
+                            "image is {}×{} but the first image is {}×{} (use --resize to scale all images to the first one's size)",
+                            d.0, d.1, s.0, s.1
+                        ),
+                    )
+                    .into())
+                }
+                Some(_) => {}
+            },
+            Err(e) if !skip => return Err(clone_err(e).into()),
+            Err(_) => {}
+        }
+    }
+    let Some(size) = size else {
+        return Err(Error::bad_file(dir, "no readable image in the folder").into());
+    };
+
+    // Pass 2: decode, resize, detect, in parallel.
+    let pb = progress(quiet, images.len() as u64, object.clone());
+    let sites: Vec<Result<Option<FeatureVector>, Error>> = images
+        .par_iter()
+        .zip(&headers)
+        .map(|(p, h)| {
+            let r = if h.is_err() {
+                Ok(None)
+            } else {
+                io::read_bytes(p)
+                    .and_then(|b| folder::decode_image(p, &b))
+                    .and_then(|img| {
+                        let g = features::edges::grey(&img);
+                        let g = if g.dimensions() != size {
+                            image::imageops::resize(
+                                &g,
+                                size.0,
+                                size.1,
+                                image::imageops::FilterType::Triangle,
+                            )
+                        } else {
+                            g
+                        };
+                        features::feature_vector(&g, &prep.features, &prep.config, prep.backend)
+                    })
+                    .map(Some)
+                    .or_else(|e| {
+                        if skip && matches!(e, Error::BadFile { .. }) {
+                            Ok(None)
+                        } else {
+                            Err(e)
+                        }
+                    })
+            };
+            pb.inc(1);
+            r
+        })
+        .collect();
+    pb.finish_and_clear();
+    let mut out_sites = Vec::with_capacity(sites.len());
+    for s in sites {
+        out_sites.push(s?);
+    }
+    let skipped: Vec<String> = images
+        .iter()
+        .zip(&out_sites)
+        .filter(|(_, s)| s.is_none())
+        .map(|(p, _)| folder::file_name(p))
+        .collect();
+    if out_sites.iter().all(|s| s.is_none()) {
+        return Err(Error::bad_file(dir, "no image of the folder could be read").into());
+    }
+
+    let truth = match &opts.truth {
+        Some(t) => Some(load_truth(t, out_sites.len())?),
+        None => None,
+    };
+    let names: Vec<String> = prep.features.iter().map(|f| f.name().to_string()).collect();
+    let labels = RawAspectData {
+        object,
+        features: names,
+        topology: Topology::Circle {
+            sites: out_sites.len(),
+        },
+        sites: out_sites,
+        truth,
+        directions: None,
+        source: Some(json!({
+            "folder": dir.display().to_string(),
+            "images": images.iter().map(|p| folder::file_name(p)).collect::<Vec<_>>(),
+            "skipped": skipped,
+            "size": [size.0, size.1],
+            "extractor": {
+                "backend": prep.backend.name(),
+                "config": prep.config,
+            },
+        })),
+    };
+    labels
+        .validate()
+        .map_err(Error::InvalidData)
+        .context("the extracted raw aspect data is not valid")?;
+    Ok(ExtractReport { labels, skipped })
+}
+
+/// `aag::Error` is not `Clone`; rebuild the user-facing variants.
+fn clone_err(e: &Error) -> Error {
+    match e {
+        Error::BadFile { path, reason } => Error::bad_file(path.clone(), reason.clone()),
+        Error::Io { path, source } => Error::io(
+            path.clone(),
+            std::io::Error::new(source.kind(), source.to_string()),
+        ),
+        other => Error::bad_file(PathBuf::new(), other.to_string()),
+    }
+}
+
+/// The `truth` of a labels file, checked against the number of views.
+pub fn load_truth(path: &Path, n: usize) -> anyhow::Result<Vec<FeatureVector>> {
+    let objs = io::load_labels(path)?;
+    let t = objs
+        .into_iter()
+        .next()
+        .and_then(|o| o.truth)
+        .ok_or_else(|| Error::bad_file(path, "has no `truth`"))?;
+    if t.len() != n {
+        return Err(Error::bad_file(
+            path,
+            format!("has {} truth sites but the folder has {n} images", t.len()),
+        )
+        .into());
+    }
+    Ok(t)
+}
+
+/// Tells the user about a view count other than 200 and about skipped
+/// files.
+pub fn tell(report: &ExtractReport, quiet: bool) {
+    if quiet {
+        return;
+    }
+    let n = report.labels.sites.len();
+    if n != EXPECTED_VIEWS {
+        eprintln!(
+            "note: {}: {n} views (a 200-step turntable gives {EXPECTED_VIEWS}); the sites are {n} equal steps of one turn",
+            report.labels.object
+        );
+    }
+    if !report.skipped.is_empty() {
+        eprintln!(
+            "note: {}: {} unreadable image(s) recorded as missing sites: {}",
+            report.labels.object,
+            report.skipped.len(),
+            report.skipped.join(", ")
+        );
+    }
+}
+
+/// Runs `aag extract`.
+pub fn run(args: ExtractArgs, global: &GlobalArgs) -> anyhow::Result<()> {
+    let report = extract_object(&args.folder, &args.opts, global.quiet)?;
+    tell(&report, global.quiet);
+    io::write_atomic(&args.out, report.labels.to_json().as_bytes())?;
+    if !global.quiet {
+        println!(
+            "{}: {} sites ({} missing), features {} → {}",
+            report.labels.object,
+            report.labels.sites.len(),
+            report.labels.missing(),
+            report.labels.features.join(""),
+            args.out.display()
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,146 @@
+//! `aag run`: images → features → AAGs, for one object (a folder of
+//! images) or a model base (a folder of object folders). Extraction is
+//! `aag extract` per object; the build and its outputs are `aag build`'s.
+
+use std::path::{Path, PathBuf};
+
+use aag::features::folder;
+use aag::labels::ModelBase;
+use aag::{io, Error};
+use anyhow::Context;
+
+use super::args::BuilderArgs;
+use super::build::{self, BuildArgs};
+use super::extract::{self, ExtractOptions};
+use super::GlobalArgs;
+
+/// Name of the ground-truth labels file looked for in each object folder
+/// (what `aag synth` writes).
+pub const TRUTH_FILE: &str = "truth.json";
+/// Name of a model base's manifest (what `aag synth` writes); its
+/// `features` are used when `--features` is not given.
+pub const MODEL_BASE_MANIFEST: &str = "manifest.json";
+
+/// Run the whole path on captured images: extract features from every
+/// view, build the AAG of every object, write the summary.
+///
+/// FOLDER is one object (it holds images) or a model base (it holds one
+/// folder of images per object). Writes OUT/labels/<object>.json (the raw
+/// aspect data) and what `aag build` writes: OUT/<object>.aag.json,
+/// OUT/summary.json, OUT/summary.md. When an object folder holds
+/// `truth.json` (from `aag synth`), its exact truth goes into the labels
+/// and the summary reports accuracy against it.
+#[derive(Debug, clap::Args)]
+#[command(
+    after_help = "Examples:\n  aag synth polyhedra --out synth/mb2 && aag run synth/mb2 --out out/mb2\n  aag run photos/plane_2 --features hvc --out out/plane_2"
+)]
+pub struct RunArgs {
+    /// An object folder (images) or a model-base folder (object folders).
+    #[arg(value_name = "FOLDER")]
+    pub folder: PathBuf,
+    /// Output folder.
+    #[arg(long, short, value_name = "DIR")]
+    pub out: PathBuf,
+    #[command(flatten)]
+    pub opts: ExtractOptions,
+    #[command(flatten)]
+    pub params: BuilderArgs,
+}
+
+/// The object folders of FOLDER: itself when it holds images, else its
+/// sub-folders that hold images (natural order).
+pub fn object_folders(dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
+    let meta = std::fs::metadata(dir).map_err(|e| Error::io(dir, e))?;
+    if !meta.is_dir() {
+        return Err(Error::bad_file(dir, "not a folder").into());
+    }
+    let entries = io::list_folder(dir)?;
+    if entries.is_empty() {
+        return Err(Error::bad_file(dir, "the folder is empty").into());
+    }
+    let files: Vec<PathBuf> = entries.iter().filter(|p| p.is_file()).cloned().collect();
+    let has_manifest = folder::MANIFEST_NAMES.iter().any(|n| dir.join(n).is_file());
+    if has_manifest || !folder::image_files(&files).is_empty() {
+        return Ok(vec![dir.to_path_buf()]);
+    }
+    let mut subs: Vec<PathBuf> = entries
+        .into_iter()
+        .filter(|p| p.is_dir())
+        .filter(|p| {
+            io::list_folder(p)
+                .map(|e| !folder::image_files(&e).is_empty())
+                .unwrap_or(false)
+        })
+        .collect();
+    subs.sort_by(|a, b| folder::natural_cmp(&folder::file_name(a), &folder::file_name(b)));
+    if subs.is_empty() {
+        return Err(Error::bad_file(
+            dir,
+            "holds neither images nor folders of images (PNG, JPEG, BMP, TIFF, GIF, PNM)",
+        )
+        .into());
+    }
+    Ok(subs)
+}
+
+/// The `features` of a model base manifest, when there is one.
+fn manifest_features(dir: &Path) -> Option<String> {
+    let text = io::read_text(&dir.join(MODEL_BASE_MANIFEST)).ok()?;
+    let v: serde_json::Value = serde_json::from_str(&text).ok()?;
+    let f: Vec<String> = v
+        .get("features")?
+        .as_array()?
+        .iter()
+        .map(|x| x.as_str().map(str::to_string))
+        .collect::<Option<_>>()?;
+    Some(f.join(","))
+}
+
+/// Runs `aag run`.
+pub fn run(args: RunArgs, global: &GlobalArgs) -> anyhow::Result<()> {
+    let objects = object_folders(&args.folder)?;
+    let mut opts = args.opts.clone();
+    if opts.features.is_none() {
+        opts.features = manifest_features(&args.folder);
+    }
+    opts.prepare()?;
+    args.params.builder().validate()?;
+    if objects.len() > 1
+        && (opts.object.is_some() || opts.truth.is_some() || opts.manifest.is_some())
+    {
+        return Err(Error::Config {
+            name: "--object/--truth/--manifest",
+            reason: "apply to one object folder; a model base takes them from each object folder"
+                .into(),
+        }
+        .into());
+    }
+    let mut all = Vec::new();
+    for dir in &objects {
+        let mut o = opts.clone();
+        if o.truth.is_none() && dir.join(TRUTH_FILE).is_file() {
+            o.truth = Some(dir.join(TRUTH_FILE));
+        }
+        let report = extract::extract_object(dir, &o, global.quiet)
+            .with_context(|| format!("extracting features from {}", dir.display()))?;
+        extract::tell(&report, global.quiet);
+        all.push(report.labels);
+    }
+    // Check the model base in memory before writing anything.
+    ModelBase::new(all.clone()).map_err(Error::InvalidData)?;
+    let labels_dir = args.out.join("labels");
+    let mut files = Vec::new();
+    for l in &all {
+        let p = labels_dir.join(format!("{}.json", aag::aag::document::file_stem(&l.object)));
+        files.push((p, l.to_json().into_bytes()));
+    }
+    io::write_all_atomic(&files)?;
+    build::run(
+        BuildArgs {
+            labels: files.into_iter().map(|(p, _)| p).collect(),
+            out: args.out.clone(),
+            params: args.params.clone(),
+        },
+        global,
+    )
+}

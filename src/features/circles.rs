@@ -1,0 +1,255 @@
+//! Circles (⟨c⟩): a gradient Hough transform written here, because no
+//! maintained pure-Rust crate has one (imageproc has only the line
+//! transform).
+//!
+//! 1. Centre voting: every edge pixel votes along its gradient direction,
+//!    both ways, at every radius in [r_min, r_max].
+//! 2. Centre peaks: local maxima of the (3×3 box-smoothed) accumulator with
+//!    enough votes.
+//! 3. Radius support: for each peak, the edge pixels whose gradient points
+//!    along the radial direction are binned by distance; the radius whose
+//!    band (± `circle_radius_tolerance`) covers the most angular sectors
+//!    wins, and the circle is accepted when that coverage reaches
+//!    `circle_min_coverage`.
+//! 4. Duplicate suppression: a circle whose centre and radius are close to
+//!    a better-supported one is dropped.
+
+use image::GrayImage;
+
+use super::config::DetectorConfig;
+use super::edges::Gradient;
+use super::tuning::DetectorTuning;
+
+/// Angular sectors about a centre used to measure coverage.
+const SECTORS: usize = 72;
+/// Radius bins per pixel in the radius search.
+const RADIUS_STEP_PX: f64 = 1.0;
+/// At most this many centre peaks are examined (strongest first).
+const MAX_PEAKS: usize = 64;
+/// Half-size of the window in which a centre peak must be the maximum.
+const PEAK_WINDOW: i64 = 3;
+
+/// A detected circle.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Circle {
+    /// Centre x, pixels.
+    pub x: f64,
+    /// Centre y, pixels.
+    pub y: f64,
+    /// Radius, pixels.
+    pub r: f64,
+    /// Fraction of angular sectors with support.
+    pub coverage: f64,
+}
+
+/// The radius range searched: [max(circle_min_radius_px, 2),
+/// circle_max_radius_fraction × min(w, h) / 2].
+pub fn radius_range(
+    width: u32,
+    height: u32,
+    cfg: &DetectorConfig,
+    t: &DetectorTuning,
+) -> (f64, f64) {
+    let rmin = cfg.circle_min_radius_px.max(2.0);
+    let rmax = t.circle_max_radius_fraction * width.min(height) as f64 / 2.0;
+    (rmin, rmax)
+}
+
+/// The circles of an image from its Canny edge map and Sobel gradients
+/// (same size), best supported first.
+pub fn detect(
+    edge: &GrayImage,
+    grad: &Gradient,
+    cfg: &DetectorConfig,
+    t: &DetectorTuning,
+) -> Vec<Circle> {
+    let (w, h) = (edge.width() as usize, edge.height() as usize);
+    if w == 0 || h == 0 || grad.width as usize != w || grad.height as usize != h {
+        return Vec::new();
+    }
+    let (rmin, rmax) = radius_range(edge.width(), edge.height(), cfg, t);
+    if rmax < rmin {
+        return Vec::new();
+    }
+    // Edge pixels with a usable gradient direction.
+    let pts: Vec<(f64, f64, f64, f64)> = edge
+        .enumerate_pixels()
+        .filter(|(_, _, p)| p[0] > 0)
+        .filter_map(|(x, y, _)| {
+            let i = y as usize * w + x as usize;
+            let m = grad.magnitude(i) as f64;
+            (m > 0.0).then(|| {
+                (
+                    x as f64,
+                    y as f64,
+                    grad.gx[i] as f64 / m,
+                    grad.gy[i] as f64 / m,
+                )
+            })
+        })
+        .collect();
+    if pts.is_empty() {
+        return Vec::new();
+    }
+
+    // 1. Centre voting.
+    let mut acc = vec![0u32; w * h];
+    let n_r = ((rmax - rmin) / RADIUS_STEP_PX).floor() as usize + 1;
+    for &(x, y, ux, uy) in &pts {
+        for k in 0..n_r {
+            let r = rmin + k as f64 * RADIUS_STEP_PX;
+            for sgn in [-1.0, 1.0] {
+                let cx = (x + sgn * r * ux).round();
+                let cy = (y + sgn * r * uy).round();
+                if cx >= 0.0 && cy >= 0.0 && (cx as usize) < w && (cy as usize) < h {
+                    acc[cy as usize * w + cx as usize] += 1;
+                }
+            }
+        }
+    }
+    // 3×3 box smoothing (votes of a real centre scatter by rounding).
+    let mut sm = vec![0u32; w * h];
+    for y in 0..h {
+        for x in 0..w {
+            let mut s = 0;
+            for yy in y.saturating_sub(1)..=(y + 1).min(h - 1) {
+                for xx in x.saturating_sub(1)..=(x + 1).min(w - 1) {
+                    s += acc[yy * w + xx];
+                }
+            }
+            sm[y * w + x] = s;
+        }
+    }
+
+    // 2. Centre peaks.
+    let min_votes = (t.circle_centre_votes_per_px * std::f64::consts::TAU * rmin).max(1.0) as u32;
+    let mut peaks: Vec<(u32, usize, usize)> = Vec::new();
+    for y in 0..h {
+        for x in 0..w {
+            let v = sm[y * w + x];
+            if v < min_votes {
+                continue;
+            }
+            let mut is_max = true;
+            'win: for dy in -PEAK_WINDOW..=PEAK_WINDOW {
+                for dx in -PEAK_WINDOW..=PEAK_WINDOW {
+                    let (xx, yy) = (x as i64 + dx, y as i64 + dy);
+                    if (dx, dy) == (0, 0) || xx < 0 || yy < 0 || xx >= w as i64 || yy >= h as i64 {
+                        continue;
+                    }
+                    let u = sm[yy as usize * w + xx as usize];
+                    // Ties go to the first pixel in raster order.
+                    if u > v || (u == v && (dy < 0 || (dy == 0 && dx < 0))) {
+                        is_max = false;
+                        break 'win;
+                    }
+                }
+            }
+            if is_max {
+                peaks.push((v, x, y));
+            }
+        }
+    }
+    peaks.sort_by(|a, b| b.0.cmp(&a.0).then(a.2.cmp(&b.2)).then(a.1.cmp(&b.1)));
+    peaks.truncate(MAX_PEAKS);
+
+    // 3. Radius support.
+    let cos_tol = t.circle_gradient_tolerance_deg.to_radians().cos();
+    let mut found = Vec::new();
+    for &(_, cx, cy) in &peaks {
+        if let Some(c) = best_radius(cx as f64, cy as f64, &pts, rmin, rmax, cos_tol, t) {
+            if c.coverage >= t.circle_min_coverage {
+                found.push(c);
+            }
+        }
+    }
+
+    // 4. Duplicate suppression.
+    found.sort_by(|a, b| b.coverage.total_cmp(&a.coverage).then(a.r.total_cmp(&b.r)));
+    let mut kept: Vec<Circle> = Vec::new();
+    let f = t.circle_duplicate_fraction;
+    for c in found {
+        let dup = kept.iter().any(|k| {
+            let rs = k.r.min(c.r);
+            (k.x - c.x).hypot(k.y - c.y) < f * rs + 1.0 && (k.r - c.r).abs() < f * k.r.max(c.r)
+        });
+        if !dup {
+            kept.push(c);
+        }
+    }
+    kept
+}
+
+/// The best-covered radius about centre (cx, cy).
+fn best_radius(
+    cx: f64,
+    cy: f64,
+    pts: &[(f64, f64, f64, f64)],
+    rmin: f64,
+    rmax: f64,
+    cos_tol: f64,
+    t: &DetectorTuning,
+) -> Option<Circle> {
+    // Supporting pixels: distance and sector.
+    let lo = rmin * (1.0 - t.circle_radius_tolerance);
+    let hi = rmax * (1.0 + t.circle_radius_tolerance);
+    let mut sup: Vec<(f64, usize)> = Vec::new();
+    for &(x, y, ux, uy) in pts {
+        let (dx, dy) = (x - cx, y - cy);
+        let d = dx.hypot(dy);
+        if d < lo.max(1.0) || d > hi {
+            continue;
+        }
+        let cos = ((dx * ux + dy * uy) / d).abs();
+        if cos < cos_tol {
+            continue;
+        }
+        let a = dy.atan2(dx).rem_euclid(std::f64::consts::TAU);
+        let s = ((a / std::f64::consts::TAU) * SECTORS as f64) as usize % SECTORS;
+        sup.push((d, s));
+    }
+    if sup.is_empty() {
+        return None;
+    }
+    let n_r = ((rmax - rmin) / RADIUS_STEP_PX).floor() as usize + 1;
+    let mut best: Option<Circle> = None;
+    let mut sectors = [false; SECTORS];
+    for k in 0..n_r {
+        let r = rmin + k as f64 * RADIUS_STEP_PX;
+        let band = (t.circle_radius_tolerance * r).max(1.0);
+        sectors.iter_mut().for_each(|s| *s = false);
+        for &(d, s) in &sup {
+            if (d - r).abs() <= band {
+                sectors[s] = true;
+            }
+        }
+        let cov = sectors.iter().filter(|&&s| s).count() as f64 / SECTORS as f64;
+        // Prefer the larger coverage; on ties the smaller radius.
+        if best.is_none_or(|b| cov > b.coverage) {
+            best = Some(Circle {
+                x: cx,
+                y: cy,
+                r,
+                coverage: cov,
+            });
+        }
+    }
+    best
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn radius_range_follows_the_image() {
+        // 320×240: r_max = 0.5 × 240 / 2 = 60; r_min = 4 (the default).
+        let (lo, hi) = radius_range(
+            320,
+            240,
+            &DetectorConfig::default(),
+            &DetectorTuning::default(),
+        );
+        assert_eq!((lo, hi), (4.0, 60.0));
+    }
+}

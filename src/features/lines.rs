@@ -1,0 +1,371 @@
+//! Horizontal and vertical lines (⟨h⟩, ⟨v⟩): imageproc's standard Hough
+//! transform proposes infinite lines; a walk along each line over the edge
+//! map cuts it into segments; near-duplicates are clustered; collinear
+//! pieces are merged with the same rule as the ground truth
+//! ([`crate::synth::merge_collinear`]); segments are counted when long
+//! enough and within the angle tolerance of horizontal or vertical.
+//!
+//! imageproc reports the angle of the line's *normal* in whole degrees in
+//! 0..180, so a vertical line can appear both at 0° and at 179° (imageproc
+//! issue #481); [`same_line`] compares angles modulo 180° with the sign of
+//! r flipped across the wrap, so those two are one line.
+
+use image::GrayImage;
+use imageproc::hough::{detect_lines, LineDetectionOptions, PolarLine};
+
+use super::config::DetectorConfig;
+use super::edges::Gradient;
+use super::tuning::DetectorTuning;
+use crate::synth::{merge_collinear, Segment};
+
+/// Non-maximum suppression radius in the Hough accumulator (bins of 1 px
+/// and 1°).
+const HOUGH_SUPPRESSION_RADIUS: u32 = 2;
+/// Step (pixels) of the walk along a Hough line.
+const WALK_STEP_PX: f64 = 1.0;
+/// A segment is a duplicate of a kept one when more than this fraction of
+/// its samples lie near the kept one.
+const DUPLICATE_OVERLAP: f64 = 0.5;
+/// Pieces shorter than this (pixels) are dropped before merging.
+const MIN_PIECE_PX: f64 = 3.0;
+
+/// A Hough line: normal angle in whole degrees (0..180) and signed
+/// distance r from the origin (top-left pixel): x cos θ + y sin θ = r.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct HoughLine {
+    /// Normal angle, degrees, 0..180 (0 = vertical line, 90 = horizontal).
+    pub angle_deg: f64,
+    /// Signed distance from the origin, pixels.
+    pub r: f64,
+    /// Edge pixels on the line (accumulator votes).
+    pub votes: u32,
+}
+
+/// True when two Hough lines are the same line within `max_angle` degrees
+/// and `max_r` pixels, comparing angles modulo 180° (0° and 179° are 1°
+/// apart, and r changes sign across the wrap).
+pub fn same_line(a: &HoughLine, b: &HoughLine, max_angle: f64, max_r: f64) -> bool {
+    let d = a.angle_deg - b.angle_deg;
+    let (d, rb) = if d > 90.0 {
+        (d - 180.0, -b.r)
+    } else if d < -90.0 {
+        (d + 180.0, -b.r)
+    } else {
+        (d, b.r)
+    };
+    d.abs() <= max_angle && (a.r - rb).abs() <= max_r
+}
+
+/// Angular distance (degrees) of a line's normal from the normal of a
+/// horizontal line (90°) and from that of a vertical line (0°/180°).
+fn off_axis(angle_deg: f64) -> (f64, f64) {
+    let h = (angle_deg - 90.0).abs();
+    let v = angle_deg.min(180.0 - angle_deg);
+    (h, v)
+}
+
+/// Hough candidates near horizontal or vertical, strongest first, with
+/// near-duplicates (including the 0°/179° pair) clustered into the
+/// strongest of each cluster.
+pub fn hough_candidates(
+    edge: &GrayImage,
+    cfg: &DetectorConfig,
+    t: &DetectorTuning,
+) -> Vec<HoughLine> {
+    let votes = (cfg.min_line_length_px * t.line_vote_fraction)
+        .ceil()
+        .max(2.0) as u32;
+    let raw = detect_lines(
+        edge,
+        LineDetectionOptions {
+            vote_threshold: votes,
+            suppression_radius: HOUGH_SUPPRESSION_RADIUS,
+        },
+    );
+    let lines = raw
+        .iter()
+        .map(|l: &PolarLine| HoughLine {
+            angle_deg: l.angle_in_degrees as f64,
+            r: l.r as f64,
+            votes: support(edge, l.angle_in_degrees as f64, l.r as f64),
+        })
+        .collect();
+    cluster(lines, cfg)
+}
+
+/// Keeps lines near horizontal/vertical and clusters near-duplicates.
+pub fn cluster(mut lines: Vec<HoughLine>, cfg: &DetectorConfig) -> Vec<HoughLine> {
+    // One degree of slack: the accumulator's angle bins are 1° wide.
+    let tol = cfg.line_angle_tolerance_deg + 1.0;
+    lines.retain(|l| {
+        let (h, v) = off_axis(l.angle_deg);
+        h <= tol || v <= tol
+    });
+    lines.sort_by(|a, b| {
+        b.votes
+            .cmp(&a.votes)
+            .then(a.angle_deg.total_cmp(&b.angle_deg))
+            .then(a.r.total_cmp(&b.r))
+    });
+    let mut kept: Vec<HoughLine> = Vec::new();
+    for l in lines {
+        if !kept
+            .iter()
+            .any(|k| same_line(k, &l, cfg.line_merge_angle_deg, cfg.line_merge_distance_px))
+        {
+            kept.push(l);
+        }
+    }
+    kept
+}
+
+/// Counts the edge pixels exactly on the line's 1-px bin (the vote of a
+/// line, recomputed so that candidates from any accumulator compare).
+fn support(edge: &GrayImage, angle_deg: f64, r: f64) -> u32 {
+    let mut n = 0;
+    walk(edge, None, angle_deg, r, 0.5, |_, hit| n += hit as u32);
+    n
+}
+
+/// Walks along the line x cos θ + y sin θ = r in steps of 1 px through the
+/// image, calling `f(t, hit)` where `hit` says whether an edge pixel lies
+/// within `band` pixels across the line.
+fn walk(
+    edge: &GrayImage,
+    orient: Option<(&Gradient, f64)>,
+    angle_deg: f64,
+    r: f64,
+    band: f64,
+    mut f: impl FnMut(f64, bool),
+) {
+    let (w, h) = (edge.width() as f64, edge.height() as f64);
+    let (s, c) = angle_deg.to_radians().sin_cos();
+    let p0 = [r * c, r * s];
+    let u = [-s, c];
+    let n = [c, s];
+    let reach = w.hypot(h);
+    let steps = (2.0 * reach / WALK_STEP_PX).ceil() as i64;
+    let offsets: Vec<f64> = {
+        let k = band.floor() as i64;
+        (-k..=k).map(|i| i as f64).collect()
+    };
+    for i in 0..=steps {
+        let t = -reach + i as f64 * WALK_STEP_PX;
+        let p = [p0[0] + t * u[0], p0[1] + t * u[1]];
+        if p[0] < -band - 1.0 || p[1] < -band - 1.0 || p[0] > w + band || p[1] > h + band {
+            continue;
+        }
+        let hit = offsets.iter().any(|&o| {
+            let x = (p[0] + o * n[0]).round();
+            let y = (p[1] + o * n[1]).round();
+            if !(x >= 0.0
+                && y >= 0.0
+                && x < w
+                && y < h
+                && edge.get_pixel(x as u32, y as u32)[0] > 0)
+            {
+                return false;
+            }
+            // The edge's gradient must point along the line's normal.
+            orient.is_none_or(|(g, min_cos)| {
+                let i = y as usize * edge.width() as usize + x as usize;
+                let m = g.magnitude(i) as f64;
+                m > 0.0 && ((g.gx[i] as f64 * n[0] + g.gy[i] as f64 * n[1]) / m).abs() >= min_cos
+            })
+        });
+        f(t, hit);
+    }
+}
+
+/// Cuts a Hough line into segments of edge pixels: runs of hits along the
+/// line whose gaps are at most `line_merge_gap_px`.
+pub fn segments_on(
+    edge: &GrayImage,
+    grad: &Gradient,
+    l: &HoughLine,
+    cfg: &DetectorConfig,
+    t: &DetectorTuning,
+) -> Vec<Segment> {
+    let min_cos = t.line_gradient_tolerance_deg.to_radians().cos();
+    let (s, c) = l.angle_deg.to_radians().sin_cos();
+    let at = |t: f64| [l.r * c - t * s, l.r * s + t * c];
+    let mut out = Vec::new();
+    let mut run: Option<(f64, f64)> = None;
+    let close = |run: Option<(f64, f64)>, out: &mut Vec<Segment>| {
+        if let Some((a, b)) = run {
+            if b - a >= MIN_PIECE_PX {
+                out.push(Segment { a: at(a), b: at(b) });
+            }
+        }
+    };
+    walk(
+        edge,
+        Some((grad, min_cos)),
+        l.angle_deg,
+        l.r,
+        t.line_band_px,
+        |tt, hit| {
+            if !hit {
+                return;
+            }
+            run = match run {
+                Some((a, b)) if tt - b <= cfg.line_merge_gap_px + WALK_STEP_PX => Some((a, tt)),
+                other => {
+                    close(other, &mut out);
+                    Some((tt, tt))
+                }
+            };
+        },
+    );
+    close(run, &mut out);
+    out
+}
+
+/// Distance from point `p` to segment `s`.
+fn point_segment_distance(p: [f64; 2], s: &Segment) -> f64 {
+    let d = [s.b[0] - s.a[0], s.b[1] - s.a[1]];
+    let len2 = d[0] * d[0] + d[1] * d[1];
+    let k = if len2 > 0.0 {
+        (((p[0] - s.a[0]) * d[0] + (p[1] - s.a[1]) * d[1]) / len2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (p[0] - s.a[0] - k * d[0]).hypot(p[1] - s.a[1] - k * d[1])
+}
+
+fn angle_gap(a: &Segment, b: &Segment) -> f64 {
+    let d = (a.angle_deg() - b.angle_deg()).rem_euclid(180.0);
+    d.min(180.0 - d)
+}
+
+/// Drops segments that mostly lie on a longer kept one (the same edge
+/// found by two neighbouring Hough lines).
+pub fn drop_duplicates(
+    mut segs: Vec<Segment>,
+    cfg: &DetectorConfig,
+    t: &DetectorTuning,
+) -> Vec<Segment> {
+    segs.sort_by(|x, y| y.length().total_cmp(&x.length()));
+    let near = cfg.line_merge_distance_px + t.line_band_px;
+    let mut kept: Vec<Segment> = Vec::new();
+    for s in segs {
+        let n = (s.length() / 2.0).ceil().max(1.0) as usize;
+        let dup = kept.iter().any(|k| {
+            if angle_gap(k, &s) > cfg.line_angle_tolerance_deg {
+                return false;
+            }
+            let close = (0..=n)
+                .filter(|&i| {
+                    let f = i as f64 / n as f64;
+                    let p = [
+                        s.a[0] + f * (s.b[0] - s.a[0]),
+                        s.a[1] + f * (s.b[1] - s.a[1]),
+                    ];
+                    point_segment_distance(p, k) <= near
+                })
+                .count();
+            close as f64 > DUPLICATE_OVERLAP * (n + 1) as f64
+        });
+        if !dup {
+            kept.push(s);
+        }
+    }
+    kept
+}
+
+/// The horizontal and vertical image lines of an edge map, merged and
+/// long enough.
+pub fn detect_segments_from(
+    edge: &GrayImage,
+    grad: &Gradient,
+    candidates: &[HoughLine],
+    cfg: &DetectorConfig,
+    t: &DetectorTuning,
+) -> Vec<Segment> {
+    let pieces: Vec<Segment> = candidates
+        .iter()
+        .flat_map(|l| segments_on(edge, grad, l, cfg, t))
+        .collect();
+    let merged = merge_collinear(&drop_duplicates(pieces, cfg, t), cfg);
+    let tol = cfg.line_angle_tolerance_deg;
+    merged
+        .into_iter()
+        .filter(|s| {
+            s.length() >= cfg.min_line_length_px && (s.is_horizontal(tol) || s.is_vertical(tol))
+        })
+        .collect()
+}
+
+/// Counts (h, v) from a list of segments.
+pub fn count_segments(segs: &[Segment], cfg: &DetectorConfig) -> (u32, u32) {
+    let tol = cfg.line_angle_tolerance_deg;
+    let h = segs.iter().filter(|s| s.is_horizontal(tol)).count() as u32;
+    let v = segs.iter().filter(|s| s.is_vertical(tol)).count() as u32;
+    (h, v)
+}
+
+/// ⟨h⟩ and ⟨v⟩ of an edge map with the pure-Rust Hough transform.
+pub fn count_hv(
+    edge: &GrayImage,
+    grad: &Gradient,
+    cfg: &DetectorConfig,
+    t: &DetectorTuning,
+) -> (u32, u32) {
+    let cands = hough_candidates(edge, cfg, t);
+    count_segments(&detect_segments_from(edge, grad, &cands, cfg, t), cfg)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use image::Luma;
+
+    fn hl(angle: f64, r: f64) -> HoughLine {
+        HoughLine {
+            angle_deg: angle,
+            r,
+            votes: 1,
+        }
+    }
+
+    #[test]
+    fn vertical_line_at_0_and_179_degrees_is_one_line() {
+        // x = 10 is (θ = 0°, r = 10); at θ = 179° the same line has
+        // r ≈ −10 (cos 179° ≈ −1). Within 2° and 2 px they are the same.
+        assert!(same_line(&hl(0.0, 10.0), &hl(179.0, -10.0), 2.0, 2.0));
+        assert!(!same_line(&hl(0.0, 10.0), &hl(179.0, 10.0), 2.0, 2.0));
+        let kept = cluster(
+            vec![hl(0.0, 10.0), hl(179.0, -10.0), hl(90.0, 5.0)],
+            &DetectorConfig::default(),
+        );
+        assert_eq!(kept.len(), 2);
+    }
+
+    #[test]
+    fn a_line_with_a_wide_gap_is_two_segments() {
+        // Pixels of row y = 5 at x in 0..=29 and 40..=69: a 10 px gap (> 4)
+        // cuts the Hough line (90°, r = 5) into two segments of ~29 px.
+        let mut e = GrayImage::new(80, 12);
+        for x in (0..30).chain(40..70) {
+            e.put_pixel(x, 5, Luma([255]));
+        }
+        // The gradient of a horizontal edge is vertical.
+        let g = Gradient {
+            width: 80,
+            height: 12,
+            gx: vec![0.0; 960],
+            gy: vec![100.0; 960],
+        };
+        let segs = segments_on(
+            &e,
+            &g,
+            &hl(90.0, 5.0),
+            &DetectorConfig::default(),
+            &DetectorTuning::default(),
+        );
+        assert_eq!(segs.len(), 2);
+        for s in &segs {
+            assert!((s.length() - 29.0).abs() <= 1.0, "{s:?}");
+        }
+    }
+}

@@ -1,0 +1,167 @@
+//! The detectors' own thresholds: how the features are found, as opposed
+//! to [`super::config::DetectorConfig`], which says what counts (and is
+//! shared with the ground truth). Kept in a separate struct because the
+//! shared config belongs to the synth stage. Defaults were chosen by
+//! measurement on data set seed 1 and are reported on seed 2
+//! (`scripts/features-accuracy.sh`, docs/features.md).
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+
+/// Thresholds of the edge, line, circle and region detectors.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DetectorTuning {
+    /// Standard deviation (pixels) of the Gaussian smoothing before the
+    /// Sobel gradients of the circle and region detectors.
+    pub smoothing_sigma: f32,
+    /// Canny low (hysteresis) threshold on the gradient magnitude.
+    pub canny_low: f32,
+    /// Canny high (seed) threshold on the gradient magnitude.
+    pub canny_high: f32,
+    /// A Hough line is a candidate when its votes (edge pixels on the
+    /// infinite line) reach this fraction of `min_line_length_px`.
+    pub line_vote_fraction: f64,
+    /// Half-width (pixels) of the band about a Hough line in which edge
+    /// pixels support a segment.
+    pub line_band_px: f64,
+    /// An edge pixel supports a line only when its gradient is within this
+    /// angle (degrees) of the line's normal.
+    pub line_gradient_tolerance_deg: f64,
+    /// Largest circle radius searched, as a fraction of half the shorter
+    /// image side.
+    pub circle_max_radius_fraction: f64,
+    /// A centre is a candidate when its gradient votes reach this many per
+    /// pixel of the smallest radius' circumference (2π r_min).
+    pub circle_centre_votes_per_px: f64,
+    /// An edge pixel supports a circle when its gradient is within this
+    /// angle (degrees) of the radial direction.
+    pub circle_gradient_tolerance_deg: f64,
+    /// ... and its distance to the centre within this fraction of the
+    /// radius (lets the ellipses of rims seen nearly face-on count).
+    pub circle_radius_tolerance: f64,
+    /// A circle is accepted when this fraction of the angular sectors about
+    /// its centre hold a supporting edge pixel (the detector's counterpart
+    /// of `circle_min_visible_fraction`).
+    pub circle_min_coverage: f64,
+    /// Two circles are one when their centres are closer than this
+    /// fraction of the smaller radius and their radii differ by less than
+    /// this fraction.
+    pub circle_duplicate_fraction: f64,
+    /// Region detector: pixels whose Sobel gradient magnitude is below this
+    /// are region interior; the rest are boundary.
+    pub region_gradient_threshold: f32,
+}
+
+impl Default for DetectorTuning {
+    fn default() -> Self {
+        DetectorTuning {
+            smoothing_sigma: 1.0,
+            canny_low: 20.0,
+            canny_high: 50.0,
+            line_vote_fraction: 0.7,
+            line_band_px: 1.5,
+            line_gradient_tolerance_deg: 20.0,
+            circle_max_radius_fraction: 0.5,
+            circle_centre_votes_per_px: 0.35,
+            circle_gradient_tolerance_deg: 25.0,
+            circle_radius_tolerance: 0.15,
+            circle_min_coverage: 0.6,
+            circle_duplicate_fraction: 0.5,
+            region_gradient_threshold: 40.0,
+        }
+    }
+}
+
+impl DetectorTuning {
+    /// Checks every threshold (the image library panics on some invalid
+    /// values, so this runs before any detector).
+    pub fn validate(&self) -> Result<()> {
+        let check = |name: &'static str, x: f64, lo: f64, hi: f64| {
+            if x.is_finite() && x >= lo && x <= hi {
+                Ok(())
+            } else {
+                Err(Error::Config {
+                    name,
+                    reason: format!("{x} is outside [{lo}, {hi}]"),
+                })
+            }
+        };
+        check("smoothing_sigma", self.smoothing_sigma as f64, 0.1, 20.0)?;
+        check("canny_low", self.canny_low as f64, 0.0, 2000.0)?;
+        check("canny_high", self.canny_high as f64, 0.0, 2000.0)?;
+        if self.canny_high < self.canny_low {
+            return Err(Error::Config {
+                name: "canny_high",
+                reason: format!("{} is below canny_low {}", self.canny_high, self.canny_low),
+            });
+        }
+        check("line_vote_fraction", self.line_vote_fraction, 0.05, 10.0)?;
+        check("line_band_px", self.line_band_px, 0.0, 20.0)?;
+        check(
+            "line_gradient_tolerance_deg",
+            self.line_gradient_tolerance_deg,
+            0.0,
+            90.0,
+        )?;
+        check(
+            "circle_max_radius_fraction",
+            self.circle_max_radius_fraction,
+            0.0,
+            2.0,
+        )?;
+        check(
+            "circle_centre_votes_per_px",
+            self.circle_centre_votes_per_px,
+            0.0,
+            100.0,
+        )?;
+        check(
+            "circle_gradient_tolerance_deg",
+            self.circle_gradient_tolerance_deg,
+            0.0,
+            90.0,
+        )?;
+        check(
+            "circle_radius_tolerance",
+            self.circle_radius_tolerance,
+            0.0,
+            1.0,
+        )?;
+        check("circle_min_coverage", self.circle_min_coverage, 0.0, 1.0)?;
+        check(
+            "circle_duplicate_fraction",
+            self.circle_duplicate_fraction,
+            0.0,
+            1.0,
+        )?;
+        check(
+            "region_gradient_threshold",
+            self.region_gradient_threshold as f64,
+            0.0,
+            10_000.0,
+        )
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_is_valid_and_inverted_canny_is_not() {
+        DetectorTuning::default().validate().unwrap();
+        let t = DetectorTuning {
+            canny_low: 60.0,
+            canny_high: 30.0,
+            ..Default::default()
+        };
+        assert!(t.validate().is_err());
+        let t = DetectorTuning {
+            smoothing_sigma: 0.0,
+            ..Default::default()
+        };
+        assert!(t.validate().is_err());
+    }
+}
