@@ -71,23 +71,7 @@ pub fn detect(
     if rmax < rmin {
         return Vec::new();
     }
-    // Edge pixels with a usable gradient direction.
-    let pts: Vec<(f64, f64, f64, f64)> = edge
-        .enumerate_pixels()
-        .filter(|(_, _, p)| p[0] > 0)
-        .filter_map(|(x, y, _)| {
-            let i = y as usize * w + x as usize;
-            let m = grad.magnitude(i) as f64;
-            (m > 0.0).then(|| {
-                (
-                    x as f64,
-                    y as f64,
-                    grad.gx[i] as f64 / m,
-                    grad.gy[i] as f64 / m,
-                )
-            })
-        })
-        .collect();
+    let pts = edge_points(edge, grad);
     if pts.is_empty() {
         return Vec::new();
     }
@@ -153,17 +137,55 @@ pub fn detect(
     peaks.sort_by(|a, b| b.0.cmp(&a.0).then(a.2.cmp(&b.2)).then(a.1.cmp(&b.1)));
     peaks.truncate(MAX_PEAKS);
 
-    // 3. Radius support.
+    let centres: Vec<(f64, f64)> = peaks
+        .iter()
+        .map(|&(_, x, y)| (x as f64, y as f64))
+        .collect();
+    verify(&pts, &centres, rmin, rmax, t)
+}
+
+/// Edge pixels with a usable gradient: (x, y, unit gradient x, y).
+pub fn edge_points(edge: &GrayImage, grad: &Gradient) -> Vec<(f64, f64, f64, f64)> {
+    let w = edge.width() as usize;
+    if grad.width != edge.width() || grad.height != edge.height() {
+        return Vec::new();
+    }
+    edge.enumerate_pixels()
+        .filter(|(_, _, p)| p[0] > 0)
+        .filter_map(|(x, y, _)| {
+            let i = y as usize * w + x as usize;
+            let m = grad.magnitude(i) as f64;
+            (m > 0.0).then(|| {
+                (
+                    x as f64,
+                    y as f64,
+                    grad.gx[i] as f64 / m,
+                    grad.gy[i] as f64 / m,
+                )
+            })
+        })
+        .collect()
+}
+
+/// Steps 3 and 4 for candidate centres from any centre detector (ours or
+/// OpenCV's HoughCircles): radius support, acceptance by coverage,
+/// duplicate suppression.
+pub fn verify(
+    pts: &[(f64, f64, f64, f64)],
+    centres: &[(f64, f64)],
+    rmin: f64,
+    rmax: f64,
+    t: &DetectorTuning,
+) -> Vec<Circle> {
     let cos_tol = t.circle_gradient_tolerance_deg.to_radians().cos();
     let mut found = Vec::new();
-    for &(_, cx, cy) in &peaks {
-        if let Some(c) = best_radius(cx as f64, cy as f64, &pts, rmin, rmax, cos_tol, t) {
+    for &(cx, cy) in centres {
+        if let Some(c) = best_radius(cx, cy, pts, rmin, rmax, cos_tol, t) {
             if c.coverage >= t.circle_min_coverage {
                 found.push(c);
             }
         }
     }
-
     // 4. Duplicate suppression.
     found.sort_by(|a, b| b.coverage.total_cmp(&a.coverage).then(a.r.total_cmp(&b.r)));
     let mut kept: Vec<Circle> = Vec::new();

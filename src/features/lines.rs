@@ -123,7 +123,9 @@ pub fn cluster(mut lines: Vec<HoughLine>, cfg: &DetectorConfig) -> Vec<HoughLine
 /// line, recomputed so that candidates from any accumulator compare).
 fn support(edge: &GrayImage, angle_deg: f64, r: f64) -> u32 {
     let mut n = 0;
-    walk(edge, None, angle_deg, r, 0.5, |_, hit| n += hit as u32);
+    walk(edge, None, angle_deg, r, 0.5, |_, hit| {
+        n += hit.is_some() as u32
+    });
     n
 }
 
@@ -136,7 +138,7 @@ fn walk(
     angle_deg: f64,
     r: f64,
     band: f64,
-    mut f: impl FnMut(f64, bool),
+    mut f: impl FnMut(f64, Option<[f64; 2]>),
 ) {
     let (w, h) = (edge.width() as f64, edge.height() as f64);
     let (s, c) = angle_deg.to_radians().sin_cos();
@@ -145,9 +147,12 @@ fn walk(
     let n = [c, s];
     let reach = w.hypot(h);
     let steps = (2.0 * reach / WALK_STEP_PX).ceil() as i64;
+    // Nearest offsets first, so a hit is the edge pixel closest to the line.
     let offsets: Vec<f64> = {
         let k = band.floor() as i64;
-        (-k..=k).map(|i| i as f64).collect()
+        let mut o: Vec<i64> = (-k..=k).collect();
+        o.sort_by_key(|i| (i.abs(), *i));
+        o.into_iter().map(|i| i as f64).collect()
     };
     for i in 0..=steps {
         let t = -reach + i as f64 * WALK_STEP_PX;
@@ -155,7 +160,7 @@ fn walk(
         if p[0] < -band - 1.0 || p[1] < -band - 1.0 || p[0] > w + band || p[1] > h + band {
             continue;
         }
-        let hit = offsets.iter().any(|&o| {
+        let hit = offsets.iter().find_map(|&o| {
             let x = (p[0] + o * n[0]).round();
             let y = (p[1] + o * n[1]).round();
             if !(x >= 0.0
@@ -164,14 +169,17 @@ fn walk(
                 && y < h
                 && edge.get_pixel(x as u32, y as u32)[0] > 0)
             {
-                return false;
+                return None;
             }
             // The edge's gradient must point along the line's normal.
-            orient.is_none_or(|(g, min_cos)| {
-                let i = y as usize * edge.width() as usize + x as usize;
-                let m = g.magnitude(i) as f64;
-                m > 0.0 && ((g.gx[i] as f64 * n[0] + g.gy[i] as f64 * n[1]) / m).abs() >= min_cos
-            })
+            orient
+                .is_none_or(|(g, min_cos)| {
+                    let i = y as usize * edge.width() as usize + x as usize;
+                    let m = g.magnitude(i) as f64;
+                    m > 0.0
+                        && ((g.gx[i] as f64 * n[0] + g.gy[i] as f64 * n[1]) / m).abs() >= min_cos
+                })
+                .then_some([x, y])
         });
         f(t, hit);
     }
@@ -187,17 +195,8 @@ pub fn segments_on(
     t: &DetectorTuning,
 ) -> Vec<Segment> {
     let min_cos = t.line_gradient_tolerance_deg.to_radians().cos();
-    let (s, c) = l.angle_deg.to_radians().sin_cos();
-    let at = |t: f64| [l.r * c - t * s, l.r * s + t * c];
     let mut out = Vec::new();
-    let mut run: Option<(f64, f64)> = None;
-    let close = |run: Option<(f64, f64)>, out: &mut Vec<Segment>| {
-        if let Some((a, b)) = run {
-            if b - a >= MIN_PIECE_PX {
-                out.push(Segment { a: at(a), b: at(b) });
-            }
-        }
-    };
+    let mut run: Vec<(f64, [f64; 2])> = Vec::new();
     walk(
         edge,
         Some((grad, min_cos)),
@@ -205,20 +204,54 @@ pub fn segments_on(
         l.r,
         t.line_band_px,
         |tt, hit| {
-            if !hit {
+            let Some(p) = hit else {
                 return;
-            }
-            run = match run {
-                Some((a, b)) if tt - b <= cfg.line_merge_gap_px + WALK_STEP_PX => Some((a, tt)),
-                other => {
-                    close(other, &mut out);
-                    Some((tt, tt))
-                }
             };
+            if let Some(&(last, _)) = run.last() {
+                if tt - last > cfg.line_merge_gap_px + WALK_STEP_PX {
+                    out.extend(fit_segment(&run));
+                    run.clear();
+                }
+            }
+            run.push((tt, p));
         },
     );
-    close(run, &mut out);
+    out.extend(fit_segment(&run));
+    out.retain(|s| s.length() >= MIN_PIECE_PX);
     out
+}
+
+/// The segment of a run of support pixels: their principal axis (total
+/// least squares), from the extreme projections. A chord of a slanted
+/// edge that happens to lie in the band of a near-horizontal Hough line
+/// thus keeps the slanted edge's own angle.
+fn fit_segment(run: &[(f64, [f64; 2])]) -> Option<Segment> {
+    if run.len() < 2 {
+        return None;
+    }
+    let n = run.len() as f64;
+    let (mx, my) = run
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (_, p)| (a + p[0] / n, b + p[1] / n));
+    let (mut sxx, mut syy, mut sxy) = (0.0, 0.0, 0.0);
+    for (_, p) in run {
+        let (dx, dy) = (p[0] - mx, p[1] - my);
+        sxx += dx * dx;
+        syy += dy * dy;
+        sxy += dx * dy;
+    }
+    let theta = 0.5 * (2.0 * sxy).atan2(sxx - syy);
+    let u = [theta.cos(), theta.sin()];
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for (_, p) in run {
+        let k = (p[0] - mx) * u[0] + (p[1] - my) * u[1];
+        lo = lo.min(k);
+        hi = hi.max(k);
+    }
+    Some(Segment {
+        a: [mx + lo * u[0], my + lo * u[1]],
+        b: [mx + hi * u[0], my + hi * u[1]],
+    })
 }
 
 /// Distance from point `p` to segment `s`.

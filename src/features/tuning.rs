@@ -2,8 +2,9 @@
 //! to [`super::config::DetectorConfig`], which says what counts (and is
 //! shared with the ground truth). Kept in a separate struct because the
 //! shared config belongs to the synth stage. Defaults were chosen by
-//! measurement on data set seed 1 and are reported on seed 2
-//! (`scripts/features-accuracy.sh`, docs/features.md).
+//! measurement on data set seed 1 (20 steps, medium noise, both model
+//! bases) and are reported on seed 2 (`scripts/features-accuracy.sh`,
+//! docs/features.md).
 
 use serde::{Deserialize, Serialize};
 
@@ -58,18 +59,18 @@ impl Default for DetectorTuning {
     fn default() -> Self {
         DetectorTuning {
             smoothing_sigma: 1.0,
-            canny_low: 20.0,
-            canny_high: 50.0,
+            canny_low: 10.0,
+            canny_high: 30.0,
             line_vote_fraction: 0.7,
             line_band_px: 1.5,
-            line_gradient_tolerance_deg: 20.0,
+            line_gradient_tolerance_deg: 15.0,
             circle_max_radius_fraction: 0.5,
             circle_centre_votes_per_px: 0.35,
             circle_gradient_tolerance_deg: 25.0,
             circle_radius_tolerance: 0.15,
-            circle_min_coverage: 0.6,
+            circle_min_coverage: 0.8,
             circle_duplicate_fraction: 0.5,
-            region_gradient_threshold: 40.0,
+            region_gradient_threshold: 16.0,
         }
     }
 }

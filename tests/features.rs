@@ -1,0 +1,460 @@
+//! Feature extraction: the detectors on tiny literal images and on
+//! rendered views with known truth, the backends' parity, and the `aag
+//! extract` / `aag run` command lines including bad input.
+
+use std::path::Path;
+
+use aag::features::{self, Backend, ExtractorConfig, Feature};
+use aag::synth::{self, SensorNoise, TurntableCamera};
+use assert_cmd::Command;
+use image::{GrayImage, Luma, Rgb, RgbImage};
+use imageproc::drawing::{draw_filled_circle_mut, draw_filled_rect_mut};
+use imageproc::rect::Rect;
+
+const ALL: [Feature; 4] = [Feature::H, Feature::V, Feature::C, Feature::R];
+
+fn canvas(w: u32, h: u32) -> GrayImage {
+    GrayImage::from_pixel(w, h, Luma([40]))
+}
+
+/// A filled 120×80 rectangle (grey 200 on 40) in a 200×150 image: its
+/// four sides are two horizontal lines of 120 px and two vertical lines
+/// of 80 px (all ≥ 18 px), no circle, and one non-background region (the
+/// inside; the outside touches the border).
+fn rectangle() -> GrayImage {
+    let mut img = canvas(200, 150);
+    draw_filled_rect_mut(&mut img, Rect::at(40, 35).of_size(120, 80), Luma([200]));
+    img
+}
+
+#[test]
+fn a_drawn_rectangle_gives_2_h_and_2_v() {
+    let c = features::detect_rust(&rectangle(), &ALL, &ExtractorConfig::default());
+    assert_eq!((c.h, c.v, c.c, c.r), (2, 2, 0, 1), "{c:?}");
+}
+
+/// A filled disc of radius 30 (≥ r_min 4, ≤ r_max 0.5·150/2 = 37.5): one
+/// circle with its whole rim visible; no straight line of 18 px.
+#[test]
+fn a_drawn_circle_gives_1_c() {
+    let mut img = canvas(200, 150);
+    draw_filled_circle_mut(&mut img, (100, 75), 30, Luma([210]));
+    let c = features::detect_rust(&img, &ALL, &ExtractorConfig::default());
+    assert_eq!(c.c, 1, "{c:?}");
+    assert_eq!((c.h, c.v), (0, 0), "{c:?}");
+}
+
+/// Three separated 30×30 squares (900 px ≥ 60 px each, minus the few
+/// boundary pixels of the thresholded gradient): three regions.
+#[test]
+fn three_separated_blobs_give_3_regions() {
+    let mut img = canvas(200, 100);
+    for x in [20, 85, 150] {
+        draw_filled_rect_mut(&mut img, Rect::at(x, 35).of_size(30, 30), Luma([220]));
+    }
+    let c = features::detect_rust(&img, &[Feature::R], &ExtractorConfig::default());
+    assert_eq!(c.r, 3, "{c:?}");
+}
+
+/// An empty (uniform) image has no features at all.
+#[test]
+fn a_blank_image_has_no_features() {
+    let c = features::detect_rust(&canvas(64, 48), &ALL, &ExtractorConfig::default());
+    assert_eq!(c, features::FeatureCounts::default());
+}
+
+/// Rendered views of the polyhedron O1 (noise none), against the exact
+/// ground truth. The floors are below what was measured (per feature on
+/// these 8 views; see docs/features.md for the full table) so that they
+/// catch a broken detector, not a small change.
+#[test]
+fn rendered_views_agree_with_the_ground_truth() {
+    let m = synth::model_by_name("O1").unwrap();
+    let cam = TurntableCamera {
+        steps: 8,
+        ..TurntableCamera::default()
+    };
+    let cfg = ExtractorConfig::default();
+    let mut ok = [0; 3];
+    for s in 0..cam.steps {
+        let img = synth::render_view(&m, &cam, s, &SensorNoise::none(), 1).unwrap();
+        let g = image::DynamicImage::ImageRgb8(img).to_luma8();
+        let got = features::feature_vector(
+            &g,
+            &[Feature::H, Feature::V, Feature::R],
+            &cfg,
+            Backend::Rust,
+        )
+        .unwrap();
+        let truth = synth::ground_truth(&m, &cam, s, &cfg.detector);
+        for k in 0..3 {
+            // Counts within one of the truth.
+            ok[k] += ((got.0[k] as i64 - truth.0[k] as i64).abs() <= 1) as u32;
+        }
+    }
+    assert!(
+        ok.iter().all(|&n| n >= 5),
+        "views within ±1 of truth per feature: {ok:?} of 8"
+    );
+}
+
+#[cfg(feature = "opencv")]
+#[test]
+fn the_backends_agree_on_rendered_views() {
+    let cfg = ExtractorConfig::default();
+    let mut agree = 0;
+    let mut n = 0;
+    for name in ["O1", "plane_2"] {
+        let m = synth::model_by_name(name).unwrap();
+        let cam = TurntableCamera {
+            steps: 6,
+            ..TurntableCamera::default()
+        };
+        let feats = if name == "O1" {
+            [Feature::H, Feature::V, Feature::R]
+        } else {
+            [Feature::H, Feature::V, Feature::C]
+        };
+        for s in 0..cam.steps {
+            let img = synth::render_view(&m, &cam, s, &SensorNoise::none(), 1).unwrap();
+            let g = image::DynamicImage::ImageRgb8(img).to_luma8();
+            let a = features::feature_vector(&g, &feats, &cfg, Backend::Rust).unwrap();
+            let b = features::feature_vector(&g, &feats, &cfg, Backend::OpenCv).unwrap();
+            for k in 0..3 {
+                agree += ((a.0[k] as i64 - b.0[k] as i64).abs() <= 1) as u32;
+                n += 1;
+            }
+        }
+    }
+    assert!(
+        agree * 10 >= n * 6,
+        "per-feature agreement within ±1: {agree} of {n}"
+    );
+}
+
+// ---- command line ----
+
+fn aag() -> Command {
+    Command::cargo_bin("aag").unwrap()
+}
+
+fn save(dir: &Path, name: &str, img: &GrayImage) {
+    img.save(dir.join(name)).unwrap();
+}
+
+/// A folder of `n` views: even views a rectangle, odd views blank.
+fn views(dir: &Path, n: usize) {
+    for i in 0..n {
+        let img = if i % 2 == 0 {
+            rectangle()
+        } else {
+            canvas(200, 150)
+        };
+        save(dir, &format!("img_{i}.png"), &img);
+    }
+}
+
+fn sites(out: &Path) -> Vec<serde_json::Value> {
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out).unwrap()).unwrap();
+    v["sites"].as_array().unwrap().clone()
+}
+
+#[test]
+fn extract_takes_images_in_natural_order_and_states_the_count() {
+    let d = tempfile::tempdir().unwrap();
+    // img_0 … img_11: natural order puts img_2 before img_10, so the
+    // rectangles (even indices) alternate with blanks.
+    views(d.path(), 12);
+    std::fs::write(d.path().join("notes.txt"), "not an image").unwrap();
+    let out = d.path().join("out/labels.json");
+    aag()
+        .args([
+            "extract",
+            d.path().to_str().unwrap(),
+            "--features",
+            "hvr",
+            "--out",
+        ])
+        .arg(&out)
+        .assert()
+        .success()
+        .stderr(predicates::str::contains("12 views"));
+    let s = sites(&out);
+    assert_eq!(s.len(), 12);
+    for (i, v) in s.iter().enumerate() {
+        let want = if i % 2 == 0 {
+            serde_json::json!([2, 2, 1])
+        } else {
+            serde_json::json!([0, 0, 0])
+        };
+        assert_eq!(v, &want, "site {i}");
+    }
+}
+
+#[test]
+fn a_manifest_sets_the_order() {
+    let d = tempfile::tempdir().unwrap();
+    save(d.path(), "a.png", &rectangle());
+    save(d.path(), "b.bmp", &canvas(200, 150));
+    std::fs::write(d.path().join("manifest.txt"), "# order\nb.bmp\na.png\n").unwrap();
+    let out = d.path().join("l.json");
+    aag()
+        .args([
+            "-q",
+            "extract",
+            d.path().to_str().unwrap(),
+            "--features",
+            "h,v",
+            "--out",
+        ])
+        .arg(&out)
+        .assert()
+        .success();
+    assert_eq!(
+        sites(&out),
+        vec![serde_json::json!([0, 0]), serde_json::json!([2, 2])]
+    );
+}
+
+#[test]
+fn colour_and_other_formats_are_read() {
+    let d = tempfile::tempdir().unwrap();
+    let rgb = RgbImage::from_fn(200, 150, |x, y| {
+        if (40..160).contains(&x) && (35..115).contains(&y) {
+            Rgb([220, 200, 180])
+        } else {
+            Rgb([30, 40, 50])
+        }
+    });
+    rgb.save(d.path().join("v_1.jpg")).unwrap();
+    rgb.save(d.path().join("v_2.tiff")).unwrap();
+    let out = d.path().join("l.json");
+    aag()
+        .args([
+            "-q",
+            "extract",
+            d.path().to_str().unwrap(),
+            "--features",
+            "hv",
+            "--out",
+        ])
+        .arg(&out)
+        .assert()
+        .success();
+    assert_eq!(sites(&out), vec![serde_json::json!([2, 2]); 2]);
+}
+
+#[test]
+fn empty_folder_and_folder_without_images_are_bad_input() {
+    let d = tempfile::tempdir().unwrap();
+    let out = d.path().join("l.json");
+    aag()
+        .args(["extract", d.path().to_str().unwrap(), "--out"])
+        .arg(&out)
+        .assert()
+        .code(2)
+        .stderr(predicates::str::contains("empty"));
+    std::fs::write(d.path().join("readme.txt"), "hello").unwrap();
+    aag()
+        .args(["extract", d.path().to_str().unwrap(), "--out"])
+        .arg(&out)
+        .assert()
+        .code(2)
+        .stderr(predicates::str::contains("no images"));
+    assert!(!out.exists());
+}
+
+/// CRC-32 (IEEE) of PNG chunks, to write PNG headers by hand.
+fn crc32(bytes: &[u8]) -> u32 {
+    let mut c = 0xffff_ffffu32;
+    for &b in bytes {
+        c ^= b as u32;
+        for _ in 0..8 {
+            c = if c & 1 != 0 {
+                0xedb8_8320 ^ (c >> 1)
+            } else {
+                c >> 1
+            };
+        }
+    }
+    !c
+}
+
+/// A PNG that is only a signature and an IHDR chunk of the given size.
+fn png_header(w: u32, h: u32) -> Vec<u8> {
+    let mut chunk = b"IHDR".to_vec();
+    chunk.extend(w.to_be_bytes());
+    chunk.extend(h.to_be_bytes());
+    chunk.extend([8, 0, 0, 0, 0]); // 8-bit grey, no interlace
+    let mut out = b"\x89PNG\r\n\x1a\n".to_vec();
+    out.extend(13u32.to_be_bytes());
+    out.extend(&chunk);
+    out.extend(crc32(&chunk).to_be_bytes());
+    out
+}
+
+#[test]
+fn corrupt_images_fail_or_become_null_sites() {
+    let cases: Vec<(&str, Vec<u8>)> = vec![
+        ("truncated", {
+            let mut b = Vec::new();
+            rectangle()
+                .write_to(&mut std::io::Cursor::new(&mut b), image::ImageFormat::Png)
+                .unwrap();
+            b.truncate(b.len() / 2);
+            b
+        }),
+        ("text", b"this is not a PNG at all".to_vec()),
+        ("zero", png_header(0, 0)),
+        ("huge", png_header(50_000, 50_000)),
+    ];
+    for (what, bytes) in cases {
+        let d = tempfile::tempdir().unwrap();
+        views(d.path(), 3);
+        std::fs::write(d.path().join("img_1.png"), &bytes).unwrap();
+        let out = d.path().join("l.json");
+        aag()
+            .args([
+                "extract",
+                d.path().to_str().unwrap(),
+                "--features",
+                "hv",
+                "--out",
+            ])
+            .arg(&out)
+            .assert()
+            .code(2)
+            .stderr(predicates::str::contains("img_1.png"));
+        assert!(!out.exists(), "{what}");
+        aag()
+            .args([
+                "extract",
+                d.path().to_str().unwrap(),
+                "--features",
+                "hv",
+                "--skip-unreadable",
+                "--out",
+            ])
+            .arg(&out)
+            .assert()
+            .success()
+            .stderr(predicates::str::contains("img_1.png"));
+        let s = sites(&out);
+        assert!(s[1].is_null(), "{what}: {s:?}");
+        assert_eq!(s[0], serde_json::json!([2, 2]), "{what}");
+        let v: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+        assert_eq!(
+            v["source"]["skipped"],
+            serde_json::json!(["img_1.png"]),
+            "{what}"
+        );
+    }
+}
+
+#[test]
+fn mixed_sizes_need_resize() {
+    let d = tempfile::tempdir().unwrap();
+    save(d.path(), "img_0.png", &rectangle());
+    // Half size: the rectangle scales to 60×40, still 2 h and 2 v after
+    // resizing back to 200×150.
+    let small =
+        image::imageops::resize(&rectangle(), 100, 75, image::imageops::FilterType::Triangle);
+    save(d.path(), "img_1.png", &small);
+    let out = d.path().join("l.json");
+    aag()
+        .args([
+            "extract",
+            d.path().to_str().unwrap(),
+            "--features",
+            "hv",
+            "--out",
+        ])
+        .arg(&out)
+        .assert()
+        .code(2)
+        .stderr(predicates::str::contains("--resize"));
+    aag()
+        .args([
+            "-q",
+            "extract",
+            d.path().to_str().unwrap(),
+            "--features",
+            "hv",
+            "--resize",
+            "--out",
+        ])
+        .arg(&out)
+        .assert()
+        .success();
+    assert_eq!(sites(&out).len(), 2);
+}
+
+#[test]
+fn bad_options_are_rejected_before_reading() {
+    let d = tempfile::tempdir().unwrap();
+    views(d.path(), 2);
+    let out = d.path().join("l.json");
+    for args in [["--features", "hvx"], ["--backend", "matlab"]] {
+        aag()
+            .args(["extract", d.path().to_str().unwrap()])
+            .args(args)
+            .arg("--out")
+            .arg(&out)
+            .assert()
+            .code(2);
+    }
+    #[cfg(not(feature = "opencv"))]
+    aag()
+        .args([
+            "extract",
+            d.path().to_str().unwrap(),
+            "--backend",
+            "opencv",
+            "--out",
+        ])
+        .arg(&out)
+        .assert()
+        .code(2)
+        .stderr(predicates::str::contains("--features opencv"));
+}
+
+#[test]
+fn run_extracts_and_builds_a_model_base() {
+    let d = tempfile::tempdir().unwrap();
+    let base = d.path().join("mb");
+    for o in ["box_a", "box_b"] {
+        let dir = base.join(o);
+        std::fs::create_dir_all(&dir).unwrap();
+        views(&dir, 20);
+    }
+    let out = d.path().join("out");
+    aag()
+        .args([
+            "-q",
+            "run",
+            base.to_str().unwrap(),
+            "--features",
+            "hvr",
+            "--theta-min",
+            "1",
+            "--theta-p",
+            "1",
+            "--out",
+        ])
+        .arg(&out)
+        .assert()
+        .success();
+    for f in [
+        "labels/box_a.json",
+        "labels/box_b.json",
+        "box_a.aag.json",
+        "box_b.aag.json",
+        "summary.json",
+        "summary.md",
+    ] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    assert_eq!(sites(&out.join("labels/box_a.json")).len(), 20);
+}
