@@ -87,9 +87,9 @@ fn rendered_views_agree_with_the_ground_truth() {
         )
         .unwrap();
         let truth = synth::ground_truth(&m, &cam, s, &cfg.detector);
-        for k in 0..3 {
+        for (n, (g, t)) in ok.iter_mut().zip(got.0.iter().zip(&truth.0)) {
             // Counts within one of the truth.
-            ok[k] += ((got.0[k] as i64 - truth.0[k] as i64).abs() <= 1) as u32;
+            *n += ((*g as i64 - *t as i64).abs() <= 1) as u32;
         }
     }
     assert!(
