@@ -126,6 +126,7 @@ fn the_backends_agree_on_rendered_views() {
             }
         }
     }
+    eprintln!("backend agreement (per feature, within ±1): {agree} of {n}");
     assert!(
         agree * 10 >= n * 6,
         "per-feature agreement within ±1: {agree} of {n}"
