@@ -98,6 +98,8 @@ fn rendered_views_agree_with_the_ground_truth() {
     );
 }
 
+/// Measured: 36 of 36 per-feature counts within ±1 (noise-free views);
+/// the floor is 90 %.
 #[cfg(feature = "opencv")]
 #[test]
 fn the_backends_agree_on_rendered_views() {
@@ -128,7 +130,7 @@ fn the_backends_agree_on_rendered_views() {
     }
     eprintln!("backend agreement (per feature, within ±1): {agree} of {n}");
     assert!(
-        agree * 10 >= n * 6,
+        agree * 10 >= n * 9,
         "per-feature agreement within ±1: {agree} of {n}"
     );
 }
