@@ -124,3 +124,16 @@ pub fn load_mesh(path: &Path) -> Result<crate::cad::Polyhedron> {
         .and_then(|m| Polyhedron::from_mesh(&m, &PolyhedronConfig::default()))
         .map_err(|e| Error::bad_file(path, e.reason))
 }
+
+/// The entries (files and folders) of a folder, unsorted; an error names
+/// the folder.
+pub fn list_folder(dir: &Path) -> Result<Vec<PathBuf>> {
+    let rd = std::fs::read_dir(dir).map_err(|e| Error::io(dir, e))?;
+    rd.map(|e| e.map(|e| e.path()).map_err(|err| Error::io(dir, err)))
+        .collect()
+}
+
+/// Reads a whole file as bytes, naming the file on failure.
+pub fn read_bytes(path: &Path) -> Result<Vec<u8>> {
+    std::fs::read(path).map_err(|e| Error::io(path, e))
+}

@@ -6,8 +6,10 @@ use clap::{Parser, Subcommand};
 pub mod args;
 pub mod build;
 pub mod demo;
+pub mod extract;
 pub mod inspect;
 pub mod report;
+pub mod run;
 pub mod sphere;
 pub mod synth;
 pub mod table;
@@ -54,6 +56,10 @@ pub enum Command {
     Sphere(sphere::SphereArgs),
     /// Render the synthetic model bases as turntable image folders with exact ground truth.
     Synth(synth::SynthArgs),
+    /// Extract feature vectors from a folder of turntable images (labels file).
+    Extract(extract::ExtractArgs),
+    /// Images → features → AAGs: one object folder or a folder of object folders.
+    Run(run::RunArgs),
 }
 
 /// Runs the parsed command line.
@@ -71,6 +77,8 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Report(args) => report::run(args, &cli.global),
         Command::Sphere(a) => sphere::run(a, &cli.global),
         Command::Synth(args) => synth::run(args, &cli.global),
+        Command::Extract(a) => extract::run(a, &cli.global),
+        Command::Run(a) => run::run(a, &cli.global),
     }
 }
 

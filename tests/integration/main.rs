@@ -3,6 +3,7 @@
 mod builder;
 mod census;
 mod cli;
+mod features;
 mod helpers;
 mod report;
 mod sphere;
