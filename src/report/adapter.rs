@@ -3,7 +3,7 @@
 //! rows; with many data sets (`aag demo`), their rows and scatter points.
 
 use crate::aag::document::{file_stem, AagDocument, SummaryDocument};
-use crate::aag::ErrorType;
+use crate::aag::{AssocOutput, ErrorType};
 use crate::experiment::TableRow;
 use crate::metrics::ModelBaseMetrics;
 
@@ -51,28 +51,32 @@ pub fn object_view(doc: &AagDocument) -> ObjectView {
                 neighbours: a.neighbours.iter().map(|l| (l.aspect, l.weight)).collect(),
             })
             .collect(),
-        assoc: AssocView {
-            classes: doc.assoc.classes.clone(),
-            counts: doc
-                .assoc
-                .counts
-                .iter()
-                .map(|r| r.iter().map(|&c| c as f64).collect())
-                .collect(),
-        },
+        assoc: assoc_view(&doc.assoc),
         metrics,
-        census: ErrorType::ALL
-            .iter()
-            .map(|&t| {
-                (
-                    format!("Type {}", t.roman()),
-                    doc.census.percent[t as usize],
-                )
-            })
-            .collect(),
+        census: census_view(&doc.census.percent),
         sphere: None,
         json: Some(format!("{}.aag.json", file_stem(&doc.object))),
     }
+}
+
+/// The ASSOC_TABLE as the report shows it.
+fn assoc_view(assoc: &AssocOutput) -> AssocView {
+    AssocView {
+        classes: assoc.classes.clone(),
+        counts: assoc
+            .counts
+            .iter()
+            .map(|r| r.iter().map(|&c| c as f64).collect())
+            .collect(),
+    }
+}
+
+/// The census rows (type name, percentage of sites).
+fn census_view(percent: &[f64; 5]) -> Vec<(String, f64)> {
+    ErrorType::ALL
+        .iter()
+        .map(|&t| (format!("Type {}", t.roman()), percent[t as usize]))
+        .collect()
 }
 
 /// One scatter point of Figs. 12–14.
@@ -212,21 +216,9 @@ pub fn sphere_object_view(
                 neighbours: a.neighbours.iter().map(|l| (l.aspect, l.weight)).collect(),
             })
             .collect(),
-        assoc: AssocView {
-            classes: aag.classes.clone(),
-            counts: aag
-                .assoc
-                .to_output(&aag.classes)
-                .counts
-                .iter()
-                .map(|r| r.iter().map(|&c| c as f64).collect())
-                .collect(),
-        },
+        assoc: assoc_view(&aag.assoc.to_output(&aag.classes)),
         metrics,
-        census: ErrorType::ALL
-            .iter()
-            .map(|&t| (format!("Type {}", t.roman()), census[t as usize]))
-            .collect(),
+        census: census_view(&census),
         sphere: Some(super::model::SphereView {
             q: sphere.frequency(),
             classes: aag.classes.clone(),
