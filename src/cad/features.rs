@@ -29,6 +29,7 @@
 
 use rayon::prelude::*;
 
+use super::polyhedron::{cross, dot, sub};
 use super::Polyhedron;
 use crate::labels::{FeatureVector, RawAspectData, Topology};
 use crate::viewspace::GeodesicSphere;
@@ -59,22 +60,6 @@ impl Default for FeatureConfig {
             edge_probe: 1e-4,
         }
     }
-}
-
-fn sub(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [a[0] - b[0], a[1] - b[1], a[2] - b[2]]
-}
-
-fn cross(a: [f64; 3], b: [f64; 3]) -> [f64; 3] {
-    [
-        a[1] * b[2] - a[2] * b[1],
-        a[2] * b[0] - a[0] * b[2],
-        a[0] * b[1] - a[1] * b[0],
-    ]
-}
-
-fn dot(a: [f64; 3], b: [f64; 3]) -> f64 {
-    a[0] * b[0] + a[1] * b[1] + a[2] * b[2]
 }
 
 /// Sample points of every face, computed once per polyhedron.

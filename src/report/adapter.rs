@@ -3,7 +3,7 @@
 //! rows; with many data sets (`aag demo`), their rows and scatter points.
 
 use crate::aag::document::{file_stem, AagDocument, SummaryDocument};
-use crate::aag::{AssocOutput, ErrorType};
+use crate::aag::{AssocOutput, ErrorType, Link};
 use crate::experiment::TableRow;
 use crate::metrics::ModelBaseMetrics;
 
@@ -43,19 +43,30 @@ pub fn object_view(doc: &AagDocument) -> ObjectView {
         aspects: doc
             .aspects
             .iter()
-            .map(|a| AspectView {
-                id: a.id,
-                class_index: a.class_index as usize,
-                start: a.start,
-                extent: a.extent,
-                neighbours: a.neighbours.iter().map(|l| (l.aspect, l.weight)).collect(),
-            })
+            .map(|a| aspect_view(a.id, a.class_index, a.start, a.extent, &a.neighbours))
             .collect(),
         assoc: assoc_view(&doc.assoc),
         metrics,
         census: census_view(&doc.census.percent),
         sphere: None,
         json: Some(format!("{}.aag.json", file_stem(&doc.object))),
+    }
+}
+
+/// An aspect as the report shows it (1-DOF and 3-DOF alike).
+fn aspect_view(
+    id: usize,
+    class_index: u32,
+    start: usize,
+    extent: usize,
+    links: &[Link],
+) -> AspectView {
+    AspectView {
+        id,
+        class_index: class_index as usize,
+        start,
+        extent,
+        neighbours: links.iter().map(|l| (l.aspect, l.weight)).collect(),
     }
 }
 
@@ -208,12 +219,9 @@ pub fn sphere_object_view(
         aspects: aag
             .aspects
             .iter()
-            .map(|a| AspectView {
-                id: a.id,
-                class_index: a.class_index as usize,
-                start: a.sites.first().copied().unwrap_or(0),
-                extent: a.extent,
-                neighbours: a.neighbours.iter().map(|l| (l.aspect, l.weight)).collect(),
+            .map(|a| {
+                let start = a.sites.first().copied().unwrap_or(0);
+                aspect_view(a.id, a.class_index, start, a.extent, &a.neighbours)
             })
             .collect(),
         assoc: assoc_view(&aag.assoc.to_output(&aag.classes)),
