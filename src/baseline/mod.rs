@@ -5,6 +5,10 @@
 //! * [`mode_filter`]: a circular majority filter of window w.
 //! * [`potts_circle`]: the exact minimiser of
 //!   Σ_j [c_j ≠ D_j] + λ·Σ_j [c_j ≠ c_j+1] on the circle (Viterbi).
+//! * [`sphere::potts_graph_icm`]: the same energy on the geodesic sphere's
+//!   site graph, by iterated conditional modes.
+
+pub mod sphere;
 
 use crate::aag::candidates::MISSING;
 

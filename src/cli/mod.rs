@@ -13,6 +13,7 @@ pub mod run;
 pub mod sphere;
 pub mod synth;
 pub mod table;
+pub mod tables;
 
 /// Approximate aspect graphs (AAGs) from noisy feature detectors.
 #[derive(Debug, Parser)]
@@ -60,6 +61,8 @@ pub enum Command {
     Extract(extract::ExtractArgs),
     /// Images → features → AAGs: one object folder or a folder of object folders.
     Run(run::RunArgs),
+    /// Regenerate the paper's Tables I–III and Figs. 12–14 end to end, with truth and baselines.
+    Tables(tables::TablesArgs),
 }
 
 /// Runs the parsed command line.
@@ -79,6 +82,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Synth(args) => synth::run(args, &cli.global),
         Command::Extract(a) => extract::run(a, &cli.global),
         Command::Run(a) => run::run(a, &cli.global),
+        Command::Tables(a) => tables::run(a, &cli.global),
     }
 }
 

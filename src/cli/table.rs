@@ -81,3 +81,21 @@ pub fn summary_table(rows: &[TableRow], with_paper: bool) -> String {
         markdown(&["Parameter", "Mean", "Var."], &body)
     }
 }
+
+/// A CSV table (RFC 4180 quoting of fields that need it).
+pub fn csv(header: &[&str], rows: &[Vec<String>]) -> String {
+    let line = |cells: Vec<String>| {
+        let mut l = cells
+            .iter()
+            .map(|c| aag::report::tables::csv_field(c))
+            .collect::<Vec<_>>()
+            .join(",");
+        l.push('\n');
+        l
+    };
+    let mut out = line(header.iter().map(|h| h.to_string()).collect());
+    for r in rows {
+        out.push_str(&line(r.clone()));
+    }
+    out
+}

@@ -1,6 +1,15 @@
 //! Experiments over many data sets: simulate (or take) a model base per
 //! data set, build its AAGs, measure, and aggregate Table I's rows as mean
 //! and variance over the data sets.
+//!
+//! * [`images`]: Model Bases I and II through render → extract (raw aspect
+//!   data with exact truth, one model base per data set).
+//! * [`sphere`]: the 3-DOF columns of Table III with the sphere Potts
+//!   baseline.
+//! * here: Table I/II rows, the circle baselines' scores and their tuning.
+
+pub mod images;
+pub mod sphere;
 
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -27,6 +36,30 @@ pub const PAPER_TABLE_I_MB1: [Option<(f64, f64)>; 9] = [
     Some((29.47, 1.85)),
     Some((91.91, 4.46)),
     Some((9.18, 2.08)),
+];
+
+/// Table I of the paper, Model Base II column (4 data sets), in the order
+/// of [`table_rows`].
+pub const PAPER_TABLE_I_MB2: [Option<(f64, f64)>; 9] = [
+    Some((43.99, 0.47)),
+    Some((18.93, 0.34)),
+    Some((27.97, 1.35)),
+    Some((80.5, 1.12)),
+    Some((67.69, 2.59)),
+    Some((28.99, 0.48)),
+    Some((7.47, 0.41)),
+    Some((94.74, 3.72)),
+    Some((4.85, 0.37)),
+];
+
+/// Table II of the paper, Model Base II (mean and variance of the % of
+/// sites), Types I–V.
+pub const PAPER_TABLE_II_MB2: [(f64, f64); 5] = [
+    (3.97, 0.03),
+    (0.19, 0.00),
+    (0.50, 0.00),
+    (0.46, 0.02),
+    (2.09, 0.02),
 ];
 
 /// Table II of the paper, Model Base I (mean and variance of the % of
@@ -130,6 +163,19 @@ pub struct BaselineScores {
     pub potts_accuracy: f64,
     /// Boundary F1 of the Potts model.
     pub potts_f1: f64,
+    /// |aspects(mode filter) − aspects(truth)|, summed over objects (as
+    /// the AAG's aspect-count error).
+    pub mode_aspect_error: f64,
+    /// |aspects(Potts) − aspects(truth)|, summed over objects.
+    pub potts_aspect_error: f64,
+}
+
+/// Number of runs of a circular sequence (1 when it is constant), the
+/// aspect count used by the truth scores.
+fn circular_runs<T: PartialEq>(x: &[T]) -> usize {
+    let g = x.len();
+    let b = (0..g).filter(|&j| g > 1 && x[j] != x[(j + 1) % g]).count();
+    b.max(1)
 }
 
 /// Runs the baselines on a model base's raw data and scores them against
@@ -156,6 +202,9 @@ pub fn baseline_scores(
         s.mode_f1 += boundary_f1(&mode, &t, BOUNDARY_TOLERANCE) / m;
         s.potts_accuracy += site_accuracy(&potts, &t) / m;
         s.potts_f1 += boundary_f1(&potts, &t, BOUNDARY_TOLERANCE) / m;
+        let n_true = circular_runs(&t);
+        s.mode_aspect_error += circular_runs(&mode).abs_diff(n_true) as f64;
+        s.potts_aspect_error += circular_runs(&potts).abs_diff(n_true) as f64;
     }
     Some(s)
 }
@@ -172,11 +221,13 @@ pub struct DataSetResult {
 /// Rows for the baselines: mean and variance over data sets.
 pub fn baseline_rows(sets: &[DataSetResult]) -> Vec<TableRow> {
     type Getter = fn(&BaselineScores) -> f64;
-    let rows: [(&str, Getter); 4] = [
+    let rows: [(&str, Getter); 6] = [
         ("Site accuracy, mode filter (%)", |b| b.mode_accuracy),
         ("Site accuracy, Potts (%)", |b| b.potts_accuracy),
         ("Boundary F1 ±2, mode filter", |b| b.mode_f1),
         ("Boundary F1 ±2, Potts", |b| b.potts_f1),
+        ("Aspect-count error, mode filter", |b| b.mode_aspect_error),
+        ("Aspect-count error, Potts", |b| b.potts_aspect_error),
     ];
     rows.iter()
         .filter_map(|(name, f)| {
@@ -229,4 +280,114 @@ pub fn run_simulated(
             Ok(DataSetResult { metrics, baselines })
         })
         .collect()
+}
+
+/// Builds, measures and scores the baselines of each model base (one per
+/// data set), in parallel; results in data-set order.
+pub fn run_model_bases(
+    sets: &[ModelBase],
+    builder: &BuilderConfig,
+    demerit: &DemeritConfig,
+    baselines: &BaselineConfig,
+) -> Result<Vec<DataSetResult>> {
+    builder.validate()?;
+    sets.par_iter()
+        .map(|mb| {
+            let out = build_model_base(mb, builder)?;
+            let (_, metrics) = evaluate(mb, &out, demerit);
+            let baselines = baseline_scores(mb, &out, baselines);
+            Ok(DataSetResult { metrics, baselines })
+        })
+        .collect()
+}
+
+/// One candidate parameter of a baseline and its mean score on the tuning
+/// data sets.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TuningPoint {
+    /// The parameter (w or λ).
+    pub value: f64,
+    /// Mean site accuracy against the truth (%).
+    pub accuracy: f64,
+    /// Mean boundary F1 ±2.
+    pub f1: f64,
+}
+
+/// The circle baselines' parameters chosen on `sets` (the tuning data
+/// sets, never the reported ones): the window w and the λ with the highest
+/// mean site accuracy against the truth (ties: the smaller value). Returns
+/// the choice and every point tried.
+pub fn tune_circle_baselines(
+    sets: &[ModelBase],
+    builder: &BuilderConfig,
+    windows: &[usize],
+    lambdas: &[f64],
+) -> Result<(BaselineConfig, Vec<TuningPoint>, Vec<TuningPoint>)> {
+    builder.validate()?;
+    let outs: Vec<BuildOutput> = sets
+        .par_iter()
+        .map(|mb| build_model_base(mb, builder))
+        .collect::<Result<_>>()?;
+    let score = |cfg: &BaselineConfig, potts: bool| -> TuningPoint {
+        let n = sets.len().max(1) as f64;
+        let (mut acc, mut f1) = (0.0, 0.0);
+        for (mb, out) in sets.iter().zip(&outs) {
+            if let Some(b) = baseline_scores(mb, out, cfg) {
+                if potts {
+                    acc += b.potts_accuracy / n;
+                    f1 += b.potts_f1 / n;
+                } else {
+                    acc += b.mode_accuracy / n;
+                    f1 += b.mode_f1 / n;
+                }
+            }
+        }
+        TuningPoint {
+            value: if potts {
+                cfg.potts_lambda
+            } else {
+                cfg.mode_window as f64
+            },
+            accuracy: acc,
+            f1,
+        }
+    };
+    let base = BaselineConfig::default();
+    let wpts: Vec<TuningPoint> = windows
+        .par_iter()
+        .map(|&w| {
+            score(
+                &BaselineConfig {
+                    mode_window: w,
+                    ..base.clone()
+                },
+                false,
+            )
+        })
+        .collect();
+    let lpts: Vec<TuningPoint> = lambdas
+        .par_iter()
+        .map(|&l| {
+            score(
+                &BaselineConfig {
+                    potts_lambda: l,
+                    ..base.clone()
+                },
+                true,
+            )
+        })
+        .collect();
+    let best = |pts: &[TuningPoint]| {
+        pts.iter()
+            .fold(None::<&TuningPoint>, |b, p| match b {
+                Some(q) if q.accuracy >= p.accuracy => Some(q),
+                _ => Some(p),
+            })
+            .map(|p| p.value)
+    };
+    let cfg = BaselineConfig {
+        mode_window: best(&wpts).map_or(base.mode_window, |v| v as usize),
+        potts_lambda: best(&lpts).unwrap_or(base.potts_lambda),
+    };
+    Ok((cfg, wpts, lpts))
 }

@@ -1,0 +1,900 @@
+//! `aag tables`: the paper's experiments end to end — Model Bases I and II
+//! through render → extract → build for many data sets, the 3-DOF object at
+//! the eight noise levels, Tables I–III and Figs. 12–14 beside the paper's
+//! numbers, with ground-truth rows and the baselines.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use aag::aag::build_model_base;
+use aag::aag::document::{documents, file_stem};
+use aag::aag::sphere::{sphere_defaults, SphereReading};
+use aag::aag::BuilderConfig;
+use aag::baseline::sphere::DEFAULT_SPHERE_POTTS_LAMBDA;
+use aag::baseline::BaselineConfig;
+use aag::cad::builtin::builtin;
+use aag::cad::polyhedron::GENERIC_POSE;
+use aag::cad::{sphere_labels, FeatureConfig};
+use aag::experiment::images::{
+    calibrate, raw_model_bases, scaled_detector, scaled_noise, CalibrationPoint, ImageExperiment,
+    DEFAULT_SHADING_VARIANTS, DEFAULT_TABLE_HEIGHT, DEFAULT_TABLE_WIDTH, DETECTOR_REFERENCE_WIDTH,
+    NOISE_SCALE_I, NOISE_SCALE_II, PAPER_S_IN_I, PAPER_S_IN_II,
+};
+use aag::experiment::sphere::{run_sphere, tune_sphere_lambda, SphereColumn, SphereExperiment};
+use aag::experiment::{
+    baseline_rows, census_rows, run_model_bases, table_rows, tune_circle_baselines, DataSetResult,
+    TableRow, TuningPoint, PAPER_TABLE_II_MB1, PAPER_TABLE_II_MB2, PAPER_TABLE_I_MB1,
+    PAPER_TABLE_I_MB2,
+};
+use aag::features::config::DetectorConfig;
+use aag::features::Backend;
+use aag::metrics::{DemeritConfig, ModelBaseMetrics};
+use aag::report::adapter::{model_base_view, sphere_object_view};
+use aag::report::{ModelBaseView, ReportConfig};
+use aag::synth::{ModelBaseKind, TurntableCamera};
+use aag::viewspace::GeodesicSphere;
+use aag::{io, Error};
+use anyhow::Context;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use serde_json::json;
+
+use super::sphere::{PAPER_NOISE, PAPER_TABLE_III};
+use super::table::{csv, markdown, num};
+use super::GlobalArgs;
+
+/// Seed of the first baseline-tuning data set (distinct from the reported
+/// seeds 1.., so parameters are chosen on one set and reported on another).
+pub const DEFAULT_TUNING_SEED: u64 = 1_000_001;
+/// Seed of the first calibration data set.
+pub const DEFAULT_CALIBRATION_SEED: u64 = 2_000_001;
+/// Mode-filter windows tried on the tuning seeds.
+pub const TUNING_WINDOWS: [usize; 7] = [3, 5, 7, 9, 11, 13, 15];
+/// Potts λ values tried on the tuning seeds (circle).
+pub const TUNING_LAMBDAS: [f64; 8] = [1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0];
+/// Sphere Potts λ values tried on the tuning seeds.
+pub const TUNING_SPHERE_LAMBDAS: [f64; 7] = [0.3, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0];
+/// Noise scales of the calibration grid (× medium).
+pub const CALIBRATION_GRID: [f64; 6] = [0.0, 0.5, 1.0, 2.0, 4.0, 8.0];
+
+/// Regenerate the paper's tables end to end: Model Base I (7 aircraft,
+/// ⟨h v c⟩) and Model Base II (8 polyhedra, ⟨h v r⟩) rendered, extracted and
+/// built for many data sets, and the 3-DOF L-block at the paper's eight
+/// noise levels; Tables I–III and Figs. 12–14 beside the paper's numbers,
+/// with site accuracy, aspect-count error and boundary F1 against the exact
+/// truth for the raw data, the AAG and the baselines (circle mode filter,
+/// circle Potts/Viterbi, sphere Potts/ICM; their parameters chosen on the
+/// tuning seeds, reported on the data-set seeds).
+///
+/// Writes OUT/tables.md (everything printed, without timings), OUT/table1.
+/// {csv,json}, OUT/table2.{csv,json}, OUT/table3.{csv,json}, OUT/tuning.json,
+/// OUT/mb1/ and OUT/mb2/ (first data set's labels and AAGs, the HTML report
+/// with Figs. 12–14 from one point per data set), OUT/sphere/ (report).
+/// The same seed gives byte-identical files at any thread count.
+///
+/// With --calibrate, only measures the raw S(I) of each model base over a
+/// grid of noise scales (plus bisection) on the calibration seeds, and
+/// prints the scale nearest the paper's S(I).
+#[derive(Debug, clap::Args)]
+#[command(
+    after_help = "Examples:\n  aag tables --out out/tables                      full run (100 + 4 data sets, ~10 min)\n  aag tables --out out/small --datasets-i 2 --datasets-ii 1 --steps 50\n  aag tables --out out/cal --calibrate              choose the noise scales\n  aag tables --out out/t --noise-i 1.5 --noise-ii 0.5 --seed 7"
+)]
+pub struct TablesArgs {
+    /// Output folder.
+    #[arg(long, short, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Data sets of Model Base I (seeds SEED, SEED+1, …).
+    #[arg(long, default_value_t = 100)]
+    pub datasets_i: usize,
+    /// Data sets of Model Base II.
+    #[arg(long, default_value_t = 4)]
+    pub datasets_ii: usize,
+    /// Seed of the first reported data set (and of the 3-DOF noise).
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Sensor noise of Model Base I, as a scale over the `medium` level
+    /// (0 = noise-free, 1 = medium; see --calibrate).
+    #[arg(long, default_value_t = NOISE_SCALE_I)]
+    pub noise_i: f64,
+    /// Sensor noise of Model Base II (scale over `medium`).
+    #[arg(long, default_value_t = NOISE_SCALE_II)]
+    pub noise_ii: f64,
+    /// Turntable steps (sites per object).
+    #[arg(long, default_value_t = 200)]
+    pub steps: u32,
+    /// Image size WxH; the detectors' pixel lengths scale with the width.
+    #[arg(long, default_value_t = format!("{DEFAULT_TABLE_WIDTH}x{DEFAULT_TABLE_HEIGHT}"))]
+    pub size: String,
+    /// Shadings per (object, step) shared by the data sets, each with its
+    /// own turntable and lighting jitter; 0 re-shades every view.
+    #[arg(long, default_value_t = DEFAULT_SHADING_VARIANTS)]
+    pub shading_variants: usize,
+    /// Feature-detector backend: rust or opencv.
+    #[arg(long, default_value = "rust")]
+    pub backend: String,
+    /// Seed of the first baseline-tuning data set.
+    #[arg(long, default_value_t = DEFAULT_TUNING_SEED)]
+    pub tuning_seed: u64,
+    /// Tuning data sets per model base.
+    #[arg(long, default_value_t = 2)]
+    pub tuning_datasets: usize,
+    /// Geodesic frequency Q of the 3-DOF run (10Q²+2 sites).
+    #[arg(long, default_value_t = 14)]
+    pub frequency: usize,
+    /// Skip parts: any of i, ii, iii (comma-separated).
+    #[arg(long, value_delimiter = ',')]
+    pub skip: Vec<String>,
+    /// Do not draw the HTML reports.
+    #[arg(long)]
+    pub no_report: bool,
+    /// Only calibrate the noise scales (prints S(I) per level).
+    #[arg(long)]
+    pub calibrate: bool,
+    /// Calibration data sets per point.
+    #[arg(long, default_value_t = 2)]
+    pub calibration_datasets: usize,
+    /// Seed of the first calibration data set.
+    #[arg(long, default_value_t = DEFAULT_CALIBRATION_SEED)]
+    pub calibration_seed: u64,
+    /// Calibration grid of noise scales (ascending).
+    #[arg(long, value_delimiter = ',', default_values_t = CALIBRATION_GRID)]
+    pub calibration_grid: Vec<f64>,
+    /// Bisection steps after the grid.
+    #[arg(long, default_value_t = 3)]
+    pub calibration_refine: usize,
+}
+
+fn parse_size(s: &str) -> anyhow::Result<(u32, u32)> {
+    let bad = || Error::Config {
+        name: "--size",
+        reason: format!("`{s}` is not WIDTHxHEIGHT, e.g. 160x120"),
+    };
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    Ok((
+        w.trim().parse().map_err(|_| bad())?,
+        h.trim().parse().map_err(|_| bad())?,
+    ))
+}
+
+fn bar(quiet: bool, len: u64, msg: &str) -> ProgressBar {
+    let b = if quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::stderr())
+    };
+    b.set_style(
+        ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} ({elapsed}, eta {eta})")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    b.set_message(msg.to_string());
+    b
+}
+
+/// The image experiment of one model base from the flags.
+fn experiment(
+    args: &TablesArgs,
+    base: ModelBaseKind,
+    scale: f64,
+    seed: u64,
+    datasets: usize,
+) -> anyhow::Result<ImageExperiment> {
+    let (width, height) = parse_size(&args.size)?;
+    let backend: Backend = args.backend.parse()?;
+    let camera = TurntableCamera {
+        width,
+        height,
+        steps: args.steps,
+        ..TurntableCamera::default()
+    };
+    let exp = ImageExperiment {
+        base,
+        detector: scaled_detector(
+            &DetectorConfig::default(),
+            width as f64 / DETECTOR_REFERENCE_WIDTH as f64,
+        ),
+        camera,
+        noise_scale: scale,
+        backend,
+        shading_variants: args.shading_variants,
+        seed,
+        datasets,
+        ..ImageExperiment::new(base, scale, seed, datasets)
+    };
+    exp.validate()?;
+    Ok(exp)
+}
+
+/// Results of one model base.
+struct BaseRun {
+    label: &'static str,
+    exp: ImageExperiment,
+    results: Vec<DataSetResult>,
+    rows: Vec<TableRow>,
+    census: Vec<TableRow>,
+    baselines: BaselineConfig,
+    windows: Vec<TuningPoint>,
+    lambdas: Vec<TuningPoint>,
+    first: aag::labels::ModelBase,
+    seconds_views: f64,
+    seconds_build: f64,
+}
+
+#[allow(clippy::too_many_arguments)]
+fn run_base(
+    args: &TablesArgs,
+    global: &GlobalArgs,
+    label: &'static str,
+    base: ModelBaseKind,
+    scale: f64,
+    datasets: usize,
+    builder: &BuilderConfig,
+    demerit: &DemeritConfig,
+    paper: &[Option<(f64, f64)>],
+    paper_census: &[(f64, f64); 5],
+) -> anyhow::Result<BaseRun> {
+    // Tuning seeds: the baselines' parameters.
+    let tune = experiment(args, base, scale, args.tuning_seed, args.tuning_datasets)?;
+    let pb = bar(global.quiet, tune.views(), &format!("{label} tuning views"));
+    let tsets = raw_model_bases(&tune, &|| pb.inc(1))?;
+    pb.finish_and_clear();
+    let (baselines, windows, lambdas) =
+        tune_circle_baselines(&tsets, builder, &TUNING_WINDOWS, &TUNING_LAMBDAS)?;
+    // Reported seeds.
+    let exp = experiment(args, base, scale, args.seed, datasets)?;
+    let pb = bar(global.quiet, exp.views(), &format!("{label} views"));
+    let t0 = Instant::now();
+    let sets = raw_model_bases(&exp, &|| pb.inc(1))?;
+    pb.finish_and_clear();
+    let seconds_views = t0.elapsed().as_secs_f64();
+    let t1 = Instant::now();
+    let results = run_model_bases(&sets, builder, demerit, &baselines)?;
+    let seconds_build = t1.elapsed().as_secs_f64();
+    let metrics: Vec<ModelBaseMetrics> = results.iter().map(|r| r.metrics.clone()).collect();
+    let mut rows = table_rows(&metrics, paper);
+    rows.extend(baseline_rows(&results));
+    let census = census_rows(&metrics, Some(paper_census));
+    let first = sets.into_iter().next().context("no data set")?;
+    Ok(BaseRun {
+        label,
+        exp,
+        results,
+        rows,
+        census,
+        baselines,
+        windows,
+        lambdas,
+        first,
+        seconds_views,
+        seconds_build,
+    })
+}
+
+/// Table I or II of both model bases side by side with the paper.
+fn side_by_side(a: Option<&[TableRow]>, b: Option<&[TableRow]>, names: (&str, &str)) -> String {
+    let rows_of = |x: Option<&[TableRow]>| x.map(|r| r.to_vec()).unwrap_or_default();
+    let (ra, rb) = (rows_of(a), rows_of(b));
+    let mut names_all: Vec<String> = ra.iter().map(|r| r.name.clone()).collect();
+    for r in &rb {
+        if !names_all.contains(&r.name) {
+            names_all.push(r.name.clone());
+        }
+    }
+    let cell = |rows: &[TableRow], n: &str| -> [String; 4] {
+        match rows.iter().find(|r| r.name == n) {
+            Some(r) => {
+                let (pm, pv) = r
+                    .paper
+                    .map_or(("–".into(), "–".into()), |(m, v)| (num(m), num(v)));
+                [num(r.mean), num(r.var), pm, pv]
+            }
+            None => ["–".into(), "–".into(), "–".into(), "–".into()],
+        }
+    };
+    let body: Vec<Vec<String>> = names_all
+        .iter()
+        .map(|n| {
+            let mut v = vec![n.clone()];
+            v.extend(cell(&ra, n));
+            v.extend(cell(&rb, n));
+            v
+        })
+        .collect();
+    let h = [
+        "Parameter".to_string(),
+        format!("{} mean", names.0),
+        format!("{} var.", names.0),
+        "paper mean".into(),
+        "paper var.".into(),
+        format!("{} mean", names.1),
+        format!("{} var.", names.1),
+        "paper mean".into(),
+        "paper var.".into(),
+    ];
+    let h: Vec<&str> = h.iter().map(|s| s.as_str()).collect();
+    markdown(&h, &body)
+}
+
+fn table_csv(runs: &[&BaseRun], pick: fn(&BaseRun) -> &Vec<TableRow>) -> String {
+    let mut rows = Vec::new();
+    for r in runs {
+        for t in pick(r) {
+            rows.push(vec![
+                r.label.to_string(),
+                t.name.clone(),
+                format!("{}", t.mean),
+                format!("{}", t.var),
+                t.paper.map_or(String::new(), |p| format!("{}", p.0)),
+                t.paper.map_or(String::new(), |p| format!("{}", p.1)),
+            ]);
+        }
+    }
+    csv(
+        &[
+            "model_base",
+            "parameter",
+            "mean",
+            "var",
+            "paper_mean",
+            "paper_var",
+        ],
+        &rows,
+    )
+}
+
+type SphereMeasure = fn(&SphereColumn) -> f64;
+
+fn table3_rows() -> Vec<(&'static str, SphereMeasure, Option<usize>)> {
+    vec![
+        ("S(I)", |c| c.metrics.s_in, Some(0)),
+        ("S(O)", |c| c.metrics.s_out, Some(1)),
+        ("E(A)", |c| c.metrics.e, Some(2)),
+        ("# aspects", |c| c.metrics.aspects as f64, Some(3)),
+        ("η(I)", |c| c.metrics.eta_in.eta, Some(4)),
+        ("η(O)", |c| c.metrics.eta_out.eta, Some(5)),
+        ("O.D.B. %", |c| c.metrics.odb, Some(6)),
+        ("Correctness %", |c| c.metrics.correctness, Some(7)),
+        ("Err. redn. %", |c| c.metrics.err_redn, Some(8)),
+        (
+            "Site accuracy, raw %",
+            |c| c.metrics.accuracy_raw.unwrap_or(f64::NAN),
+            None,
+        ),
+        (
+            "Site accuracy, AAG %",
+            |c| c.metrics.accuracy_out.unwrap_or(f64::NAN),
+            None,
+        ),
+        ("Site accuracy, sphere Potts %", |c| c.potts_accuracy, None),
+        (
+            "Aspect-count error, raw",
+            |c| c.aspect_error_raw as f64,
+            None,
+        ),
+        (
+            "Aspect-count error, AAG",
+            |c| c.aspect_error_aag as f64,
+            None,
+        ),
+        (
+            "Aspect-count error, sphere Potts",
+            |c| c.aspect_error_potts as f64,
+            None,
+        ),
+        ("Type I %", |c| c.metrics.census[0], None),
+        ("Type II %", |c| c.metrics.census[1], None),
+        ("Type III %", |c| c.metrics.census[2], None),
+        ("Type IV %", |c| c.metrics.census[3], None),
+        ("Type V %", |c| c.metrics.census[4], None),
+    ]
+}
+
+fn paper_col(k: f64) -> Option<usize> {
+    PAPER_NOISE.iter().position(|&p| p == k)
+}
+
+fn table3_markdown(cols: &[SphereColumn]) -> String {
+    let mut header = vec![String::new()];
+    for c in cols {
+        header.push(format!("{}%", c.noise));
+        if paper_col(c.noise).is_some() {
+            header.push("paper".into());
+        }
+    }
+    let body: Vec<Vec<String>> = table3_rows()
+        .into_iter()
+        .map(|(name, f, pi)| {
+            let mut r = vec![name.to_string()];
+            for c in cols {
+                r.push(num(f(c)));
+                if let Some(p) = paper_col(c.noise) {
+                    r.push(pi.map_or("–".into(), |i| num(PAPER_TABLE_III[i][p])));
+                }
+            }
+            r
+        })
+        .collect();
+    let h: Vec<&str> = header.iter().map(|s| s.as_str()).collect();
+    markdown(&h, &body)
+}
+
+fn table3_csv(cols: &[SphereColumn]) -> String {
+    let mut rows = Vec::new();
+    for (name, f, pi) in table3_rows() {
+        for c in cols {
+            let paper = match (pi, paper_col(c.noise)) {
+                (Some(i), Some(p)) => format!("{}", PAPER_TABLE_III[i][p]),
+                _ => String::new(),
+            };
+            rows.push(vec![
+                name.to_string(),
+                format!("{}", c.noise),
+                format!("{}", f(c)),
+                paper,
+            ]);
+        }
+    }
+    csv(&["parameter", "noise_percent", "value", "paper"], &rows)
+}
+
+fn tuning_md(run: &BaseRun, seeds: (u64, u64)) -> String {
+    let w: Vec<Vec<String>> = run
+        .windows
+        .iter()
+        .map(|p| vec![format!("{}", p.value), num(p.accuracy), num(p.f1)])
+        .collect();
+    let l: Vec<Vec<String>> = run
+        .lambdas
+        .iter()
+        .map(|p| vec![format!("{}", p.value), num(p.accuracy), num(p.f1)])
+        .collect();
+    format!(
+        "{} baselines, tuning seeds {}..{} (chosen: w = {}, λ = {}):\n\n{}\n{}",
+        run.label,
+        seeds.0,
+        seeds.1,
+        run.baselines.mode_window,
+        run.baselines.potts_lambda,
+        markdown(&["w", "site acc. mode filter %", "boundary F1"], &w),
+        markdown(&["λ", "site acc. Potts %", "boundary F1"], &l),
+    )
+}
+
+fn run_seed_range(seed: u64, n: usize) -> (u64, u64) {
+    (seed, seed + n.max(1) as u64 - 1)
+}
+
+fn describe(run: &BaseRun, tuning_seed: u64, tuning_sets: usize) -> String {
+    let e = &run.exp;
+    let n = scaled_noise(e.noise_scale);
+    let (a, b) = run_seed_range(e.seed, e.datasets);
+    let (ta, tb) = run_seed_range(tuning_seed, tuning_sets);
+    format!(
+        "{}: {} ({} objects), {} data sets (seeds {a}..{b}), {} steps, {}x{} images, noise scale {} × medium (Gaussian σ {:.2}, blur σ {:.2}, light ±{:.3}/{:.2}°, turntable {:.2}°, JPEG {:?}), {} shading variants per view, backend {}; baselines tuned on seeds {ta}..{tb}: w = {}, λ = {}\n",
+        run.label,
+        e.base.name(),
+        e.base.models().len(),
+        e.datasets,
+        e.camera.steps,
+        e.camera.width,
+        e.camera.height,
+        e.noise_scale,
+        n.gaussian_sigma,
+        n.blur_sigma,
+        n.light_intensity_jitter,
+        n.light_direction_jitter_deg,
+        n.turntable_jitter_deg,
+        n.jpeg_quality,
+        e.shading_variants,
+        e.backend.name(),
+        run.baselines.mode_window,
+        run.baselines.potts_lambda,
+    )
+}
+
+/// Files of one model base's first data set and its report.
+fn base_files(
+    run: &BaseRun,
+    dir: &Path,
+    builder: &BuilderConfig,
+    demerit: &DemeritConfig,
+    report: bool,
+) -> anyhow::Result<Vec<(PathBuf, Vec<u8>)>> {
+    let out = build_model_base(&run.first, builder)?;
+    let (docs, summary) = documents(&run.first, &out, demerit);
+    let mut files = Vec::new();
+    for (o, doc) in run.first.objects.iter().zip(&docs) {
+        let stem = file_stem(&o.object);
+        files.push((
+            dir.join("labels").join(format!("{stem}.json")),
+            o.to_json().into_bytes(),
+        ));
+        files.push((
+            dir.join(format!("{stem}.aag.json")),
+            serde_json::to_vec_pretty(doc).context("serialising an AAG")?,
+        ));
+    }
+    files.push((
+        dir.join("summary.json"),
+        serde_json::to_vec_pretty(&summary).context("serialising the summary")?,
+    ));
+    if report {
+        let metrics: Vec<ModelBaseMetrics> =
+            run.results.iter().map(|r| r.metrics.clone()).collect();
+        let view = model_base_view(
+            &format!(
+                "aag tables: {} ({}), {} data sets",
+                run.label,
+                run.exp.base.name(),
+                run.results.len()
+            ),
+            &summary,
+            &docs,
+            Some((&metrics, &run.rows, &run.census)),
+        );
+        files.extend(super::report::run_report_files(
+            &view,
+            dir,
+            &ReportConfig::default(),
+        )?);
+    }
+    Ok(files)
+}
+
+fn run_calibration(
+    args: &TablesArgs,
+    global: &GlobalArgs,
+    builder: &BuilderConfig,
+    demerit: &DemeritConfig,
+) -> anyhow::Result<()> {
+    let mut text = String::from("Calibration: raw S(I) per noise scale (× medium)\n");
+    let mut record = Vec::new();
+    for (label, base, target) in [
+        ("Model Base I", ModelBaseKind::Aircraft, PAPER_S_IN_I),
+        ("Model Base II", ModelBaseKind::Polyhedra, PAPER_S_IN_II),
+    ] {
+        let exp = experiment(
+            args,
+            base,
+            0.0,
+            args.calibration_seed,
+            args.calibration_datasets,
+        )?;
+        let quiet = global.quiet;
+        let (pts, best) = calibrate(
+            &exp,
+            builder,
+            demerit,
+            &args.calibration_grid,
+            args.calibration_refine,
+            target,
+            &|p: CalibrationPoint| {
+                if !quiet {
+                    eprintln!("  {label}: scale {:.4} → S(I) {:.2}", p.scale, p.s_in);
+                }
+            },
+        )?;
+        let (a, b) = run_seed_range(args.calibration_seed, args.calibration_datasets);
+        text.push_str(&format!(
+            "\n{label} ({}; target S(I) = {target}, calibration seeds {a}..{b}, {} steps, {}):\n\n",
+            base.name(),
+            args.steps,
+            args.size
+        ));
+        let mut sorted = pts.clone();
+        sorted.sort_by(|x, y| x.scale.total_cmp(&y.scale));
+        let rows: Vec<Vec<String>> = sorted
+            .iter()
+            .map(|p| vec![format!("{:.4}", p.scale), num(p.s_in)])
+            .collect();
+        text.push_str(&markdown(&["noise scale", "S(I)"], &rows));
+        let reached = pts
+            .iter()
+            .find(|p| p.scale == best)
+            .map_or(f64::NAN, |p| p.s_in);
+        text.push_str(&format!(
+            "chosen scale {best:.4} (S(I) {reached:.2}){}\n",
+            if sorted.first().is_some_and(|p| p.s_in > target) {
+                " — even the least noise gives S(I) above the paper's: the detectors alone are rougher"
+            } else {
+                ""
+            }
+        ));
+        record.push(json!({"model_base": label, "target": target, "points": pts, "chosen": best, "s_in": reached}));
+    }
+    let files = vec![
+        (args.out.join("calibration.md"), text.clone().into_bytes()),
+        (
+            args.out.join("calibration.json"),
+            serde_json::to_vec_pretty(&record).context("serialising the calibration")?,
+        ),
+    ];
+    io::write_all_atomic(&files)?;
+    print!("{text}");
+    Ok(())
+}
+
+/// Runs `aag tables`.
+pub fn run(args: TablesArgs, global: &GlobalArgs) -> anyhow::Result<()> {
+    let start = Instant::now();
+    for s in &args.skip {
+        if !matches!(s.as_str(), "i" | "ii" | "iii") {
+            return Err(Error::Config {
+                name: "--skip",
+                reason: format!("`{s}` is not one of i, ii, iii"),
+            }
+            .into());
+        }
+    }
+    if args.tuning_datasets == 0 || args.calibration_datasets == 0 {
+        return Err(Error::Config {
+            name: "--tuning-datasets/--calibration-datasets",
+            reason: "need at least one data set".into(),
+        }
+        .into());
+    }
+    let builder = BuilderConfig::default();
+    let demerit = DemeritConfig::default();
+    // Validate both model bases' settings before any work.
+    experiment(
+        &args,
+        ModelBaseKind::Aircraft,
+        args.noise_i,
+        args.seed,
+        args.datasets_i.max(1),
+    )?;
+    experiment(
+        &args,
+        ModelBaseKind::Polyhedra,
+        args.noise_ii,
+        args.seed,
+        args.datasets_ii.max(1),
+    )?;
+    if args.calibrate {
+        run_calibration(&args, global, &builder, &demerit)?;
+        println!("wall time {:.1} s", start.elapsed().as_secs_f64());
+        return Ok(());
+    }
+    let skip = |p: &str| args.skip.iter().any(|s| s == p);
+    let mut text = String::new();
+    let mut timings = String::new();
+    let mut files: Vec<(PathBuf, Vec<u8>)> = Vec::new();
+    let mut runs: Vec<BaseRun> = Vec::new();
+    for (part, label, base, scale, n, paper, pc) in [
+        (
+            "i",
+            "Model Base I",
+            ModelBaseKind::Aircraft,
+            args.noise_i,
+            args.datasets_i,
+            &PAPER_TABLE_I_MB1,
+            &PAPER_TABLE_II_MB1,
+        ),
+        (
+            "ii",
+            "Model Base II",
+            ModelBaseKind::Polyhedra,
+            args.noise_ii,
+            args.datasets_ii,
+            &PAPER_TABLE_I_MB2,
+            &PAPER_TABLE_II_MB2,
+        ),
+    ] {
+        if skip(part) || n == 0 {
+            continue;
+        }
+        let t = Instant::now();
+        let r = run_base(
+            &args, global, label, base, scale, n, &builder, &demerit, paper, pc,
+        )?;
+        timings.push_str(&format!(
+            "{label}: {} views rendered and extracted in {:.1} s ({:.2} ms/view wall), built and scored in {:.2} s; with tuning {:.1} s\n",
+            r.exp.views(),
+            r.seconds_views,
+            1000.0 * r.seconds_views / r.exp.views().max(1) as f64,
+            r.seconds_build,
+            t.elapsed().as_secs_f64()
+        ));
+        runs.push(r);
+    }
+    for r in &runs {
+        text.push_str(&describe(r, args.tuning_seed, args.tuning_datasets));
+    }
+    let mb1 = runs.iter().find(|r| r.label == "Model Base I");
+    let mb2 = runs.iter().find(|r| r.label == "Model Base II");
+    if !runs.is_empty() {
+        text.push_str(&format!(
+            "\nTable I (1-DOF; mean and variance over data sets, beside the paper's; rows below Err. redn. are against the exact truth)\n\n{}",
+            side_by_side(mb1.map(|r| r.rows.as_slice()), mb2.map(|r| r.rows.as_slice()), ("MB I", "MB II"))
+        ));
+        text.push_str(&format!(
+            "\nTable II (error census, % of sites)\n\n{}",
+            side_by_side(
+                mb1.map(|r| r.census.as_slice()),
+                mb2.map(|r| r.census.as_slice()),
+                ("MB I", "MB II")
+            )
+        ));
+        for r in &runs {
+            text.push('\n');
+            text.push_str(&tuning_md(
+                r,
+                run_seed_range(args.tuning_seed, args.tuning_datasets),
+            ));
+        }
+        let refs: Vec<&BaseRun> = runs.iter().collect();
+        files.push((
+            args.out.join("table1.csv"),
+            table_csv(&refs, |r| &r.rows).into_bytes(),
+        ));
+        files.push((
+            args.out.join("table2.csv"),
+            table_csv(&refs, |r| &r.census).into_bytes(),
+        ));
+        let j1: Vec<_> = runs
+            .iter()
+            .map(|r| json!({"model_base": r.label, "experiment": r.exp, "baselines": r.baselines, "rows": r.rows, "datasets": r.results}))
+            .collect();
+        let j2: Vec<_> = runs
+            .iter()
+            .map(|r| json!({"model_base": r.label, "rows": r.census}))
+            .collect();
+        files.push((
+            args.out.join("table1.json"),
+            serde_json::to_vec_pretty(&j1)?,
+        ));
+        files.push((
+            args.out.join("table2.json"),
+            serde_json::to_vec_pretty(&j2)?,
+        ));
+        let jt: Vec<_> = runs
+            .iter()
+            .map(|r| json!({"model_base": r.label, "tuning_seed": args.tuning_seed, "tuning_datasets": args.tuning_datasets, "chosen": r.baselines, "windows": r.windows, "lambdas": r.lambdas}))
+            .collect();
+        files.push((
+            args.out.join("tuning.json"),
+            serde_json::to_vec_pretty(&jt)?,
+        ));
+        for r in &runs {
+            let dir = args.out.join(if r.label == "Model Base I" {
+                "mb1"
+            } else {
+                "mb2"
+            });
+            files.extend(base_files(r, &dir, &builder, &demerit, !args.no_report)?);
+        }
+    }
+    if !skip("iii") {
+        let t = Instant::now();
+        let (col_text, col_files) = run_table3(&args)?;
+        text.push_str(&col_text);
+        files.extend(col_files);
+        timings.push_str(&format!("Table III: {:.2} s\n", t.elapsed().as_secs_f64()));
+    }
+    files.push((args.out.join("tables.md"), text.clone().into_bytes()));
+    io::write_all_atomic(&files)?;
+    print!("{text}");
+    println!(
+        "\n{timings}wall time {:.1} s",
+        start.elapsed().as_secs_f64()
+    );
+    if !global.quiet {
+        eprintln!("Wrote {} file(s) to {}", files.len(), args.out.display());
+    }
+    Ok(())
+}
+
+/// The 3-DOF part: Table III with the truth rows and the sphere Potts
+/// baseline (λ tuned on the tuning seed).
+fn run_table3(args: &TablesArgs) -> anyhow::Result<(String, Vec<(PathBuf, Vec<u8>)>)> {
+    let name = "lblock";
+    let poly = builtin(name)
+        .context("the built-in L-block")?
+        .rotated(GENERIC_POSE);
+    let sphere = GeodesicSphere::new(args.frequency)?;
+    let clean = sphere_labels(name, &poly, &sphere, &FeatureConfig::default());
+    let mut exp = SphereExperiment {
+        noise: PAPER_NOISE.to_vec(),
+        seed: args.seed,
+        builder: sphere_defaults(),
+        reading: SphereReading::default(),
+        demerit: DemeritConfig::default(),
+        potts_lambda: DEFAULT_SPHERE_POTTS_LAMBDA,
+    };
+    let (lambda, pts) = tune_sphere_lambda(
+        &clean,
+        &sphere,
+        &exp,
+        args.tuning_seed,
+        &TUNING_SPHERE_LAMBDAS,
+    )?;
+    exp.potts_lambda = lambda;
+    let cols = run_sphere(&clean, &sphere, &exp)?;
+    let columns: Vec<SphereColumn> = cols.iter().map(|(c, _)| c.clone()).collect();
+    let tuning: Vec<Vec<String>> = pts
+        .iter()
+        .map(|(l, a)| vec![format!("{l}"), num(*a)])
+        .collect();
+    let text = format!(
+        "\nTable III (3-DOF) — built-in L-block (generic pose), Q = {} ({} sites), noise seeds {}..{}, Ω_min {}, Ω_p {}, N_min {}; truth = the 0% (CAD) data; sphere Potts (ICM) λ = {} chosen on noise seeds {}..{}\n\n{}\nSphere Potts tuning (mean site accuracy over the eight levels, tuning seeds):\n\n{}",
+        args.frequency,
+        sphere.len(),
+        args.seed,
+        args.seed + PAPER_NOISE.len() as u64 - 1,
+        exp.builder.theta_min,
+        exp.builder.theta_p,
+        exp.builder.n_min,
+        lambda,
+        args.tuning_seed,
+        args.tuning_seed + PAPER_NOISE.len() as u64 - 1,
+        table3_markdown(&columns),
+        markdown(&["λ", "site acc. sphere Potts %"], &tuning),
+    );
+    let mut files = vec![
+        (
+            args.out.join("table3.csv"),
+            table3_csv(&columns).into_bytes(),
+        ),
+        (
+            args.out.join("table3.json"),
+            serde_json::to_vec_pretty(&json!({
+                "object": name,
+                "frequency": args.frequency,
+                "sites": sphere.len(),
+                "experiment": exp,
+                "tuning": pts,
+                "columns": columns,
+            }))?,
+        ),
+    ];
+    if !args.no_report {
+        let views = cols
+            .iter()
+            .map(|(c, aag)| {
+                let m = &c.metrics;
+                let shown = vec![
+                    ("noise (%)".to_string(), c.noise),
+                    ("S(I)".into(), m.s_in),
+                    ("S(O)".into(), m.s_out),
+                    ("η(I)".into(), m.eta_in.eta),
+                    ("η(O)".into(), m.eta_out.eta),
+                    (
+                        "site accuracy raw (%)".into(),
+                        m.accuracy_raw.unwrap_or(f64::NAN),
+                    ),
+                    (
+                        "site accuracy AAG (%)".into(),
+                        m.accuracy_out.unwrap_or(f64::NAN),
+                    ),
+                    ("site accuracy sphere Potts (%)".into(), c.potts_accuracy),
+                ];
+                sphere_object_view(
+                    &format!("{name}_{}", c.noise),
+                    &clean.features,
+                    aag,
+                    &sphere,
+                    shown,
+                    m.census,
+                )
+            })
+            .collect();
+        let view = ModelBaseView {
+            title: format!("aag tables: Table III, {name}, Q = {}", args.frequency),
+            objects: views,
+            summary_rows: Vec::new(),
+            census_rows: Vec::new(),
+            datasets: Vec::new(),
+            parameters: vec![
+                ("Ω_min".into(), exp.builder.theta_min.to_string()),
+                ("Ω_p".into(), exp.builder.theta_p.to_string()),
+                ("N_min".into(), exp.builder.n_min.to_string()),
+                ("seed".into(), args.seed.to_string()),
+                ("sphere Potts λ".into(), lambda.to_string()),
+            ],
+        };
+        files.extend(super::report::run_report_files(
+            &view,
+            &args.out.join("sphere"),
+            &ReportConfig::default(),
+        )?);
+    }
+    Ok((text, files))
+}

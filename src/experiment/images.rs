@@ -1,0 +1,397 @@
+//! Model Bases I and II through the whole image pipeline: render every
+//! turntable view of every object with the synthetic renderer, extract its
+//! feature vector with the detectors, and assemble one model base (raw
+//! aspect data with exact truth) per data set.
+//!
+//! What a data set varies. A view's image is the shading of the object at
+//! its (jittered) turntable angle under (jittered) studio lights, followed by
+//! the pixel-level sensor model (blur, Gaussian noise, JPEG round trip).
+//! Shading dominates the cost of rendering, so with
+//! [`ImageExperiment::shading_variants`] = V > 0 each (object, step) is
+//! shaded V times, each with its own turntable and lighting jitter drawn
+//! from the run's seed, and every data set picks one of the V shadings per
+//! view at random and applies fresh sensor noise to it. Data sets then
+//! differ in pixel noise at every view and in which of V jitters each view
+//! got — not in a fresh jitter per view. V = 0 re-shades every view of every
+//! data set (exactly [`crate::synth::render_view`], slower).
+//!
+//! The truth is the renderer's exact ground truth at the nominal angle and
+//! the camera's image size, with the same [`DetectorConfig`] the detectors
+//! count by ([`scaled_detector`] scales its pixel lengths with the image).
+
+use image::{DynamicImage, RgbImage};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::error::{Error, Result};
+use crate::features::config::DetectorConfig;
+use crate::features::tuning::DetectorTuning;
+use crate::features::{feature_vector, Backend, ExtractorConfig, Feature};
+use crate::labels::{FeatureVector, ModelBase, RawAspectData, Topology};
+use crate::synth::noise::{apply_sensor, standard_normal};
+use crate::synth::render::{shade_view, Lighting};
+use crate::synth::{
+    render_view, truth_sequence, view_seed, Model, ModelBaseKind, NoiseLevel, SensorNoise,
+    TurntableCamera,
+};
+
+/// Default image width of the table runs (pixels). Half the renderer's
+/// default 320×240: extraction cost grows with the pixel count, and the full
+/// Table I run (140 000 views) must fit in 10 minutes on two cores
+/// (docs/tables.md has the measurement).
+pub const DEFAULT_TABLE_WIDTH: u32 = 160;
+/// Default image height of the table runs (pixels).
+pub const DEFAULT_TABLE_HEIGHT: u32 = 120;
+/// Width the [`DetectorConfig`] defaults were chosen for (pixels).
+pub const DETECTOR_REFERENCE_WIDTH: u32 = 320;
+/// Default number of shading variants per (object, step).
+pub const DEFAULT_SHADING_VARIANTS: usize = 4;
+/// Salt that separates the shading seeds from the sensor-noise seeds.
+const SHADING_SALT: u64 = 0x5ead_e5a1_7000_0000;
+
+/// Scales the pixel lengths of `cfg` (line length, merge distance and gap,
+/// circle radius) by `factor` and its region area by `factor²`, so that a
+/// smaller image counts the same things as the reference size.
+pub fn scaled_detector(cfg: &DetectorConfig, factor: f64) -> DetectorConfig {
+    DetectorConfig {
+        min_line_length_px: cfg.min_line_length_px * factor,
+        line_merge_distance_px: (cfg.line_merge_distance_px * factor).max(1.0),
+        line_merge_gap_px: (cfg.line_merge_gap_px * factor).max(1.0),
+        circle_min_radius_px: (cfg.circle_min_radius_px * factor).max(2.0),
+        min_region_area_px: ((cfg.min_region_area_px as f64) * factor * factor)
+            .round()
+            .max(1.0) as u32,
+        ..cfg.clone()
+    }
+}
+
+/// The sensor model at `scale` × the `medium` level: every σ and jitter
+/// multiplied by `scale` (clamped to the valid ranges), the JPEG round trip
+/// kept at medium's quality whenever `scale` > 0. Scale 0 is noise-free,
+/// 1 is `medium`. This is the one knob `aag tables --calibrate` turns.
+pub fn scaled_noise(scale: f64) -> SensorNoise {
+    let m = SensorNoise::level(NoiseLevel::Medium);
+    let s = if scale.is_finite() {
+        scale.max(0.0)
+    } else {
+        0.0
+    };
+    SensorNoise {
+        gaussian_sigma: (m.gaussian_sigma * s).min(128.0),
+        blur_sigma: (m.blur_sigma * s).min(20.0),
+        light_intensity_jitter: (m.light_intensity_jitter * s).min(1.0),
+        light_direction_jitter_deg: (m.light_direction_jitter_deg * s).min(45.0),
+        turntable_jitter_deg: (m.turntable_jitter_deg * s).min(180.0),
+        jpeg_quality: if s > 0.0 { m.jpeg_quality } else { None },
+    }
+}
+
+/// The detectors a model base needs: ⟨h v c⟩ for Model Base I, ⟨h v r⟩
+/// for Model Base II (only these run).
+pub fn base_features(base: ModelBaseKind) -> Vec<Feature> {
+    match base {
+        ModelBaseKind::Aircraft => vec![Feature::H, Feature::V, Feature::C],
+        ModelBaseKind::Polyhedra => vec![Feature::H, Feature::V, Feature::R],
+    }
+}
+
+/// Settings of an image-pipeline experiment over one model base.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ImageExperiment {
+    /// Which synthetic model base.
+    pub base: ModelBaseKind,
+    /// Turntable camera (image size, steps).
+    pub camera: TurntableCamera,
+    /// Noise scale over the `medium` sensor level ([`scaled_noise`]).
+    pub noise_scale: f64,
+    /// What the detectors (and the truth) count, at this image size.
+    pub detector: DetectorConfig,
+    /// How the detectors find it.
+    pub tuning: DetectorTuning,
+    /// Detector backend.
+    pub backend: Backend,
+    /// Shadings per (object, step); 0 = re-shade every view.
+    pub shading_variants: usize,
+    /// Seed of the first data set; data set k uses seed + k.
+    pub seed: u64,
+    /// Number of data sets.
+    pub datasets: usize,
+}
+
+impl ImageExperiment {
+    /// The defaults of `aag tables` for `base`: 160×120 images, 200 steps,
+    /// detector lengths scaled to the image, 4 shading variants.
+    pub fn new(base: ModelBaseKind, noise_scale: f64, seed: u64, datasets: usize) -> Self {
+        let camera = TurntableCamera {
+            width: DEFAULT_TABLE_WIDTH,
+            height: DEFAULT_TABLE_HEIGHT,
+            ..TurntableCamera::default()
+        };
+        ImageExperiment {
+            base,
+            detector: scaled_detector(
+                &DetectorConfig::default(),
+                camera.width as f64 / DETECTOR_REFERENCE_WIDTH as f64,
+            ),
+            camera,
+            noise_scale,
+            tuning: DetectorTuning::default(),
+            backend: Backend::Rust,
+            shading_variants: DEFAULT_SHADING_VARIANTS,
+            seed,
+            datasets,
+        }
+    }
+
+    /// Checks every part before any work.
+    pub fn validate(&self) -> Result<()> {
+        self.camera.validate()?;
+        scaled_noise(self.noise_scale).validate()?;
+        ExtractorConfig {
+            detector: self.detector.clone(),
+            tuning: self.tuning.clone(),
+        }
+        .validate()?;
+        if !self.backend.available() {
+            return Err(Error::Config {
+                name: "--backend",
+                reason: format!("the {} backend is not in this build", self.backend.name()),
+            });
+        }
+        if !self.noise_scale.is_finite() || self.noise_scale < 0.0 {
+            return Err(Error::Config {
+                name: "--noise-i/--noise-ii",
+                reason: format!("a noise scale is ≥ 0, got {}", self.noise_scale),
+            });
+        }
+        if self.datasets == 0 {
+            return Err(Error::Config {
+                name: "--datasets-i/--datasets-ii",
+                reason: "need at least one data set".into(),
+            });
+        }
+        if self.shading_variants > 64 {
+            return Err(Error::Config {
+                name: "--shading-variants",
+                reason: format!("{} is above 64", self.shading_variants),
+            });
+        }
+        Ok(())
+    }
+
+    /// Number of views the experiment renders and analyses.
+    pub fn views(&self) -> u64 {
+        self.datasets as u64 * self.base.models().len() as u64 * self.camera.steps as u64
+    }
+}
+
+/// The jitter of one shading: turntable angle offset (degrees) and the
+/// lights, drawn exactly as [`crate::synth::render_view`] draws them.
+fn jittered_shading(
+    model: &Model,
+    camera: &TurntableCamera,
+    step: u32,
+    noise: &SensorNoise,
+    rng: &mut ChaCha8Rng,
+) -> RgbImage {
+    let table = standard_normal(rng) * noise.turntable_jitter_deg;
+    let gain = 1.0 + standard_normal(rng) * noise.light_intensity_jitter;
+    let d_az = standard_normal(rng) * noise.light_direction_jitter_deg;
+    let d_el = standard_normal(rng) * noise.light_direction_jitter_deg;
+    let theta = camera.angle(step) + table.to_radians();
+    shade_view(model, camera, theta, &Lighting::studio(d_az, d_el, gain))
+}
+
+/// The raw aspect data of one object for every data set: `[dataset][step]`
+/// feature vectors, plus the truth. `progress` is called once per view.
+pub fn object_raw_data(
+    exp: &ImageExperiment,
+    model: &Model,
+    progress: &(dyn Fn() + Sync),
+) -> Result<(Vec<Vec<FeatureVector>>, Vec<FeatureVector>)> {
+    let noise = scaled_noise(exp.noise_scale);
+    let cam = &exp.camera;
+    let steps = cam.steps as usize;
+    let features = base_features(exp.base);
+    let ext = ExtractorConfig {
+        detector: exp.detector.clone(),
+        tuning: exp.tuning.clone(),
+    };
+    let truth = truth_sequence(model, cam, &exp.detector);
+    let v = exp.shading_variants;
+    let shadings: Vec<RgbImage> = if v > 0 {
+        (0..steps * v)
+            .into_par_iter()
+            .map(|i| {
+                let (s, k) = ((i / v) as u32, i % v);
+                let seed =
+                    view_seed(exp.seed ^ SHADING_SALT, &model.name, s).wrapping_add(k as u64);
+                let mut rng = ChaCha8Rng::seed_from_u64(seed);
+                jittered_shading(model, cam, s, &noise, &mut rng)
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let flat: Vec<FeatureVector> = (0..exp.datasets * steps)
+        .into_par_iter()
+        .map(|i| {
+            let (k, s) = (i / steps, (i % steps) as u32);
+            let seed = exp.seed.wrapping_add(k as u64);
+            let img = if v > 0 {
+                let mut rng = ChaCha8Rng::seed_from_u64(view_seed(seed, &model.name, s));
+                let pick = rng.random_range(0..v);
+                apply_sensor(shadings[s as usize * v + pick].clone(), &noise, &mut rng)?
+            } else {
+                render_view(model, cam, s, &noise, seed)?
+            };
+            let grey = DynamicImage::ImageRgb8(img).to_luma8();
+            let fv = feature_vector(&grey, &features, &ext, exp.backend)?;
+            progress();
+            Ok(fv)
+        })
+        .collect::<Result<_>>()?;
+    let per_set = flat.chunks(steps.max(1)).map(|c| c.to_vec()).collect();
+    Ok((per_set, truth))
+}
+
+/// One model base per data set (objects in the model base's order), each
+/// object's raw data with its exact truth. Objects are processed one after
+/// another (so only one object's shadings are held), views in parallel.
+pub fn raw_model_bases(
+    exp: &ImageExperiment,
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<ModelBase>> {
+    exp.validate()?;
+    let models = exp.base.models();
+    let mut objects: Vec<Vec<RawAspectData>> = vec![Vec::new(); exp.datasets];
+    for model in &models {
+        let (sets, truth) = object_raw_data(exp, model, progress)?;
+        for (k, sites) in sets.into_iter().enumerate() {
+            objects[k].push(RawAspectData {
+                object: model.name.clone(),
+                features: exp.base.features(),
+                topology: Topology::Circle {
+                    sites: exp.camera.steps as usize,
+                },
+                sites: sites.into_iter().map(Some).collect(),
+                truth: Some(truth.clone()),
+                directions: None,
+                source: Some(serde_json::json!({
+                    "generator": "aag tables",
+                    "model_base": exp.base.name(),
+                    "seed": exp.seed.wrapping_add(k as u64),
+                    "noise_scale": exp.noise_scale,
+                    "width": exp.camera.width,
+                    "height": exp.camera.height,
+                    "steps": exp.camera.steps,
+                    "shading_variants": exp.shading_variants,
+                })),
+            });
+        }
+    }
+    objects
+        .into_iter()
+        .map(|o| ModelBase::new(o).map_err(Error::InvalidData))
+        .collect()
+}
+
+/// Noise scale (× `medium`, [`scaled_noise`]) of Model Base I in the table
+/// runs, from `aag tables --calibrate` (docs/tables.md): the level whose
+/// raw S(I) is nearest the paper's [`PAPER_S_IN_I`].
+pub const NOISE_SCALE_I: f64 = 1.0;
+/// Noise scale of Model Base II in the table runs (`aag tables
+/// --calibrate`), nearest the paper's [`PAPER_S_IN_II`].
+pub const NOISE_SCALE_II: f64 = 1.0;
+/// The paper's mean raw smoothness S(I) of Model Base I (Table I).
+pub const PAPER_S_IN_I: f64 = 138.85;
+/// The paper's mean raw smoothness S(I) of Model Base II (Table I).
+pub const PAPER_S_IN_II: f64 = 43.99;
+
+/// One calibration point: a noise scale and the mean S(I) of its raw data.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CalibrationPoint {
+    /// Noise scale over `medium`.
+    pub scale: f64,
+    /// Mean S(I) over the calibration data sets.
+    pub s_in: f64,
+}
+
+/// Mean raw S(I) of `exp` (its data sets are the calibration seeds) with
+/// the builder's feature scale (the same d and normalisation as Table I).
+pub fn mean_s_in(
+    exp: &ImageExperiment,
+    builder: &crate::aag::BuilderConfig,
+    demerit: &crate::metrics::DemeritConfig,
+    progress: &(dyn Fn() + Sync),
+) -> Result<f64> {
+    let sets = raw_model_bases(exp, progress)?;
+    let res = super::run_model_bases(
+        &sets,
+        builder,
+        demerit,
+        &crate::baseline::BaselineConfig::default(),
+    )?;
+    Ok(res.iter().map(|r| r.metrics.s_in).sum::<f64>() / res.len().max(1) as f64)
+}
+
+/// Calibration: S(I) at each of `grid` (ascending noise scales), then
+/// `refine` bisection steps between the two grid points that bracket
+/// `target` (S(I) grows with the noise, so the bracket is where the sign of
+/// S(I) − target changes). Returns every point measured (grid first) and
+/// the scale whose S(I) is nearest the target. When even the smallest
+/// scale's S(I) is above the target, no bisection is done and the smallest
+/// scale is returned: the detectors alone are rougher than the paper's.
+pub fn calibrate(
+    exp: &ImageExperiment,
+    builder: &crate::aag::BuilderConfig,
+    demerit: &crate::metrics::DemeritConfig,
+    grid: &[f64],
+    refine: usize,
+    target: f64,
+    progress: &(dyn Fn(CalibrationPoint) + Sync),
+) -> Result<(Vec<CalibrationPoint>, f64)> {
+    let mut pts = Vec::new();
+    let measure = |scale: f64| -> Result<CalibrationPoint> {
+        let e = ImageExperiment {
+            noise_scale: scale,
+            ..exp.clone()
+        };
+        let p = CalibrationPoint {
+            scale,
+            s_in: mean_s_in(&e, builder, demerit, &|| {})?,
+        };
+        progress(p);
+        Ok(p)
+    };
+    for &s in grid {
+        pts.push(measure(s)?);
+    }
+    let bracket = pts
+        .windows(2)
+        .find(|w| (w[0].s_in - target) * (w[1].s_in - target) <= 0.0)
+        .map(|w| (w[0], w[1]));
+    if let Some((mut lo, mut hi)) = bracket {
+        for _ in 0..refine {
+            let mid = measure(0.5 * (lo.scale + hi.scale))?;
+            pts.push(mid);
+            if (lo.s_in - target) * (mid.s_in - target) <= 0.0 {
+                hi = mid;
+            } else {
+                lo = mid;
+            }
+        }
+    }
+    let best = pts
+        .iter()
+        .min_by(|a, b| {
+            (a.s_in - target)
+                .abs()
+                .total_cmp(&(b.s_in - target).abs())
+                .then(a.scale.total_cmp(&b.scale))
+        })
+        .map_or(0.0, |p| p.scale);
+    Ok((pts, best))
+}

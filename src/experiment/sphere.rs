@@ -1,0 +1,187 @@
+//! The 3-DOF experiment (Table III): the clean CAD aspect data on the
+//! geodesic sphere, perturbed at each noise level k (k% of the sites
+//! redrawn, [`crate::cad::inject_noise`]), the 3-DOF AAG of each, and the
+//! sphere Potts baseline ([`crate::baseline::sphere::potts_graph_icm`]) on
+//! the same labels, all scored against the clean data.
+
+use std::collections::BTreeMap;
+
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+
+use crate::aag::candidates::MISSING;
+use crate::aag::sphere::{
+    build_sphere_with, components, sphere_metrics, SphereAag, SphereMetrics, SphereReading,
+};
+use crate::aag::BuilderConfig;
+use crate::baseline::sphere::potts_graph_icm;
+use crate::cad::inject_noise;
+use crate::error::Result;
+use crate::labels::{FeatureVector, RawAspectData};
+use crate::metrics::DemeritConfig;
+use crate::viewspace::GeodesicSphere;
+
+/// Settings of the 3-DOF experiment.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SphereExperiment {
+    /// Noise levels k (%).
+    pub noise: Vec<f64>,
+    /// Seed of the first level; level i uses seed + i.
+    pub seed: u64,
+    /// The 3-DOF builder's parameters (Ω_min, Ω_p, N_min as Θ's).
+    pub builder: BuilderConfig,
+    /// Reading of the extent rule.
+    pub reading: SphereReading,
+    /// η constants.
+    pub demerit: DemeritConfig,
+    /// λ of the sphere Potts baseline.
+    pub potts_lambda: f64,
+}
+
+/// One column of Table III with the truth rows.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SphereColumn {
+    /// Noise level (%).
+    pub noise: f64,
+    /// Seed of its injection.
+    pub seed: u64,
+    /// Sites redrawn.
+    pub chosen: usize,
+    /// Table III's measures (with raw and AAG site accuracy).
+    pub metrics: SphereMetrics,
+    /// Site accuracy of the sphere Potts baseline against the clean data
+    /// (%).
+    pub potts_accuracy: f64,
+    /// Connected regions of equal label in the clean data (true aspects).
+    pub aspects_truth: usize,
+    /// |aspect-candidates(raw) − aspects(truth)|.
+    pub aspect_error_raw: usize,
+    /// |aspects(AAG) − aspects(truth)|.
+    pub aspect_error_aag: usize,
+    /// |regions(Potts) − aspects(truth)|.
+    pub aspect_error_potts: usize,
+}
+
+/// Indices of feature vectors (first seen first), MISSING for `None`.
+fn index_labels(
+    sites: &[Option<FeatureVector>],
+    classes: &mut BTreeMap<FeatureVector, u32>,
+) -> Vec<u32> {
+    sites
+        .iter()
+        .map(|s| match s {
+            None => MISSING,
+            Some(v) => {
+                let n = classes.len() as u32;
+                *classes.entry(v.clone()).or_insert(n)
+            }
+        })
+        .collect()
+}
+
+/// Site accuracy (%) of class indices `labels` (into `classes`) against
+/// `truth` vectors.
+fn accuracy(labels: &[u32], classes: &[FeatureVector], truth: &[FeatureVector]) -> f64 {
+    let g = truth.len().max(1) as f64;
+    let ok = labels
+        .iter()
+        .zip(truth)
+        .filter(|&(&c, t)| c != MISSING && classes.get(c as usize) == Some(t))
+        .count();
+    100.0 * ok as f64 / g
+}
+
+fn regions(labels: &[u32], sphere: &GeodesicSphere) -> usize {
+    components(labels, sphere).1.len()
+}
+
+/// The sphere Potts baseline on an AAG's raw labels (its class indices).
+pub fn sphere_potts(raw: &[u32], sphere: &GeodesicSphere, lambda: f64) -> Vec<u32> {
+    let nb: Vec<&[u32]> = (0..sphere.len()).map(|s| sphere.neighbours(s)).collect();
+    potts_graph_icm(raw, &nb, lambda)
+}
+
+/// Runs every noise level of `exp` on `clean` (whose sites are the truth),
+/// in parallel; columns in the order of `exp.noise`, each with its AAG.
+pub fn run_sphere(
+    clean: &RawAspectData,
+    sphere: &GeodesicSphere,
+    exp: &SphereExperiment,
+) -> Result<Vec<(SphereColumn, SphereAag)>> {
+    exp.builder.validate()?;
+    let truth: Vec<FeatureVector> = clean.sites.iter().flatten().cloned().collect();
+    let mut tclasses = BTreeMap::new();
+    let tl = index_labels(&clean.sites, &mut tclasses);
+    let aspects_truth = regions(&tl, sphere);
+    exp.noise
+        .par_iter()
+        .enumerate()
+        .map(|(i, &k)| {
+            let seed = exp.seed.wrapping_add(i as u64);
+            let noisy = inject_noise(clean, k, seed)?;
+            let aag = build_sphere_with(&noisy.data, sphere, &exp.builder, exp.reading)?;
+            let metrics = sphere_metrics(&aag, sphere, &exp.demerit, Some(&truth));
+            let potts = sphere_potts(&aag.raw, sphere, exp.potts_lambda);
+            let col = SphereColumn {
+                noise: k,
+                seed,
+                chosen: noisy.chosen.len(),
+                potts_accuracy: accuracy(&potts, &aag.classes, &truth),
+                aspects_truth,
+                aspect_error_raw: metrics.aspects_in.abs_diff(aspects_truth),
+                aspect_error_aag: aag.aspects.len().abs_diff(aspects_truth),
+                aspect_error_potts: regions(&potts, sphere).abs_diff(aspects_truth),
+                metrics,
+            };
+            Ok((col, aag))
+        })
+        .collect()
+}
+
+/// λ of the sphere Potts baseline chosen on the tuning seeds: the value in
+/// `lambdas` (ascending) with the highest site accuracy averaged over the
+/// noise levels of `exp` injected with `tuning_seed` (ties: the smaller).
+/// Returns the choice and (λ, mean accuracy) for each.
+pub fn tune_sphere_lambda(
+    clean: &RawAspectData,
+    sphere: &GeodesicSphere,
+    exp: &SphereExperiment,
+    tuning_seed: u64,
+    lambdas: &[f64],
+) -> Result<(f64, Vec<(f64, f64)>)> {
+    let truth: Vec<FeatureVector> = clean.sites.iter().flatten().cloned().collect();
+    let noisy: Vec<RawAspectData> = exp
+        .noise
+        .iter()
+        .enumerate()
+        .map(|(i, &k)| Ok(inject_noise(clean, k, tuning_seed.wrapping_add(i as u64))?.data))
+        .collect::<Result<_>>()?;
+    let n = noisy.len().max(1) as f64;
+    let pts: Vec<(f64, f64)> = lambdas
+        .par_iter()
+        .map(|&l| {
+            let acc: f64 = noisy
+                .iter()
+                .map(|d| {
+                    let mut classes = BTreeMap::new();
+                    let raw = index_labels(&d.sites, &mut classes);
+                    let mut by_index = vec![FeatureVector(Vec::new()); classes.len()];
+                    for (v, i) in classes {
+                        by_index[i as usize] = v;
+                    }
+                    accuracy(&sphere_potts(&raw, sphere, l), &by_index, &truth)
+                })
+                .sum::<f64>()
+                / n;
+            (l, acc)
+        })
+        .collect();
+    let best = pts
+        .iter()
+        .fold(None::<(f64, f64)>, |b, &p| match b {
+            Some(q) if q.1 >= p.1 => Some(q),
+            _ => Some(p),
+        })
+        .map_or(exp.potts_lambda, |p| p.0);
+    Ok((best, pts))
+}
