@@ -547,10 +547,18 @@ fn run_calibration(
 ) -> anyhow::Result<()> {
     let mut text = String::from("Calibration: raw S(I) per noise scale (× medium)\n");
     let mut record = Vec::new();
-    for (label, base, target) in [
-        ("Model Base I", ModelBaseKind::Aircraft, PAPER_S_IN_I),
-        ("Model Base II", ModelBaseKind::Polyhedra, PAPER_S_IN_II),
+    for (part, label, base, target) in [
+        ("i", "Model Base I", ModelBaseKind::Aircraft, PAPER_S_IN_I),
+        (
+            "ii",
+            "Model Base II",
+            ModelBaseKind::Polyhedra,
+            PAPER_S_IN_II,
+        ),
     ] {
+        if args.skip.iter().any(|s| s == part) {
+            continue;
+        }
         let exp = experiment(
             args,
             base,

@@ -12,8 +12,9 @@
 //! from the run's seed, and every data set picks one of the V shadings per
 //! view at random and applies fresh sensor noise to it. Data sets then
 //! differ in pixel noise at every view and in which of V jitters each view
-//! got — not in a fresh jitter per view. V = 0 re-shades every view of every
-//! data set (exactly [`crate::synth::render_view`], slower).
+//! got — not in a fresh jitter per view (with fewer data sets than V, only
+//! as many shadings as data sets are drawn). V = 0 re-shades every view of
+//! every data set (exactly [`crate::synth::render_view`], slower).
 //!
 //! The truth is the renderer's exact ground truth at the nominal angle and
 //! the camera's image size, with the same [`DetectorConfig`] the detectors
@@ -220,7 +221,9 @@ pub fn object_raw_data(
         tuning: exp.tuning.clone(),
     };
     let truth = truth_sequence(model, cam, &exp.detector);
-    let v = exp.shading_variants;
+    // With fewer data sets than variants, only as many shadings as data
+    // sets are drawn (each data set uses one shading per view anyway).
+    let v = exp.shading_variants.min(exp.datasets);
     let shadings: Vec<RgbImage> = if v > 0 {
         (0..steps * v)
             .into_par_iter()
@@ -338,12 +341,12 @@ pub fn mean_s_in(
 }
 
 /// Calibration: S(I) at each of `grid` (ascending noise scales), then
-/// `refine` bisection steps between the two grid points that bracket
-/// `target` (S(I) grows with the noise, so the bracket is where the sign of
-/// S(I) − target changes). Returns every point measured (grid first) and
-/// the scale whose S(I) is nearest the target. When even the smallest
-/// scale's S(I) is above the target, no bisection is done and the smallest
-/// scale is returned: the detectors alone are rougher than the paper's.
+/// `refine` bisection steps between the first two grid points that bracket
+/// `target` (where the sign of S(I) − target changes). Returns every point
+/// measured (grid first) and the scale whose S(I) is nearest the target
+/// (ties: the smaller scale). When no grid point reaches the target (e.g.
+/// even noise-free images give S(I) above it) no bisection is done and the
+/// nearest grid point is returned.
 pub fn calibrate(
     exp: &ImageExperiment,
     builder: &crate::aag::BuilderConfig,
@@ -353,19 +356,31 @@ pub fn calibrate(
     target: f64,
     progress: &(dyn Fn(CalibrationPoint) + Sync),
 ) -> Result<(Vec<CalibrationPoint>, f64)> {
-    let mut pts = Vec::new();
-    let measure = |scale: f64| -> Result<CalibrationPoint> {
+    calibrate_with(grid, refine, target, &|scale| {
         let e = ImageExperiment {
             noise_scale: scale,
             ..exp.clone()
         };
-        let p = CalibrationPoint {
+        let s_in = mean_s_in(&e, builder, demerit, &|| {})?;
+        progress(CalibrationPoint { scale, s_in });
+        Ok(s_in)
+    })
+}
+
+/// The search of [`calibrate`] over any measurement `s_in(scale)`.
+pub fn calibrate_with(
+    grid: &[f64],
+    refine: usize,
+    target: f64,
+    s_in: &dyn Fn(f64) -> Result<f64>,
+) -> Result<(Vec<CalibrationPoint>, f64)> {
+    let measure = |scale: f64| -> Result<CalibrationPoint> {
+        Ok(CalibrationPoint {
             scale,
-            s_in: mean_s_in(&e, builder, demerit, &|| {})?,
-        };
-        progress(p);
-        Ok(p)
+            s_in: s_in(scale)?,
+        })
     };
+    let mut pts = Vec::new();
     for &s in grid {
         pts.push(measure(s)?);
     }
@@ -394,4 +409,52 @@ pub fn calibrate(
         })
         .map_or(0.0, |p| p.scale);
     Ok((pts, best))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn calibration_bisects_the_bracket() {
+        // S(I) = 10·scale; target 25. Grid 0, 1, 2, 4 → 0, 10, 20, 40:
+        // the bracket is (2, 4). Bisection: 3 → 30 > 25, so (2, 3);
+        // 2.5 → 25 = target. Nearest: 2.5.
+        let (pts, best) =
+            calibrate_with(&[0.0, 1.0, 2.0, 4.0], 2, 25.0, &|x| Ok(10.0 * x)).expect("no error");
+        let scales: Vec<f64> = pts.iter().map(|p| p.scale).collect();
+        assert_eq!(scales, vec![0.0, 1.0, 2.0, 4.0, 3.0, 2.5]);
+        assert_eq!(best, 2.5);
+    }
+
+    #[test]
+    fn calibration_without_a_bracket_takes_the_nearest_grid_point() {
+        // Even scale 0 gives S(I) 50 > target 25: no bisection, scale 0.
+        let (pts, best) =
+            calibrate_with(&[0.0, 1.0], 3, 25.0, &|x| Ok(50.0 + x)).expect("no error");
+        assert_eq!(pts.len(), 2);
+        assert_eq!(best, 0.0);
+    }
+
+    #[test]
+    fn noise_scale_zero_is_noise_free_and_one_is_medium() {
+        assert_eq!(scaled_noise(0.0), SensorNoise::none());
+        assert_eq!(scaled_noise(1.0), SensorNoise::level(NoiseLevel::Medium));
+        let two = scaled_noise(2.0);
+        assert_eq!(two.gaussian_sigma, 10.0);
+        assert_eq!(two.turntable_jitter_deg, 1.2);
+        assert!(scaled_noise(1e9).validate().is_ok());
+        assert_eq!(scaled_noise(f64::NAN), SensorNoise::none());
+    }
+
+    #[test]
+    fn detector_lengths_scale_with_the_image() {
+        let d = DetectorConfig::default();
+        let h = scaled_detector(&d, 0.5);
+        assert_eq!(h.min_line_length_px, d.min_line_length_px / 2.0);
+        // Area scales with the square: 60 px → 15 px.
+        assert_eq!(h.min_region_area_px, 15);
+        assert_eq!(h.line_angle_tolerance_deg, d.line_angle_tolerance_deg);
+        assert_eq!(scaled_detector(&d, 1.0), d);
+    }
 }

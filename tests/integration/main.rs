@@ -8,3 +8,4 @@ mod helpers;
 mod report;
 mod sphere;
 mod synth;
+mod tables;
