@@ -30,13 +30,13 @@ pub fn potts_graph_icm(labels: &[u32], neighbours: &[&[u32]], lambda: f64) -> Ve
     let g = labels.len();
     let nb = |s: usize| -> &[u32] { neighbours.get(s).copied().unwrap_or(&[]) };
     let mut cur: Vec<u32> = labels.to_vec();
-    for s in 0..g {
-        if cur[s] == MISSING {
+    for (s, c) in cur.iter_mut().enumerate() {
+        if *c == MISSING {
             if let Some(&t) = nb(s)
                 .iter()
                 .find(|&&t| (t as usize) < g && labels[t as usize] != MISSING)
             {
-                cur[s] = labels[t as usize];
+                *c = labels[t as usize];
             }
         }
     }

@@ -792,7 +792,10 @@ pub fn run(args: TablesArgs, global: &GlobalArgs) -> anyhow::Result<()> {
 
 /// The 3-DOF part: Table III with the truth rows and the sphere Potts
 /// baseline (λ tuned on the tuning seed).
-fn run_table3(args: &TablesArgs) -> anyhow::Result<(String, Vec<(PathBuf, Vec<u8>)>)> {
+/// Files to write: (path, bytes).
+type Files = Vec<(PathBuf, Vec<u8>)>;
+
+fn run_table3(args: &TablesArgs) -> anyhow::Result<(String, Files)> {
     let name = "lblock";
     let poly = builtin(name)
         .context("the built-in L-block")?

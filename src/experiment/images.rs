@@ -303,11 +303,13 @@ pub fn raw_model_bases(
 
 /// Noise scale (× `medium`, [`scaled_noise`]) of Model Base I in the table
 /// runs, from `aag tables --calibrate` (docs/tables.md): the level whose
-/// raw S(I) is nearest the paper's [`PAPER_S_IN_I`].
-pub const NOISE_SCALE_I: f64 = 1.0;
+/// raw S(I) is nearest the paper's [`PAPER_S_IN_I`]. S(I) peaks near 8
+/// (89 at 160×120, calibration seed 2000001) and falls beyond it (heavier
+/// blur erases features), so the paper's 139 is not reached.
+pub const NOISE_SCALE_I: f64 = 8.0;
 /// Noise scale of Model Base II in the table runs (`aag tables
-/// --calibrate`), nearest the paper's [`PAPER_S_IN_II`].
-pub const NOISE_SCALE_II: f64 = 1.0;
+/// --calibrate`), nearest the paper's [`PAPER_S_IN_II`] (S(I) 45.58 at 2.0).
+pub const NOISE_SCALE_II: f64 = 2.0;
 /// The paper's mean raw smoothness S(I) of Model Base I (Table I).
 pub const PAPER_S_IN_I: f64 = 138.85;
 /// The paper's mean raw smoothness S(I) of Model Base II (Table I).

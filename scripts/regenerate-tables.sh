@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# Regenerates the paper's tables end to end (issue #7): Model Base I
+# (100 data sets) and II (4) through render → extract → build, the 3-DOF
+# L-block at the eight noise levels; Tables I–III and Figs. 12–14 beside
+# the paper's, with truth rows and baselines. docs/tables.md quotes its
+# output.
+#
+#   scripts/regenerate-tables.sh [OUT]               the full run (default out/tables)
+#   scripts/regenerate-tables.sh OUT --calibrate     first recalibrate the noise scales
+#
+# After --calibrate, copy the chosen scales into NOISE_SCALE_I/II
+# (src/experiment/images.rs) or pass them as --noise-i/--noise-ii.
+# Extra arguments after OUT go to `aag tables`.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+out=${1:-out/tables}
+shift || true
+cargo build --release --quiet
+aag=${CARGO_TARGET_DIR:-target}/release/aag
+if [[ "${1:-}" == "--calibrate" ]]; then
+  shift
+  "$aag" tables --out "$out/calibration" --calibrate "$@"
+fi
+/usr/bin/time -f "regenerate-tables: %e s wall, %U s user" "$aag" tables --out "$out" "$@"
