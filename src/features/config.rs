@@ -42,6 +42,13 @@ pub struct DetectorConfig {
     pub circle_min_visible_fraction: f64,
     /// Connected regions smaller than this (pixels) are not counted (r).
     pub min_region_area_px: u32,
+    /// Smallest grey-level step (0–255) an ideal detector sees: an edge
+    /// counts for h/v only where the surfaces on its two sides differ by at
+    /// least this much in the renderer's unshadowed shading, and adjacent
+    /// surface patches (or a patch and the turntable top) closer than this
+    /// are one region for r. The paper's detectors see contrast, not
+    /// geometry; this is how the truth says so (docs/features.md).
+    pub min_contrast_grey: f64,
 }
 
 impl Default for DetectorConfig {
@@ -56,6 +63,7 @@ impl Default for DetectorConfig {
             circle_min_radius_px: 4.0,
             circle_min_visible_fraction: 0.7,
             min_region_area_px: 60,
+            min_contrast_grey: 14.0,
         }
     }
 }
@@ -101,6 +109,7 @@ impl DetectorConfig {
             0.0,
             1.0,
         )?;
+        check("min_contrast_grey", self.min_contrast_grey, 0.0, 255.0)?;
         Ok(())
     }
 }

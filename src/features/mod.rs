@@ -190,11 +190,13 @@ pub fn detect_rust(img: &GrayImage, features: &[Feature], cfg: &ExtractorConfig)
         return out;
     }
     let want = |f: Feature| features.contains(&f);
-    let needs_edges = want(Feature::H) || want(Feature::V) || want(Feature::C);
+    let region_edges = want(Feature::R) && cfg.tuning.region_edges;
+    let needs_edges = want(Feature::H) || want(Feature::V) || want(Feature::C) || region_edges;
     let smooth = edges::smooth(img, cfg.tuning.smoothing_sigma);
     let grad = edges::sobel(&smooth);
+    let mut canny = None;
     if needs_edges {
-        let edge = edges::canny(img, &cfg.tuning);
+        let edge = canny.insert(edges::canny(img, &cfg.tuning));
         if want(Feature::H) || want(Feature::V) {
             let (h, v) = lines::count_hv(&edge, &grad, &cfg.detector, &cfg.tuning);
             out.h = h;
@@ -205,7 +207,12 @@ pub fn detect_rust(img: &GrayImage, features: &[Feature], cfg: &ExtractorConfig)
         }
     }
     if want(Feature::R) {
-        out.r = regions::count(&grad, &cfg.detector, &cfg.tuning);
+        out.r = match (&canny, region_edges) {
+            (Some(edge), true) => {
+                regions::count_with_edges(&grad, edge, &cfg.detector, &cfg.tuning)
+            }
+            _ => regions::count(&grad, &cfg.detector, &cfg.tuning),
+        };
     }
     out
 }

@@ -25,6 +25,28 @@ pub fn interior_mask(grad: &Gradient, t: &DetectorTuning) -> GrayImage {
     })
 }
 
+/// The interior mask with the Canny edge pixels (255 in `edge`, same size)
+/// also made boundary: a faint boundary between two surfaces of similar
+/// shade, partly below the gradient threshold, leaks one region into the
+/// other through its gaps; Canny's hysteresis keeps such a boundary
+/// connected, and its 8-connected edge curves block the 4-connected
+/// labelling of the interior.
+pub fn interior_mask_with_edges(
+    grad: &Gradient,
+    edge: &GrayImage,
+    t: &DetectorTuning,
+) -> GrayImage {
+    let mut m = interior_mask(grad, t);
+    if edge.dimensions() == m.dimensions() {
+        for (p, e) in m.iter_mut().zip(edge.iter()) {
+            if *e != 0 {
+                *p = 0;
+            }
+        }
+    }
+    m
+}
+
 /// Areas of the non-background components of a binary mask (255 =
 /// interior), largest first: components touching the border are
 /// background.
@@ -63,7 +85,26 @@ pub fn component_areas(mask: &GrayImage) -> Vec<u32> {
 
 /// ⟨r⟩ from the Sobel gradients of the smoothed image.
 pub fn count(grad: &Gradient, cfg: &DetectorConfig, t: &DetectorTuning) -> u32 {
-    component_areas(&interior_mask(grad, t))
+    count_areas(&component_areas(&interior_mask(grad, t)), cfg)
+}
+
+/// ⟨r⟩ from the Sobel gradients and the Canny edges
+/// ([`interior_mask_with_edges`]).
+pub fn count_with_edges(
+    grad: &Gradient,
+    edge: &GrayImage,
+    cfg: &DetectorConfig,
+    t: &DetectorTuning,
+) -> u32 {
+    count_areas(
+        &component_areas(&interior_mask_with_edges(grad, edge, t)),
+        cfg,
+    )
+}
+
+/// The number of areas of at least `min_region_area_px`.
+pub fn count_areas(areas: &[u32], cfg: &DetectorConfig) -> u32 {
+    areas
         .iter()
         .filter(|&&a| a >= cfg.min_region_area_px)
         .count() as u32

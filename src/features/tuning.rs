@@ -53,6 +53,10 @@ pub struct DetectorTuning {
     /// Region detector: pixels whose Sobel gradient magnitude is below this
     /// are region interior; the rest are boundary.
     pub region_gradient_threshold: f32,
+    /// Region detector: the Canny edge pixels are boundary too
+    /// (closes the gaps of faint boundaries; see
+    /// [`super::regions::interior_mask_with_edges`]).
+    pub region_edges: bool,
 }
 
 impl Default for DetectorTuning {
@@ -70,7 +74,8 @@ impl Default for DetectorTuning {
             circle_radius_tolerance: 0.15,
             circle_min_coverage: 0.8,
             circle_duplicate_fraction: 0.5,
-            region_gradient_threshold: 16.0,
+            region_gradient_threshold: 24.0,
+            region_edges: true,
         }
     }
 }

@@ -5,14 +5,29 @@
 use image::RgbImage;
 
 use super::camera::{Projector, TurntableCamera};
-use super::mesh::Vec3;
+use super::mesh::{Material, Vec3};
 use super::raster::{Buffers, NONE};
 use super::Model;
 
 /// Side of the (square) shadow map, texels.
 const SHADOW_MAP_SIZE: usize = 384;
-/// Depth bias of the shadow test, in shadow-map texels.
-const SHADOW_BIAS_TEXELS: f64 = 2.0;
+/// Constant depth bias of the shadow test, in shadow-map texels.
+const SHADOW_BIAS_TEXELS: f64 = 1.5;
+/// Slope-scaled depth bias, texels per unit of tan(angle between surface
+/// normal and light): a surface lit at a grazing angle changes depth by
+/// tan(angle) texels per texel of the map, so a constant bias alone leaves
+/// "shadow acne" (stripes of false self-shadow that the detectors see as
+/// lines).
+const SHADOW_SLOPE_BIAS: f64 = 1.5;
+/// Fraction of the key light a cast shadow blocks: the studio is a light
+/// tent (a large diffuse key), so shadows are soft and faint rather than
+/// black; hard shadows gave strong straight shadow edges and shadow
+/// regions on the turntable that no ground truth (and no paper rig with a
+/// diffuse key) has, a systematic error no aspect-graph smoothing undoes.
+const SHADOW_OPACITY: f32 = 0.15;
+/// Cap of tan(angle) in the slope-scaled bias (beyond ~84° the surface is
+/// barely lit anyway).
+const SHADOW_MAX_SLOPE: f64 = 10.0;
 /// Half-side of the ground plane, in bounding-sphere radii.
 const GROUND_EXTENT: f64 = 8.0;
 /// Key light: azimuth from the camera direction (positive = camera's left)
@@ -74,7 +89,7 @@ struct ShadowMap {
     v: Vec3,
     w: Vec3,
     half: f64,
-    bias: f32,
+    texel: f32,
 }
 
 impl ShadowMap {
@@ -96,7 +111,7 @@ impl ShadowMap {
             v,
             w,
             half,
-            bias: (SHADOW_BIAS_TEXELS * texel) as f32,
+            texel: texel as f32,
         };
         let pts: Vec<[f32; 3]> = turned.iter().map(|q| sm.to_map(q)).collect();
         for tri in &model.mesh.triangles {
@@ -127,9 +142,13 @@ impl ShadowMap {
 
     /// Fraction of the key light reaching the image sample at (x, y,
     /// depth), through the affine map `m` (2×2 percentage-closer
-    /// filtering).
-    fn light(&self, m: &[[f32; 4]; 3], x: f32, y: f32, depth: f32) -> f32 {
+    /// filtering); `cos_light` is the cosine between the surface normal and
+    /// the light direction (for the slope-scaled bias).
+    fn light(&self, m: &[[f32; 4]; 3], x: f32, y: f32, depth: f32, cos_light: f32) -> f32 {
         let [x, y, d] = m.map(|r| r[0] * x + r[1] * y + r[2] * depth + r[3]);
+        let c = (cos_light as f64).clamp(1e-3, 1.0);
+        let tan = ((1.0 - c * c).sqrt() / c).min(SHADOW_MAX_SLOPE);
+        let bias = self.texel * (SHADOW_BIAS_TEXELS + SHADOW_SLOPE_BIAS * tan) as f32;
         // Shifted by a positive offset so that truncation is floor (no libm
         // call in the hot loop).
         const OFF: f32 = 4096.0;
@@ -146,7 +165,7 @@ impl ShadowMap {
                 return 1.0;
             }
             let z = self.buf.depth[(j * n + i) as usize];
-            if d - self.bias <= z {
+            if d - bias <= z {
                 1.0
             } else {
                 0.0
@@ -154,7 +173,7 @@ impl ShadowMap {
         };
         let top = lit(ix, iy) * (1.0 - tx) + lit(ix + 1, iy) * tx;
         let bot = lit(ix, iy + 1) * (1.0 - tx) + lit(ix + 1, iy + 1) * tx;
-        top * (1.0 - ty) + bot * ty
+        1.0 - SHADOW_OPACITY * (1.0 - (top * (1.0 - ty) + bot * ty))
     }
 }
 
@@ -172,6 +191,46 @@ impl Gamma {
     fn apply(&self, x: f32) -> u8 {
         self.0[(x.clamp(0.0, 1.0) * 4096.0) as usize]
     }
+}
+
+/// Rec. 709 luma weights of the `image` crate's grey conversion
+/// (`to_luma8`), which the detectors see.
+const LUMA: [f32; 3] = [0.2126, 0.7152, 0.0722];
+
+/// The grey level (0–255, after the display gamma and the detectors'
+/// grey conversion) of an unshadowed surface of material `m` with unit
+/// normal `n` (camera-fixed frame, as `Projector::turn_vector` gives it)
+/// under `light`, seen from direction `view`: the renderer's own shading
+/// model evaluated at one normal. The ground truth uses it to decide which
+/// edges and regions have contrast (geometry and lighting, never pixels).
+pub fn surface_grey(m: &Material, n: &Vec3, light: &Lighting, view: &Vec3) -> f32 {
+    let key_dir = light.key_dir.normalize();
+    let fill_dir = light.fill_dir.normalize();
+    let half_vec = (key_dir + *view).normalize();
+    let diff = AMBIENT * (0.6 + 0.4 * n.z.max(0.0) as f32)
+        + light.key * n.dot(&key_dir).max(0.0) as f32
+        + light.fill * n.dot(&fill_dir).max(0.0) as f32;
+    let spec = if n.dot(&key_dir) > 0.0 && m.specular > 0.0 {
+        light.key * m.specular * (n.dot(&half_vec).max(0.0) as f32).powf(m.shininess)
+    } else {
+        0.0
+    };
+    luma_of_linear(m.albedo.map(|a| a * diff + spec))
+}
+
+/// The grey level of the unshadowed turntable top under `light` (what
+/// surrounds most silhouettes).
+pub fn ground_grey(light: &Lighting) -> f32 {
+    let e = AMBIENT
+        + light.key_dir.normalize().z.max(0.0) as f32 * light.key
+        + light.fill_dir.normalize().z.max(0.0) as f32 * light.fill;
+    luma_of_linear(GROUND_ALBEDO.map(|a| a * e))
+}
+
+fn luma_of_linear(c: [f32; 3]) -> f32 {
+    (0..3)
+        .map(|k| LUMA[k] * c[k].clamp(0.0, 1.0).powf(1.0 / 2.2) * 255.0)
+        .sum()
 }
 
 /// Renders one noise-free view at turntable angle `theta` (radians).
@@ -229,7 +288,7 @@ pub fn shade_view(model: &Model, cam: &TurntableCamera, theta: f64, light: &Ligh
     let background = |x: f32, y: f32| -> [f32; 3] {
         match ground_depth(x as f64, y as f64) {
             Some(d) => {
-                let lit = shadow.light(&to_shadow, x, y, d);
+                let lit = shadow.light(&to_shadow, x, y, d, key_dir.z as f32);
                 let e = AMBIENT + lit * ground_key + ground_fill;
                 GROUND_ALBEDO.map(|a| a * e)
             }
@@ -237,7 +296,6 @@ pub fn shade_view(model: &Model, cam: &TurntableCamera, theta: f64, light: &Ligh
         }
     };
     let shade_object = |t: usize, sxp: f32, syp: f32, depth: f32| -> [f32; 3] {
-        let lit = shadow.light(&to_shadow, sxp, syp, depth);
         let tri = &mesh.triangles[t];
         let [a, b, c] = tri.v.map(|v| screen[v as usize]);
         let area = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
@@ -246,6 +304,10 @@ pub fn shade_view(model: &Model, cam: &TurntableCamera, theta: f64, light: &Ligh
         let b0 = 1.0 - b1 - b2;
         let n = tri.n[0] * b0 as f64 + tri.n[1] * b1 as f64 + tri.n[2] * b2 as f64;
         let n = proj.turn_vector(&n).normalize();
+        // The geometric normal decides the bias (a shading normal may lean
+        // towards the light on a face that is lit at a grazing angle).
+        let ng = proj.turn_vector(&model.face_normals[t]).normalize();
+        let lit = shadow.light(&to_shadow, sxp, syp, depth, ng.dot(&key_dir) as f32);
         let m = &mesh.materials[model.tri_material[t]];
         let diff = AMBIENT * (0.6 + 0.4 * n.z.max(0.0) as f32)
             + lit * light.key * n.dot(&key_dir).max(0.0) as f32

@@ -23,6 +23,7 @@ use serde::{Deserialize, Serialize};
 use super::camera::{Projector, TurntableCamera};
 use super::mesh::Vec3;
 use super::raster::{Buffers, NONE};
+use super::render::{ground_grey, surface_grey, Lighting};
 use super::Model;
 use crate::features::config::DetectorConfig;
 
@@ -33,6 +34,9 @@ const SAMPLE_SPACING_PX: f64 = 0.75;
 const VISIBILITY_DEPTH_TOLERANCE_PX: f64 = 2.0;
 /// Visible edge pieces shorter than this are dropped before merging.
 const MIN_PIECE_PX: f64 = 0.5;
+/// Distance (pixels) across an edge at which the grey levels of its two
+/// sides are compared for the contrast criterion.
+const CONTRAST_PROBE_PX: f64 = 1.5;
 /// Samples taken on a rim to measure its visible fraction.
 const RIM_SAMPLES: usize = 48;
 
@@ -226,6 +230,35 @@ pub fn truth_detail(
         buf: &buf,
         eps: VISIBILITY_DEPTH_TOLERANCE_PX / proj.scale,
     };
+    // Contrast: the renderer's unshadowed shading of each front triangle
+    // under the nominal studio lights; the background is the turntable top.
+    let light = Lighting::studio(0.0, 0.0, 1.0);
+    let ground = ground_grey(&light);
+    let tri_grey: Vec<f32> = (0..mesh.triangles.len())
+        .map(|t| {
+            if front[t] {
+                let n = proj.turn_vector(&model.face_normals[t]).normalize();
+                surface_grey(&mesh.materials[model.tri_material[t]], &n, &light, &view)
+            } else {
+                ground
+            }
+        })
+        .collect();
+    let grey_at = |x: f64, y: f64| -> f32 {
+        if !(x >= 0.0 && y >= 0.0 && x < buf.w as f64 && y < buf.h as f64) {
+            return ground;
+        }
+        match buf.id[y as usize * buf.w + x as usize] {
+            NONE => ground,
+            id => tri_grey[id as usize],
+        }
+    };
+    let contrast = |p: [f64; 3], n: [f64; 2]| -> bool {
+        let d = CONTRAST_PROBE_PX;
+        let g1 = grey_at(p[0] + d * n[0], p[1] + d * n[1]);
+        let g2 = grey_at(p[0] - d * n[0], p[1] - d * n[1]);
+        (g1 - g2).abs() as f64 >= cfg.min_contrast_grey
+    };
 
     // Lines.
     let mut pieces = Vec::new();
@@ -247,6 +280,10 @@ pub fn truth_detail(
         }
         let (a, b) = (screen[e.a as usize], screen[e.b as usize]);
         let len = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
+        if len <= 0.0 {
+            continue;
+        }
+        let across = [-(b[1] - a[1]) / len, (b[0] - a[0]) / len];
         let n = ((len / SAMPLE_SPACING_PX).ceil() as usize).max(1) + 1;
         let at = |k: usize| {
             let t = k as f64 / (n - 1) as f64;
@@ -254,7 +291,7 @@ pub fn truth_detail(
         };
         let mut run: Option<usize> = None;
         for k in 0..=n {
-            let v = k < n && vis.visible(at(k));
+            let v = k < n && vis.visible(at(k)) && contrast(at(k), across);
             match (v, run) {
                 (true, None) => run = Some(k),
                 (false, Some(s)) => {
@@ -309,15 +346,66 @@ pub fn truth_detail(
         }
     }
 
-    // Regions: connected components of equal patch id.
+    // Regions: connected components of equal patch id, after joining
+    // adjacent patches (and patches next to the turntable top) whose mean
+    // grey levels differ by less than the contrast threshold.
+    let npatch = mesh.patches.len() + 1; // 0 = background
+    let patch_at = |i: usize| -> usize {
+        match buf.id[i] {
+            NONE => 0,
+            id => mesh.triangles[id as usize].patch as usize + 1,
+        }
+    };
+    let mut sum = vec![0.0f64; npatch];
+    let mut count = vec![0u32; npatch];
+    for i in 0..buf.id.len() {
+        let p = patch_at(i);
+        if p != 0 {
+            sum[p] += tri_grey[buf.id[i] as usize] as f64;
+            count[p] += 1;
+        }
+    }
+    let mean: Vec<f64> = (0..npatch)
+        .map(|p| {
+            if p == 0 || count[p] == 0 {
+                ground as f64
+            } else {
+                sum[p] / count[p] as f64
+            }
+        })
+        .collect();
+    let mut parent: Vec<usize> = (0..npatch).collect();
+    fn root(parent: &mut [usize], mut x: usize) -> usize {
+        while parent[x] != x {
+            parent[x] = parent[parent[x]];
+            x = parent[x];
+        }
+        x
+    }
+    for y in 0..buf.h {
+        for x in 0..buf.w {
+            let i = y * buf.w + x;
+            let p = patch_at(i);
+            for j in [
+                (x + 1 < buf.w).then_some(i + 1),
+                (y + 1 < buf.h).then_some(i + buf.w),
+            ]
+            .into_iter()
+            .flatten()
+            {
+                let q = patch_at(j);
+                if p != q && (mean[p] - mean[q]).abs() < cfg.min_contrast_grey {
+                    let (rp, rq) = (root(&mut parent, p), root(&mut parent, q));
+                    // The smaller root wins, so the background (0) stays 0.
+                    parent[rp.max(rq)] = rp.min(rq);
+                }
+            }
+        }
+    }
+    let roots: Vec<u32> = (0..npatch).map(|p| root(&mut parent, p) as u32).collect();
     let ids: ImageBuffer<Luma<u32>, Vec<u32>> =
         ImageBuffer::from_fn(cam.width, cam.height, |x, y| {
-            let id = buf.id[y as usize * buf.w + x as usize];
-            Luma([if id == NONE {
-                0
-            } else {
-                mesh.triangles[id as usize].patch + 1
-            }])
+            Luma([roots[patch_at(y as usize * buf.w + x as usize)]])
         });
     let labels = connected_components(&ids, Connectivity::Four, Luma([0u32]));
     let mut areas = std::collections::BTreeMap::<u32, u32>::new();
