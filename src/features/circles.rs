@@ -20,8 +20,15 @@ use super::config::DetectorConfig;
 use super::edges::Gradient;
 use super::tuning::DetectorTuning;
 
-/// Angular sectors about a centre used to measure coverage.
+/// Angular sectors about a centre used to measure coverage (at most).
 const SECTORS: usize = 72;
+/// Arc length (pixels) of one coverage sector at least: a circle of radius
+/// r has only ~2πr edge pixels, so a fixed 72 sectors could never be
+/// covered by a small circle (r = 6 has 38 pixels); the sector count is
+/// 2πr / this, clamped to [`MIN_SECTORS`, `SECTORS`].
+const SECTOR_ARC_PX: f64 = 2.0;
+/// Fewest coverage sectors.
+const MIN_SECTORS: usize = 12;
 /// Radius bins per pixel in the radius search.
 const RADIUS_STEP_PX: f64 = 1.0;
 /// At most this many centre peaks are examined (strongest first).
@@ -215,7 +222,7 @@ fn best_radius(
     // Supporting pixels: distance and sector.
     let lo = rmin * (1.0 - t.circle_radius_tolerance);
     let hi = rmax * (1.0 + t.circle_radius_tolerance);
-    let mut sup: Vec<(f64, usize)> = Vec::new();
+    let mut sup: Vec<(f64, f64)> = Vec::new();
     for &(x, y, ux, uy) in pts {
         let (dx, dy) = (x - cx, y - cy);
         let d = dx.hypot(dy);
@@ -227,8 +234,7 @@ fn best_radius(
             continue;
         }
         let a = dy.atan2(dx).rem_euclid(std::f64::consts::TAU);
-        let s = ((a / std::f64::consts::TAU) * SECTORS as f64) as usize % SECTORS;
-        sup.push((d, s));
+        sup.push((d, a / std::f64::consts::TAU));
     }
     if sup.is_empty() {
         return None;
@@ -239,13 +245,15 @@ fn best_radius(
     for k in 0..n_r {
         let r = rmin + k as f64 * RADIUS_STEP_PX;
         let band = (t.circle_radius_tolerance * r).max(1.0);
+        let n_sec =
+            ((std::f64::consts::TAU * r / SECTOR_ARC_PX) as usize).clamp(MIN_SECTORS, SECTORS);
         sectors.iter_mut().for_each(|s| *s = false);
-        for &(d, s) in &sup {
+        for &(d, frac) in &sup {
             if (d - r).abs() <= band {
-                sectors[s] = true;
+                sectors[(frac * n_sec as f64) as usize % n_sec] = true;
             }
         }
-        let cov = sectors.iter().filter(|&&s| s).count() as f64 / SECTORS as f64;
+        let cov = sectors[..n_sec].iter().filter(|&&s| s).count() as f64 / n_sec as f64;
         // Prefer the larger coverage; on ties the smaller radius.
         if best.is_none_or(|b| cov > b.coverage) {
             best = Some(Circle {

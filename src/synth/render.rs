@@ -25,6 +25,11 @@ const SHADOW_SLOPE_BIAS: f64 = 1.5;
 /// regions on the turntable that no ground truth (and no paper rig with a
 /// diffuse key) has, a systematic error no aspect-graph smoothing undoes.
 const SHADOW_OPACITY: f32 = 0.15;
+/// Scale of every material's specular strength: the models are painted
+/// nearly matte. Glossy highlights on the tessellated cylinders and
+/// ellipsoids drew long straight highlight bands that the line detector
+/// counts and no geometric truth has.
+const SPECULAR_SCALE: f32 = 0.3;
 /// Cap of tan(angle) in the slope-scaled bias (beyond ~84° the surface is
 /// barely lit anyway).
 const SHADOW_MAX_SLOPE: f64 = 10.0;
@@ -211,7 +216,10 @@ pub fn surface_grey(m: &Material, n: &Vec3, light: &Lighting, view: &Vec3) -> f3
         + light.key * n.dot(&key_dir).max(0.0) as f32
         + light.fill * n.dot(&fill_dir).max(0.0) as f32;
     let spec = if n.dot(&key_dir) > 0.0 && m.specular > 0.0 {
-        light.key * m.specular * (n.dot(&half_vec).max(0.0) as f32).powf(m.shininess)
+        light.key
+            * SPECULAR_SCALE
+            * m.specular
+            * (n.dot(&half_vec).max(0.0) as f32).powf(m.shininess)
     } else {
         0.0
     };
@@ -313,7 +321,10 @@ pub fn shade_view(model: &Model, cam: &TurntableCamera, theta: f64, light: &Ligh
             + lit * light.key * n.dot(&key_dir).max(0.0) as f32
             + light.fill * n.dot(&fill_dir).max(0.0) as f32;
         let spec = if n.dot(&key_dir) > 0.0 && m.specular > 0.0 {
-            lit * light.key * m.specular * (n.dot(&half_vec).max(0.0) as f32).powf(m.shininess)
+            lit * light.key
+                * SPECULAR_SCALE
+                * m.specular
+                * (n.dot(&half_vec).max(0.0) as f32).powf(m.shininess)
         } else {
             0.0
         };
