@@ -1,4 +1,6 @@
-//! `aag demo`: the whole path on built-in simulated data.
+//! `aag demo`: the whole path on built-in data: simulated labels (the
+//! default, fast) or a synthetic model base rendered on the fly and put
+//! through the feature detectors (`--source images`).
 
 use std::path::PathBuf;
 
@@ -26,10 +28,27 @@ use super::GlobalArgs;
 /// I values), the error census (Table II) and scores against the truth.
 #[derive(Debug, clap::Args)]
 #[command(
-    after_help = "Examples:\n  aag demo\n  aag demo --datasets 100 --level 1.5 --out out/demo\n  aag demo --decision-rule square-error --seed 7"
+    after_help = "Examples:\n  aag demo\n  aag demo --datasets 100 --level 1.5 --out out/demo\n  aag demo --decision-rule square-error --seed 7\n  aag demo --source images --datasets 1 --out out/demo-images\n  aag demo --source images --model-base polyhedra --noise high --sites 100"
 )]
 pub struct DemoArgs {
-    /// Number of simulated data sets (seeds SEED, SEED+1, …).
+    /// Where the raw aspect data come from: `simulated` (the label
+    /// simulator; default, a second for 20 data sets) or `images` (a
+    /// built-in synthetic model base rendered on the fly and put through
+    /// the feature detectors, the whole path of `aag run`; about 10–20 s
+    /// per data set of 200 sites on two cores).
+    #[arg(long, value_enum, default_value_t = Source::Simulated)]
+    pub source: Source,
+    /// With `--source images`: which model base is rendered.
+    #[arg(long, value_enum, default_value_t = Base::Aircraft)]
+    pub model_base: Base,
+    /// With `--source images`: the sensor noise level (none, low, medium,
+    /// high; as `aag synth --noise`).
+    #[arg(long, default_value = "medium")]
+    pub noise: String,
+    /// With `--source images`: the feature backend (rust, opencv).
+    #[arg(long, default_value = "rust")]
+    pub backend: String,
+    /// Number of data sets (seeds SEED, SEED+1, …).
     #[arg(long, default_value_t = 20)]
     pub datasets: usize,
     /// Seed of the first data set.
@@ -41,10 +60,11 @@ pub struct DemoArgs {
     /// Fraction of missing views (null sites) to simulate.
     #[arg(long, default_value_t = 0.0)]
     pub missing: f64,
-    /// Objects in the simulated model base.
+    /// Objects in the simulated model base (ignored with `--source images`:
+    /// the model base has its own).
     #[arg(long, default_value_t = 7)]
     pub objects: usize,
-    /// Sites per object.
+    /// Sites per object (turntable steps with `--source images`).
     #[arg(long, default_value_t = 200)]
     pub sites: usize,
     /// Window of the mode-filter baseline (sites).
@@ -61,8 +81,29 @@ pub struct DemoArgs {
     pub params: BuilderArgs,
 }
 
+/// Where `aag demo` takes its raw aspect data from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Source {
+    /// The label simulator.
+    Simulated,
+    /// Rendered images through the feature detectors.
+    Images,
+}
+
+/// A built-in synthetic model base.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Base {
+    /// Model Base I, seven aircraft, ⟨h v c⟩.
+    Aircraft,
+    /// Model Base II, eight polyhedra, ⟨h v r⟩.
+    Polyhedra,
+}
+
 /// Runs `aag demo`.
 pub fn run(args: DemoArgs, global: &GlobalArgs) -> anyhow::Result<()> {
+    if args.source == Source::Images {
+        return run_images(args, global);
+    }
     if args.datasets == 0 || args.objects == 0 || args.sites < 2 {
         return Err(aag::Error::Config {
             name: "--datasets/--objects/--sites",
@@ -175,6 +216,148 @@ pub fn run(args: DemoArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         files.push((dir.join("demo-tables.md"), text.into_bytes()));
         let view = model_base_view(
             "aag demo: simulated model base",
+            &summary,
+            &docs,
+            Some((&sets, &rows, &census)),
+        );
+        files.extend(super::report::run_report_files(
+            &view,
+            dir,
+            &ReportConfig::default(),
+        )?);
+        io::write_all_atomic(&files)?;
+        if !global.quiet {
+            eprintln!(
+                "Wrote the first data set and the tables to {}",
+                dir.display()
+            );
+        }
+    }
+    Ok(())
+}
+
+/// `aag demo --source images`: render, extract, build, evaluate; the same
+/// tables as the simulated demo, the first data set written with `--out`.
+fn run_images(args: DemoArgs, global: &GlobalArgs) -> anyhow::Result<()> {
+    use aag::features::rendered::{rendered_model_base, RenderedConfig};
+    use aag::synth::{ModelBaseKind, NoiseLevel, SensorNoise, TurntableCamera};
+
+    if args.datasets == 0 || args.sites < 2 || args.sites > u32::MAX as usize {
+        return Err(aag::Error::Config {
+            name: "--datasets/--sites",
+            reason: "need at least one data set and two sites".into(),
+        }
+        .into());
+    }
+    let level: NoiseLevel = args.noise.parse()?;
+    let backend: aag::features::Backend = args.backend.parse()?;
+    if !backend.available() {
+        return Err(aag::Error::Config {
+            name: "--backend",
+            reason: "this build has no OpenCV backend (rebuild with `--features opencv`)".into(),
+        }
+        .into());
+    }
+    let base = match args.model_base {
+        Base::Aircraft => ModelBaseKind::Aircraft,
+        Base::Polyhedra => ModelBaseKind::Polyhedra,
+    };
+    let builder = args.params.builder();
+    builder.validate()?;
+    let demerit = args.params.demerit();
+    let baselines = BaselineConfig {
+        mode_window: args.mode_window,
+        potts_lambda: args.potts_lambda,
+    };
+    let n_obj = base.models().len() as u64;
+    let bar = if global.quiet {
+        ProgressBar::hidden()
+    } else {
+        ProgressBar::with_draw_target(
+            Some(args.datasets as u64 * n_obj),
+            ProgressDrawTarget::stderr(),
+        )
+    };
+    bar.set_style(
+        ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} objects rendered ({elapsed})")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar.set_message("demo (images)");
+    let start = std::time::Instant::now();
+    let mut results = Vec::new();
+    let mut first = None;
+    for k in 0..args.datasets {
+        let cfg = RenderedConfig {
+            base,
+            camera: TurntableCamera {
+                steps: args.sites as u32,
+                ..TurntableCamera::default()
+            },
+            noise: SensorNoise::level(level),
+            seed: args.seed.wrapping_add(k as u64),
+            extractor: Default::default(),
+            backend,
+        };
+        let mb = rendered_model_base(&cfg, &|| bar.inc(1))?;
+        let out = build_model_base(&mb, &builder)?;
+        let (_, metrics) = aag::metrics::evaluate(&mb, &out, &demerit);
+        let scores = aag::experiment::baseline_scores(&mb, &out, &baselines);
+        results.push(aag::experiment::DataSetResult {
+            metrics,
+            baselines: scores,
+        });
+        if k == 0 {
+            first = Some((mb, out));
+        }
+    }
+    bar.finish_and_clear();
+    let sets: Vec<aag::metrics::ModelBaseMetrics> =
+        results.iter().map(|r| r.metrics.clone()).collect();
+    let mut rows = table_rows(&sets, &PAPER_TABLE_I_MB1);
+    rows.extend(baseline_rows(&results));
+    let census = census_rows(&sets, Some(&PAPER_TABLE_II_MB1));
+    let mut text = format!(
+        "aag demo --source images: {} data sets of {} ({} objects × {} rendered views, {} noise, {} backend, seeds {}..{}), rendered, extracted and built in {:.2} s\n\n",
+        args.datasets,
+        base.name(),
+        n_obj,
+        args.sites,
+        args.noise,
+        backend.name(),
+        args.seed,
+        args.seed + args.datasets as u64 - 1,
+        start.elapsed().as_secs_f64()
+    );
+    text.push_str("Table I (AAG construction performance; paper: Model Base I, real images)\n\n");
+    text.push_str(&summary_table(&rows, true));
+    text.push_str("\nTable II (error census, % of sites; paper: Model Base I)\n\n");
+    text.push_str(&summary_table(&census, true));
+    print!("{text}");
+    if let (Some(dir), Some((mb, out))) = (&args.out, first) {
+        let (docs, summary) = documents(&mb, &out, &demerit);
+        let mut files = Vec::new();
+        for (o, doc) in mb.objects.iter().zip(&docs) {
+            let stem = file_stem(&o.object);
+            files.push((
+                dir.join("labels").join(format!("{stem}.json")),
+                o.to_json().into_bytes(),
+            ));
+            files.push((
+                dir.join(format!("{stem}.aag.json")),
+                serde_json::to_vec_pretty(doc).context("serialising an AAG")?,
+            ));
+        }
+        files.push((
+            dir.join("summary.json"),
+            serde_json::to_vec_pretty(&summary).context("serialising the summary")?,
+        ));
+        files.push((
+            dir.join("summary.md"),
+            summary_markdown(&summary).into_bytes(),
+        ));
+        files.push((dir.join("demo-tables.md"), text.into_bytes()));
+        let view = model_base_view(
+            &format!("aag demo: {} rendered on the fly", base.name()),
             &summary,
             &docs,
             Some((&sets, &rows, &census)),

@@ -1,17 +1,16 @@
-//! Horizontal and vertical lines (⟨h⟩, ⟨v⟩): imageproc's standard Hough
-//! transform proposes infinite lines; a walk along each line over the edge
+//! Horizontal and vertical lines (⟨h⟩, ⟨v⟩): a standard Hough transform
+//! restricted to near-h/v angles ([`hough_hv`]) proposes infinite lines; a walk along each line over the edge
 //! map cuts it into segments; near-duplicates are clustered; collinear
 //! pieces are merged with the same rule as the ground truth
 //! ([`crate::synth::merge_collinear`]); segments are counted when long
 //! enough and within the angle tolerance of horizontal or vertical.
 //!
-//! imageproc reports the angle of the line's *normal* in whole degrees in
-//! 0..180, so a vertical line can appear both at 0° and at 179° (imageproc
-//! issue #481); [`same_line`] compares angles modulo 180° with the sign of
+//! The transform (like imageproc's and OpenCV's) reports the angle of the
+//! line's *normal* in whole degrees in 0..180, so a vertical line can
+//! appear both at 0° and at 179° (imageproc issue #481); [`same_line`] compares angles modulo 180° with the sign of
 //! r flipped across the wrap, so those two are one line.
 
 use image::GrayImage;
-use imageproc::hough::{detect_lines, LineDetectionOptions, PolarLine};
 
 use super::config::DetectorConfig;
 use super::edges::Gradient;
@@ -75,22 +74,84 @@ pub fn hough_candidates(
     let votes = (cfg.min_line_length_px * t.line_vote_fraction)
         .ceil()
         .max(2.0) as u32;
-    let raw = detect_lines(
-        edge,
-        LineDetectionOptions {
-            vote_threshold: votes,
-            suppression_radius: HOUGH_SUPPRESSION_RADIUS,
-        },
-    );
-    let lines = raw
+    // One degree of slack: the accumulator's angle bins are 1° wide.
+    let tol = cfg.line_angle_tolerance_deg + 1.0;
+    cluster(hough_hv(edge, votes, tol), cfg)
+}
+
+/// A standard Hough transform (1 px × 1° bins, x cos θ + y sin θ = r, θ
+/// the normal's angle in whole degrees 0..180) restricted to the normal
+/// angles within `tol_deg` of 0°/180° (vertical lines) and 90°
+/// (horizontal lines): only h and v lines count, so the other ~150 angle
+/// columns of imageproc's `detect_lines` were wasted work (written here
+/// because imageproc's transform has no angle range). Cells with at least
+/// `vote_threshold` votes that are the maximum of their
+/// ±[`HOUGH_SUPPRESSION_RADIUS`] neighbourhood (ties: the first in
+/// (angle, r) order) are returned, votes = the cell's count.
+pub fn hough_hv(edge: &GrayImage, vote_threshold: u32, tol_deg: f64) -> Vec<HoughLine> {
+    let (w, h) = edge.dimensions();
+    let tol = tol_deg.clamp(0.0, 45.0).floor() as i64;
+    let mut angles: Vec<i64> = (0..=tol).chain(90 - tol..=90 + tol).collect();
+    angles.extend((180 - tol).max(tol + 1)..180);
+    angles.sort_unstable();
+    angles.dedup();
+    let rmax = ((w as f64).hypot(h as f64)).ceil() as i64 + 1;
+    let nr = (2 * rmax + 1) as usize;
+    let trig: Vec<(f32, f32)> = angles
         .iter()
-        .map(|l: &PolarLine| HoughLine {
-            angle_deg: l.angle_in_degrees as f64,
-            r: l.r as f64,
-            votes: support(edge, l.angle_in_degrees as f64, l.r as f64),
+        .map(|&a| {
+            let (s, c) = (a as f64).to_radians().sin_cos();
+            (c as f32, s as f32)
         })
         .collect();
-    cluster(lines, cfg)
+    let mut acc = vec![0u32; angles.len() * nr];
+    for (x, y, p) in edge.enumerate_pixels() {
+        if p[0] == 0 {
+            continue;
+        }
+        let (xf, yf) = (x as f32, y as f32);
+        for (k, &(c, s)) in trig.iter().enumerate() {
+            let r = (xf * c + yf * s).round() as i64 + rmax;
+            acc[k * nr + r as usize] += 1;
+        }
+    }
+    let rad = HOUGH_SUPPRESSION_RADIUS as i64;
+    let mut out = Vec::new();
+    for (k, &a) in angles.iter().enumerate() {
+        for ri in 0..nr {
+            let v = acc[k * nr + ri];
+            if v < vote_threshold.max(1) {
+                continue;
+            }
+            let mut is_max = true;
+            'nb: for dk in -rad..=rad {
+                // Neighbours in angle are neighbouring whole degrees only.
+                let kk = k as i64 + dk;
+                if kk < 0 || kk >= angles.len() as i64 || (angles[kk as usize] - a).abs() > rad {
+                    continue;
+                }
+                for dr in -rad..=rad {
+                    let rr = ri as i64 + dr;
+                    if (dk, dr) == (0, 0) || rr < 0 || rr >= nr as i64 {
+                        continue;
+                    }
+                    let u = acc[kk as usize * nr + rr as usize];
+                    if u > v || (u == v && (dk < 0 || (dk == 0 && dr < 0))) {
+                        is_max = false;
+                        break 'nb;
+                    }
+                }
+            }
+            if is_max {
+                out.push(HoughLine {
+                    angle_deg: a as f64,
+                    r: (ri as i64 - rmax) as f64,
+                    votes: v,
+                });
+            }
+        }
+    }
+    out
 }
 
 /// Keeps lines near horizontal/vertical and clusters near-duplicates.
@@ -117,16 +178,6 @@ pub fn cluster(mut lines: Vec<HoughLine>, cfg: &DetectorConfig) -> Vec<HoughLine
         }
     }
     kept
-}
-
-/// Counts the edge pixels exactly on the line's 1-px bin (the vote of a
-/// line, recomputed so that candidates from any accumulator compare).
-fn support(edge: &GrayImage, angle_deg: f64, r: f64) -> u32 {
-    let mut n = 0;
-    walk(edge, None, angle_deg, r, 0.5, |_, hit| {
-        n += hit.is_some() as u32
-    });
-    n
 }
 
 /// Walks along the line x cos θ + y sin θ = r in steps of 1 px through the

@@ -24,6 +24,7 @@ pub mod lines;
 #[cfg(feature = "opencv")]
 pub mod opencv;
 pub mod regions;
+pub mod rendered;
 pub mod tuning;
 
 use image::GrayImage;
