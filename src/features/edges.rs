@@ -1,5 +1,16 @@
-//! Grey conversion, smoothing, gradients and Canny edges (image +
-//! imageproc).
+//! Grey conversion, smoothing, gradients and Canny edges.
+//!
+//! The smoothing, Sobel and Canny here are imageproc's algorithms written
+//! again as tight loops over plain buffers, because they dominated the
+//! pure-Rust backend's time (imageproc's generic filters and its Canny's
+//! per-pixel `atan2` took ~10 of the ~16 ms per 320×240 view; OpenCV's
+//! whole pipeline takes ~2 ms). [`gaussian`] reproduces
+//! `imageproc::filter::gaussian_blur_f32` (same kernel, same per-pass
+//! rounding; a test checks equality), [`sobel`] imageproc's 3×3 Sobel with
+//! clamped borders, and [`canny`] imageproc's Canny (σ = 1.4 blur, Sobel,
+//! 4-direction non-maximum suppression, hysteresis) except that the
+//! hysteresis follows all 8 neighbours (imageproc's follows 6 of them and
+//! can break an edge that runs up and to the right).
 
 use image::{DynamicImage, GrayImage};
 
@@ -12,21 +23,195 @@ pub fn grey(img: &DynamicImage) -> GrayImage {
 
 /// Gaussian smoothing with standard deviation `sigma` (pixels).
 pub fn smooth(img: &GrayImage, sigma: f32) -> GrayImage {
-    // `gaussian_blur_f32` panics on sigma ≤ 0; the tuning is validated, and
-    // this guard keeps a direct caller safe too.
+    // The tuning is validated; this guard keeps a direct caller safe too.
     if sigma > 0.0 && sigma.is_finite() {
-        imageproc::filter::gaussian_blur_f32(img, sigma)
+        gaussian(img, sigma)
     } else {
         img.clone()
     }
 }
 
-/// Canny edges (imageproc's Canny smooths with σ = 1.4 itself): 255 on an
-/// edge pixel, 0 elsewhere.
+/// Standard deviation of the Gaussian inside Canny (imageproc's value).
+pub const CANNY_SIGMA: f32 = 1.4;
+
+/// imageproc's Gaussian kernel: radius ⌈2σ⌉, normalised to sum 1.
+fn gaussian_kernel(sigma: f32) -> Vec<f32> {
+    let r = (2.0 * sigma).ceil() as usize;
+    let pdf = |x: f32| {
+        let s2 = 2.0 * sigma * sigma;
+        (-x * x / s2).exp() / (std::f32::consts::PI * s2).sqrt()
+    };
+    let mut k = vec![0.0f32; 2 * r + 1];
+    for i in 0..=r {
+        let v = pdf(i as f32);
+        k[r + i] = v;
+        k[r - i] = v;
+    }
+    let sum: f32 = k.iter().sum();
+    k.iter_mut().for_each(|x| *x /= sum);
+    k
+}
+
+/// Clamp to [0, 255] and truncate, as imageproc's `Clamp<f32> for u8`.
+fn to_u8(x: f32) -> u8 {
+    if x < 255.0 {
+        if x > 0.0 {
+            x as u8
+        } else {
+            0
+        }
+    } else {
+        255
+    }
+}
+
+/// Separable Gaussian blur (σ > 0), clamp-to-edge borders, each pass
+/// rounded to 8 bits: the same output as
+/// `imageproc::filter::gaussian_blur_f32`.
+pub fn gaussian(img: &GrayImage, sigma: f32) -> GrayImage {
+    let (w, h) = (img.width() as usize, img.height() as usize);
+    if w == 0 || h == 0 || !(sigma > 0.0 && sigma.is_finite()) {
+        return img.clone();
+    }
+    let k = gaussian_kernel(sigma);
+    let r = k.len() / 2;
+    let src = img.as_raw();
+    let mut tmp = vec![0u8; w * h];
+    for y in 0..h {
+        let row = &src[y * w..(y + 1) * w];
+        let out = &mut tmp[y * w..(y + 1) * w];
+        for x in 0..w {
+            let mut acc = 0.0f32;
+            if x >= r && x + r < w {
+                for (i, kv) in k.iter().enumerate() {
+                    acc += row[x + i - r] as f32 * kv;
+                }
+            } else {
+                for (i, kv) in k.iter().enumerate() {
+                    let xx = (x + i).saturating_sub(r).min(w - 1);
+                    acc += row[xx] as f32 * kv;
+                }
+            }
+            out[x] = to_u8(acc);
+        }
+    }
+    let mut out = vec![0u8; w * h];
+    let mut acc = vec![0.0f32; w];
+    for y in 0..h {
+        acc.iter_mut().for_each(|a| *a = 0.0);
+        for (i, kv) in k.iter().enumerate() {
+            let yy = (y + i).saturating_sub(r).min(h - 1);
+            let row = &tmp[yy * w..(yy + 1) * w];
+            for (a, &p) in acc.iter_mut().zip(row) {
+                *a += p as f32 * kv;
+            }
+        }
+        for (o, &a) in out[y * w..(y + 1) * w].iter_mut().zip(&acc) {
+            *o = to_u8(a);
+        }
+    }
+    GrayImage::from_raw(w as u32, h as u32, out).unwrap_or_else(|| img.clone())
+}
+
+/// 3×3 Sobel responses (x, y) with clamp-to-edge borders, row-major.
+fn sobel_i32(img: &GrayImage) -> (Vec<i32>, Vec<i32>) {
+    let (w, h) = (img.width() as usize, img.height() as usize);
+    let p = img.as_raw();
+    let mut gx = vec![0i32; w * h];
+    let mut gy = vec![0i32; w * h];
+    if w == 0 || h == 0 {
+        return (gx, gy);
+    }
+    for y in 0..h {
+        let (ym, yp) = (y.saturating_sub(1), (y + 1).min(h - 1));
+        let (a, b, c) = (&p[ym * w..][..w], &p[y * w..][..w], &p[yp * w..][..w]);
+        for x in 0..w {
+            let (xm, xp) = (x.saturating_sub(1), (x + 1).min(w - 1));
+            let v = |r: &[u8], i: usize| r[i] as i32;
+            gx[y * w + x] =
+                (v(a, xp) - v(a, xm)) + 2 * (v(b, xp) - v(b, xm)) + (v(c, xp) - v(c, xm));
+            gy[y * w + x] = (v(c, xm) - v(a, xm)) + 2 * (v(c, x) - v(a, x)) + (v(c, xp) - v(a, xp));
+        }
+    }
+    (gx, gy)
+}
+
+/// Canny edges (Gaussian σ = [`CANNY_SIGMA`], Sobel, non-maximum
+/// suppression, hysteresis between `canny_low` and `canny_high` on the
+/// gradient magnitude): 255 on an edge pixel, 0 elsewhere.
 pub fn canny(img: &GrayImage, t: &DetectorTuning) -> GrayImage {
     let low = t.canny_low.max(0.0);
     let high = t.canny_high.max(low);
-    imageproc::edges::canny(img, low, high)
+    let (w, h) = (img.width() as usize, img.height() as usize);
+    let mut out = vec![0u8; w * h];
+    if w < 3 || h < 3 {
+        return GrayImage::from_raw(w as u32, h as u32, out).unwrap_or_default();
+    }
+    let (gx, gy) = sobel_i32(&gaussian(img, CANNY_SIGMA));
+    let mag: Vec<f32> = gx
+        .iter()
+        .zip(&gy)
+        .map(|(&a, &b)| (a as f32).hypot(b as f32))
+        .collect();
+    // Non-maximum suppression along the gradient, quantised to 0°, 45°,
+    // 90°, 135° as imageproc does with atan2 (here by comparing |gy| with
+    // tan 22.5° and tan 67.5° times |gx|).
+    let (t1, t2) = (22.5f32.to_radians().tan(), 67.5f32.to_radians().tan());
+    let mut thin = vec![0.0f32; w * h];
+    for y in 1..h - 1 {
+        for x in 1..w - 1 {
+            let i = y * w + x;
+            let m = mag[i];
+            if m < low {
+                continue;
+            }
+            let (ax, ay) = (gx[i] as f32, gy[i] as f32);
+            let (fx, fy) = (ax.abs(), ay.abs());
+            let (j, k) = if fy < t1 * fx {
+                (i - 1, i + 1)
+            } else if fy >= t2 * fx {
+                (i - w, i + w)
+            } else if (ax > 0.0) == (ay > 0.0) {
+                // 45°: along (+1, +1).
+                (i + w + 1, i - w - 1)
+            } else {
+                (i + w - 1, i - w + 1)
+            };
+            if m >= mag[j] && m >= mag[k] {
+                thin[i] = m;
+            }
+        }
+    }
+    // Hysteresis: grow from every pixel ≥ high through 8-neighbours ≥ low.
+    let mut stack = Vec::new();
+    for y in 1..h - 1 {
+        for x in 1..w - 1 {
+            let i = y * w + x;
+            if thin[i] < high || out[i] != 0 {
+                continue;
+            }
+            out[i] = 255;
+            stack.push(i);
+            while let Some(q) = stack.pop() {
+                for n in [
+                    q - w - 1,
+                    q - w,
+                    q - w + 1,
+                    q - 1,
+                    q + 1,
+                    q + w - 1,
+                    q + w,
+                    q + w + 1,
+                ] {
+                    if out[n] == 0 && thin[n] >= low && thin[n] > 0.0 {
+                        out[n] = 255;
+                        stack.push(n);
+                    }
+                }
+            }
+        }
+    }
+    GrayImage::from_raw(w as u32, h as u32, out).unwrap_or_default()
 }
 
 /// Sobel gradients of an image, row-major.
@@ -49,15 +234,14 @@ impl Gradient {
     }
 }
 
-/// 3×3 Sobel gradients.
+/// 3×3 Sobel gradients (clamp-to-edge borders, as imageproc's).
 pub fn sobel(img: &GrayImage) -> Gradient {
-    let gx = imageproc::gradients::horizontal_sobel(img);
-    let gy = imageproc::gradients::vertical_sobel(img);
+    let (gx, gy) = sobel_i32(img);
     Gradient {
         width: img.width(),
         height: img.height(),
-        gx: gx.as_raw().iter().map(|&v| v as f32).collect(),
-        gy: gy.as_raw().iter().map(|&v| v as f32).collect(),
+        gx: gx.into_iter().map(|v| v as f32).collect(),
+        gy: gy.into_iter().map(|v| v as f32).collect(),
     }
 }
 
@@ -78,5 +262,30 @@ mod tests {
         let e = canny(&img, &DetectorTuning::default());
         assert!((0..20).any(|x| e.get_pixel(x, 10)[0] == 255));
         assert_eq!(e.get_pixel(2, 10)[0], 0);
+    }
+
+    proptest::proptest! {
+        /// The hand-written blur and Sobel give exactly imageproc's
+        /// output (random images, both Gaussian widths in use).
+        #[test]
+        fn blur_and_sobel_match_imageproc(
+            w in 1u32..24, h in 1u32..24, seed in 0u64..1000, sigma in proptest::sample::select(vec![1.0f32, 1.4, 2.3]),
+        ) {
+            let mut s = seed;
+            let img = GrayImage::from_fn(w, h, |_, _| {
+                s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                Luma([(s >> 56) as u8])
+            });
+            let ours = gaussian(&img, sigma);
+            let theirs = imageproc::filter::gaussian_blur_f32(&img, sigma);
+            proptest::prop_assert_eq!(ours.as_raw(), theirs.as_raw());
+            let g = sobel(&img);
+            let gx = imageproc::gradients::horizontal_sobel(&img);
+            let gy = imageproc::gradients::vertical_sobel(&img);
+            let gx: Vec<f32> = gx.as_raw().iter().map(|&v| v as f32).collect();
+            let gy: Vec<f32> = gy.as_raw().iter().map(|&v| v as f32).collect();
+            proptest::prop_assert_eq!(&g.gx, &gx);
+            proptest::prop_assert_eq!(&g.gy, &gy);
+        }
     }
 }
