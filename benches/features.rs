@@ -5,10 +5,16 @@
 //!
 //! Run: `cargo bench --bench features [--features opencv]`, or
 //! `scripts/bench-features.sh` for both side by side.
+//!
+//! `cargo bench --bench features --features opencv -- --side-by-side`
+//! instead times both backends on the same 200 rendered views per object
+//! (plane_2 ⟨h v c⟩ and O6 ⟨h v r⟩, medium noise, seed 1; each image the
+//! best of 3 runs, one thread) and prints the median per image, the ratio,
+//! and each backend's accuracy against the exact truth on those views.
 
 use aag::features::{self, edges, lines, Backend, ExtractorConfig, Feature};
 use aag::synth::{self, NoiseLevel, SensorNoise, TurntableCamera};
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, Criterion};
 use image::GrayImage;
 
 fn views() -> Vec<(String, GrayImage, Vec<Feature>)> {
@@ -71,4 +77,97 @@ criterion_group! {
     config = Criterion::default().sample_size(20);
     targets = bench
 }
-criterion_main!(benches);
+
+fn median(mut v: Vec<f64>) -> f64 {
+    v.sort_by(f64::total_cmp);
+    let n = v.len();
+    if n == 0 {
+        return f64::NAN;
+    }
+    if n % 2 == 1 {
+        v[n / 2]
+    } else {
+        0.5 * (v[n / 2 - 1] + v[n / 2])
+    }
+}
+
+/// Both backends on the same 200 views: median ms per image and ratio.
+fn side_by_side() {
+    let cfg = ExtractorConfig::default();
+    let cam = TurntableCamera::default();
+    let noise = SensorNoise::level(NoiseLevel::Medium);
+    let mut backends = vec![Backend::Rust];
+    if Backend::OpenCv.available() {
+        backends.push(Backend::OpenCv);
+    } else {
+        eprintln!("(built without --features opencv: Rust backend only)");
+    }
+    println!("| view set | backend | median ms / image | rust / opencv | per-feature accuracy % | whole % |");
+    println!("|---|---|---|---|---|---|");
+    for (name, feats) in [
+        ("plane_2", vec![Feature::H, Feature::V, Feature::C]),
+        ("O6", vec![Feature::H, Feature::V, Feature::R]),
+    ] {
+        let m = synth::model_by_name(name).expect("built-in model");
+        let imgs: Vec<GrayImage> = (0..cam.steps)
+            .map(|s| {
+                let img = synth::render_view(&m, &cam, s, &noise, 1).expect("render");
+                image::DynamicImage::ImageRgb8(img).to_luma8()
+            })
+            .collect();
+        let truth = synth::truth_sequence(&m, &cam, &cfg.detector);
+        let mut rust_median = None;
+        for &b in &backends {
+            let mut times = Vec::new();
+            let mut ok = vec![0usize; feats.len()];
+            let mut whole = 0;
+            for (img, t) in imgs.iter().zip(&truth) {
+                let mut best = f64::INFINITY;
+                let mut got = None;
+                for _ in 0..3 {
+                    let start = std::time::Instant::now();
+                    let v = features::feature_vector(img, &feats, &cfg, b).expect("detect");
+                    best = best.min(start.elapsed().as_secs_f64() * 1e3);
+                    got = Some(v);
+                }
+                times.push(best);
+                let got = got.expect("three runs");
+                for (k, n) in ok.iter_mut().enumerate() {
+                    *n += (got.0[k] == t.0[k]) as usize;
+                }
+                whole += (got == *t) as usize;
+            }
+            let med = median(times);
+            let ratio = match (b, rust_median) {
+                (Backend::Rust, _) => {
+                    rust_median = Some(med);
+                    "".to_string()
+                }
+                (_, Some(r)) => format!("{:.2}×", r / med),
+                _ => "".to_string(),
+            };
+            let n = imgs.len() as f64;
+            let acc: Vec<String> = ok
+                .iter()
+                .zip(&feats)
+                .map(|(&k, f)| format!("{} {:.1}", f.name(), 100.0 * k as f64 / n))
+                .collect();
+            println!(
+                "| {name} ({} views) | {} | {med:.2} | {ratio} | {} | {:.1} |",
+                imgs.len(),
+                b.name(),
+                acc.join(", "),
+                100.0 * whole as f64 / n
+            );
+        }
+    }
+}
+
+fn main() {
+    if std::env::args().any(|a| a == "--side-by-side") {
+        side_by_side();
+        return;
+    }
+    benches();
+    Criterion::default().configure_from_args().final_summary();
+}

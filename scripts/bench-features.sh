@@ -1,20 +1,34 @@
 #!/usr/bin/env bash
-# Side-by-side benchmark of the two feature backends on the same images:
-# criterion medians per image for each backend (and the pure-Rust stages),
-# then the wall time of `aag extract` on the same 200 rendered views with
-# each backend. Needs libopencv-dev clang libclang-dev for the OpenCV side.
+# Side-by-side benchmark of the two feature backends on the same images,
+# in one run:
+#  1. both backends on the same 200 rendered views of plane_2 (hvc) and O6
+#     (hvr), medium noise, seed 1: median time per image (best of 3 runs
+#     per image, one thread, decoded grey images), the rust/opencv ratio,
+#     and each backend's accuracy against the exact truth on those views;
+#  2. the wall time of `aag extract` (PNG decoding included) on the same
+#     200 views with each backend, one thread.
+# Needs libopencv-dev clang libclang-dev for the OpenCV side. Uses
+# CARGO_TARGET_DIR when set. Pass --criterion to add the criterion stage
+# medians (slow).
 #
-# Usage: scripts/bench-features.sh
+# Usage: scripts/bench-features.sh [--criterion]
 set -euo pipefail
-cargo bench --bench features --features opencv -- --noplot
-cargo build --release --features opencv
-AAG=target/release/aag
+TARGET=${CARGO_TARGET_DIR:-target}
+cargo bench --bench features --features opencv -- --side-by-side
+if [ "${1:-}" = "--criterion" ]; then
+  cargo bench --bench features --features opencv -- --noplot --warm-up-time 1 --measurement-time 3
+fi
+cargo build --release --features opencv --bin aag
+AAG=$TARGET/release/aag
 WORK=$(mktemp -d)
 trap 'rm -rf "$WORK"' EXIT
-"$AAG" -q synth plane_2 --steps 200 --noise medium --seed 1 --out "$WORK/mb"
-for be in rust opencv; do
-  start=$(date +%s.%N)
-  "$AAG" -q --threads 1 extract "$WORK/mb/plane_2" --features hvc --backend "$be" --out "$WORK/$be.json"
-  end=$(date +%s.%N)
-  echo "$be: $(echo "($end - $start) * 1000 / 200" | bc -l | cut -c1-6) ms per image (1 thread, 200 images incl. decoding)"
+"$AAG" -q synth plane_2 O6 --steps 200 --noise medium --seed 1 --out "$WORK/mb"
+for obj in plane_2:hvc O6:hvr; do
+  o=${obj%%:*}; f=${obj##*:}
+  for be in rust opencv; do
+    start=$(date +%s%N)
+    "$AAG" -q --threads 1 extract "$WORK/mb/$o" --features "$f" --backend "$be" --out "$WORK/$o-$be.json"
+    end=$(date +%s%N)
+    echo "aag extract $o ($f) $be: $(( (end - start) / 200000 )) µs per image (wall, 1 thread, 200 PNGs incl. decoding)"
+  done
 done

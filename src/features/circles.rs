@@ -273,13 +273,13 @@ mod tests {
 
     #[test]
     fn radius_range_follows_the_image() {
-        // 320×240: r_max = 0.5 × 240 / 2 = 60; r_min = 4 (the default).
+        // 320×240: r_max = 0.5 × 240 / 2 = 60; r_min = 6 (the default).
         let (lo, hi) = radius_range(
             320,
             240,
             &DetectorConfig::default(),
             &DetectorTuning::default(),
         );
-        assert_eq!((lo, hi), (4.0, 60.0));
+        assert_eq!((lo, hi), (6.0, 60.0));
     }
 }

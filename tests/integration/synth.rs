@@ -28,14 +28,17 @@ fn small_camera(steps: u32) -> TurntableCamera {
 }
 
 /// A unit cube, default camera (320×240, 200 steps, elevation 30°),
-/// default tolerances (5°, 18 px, 60 px²). Bounding sphere radius √3/2, so
+/// default tolerances (5°, 18 px, 60 px²) but no contrast criterion
+/// (`min_contrast_grey` 0: every visible crease and face counts, which is
+/// what the geometry below works out; the contrast criterion can only
+/// remove lines and join regions, checked at the end). Bounding sphere radius √3/2, so
 /// the scale is 0.92·240/√3 ≈ 127 px per unit: every cube edge is far above
 /// 18 px and every visible face far above 60 px².
 #[test]
 fn cube_ground_truth_by_hand() {
     let cube = single(cuboid(1.0, 1.0, 1.0, false), Place::at(0.0, 0.0, 0.5));
     let cam = TurntableCamera::default();
-    let cfg = DetectorConfig::default();
+    let cfg = geometric();
     // Step 0 (0°): the front face squarely and the top face from above;
     // the side faces are edge-on. h: bottom-front, top-front and top-back
     // edges. v: on each side the front vertical edge and the top face's
@@ -56,6 +59,36 @@ fn cube_ground_truth_by_hand() {
     assert_eq!(synth::ground_truth(&cube, &cam, 5, &cfg), fv(&[3, 3, 3]));
     // Step 10 (18°): x-edges at atan(0.5·tan 18°) = 9.2° (> 5°): no h.
     assert_eq!(synth::ground_truth(&cube, &cam, 10, &cfg), fv(&[0, 3, 3]));
+    contrast_only_removes(&cube, &cam);
+}
+
+/// The default tolerances without the contrast criterion.
+fn geometric() -> DetectorConfig {
+    DetectorConfig {
+        min_contrast_grey: 0.0,
+        ..DetectorConfig::default()
+    }
+}
+
+/// With the default contrast threshold every count is at most the
+/// geometric one, at every step (the criterion hides low-contrast edges and
+/// joins low-contrast neighbours; it never adds), and the threshold
+/// changes something somewhere (else it would be dead).
+fn contrast_only_removes(m: &Model, cam: &TurntableCamera) {
+    let (geo, def) = (geometric(), DetectorConfig::default());
+    let mut fewer = 0;
+    for s in (0..cam.steps).step_by(5) {
+        let (g, d) = (
+            synth::ground_truth(m, cam, s, &geo),
+            synth::ground_truth(m, cam, s, &def),
+        );
+        assert!(
+            g.0.iter().zip(&d.0).all(|(a, b)| b <= a),
+            "step {s}: {g:?} vs {d:?}"
+        );
+        fewer += (g != d) as u32;
+    }
+    assert!(fewer > 0, "the contrast criterion changed no view");
 }
 
 /// A triangular prism: the isosceles triangle (−1, 0), (1, 0), (0, 1) in
@@ -69,7 +102,7 @@ fn triangular_prism_ground_truth_by_hand() {
         Place::at(0.0, 0.0, 0.0).rot(90.0, 0.0, 0.0),
     );
     let cam = TurntableCamera::default();
-    let cfg = DetectorConfig::default();
+    let cfg = geometric();
     // Step 0: looking at the triangular end face; both slopes (normals
     // (±1, 0, 1)/√2, n·view = 0.35) are seen from above. h: the end face's
     // base edge (147 px). Its sloped edges project at 41°: not counted.
@@ -84,6 +117,7 @@ fn triangular_prism_ground_truth_by_hand() {
     assert_eq!(synth::ground_truth(&p, &cam, 50, &cfg), fv(&[2, 2, 1]));
     // Step 150 (270°): the same from the other side.
     assert_eq!(synth::ground_truth(&p, &cam, 150, &cfg), fv(&[2, 2, 1]));
+    contrast_only_removes(&p, &cam);
 }
 
 #[test]
