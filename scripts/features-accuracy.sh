@@ -13,7 +13,7 @@ set -euo pipefail
 SEED=${1:-2}
 STEPS=${2:-50}
 BACKENDS=${3:-rust}
-AAG=${AAG:-target/release/aag}
+AAG=${AAG:-${CARGO_TARGET_DIR:-target}/release/aag}
 WORK=$(mktemp -d)
 trap 'rm -rf "$WORK"' EXIT
 

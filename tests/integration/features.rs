@@ -461,3 +461,58 @@ fn run_extracts_and_builds_a_model_base() {
     }
     assert_eq!(sites(&out.join("labels/box_a.json")).len(), 20);
 }
+
+/// `aag demo --source images` renders a built-in model base on the fly,
+/// extracts, builds and writes the same files as the simulated demo (3
+/// sites per object keep it small); an unknown backend is bad input (2).
+#[test]
+fn demo_runs_on_rendered_images() {
+    let d = tempfile::tempdir().unwrap();
+    let out = d.path().join("demo");
+    let o = aag()
+        .args([
+            "-q",
+            "demo",
+            "--source",
+            "images",
+            "--model-base",
+            "polyhedra",
+            "--datasets",
+            "1",
+            "--sites",
+            "3",
+            "--noise",
+            "low",
+            "--out",
+        ])
+        .arg(&out)
+        .assert()
+        .success();
+    let text = String::from_utf8_lossy(&o.get_output().stdout).to_string();
+    assert!(text.contains("8 objects × 3 rendered views"), "{text}");
+    assert!(text.contains("Table I"), "{text}");
+    for f in [
+        "labels/O1.json",
+        "O8.aag.json",
+        "summary.json",
+        "demo-tables.md",
+    ] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    assert_eq!(sites(&out.join("labels/O1.json")).len(), 3);
+    let bad = d.path().join("bad");
+    aag()
+        .args([
+            "-q",
+            "demo",
+            "--source",
+            "images",
+            "--backend",
+            "matlab",
+            "--out",
+        ])
+        .arg(&bad)
+        .assert()
+        .code(2);
+    assert!(!bad.exists());
+}
