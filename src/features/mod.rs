@@ -199,12 +199,12 @@ pub fn detect_rust(img: &GrayImage, features: &[Feature], cfg: &ExtractorConfig)
     if needs_edges {
         let edge = canny.insert(edges::canny(img, &cfg.tuning));
         if want(Feature::H) || want(Feature::V) {
-            let (h, v) = lines::count_hv(&edge, &grad, &cfg.detector, &cfg.tuning);
+            let (h, v) = lines::count_hv(edge, &grad, &cfg.detector, &cfg.tuning);
             out.h = h;
             out.v = v;
         }
         if want(Feature::C) {
-            out.c = circles::detect(&edge, &grad, &cfg.detector, &cfg.tuning).len() as u32;
+            out.c = circles::detect(edge, &grad, &cfg.detector, &cfg.tuning).len() as u32;
         }
     }
     if want(Feature::R) {

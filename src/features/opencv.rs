@@ -82,8 +82,9 @@ pub fn detect(
     let src = to_mat(img)?;
     let smooth = blur(&src, t.smoothing_sigma as f64)?;
     let (gx, gy, grad) = sobel(&smooth)?;
-    if want(Feature::H) || want(Feature::V) || want(Feature::C) {
-        let mut edges = Mat::default();
+    let region_edges = want(Feature::R) && t.region_edges;
+    let mut edges = Mat::default();
+    if want(Feature::H) || want(Feature::V) || want(Feature::C) || region_edges {
         imgproc::canny(
             &blur(&src, CANNY_SIGMA)?,
             &mut edges,
@@ -93,6 +94,8 @@ pub fn detect(
             true,
         )
         .map_err(cv)?;
+    }
+    if want(Feature::H) || want(Feature::V) || want(Feature::C) {
         let edge = to_grey(&edges)?;
         if want(Feature::H) || want(Feature::V) {
             let votes = (d.min_line_length_px * t.line_vote_fraction)
@@ -173,6 +176,13 @@ pub fn detect(
         .map_err(cv)?;
         let mut bin8 = Mat::default();
         bin.convert_to(&mut bin8, CV_8U, 1.0, 0.0).map_err(cv)?;
+        if region_edges {
+            // Canny edge pixels are boundary too (as in the Rust backend):
+            // 255 − 255 saturates to 0, 255 − 0 stays interior.
+            let mut closed = Mat::default();
+            core::subtract(&bin8, &edges, &mut closed, &core::no_array(), -1).map_err(cv)?;
+            bin8 = closed;
+        }
         let (mut labels, mut stats, mut centroids) =
             (Mat::default(), Mat::default(), Mat::default());
         let n = imgproc::connected_components_with_stats(
