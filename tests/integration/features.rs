@@ -76,6 +76,7 @@ fn rendered_views_agree_with_the_ground_truth() {
     };
     let cfg = ExtractorConfig::default();
     let mut ok = [0; 3];
+    let mut exact = 0;
     for s in 0..cam.steps {
         let img = synth::render_view(&m, &cam, s, &SensorNoise::none(), 1).unwrap();
         let g = image::DynamicImage::ImageRgb8(img).to_luma8();
@@ -87,13 +88,18 @@ fn rendered_views_agree_with_the_ground_truth() {
         )
         .unwrap();
         let truth = synth::ground_truth(&m, &cam, s, &cfg.detector);
+        exact += (got == truth) as u32;
         for (n, (g, t)) in ok.iter_mut().zip(got.0.iter().zip(&truth.0)) {
             // Counts within one of the truth.
             *n += ((*g as i64 - *t as i64).abs() <= 1) as u32;
         }
     }
+    eprintln!("views within ±1 of truth per feature (h, v, r): {ok:?} of 8; whole vector exact: {exact} of 8");
+    // Measured (issue #4 detectors and truth): [8, 8, 8] within ±1 and
+    // 4 of 8 exact whole vectors; floors one view below.
+    assert!(exact >= 3, "whole vector exact on {exact} of 8 views");
     assert!(
-        ok.iter().all(|&n| n >= 5),
+        ok.iter().all(|&n| n >= 7),
         "views within ±1 of truth per feature: {ok:?} of 8"
     );
 }
