@@ -18,6 +18,7 @@ pub mod features;
 pub mod io;
 pub mod labels;
 pub mod metrics;
+pub mod recognize;
 pub mod report;
 pub mod sim;
 pub mod synth;

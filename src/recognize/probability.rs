@@ -1,0 +1,266 @@
+//! Probabilities of recognition (Section V): the observed features of a
+//! view → class probabilities (ASSOC_TABLE estimates) → probabilities of
+//! hypotheses and of objects, updated by Bayes' rule over the views taken.
+//!
+//! A **hypothesis** is (object, start step): the object stands on the
+//! turntable so that the first view was its step `start`. With the moves
+//! made so far summing to δ, the hypothesis predicts the class at step
+//! `start + δ`, i.e. an aspect of the object and an offset within it — the
+//! paper's (object, aspect, offset) triple in turntable coordinates.
+//!
+//! Reading: P(class | observed) is used as the evidence a view gives each
+//! hypothesis predicting that class, as the paper's "maps the features for
+//! the view onto the correct class" does; the view's class probabilities
+//! are smoothed with a floor ε so that no hypothesis is ever excluded by
+//! one view (a detection error can be recovered from):
+//! p(c | obs) = (1 − ε)·ASSOC(c | obs) + ε / N_C.
+//! An observed vector that is no class of the knowledge base (or whose
+//! ASSOC row has no counts) is mapped by nearness instead:
+//! ASSOC(c | obs) ∝ exp(−|obs − c|₁ / τ), the L1 distance of the counts.
+
+use serde::{Deserialize, Serialize};
+
+use super::knowledge::KnowledgeBase;
+use crate::error::{Error, Result};
+use crate::labels::FeatureVector;
+
+/// Parameters of the class and hypothesis probabilities.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ProbabilityConfig {
+    /// ε: the smoothing floor — share of a view's class probability spread
+    /// evenly over all N_C classes (0 < ε < 1).
+    pub floor: f64,
+    /// τ: decay, in feature counts, of the nearness mapping of an observed
+    /// vector that has no ASSOC_TABLE row.
+    pub nearness_decay: f64,
+}
+
+impl Default for ProbabilityConfig {
+    fn default() -> Self {
+        ProbabilityConfig {
+            floor: 0.05,
+            nearness_decay: 1.0,
+        }
+    }
+}
+
+impl ProbabilityConfig {
+    /// Rejects values outside their meaning.
+    pub fn validate(&self) -> Result<()> {
+        if !(self.floor > 0.0 && self.floor < 1.0) {
+            return Err(Error::Config {
+                name: "--floor",
+                reason: format!("ε = {} is outside 0 < ε < 1", self.floor),
+            });
+        }
+        if !(self.nearness_decay > 0.0 && self.nearness_decay.is_finite()) {
+            return Err(Error::Config {
+                name: "--nearness-decay",
+                reason: format!("τ = {} must be positive", self.nearness_decay),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// p(c | obs) over the knowledge base's classes; sums to 1.
+pub fn class_probabilities(
+    kb: &KnowledgeBase,
+    observed: &FeatureVector,
+    cfg: &ProbabilityConfig,
+) -> Vec<f64> {
+    let nc = kb.classes.len();
+    if nc == 0 {
+        return Vec::new();
+    }
+    let row: Option<&Vec<f64>> = kb
+        .class_index(observed)
+        .map(|o| &kb.assoc[o as usize])
+        .filter(|r| r.iter().sum::<f64>() > 0.0);
+    let base: Vec<f64> = match row {
+        Some(r) => r.clone(),
+        None => {
+            let w: Vec<f64> = kb
+                .classes
+                .iter()
+                .map(|c| {
+                    let l1: f64 =
+                        c.0.iter()
+                            .zip(&observed.0)
+                            .map(|(&a, &b)| (a as f64 - b as f64).abs())
+                            .sum::<f64>()
+                            + (c.len() as f64 - observed.len() as f64).abs();
+                    (-l1 / cfg.nearness_decay).exp()
+                })
+                .collect();
+            let t: f64 = w.iter().sum();
+            if t > 0.0 {
+                w.iter().map(|x| x / t).collect()
+            } else {
+                vec![1.0 / nc as f64; nc]
+            }
+        }
+    };
+    base.iter()
+        .map(|&a| (1.0 - cfg.floor) * a + cfg.floor / nc as f64)
+        .collect()
+}
+
+/// The posterior over hypotheses (object, start step), as log weights.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Posterior {
+    /// Turntable steps per turn.
+    pub steps: usize,
+    /// log w(o, s) at index `o · steps + s`.
+    pub log_w: Vec<f64>,
+}
+
+/// One ranked hypothesis.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Hypothesis {
+    /// Object index.
+    pub object: usize,
+    /// Object name.
+    pub name: String,
+    /// Step of the first view.
+    pub start: usize,
+    /// Step seen now (start + moves made).
+    pub step: usize,
+    /// Aspect of the object at the current step.
+    pub aspect: usize,
+    /// Offset of the current step within that aspect.
+    pub offset: usize,
+    /// Posterior probability.
+    pub p: f64,
+}
+
+impl Posterior {
+    /// The uniform prior over every (object, start step).
+    pub fn uniform(kb: &KnowledgeBase) -> Self {
+        Posterior {
+            steps: kb.steps,
+            log_w: vec![0.0; kb.objects.len() * kb.steps],
+        }
+    }
+
+    /// Bayes' rule for one view taken after moves summing to `delta`, with
+    /// the view's class probabilities `p` (from [`class_probabilities`]).
+    /// A hypothesis predicting an unknown class (a missing raw view) gets
+    /// the uninformative 1/N_C.
+    pub fn update(&mut self, kb: &KnowledgeBase, delta: usize, p: &[f64]) {
+        let n = self.steps;
+        let unknown = 1.0 / p.len().max(1) as f64;
+        for (o, obj) in kb.objects.iter().enumerate() {
+            for s in 0..n {
+                let lik = match obj.labels[(s + delta) % n] {
+                    Some(c) => p[c as usize],
+                    None => unknown,
+                };
+                self.log_w[o * n + s] += lik.ln();
+            }
+        }
+    }
+
+    /// Normalised probabilities of the hypotheses (log-sum-exp).
+    pub fn probabilities(&self) -> Vec<f64> {
+        let m = self.log_w.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        if !m.is_finite() {
+            let k = self.log_w.len().max(1) as f64;
+            return vec![1.0 / k; self.log_w.len()];
+        }
+        let w: Vec<f64> = self.log_w.iter().map(|&l| (l - m).exp()).collect();
+        let t: f64 = w.iter().sum();
+        w.iter().map(|x| x / t).collect()
+    }
+
+    /// P(object) = Σ over its start steps.
+    pub fn object_probabilities(&self, objects: usize) -> Vec<f64> {
+        let p = self.probabilities();
+        (0..objects)
+            .map(|o| p[o * self.steps..(o + 1) * self.steps].iter().sum())
+            .collect()
+    }
+
+    /// The `k` most probable hypotheses at the current offset `delta`,
+    /// ties broken by (object, start).
+    pub fn ranked(&self, kb: &KnowledgeBase, delta: usize, k: usize) -> Vec<Hypothesis> {
+        let p = self.probabilities();
+        let mut idx: Vec<usize> = (0..p.len()).collect();
+        idx.sort_by(|&a, &b| p[b].total_cmp(&p[a]).then(a.cmp(&b)));
+        idx.into_iter()
+            .take(k)
+            .map(|i| {
+                let (o, s) = (i / self.steps, i % self.steps);
+                let step = (s + delta) % self.steps;
+                let (aspect, offset) = kb.objects[o].locate(step);
+                Hypothesis {
+                    object: o,
+                    name: kb.objects[o].name.clone(),
+                    start: s,
+                    step,
+                    aspect,
+                    offset,
+                    p: p[i],
+                }
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::recognize::knowledge::KnowledgeKind;
+
+    fn v(x: u32) -> FeatureVector {
+        FeatureVector(vec![x])
+    }
+
+    fn kb() -> KnowledgeBase {
+        // Classes ⟨0⟩ ⟨1⟩; ASSOC: ⟨1⟩ observed is ⟨0⟩ actual 3 times in 4.
+        KnowledgeBase::from_labels(
+            KnowledgeKind::Aag,
+            vec![v(0), v(1)],
+            &[("A", vec![0, 0]), ("B", vec![1, 1])],
+            &[vec![4, 0], vec![3, 1]],
+        )
+        .unwrap()
+    }
+
+    #[test]
+    fn class_probabilities_follow_assoc_with_the_floor() {
+        let cfg = ProbabilityConfig {
+            floor: 0.1,
+            nearness_decay: 1.0,
+        };
+        // Observed ⟨1⟩: ASSOC row (0.75, 0.25) → 0.9·0.75 + 0.05 = 0.725,
+        // 0.9·0.25 + 0.05 = 0.275.
+        let p = class_probabilities(&kb(), &v(1), &cfg);
+        assert!((p[0] - 0.725).abs() < 1e-12 && (p[1] - 0.275).abs() < 1e-12);
+        // Observed ⟨3⟩ is no class: nearness e^-3 : e^-2 → ⟨1⟩ gets e/(1+e).
+        let p = class_probabilities(&kb(), &v(3), &cfg);
+        let e = std::f64::consts::E;
+        assert!((p[1] - (0.9 * e / (1.0 + e) + 0.05)).abs() < 1e-12);
+        assert!((p.iter().sum::<f64>() - 1.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn a_misleading_view_is_recovered_from() {
+        // The detector reports ⟨1⟩ on A (ASSOC says that is ⟨0⟩ 3 times in
+        // 4): after one view A has 0.725 against 0.275; two such views give
+        // 0.725² : 0.275², i.e. A ≈ 0.874.
+        let cfg = ProbabilityConfig {
+            floor: 0.1,
+            nearness_decay: 1.0,
+        };
+        let kb = kb();
+        let mut post = Posterior::uniform(&kb);
+        let p = class_probabilities(&kb, &v(1), &cfg);
+        post.update(&kb, 0, &p);
+        post.update(&kb, 1, &p);
+        let po = post.object_probabilities(2);
+        let want = 0.725f64.powi(2) / (0.725f64.powi(2) + 0.275f64.powi(2));
+        assert!((po[0] - want).abs() < 1e-12, "{po:?}");
+    }
+}
