@@ -8,6 +8,7 @@ pub mod build;
 pub mod demo;
 pub mod extract;
 pub mod inspect;
+pub mod recognize;
 pub mod report;
 pub mod run;
 pub mod sphere;
@@ -60,6 +61,8 @@ pub enum Command {
     Extract(extract::ExtractArgs),
     /// Images → features → AAGs: one object folder or a folder of object folders.
     Run(run::RunArgs),
+    /// Recognise objects by active next-view planning: trials, Table IV, images.
+    Recognize(recognize::RecognizeArgs),
 }
 
 /// Runs the parsed command line.
@@ -79,6 +82,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Synth(args) => synth::run(args, &cli.global),
         Command::Extract(a) => extract::run(a, &cli.global),
         Command::Run(a) => run::run(a, &cli.global),
+        Command::Recognize(a) => recognize::run(a, &cli.global),
     }
 }
 

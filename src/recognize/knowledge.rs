@@ -94,6 +94,10 @@ pub struct KnowledgeBase {
     /// `assoc[observed][actual]` = P(actual | observed), rows summing to 1,
     /// or all zero when the observed class's row has no counts.
     pub assoc: Vec<Vec<f64>>,
+    /// `likelihood[observed][actual]` = P(observed | actual): the same
+    /// counts normalised over each actual class (column), the probability
+    /// with which class `actual` appears as `observed`.
+    pub likelihood: Vec<Vec<f64>>,
     /// Per-feature normalisation of the distance d between class vectors.
     pub scale: FeatureScale,
 }
@@ -243,6 +247,20 @@ fn object(name: &str, labels: Vec<Option<u32>>) -> KbObject {
     }
 }
 
+fn normalised_columns(counts: &[Vec<u64>]) -> Vec<Vec<f64>> {
+    let n = counts.len();
+    let totals: Vec<u64> = (0..n).map(|a| counts.iter().map(|r| r[a]).sum()).collect();
+    counts
+        .iter()
+        .map(|row| {
+            row.iter()
+                .zip(&totals)
+                .map(|(&c, &t)| if t == 0 { 0.0 } else { c as f64 / t as f64 })
+                .collect()
+        })
+        .collect()
+}
+
 fn normalised_rows(counts: &[Vec<u64>]) -> Vec<Vec<f64>> {
     counts
         .iter()
@@ -318,6 +336,7 @@ impl KnowledgeBase {
             steps,
             objects,
             assoc: normalised_rows(&assoc.counts),
+            likelihood: normalised_columns(&assoc.counts),
             scale,
         })
     }
@@ -349,7 +368,7 @@ impl KnowledgeBase {
             })
             .collect();
         let nc = classes.len();
-        let assoc = (0..nc)
+        let assoc: Vec<Vec<f64>> = (0..nc)
             .map(|o| (0..nc).map(|a| if a == o { 1.0 } else { 0.0 }).collect())
             .collect();
         let scale = FeatureScale::from_data(
@@ -362,6 +381,7 @@ impl KnowledgeBase {
             classes,
             steps,
             objects,
+            likelihood: assoc.clone(),
             assoc,
             scale,
         })
@@ -408,6 +428,7 @@ impl KnowledgeBase {
                 .map(|(n, l)| object(n, l.iter().map(|&c| Some(c)).collect()))
                 .collect(),
             assoc: normalised_rows(assoc_counts),
+            likelihood: normalised_columns(assoc_counts),
         })
     }
 

@@ -55,7 +55,7 @@ pub struct PlannerConfig {
 impl Default for PlannerConfig {
     fn default() -> Self {
         PlannerConfig {
-            threshold: 0.9,
+            threshold: 0.95,
             max_views: 6,
             depth: 2,
             beam: 3,

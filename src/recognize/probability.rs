@@ -8,15 +8,19 @@
 //! `start + δ`, i.e. an aspect of the object and an offset within it — the
 //! paper's (object, aspect, offset) triple in turntable coordinates.
 //!
-//! Reading: P(class | observed) is used as the evidence a view gives each
-//! hypothesis predicting that class, as the paper's "maps the features for
-//! the view onto the correct class" does; the view's class probabilities
-//! are smoothed with a floor ε so that no hypothesis is ever excluded by
-//! one view (a detection error can be recovered from):
-//! p(c | obs) = (1 − ε)·ASSOC(c | obs) + ε / N_C.
-//! An observed vector that is no class of the knowledge base (or whose
-//! ASSOC row has no counts) is mapped by nearness instead:
-//! ASSOC(c | obs) ∝ exp(−|obs − c|₁ / τ), the L1 distance of the counts.
+//! Reading: the ASSOC_TABLE counts how often each class was observed as
+//! each other one; normalised over the actual class (column) it gives
+//! P(observed | actual), "the probability with which a feature appears as
+//! another", which is the likelihood of a view under every hypothesis
+//! predicting `actual` (normalised over the observed class, row, it gives
+//! the paper's P(actual | observed), the class probabilities of a view;
+//! using those as the likelihood would multiply in the prior of the class
+//! again at every view). The likelihoods are smoothed with a floor ε so
+//! that no hypothesis is ever excluded by one view (a detection error can
+//! be recovered from): L(c) = (1 − ε)·P(obs | c) + ε / N_C.
+//! An observed vector that is no class of the knowledge base (or that was
+//! never observed) is mapped by nearness instead:
+//! P(obs | c) ∝ exp(−|obs − c|₁ / τ), the L1 distance of the counts.
 
 use serde::{Deserialize, Serialize};
 
@@ -64,11 +68,32 @@ impl ProbabilityConfig {
     }
 }
 
-/// p(c | obs) over the knowledge base's classes; sums to 1.
+/// P(actual | observed) over the knowledge base's classes (the view's
+/// class probabilities, ASSOC rows; nearness for an unknown vector),
+/// smoothed by the floor; sums to 1.
 pub fn class_probabilities(
     kb: &KnowledgeBase,
     observed: &FeatureVector,
     cfg: &ProbabilityConfig,
+) -> Vec<f64> {
+    smoothed(kb, observed, cfg, &kb.assoc)
+}
+
+/// L(c) = (1 − ε)·P(observed | c) + ε / N_C for every class c: the
+/// likelihood of the view under a hypothesis predicting c.
+pub fn class_likelihoods(
+    kb: &KnowledgeBase,
+    observed: &FeatureVector,
+    cfg: &ProbabilityConfig,
+) -> Vec<f64> {
+    smoothed(kb, observed, cfg, &kb.likelihood)
+}
+
+fn smoothed(
+    kb: &KnowledgeBase,
+    observed: &FeatureVector,
+    cfg: &ProbabilityConfig,
+    table: &[Vec<f64>],
 ) -> Vec<f64> {
     let nc = kb.classes.len();
     if nc == 0 {
@@ -76,7 +101,7 @@ pub fn class_probabilities(
     }
     let row: Option<&Vec<f64>> = kb
         .class_index(observed)
-        .map(|o| &kb.assoc[o as usize])
+        .map(|o| &table[o as usize])
         .filter(|r| r.iter().sum::<f64>() > 0.0);
     let base: Vec<f64> = match row {
         Some(r) => r.clone(),
@@ -145,7 +170,7 @@ impl Posterior {
     }
 
     /// Bayes' rule for one view taken after moves summing to `delta`, with
-    /// the view's class probabilities `p` (from [`class_probabilities`]).
+    /// the view's class likelihoods `p` (from [`class_likelihoods`]).
     /// A hypothesis predicting an unknown class (a missing raw view) gets
     /// the uninformative 1/N_C.
     pub fn update(&mut self, kb: &KnowledgeBase, delta: usize, p: &[f64]) {
@@ -246,21 +271,35 @@ mod tests {
     }
 
     #[test]
-    fn a_misleading_view_is_recovered_from() {
-        // The detector reports ⟨1⟩ on A (ASSOC says that is ⟨0⟩ 3 times in
-        // 4): after one view A has 0.725 against 0.275; two such views give
-        // 0.725² : 0.275², i.e. A ≈ 0.874.
+    fn likelihoods_are_assoc_columns_and_views_multiply() {
+        // ASSOC counts [observed][actual]: actual ⟨0⟩ was seen as ⟨0⟩ 4
+        // times and as ⟨1⟩ 3 times; actual ⟨1⟩ as ⟨1⟩ once. So P(⟨1⟩ | 0) =
+        // 3/7, P(⟨1⟩ | 1) = 1, P(⟨0⟩ | 0) = 4/7, P(⟨0⟩ | 1) = 0; with ε = 0.1
+        // (N_C = 2) L = 0.9·P + 0.05.
         let cfg = ProbabilityConfig {
             floor: 0.1,
             nearness_decay: 1.0,
         };
         let kb = kb();
+        let l1 = class_likelihoods(&kb, &v(1), &cfg);
+        assert!((l1[0] - (0.9 * 3.0 / 7.0 + 0.05)).abs() < 1e-12);
+        assert!((l1[1] - 0.95).abs() < 1e-12);
+        // Two views ⟨1⟩ favour B (A = 0 0, B = 1 1): P(A) = a² / (a² + b²).
         let mut post = Posterior::uniform(&kb);
-        let p = class_probabilities(&kb, &v(1), &cfg);
-        post.update(&kb, 0, &p);
-        post.update(&kb, 1, &p);
+        post.update(&kb, 0, &l1);
+        post.update(&kb, 1, &l1);
+        let (a, b) = (l1[0], l1[1]);
         let po = post.object_probabilities(2);
-        let want = 0.725f64.powi(2) / (0.725f64.powi(2) + 0.275f64.powi(2));
-        assert!((po[0] - want).abs() < 1e-12, "{po:?}");
+        assert!((po[0] - a * a / (a * a + b * b)).abs() < 1e-12, "{po:?}");
+        assert!(po[0] < 0.2);
+        // A view ⟨0⟩, which class ⟨1⟩ never produced, turns it round:
+        // a²·(0.9·4/7 + 0.05) against b²·0.05 → P(A) ≈ 0.70. The floor is
+        // what keeps A alive through the two misleading views.
+        let l0 = class_likelihoods(&kb, &v(0), &cfg);
+        post.update(&kb, 0, &l0);
+        let po = post.object_probabilities(2);
+        let num = a * a * (0.9 * 4.0 / 7.0 + 0.05);
+        assert!((po[0] - num / (num + b * b * 0.05)).abs() < 1e-12, "{po:?}");
+        assert!(po[0] > 0.7);
     }
 }

@@ -16,10 +16,10 @@ use serde::{Deserialize, Serialize};
 
 use super::knowledge::{KnowledgeBase, KnowledgeKind};
 use super::planner::{plan, Plan, PlannerConfig};
-use super::probability::{class_probabilities, Hypothesis, Posterior, ProbabilityConfig};
+use super::probability::{class_likelihoods, Hypothesis, Posterior, ProbabilityConfig};
 use crate::error::{Error, Result};
 use crate::features::{self, Backend, ExtractorConfig, Feature};
-use crate::labels::FeatureVector;
+use crate::labels::{FeatureVector, ModelBase, RawAspectData, Topology};
 use crate::synth::{self, Model, SensorNoise, TurntableCamera};
 
 /// Everything recognition is parameterised by.
@@ -72,7 +72,7 @@ impl<'a> Session<'a> {
 
     /// Takes the view observed at the current position.
     pub fn observe(&mut self, observed: &FeatureVector) {
-        let p = class_probabilities(self.kb, observed, &self.cfg.probability);
+        let p = class_likelihoods(self.kb, observed, &self.cfg.probability);
         self.posterior.update(self.kb, self.delta, &p);
         self.views += 1;
     }
@@ -300,6 +300,36 @@ pub fn observe_all(
                 .collect()
         })
         .collect()
+}
+
+/// The AAG documents of a synthetic model base from its observed views
+/// (one row per model, as [`observe_all`] gives): raw aspect data with the
+/// exact truth, built with `builder`.
+pub fn build_documents(
+    scene: &Scene,
+    observed: Vec<Vec<FeatureVector>>,
+    builder: &crate::aag::BuilderConfig,
+) -> Result<Vec<crate::aag::document::AagDocument>> {
+    let objects: Vec<RawAspectData> = scene
+        .models
+        .iter()
+        .zip(observed)
+        .zip(&scene.truth)
+        .map(|((m, sites), truth)| RawAspectData {
+            object: m.name.clone(),
+            features: m.base.features(),
+            topology: Topology::Circle { sites: sites.len() },
+            sites: sites.into_iter().map(Some).collect(),
+            truth: Some(truth.clone()),
+            directions: None,
+            source: None,
+        })
+        .collect();
+    let mb = ModelBase::new(objects)?;
+    let out = crate::aag::build_model_base(&mb, builder)?;
+    let (docs, _) =
+        crate::aag::document::documents(&mb, &out, &crate::metrics::DemeritConfig::default());
+    Ok(docs)
 }
 
 /// SplitMix64 finaliser.
@@ -577,7 +607,7 @@ mod tests {
         // A at start 0: steps 0,1,2,3 show 0,0,1,1. The first view ⟨0⟩
         // leaves A and B at ½ each; the planner's move 2 (see the planner's
         // test) shows ⟨1⟩: only A predicts it (B predicts ⟨2⟩), so A gets
-        // (0.95+0.05/3)·… ≫ B and passes 0.9.
+        // (0.95+0.05/3)·… ≫ B and passes 0.95.
         let truth = [0u32, 0, 1, 1];
         let out = recognise(&kb, &cfg, |d| {
             Ok(View {

@@ -1,0 +1,708 @@
+//! `aag recognize`: active recognition with next-view planning (Section V)
+//! on a model base — simulated trials, Table IV, or real images.
+//!
+//! A model base is either a folder written by `aag run` / `aag build`
+//! (`<object>.aag.json`, and `labels/` from `aag run`) or a built-in one,
+//! `builtin:aircraft` / `builtin:polyhedra`, rendered with `--build-seed`,
+//! extracted and built in memory (nothing is cached on disk). Trials render
+//! new views of the built-in models, so a folder model base must come from
+//! `aag synth` images: its synth folder is found through
+//! `labels/<object>.json` (`source.folder`) or given with `--synth`.
+
+use std::io::BufRead;
+use std::path::{Path, PathBuf};
+
+use aag::aag::document::{file_stem, AagDocument};
+use aag::features::{self, folder, Backend, ExtractorConfig, Feature};
+use aag::recognize::knowledge::{parse_aag_document, KbError};
+use aag::recognize::trials::{self, Scene, TrialRecord, TrialTotals};
+use aag::recognize::{KnowledgeBase, KnowledgeKind, PlannerConfig, RecognizeConfig, Session};
+use aag::synth::{self, ModelBaseKind, NoiseLevel, SensorNoise, TurntableCamera};
+use aag::{io, Error};
+use anyhow::Context;
+use indicatif::{ProgressBar, ProgressStyle};
+use serde_json::json;
+
+use super::args::BuilderArgs;
+use super::table::markdown;
+use super::GlobalArgs;
+
+/// Recognise objects of a model base by active next-view planning
+/// (paper Section V): simulated trials with rendered views, Table IV
+/// (raw aspect data against AAGs), or real images.
+///
+/// Trial t draws its object, start step and rendering seed from a generator
+/// seeded by SplitMix64(SEED, t); its views are rendered with that seed,
+/// never the model base's (--build-seed, or the synth manifest's seed).
+#[derive(Debug, clap::Args)]
+#[command(after_help = "Examples:\n  \
+aag recognize --model-base builtin:polyhedra --trials 100 --seed 1 --knowledge both\n  \
+aag synth polyhedra --out synth/mb2 && aag run synth/mb2 --out out/mb2 && aag recognize --model-base out/mb2 --trials 1000\n  \
+aag recognize --table-iv --trials 100 --out table-iv/\n  \
+aag recognize --model-base out/mb2 --image view.png\n  \
+printf 'a.png\\nb.png\\n' | aag recognize --model-base out/mb2 --image first.png --interactive\n\n\
+Per-trial records go to --out as JSON lines (the last line holds the totals).")]
+pub struct RecognizeArgs {
+    /// Model base: a folder written by `aag run`/`aag build`, or
+    /// builtin:aircraft / builtin:polyhedra.
+    #[arg(long, value_name = "DIR|builtin:NAME")]
+    pub model_base: Option<String>,
+    /// Knowledge base: aag (the AAGs and their ASSOC_TABLE), raw (the raw
+    /// aspect data), or both (trials only).
+    #[arg(long, default_value = "aag", value_parser = ["aag", "raw", "both"])]
+    pub knowledge: String,
+    /// Number of simulated trials.
+    #[arg(long, default_value_t = 100)]
+    pub trials: usize,
+    /// Seed of the trials.
+    #[arg(long, default_value_t = 0)]
+    pub seed: u64,
+    /// Output: a JSON-lines file of the trials, or with --table-iv a folder
+    /// (table-iv.md, table-iv.json, trials-<base>-<kind>.jsonl).
+    #[arg(long, short, value_name = "PATH")]
+    pub out: Option<PathBuf>,
+    /// Recognise from this image (prints ranked hypotheses and the next
+    /// move) instead of running trials.
+    #[arg(long, value_name = "IMG")]
+    pub image: Option<PathBuf>,
+    /// With --image: after each move read the next image's path from
+    /// standard input, until decided.
+    #[arg(long, requires = "image")]
+    pub interactive: bool,
+    /// Table IV: both built-in model bases, raw against AAG, beside the
+    /// paper's numbers.
+    #[arg(long, conflicts_with_all = ["model_base", "image"])]
+    pub table_iv: bool,
+    /// The `aag synth` folder a folder model base was made from [default:
+    /// found through labels/<object>.json].
+    #[arg(long, value_name = "DIR")]
+    pub synth: Option<PathBuf>,
+    /// Hypotheses printed with --image.
+    #[arg(long, default_value_t = 10)]
+    pub top: usize,
+
+    #[command(flatten)]
+    pub recog: RecognizerArgs,
+    #[command(flatten)]
+    pub builtin: BuiltinArgs,
+    #[command(flatten)]
+    pub params: BuilderArgs,
+}
+
+/// Recognition parameters.
+#[derive(Debug, Clone, clap::Args)]
+#[command(next_help_heading = "Recognition")]
+pub struct RecognizerArgs {
+    /// Decision threshold on an object's probability.
+    #[arg(long, default_value_t = PlannerConfig::default().threshold)]
+    pub threshold: f64,
+    /// Most views (images processed) per recognition.
+    #[arg(long, default_value_t = PlannerConfig::default().max_views)]
+    pub max_views: usize,
+    /// Search tree depth, in moves.
+    #[arg(long, default_value_t = PlannerConfig::default().depth)]
+    pub depth: usize,
+    /// Moves expanded further at each level of the search tree.
+    #[arg(long, default_value_t = PlannerConfig::default().beam)]
+    pub beam: usize,
+    /// Candidate moves per turn.
+    #[arg(long, default_value_t = PlannerConfig::default().moves_per_turn)]
+    pub moves_per_turn: usize,
+    /// ε: smoothing floor of the class probabilities.
+    #[arg(long, default_value_t = aag::recognize::ProbabilityConfig::default().floor)]
+    pub floor: f64,
+}
+
+impl RecognizerArgs {
+    fn config(&self) -> RecognizeConfig {
+        let mut c = RecognizeConfig::default();
+        c.planner.threshold = self.threshold;
+        c.planner.max_views = self.max_views;
+        c.planner.depth = self.depth;
+        c.planner.beam = self.beam;
+        c.planner.moves_per_turn = self.moves_per_turn;
+        c.probability.floor = self.floor;
+        c
+    }
+}
+
+/// How a built-in model base is rendered.
+#[derive(Debug, Clone, clap::Args)]
+#[command(next_help_heading = "Built-in model bases")]
+pub struct BuiltinArgs {
+    /// Turntable steps per turn.
+    #[arg(long, default_value_t = 200)]
+    pub steps: u32,
+    /// Image size, WIDTHxHEIGHT.
+    #[arg(long, default_value = "320x240")]
+    pub size: String,
+    /// Sensor noise of the model base and of the trials: none, low, medium,
+    /// high.
+    #[arg(long, default_value = "medium")]
+    pub noise: String,
+    /// Seed the model base is rendered with.
+    #[arg(long, default_value_t = 0)]
+    pub build_seed: u64,
+    /// Supersampling factor per axis.
+    #[arg(long, default_value_t = 2)]
+    pub supersample: u32,
+}
+
+/// A loaded model base: its AAG documents and, when trials can be
+/// rendered, the scene.
+struct Loaded {
+    docs: Vec<AagDocument>,
+    scene: Option<Scene>,
+    features: Vec<Feature>,
+    extractor: ExtractorConfig,
+    backend: Backend,
+}
+
+fn config_error(name: &'static str, reason: impl Into<String>) -> anyhow::Error {
+    Error::Config {
+        name,
+        reason: reason.into(),
+    }
+    .into()
+}
+
+fn progress(quiet: bool, total: u64, what: &str) -> ProgressBar {
+    if quiet {
+        return ProgressBar::hidden();
+    }
+    let pb = ProgressBar::new(total);
+    if let Ok(style) = ProgressStyle::with_template(&format!(
+        "{{msg:>12}} [{{bar:40}}] {{pos}}/{{len}} {what} ({{eta}})"
+    )) {
+        pb.set_style(style.progress_chars("=> "));
+    }
+    pb
+}
+
+fn parse_size(s: &str) -> anyhow::Result<(u32, u32)> {
+    let bad = || config_error("--size", format!("`{s}` is not WIDTHxHEIGHT, e.g. 320x240"));
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    Ok((
+        w.trim().parse().map_err(|_| bad())?,
+        h.trim().parse().map_err(|_| bad())?,
+    ))
+}
+
+fn features_of(kind: ModelBaseKind) -> anyhow::Result<Vec<Feature>> {
+    Ok(features::parse_features(&kind.features().join(","))?)
+}
+
+/// Renders, extracts and builds a built-in model base in memory.
+fn load_builtin(
+    kind: ModelBaseKind,
+    b: &BuiltinArgs,
+    params: &BuilderArgs,
+    quiet: bool,
+) -> anyhow::Result<Loaded> {
+    let (width, height) = parse_size(&b.size)?;
+    let camera = TurntableCamera {
+        width,
+        height,
+        steps: b.steps,
+        supersample: b.supersample,
+        ..TurntableCamera::default()
+    };
+    let level: NoiseLevel = b.noise.parse()?;
+    let noise = SensorNoise::level(level);
+    let builder = params.builder();
+    builder.validate()?;
+    let features = features_of(kind)?;
+    let extractor = ExtractorConfig::default();
+    let scene = Scene::new(
+        kind.models(),
+        camera,
+        noise,
+        extractor.clone(),
+        features.clone(),
+        Backend::Rust,
+        b.build_seed,
+    )?;
+    let pb = progress(quiet, scene.models.len() as u64 * b.steps as u64, "views");
+    pb.set_message(format!("builtin:{}", kind.name()));
+    let observed = trials::observe_all(&scene, b.build_seed, &|| pb.inc(1))?;
+    pb.finish_and_clear();
+    let docs = trials::build_documents(&scene, observed, &builder)?;
+    Ok(Loaded {
+        docs,
+        scene: Some(scene),
+        features,
+        extractor,
+        backend: Backend::Rust,
+    })
+}
+
+/// The `<object>.aag.json` files of a folder, in natural order.
+fn aag_files(dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
+    let meta = std::fs::metadata(dir).map_err(|e| Error::io(dir, e))?;
+    if !meta.is_dir() {
+        return Err(Error::bad_file(
+            dir,
+            "not a folder: a model base is an `aag run`/`aag build` output folder or builtin:aircraft|builtin:polyhedra",
+        )
+        .into());
+    }
+    let mut files: Vec<PathBuf> = io::list_folder(dir)?
+        .into_iter()
+        .filter(|p| p.is_file() && folder::file_name(p).ends_with(".aag.json"))
+        .collect();
+    files.sort_by(|a, b| folder::natural_cmp(&folder::file_name(a), &folder::file_name(b)));
+    if files.is_empty() {
+        return Err(Error::bad_file(
+            dir,
+            "not a model base: the folder holds no <object>.aag.json (write one with `aag run` or `aag build`)",
+        )
+        .into());
+    }
+    Ok(files)
+}
+
+/// The extractor settings recorded in `DIR/labels/<object>.json` by
+/// `aag run`, and the image folder the labels came from.
+fn labels_source(dir: &Path, object: &str) -> Option<(Option<ExtractorConfig>, Backend, PathBuf)> {
+    let p = dir
+        .join("labels")
+        .join(format!("{}.json", file_stem(object)));
+    let objs = io::load_labels(&p).ok()?;
+    let src = objs.into_iter().next()?.source?;
+    let ex = src.get("extractor");
+    let config = ex
+        .and_then(|e| e.get("config"))
+        .and_then(|c| serde_json::from_value::<ExtractorConfig>(c.clone()).ok());
+    let backend = ex
+        .and_then(|e| e.get("backend"))
+        .and_then(|b| b.as_str())
+        .and_then(|b| b.parse().ok())
+        .unwrap_or_default();
+    let folder = PathBuf::from(src.get("folder")?.as_str()?);
+    Some((config, backend, folder))
+}
+
+/// Loads a folder model base; the scene when its synth folder is found.
+fn load_folder(dir: &Path, synth_dir: Option<&Path>, need_scene: bool) -> anyhow::Result<Loaded> {
+    let files = aag_files(dir)?;
+    let mut docs = Vec::new();
+    for f in &files {
+        let text = io::read_text(f)?;
+        docs.push(parse_aag_document(&text).map_err(|r| Error::bad_file(f, r))?);
+    }
+    let kb_err = |e: KbError| Error::bad_file(&files[e.document.min(files.len() - 1)], e.reason);
+    KnowledgeBase::from_aag(&docs).map_err(kb_err)?;
+    let features = features::parse_features(&docs[0].features.join(","))
+        .map_err(|e| Error::bad_file(&files[0], format!("features: {e}")))?;
+    let source = labels_source(dir, &docs[0].object);
+    let backend = source.as_ref().map(|s| s.1).unwrap_or_default();
+    let recorded = source.as_ref().and_then(|s| s.0.clone());
+    let synth_dir: Option<PathBuf> = synth_dir.map(Path::to_path_buf).or_else(|| {
+        let f = &source.as_ref()?.2;
+        let parent = f.parent()?;
+        [parent.to_path_buf(), dir.join("..").join(parent)]
+            .into_iter()
+            .find(|p| p.join("manifest.json").is_file())
+    });
+    let mut extractor = recorded.clone().unwrap_or_default();
+    let scene = match (&synth_dir, need_scene) {
+        (_, false) => None,
+        (None, true) => {
+            return Err(Error::bad_file(
+                dir,
+                "trials render new views of the model base's objects, but no `aag synth` folder (manifest.json) was found through labels/<object>.json: pass --synth SYNTH_DIR",
+            )
+            .into())
+        }
+        (Some(sd), true) => {
+            let mpath = sd.join("manifest.json");
+            let text = io::read_text(&mpath)?;
+            let m: serde_json::Value = serde_json::from_str(&text)
+                .map_err(|e| Error::bad_file(&mpath, format!("not JSON: {e}")))?;
+            let field = |k: &str| {
+                m.get(k)
+                    .cloned()
+                    .ok_or_else(|| Error::bad_file(&mpath, format!("not an `aag synth` manifest: no `{k}`")))
+            };
+            let camera: TurntableCamera = serde_json::from_value(field("camera")?)
+                .map_err(|e| Error::bad_file(&mpath, format!("camera: {e}")))?;
+            let noise: SensorNoise = serde_json::from_value(field("noise")?)
+                .map_err(|e| Error::bad_file(&mpath, format!("noise: {e}")))?;
+            let seed = field("seed")?
+                .as_u64()
+                .ok_or_else(|| Error::bad_file(&mpath, "seed: not an unsigned integer"))?;
+            if recorded.is_none() {
+                if let Ok(d) = serde_json::from_value(field("detector")?) {
+                    extractor.detector = d;
+                }
+            }
+            let models = docs
+                .iter()
+                .map(|d| {
+                    synth::model_by_name(&d.object).ok_or_else(|| {
+                        Error::bad_file(
+                            &mpath,
+                            format!("`{}` is not a built-in model: trials can only render built-in models", d.object),
+                        )
+                    })
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            Some(
+                Scene::new(models, camera, noise, extractor.clone(), features.clone(), backend, seed)
+                    .with_context(|| format!("the scene of {}", mpath.display()))?,
+            )
+        }
+    };
+    Ok(Loaded {
+        docs,
+        scene,
+        features,
+        extractor,
+        backend,
+    })
+}
+
+fn load(args: &RecognizeArgs, spec: &str, need_scene: bool, quiet: bool) -> anyhow::Result<Loaded> {
+    match spec.strip_prefix("builtin:") {
+        Some("aircraft") => {
+            load_builtin(ModelBaseKind::Aircraft, &args.builtin, &args.params, quiet)
+        }
+        Some("polyhedra") => {
+            load_builtin(ModelBaseKind::Polyhedra, &args.builtin, &args.params, quiet)
+        }
+        Some(other) => Err(config_error(
+            "--model-base",
+            format!("`builtin:{other}` is not builtin:aircraft or builtin:polyhedra"),
+        )),
+        None => load_folder(Path::new(spec), args.synth.as_deref(), need_scene),
+    }
+}
+
+fn knowledge(docs: &[AagDocument], kind: KnowledgeKind) -> anyhow::Result<KnowledgeBase> {
+    let kb = match kind {
+        KnowledgeKind::Aag => KnowledgeBase::from_aag(docs),
+        KnowledgeKind::Raw => KnowledgeBase::from_raw(docs),
+    };
+    kb.map_err(|e| {
+        anyhow::anyhow!(Error::bad_file(
+            PathBuf::from(&docs[e.document].object),
+            e.reason
+        ))
+    })
+}
+
+fn kinds(s: &str) -> Vec<KnowledgeKind> {
+    match s {
+        "raw" => vec![KnowledgeKind::Raw],
+        "both" => vec![KnowledgeKind::Raw, KnowledgeKind::Aag],
+        _ => vec![KnowledgeKind::Aag],
+    }
+}
+
+/// Runs `aag recognize`.
+pub fn run(args: RecognizeArgs, global: &GlobalArgs) -> anyhow::Result<()> {
+    let cfg = args.recog.config();
+    cfg.validate()?;
+    if args.table_iv {
+        return table_iv(&args, &cfg, global);
+    }
+    let spec = args.model_base.clone().ok_or_else(|| {
+        config_error(
+            "--model-base",
+            "give a model base (DIR or builtin:NAME), or --table-iv",
+        )
+    })?;
+    if let Some(img) = &args.image {
+        let loaded = load(&args, &spec, false, global.quiet)?;
+        let kind = if args.knowledge == "raw" {
+            KnowledgeKind::Raw
+        } else {
+            KnowledgeKind::Aag
+        };
+        let kb = knowledge(&loaded.docs, kind)?;
+        return from_images(&args, &loaded, &kb, &cfg, img);
+    }
+    let loaded = load(&args, &spec, true, global.quiet)?;
+    let scene = loaded
+        .scene
+        .as_ref()
+        .ok_or_else(|| config_error("--model-base", "no scene to render trials in"))?;
+    let mut lines = String::new();
+    let mut all_totals = Vec::new();
+    for kind in kinds(&args.knowledge) {
+        let kb = knowledge(&loaded.docs, kind)?;
+        let (records, totals) = run_kind(&kb, scene, &cfg, args.seed, args.trials, global.quiet)?;
+        for r in &records {
+            lines.push_str(&serde_json::to_string(r).context("serialising a trial")?);
+            lines.push('\n');
+        }
+        all_totals.push(totals);
+    }
+    lines.push_str(
+        &serde_json::to_string(&json!({ "totals": all_totals })).context("serialising totals")?,
+    );
+    lines.push('\n');
+    if let Some(out) = &args.out {
+        io::write_atomic(out, lines.as_bytes())?;
+    }
+    print!("{}", totals_table(&all_totals));
+    Ok(())
+}
+
+fn run_kind(
+    kb: &KnowledgeBase,
+    scene: &Scene,
+    cfg: &RecognizeConfig,
+    seed: u64,
+    n: usize,
+    quiet: bool,
+) -> anyhow::Result<(Vec<TrialRecord>, TrialTotals)> {
+    let pb = progress(quiet, n as u64, "trials");
+    pb.set_message(kb.kind.name());
+    let records = trials::run_trials(kb, scene, cfg, seed, n, &|| pb.inc(1))?;
+    pb.finish_and_clear();
+    let totals = trials::totals(kb, &records);
+    Ok((records, totals))
+}
+
+fn totals_table(t: &[TrialTotals]) -> String {
+    let rows: Vec<Vec<String>> = t
+        .iter()
+        .map(|x| {
+            vec![
+                x.knowledge.name().to_string(),
+                x.trials.to_string(),
+                x.correct.to_string(),
+                format!("{:.1}", x.accuracy),
+                x.detection_errors.to_string(),
+                x.recoveries.to_string(),
+                x.failures.to_string(),
+                x.undecided.to_string(),
+                format!("{:.3}", x.mean_views),
+                format!("{:.3}", x.mean_nodes),
+                x.aspects.to_string(),
+                x.classes.to_string(),
+            ]
+        })
+        .collect();
+    markdown(
+        &[
+            "knowledge",
+            "trials",
+            "correct",
+            "accuracy %",
+            "det. errors",
+            "recoveries",
+            "failures",
+            "undecided",
+            "views (avg.)",
+            "nodes (avg.)",
+            "aspects",
+            "classes",
+        ],
+        &rows,
+    )
+}
+
+/// Reads and extracts one image.
+fn observe_image(loaded: &Loaded, path: &Path) -> anyhow::Result<aag::FeatureVector> {
+    let bytes = io::read_bytes(path)?;
+    let img = folder::decode_image(path, &bytes)?;
+    let grey = features::edges::grey(&img);
+    Ok(features::feature_vector(
+        &grey,
+        &loaded.features,
+        &loaded.extractor,
+        loaded.backend,
+    )?)
+}
+
+fn print_status(s: &Session, kb: &KnowledgeBase, path: &Path, v: &aag::FeatureVector, top: usize) {
+    println!("view {}: {} observed {v}", s.views, path.display());
+    println!("hypotheses (object, first step, step now, aspect, offset, p):");
+    for h in s.ranked(top) {
+        println!(
+            "  {}\tstart {}\tstep {}\taspect {}\toffset {}\tp {:.4}",
+            h.name, h.start, h.step, h.aspect, h.offset, h.p
+        );
+    }
+    let po = s.object_probabilities();
+    let mut order: Vec<usize> = (0..po.len()).collect();
+    order.sort_by(|&a, &b| po[b].total_cmp(&po[a]).then(a.cmp(&b)));
+    let objs: Vec<String> = order
+        .iter()
+        .take(top)
+        .map(|&o| format!("{} {:.4}", kb.objects[o].name, po[o]))
+        .collect();
+    println!("objects: {}", objs.join(", "));
+}
+
+/// `--image` (and `--interactive`): ranked hypotheses and the next move.
+fn from_images(
+    args: &RecognizeArgs,
+    loaded: &Loaded,
+    kb: &KnowledgeBase,
+    cfg: &RecognizeConfig,
+    first: &Path,
+) -> anyhow::Result<()> {
+    let mut s = Session::new(kb, cfg);
+    let mut path = first.to_path_buf();
+    let stdin = std::io::stdin();
+    let mut lines = stdin.lock().lines();
+    loop {
+        let v = observe_image(loaded, &path)?;
+        s.observe(&v);
+        print_status(&s, kb, &path, &v, args.top);
+        if let Some(o) = s.decision() {
+            println!(
+                "decided: {} (p {:.4}) after {} view(s)",
+                kb.objects[o].name,
+                s.best_object().1,
+                s.views
+            );
+            return Ok(());
+        }
+        if s.views >= cfg.planner.max_views {
+            let (o, p) = s.best_object();
+            println!(
+                "undecided after {} view(s) (--max-views); most probable: {} (p {p:.4})",
+                s.views, kb.objects[o].name
+            );
+            return Ok(());
+        }
+        let Some(plan) = s.plan_next() else {
+            println!("no move possible (one step per turn)");
+            return Ok(());
+        };
+        println!(
+            "next move: turn the turntable forward by {} step(s) ({:.1}°); {} search tree nodes",
+            plan.step,
+            360.0 * plan.step as f64 / kb.steps as f64,
+            plan.nodes
+        );
+        if !args.interactive {
+            return Ok(());
+        }
+        s.make_move(plan.step);
+        println!("path of the next image:");
+        match lines.next() {
+            Some(line) => {
+                let line = line.context("reading standard input")?;
+                let t = line.trim();
+                if t.is_empty() {
+                    return Err(config_error(
+                        "--interactive",
+                        "an empty line is not an image path",
+                    ));
+                }
+                path = PathBuf::from(t);
+            }
+            None => {
+                let (o, p) = s.best_object();
+                println!(
+                    "end of input; most probable: {} (p {p:.4})",
+                    kb.objects[o].name
+                );
+                return Ok(());
+            }
+        }
+    }
+}
+
+/// `--table-iv`: MB II and MB I, raw and AAG, beside the paper.
+fn table_iv(
+    args: &RecognizeArgs,
+    cfg: &RecognizeConfig,
+    global: &GlobalArgs,
+) -> anyhow::Result<()> {
+    let mut totals: Vec<TrialTotals> = Vec::new();
+    let mut files: Vec<(PathBuf, Vec<u8>)> = Vec::new();
+    for kind in [ModelBaseKind::Polyhedra, ModelBaseKind::Aircraft] {
+        let loaded = load_builtin(kind, &args.builtin, &args.params, global.quiet)?;
+        let scene = loaded.scene.as_ref().context("built-in scene")?;
+        for k in [KnowledgeKind::Raw, KnowledgeKind::Aag] {
+            let kb = knowledge(&loaded.docs, k)?;
+            let (records, t) = run_kind(&kb, scene, cfg, args.seed, args.trials, global.quiet)?;
+            if let Some(out) = &args.out {
+                let mut s = String::new();
+                for r in &records {
+                    s.push_str(&serde_json::to_string(r).context("serialising a trial")?);
+                    s.push('\n');
+                }
+                files.push((
+                    out.join(format!("trials-{}-{}.jsonl", kind.name(), k.name())),
+                    s.into_bytes(),
+                ));
+            }
+            totals.push(t);
+        }
+    }
+    let rows = trials::table_iv([&totals[0], &totals[1], &totals[2], &totals[3]]);
+    let fmt = |x: f64| {
+        if x.fract() == 0.0 {
+            format!("{x:.0}")
+        } else {
+            format!("{x:.3}")
+        }
+    };
+    let body: Vec<Vec<String>> = rows
+        .iter()
+        .map(|r| {
+            let mut v = vec![r.name.clone()];
+            for k in 0..4 {
+                v.push(fmt(r.ours[k]));
+                v.push(r.paper[k].map(fmt).unwrap_or_else(|| "-".into()));
+            }
+            v
+        })
+        .collect();
+    let md = format!(
+        "Table IV: trials {} seed {}, {} steps, {} images, noise {}, build seed {}\n\n{}",
+        args.trials,
+        args.seed,
+        args.builtin.steps,
+        args.builtin.size,
+        args.builtin.noise,
+        args.builtin.build_seed,
+        markdown(
+            &[
+                "",
+                "MB II raw",
+                "(paper)",
+                "MB II AAG",
+                "(paper)",
+                "MB I raw",
+                "(paper)",
+                "MB I AAG",
+                "(paper)",
+            ],
+            &body,
+        )
+    );
+    print!("{md}");
+    if let Some(out) = &args.out {
+        let j = json!({
+            "trials": args.trials,
+            "seed": args.seed,
+            "builtin": {
+                "steps": args.builtin.steps,
+                "size": args.builtin.size,
+                "noise": args.builtin.noise,
+                "build_seed": args.builtin.build_seed,
+            },
+            "config": cfg,
+            "columns": ["MB II raw", "MB II AAG", "MB I raw", "MB I AAG"],
+            "totals": totals,
+            "rows": rows,
+        });
+        files.push((out.join("table-iv.md"), md.into_bytes()));
+        files.push((
+            out.join("table-iv.json"),
+            serde_json::to_string_pretty(&j)
+                .context("serialising Table IV")?
+                .into_bytes(),
+        ));
+        io::write_all_atomic(&files)?;
+    }
+    Ok(())
+}
