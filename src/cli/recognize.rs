@@ -111,6 +111,10 @@ pub struct RecognizerArgs {
     /// ε: smoothing floor of the class probabilities.
     #[arg(long, default_value_t = aag::recognize::ProbabilityConfig::default().floor)]
     pub floor: f64,
+    /// λ: weight of an AAG aspect's own observation frequencies against the
+    /// ASSOC_TABLE's P(observed | class) (0 = ASSOC only).
+    #[arg(long, default_value_t = aag::recognize::ProbabilityConfig::default().aspect_weight)]
+    pub aspect_weight: f64,
 }
 
 impl RecognizerArgs {
@@ -122,6 +126,7 @@ impl RecognizerArgs {
         c.planner.beam = self.beam;
         c.planner.moves_per_turn = self.moves_per_turn;
         c.probability.floor = self.floor;
+        c.probability.aspect_weight = self.aspect_weight;
         c
     }
 }

@@ -66,6 +66,24 @@ pub struct KbObject {
     pub aspects: Vec<KbAspect>,
     /// Index into `aspects` of the aspect containing each step.
     pub aspect_of: Vec<usize>,
+    /// AAG only: per aspect, the observed classes of its raw sites with
+    /// their frequencies (sorted by class) — the aspect's own feature data,
+    /// P(observed | aspect). Empty for a raw knowledge base.
+    pub aspect_views: Vec<Vec<(u32, f64)>>,
+}
+
+impl KbObject {
+    /// P(observed class `k` | the aspect containing `step`), from the
+    /// aspect's raw sites; `None` without aspect data.
+    pub fn aspect_frequency(&self, step: usize, k: u32) -> Option<f64> {
+        let a = self.aspect_of[step % self.labels.len()];
+        let v = self.aspect_views.get(a)?;
+        Some(
+            v.binary_search_by_key(&k, |e| e.0)
+                .map(|i| v[i].1)
+                .unwrap_or(0.0),
+        )
+    }
 }
 
 impl KbObject {
@@ -244,7 +262,28 @@ fn object(name: &str, labels: Vec<Option<u32>>) -> KbObject {
         labels,
         aspects,
         aspect_of,
+        aspect_views: Vec::new(),
     }
+}
+
+/// The observed-class frequencies of each aspect's raw sites.
+fn aspect_views(obj: &KbObject, raw: &[Option<u32>]) -> Vec<Vec<(u32, f64)>> {
+    obj.aspects
+        .iter()
+        .map(|a| {
+            let mut h: BTreeMap<u32, usize> = BTreeMap::new();
+            let mut n = 0;
+            for k in 0..a.extent {
+                if let Some(c) = raw[(a.start + k) % raw.len()] {
+                    *h.entry(c).or_insert(0) += 1;
+                    n += 1;
+                }
+            }
+            h.into_iter()
+                .map(|(c, m)| (c, m as f64 / n.max(1) as f64))
+                .collect()
+        })
+        .collect()
 }
 
 fn normalised_columns(counts: &[Vec<u64>]) -> Vec<Vec<f64>> {
@@ -323,7 +362,14 @@ impl KnowledgeBase {
                     })
                 })
                 .collect::<Result<Vec<_>, _>>()?;
-            objects.push(object(&d.object, labels));
+            let mut obj = object(&d.object, labels);
+            let raw: Vec<Option<u32>> = d
+                .raw
+                .iter()
+                .map(|r| r.as_ref().and_then(|c| index.get(c).copied()))
+                .collect();
+            obj.aspect_views = aspect_views(&obj, &raw);
+            objects.push(obj);
         }
         let scale = FeatureScale::from_data(
             docs[0].features.len(),

@@ -38,6 +38,10 @@ pub struct ProbabilityConfig {
     /// τ: decay, in feature counts, of the nearness mapping of an observed
     /// vector that has no ASSOC_TABLE row.
     pub nearness_decay: f64,
+    /// λ: with an AAG knowledge base, the weight of the aspect's own
+    /// observation frequencies P(observed | aspect) against the model
+    /// base's P(observed | class) from the ASSOC_TABLE (0 = ASSOC only).
+    pub aspect_weight: f64,
 }
 
 impl Default for ProbabilityConfig {
@@ -45,6 +49,7 @@ impl Default for ProbabilityConfig {
         ProbabilityConfig {
             floor: 0.05,
             nearness_decay: 1.0,
+            aspect_weight: 0.5,
         }
     }
 }
@@ -64,7 +69,66 @@ impl ProbabilityConfig {
                 reason: format!("τ = {} must be positive", self.nearness_decay),
             });
         }
+        if !(0.0..=1.0).contains(&self.aspect_weight) {
+            return Err(Error::Config {
+                name: "--aspect-weight",
+                reason: format!("λ = {} is outside 0 ≤ λ ≤ 1", self.aspect_weight),
+            });
+        }
         Ok(())
+    }
+}
+
+/// What one view tells every hypothesis: the smoothed likelihood of each
+/// class and, for the aspect term, the observed class index.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Evidence {
+    /// L(c) for every class c ([`class_likelihoods`]).
+    pub by_class: Vec<f64>,
+    /// The observed vector's class index, when it is a class.
+    pub observed: Option<u32>,
+    /// ε.
+    pub floor: f64,
+    /// λ.
+    pub aspect_weight: f64,
+}
+
+impl Evidence {
+    /// The evidence of an observed vector.
+    pub fn new(kb: &KnowledgeBase, observed: &FeatureVector, cfg: &ProbabilityConfig) -> Self {
+        Evidence {
+            by_class: class_likelihoods(kb, observed, cfg),
+            observed: kb.class_index(observed),
+            floor: cfg.floor,
+            aspect_weight: cfg.aspect_weight,
+        }
+    }
+
+    /// The likelihood of the view under object `o` seen at `step`:
+    /// (1 − λ)·L(c) + λ·((1 − ε)·P(obs | aspect) + ε / N_C) with an AAG's
+    /// aspect data, L(c) alone without (c the object's class there; an
+    /// unknown class — a missing raw view — gives 1/N_C).
+    pub fn likelihood(&self, kb: &KnowledgeBase, o: usize, step: usize) -> f64 {
+        let nc = self.by_class.len().max(1) as f64;
+        let obj = &kb.objects[o];
+        let base = match obj.labels[step % kb.steps] {
+            Some(c) => self.by_class[c as usize],
+            None => return 1.0 / nc,
+        };
+        if self.aspect_weight == 0.0 {
+            return base;
+        }
+        let f = match self.observed {
+            Some(k) => obj.aspect_frequency(step, k),
+            None => obj.aspect_frequency(step, u32::MAX),
+        };
+        match f {
+            Some(f) => {
+                (1.0 - self.aspect_weight) * base
+                    + self.aspect_weight * ((1.0 - self.floor) * f + self.floor / nc)
+            }
+            None => base,
+        }
     }
 }
 
@@ -170,19 +234,12 @@ impl Posterior {
     }
 
     /// Bayes' rule for one view taken after moves summing to `delta`, with
-    /// the view's class likelihoods `p` (from [`class_likelihoods`]).
-    /// A hypothesis predicting an unknown class (a missing raw view) gets
-    /// the uninformative 1/N_C.
-    pub fn update(&mut self, kb: &KnowledgeBase, delta: usize, p: &[f64]) {
+    /// the view's evidence.
+    pub fn update(&mut self, kb: &KnowledgeBase, delta: usize, e: &Evidence) {
         let n = self.steps;
-        let unknown = 1.0 / p.len().max(1) as f64;
-        for (o, obj) in kb.objects.iter().enumerate() {
+        for o in 0..kb.objects.len() {
             for s in 0..n {
-                let lik = match obj.labels[(s + delta) % n] {
-                    Some(c) => p[c as usize],
-                    None => unknown,
-                };
-                self.log_w[o * n + s] += lik.ln();
+                self.log_w[o * n + s] += e.likelihood(kb, o, s + delta).ln();
             }
         }
     }
@@ -258,6 +315,7 @@ mod tests {
         let cfg = ProbabilityConfig {
             floor: 0.1,
             nearness_decay: 1.0,
+            aspect_weight: 0.0,
         };
         // Observed ⟨1⟩: ASSOC row (0.75, 0.25) → 0.9·0.75 + 0.05 = 0.725,
         // 0.9·0.25 + 0.05 = 0.275.
@@ -279,6 +337,7 @@ mod tests {
         let cfg = ProbabilityConfig {
             floor: 0.1,
             nearness_decay: 1.0,
+            aspect_weight: 0.0,
         };
         let kb = kb();
         let l1 = class_likelihoods(&kb, &v(1), &cfg);
@@ -286,8 +345,10 @@ mod tests {
         assert!((l1[1] - 0.95).abs() < 1e-12);
         // Two views ⟨1⟩ favour B (A = 0 0, B = 1 1): P(A) = a² / (a² + b²).
         let mut post = Posterior::uniform(&kb);
-        post.update(&kb, 0, &l1);
-        post.update(&kb, 1, &l1);
+        let e1 = Evidence::new(&kb, &v(1), &cfg);
+        assert_eq!(e1.by_class, l1);
+        post.update(&kb, 0, &e1);
+        post.update(&kb, 1, &e1);
         let (a, b) = (l1[0], l1[1]);
         let po = post.object_probabilities(2);
         assert!((po[0] - a * a / (a * a + b * b)).abs() < 1e-12, "{po:?}");
@@ -295,8 +356,7 @@ mod tests {
         // A view ⟨0⟩, which class ⟨1⟩ never produced, turns it round:
         // a²·(0.9·4/7 + 0.05) against b²·0.05 → P(A) ≈ 0.70. The floor is
         // what keeps A alive through the two misleading views.
-        let l0 = class_likelihoods(&kb, &v(0), &cfg);
-        post.update(&kb, 0, &l0);
+        post.update(&kb, 0, &Evidence::new(&kb, &v(0), &cfg));
         let po = post.object_probabilities(2);
         let num = a * a * (0.9 * 4.0 / 7.0 + 0.05);
         assert!((po[0] - num / (num + b * b * 0.05)).abs() < 1e-12, "{po:?}");

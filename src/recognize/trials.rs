@@ -16,7 +16,7 @@ use serde::{Deserialize, Serialize};
 
 use super::knowledge::{KnowledgeBase, KnowledgeKind};
 use super::planner::{plan, Plan, PlannerConfig};
-use super::probability::{class_likelihoods, Hypothesis, Posterior, ProbabilityConfig};
+use super::probability::{Evidence, Hypothesis, Posterior, ProbabilityConfig};
 use crate::error::{Error, Result};
 use crate::features::{self, Backend, ExtractorConfig, Feature};
 use crate::labels::{FeatureVector, ModelBase, RawAspectData, Topology};
@@ -72,8 +72,8 @@ impl<'a> Session<'a> {
 
     /// Takes the view observed at the current position.
     pub fn observe(&mut self, observed: &FeatureVector) {
-        let p = class_likelihoods(self.kb, observed, &self.cfg.probability);
-        self.posterior.update(self.kb, self.delta, &p);
+        let e = Evidence::new(self.kb, observed, &self.cfg.probability);
+        self.posterior.update(self.kb, self.delta, &e);
         self.views += 1;
     }
 
