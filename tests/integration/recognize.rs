@@ -323,3 +323,63 @@ fn bad_inputs_exit_2_naming_the_file() {
         .code(2)
         .stderr(predicates::str::contains("--threshold"));
 }
+
+/// The documented path: `aag synth` → `aag run` → `aag recognize DIR`; the
+/// synth folder is found through labels/<object>.json, or given.
+#[test]
+fn trials_on_a_run_folder() {
+    let dir = tempfile::tempdir().unwrap();
+    let s = dir.path().join("s");
+    let r = dir.path().join("r");
+    aag()
+        .args([
+            "synth",
+            "polyhedra",
+            "--steps",
+            "16",
+            "--size",
+            "64x48",
+            "--noise",
+            "none",
+            "-q",
+            "--out",
+        ])
+        .arg(&s)
+        .assert()
+        .success();
+    aag()
+        .arg("run")
+        .arg(&s)
+        .arg("--out")
+        .arg(&r)
+        .args(["--no-report", "-q"])
+        .assert()
+        .success();
+    let out = dir.path().join("t.jsonl");
+    aag()
+        .args(["recognize", "--model-base"])
+        .arg(&r)
+        .args(["--trials", "3", "--knowledge", "both", "-q", "--out"])
+        .arg(&out)
+        .assert()
+        .success()
+        .stdout(predicates::str::contains("| aag"));
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert_eq!(
+        text.lines().count(),
+        7,
+        "3 raw + 3 AAG trials and the totals"
+    );
+    // The same trials with the synth folder given explicitly.
+    let out2 = dir.path().join("t2.jsonl");
+    aag()
+        .args(["recognize", "--model-base"])
+        .arg(&r)
+        .arg("--synth")
+        .arg(&s)
+        .args(["--trials", "3", "--knowledge", "both", "-q", "--out"])
+        .arg(&out2)
+        .assert()
+        .success();
+    assert_eq!(text, std::fs::read_to_string(&out2).unwrap());
+}
