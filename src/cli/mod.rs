@@ -8,6 +8,7 @@ pub mod build;
 pub mod demo;
 pub mod extract;
 pub mod inspect;
+pub mod recognize;
 pub mod report;
 pub mod run;
 pub mod sphere;
@@ -63,6 +64,8 @@ pub enum Command {
     Run(run::RunArgs),
     /// Regenerate the paper's Tables I–III and Figs. 12–14 end to end, with truth and baselines.
     Tables(tables::TablesArgs),
+    /// Recognise objects by active next-view planning: trials, Table IV, images.
+    Recognize(recognize::RecognizeArgs),
 }
 
 /// Runs the parsed command line.
@@ -83,6 +86,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Extract(a) => extract::run(a, &cli.global),
         Command::Run(a) => run::run(a, &cli.global),
         Command::Tables(a) => tables::run(a, &cli.global),
+        Command::Recognize(a) => recognize::run(a, &cli.global),
     }
 }
 
