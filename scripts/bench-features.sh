@@ -22,7 +22,8 @@ cargo build --release --features opencv --bin aag
 AAG=$TARGET/release/aag
 WORK=$(mktemp -d)
 trap 'rm -rf "$WORK"' EXIT
-"$AAG" -q synth plane_2 O6 --steps 200 --noise medium --seed 1 --out "$WORK/mb"
+"$AAG" -q synth plane_2 --steps 200 --noise medium --seed 1 --out "$WORK/mb"
+"$AAG" -q synth O6 --steps 200 --noise medium --seed 1 --out "$WORK/mb2" && mv "$WORK/mb2/O6" "$WORK/mb/O6"
 for obj in plane_2:hvc O6:hvr; do
   o=${obj%%:*}; f=${obj##*:}
   for be in rust opencv; do

@@ -151,7 +151,7 @@ pub fn canny(img: &GrayImage, t: &DetectorTuning) -> GrayImage {
     let mag: Vec<f32> = gx
         .iter()
         .zip(&gy)
-        .map(|(&a, &b)| (a as f32).hypot(b as f32))
+        .map(|(&a, &b)| ((a * a + b * b) as f32).sqrt())
         .collect();
     // Non-maximum suppression along the gradient, quantised to 0°, 45°,
     // 90°, 135° as imageproc does with atan2 (here by comparing |gy| with
@@ -230,7 +230,10 @@ pub struct Gradient {
 impl Gradient {
     /// Gradient magnitude at pixel index `i`.
     pub fn magnitude(&self, i: usize) -> f32 {
-        self.gx[i].hypot(self.gy[i])
+        // √(gx² + gy²) rather than `hypot`: the Sobel values are small
+        // (|g| < 2^12), so nothing overflows, and `hypot` is several times
+        // slower in this per-pixel loop.
+        (self.gx[i] * self.gx[i] + self.gy[i] * self.gy[i]).sqrt()
     }
 }
 

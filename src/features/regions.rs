@@ -14,15 +14,17 @@ use super::tuning::DetectorTuning;
 /// The interior mask: 255 where the gradient magnitude is below the
 /// threshold, 0 on boundaries.
 pub fn interior_mask(grad: &Gradient, t: &DetectorTuning) -> GrayImage {
-    let w = grad.width;
-    GrayImage::from_fn(grad.width, grad.height, |x, y| {
-        let i = y as usize * w as usize + x as usize;
-        Luma([if grad.magnitude(i) < t.region_gradient_threshold {
-            255
-        } else {
-            0
-        }])
-    })
+    // Compared squared (no square root per pixel).
+    let thr = t.region_gradient_threshold.max(0.0);
+    let thr2 = thr * thr;
+    let raw: Vec<u8> = grad
+        .gx
+        .iter()
+        .zip(&grad.gy)
+        .map(|(&a, &b)| if a * a + b * b < thr2 { 255 } else { 0 })
+        .collect();
+    GrayImage::from_raw(grad.width, grad.height, raw)
+        .unwrap_or_else(|| GrayImage::new(grad.width, grad.height))
 }
 
 /// The interior mask with the Canny edge pixels (255 in `edge`, same size)
