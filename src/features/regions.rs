@@ -5,6 +5,7 @@
 //! `min_region_area_px` pixels are counted.
 
 use image::{GrayImage, Luma};
+#[cfg(test)]
 use imageproc::region_labelling::{connected_components, Connectivity};
 
 use super::config::DetectorConfig;
@@ -49,14 +50,83 @@ pub fn interior_mask_with_edges(
     m
 }
 
-/// Areas of the non-background components of a binary mask (255 =
-/// interior), largest first: components touching the border are
-/// background.
+/// Areas of the non-background components of a binary mask (non-zero =
+/// interior, 4-connected), largest first: components touching the border
+/// are background. A two-pass union-find labelling written here (the
+/// same components as imageproc's `connected_components`, checked by a
+/// proptest) because the general one was the slowest stage of ⟨h v r⟩
+/// (~1.4 ms of ~3 ms per 320×240 view) and only areas are needed.
 pub fn component_areas(mask: &GrayImage) -> Vec<u32> {
-    let (w, h) = mask.dimensions();
+    let (w, h) = (mask.width() as usize, mask.height() as usize);
     if w == 0 || h == 0 {
         return Vec::new();
     }
+    let m = mask.as_raw();
+    const NO: u32 = u32::MAX;
+    let mut label = vec![NO; w * h];
+    let mut parent: Vec<u32> = Vec::new();
+    fn find(parent: &mut [u32], mut x: u32) -> u32 {
+        while parent[x as usize] != x {
+            let p = parent[parent[x as usize] as usize];
+            parent[x as usize] = p;
+            x = p;
+        }
+        x
+    }
+    for y in 0..h {
+        for x in 0..w {
+            let i = y * w + x;
+            if m[i] == 0 {
+                continue;
+            }
+            let left = if x > 0 { label[i - 1] } else { NO };
+            let up = if y > 0 { label[i - w] } else { NO };
+            label[i] = match (left, up) {
+                (NO, NO) => {
+                    parent.push(parent.len() as u32);
+                    parent.len() as u32 - 1
+                }
+                (l, NO) => l,
+                (NO, u) => u,
+                (l, u) => {
+                    let (rl, ru) = (find(&mut parent, l), find(&mut parent, u));
+                    if rl != ru {
+                        parent[rl.max(ru) as usize] = rl.min(ru);
+                    }
+                    rl.min(ru)
+                }
+            };
+        }
+    }
+    let mut area = vec![0u32; parent.len()];
+    let mut border = vec![false; parent.len()];
+    for y in 0..h {
+        for x in 0..w {
+            let l = label[y * w + x];
+            if l == NO {
+                continue;
+            }
+            let r = find(&mut parent, l) as usize;
+            area[r] += 1;
+            if x == 0 || y == 0 || x + 1 == w || y + 1 == h {
+                border[r] = true;
+            }
+        }
+    }
+    let mut out: Vec<u32> = area
+        .iter()
+        .zip(&border)
+        .filter(|(&a, &b)| a > 0 && !b)
+        .map(|(&a, _)| a)
+        .collect();
+    out.sort_unstable_by(|a, b| b.cmp(a));
+    out
+}
+
+/// The same areas by imageproc's labelling (the reference of the test).
+#[cfg(test)]
+fn component_areas_imageproc(mask: &GrayImage) -> Vec<u32> {
+    let (w, h) = mask.dimensions();
     let labels = connected_components(mask, Connectivity::Four, Luma([0u8]));
     let mut area: Vec<u32> = Vec::new();
     let mut border: Vec<bool> = Vec::new();
@@ -127,5 +197,20 @@ mod tests {
             Luma([if ring { 0 } else { 255 }])
         });
         assert_eq!(component_areas(&m), vec![16]);
+        assert_eq!(component_areas_imageproc(&m), vec![16]);
+    }
+
+    proptest::proptest! {
+        /// Our labelling gives imageproc's component areas on random
+        /// masks (sparse to dense).
+        #[test]
+        fn labelling_matches_imageproc(w in 1u32..30, h in 1u32..30, seed in 0u64..10_000, density in 1u64..8) {
+            let mut s = seed;
+            let m = GrayImage::from_fn(w, h, |_, _| {
+                s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                Luma([if (s >> 61) < density { 255 } else { 0 }])
+            });
+            proptest::prop_assert_eq!(component_areas(&m), component_areas_imageproc(&m));
+        }
     }
 }
