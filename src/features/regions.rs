@@ -4,7 +4,9 @@
 //! image border are background; the others of at least
 //! `min_region_area_px` pixels are counted.
 
-use image::{GrayImage, Luma};
+use image::GrayImage;
+#[cfg(test)]
+use image::Luma;
 #[cfg(test)]
 use imageproc::region_labelling::{connected_components, Connectivity};
 
