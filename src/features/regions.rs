@@ -200,13 +200,17 @@ mod tests {
         });
         assert_eq!(component_areas(&m), vec![16]);
         assert_eq!(component_areas_imageproc(&m), vec![16]);
+        // A 1×1 interior pixel touches the border: background.
+        assert!(component_areas(&GrayImage::from_pixel(1, 1, Luma([255]))).is_empty());
     }
 
     proptest::proptest! {
         /// Our labelling gives imageproc's component areas on random
-        /// masks (sparse to dense).
+        /// masks (sparse to dense). Sides from 2: imageproc's labelling
+        /// panics on a 1×1 foreground image (an assertion in its
+        /// union-find); ours gives no region there (see below).
         #[test]
-        fn labelling_matches_imageproc(w in 1u32..30, h in 1u32..30, seed in 0u64..10_000, density in 1u64..8) {
+        fn labelling_matches_imageproc(w in 2u32..30, h in 2u32..30, seed in 0u64..10_000, density in 1u64..8) {
             let mut s = seed;
             let m = GrayImage::from_fn(w, h, |_, _| {
                 s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
