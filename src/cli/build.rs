@@ -1,12 +1,13 @@
 //! `aag build`: labels files → one AAG file per object + a summary.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
-use aag::aag::document::{documents, file_stem, SummaryDocument};
+use aag::aag::document::{documents, file_stem, AagDocument, SummaryDocument};
 use aag::aag::{build_model_base, ErrorType};
 use aag::io;
 use aag::report::adapter::model_base_view;
 use aag::report::ReportConfig;
+use aag::ModelBase;
 use anyhow::Context;
 
 use super::args::BuilderArgs;
@@ -38,26 +39,49 @@ pub struct BuildArgs {
     pub params: BuilderArgs,
 }
 
+/// The files of a run folder, as `aag build` writes them:
+/// DIR/<object>.aag.json, DIR/summary.json, DIR/summary.md, and, when
+/// `labels` is given (the raw aspect data the AAGs came from),
+/// DIR/labels/<object>.json. Shared by `build`, `demo --out` and `tables`.
+pub fn run_folder_files(
+    dir: &Path,
+    labels: Option<&ModelBase>,
+    docs: &[AagDocument],
+    summary: &SummaryDocument,
+) -> anyhow::Result<Vec<(PathBuf, Vec<u8>)>> {
+    let mut files = Vec::new();
+    for o in labels.iter().flat_map(|mb| &mb.objects) {
+        files.push((
+            dir.join("labels")
+                .join(format!("{}.json", file_stem(&o.object))),
+            o.to_json().into_bytes(),
+        ));
+    }
+    for d in docs {
+        files.push((
+            dir.join(format!("{}.aag.json", file_stem(&d.object))),
+            serde_json::to_vec_pretty(d).context("serialising an AAG")?,
+        ));
+    }
+    files.push((
+        dir.join("summary.json"),
+        serde_json::to_vec_pretty(summary).context("serialising the summary")?,
+    ));
+    files.push((
+        dir.join("summary.md"),
+        summary_markdown(summary).into_bytes(),
+    ));
+    Ok(files)
+}
+
 /// Runs `aag build`.
 pub fn run(args: BuildArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     let mb = io::load_model_base(&args.labels)?;
     let cfg = args.params.builder();
     let out = build_model_base(&mb, &cfg)?;
     let (docs, summary) = documents(&mb, &out, &args.params.demerit());
-    let mut files = Vec::new();
-    for d in &docs {
-        let path = args.out.join(format!("{}.aag.json", file_stem(&d.object)));
-        files.push((
-            path,
-            serde_json::to_vec_pretty(d).context("serialising an AAG")?,
-        ));
-    }
-    files.push((
-        args.out.join("summary.json"),
-        serde_json::to_vec_pretty(&summary).context("serialising the summary")?,
-    ));
+    let mut files = run_folder_files(&args.out, None, &docs, &summary)?;
     let md = summary_markdown(&summary);
-    files.push((args.out.join("summary.md"), md.clone().into_bytes()));
     if !args.no_report {
         let view = model_base_view("Model base", &summary, &docs, None);
         files.extend(super::report::run_report_files(

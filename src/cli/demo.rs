@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 
 use aag::aag::build_model_base;
-use aag::aag::document::{documents, file_stem};
+use aag::aag::document::documents;
 use aag::baseline::BaselineConfig;
 use aag::experiment::{
     baseline_rows, census_rows, run_simulated, table_rows, SimExperiment, PAPER_TABLE_II_MB1,
@@ -15,11 +15,10 @@ use aag::io;
 use aag::report::adapter::model_base_view;
 use aag::report::ReportConfig;
 use aag::sim::{simulate, ErrorRates, SimConfig};
-use anyhow::Context;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use super::args::BuilderArgs;
-use super::build::summary_markdown;
+use super::build::run_folder_files;
 use super::table::summary_table;
 use super::GlobalArgs;
 
@@ -193,26 +192,7 @@ pub fn run(args: DemoArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         let first = simulate(&sim);
         let out = build_model_base(&first.model_base, &exp.builder)?;
         let (docs, summary) = documents(&first.model_base, &out, &exp.demerit);
-        let mut files = Vec::new();
-        for (o, doc) in first.model_base.objects.iter().zip(&docs) {
-            let stem = file_stem(&o.object);
-            files.push((
-                dir.join("labels").join(format!("{stem}.json")),
-                o.to_json().into_bytes(),
-            ));
-            files.push((
-                dir.join(format!("{stem}.aag.json")),
-                serde_json::to_vec_pretty(doc).context("serialising an AAG")?,
-            ));
-        }
-        files.push((
-            dir.join("summary.json"),
-            serde_json::to_vec_pretty(&summary).context("serialising the summary")?,
-        ));
-        files.push((
-            dir.join("summary.md"),
-            summary_markdown(&summary).into_bytes(),
-        ));
+        let mut files = run_folder_files(dir, Some(&first.model_base), &docs, &summary)?;
         files.push((dir.join("demo-tables.md"), text.into_bytes()));
         let view = model_base_view(
             "aag demo: simulated model base",
@@ -335,26 +315,7 @@ fn run_images(args: DemoArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     print!("{text}");
     if let (Some(dir), Some((mb, out))) = (&args.out, first) {
         let (docs, summary) = documents(&mb, &out, &demerit);
-        let mut files = Vec::new();
-        for (o, doc) in mb.objects.iter().zip(&docs) {
-            let stem = file_stem(&o.object);
-            files.push((
-                dir.join("labels").join(format!("{stem}.json")),
-                o.to_json().into_bytes(),
-            ));
-            files.push((
-                dir.join(format!("{stem}.aag.json")),
-                serde_json::to_vec_pretty(doc).context("serialising an AAG")?,
-            ));
-        }
-        files.push((
-            dir.join("summary.json"),
-            serde_json::to_vec_pretty(&summary).context("serialising the summary")?,
-        ));
-        files.push((
-            dir.join("summary.md"),
-            summary_markdown(&summary).into_bytes(),
-        ));
+        let mut files = run_folder_files(dir, Some(&mb), &docs, &summary)?;
         files.push((dir.join("demo-tables.md"), text.into_bytes()));
         let view = model_base_view(
             &format!("aag demo: {} rendered on the fly", base.name()),
