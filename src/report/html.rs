@@ -109,7 +109,7 @@ pub fn index_page(v: &ModelBaseView, parts: &IndexParts<'_>) -> String {
     let _ = writeln!(b, "<h1>{}</h1>", esc(&v.title));
     let _ = writeln!(
         b,
-        "<p>{} objects, {} data sets. Input: <a href=\"../report-input.json\">report-input.json</a>. \
+        "<p>{} objects, {} data sets. Input: <a href=\"report-input.json\">report-input.json</a>. \
 Tables: <a href=\"summary.md\">summary.md</a>, <a href=\"summary.csv\">summary.csv</a>, \
 <a href=\"census.md\">census.md</a>, <a href=\"census.csv\">census.csv</a>, \
 <a href=\"datasets.csv\">datasets.csv</a>.</p>",

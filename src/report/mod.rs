@@ -195,8 +195,12 @@ fn object_files(
     Ok(out)
 }
 
+/// The name of the copy of the report's input inside the report folder.
+pub const INPUT_COPY: &str = "report-input.json";
+
 /// Renders the whole report of a model base (objects in parallel). The
 /// view is validated first, so bad input is an error, never a panic.
+
 pub fn render(view: &ModelBaseView, cfg: &ReportConfig) -> Result<Vec<ReportFile>> {
     view.validate()?;
     let names: Vec<&str> = view.objects.iter().map(|o| o.name.as_str()).collect();
@@ -267,6 +271,9 @@ pub fn render(view: &ModelBaseView, cfg: &ReportConfig) -> Result<Vec<ReportFile
     ));
     out.push(file("census.csv", tables::summary_csv(&view.census_rows)));
     out.push(file("datasets.csv", tables::datasets_csv(&view.datasets)));
+    // The input travels with the report, so the index's link holds
+    // wherever the report is written (`aag report --out elsewhere`).
+    out.push(file(INPUT_COPY, view.to_json()));
     out.extend(per_object.into_iter().flatten());
     Ok(out)
 }

@@ -366,6 +366,29 @@ fn cli_report_draws_from_report_input() {
 }
 
 #[test]
+fn report_written_elsewhere_links_its_own_input() {
+    // The index links `report-input.json` beside itself; the report carries
+    // that copy, so the link resolves wherever `--out` puts the report.
+    let dir = tempfile::tempdir().unwrap();
+    let elsewhere = tempfile::tempdir().unwrap();
+    let v = view(vec![tiny()], vec![]);
+    std::fs::write(dir.path().join("report-input.json"), v.to_json()).unwrap();
+    let out = aag()
+        .arg("report")
+        .arg(dir.path())
+        .arg("--out")
+        .arg(elsewhere.path())
+        .arg("-q")
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let index = std::fs::read_to_string(elsewhere.path().join("index.html")).unwrap();
+    assert!(index.contains("href=\"report-input.json\""));
+    let copy = std::fs::read_to_string(elsewhere.path().join("report-input.json")).unwrap();
+    assert_eq!(copy, v.to_json());
+}
+
+#[test]
 fn cli_report_bad_input_exits_2_and_writes_nothing() {
     let dir = tempfile::tempdir().unwrap();
     let mut o = tiny();
