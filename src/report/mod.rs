@@ -200,7 +200,6 @@ pub const INPUT_COPY: &str = "report-input.json";
 
 /// Renders the whole report of a model base (objects in parallel). The
 /// view is validated first, so bad input is an error, never a panic.
-
 pub fn render(view: &ModelBaseView, cfg: &ReportConfig) -> Result<Vec<ReportFile>> {
     view.validate()?;
     let names: Vec<&str> = view.objects.iter().map(|o| o.name.as_str()).collect();
