@@ -115,6 +115,12 @@ pub struct RecognizerArgs {
     /// ASSOC_TABLE's P(observed | class) (0 = ASSOC only).
     #[arg(long, default_value_t = aag::recognize::ProbabilityConfig::default().aspect_weight)]
     pub aspect_weight: f64,
+    /// μ: weight of the model base's raw label at the predicted step (what
+    /// the same detector saw when the model base was built) in an AAG
+    /// knowledge base's likelihood (0 = the AAG's ASSOC and aspect terms
+    /// only).
+    #[arg(long, default_value_t = aag::recognize::ProbabilityConfig::default().raw_weight)]
+    pub raw_weight: f64,
 }
 
 impl RecognizerArgs {
@@ -127,6 +133,7 @@ impl RecognizerArgs {
         c.planner.moves_per_turn = self.moves_per_turn;
         c.probability.floor = self.floor;
         c.probability.aspect_weight = self.aspect_weight;
+        c.probability.raw_weight = self.raw_weight;
         c
     }
 }
@@ -479,6 +486,7 @@ fn totals_table(t: &[TrialTotals]) -> String {
                 x.trials.to_string(),
                 x.correct.to_string(),
                 format!("{:.1}", x.accuracy),
+                format!("{:.1}", x.best_guess_accuracy),
                 x.detection_errors.to_string(),
                 x.recoveries.to_string(),
                 x.failures.to_string(),
@@ -496,6 +504,7 @@ fn totals_table(t: &[TrialTotals]) -> String {
             "trials",
             "correct",
             "accuracy %",
+            "best guess %",
             "det. errors",
             "recoveries",
             "failures",

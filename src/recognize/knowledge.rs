@@ -70,6 +70,11 @@ pub struct KbObject {
     /// their frequencies (sorted by class) — the aspect's own feature data,
     /// P(observed | aspect). Empty for a raw knowledge base.
     pub aspect_views: Vec<Vec<(u32, f64)>>,
+    /// The raw label (what the detector observed when the model base was
+    /// built) at each step, as a class index; `None` for a missing view or
+    /// a vector that is no class. Equal to `labels` for a raw knowledge
+    /// base.
+    pub raw: Vec<Option<u32>>,
 }
 
 impl KbObject {
@@ -259,10 +264,11 @@ fn object(name: &str, labels: Vec<Option<u32>>) -> KbObject {
     let (aspects, aspect_of) = circular_aspects(&labels);
     KbObject {
         name: name.to_string(),
-        labels,
         aspects,
         aspect_of,
         aspect_views: Vec::new(),
+        raw: labels.clone(),
+        labels,
     }
 }
 
@@ -369,6 +375,7 @@ impl KnowledgeBase {
                 .map(|r| r.as_ref().and_then(|c| index.get(c).copied()))
                 .collect();
             obj.aspect_views = aspect_views(&obj, &raw);
+            obj.raw = raw;
             objects.push(obj);
         }
         let scale = FeatureScale::from_data(

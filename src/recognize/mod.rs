@@ -23,6 +23,6 @@ pub mod probability;
 pub mod trials;
 
 pub use knowledge::{KnowledgeBase, KnowledgeKind};
-pub use planner::{plan, Plan, PlannerConfig};
+pub use planner::{plan, plan_avoiding, Plan, PlannerConfig};
 pub use probability::{Posterior, ProbabilityConfig};
 pub use trials::{RecognizeConfig, Session, TrialRecord, TrialTotals};

@@ -176,6 +176,9 @@ struct Search<'a> {
     kb: &'a KnowledgeBase,
     cfg: &'a PlannerConfig,
     moves: Vec<usize>,
+    /// Turntable positions (offsets mod steps) already seen; moves landing
+    /// there are not candidates.
+    visited: &'a [usize],
     nodes: usize,
 }
 
@@ -205,7 +208,19 @@ impl Search<'_> {
     /// ahead: (expected cost in views, expected surviving hypotheses, move).
     fn best(&mut self, set: &[H], delta: usize, depth: usize) -> Option<Scored> {
         let mut scored: Vec<Scored> = Vec::with_capacity(self.moves.len());
-        for &m in &self.moves {
+        let n = self.kb.steps;
+        let fresh: Vec<usize> = self
+            .moves
+            .iter()
+            .copied()
+            .filter(|&m| !self.visited.contains(&((delta + m) % n)))
+            .collect();
+        let moves = if fresh.is_empty() {
+            self.moves.clone()
+        } else {
+            fresh
+        };
+        for &m in &moves {
             let parts = partition(self.kb, set, delta + m);
             self.nodes += parts.len();
             let (mut c, mut k) = (1.0, 0.0);
@@ -248,6 +263,24 @@ impl Search<'_> {
 /// moves summing to `delta`. `None` when the knowledge base has no move
 /// (one step per turn).
 pub fn plan(kb: &KnowledgeBase, p: &[f64], delta: usize, cfg: &PlannerConfig) -> Option<Plan> {
+    plan_avoiding(kb, p, delta, &[], cfg)
+}
+
+/// [`plan`], with moves that land on a turntable position in `visited`
+/// (offsets mod steps, the views already taken) left out, unless no other
+/// move is left. A view of the same step again is rendered with new noise,
+/// but the detector's errors are largely systematic (the same view is
+/// misread the same way), so it would repeat the evidence rather than add
+/// to it while Bayes' rule counts it as independent: without this rule the
+/// planner went back and forth between two steps (moves 5, 195, 5, …) on
+/// Model Base I.
+pub fn plan_avoiding(
+    kb: &KnowledgeBase,
+    p: &[f64],
+    delta: usize,
+    visited: &[usize],
+    cfg: &PlannerConfig,
+) -> Option<Plan> {
     let n = kb.steps;
     let max = p.iter().copied().fold(0.0, f64::max);
     let set: Vec<H> = p
@@ -264,6 +297,7 @@ pub fn plan(kb: &KnowledgeBase, p: &[f64], delta: usize, cfg: &PlannerConfig) ->
         kb,
         cfg,
         moves: cfg.moves(n),
+        visited,
         nodes: 1,
     };
     let (e, k, m) = search.best(&set, delta, cfg.depth)?;
@@ -322,5 +356,33 @@ mod tests {
         assert_eq!(plan.expected_cost, 1.0);
         // Root + outcomes of moves 1, 2, 3: 1 + 3 + 2 + 3.
         assert_eq!(plan.nodes, 9);
+    }
+
+    #[test]
+    fn a_visited_position_is_not_planned_again() {
+        // The model base of `the_move_that_separates_is_chosen`, with the
+        // position after move 2 already seen: move 2 is no candidate. Moves
+        // 1 and 3 both cost 1.5 and leave 2·½ + 1·¼ + 1·¼ = 1.5 expected
+        // hypotheses, so the smaller move, 1, wins. Nodes: root + 3 + 3.
+        let kb = KnowledgeBase::from_labels(
+            KnowledgeKind::Aag,
+            vec![v(0), v(1), v(2)],
+            &[("A", vec![0, 0, 1, 1]), ("B", vec![0, 0, 2, 2])],
+            &[vec![1, 0, 0], vec![0, 1, 0], vec![0, 0, 1]],
+        )
+        .unwrap();
+        let p = [0.25, 0.25, 0.0, 0.0, 0.25, 0.25, 0.0, 0.0];
+        let cfg = PlannerConfig {
+            depth: 1,
+            ..PlannerConfig::default()
+        };
+        let plan = plan_avoiding(&kb, &p, 0, &[0, 2], &cfg).unwrap();
+        assert_eq!(plan.step, 1);
+        assert_eq!(plan.expected_cost, 1.5);
+        assert_eq!(plan.expected_hypotheses, 1.5);
+        assert_eq!(plan.nodes, 7);
+        // With every position seen, all moves are candidates again.
+        let plan = plan_avoiding(&kb, &p, 0, &[0, 1, 2, 3], &cfg).unwrap();
+        assert_eq!(plan.step, 2);
     }
 }

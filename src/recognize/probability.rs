@@ -24,7 +24,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use super::knowledge::KnowledgeBase;
+use super::knowledge::{KnowledgeBase, KnowledgeKind};
 use crate::error::{Error, Result};
 use crate::labels::FeatureVector;
 
@@ -42,6 +42,13 @@ pub struct ProbabilityConfig {
     /// observation frequencies P(observed | aspect) against the model
     /// base's P(observed | class) from the ASSOC_TABLE (0 = ASSOC only).
     pub aspect_weight: f64,
+    /// μ: with an AAG knowledge base, the weight of the model base's raw
+    /// label at the predicted step — what the same detector observed there
+    /// when the model base was built — against the AAG's class and aspect
+    /// terms (0 = the AAG alone). Detection errors are largely systematic
+    /// (the same view is misread the same way), so the raw datum is a
+    /// strong predictor; the AAG terms recover the views that differ.
+    pub raw_weight: f64,
 }
 
 impl Default for ProbabilityConfig {
@@ -50,6 +57,7 @@ impl Default for ProbabilityConfig {
             floor: 0.05,
             nearness_decay: 1.0,
             aspect_weight: 0.5,
+            raw_weight: 0.5,
         }
     }
 }
@@ -75,6 +83,12 @@ impl ProbabilityConfig {
                 reason: format!("λ = {} is outside 0 ≤ λ ≤ 1", self.aspect_weight),
             });
         }
+        if !(0.0..=1.0).contains(&self.raw_weight) {
+            return Err(Error::Config {
+                name: "--raw-weight",
+                reason: format!("μ = {} is outside 0 ≤ μ ≤ 1", self.raw_weight),
+            });
+        }
         Ok(())
     }
 }
@@ -85,30 +99,59 @@ impl ProbabilityConfig {
 pub struct Evidence {
     /// L(c) for every class c ([`class_likelihoods`]).
     pub by_class: Vec<f64>,
+    /// R(c) = (1 − ε)·[obs = c] + ε / N_C (nearness for a vector that is
+    /// no class): the likelihood when the predicted raw label is c. Empty
+    /// when μ = 0 or the knowledge base is raw.
+    pub by_raw: Vec<f64>,
     /// The observed vector's class index, when it is a class.
     pub observed: Option<u32>,
     /// ε.
     pub floor: f64,
     /// λ.
     pub aspect_weight: f64,
+    /// μ (0 for a raw knowledge base).
+    pub raw_weight: f64,
 }
 
 impl Evidence {
     /// The evidence of an observed vector.
     pub fn new(kb: &KnowledgeBase, observed: &FeatureVector, cfg: &ProbabilityConfig) -> Self {
+        let raw_weight = match kb.kind {
+            KnowledgeKind::Aag => cfg.raw_weight,
+            KnowledgeKind::Raw => 0.0,
+        };
         Evidence {
             by_class: class_likelihoods(kb, observed, cfg),
+            by_raw: if raw_weight > 0.0 {
+                raw_likelihoods(kb, observed, cfg)
+            } else {
+                Vec::new()
+            },
             observed: kb.class_index(observed),
             floor: cfg.floor,
             aspect_weight: cfg.aspect_weight,
+            raw_weight,
         }
     }
 
     /// The likelihood of the view under object `o` seen at `step`:
-    /// (1 − λ)·L(c) + λ·((1 − ε)·P(obs | aspect) + ε / N_C) with an AAG's
-    /// aspect data, L(c) alone without (c the object's class there; an
-    /// unknown class — a missing raw view — gives 1/N_C).
+    /// μ·R(r) + (1 − μ)·A with r the raw label there and A the AAG term
+    /// (an unknown raw label leaves A alone).
     pub fn likelihood(&self, kb: &KnowledgeBase, o: usize, step: usize) -> f64 {
+        let a = self.aag_likelihood(kb, o, step);
+        if self.raw_weight == 0.0 {
+            return a;
+        }
+        match kb.objects[o].raw[step % kb.steps] {
+            Some(r) => self.raw_weight * self.by_raw[r as usize] + (1.0 - self.raw_weight) * a,
+            None => a,
+        }
+    }
+
+    /// The AAG term: (1 − λ)·L(c) + λ·((1 − ε)·P(obs | aspect) + ε / N_C)
+    /// with an AAG's aspect data, L(c) alone without (c the object's class
+    /// there; an unknown class — a missing raw view — gives 1/N_C).
+    fn aag_likelihood(&self, kb: &KnowledgeBase, o: usize, step: usize) -> f64 {
         let nc = self.by_class.len().max(1) as f64;
         let obj = &kb.objects[o];
         let base = match obj.labels[step % kb.steps] {
@@ -153,6 +196,28 @@ pub fn class_likelihoods(
     smoothed(kb, observed, cfg, &kb.likelihood)
 }
 
+/// R(c) = (1 − ε)·[observed = c] + ε / N_C, the raw knowledge base's
+/// likelihood (identity ASSOC), with nearness for a vector that is no class.
+pub fn raw_likelihoods(
+    kb: &KnowledgeBase,
+    observed: &FeatureVector,
+    cfg: &ProbabilityConfig,
+) -> Vec<f64> {
+    let nc = kb.classes.len();
+    let identity = |o: Option<u32>| -> Vec<f64> {
+        (0..nc)
+            .map(|a| if Some(a as u32) == o { 1.0 } else { 0.0 })
+            .collect()
+    };
+    match kb.class_index(observed) {
+        Some(o) => identity(Some(o))
+            .iter()
+            .map(|&a| (1.0 - cfg.floor) * a + cfg.floor / nc as f64)
+            .collect(),
+        None => smoothed(kb, observed, cfg, &[]),
+    }
+}
+
 fn smoothed(
     kb: &KnowledgeBase,
     observed: &FeatureVector,
@@ -165,7 +230,7 @@ fn smoothed(
     }
     let row: Option<&Vec<f64>> = kb
         .class_index(observed)
-        .map(|o| &table[o as usize])
+        .and_then(|o| table.get(o as usize))
         .filter(|r| r.iter().sum::<f64>() > 0.0);
     let base: Vec<f64> = match row {
         Some(r) => r.clone(),
@@ -316,6 +381,7 @@ mod tests {
             floor: 0.1,
             nearness_decay: 1.0,
             aspect_weight: 0.0,
+            raw_weight: 0.0,
         };
         // Observed ⟨1⟩: ASSOC row (0.75, 0.25) → 0.9·0.75 + 0.05 = 0.725,
         // 0.9·0.25 + 0.05 = 0.275.
@@ -338,6 +404,7 @@ mod tests {
             floor: 0.1,
             nearness_decay: 1.0,
             aspect_weight: 0.0,
+            raw_weight: 0.0,
         };
         let kb = kb();
         let l1 = class_likelihoods(&kb, &v(1), &cfg);
@@ -361,5 +428,36 @@ mod tests {
         let num = a * a * (0.9 * 4.0 / 7.0 + 0.05);
         assert!((po[0] - num / (num + b * b * 0.05)).abs() < 1e-12, "{po:?}");
         assert!(po[0] > 0.7);
+    }
+
+    #[test]
+    fn the_raw_label_term_blends_in_with_an_aag_only() {
+        // kb(): A = ⟨0⟩ ⟨0⟩, B = ⟨1⟩ ⟨1⟩; say A's step 0 was observed as ⟨1⟩
+        // when the model base was built (its raw label there). Observed
+        // ⟨1⟩, ε = 0.1, λ = 0, μ = 0.5: under (A, 0) the AAG term is
+        // L(⟨0⟩) = 0.9·3/7 + 0.05 and the raw term R(⟨1⟩) = 0.9 + 0.05, so
+        // the likelihood is ½·0.95 + ½·(0.9·3/7 + 0.05); under (A, 1) the
+        // raw label is ⟨0⟩, R = 0.05: ½·0.05 + ½·(0.9·3/7 + 0.05); under
+        // (B, 0) both terms are 0.95.
+        let cfg = ProbabilityConfig {
+            floor: 0.1,
+            nearness_decay: 1.0,
+            aspect_weight: 0.0,
+            raw_weight: 0.5,
+        };
+        let mut kb = kb();
+        kb.objects[0].raw = vec![Some(1), Some(0)];
+        let e = Evidence::new(&kb, &v(1), &cfg);
+        let aag = 0.9 * 3.0 / 7.0 + 0.05;
+        assert!((e.likelihood(&kb, 0, 0) - (0.5 * 0.95 + 0.5 * aag)).abs() < 1e-12);
+        assert!((e.likelihood(&kb, 0, 1) - (0.5 * 0.05 + 0.5 * aag)).abs() < 1e-12);
+        assert!((e.likelihood(&kb, 1, 0) - 0.95).abs() < 1e-12);
+        // A raw knowledge base has no AAG term to blend: μ is ignored and
+        // its likelihood is R alone (identity ASSOC).
+        let mut raw = kb.clone();
+        raw.kind = KnowledgeKind::Raw;
+        let e = Evidence::new(&raw, &v(1), &cfg);
+        assert_eq!(e.raw_weight, 0.0);
+        assert!((e.likelihood(&raw, 1, 0) - 0.95).abs() < 1e-12);
     }
 }

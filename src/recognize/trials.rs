@@ -15,7 +15,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use super::knowledge::{KnowledgeBase, KnowledgeKind};
-use super::planner::{plan, Plan, PlannerConfig};
+use super::planner::{plan_avoiding, Plan, PlannerConfig};
 use super::probability::{Evidence, Hypothesis, Posterior, ProbabilityConfig};
 use crate::error::{Error, Result};
 use crate::features::{self, Backend, ExtractorConfig, Feature};
@@ -108,7 +108,17 @@ impl<'a> Session<'a> {
     /// Plans the next move (counting its search tree nodes).
     pub fn plan_next(&mut self) -> Option<Plan> {
         let p = self.posterior.probabilities();
-        let plan = plan(self.kb, &p, self.delta, &self.cfg.planner)?;
+        let n = self.kb.steps.max(1);
+        let mut visited: Vec<usize> = self
+            .moves
+            .iter()
+            .scan(0, |d, &m| {
+                *d = (*d + m) % n;
+                Some(*d)
+            })
+            .collect();
+        visited.push(0);
+        let plan = plan_avoiding(self.kb, &p, self.delta, &visited, &self.cfg.planner)?;
         self.nodes += plan.nodes;
         Some(plan)
     }
@@ -396,6 +406,10 @@ pub struct TrialTotals {
     pub recoveries: usize,
     /// Correct / trials, percent.
     pub accuracy: f64,
+    /// Trials whose most probable object at the end is right, decided or
+    /// not (an undecided trial that runs out of views still has a best
+    /// guess), percent.
+    pub best_guess_accuracy: f64,
     /// Mean views per trial ("Im. Proc. Opns.").
     pub mean_views: f64,
     /// Mean search tree nodes per trial.
@@ -432,6 +446,11 @@ pub fn totals(kb: &KnowledgeBase, trials: &[TrialRecord]) -> TrialTotals {
             0.0
         } else {
             100.0 * correct as f64 / n as f64
+        },
+        best_guess_accuracy: if n == 0 {
+            0.0
+        } else {
+            100.0 * trials.iter().filter(|t| t.answer == t.object).count() as f64 / n as f64
         },
         mean_views: mean(&|t| t.views),
         mean_nodes: mean(&|t| t.nodes),
@@ -570,6 +589,11 @@ pub fn table_iv(t: [&TrialTotals; 4]) -> Vec<TableIvRow> {
         TableIvRow {
             name: "Accuracy (%)".into(),
             ours: pick(&|x| x.accuracy),
+            paper: [None; 4],
+        },
+        TableIvRow {
+            name: "Best guess right (%)".into(),
+            ours: pick(&|x| x.best_guess_accuracy),
             paper: [None; 4],
         },
         TableIvRow {
