@@ -13,6 +13,7 @@ use std::io::BufRead;
 use std::path::{Path, PathBuf};
 
 use aag::aag::document::{file_stem, AagDocument};
+use aag::experiment::images::{scaled_detector, DETECTOR_REFERENCE_WIDTH};
 use aag::features::{self, folder, Backend, ExtractorConfig, Feature};
 use aag::recognize::knowledge::{parse_aag_document, KbError};
 use aag::recognize::trials::{self, Scene, TrialRecord, TrialTotals};
@@ -145,7 +146,8 @@ pub struct BuiltinArgs {
     /// Turntable steps per turn.
     #[arg(long, default_value_t = 200)]
     pub steps: u32,
-    /// Image size, WIDTHxHEIGHT.
+    /// Image size, WIDTHxHEIGHT (the detector's pixel lengths scale with
+    /// the width; 160x120 renders and extracts ≈4× faster).
     #[arg(long, default_value = "320x240")]
     pub size: String,
     /// Sensor noise of the model base and of the trials: none, low, medium,
@@ -224,7 +226,14 @@ fn load_builtin(
     let builder = params.builder();
     builder.validate()?;
     let features = features_of(kind)?;
-    let extractor = ExtractorConfig::default();
+    // The detector's pixel lengths are set for 320-pixel-wide images; at
+    // another size they are scaled so that the same things are counted (as
+    // `aag tables` does; the identity at 320×240).
+    let mut extractor = ExtractorConfig::default();
+    extractor.detector = scaled_detector(
+        &extractor.detector,
+        width as f64 / DETECTOR_REFERENCE_WIDTH as f64,
+    );
     let scene = Scene::new(
         kind.models(),
         camera,

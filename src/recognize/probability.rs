@@ -57,7 +57,7 @@ impl Default for ProbabilityConfig {
             floor: 0.05,
             nearness_decay: 1.0,
             aspect_weight: 0.5,
-            raw_weight: 0.5,
+            raw_weight: 0.95,
         }
     }
 }
