@@ -109,6 +109,10 @@ pub struct RecognizerArgs {
     /// Candidate moves per turn.
     #[arg(long, default_value_t = PlannerConfig::default().moves_per_turn)]
     pub moves_per_turn: usize,
+    /// Plan by the model base's raw labels (what the detector saw) instead
+    /// of the AAG's cleaned labels.
+    #[arg(long)]
+    pub plan_by_raw: bool,
     /// ε: smoothing floor of the class probabilities.
     #[arg(long, default_value_t = aag::recognize::ProbabilityConfig::default().floor)]
     pub floor: f64,
@@ -132,6 +136,7 @@ impl RecognizerArgs {
         c.planner.depth = self.depth;
         c.planner.beam = self.beam;
         c.planner.moves_per_turn = self.moves_per_turn;
+        c.planner.predict_raw = self.plan_by_raw;
         c.probability.floor = self.floor;
         c.probability.aspect_weight = self.aspect_weight;
         c.probability.raw_weight = self.raw_weight;

@@ -50,6 +50,10 @@ pub struct PlannerConfig {
     pub plan_ratio: f64,
     /// Outcomes less probable than this are not expanded.
     pub min_branch: f64,
+    /// Predict a move's outcomes by the model base's raw labels (what the
+    /// detector observed there) instead of the knowledge base's labels (an
+    /// AAG's cleaned ones); the same for a raw knowledge base.
+    pub predict_raw: bool,
 }
 
 impl Default for PlannerConfig {
@@ -62,6 +66,7 @@ impl Default for PlannerConfig {
             moves_per_turn: 40,
             plan_ratio: 1e-3,
             min_branch: 0.02,
+            predict_raw: false,
         }
     }
 }
@@ -157,10 +162,16 @@ fn object_entropy(set: &[H], objects: usize) -> (f64, f64) {
 }
 
 /// The outcomes of move `m` from offset `delta`: (probability, hypotheses).
-fn partition(kb: &KnowledgeBase, set: &[H], at: usize) -> Vec<(f64, Vec<H>)> {
+/// `raw`: predict by the model base's raw labels instead of the knowledge
+/// base's labels.
+fn partition(kb: &KnowledgeBase, set: &[H], at: usize, raw: bool) -> Vec<(f64, Vec<H>)> {
     let mut groups: BTreeMap<Option<u32>, (f64, Vec<H>)> = BTreeMap::new();
     for h in set {
-        let c = kb.label(h.o, h.s + at);
+        let c = if raw {
+            kb.objects[h.o].raw[(h.s + at) % kb.steps]
+        } else {
+            kb.label(h.o, h.s + at)
+        };
         let g = groups.entry(c).or_insert((0.0, Vec::new()));
         g.0 += h.w;
         g.1.push(*h);
@@ -221,7 +232,7 @@ impl Search<'_> {
             fresh
         };
         for &m in &moves {
-            let parts = partition(self.kb, set, delta + m);
+            let parts = partition(self.kb, set, delta + m, self.cfg.predict_raw);
             self.nodes += parts.len();
             let (mut c, mut k) = (1.0, 0.0);
             for (p, sub) in &parts {
@@ -238,7 +249,7 @@ impl Search<'_> {
         let mut best: Option<Scored> = None;
         for &(_, k, m) in scored.iter().take(self.cfg.beam) {
             let mut c = 1.0;
-            for (p, sub) in partition(self.kb, set, delta + m) {
+            for (p, sub) in partition(self.kb, set, delta + m, self.cfg.predict_raw) {
                 let (leaf, decided) = self.leaf_cost(&sub);
                 let child = if decided || p < self.cfg.min_branch || sub.len() < 2 {
                     leaf

@@ -68,48 +68,56 @@ fn exact_views_are_always_recognised() {
     .unwrap();
     let out = build_model_base(&mb, &BuilderConfig::default()).unwrap();
     let (docs, _) = documents(&mb, &out, &DemeritConfig::default());
-    // λ = 0: the ASSOC_TABLE alone. With the default λ = 0.5 one of the
-    // 320 AAG recognitions (O2 from step 21) is decided as O6 after 6
-    // views (docs/recognition.md).
-    let rc = RecognizeConfig {
-        planner: aag::recognize::PlannerConfig {
-            max_views: 12,
-            ..Default::default()
-        },
-        probability: aag::recognize::ProbabilityConfig {
-            aspect_weight: 0.0,
-            ..Default::default()
-        },
-    };
-    for kb in [
-        KnowledgeBase::from_raw(&docs).unwrap(),
-        KnowledgeBase::from_aag(&docs).unwrap(),
-    ] {
-        let mut views = 0;
-        for (o, t) in truth.iter().enumerate() {
-            for start in 0..t.len() {
-                let r = recognise(&kb, &rc, |d| {
-                    Ok(View {
-                        observed: t[(start + d) % t.len()].clone(),
-                        truth: Some(t[(start + d) % t.len()].clone()),
+    // The default likelihood (λ = 0.5, μ = 0.95), planning by the raw
+    // labels (for a raw knowledge base that is its own labels). Planning by
+    // the AAG's cleaned labels (the default) leaves O5 and O8 undecided
+    // from some starts, because the builder merged away the short aspect
+    // that tells them apart and the planner never visits it; the first
+    // pass, with λ = 0.5, μ = 0, decided O2 from step 21 as O6
+    // (docs/recognition.md).
+    {
+        let probability = aag::recognize::ProbabilityConfig::default();
+        let rc = RecognizeConfig {
+            planner: aag::recognize::PlannerConfig {
+                max_views: 12,
+                predict_raw: true,
+                ..Default::default()
+            },
+            probability,
+        };
+        for kb in [
+            KnowledgeBase::from_raw(&docs).unwrap(),
+            KnowledgeBase::from_aag(&docs).unwrap(),
+        ] {
+            let mut views = 0;
+            for (o, t) in truth.iter().enumerate() {
+                for start in 0..t.len() {
+                    let r = recognise(&kb, &rc, |d| {
+                        Ok(View {
+                            observed: t[(start + d) % t.len()].clone(),
+                            truth: Some(t[(start + d) % t.len()].clone()),
+                        })
                     })
-                })
-                .unwrap();
-                assert!(
-                    r.decided && r.answer == o,
-                    "{:?}: {} at {start} → {} after {} views",
-                    kb.kind,
-                    models[o].name,
-                    kb.objects[r.answer].name,
-                    r.views
-                );
-                assert_eq!(r.detection_errors, 0);
-                views += r.views;
+                    .unwrap();
+                    assert!(
+                        r.decided && r.answer == o,
+                        "{:?} {:?}: {} at {start} → {} after {} views (p {}, moves {:?})",
+                        kb.kind,
+                        rc.probability,
+                        models[o].name,
+                        kb.objects[r.answer].name,
+                        r.views,
+                        r.p,
+                        r.moves
+                    );
+                    assert_eq!(r.detection_errors, 0);
+                    views += r.views;
+                }
             }
+            // Every recognition needs at least one view; a shared first view
+            // needs a planned move.
+            assert!(views >= 320, "{views}");
         }
-        // Every recognition needs at least one view; a shared first view
-        // needs a planned move.
-        assert!(views >= 320, "{views}");
     }
 }
 
