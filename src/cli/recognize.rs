@@ -40,6 +40,8 @@ use super::GlobalArgs;
 aag recognize --model-base builtin:polyhedra --trials 100 --seed 1 --knowledge both\n  \
 aag synth polyhedra --out synth/mb2 && aag run synth/mb2 --out out/mb2 && aag recognize --model-base out/mb2 --trials 1000\n  \
 aag recognize --table-iv --trials 100 --out table-iv/\n  \
+aag recognize --model-base builtin:aircraft --trials 1000 --knowledge aag --size 160x120 -q\n  \
+aag recognize --model-base builtin:aircraft --trials 100 --seed 1000 --knowledge both --plan-by-raw\n  \
 aag recognize --model-base out/mb2 --image view.png\n  \
 printf 'a.png\\nb.png\\n' | aag recognize --model-base out/mb2 --image first.png --interactive\n\n\
 Per-trial records go to --out as JSON lines (the last line holds the totals).")]
@@ -152,7 +154,7 @@ pub struct BuiltinArgs {
     #[arg(long, default_value_t = 200)]
     pub steps: u32,
     /// Image size, WIDTHxHEIGHT (the detector's pixel lengths scale with
-    /// the width; 160x120 renders and extracts ≈4× faster).
+    /// the width; 160x120 renders and extracts ≈2.7× faster).
     #[arg(long, default_value = "320x240")]
     pub size: String,
     /// Sensor noise of the model base and of the trials: none, low, medium,
