@@ -13,6 +13,7 @@ use std::io::BufRead;
 use std::path::{Path, PathBuf};
 
 use aag::aag::document::{file_stem, AagDocument};
+use aag::experiment::images::{scaled_detector, DETECTOR_REFERENCE_WIDTH};
 use aag::features::{self, folder, Backend, ExtractorConfig, Feature};
 use aag::recognize::knowledge::{parse_aag_document, KbError};
 use aag::recognize::trials::{self, Scene, TrialRecord, TrialTotals};
@@ -39,6 +40,8 @@ use super::GlobalArgs;
 aag recognize --model-base builtin:polyhedra --trials 100 --seed 1 --knowledge both\n  \
 aag synth polyhedra --out synth/mb2 && aag run synth/mb2 --out out/mb2 && aag recognize --model-base out/mb2 --trials 1000\n  \
 aag recognize --table-iv --trials 100 --out table-iv/\n  \
+aag recognize --model-base builtin:aircraft --trials 1000 --knowledge aag --size 160x120 -q\n  \
+aag recognize --model-base builtin:aircraft --trials 100 --seed 1000 --knowledge both --plan-by-raw\n  \
 aag recognize --model-base out/mb2 --image view.png\n  \
 printf 'a.png\\nb.png\\n' | aag recognize --model-base out/mb2 --image first.png --interactive\n\n\
 Per-trial records go to --out as JSON lines (the last line holds the totals).")]
@@ -108,6 +111,10 @@ pub struct RecognizerArgs {
     /// Candidate moves per turn.
     #[arg(long, default_value_t = PlannerConfig::default().moves_per_turn)]
     pub moves_per_turn: usize,
+    /// Plan by the model base's raw labels (what the detector saw) instead
+    /// of the AAG's cleaned labels.
+    #[arg(long)]
+    pub plan_by_raw: bool,
     /// ε: smoothing floor of the class probabilities.
     #[arg(long, default_value_t = aag::recognize::ProbabilityConfig::default().floor)]
     pub floor: f64,
@@ -115,6 +122,12 @@ pub struct RecognizerArgs {
     /// ASSOC_TABLE's P(observed | class) (0 = ASSOC only).
     #[arg(long, default_value_t = aag::recognize::ProbabilityConfig::default().aspect_weight)]
     pub aspect_weight: f64,
+    /// μ: weight of the model base's raw label at the predicted step (what
+    /// the same detector saw when the model base was built) in an AAG
+    /// knowledge base's likelihood (0 = the AAG's ASSOC and aspect terms
+    /// only).
+    #[arg(long, default_value_t = aag::recognize::ProbabilityConfig::default().raw_weight)]
+    pub raw_weight: f64,
 }
 
 impl RecognizerArgs {
@@ -125,8 +138,10 @@ impl RecognizerArgs {
         c.planner.depth = self.depth;
         c.planner.beam = self.beam;
         c.planner.moves_per_turn = self.moves_per_turn;
+        c.planner.predict_raw = self.plan_by_raw;
         c.probability.floor = self.floor;
         c.probability.aspect_weight = self.aspect_weight;
+        c.probability.raw_weight = self.raw_weight;
         c
     }
 }
@@ -138,7 +153,8 @@ pub struct BuiltinArgs {
     /// Turntable steps per turn.
     #[arg(long, default_value_t = 200)]
     pub steps: u32,
-    /// Image size, WIDTHxHEIGHT.
+    /// Image size, WIDTHxHEIGHT (the detector's pixel lengths scale with
+    /// the width; 160x120 renders and extracts ≈2.7× faster).
     #[arg(long, default_value = "320x240")]
     pub size: String,
     /// Sensor noise of the model base and of the trials: none, low, medium,
@@ -217,7 +233,14 @@ fn load_builtin(
     let builder = params.builder();
     builder.validate()?;
     let features = features_of(kind)?;
-    let extractor = ExtractorConfig::default();
+    // The detector's pixel lengths are set for 320-pixel-wide images; at
+    // another size they are scaled so that the same things are counted (as
+    // `aag tables` does; the identity at 320×240).
+    let mut extractor = ExtractorConfig::default();
+    extractor.detector = scaled_detector(
+        &extractor.detector,
+        width as f64 / DETECTOR_REFERENCE_WIDTH as f64,
+    );
     let scene = Scene::new(
         kind.models(),
         camera,
@@ -479,6 +502,7 @@ fn totals_table(t: &[TrialTotals]) -> String {
                 x.trials.to_string(),
                 x.correct.to_string(),
                 format!("{:.1}", x.accuracy),
+                format!("{:.1}", x.best_guess_accuracy),
                 x.detection_errors.to_string(),
                 x.recoveries.to_string(),
                 x.failures.to_string(),
@@ -496,6 +520,7 @@ fn totals_table(t: &[TrialTotals]) -> String {
             "trials",
             "correct",
             "accuracy %",
+            "best guess %",
             "det. errors",
             "recoveries",
             "failures",
