@@ -9,7 +9,10 @@
 #   scripts/regenerate-tables.sh OUT --calibrate     first recalibrate the noise scales
 #
 # After --calibrate, copy the chosen scales into NOISE_SCALE_I/II
-# (src/experiment/images.rs) or pass them as --noise-i/--noise-ii.
+# (src/experiment/images.rs) or pass them as --noise-i/--noise-ii. When a
+# model base cannot reach the paper's S(I) (Model Base I on the issue-#4
+# detectors), the constant follows the rule stated in docs/tables.md
+# instead (the largest scale whose full run fits 10 minutes).
 # Extra arguments after OUT go to `aag tables`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
