@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use aag::aag::build_model_base;
-use aag::aag::document::{documents, file_stem};
+use aag::aag::document::documents;
 use aag::aag::sphere::{sphere_defaults, SphereReading};
 use aag::aag::BuilderConfig;
 use aag::baseline::sphere::DEFAULT_SPHERE_POTTS_LAMBDA;
@@ -500,22 +500,7 @@ fn base_files(
 ) -> anyhow::Result<Vec<(PathBuf, Vec<u8>)>> {
     let out = build_model_base(&run.first, builder)?;
     let (docs, summary) = documents(&run.first, &out, demerit);
-    let mut files = Vec::new();
-    for (o, doc) in run.first.objects.iter().zip(&docs) {
-        let stem = file_stem(&o.object);
-        files.push((
-            dir.join("labels").join(format!("{stem}.json")),
-            o.to_json().into_bytes(),
-        ));
-        files.push((
-            dir.join(format!("{stem}.aag.json")),
-            serde_json::to_vec_pretty(doc).context("serialising an AAG")?,
-        ));
-    }
-    files.push((
-        dir.join("summary.json"),
-        serde_json::to_vec_pretty(&summary).context("serialising the summary")?,
-    ));
+    let mut files = super::build::run_folder_files(dir, Some(&run.first), &docs, &summary)?;
     if report {
         let metrics: Vec<ModelBaseMetrics> =
             run.results.iter().map(|r| r.metrics.clone()).collect();
