@@ -2,7 +2,7 @@
 //! default, fast) or a synthetic model base rendered on the fly and put
 //! through the feature detectors (`--source images`).
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use aag::aag::build_model_base;
 use aag::aag::document::documents;
@@ -151,11 +151,8 @@ pub fn run(args: DemoArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     let start = std::time::Instant::now();
     let results = run_simulated(&exp, &|| bar.inc(1))?;
     bar.finish_and_clear();
-    let sets: Vec<aag::metrics::ModelBaseMetrics> =
-        results.iter().map(|r| r.metrics.clone()).collect();
-    let mut rows = table_rows(&sets, &PAPER_TABLE_I_MB1);
-    rows.extend(baseline_rows(&results));
-    let census = census_rows(&sets, Some(&PAPER_TABLE_II_MB1));
+    let tables = DemoTables::new(&results);
+    let sets = &tables.sets;
     let mut text = format!(
         "aag demo: {} simulated data sets of {} objects × {} sites (error level {}, seeds {}..{}), built in {:.2} s\n\n",
         args.datasets,
@@ -166,10 +163,7 @@ pub fn run(args: DemoArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         args.seed + args.datasets as u64 - 1,
         start.elapsed().as_secs_f64()
     );
-    text.push_str("Table I (AAG construction performance; paper: Model Base I, real images)\n\n");
-    text.push_str(&summary_table(&rows, true));
-    text.push_str("\nTable II (error census, % of sites; paper: Model Base I)\n\n");
-    text.push_str(&summary_table(&census, true));
+    text.push_str(&tables.text());
     let d = &exp.demerit;
     let n = sets.len() as f64;
     let term =
@@ -191,27 +185,85 @@ pub fn run(args: DemoArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     if let Some(dir) = &args.out {
         let first = simulate(&sim);
         let out = build_model_base(&first.model_base, &exp.builder)?;
-        let (docs, summary) = documents(&first.model_base, &out, &exp.demerit);
-        let mut files = run_folder_files(dir, Some(&first.model_base), &docs, &summary)?;
-        files.push((dir.join("demo-tables.md"), text.into_bytes()));
-        let view = model_base_view(
-            "aag demo: simulated model base",
-            &summary,
-            &docs,
-            Some((&sets, &rows, &census)),
+        let first = FirstDataSet {
+            title: "aag demo: simulated model base",
+            model_base: &first.model_base,
+            output: &out,
+            demerit: &exp.demerit,
+        };
+        write_first_data_set(dir, &first, &tables, text, global)?;
+    }
+    Ok(())
+}
+
+/// Table I and II rows of a demo's data sets (paper: Model Base I), shared
+/// by both sources.
+struct DemoTables {
+    sets: Vec<aag::metrics::ModelBaseMetrics>,
+    rows: Vec<aag::experiment::TableRow>,
+    census: Vec<aag::experiment::TableRow>,
+}
+
+impl DemoTables {
+    fn new(results: &[aag::experiment::DataSetResult]) -> Self {
+        let sets: Vec<aag::metrics::ModelBaseMetrics> =
+            results.iter().map(|r| r.metrics.clone()).collect();
+        let mut rows = table_rows(&sets, &PAPER_TABLE_I_MB1);
+        rows.extend(baseline_rows(results));
+        let census = census_rows(&sets, Some(&PAPER_TABLE_II_MB1));
+        DemoTables { sets, rows, census }
+    }
+
+    /// Tables I and II as printed.
+    fn text(&self) -> String {
+        let mut text = String::new();
+        text.push_str(
+            "Table I (AAG construction performance; paper: Model Base I, real images)\n\n",
         );
-        files.extend(super::report::run_report_files(
-            &view,
-            dir,
-            &ReportConfig::default(),
-        )?);
-        io::write_all_atomic(&files)?;
-        if !global.quiet {
-            eprintln!(
-                "Wrote the first data set and the tables to {}",
-                dir.display()
-            );
-        }
+        text.push_str(&summary_table(&self.rows, true));
+        text.push_str("\nTable II (error census, % of sites; paper: Model Base I)\n\n");
+        text.push_str(&summary_table(&self.census, true));
+        text
+    }
+}
+
+/// The first data set of a demo, as `--out` writes it.
+struct FirstDataSet<'a> {
+    title: &'a str,
+    model_base: &'a aag::ModelBase,
+    output: &'a aag::aag::BuildOutput,
+    demerit: &'a aag::metrics::DemeritConfig,
+}
+
+/// Writes DIR as `aag build` would for the first data set, plus
+/// demo-tables.md (the printed `text`) and the report, all or nothing.
+fn write_first_data_set(
+    dir: &Path,
+    first: &FirstDataSet<'_>,
+    tables: &DemoTables,
+    text: String,
+    global: &GlobalArgs,
+) -> anyhow::Result<()> {
+    let (docs, summary) = documents(first.model_base, first.output, first.demerit);
+    let mut files = run_folder_files(dir, Some(first.model_base), &docs, &summary)?;
+    files.push((dir.join("demo-tables.md"), text.into_bytes()));
+    let view = model_base_view(
+        first.title,
+        &summary,
+        &docs,
+        Some((&tables.sets, &tables.rows, &tables.census)),
+    );
+    files.extend(super::report::run_report_files(
+        &view,
+        dir,
+        &ReportConfig::default(),
+    )?);
+    io::write_all_atomic(&files)?;
+    if !global.quiet {
+        eprintln!(
+            "Wrote the first data set and the tables to {}",
+            dir.display()
+        );
     }
     Ok(())
 }
@@ -291,11 +343,7 @@ fn run_images(args: DemoArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         }
     }
     bar.finish_and_clear();
-    let sets: Vec<aag::metrics::ModelBaseMetrics> =
-        results.iter().map(|r| r.metrics.clone()).collect();
-    let mut rows = table_rows(&sets, &PAPER_TABLE_I_MB1);
-    rows.extend(baseline_rows(&results));
-    let census = census_rows(&sets, Some(&PAPER_TABLE_II_MB1));
+    let tables = DemoTables::new(&results);
     let mut text = format!(
         "aag demo --source images: {} data sets of {} ({} objects × {} rendered views, {} noise, {} backend, seeds {}..{}), rendered, extracted and built in {:.2} s\n\n",
         args.datasets,
@@ -308,33 +356,17 @@ fn run_images(args: DemoArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         args.seed + args.datasets as u64 - 1,
         start.elapsed().as_secs_f64()
     );
-    text.push_str("Table I (AAG construction performance; paper: Model Base I, real images)\n\n");
-    text.push_str(&summary_table(&rows, true));
-    text.push_str("\nTable II (error census, % of sites; paper: Model Base I)\n\n");
-    text.push_str(&summary_table(&census, true));
+    text.push_str(&tables.text());
     print!("{text}");
     if let (Some(dir), Some((mb, out))) = (&args.out, first) {
-        let (docs, summary) = documents(&mb, &out, &demerit);
-        let mut files = run_folder_files(dir, Some(&mb), &docs, &summary)?;
-        files.push((dir.join("demo-tables.md"), text.into_bytes()));
-        let view = model_base_view(
-            &format!("aag demo: {} rendered on the fly", base.name()),
-            &summary,
-            &docs,
-            Some((&sets, &rows, &census)),
-        );
-        files.extend(super::report::run_report_files(
-            &view,
-            dir,
-            &ReportConfig::default(),
-        )?);
-        io::write_all_atomic(&files)?;
-        if !global.quiet {
-            eprintln!(
-                "Wrote the first data set and the tables to {}",
-                dir.display()
-            );
-        }
+        let title = format!("aag demo: {} rendered on the fly", base.name());
+        let first = FirstDataSet {
+            title: &title,
+            model_base: &mb,
+            output: &out,
+            demerit: &demerit,
+        };
+        write_first_data_set(dir, &first, &tables, text, global)?;
     }
     Ok(())
 }

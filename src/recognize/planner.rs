@@ -341,6 +341,19 @@ mod tests {
         assert!(cfg.moves(1).is_empty());
     }
 
+    /// A = 0 0 1 1, B = 0 0 2 2 (identity ASSOC) and the posterior after a
+    /// first view ⟨0⟩: (A,0) (A,1) (B,0) (B,1) at ¼ each.
+    fn a_and_b_after_a_first_view() -> (KnowledgeBase, [f64; 8]) {
+        let kb = KnowledgeBase::from_labels(
+            KnowledgeKind::Aag,
+            vec![v(0), v(1), v(2)],
+            &[("A", vec![0, 0, 1, 1]), ("B", vec![0, 0, 2, 2])],
+            &[vec![1, 0, 0], vec![0, 1, 0], vec![0, 0, 1]],
+        )
+        .unwrap();
+        (kb, [0.25, 0.25, 0.0, 0.0, 0.25, 0.25, 0.0, 0.0])
+    }
+
     #[test]
     fn the_move_that_separates_is_chosen() {
         // Two objects over 4 steps; both show ⟨0⟩ at steps 0 and 1. After a
@@ -350,14 +363,7 @@ mod tests {
         // A→1,1 and B→2,2 → two pure outcomes, 0 bits. Move 3: A0→1, A1→0,
         // B0→2, B1→0 → {A1,B1} ½ → 0.5 bits. A move costs one view and an
         // undecided outcome its entropy: costs 1.5, 1, 1.5 → move 2.
-        let kb = KnowledgeBase::from_labels(
-            KnowledgeKind::Aag,
-            vec![v(0), v(1), v(2)],
-            &[("A", vec![0, 0, 1, 1]), ("B", vec![0, 0, 2, 2])],
-            &[vec![1, 0, 0], vec![0, 1, 0], vec![0, 0, 1]],
-        )
-        .unwrap();
-        let p = [0.25, 0.25, 0.0, 0.0, 0.25, 0.25, 0.0, 0.0];
+        let (kb, p) = a_and_b_after_a_first_view();
         let cfg = PlannerConfig {
             depth: 1,
             ..PlannerConfig::default()
@@ -375,14 +381,7 @@ mod tests {
         // position after move 2 already seen: move 2 is no candidate. Moves
         // 1 and 3 both cost 1.5 and leave 2·½ + 1·¼ + 1·¼ = 1.5 expected
         // hypotheses, so the smaller move, 1, wins. Nodes: root + 3 + 3.
-        let kb = KnowledgeBase::from_labels(
-            KnowledgeKind::Aag,
-            vec![v(0), v(1), v(2)],
-            &[("A", vec![0, 0, 1, 1]), ("B", vec![0, 0, 2, 2])],
-            &[vec![1, 0, 0], vec![0, 1, 0], vec![0, 0, 1]],
-        )
-        .unwrap();
-        let p = [0.25, 0.25, 0.0, 0.0, 0.25, 0.25, 0.0, 0.0];
+        let (kb, p) = a_and_b_after_a_first_view();
         let cfg = PlannerConfig {
             depth: 1,
             ..PlannerConfig::default()
