@@ -9,12 +9,13 @@ use aag::aag::document::documents;
 use aag::baseline::BaselineConfig;
 use aag::experiment::{
     baseline_rows, census_rows, run_simulated, table_rows, SimExperiment, PAPER_TABLE_II_MB1,
-    PAPER_TABLE_I_MB1,
+    PAPER_TABLE_II_MB2, PAPER_TABLE_I_MB1, PAPER_TABLE_I_MB2,
 };
 use aag::io;
 use aag::report::adapter::model_base_view;
 use aag::report::ReportConfig;
 use aag::sim::{simulate, ErrorRates, SimConfig};
+use aag::synth::ModelBaseKind;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use super::args::BuilderArgs;
@@ -151,7 +152,7 @@ pub fn run(args: DemoArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     let start = std::time::Instant::now();
     let results = run_simulated(&exp, &|| bar.inc(1))?;
     bar.finish_and_clear();
-    let tables = DemoTables::new(&results);
+    let tables = DemoTables::new(&results, ModelBaseKind::Aircraft);
     let sets = &tables.sets;
     let mut text = format!(
         "aag demo: {} simulated data sets of {} objects × {} sites (error level {}, seeds {}..{}), built in {:.2} s\n\n",
@@ -196,32 +197,49 @@ pub fn run(args: DemoArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Table I and II rows of a demo's data sets (paper: Model Base I), shared
-/// by both sources.
+/// Table I and II rows of a demo's data sets beside the paper's column
+/// for the same model base, shared by both sources.
 struct DemoTables {
     sets: Vec<aag::metrics::ModelBaseMetrics>,
     rows: Vec<aag::experiment::TableRow>,
     census: Vec<aag::experiment::TableRow>,
+    /// "Model Base I" or "Model Base II": the paper column shown.
+    paper: &'static str,
 }
 
 impl DemoTables {
-    fn new(results: &[aag::experiment::DataSetResult]) -> Self {
+    /// `base`: which paper column the rows are set beside (the simulated
+    /// demo mimics Model Base I).
+    fn new(results: &[aag::experiment::DataSetResult], base: ModelBaseKind) -> Self {
         let sets: Vec<aag::metrics::ModelBaseMetrics> =
             results.iter().map(|r| r.metrics.clone()).collect();
-        let mut rows = table_rows(&sets, &PAPER_TABLE_I_MB1);
+        let (table_i, table_ii, paper) = match base {
+            ModelBaseKind::Aircraft => (&PAPER_TABLE_I_MB1, &PAPER_TABLE_II_MB1, "Model Base I"),
+            ModelBaseKind::Polyhedra => (&PAPER_TABLE_I_MB2, &PAPER_TABLE_II_MB2, "Model Base II"),
+        };
+        let mut rows = table_rows(&sets, table_i);
         rows.extend(baseline_rows(results));
-        let census = census_rows(&sets, Some(&PAPER_TABLE_II_MB1));
-        DemoTables { sets, rows, census }
+        let census = census_rows(&sets, Some(table_ii));
+        DemoTables {
+            sets,
+            rows,
+            census,
+            paper,
+        }
     }
 
     /// Tables I and II as printed.
     fn text(&self) -> String {
         let mut text = String::new();
-        text.push_str(
-            "Table I (AAG construction performance; paper: Model Base I, real images)\n\n",
-        );
+        text.push_str(&format!(
+            "Table I (AAG construction performance; paper: {}, real images)\n\n",
+            self.paper
+        ));
         text.push_str(&summary_table(&self.rows, true));
-        text.push_str("\nTable II (error census, % of sites; paper: Model Base I)\n\n");
+        text.push_str(&format!(
+            "\nTable II (error census, % of sites; paper: {})\n\n",
+            self.paper
+        ));
         text.push_str(&summary_table(&self.census, true));
         text
     }
@@ -272,7 +290,7 @@ fn write_first_data_set(
 /// tables as the simulated demo, the first data set written with `--out`.
 fn run_images(args: DemoArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     use aag::features::rendered::{rendered_model_base, RenderedConfig};
-    use aag::synth::{ModelBaseKind, NoiseLevel, SensorNoise, TurntableCamera};
+    use aag::synth::{NoiseLevel, SensorNoise, TurntableCamera};
 
     if args.datasets == 0 || args.sites < 2 || args.sites > u32::MAX as usize {
         return Err(aag::Error::Config {
@@ -343,7 +361,7 @@ fn run_images(args: DemoArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         }
     }
     bar.finish_and_clear();
-    let tables = DemoTables::new(&results);
+    let tables = DemoTables::new(&results, base);
     let mut text = format!(
         "aag demo --source images: {} data sets of {} ({} objects × {} rendered views, {} noise, {} backend, seeds {}..{}), rendered, extracted and built in {:.2} s\n\n",
         args.datasets,

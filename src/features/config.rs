@@ -55,7 +55,7 @@ impl Default for DetectorConfig {
     fn default() -> Self {
         DetectorConfig {
             line_angle_tolerance_deg: 5.0,
-            min_line_length_px: 18.0,
+            min_line_length_px: 30.0,
             line_merge_angle_deg: 2.0,
             line_merge_distance_px: 3.5,
             line_merge_gap_px: 4.0,
@@ -127,8 +127,8 @@ mod tests {
         assert_eq!(back, c);
         // Missing fields take their defaults.
         let partial: DetectorConfig =
-            serde_json::from_str(r#"{"min_line_length_px": 30}"#).unwrap();
-        assert_eq!(partial.min_line_length_px, 30.0);
+            serde_json::from_str(r#"{"min_line_length_px": 40}"#).unwrap();
+        assert_eq!(partial.min_line_length_px, 40.0);
         assert_eq!(partial.circle_min_axis_ratio, c.circle_min_axis_ratio);
     }
 

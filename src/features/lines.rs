@@ -305,6 +305,19 @@ fn fit_segment(run: &[(f64, [f64; 2])]) -> Option<Segment> {
     })
 }
 
+/// `s` lengthened by `by` pixels at each end, along its own direction.
+fn extend(s: &Segment, by: f64) -> Segment {
+    let len = s.length();
+    if len <= 0.0 || by == 0.0 {
+        return *s;
+    }
+    let u = [(s.b[0] - s.a[0]) / len, (s.b[1] - s.a[1]) / len];
+    Segment {
+        a: [s.a[0] - by * u[0], s.a[1] - by * u[1]],
+        b: [s.b[0] + by * u[0], s.b[1] + by * u[1]],
+    }
+}
+
 /// Distance from point `p` to segment `s`.
 fn point_segment_distance(p: [f64; 2], s: &Segment) -> f64 {
     let d = [s.b[0] - s.a[0], s.b[1] - s.a[1]];
@@ -369,6 +382,7 @@ pub fn detect_segments_from(
     let pieces: Vec<Segment> = candidates
         .iter()
         .flat_map(|l| segments_on(edge, grad, l, cfg, t))
+        .map(|s| extend(&s, t.line_end_extension_px))
         .collect();
     let merged = merge_collinear(&drop_duplicates(pieces, cfg, t), cfg);
     let tol = cfg.line_angle_tolerance_deg;

@@ -30,6 +30,12 @@ pub struct DetectorTuning {
     /// An edge pixel supports a line only when its gradient is within this
     /// angle (degrees) of the line's normal.
     pub line_gradient_tolerance_deg: f64,
+    /// Every line piece found on the edge map is lengthened by this many
+    /// pixels at each end before merging and the `min_line_length_px`
+    /// test: the Canny edges of a corner are lost over about the smoothing
+    /// width, so detected lines come out shorter than the truth's (median
+    /// −4 px on the rendered views, `examples/line_diagnosis.rs`).
+    pub line_end_extension_px: f64,
     /// Largest circle radius searched, as a fraction of half the shorter
     /// image side.
     pub circle_max_radius_fraction: f64,
@@ -68,6 +74,7 @@ impl Default for DetectorTuning {
             line_vote_fraction: 0.7,
             line_band_px: 1.5,
             line_gradient_tolerance_deg: 15.0,
+            line_end_extension_px: 2.0,
             circle_max_radius_fraction: 0.5,
             circle_centre_votes_per_px: 0.35,
             circle_gradient_tolerance_deg: 25.0,
@@ -105,6 +112,12 @@ impl DetectorTuning {
         }
         check("line_vote_fraction", self.line_vote_fraction, 0.05, 10.0)?;
         check("line_band_px", self.line_band_px, 0.0, 20.0)?;
+        check(
+            "line_end_extension_px",
+            self.line_end_extension_px,
+            0.0,
+            20.0,
+        )?;
         check(
             "line_gradient_tolerance_deg",
             self.line_gradient_tolerance_deg,

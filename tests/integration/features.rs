@@ -19,7 +19,7 @@ fn canvas(w: u32, h: u32) -> GrayImage {
 
 /// A filled 120×80 rectangle (grey 200 on 40) in a 200×150 image: its
 /// four sides are two horizontal lines of 120 px and two vertical lines
-/// of 80 px (all ≥ 18 px), no circle, and one non-background region (the
+/// of 80 px (all ≥ 30 px), no circle, and one non-background region (the
 /// inside; the outside touches the border).
 fn rectangle() -> GrayImage {
     let mut img = canvas(200, 150);
@@ -34,7 +34,7 @@ fn a_drawn_rectangle_gives_2_h_and_2_v() {
 }
 
 /// A filled disc of radius 30 (≥ r_min 4, ≤ r_max 0.5·150/2 = 37.5): one
-/// circle with its whole rim visible; no straight line of 18 px.
+/// circle with its whole rim visible; no straight line of 30 px.
 #[test]
 fn a_drawn_circle_gives_1_c() {
     let mut img = canvas(200, 150);
@@ -101,6 +101,48 @@ fn rendered_views_agree_with_the_ground_truth() {
     assert!(
         ok.iter().all(|&n| n >= 7),
         "views within ±1 of truth per feature: {ok:?} of 8"
+    );
+}
+
+/// Model Base I: rendered aircraft views at `medium` noise against the
+/// exact truth, per feature exact (h, v, c) and the whole ⟨h v c⟩.
+#[test]
+fn rendered_aircraft_views_agree_with_the_ground_truth() {
+    let cam = TurntableCamera {
+        steps: 10,
+        ..TurntableCamera::default()
+    };
+    let cfg = ExtractorConfig::default();
+    let noise = SensorNoise::level(synth::NoiseLevel::Medium);
+    let (mut ok, mut exact, mut n) = ([0; 3], 0, 0);
+    for name in ["heli_1", "plane_2", "biplane"] {
+        let m = synth::model_by_name(name).unwrap();
+        for s in 0..cam.steps {
+            let img = synth::render_view(&m, &cam, s, &noise, 1).unwrap();
+            let g = image::DynamicImage::ImageRgb8(img).to_luma8();
+            let got = features::feature_vector(
+                &g,
+                &[Feature::H, Feature::V, Feature::C],
+                &cfg,
+                Backend::Rust,
+            )
+            .unwrap();
+            let truth = synth::ground_truth(&m, &cam, s, &cfg.detector);
+            n += 1;
+            exact += (got == truth) as u32;
+            for (k, (g, t)) in ok.iter_mut().zip(got.0.iter().zip(&truth.0)) {
+                *k += (g == t) as u32;
+            }
+        }
+    }
+    eprintln!("aircraft views exact per feature (h, v, c): {ok:?} of {n}; whole vector: {exact}");
+    // Measured: [17, 21, 26] of 30 per feature and 12 of 30 whole vectors
+    // (with the session-2 lines, 18 px and no end extension, the whole
+    // vector was right on about 1 view in 10); floors a few views below.
+    assert!(exact >= 9, "whole vector exact on {exact} of {n} views");
+    assert!(
+        ok[0] >= 14 && ok[1] >= 18 && ok[2] >= 23,
+        "exact per feature (h, v, c): {ok:?} of {n}"
     );
 }
 
@@ -497,6 +539,10 @@ fn demo_runs_on_rendered_images() {
     let text = String::from_utf8_lossy(&o.get_output().stdout).to_string();
     assert!(text.contains("8 objects × 3 rendered views"), "{text}");
     assert!(text.contains("Table I"), "{text}");
+    // Polyhedra are set beside the paper's Model Base II column (43.99 is
+    // its S(I)), not Model Base I's (138.85).
+    assert!(text.contains("paper: Model Base II"), "{text}");
+    assert!(text.contains("43.99") && !text.contains("138.85"), "{text}");
     for f in [
         "labels/O1.json",
         "O8.aag.json",

@@ -28,12 +28,12 @@ fn small_camera(steps: u32) -> TurntableCamera {
 }
 
 /// A unit cube, default camera (320×240, 200 steps, elevation 30°),
-/// default tolerances (5°, 18 px, 60 px²) but no contrast criterion
+/// default tolerances (5°, 30 px, 60 px²) but no contrast criterion
 /// (`min_contrast_grey` 0: every visible crease and face counts, which is
 /// what the geometry below works out; the contrast criterion can only
 /// remove lines and join regions, checked at the end). Bounding sphere radius √3/2, so
 /// the scale is 0.92·240/√3 ≈ 127 px per unit: every cube edge is far above
-/// 18 px and every visible face far above 60 px².
+/// 30 px and every visible face far above 60 px².
 #[test]
 fn cube_ground_truth_by_hand() {
     let cube = single(cuboid(1.0, 1.0, 1.0, false), Place::at(0.0, 0.0, 0.5));

@@ -1,0 +1,258 @@
+//! Diagnosis of the ⟨h v⟩ line detector against the exact ground truth on
+//! rendered views: which truth lines are missed and which detections are
+//! spurious, by length, orientation and contrast. Writes overlay images
+//! (truth green, detections red) for the first views.
+//!
+//! cargo run --release --example line_diagnosis -- [aircraft|polyhedra] [STEPS] [SEED] [NOISE] [OUTDIR]
+use aag::features::{edges, lines, ExtractorConfig};
+use aag::synth::{self, ModelBaseKind, NoiseLevel, Segment, SensorNoise, TurntableCamera};
+use image::{DynamicImage, Rgb};
+
+fn mid(s: &Segment) -> [f64; 2] {
+    [(s.a[0] + s.b[0]) / 2.0, (s.a[1] + s.b[1]) / 2.0]
+}
+
+/// Two segments of the same orientation class are the same line when each
+/// one's midpoint lies within 4 px of the other's line and they overlap.
+fn matches(t: &Segment, d: &Segment) -> bool {
+    let dist = |p: [f64; 2], s: &Segment| {
+        let dx = s.b[0] - s.a[0];
+        let dy = s.b[1] - s.a[1];
+        let l2 = dx * dx + dy * dy;
+        let k = (((p[0] - s.a[0]) * dx + (p[1] - s.a[1]) * dy) / l2).clamp(0.0, 1.0);
+        (p[0] - s.a[0] - k * dx).hypot(p[1] - s.a[1] - k * dy)
+    };
+    dist(mid(t), d) < 4.0 || dist(mid(d), t) < 4.0
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    let base = match args.get(1).map(String::as_str).unwrap_or("aircraft") {
+        "polyhedra" => ModelBaseKind::Polyhedra,
+        _ => ModelBaseKind::Aircraft,
+    };
+    let steps: u32 = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(20);
+    let seed: u64 = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(1);
+    let noise: NoiseLevel = args
+        .get(4)
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(NoiseLevel::Medium);
+    let out = args.get(5).cloned();
+    let cam = TurntableCamera {
+        steps,
+        ..Default::default()
+    };
+    let cfg: ExtractorConfig = match std::env::var("DIAG_CONFIG") {
+        Ok(j) => serde_json::from_str(&j).expect("DIAG_CONFIG: JSON of ExtractorConfig"),
+        Err(_) => ExtractorConfig::default(),
+    };
+    let tol = cfg.detector.line_angle_tolerance_deg;
+    let noise = SensorNoise::level(noise);
+    let (mut tot_t, mut tot_d, mut miss, mut spur) = ([0; 2], [0; 2], [0; 2], [0; 2]);
+    let mut miss_len = Vec::new();
+    let mut spur_len = Vec::new();
+    let mut len_diff: Vec<f64> = Vec::new();
+    let mut spur_cat = [[0u32; 3]; 2];
+    let (mut sum_ideal, mut sum_det) = ([0u32; 2], [0u32; 2]);
+    let (mut hv_ok, mut n) = ([0; 2], 0);
+    for model in base.models() {
+        let (mut mt, mut md) = ([0; 2], [0; 2]);
+        for s in 0..steps {
+            let img = synth::render_view(&model, &cam, s, &noise, seed).unwrap();
+            let g = DynamicImage::ImageRgb8(img.clone()).to_luma8();
+            let truth = synth::truth_detail(&model, &cam, s, &cfg.detector);
+            let tl: Vec<(usize, Segment)> = truth
+                .lines
+                .iter()
+                .filter(|l| l.length() >= cfg.detector.min_line_length_px)
+                .filter_map(|l| {
+                    if l.is_horizontal(tol) {
+                        Some((0, *l))
+                    } else if l.is_vertical(tol) {
+                        Some((1, *l))
+                    } else {
+                        None
+                    }
+                })
+                .collect();
+            let edge = edges::canny(&g, &cfg.tuning);
+            let grad = edges::sobel(&edges::smooth(&g, cfg.tuning.smoothing_sigma));
+            let cands = lines::hough_candidates(&edge, &cfg.detector, &cfg.tuning);
+            let det = lines::detect_segments_from(&edge, &grad, &cands, &cfg.detector, &cfg.tuning);
+            let dl: Vec<(usize, Segment)> = det
+                .iter()
+                .map(|l| (if l.is_horizontal(tol) { 0 } else { 1 }, *l))
+                .collect();
+            let (th, tv) = (truth.horizontal, truth.vertical);
+            let (dh, dv) = lines::count_segments(&det, &cfg.detector);
+            n += 1;
+            sum_ideal[0] += th;
+            sum_ideal[1] += tv;
+            sum_det[0] += dh;
+            sum_det[1] += dv;
+            hv_ok[0] += (th == dh) as u32;
+            hv_ok[1] += (tv == dv) as u32;
+            for &(k, t) in &tl {
+                tot_t[k] += 1;
+                if let Some(&(_, d)) = dl.iter().find(|&&(kk, d)| kk == k && matches(&t, &d)) {
+                    len_diff.push(d.length() - t.length());
+                }
+                if !dl.iter().any(|&(kk, d)| kk == k && matches(&t, &d)) {
+                    miss[k] += 1;
+                    mt[k] += 1;
+                    miss_len.push((k, t.length().round() as i64));
+                }
+            }
+            // Spurious: near no truth line of any length/orientation of the same class.
+            for &(k, d) in &dl {
+                tot_d[k] += 1;
+                if !tl.iter().any(|&(kk, t)| kk == k && matches(&t, &d)) {
+                    spur[k] += 1;
+                    md[k] += 1;
+                    let near: Vec<&Segment> =
+                        truth.lines.iter().filter(|t| matches(t, &d)).collect();
+                    let same_dir = near.iter().any(|t| {
+                        let g = (t.angle_deg() - d.angle_deg()).rem_euclid(180.0);
+                        g.min(180.0 - g) <= tol
+                    });
+                    let cat = if near.is_empty() {
+                        0
+                    } else if same_dir {
+                        1
+                    } else {
+                        2
+                    };
+                    spur_cat[k][cat] += 1;
+                    spur_len.push((k, d.length().round() as i64, !near.is_empty()));
+                }
+            }
+            if std::env::var("DIAG_VERBOSE").is_ok() && s < 2 {
+                println!(
+                    "== {} step {s}: truth h {th} v {tv}, detected h {dh} v {dv}",
+                    model.name
+                );
+                let f = |l: &Segment| {
+                    format!(
+                        "({:.0},{:.0})-({:.0},{:.0}) len {:.0} ang {:.1}",
+                        l.a[0],
+                        l.a[1],
+                        l.b[0],
+                        l.b[1],
+                        l.length(),
+                        l.angle_deg()
+                    )
+                };
+                for (k, t) in &tl {
+                    let m = dl.iter().any(|&(kk, d)| kk == *k && matches(t, &d));
+                    println!(
+                        "  T{} {} {}",
+                        ["h", "v"][*k],
+                        f(t),
+                        if m { "" } else { "MISSED" }
+                    );
+                }
+                for (k, d) in &dl {
+                    let m = tl.iter().any(|&(kk, t)| kk == *k && matches(&t, d));
+                    let near: Vec<String> = truth
+                        .lines
+                        .iter()
+                        .filter(|t| matches(t, d))
+                        .map(|t| f(t))
+                        .collect();
+                    println!(
+                        "  D{} {} {}",
+                        ["h", "v"][*k],
+                        f(d),
+                        if m {
+                            String::new()
+                        } else {
+                            format!("SPURIOUS near {:?}", near)
+                        }
+                    );
+                }
+            }
+            if let Some(dir) = &out {
+                if s < 4 {
+                    let mut o = img.clone();
+                    let draw = |o: &mut image::RgbImage, l: &Segment, c: Rgb<u8>, off: f32| {
+                        imageproc::drawing::draw_line_segment_mut(
+                            o,
+                            (l.a[0] as f32 + off, l.a[1] as f32 + off),
+                            (l.b[0] as f32 + off, l.b[1] as f32 + off),
+                            c,
+                        );
+                    };
+                    for (_, l) in &tl {
+                        draw(&mut o, l, Rgb([0, 255, 0]), 0.0);
+                    }
+                    for (_, l) in &dl {
+                        draw(&mut o, l, Rgb([255, 0, 0]), 1.0);
+                    }
+                    std::fs::create_dir_all(dir).unwrap();
+                    o.save(format!("{dir}/{}_{s}.png", model.name)).unwrap();
+                    let e = DynamicImage::ImageLuma8(edge.clone());
+                    e.save(format!("{dir}/{}_{s}_edge.png", model.name))
+                        .unwrap();
+                }
+            }
+        }
+        println!(
+            "{:10} missed h {:3} v {:3}   spurious h {:3} v {:3}",
+            model.name, mt[0], mt[1], md[0], md[1]
+        );
+    }
+    println!(
+        "sites {n}: h exact {:.1}%  v exact {:.1}%",
+        100.0 * hv_ok[0] as f64 / n as f64,
+        100.0 * hv_ok[1] as f64 / n as f64
+    );
+    println!(
+        "truth lines h {} v {}; detected h {} v {}; missed h {} v {}; spurious h {} v {}",
+        tot_t[0], tot_t[1], tot_d[0], tot_d[1], miss[0], miss[1], spur[0], spur[1]
+    );
+    println!(
+        "sum of truth counts h {} v {}; of detected h {} v {}",
+        sum_ideal[0], sum_ideal[1], sum_det[0], sum_det[1]
+    );
+    println!(
+        "spurious [no edge, same-direction shorter/pieces, other direction]: h {:?} v {:?}",
+        spur_cat[0], spur_cat[1]
+    );
+    len_diff.sort_by(f64::total_cmp);
+    if !len_diff.is_empty() {
+        let q = |f: f64| len_diff[((len_diff.len() - 1) as f64 * f) as usize];
+        println!(
+            "matched lines: detected minus truth length, quartiles {:.1} {:.1} {:.1}",
+            q(0.25),
+            q(0.5),
+            q(0.75)
+        );
+    }
+    let hist = |v: Vec<i64>| {
+        let mut b = [0; 6];
+        for l in v {
+            let i = match l {
+                0..=24 => 0,
+                25..=34 => 1,
+                35..=49 => 2,
+                50..=79 => 3,
+                80..=119 => 4,
+                _ => 5,
+            };
+            b[i] += 1;
+        }
+        b
+    };
+    for k in 0..2 {
+        let name = ["h", "v"][k];
+        println!(
+            "{name} missed by length [18-24,25-34,35-49,50-79,80-119,120+]: {:?}",
+            hist(miss_len.iter().filter(|x| x.0 == k).map(|x| x.1).collect())
+        );
+        println!(
+            "{name} spurious by length: {:?}  (near some truth line of other class/shorter: {})",
+            hist(spur_len.iter().filter(|x| x.0 == k).map(|x| x.1).collect()),
+            spur_len.iter().filter(|x| x.0 == k && x.2).count()
+        );
+    }
+}
