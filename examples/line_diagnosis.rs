@@ -157,7 +157,7 @@ fn main() {
                         .lines
                         .iter()
                         .filter(|t| matches(t, d))
-                        .map(|t| f(t))
+                        .map(&f)
                         .collect();
                     println!(
                         "  D{} {} {}",

@@ -142,13 +142,31 @@ pub fn detect(
         }
     }
     peaks.sort_by(|a, b| b.0.cmp(&a.0).then(a.2.cmp(&b.2)).then(a.1.cmp(&b.1)));
-    peaks.truncate(MAX_PEAKS);
-
-    let centres: Vec<(f64, f64)> = peaks
-        .iter()
-        .map(|&(_, x, y)| (x as f64, y as f64))
-        .collect();
+    // Centres closer than `centre_min_distance(rmin)` to a stronger one
+    // are dropped, as OpenCV's HoughCircles does with its `minDist`.
+    let min_dist = centre_min_distance(rmin);
+    let mut centres: Vec<(f64, f64)> = Vec::new();
+    for &(_, x, y) in &peaks {
+        let (x, y) = (x as f64, y as f64);
+        if centres
+            .iter()
+            .all(|&(kx, ky)| (kx - x).hypot(ky - y) >= min_dist)
+        {
+            centres.push((x, y));
+            if centres.len() == MAX_PEAKS {
+                break;
+            }
+        }
+    }
     verify(&pts, &centres, rmin, rmax, t)
+}
+
+/// Smallest distance (pixels) between two circle centres: twice the
+/// smallest radius searched. Both backends use it (OpenCV's HoughCircles
+/// as its `minDist`), so a stronger centre hides the weaker ones around it
+/// — the scatter of votes that noise leaves near a real rim.
+pub fn centre_min_distance(rmin: f64) -> f64 {
+    (2.0 * rmin).max(1.0)
 }
 
 /// Edge pixels with a usable gradient: (x, y, unit gradient x, y).

@@ -57,7 +57,7 @@ impl Default for DetectorConfig {
             line_angle_tolerance_deg: 5.0,
             min_line_length_px: 30.0,
             line_merge_angle_deg: 2.0,
-            line_merge_distance_px: 3.5,
+            line_merge_distance_px: 5.0,
             line_merge_gap_px: 4.0,
             circle_min_axis_ratio: 0.85,
             circle_min_radius_px: 6.0,

@@ -25,8 +25,6 @@ const WALK_STEP_PX: f64 = 1.0;
 /// A segment is a duplicate of a kept one when more than this fraction of
 /// its samples lie near the kept one.
 const DUPLICATE_OVERLAP: f64 = 0.5;
-/// Pieces shorter than this (pixels) are dropped before merging.
-const MIN_PIECE_PX: f64 = 3.0;
 
 /// A Hough line: normal angle in whole degrees (0..180) and signed
 /// distance r from the origin (top-left pixel): x cos θ + y sin θ = r.
@@ -237,12 +235,13 @@ fn walk(
 }
 
 /// Cuts a Hough line into segments of edge pixels: runs of hits along the
-/// line whose gaps are at most `line_merge_gap_px`.
+/// line whose holes are at most `line_walk_gap_px`, at least
+/// `line_min_piece_px` long. Longer gaps are bridged later, by the end
+/// extension and the merge with the truth's rule (`line_merge_gap_px`).
 pub fn segments_on(
     edge: &GrayImage,
     grad: &Gradient,
     l: &HoughLine,
-    cfg: &DetectorConfig,
     t: &DetectorTuning,
 ) -> Vec<Segment> {
     let min_cos = t.line_gradient_tolerance_deg.to_radians().cos();
@@ -259,7 +258,7 @@ pub fn segments_on(
                 return;
             };
             if let Some(&(last, _)) = run.last() {
-                if tt - last > cfg.line_merge_gap_px + WALK_STEP_PX {
+                if tt - last > t.line_walk_gap_px + WALK_STEP_PX {
                     out.extend(fit_segment(&run));
                     run.clear();
                 }
@@ -268,7 +267,7 @@ pub fn segments_on(
         },
     );
     out.extend(fit_segment(&run));
-    out.retain(|s| s.length() >= MIN_PIECE_PX);
+    out.retain(|s| s.length() >= t.line_min_piece_px);
     out
 }
 
@@ -381,7 +380,7 @@ pub fn detect_segments_from(
 ) -> Vec<Segment> {
     let pieces: Vec<Segment> = candidates
         .iter()
-        .flat_map(|l| segments_on(edge, grad, l, cfg, t))
+        .flat_map(|l| segments_on(edge, grad, l, t))
         .map(|s| extend(&s, t.line_end_extension_px))
         .collect();
     let merged = merge_collinear(&drop_duplicates(pieces, cfg, t), cfg);
@@ -454,16 +453,49 @@ mod tests {
             gx: vec![0.0; 960],
             gy: vec![100.0; 960],
         };
-        let segs = segments_on(
-            &e,
-            &g,
-            &hl(90.0, 5.0),
-            &DetectorConfig::default(),
-            &DetectorTuning::default(),
-        );
+        let segs = segments_on(&e, &g, &hl(90.0, 5.0), &DetectorTuning::default());
         assert_eq!(segs.len(), 2);
         for s in &segs {
             assert!((s.length() - 29.0).abs() <= 1.0, "{s:?}");
         }
+    }
+
+    #[test]
+    fn the_walk_cuts_at_holes_and_the_extension_bridges_short_ones() {
+        // Row y = 5: x in 0..=19, a 1 px hole, 21..=39, a 3 px hole,
+        // 43..=79. The walk (holes ≤ 1 px) gives two pieces, 0..39 and
+        // 43..79; extended by 2 px at each end the 3 px hole closes and
+        // they merge into one line of ~83 px (79 + 2 + 2).
+        let mut e = GrayImage::new(100, 12);
+        for x in (0..20).chain(21..40).chain(43..80) {
+            e.put_pixel(x, 5, Luma([255]));
+        }
+        let g = Gradient {
+            width: 100,
+            height: 12,
+            gx: vec![0.0; 1200],
+            gy: vec![100.0; 1200],
+        };
+        let t = DetectorTuning::default();
+        let cfg = DetectorConfig::default();
+        let pieces = segments_on(&e, &g, &hl(90.0, 5.0), &t);
+        assert_eq!(pieces.len(), 2, "{pieces:?}");
+        let lines = detect_segments_from(&e, &g, &[hl(90.0, 5.0)], &cfg, &t);
+        assert_eq!(lines.len(), 1, "{lines:?}");
+        assert!((lines[0].length() - 83.0).abs() <= 1.0, "{lines:?}");
+        // Without the extension and with a merge gap of 2 px the 4 px
+        // between the pieces' ends stay open: two lines (39 and 36 px).
+        let t0 = DetectorTuning {
+            line_end_extension_px: 0.0,
+            ..t
+        };
+        let tight = DetectorConfig {
+            line_merge_gap_px: 2.0,
+            ..cfg
+        };
+        assert_eq!(
+            detect_segments_from(&e, &g, &[hl(90.0, 5.0)], &tight, &t0).len(),
+            2
+        );
     }
 }

@@ -148,7 +148,7 @@ pub fn detect(
                     &mut found,
                     imgproc::HOUGH_GRADIENT,
                     1.0,
-                    (2.0 * rmin).max(1.0),
+                    circles::centre_min_distance(rmin),
                     t.canny_high as f64,
                     acc,
                     rmin.floor() as i32,

@@ -36,6 +36,13 @@ pub struct DetectorTuning {
     /// width, so detected lines come out shorter than the truth's (median
     /// −4 px on the rendered views, `examples/line_diagnosis.rs`).
     pub line_end_extension_px: f64,
+    /// The walk along a Hough line cuts its run of edge pixels at every
+    /// hole longer than this (pixels) ...
+    pub line_walk_gap_px: f64,
+    /// ... and drops the pieces shorter than this (pixels): a line must be
+    /// supported densely, so a faint shading edge, a curve grazing the band
+    /// or a chain of noise pixels falls apart into fragments.
+    pub line_min_piece_px: f64,
     /// Largest circle radius searched, as a fraction of half the shorter
     /// image side.
     pub circle_max_radius_fraction: f64,
@@ -75,6 +82,8 @@ impl Default for DetectorTuning {
             line_band_px: 1.5,
             line_gradient_tolerance_deg: 15.0,
             line_end_extension_px: 2.0,
+            line_walk_gap_px: 1.0,
+            line_min_piece_px: 3.0,
             circle_max_radius_fraction: 0.5,
             circle_centre_votes_per_px: 0.35,
             circle_gradient_tolerance_deg: 25.0,

@@ -443,12 +443,12 @@ mod tests {
     fn collinear_pieces_merge_and_others_do_not() {
         let cfg = DetectorConfig::default();
         // Two pieces of the line y = 10 with a 3 px gap (≤ 4): one line
-        // from x = 0 to x = 23. A parallel line 5 px away (> 2) and a
+        // from x = 0 to x = 23. A parallel line 7 px away (> 5) and a
         // vertical one stay apart.
         let pieces = [
             seg([0.0, 10.0], [10.0, 10.0]),
             seg([13.0, 10.2], [23.0, 10.2]),
-            seg([0.0, 15.0], [20.0, 15.0]),
+            seg([0.0, 17.0], [20.0, 17.0]),
             seg([5.0, 0.0], [5.0, 30.0]),
         ];
         let lines = merge_collinear(&pieces, &cfg);

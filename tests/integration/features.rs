@@ -136,12 +136,13 @@ fn rendered_aircraft_views_agree_with_the_ground_truth() {
         }
     }
     eprintln!("aircraft views exact per feature (h, v, c): {ok:?} of {n}; whole vector: {exact}");
-    // Measured: [17, 21, 26] of 30 per feature and 12 of 30 whole vectors
-    // (with the session-2 lines, 18 px and no end extension, the whole
-    // vector was right on about 1 view in 10); floors a few views below.
-    assert!(exact >= 9, "whole vector exact on {exact} of {n} views");
+    // Measured: [22, 22, 26] of 30 per feature and 14 of 30 whole vectors
+    // (with the session-2 lines — 18 px, holes of 4 px bridged by the
+    // walk, no end extension — the whole vector was right on about 1 view
+    // in 10); floors a few views below.
+    assert!(exact >= 11, "whole vector exact on {exact} of {n} views");
     assert!(
-        ok[0] >= 14 && ok[1] >= 18 && ok[2] >= 23,
+        ok[0] >= 19 && ok[1] >= 19 && ok[2] >= 23,
         "exact per feature (h, v, c): {ok:?} of {n}"
     );
 }
