@@ -1,30 +1,41 @@
 #!/usr/bin/env bash
-# The measurement behind the line defaults (`min_line_length_px`,
-# `line_end_extension_px`): per-feature exact-count accuracy of h and v on
-# rendered views of both model bases, and the number of truth aspects an
-# aircraft keeps, over a grid of the two values. Run on the tuning seed
-# (1); scripts/features-accuracy.sh reports the chosen defaults on seed 2.
+# The measurement behind the line defaults: exact-count accuracy of h and v
+# on rendered views of both model bases at three noise levels, and the
+# number of truth aspects an aircraft keeps over 200 steps, for a list of
+# detector configurations (JSON of `ExtractorConfig`, overriding the
+# defaults). Run on the tuning seed (1); scripts/features-accuracy.sh
+# reports the chosen defaults on seed 2.
 #
-# Usage: scripts/line-sweep.sh [SEED] [STEPS] [NOISE] [LENGTHS] [EXTENSIONS]
-#   defaults: 1 20 medium "18 25 30 35 40" "0 1 2 3"
+# Usage: scripts/line-sweep.sh [SEED] [STEPS] [CONFIG...]
+#   defaults: seed 1, 20 steps, and the steps from the session-2 lines to
+#   today's defaults (see docs/features.md).
 # Prints a Markdown table on standard output.
 set -euo pipefail
 SEED=${1:-1}
 STEPS=${2:-20}
-NOISE=${3:-medium}
-LENGTHS=${4:-18 25 30 35 40}
-EXTS=${5:-0 1 2 3}
+shift $(( $# > 2 ? 2 : $# ))
+if [ $# -eq 0 ]; then
+  set -- \
+    '{"detector":{"min_line_length_px":18,"line_merge_distance_px":3.5},"tuning":{"line_end_extension_px":0,"line_walk_gap_px":4}}' \
+    '{"detector":{"line_merge_distance_px":3.5},"tuning":{"line_end_extension_px":0,"line_walk_gap_px":4}}' \
+    '{"detector":{"line_merge_distance_px":3.5},"tuning":{"line_walk_gap_px":4}}' \
+    '{"detector":{"line_merge_distance_px":3.5}}' \
+    '{}' \
+    '{"detector":{"min_line_length_px":25}}' \
+    '{"detector":{"min_line_length_px":35}}'
+fi
 cargo build --release -q --example line_diagnosis --bin aag
 DIAG=${CARGO_TARGET_DIR:-target}/release/examples/line_diagnosis
 AAG=${CARGO_TARGET_DIR:-target}/release/aag
 WORK=$(mktemp -d)
 trap 'rm -rf "$WORK"' EXIT
-echo "| min length px | end extension px | aircraft h % | aircraft v % | polyhedra h % | polyhedra v % | aircraft truth aspects (200 steps) |"
+echo "| config (overrides of the defaults) | noise | aircraft h % | aircraft v % | polyhedra h % | polyhedra v % | aircraft truth aspects |"
 echo "|---|---|---|---|---|---|---|"
-for L in $LENGTHS; do
-  echo "{\"min_line_length_px\": $L}" > "$WORK/det.json"
-  "$AAG" -q synth aircraft --steps 200 --no-images --detector "$WORK/det.json" --out "$WORK/truth-$L"
-  aspects=$(python3 - "$WORK/truth-$L" <<'PY'
+for cfg in "$@"; do
+  python3 -c 'import json,sys; print(json.dumps(json.loads(sys.argv[1]).get("detector", {})))' "$cfg" > "$WORK/det.json"
+  rm -rf "$WORK/truth"
+  "$AAG" -q synth aircraft --steps 200 --no-images --detector "$WORK/det.json" --out "$WORK/truth"
+  aspects=$(python3 - "$WORK/truth" <<'PY'
 import json, glob, sys
 runs = []
 for f in sorted(glob.glob(sys.argv[1] + "/*/truth.json")):
@@ -33,10 +44,9 @@ for f in sorted(glob.glob(sys.argv[1] + "/*/truth.json")):
 print(f"{sum(runs) / len(runs):.1f}")
 PY
 )
-  for E in $EXTS; do
-    cfg="{\"detector\":{\"min_line_length_px\":$L},\"tuning\":{\"line_end_extension_px\":$E}}"
-    a=$(DIAG_CONFIG="$cfg" "$DIAG" aircraft "$STEPS" "$SEED" "$NOISE" | grep '^sites' | sed -E 's/.*h exact ([0-9.]+)%  v exact ([0-9.]+)%/\1 | \2/')
-    p=$(DIAG_CONFIG="$cfg" "$DIAG" polyhedra "$STEPS" "$SEED" "$NOISE" | grep '^sites' | sed -E 's/.*h exact ([0-9.]+)%  v exact ([0-9.]+)%/\1 | \2/')
-    echo "| $L | $E | $a | $p | $aspects |"
+  for noise in low medium high; do
+    a=$(DIAG_CONFIG="$cfg" "$DIAG" aircraft "$STEPS" "$SEED" "$noise" | grep '^sites' | sed -E 's/.*h exact ([0-9.]+)%  v exact ([0-9.]+)%/\1 | \2/')
+    p=$(DIAG_CONFIG="$cfg" "$DIAG" polyhedra "$STEPS" "$SEED" "$noise" | grep '^sites' | sed -E 's/.*h exact ([0-9.]+)%  v exact ([0-9.]+)%/\1 | \2/')
+    echo "| \`$cfg\` | $noise | $a | $p | $aspects |"
   done
 done

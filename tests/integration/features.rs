@@ -147,7 +147,8 @@ fn rendered_aircraft_views_agree_with_the_ground_truth() {
     );
 }
 
-/// Measured: 36 of 36 per-feature counts within ±1 (noise-free views);
+/// Measured: 34 of 36 per-feature counts within ±1 (noise-free views;
+/// 36 of 36 with the session-2 line defaults);
 /// the floor is 90 %.
 #[cfg(feature = "opencv")]
 #[test]
