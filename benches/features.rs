@@ -52,23 +52,26 @@ fn bench(c: &mut Criterion) {
         }
     }
     g.finish();
-    let (_, img, _) = &views[0];
     let mut g = c.benchmark_group("rust_stages");
-    g.bench_function("canny", |b| b.iter(|| edges::canny(img, &cfg.tuning)));
-    let edge = edges::canny(img, &cfg.tuning);
-    let grad = edges::sobel(&edges::smooth(img, cfg.tuning.smoothing_sigma));
-    g.bench_function("smooth+sobel", |b| {
-        b.iter(|| edges::sobel(&edges::smooth(img, cfg.tuning.smoothing_sigma)))
-    });
-    g.bench_function("hough_lines+segments", |b| {
-        b.iter(|| lines::count_hv(&edge, &grad, &cfg.detector, &cfg.tuning))
-    });
-    g.bench_function("circles", |b| {
-        b.iter(|| features::circles::detect(&edge, &grad, &cfg.detector, &cfg.tuning))
-    });
-    g.bench_function("regions", |b| {
-        b.iter(|| features::regions::count(&grad, &cfg.detector, &cfg.tuning))
-    });
+    for (name, img, _) in &views {
+        g.bench_function(format!("canny/{name}"), |b| {
+            b.iter(|| edges::canny(img, &cfg.tuning))
+        });
+        let edge = edges::canny(img, &cfg.tuning);
+        let grad = edges::sobel(&edges::smooth(img, cfg.tuning.smoothing_sigma));
+        g.bench_function(format!("smooth+sobel/{name}"), |b| {
+            b.iter(|| edges::sobel(&edges::smooth(img, cfg.tuning.smoothing_sigma)))
+        });
+        g.bench_function(format!("hough_lines+segments/{name}"), |b| {
+            b.iter(|| lines::count_hv(&edge, &grad, &cfg.detector, &cfg.tuning))
+        });
+        g.bench_function(format!("circles/{name}"), |b| {
+            b.iter(|| features::circles::detect(&edge, &grad, &cfg.detector, &cfg.tuning))
+        });
+        g.bench_function(format!("regions/{name}"), |b| {
+            b.iter(|| features::regions::count_with_edges(&grad, &edge, &cfg.detector, &cfg.tuning))
+        });
+    }
     g.finish();
 }
 

@@ -77,20 +77,31 @@ pub fn gaussian(img: &GrayImage, sigma: f32) -> GrayImage {
     let r = k.len() / 2;
     let src = img.as_raw();
     let mut tmp = vec![0u8; w * h];
+    // Horizontal pass, tap by tap over a whole row (the same sum in the
+    // same order per pixel as a pixel-by-pixel loop, but the inner loop
+    // vectorises); the border pixels clamp to the edge.
+    let mut hacc = vec![0.0f32; w];
     for y in 0..h {
         let row = &src[y * w..(y + 1) * w];
         let out = &mut tmp[y * w..(y + 1) * w];
-        for x in 0..w {
+        if w > 2 * r {
+            let inner = &mut hacc[r..w - r];
+            inner.iter_mut().for_each(|a| *a = 0.0);
+            for (i, &kv) in k.iter().enumerate() {
+                let shifted = &row[i..i + inner.len()];
+                for (a, &p) in inner.iter_mut().zip(shifted) {
+                    *a += p as f32 * kv;
+                }
+            }
+            for (o, &a) in out[r..w - r].iter_mut().zip(inner.iter()) {
+                *o = to_u8(a);
+            }
+        }
+        for x in (0..w).filter(|&x| x < r || x + r >= w) {
             let mut acc = 0.0f32;
-            if x >= r && x + r < w {
-                for (i, kv) in k.iter().enumerate() {
-                    acc += row[x + i - r] as f32 * kv;
-                }
-            } else {
-                for (i, kv) in k.iter().enumerate() {
-                    let xx = (x + i).saturating_sub(r).min(w - 1);
-                    acc += row[xx] as f32 * kv;
-                }
+            for (i, kv) in k.iter().enumerate() {
+                let xx = (x + i).saturating_sub(r).min(w - 1);
+                acc += row[xx] as f32 * kv;
             }
             out[x] = to_u8(acc);
         }
@@ -115,22 +126,45 @@ pub fn gaussian(img: &GrayImage, sigma: f32) -> GrayImage {
 
 /// 3×3 Sobel responses (x, y) with clamp-to-edge borders, row-major.
 fn sobel_i32(img: &GrayImage) -> (Vec<i32>, Vec<i32>) {
+    sobel_as(img, |v| v)
+}
+
+/// [`sobel_i32`] with each response converted by `f` as it is written.
+fn sobel_as<T: Copy + Default>(img: &GrayImage, f: impl Fn(i32) -> T) -> (Vec<T>, Vec<T>) {
     let (w, h) = (img.width() as usize, img.height() as usize);
     let p = img.as_raw();
-    let mut gx = vec![0i32; w * h];
-    let mut gy = vec![0i32; w * h];
+    let mut gx = vec![T::default(); w * h];
+    let mut gy = vec![T::default(); w * h];
     if w == 0 || h == 0 {
         return (gx, gy);
     }
     for y in 0..h {
         let (ym, yp) = (y.saturating_sub(1), (y + 1).min(h - 1));
         let (a, b, c) = (&p[ym * w..][..w], &p[y * w..][..w], &p[yp * w..][..w]);
-        for x in 0..w {
-            let (xm, xp) = (x.saturating_sub(1), (x + 1).min(w - 1));
-            let v = |r: &[u8], i: usize| r[i] as i32;
-            gx[y * w + x] =
-                (v(a, xp) - v(a, xm)) + 2 * (v(b, xp) - v(b, xm)) + (v(c, xp) - v(c, xm));
-            gy[y * w + x] = (v(c, xm) - v(a, xm)) + 2 * (v(c, x) - v(a, x)) + (v(c, xp) - v(a, xp));
+        let (ox, oy) = (&mut gx[y * w..][..w], &mut gy[y * w..][..w]);
+        let v = |r: &[u8], i: usize| r[i] as i32;
+        let mut at = |x: usize, xm: usize, xp: usize| {
+            ox[x] = f((v(a, xp) - v(a, xm)) + 2 * (v(b, xp) - v(b, xm)) + (v(c, xp) - v(c, xm)));
+            oy[x] = f((v(c, xm) - v(a, xm)) + 2 * (v(c, x) - v(a, x)) + (v(c, xp) - v(a, xp)));
+        };
+        // Borders clamp; the interior needs no clamping and is written as
+        // zipped slices so that it vectorises.
+        at(0, 0, 1.min(w - 1));
+        if w > 1 {
+            at(w - 1, w - 2, w - 1);
+        }
+        if w > 2 {
+            let n = w - 2;
+            let (a0, a1, a2) = (&a[..n], &a[1..n + 1], &a[2..]);
+            let (b0, b2) = (&b[..n], &b[2..]);
+            let (c0, c1, c2) = (&c[..n], &c[1..n + 1], &c[2..]);
+            let i = |x: u8| x as i32;
+            for (k, o) in ox[1..w - 1].iter_mut().enumerate() {
+                *o = f((i(a2[k]) - i(a0[k])) + 2 * (i(b2[k]) - i(b0[k])) + (i(c2[k]) - i(c0[k])));
+            }
+            for (k, o) in oy[1..w - 1].iter_mut().enumerate() {
+                *o = f((i(c0[k]) - i(a0[k])) + 2 * (i(c1[k]) - i(a1[k])) + (i(c2[k]) - i(a2[k])));
+            }
         }
     }
     (gx, gy)
@@ -239,12 +273,12 @@ impl Gradient {
 
 /// 3×3 Sobel gradients (clamp-to-edge borders, as imageproc's).
 pub fn sobel(img: &GrayImage) -> Gradient {
-    let (gx, gy) = sobel_i32(img);
+    let (gx, gy) = sobel_as(img, |v| v as f32);
     Gradient {
         width: img.width(),
         height: img.height(),
-        gx: gx.into_iter().map(|v| v as f32).collect(),
-        gy: gy.into_iter().map(|v| v as f32).collect(),
+        gx,
+        gy,
     }
 }
 
