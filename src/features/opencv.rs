@@ -13,7 +13,9 @@
 //!   are background.
 
 use image::GrayImage;
-use opencv::core::{self, Mat, Size, Vec2f, Vec3f, Vector, BORDER_DEFAULT, CV_32F, CV_32S, CV_8U};
+use opencv::core::{
+    self, Mat, Size, Vec2f, Vec3f, Vector, BORDER_REPLICATE, CV_32F, CV_32S, CV_8U,
+};
 use opencv::imgproc;
 use opencv::prelude::*;
 
@@ -38,10 +40,22 @@ fn to_mat(img: &GrayImage) -> Result<Mat> {
     m.try_clone().map_err(cv)
 }
 
+/// Gaussian blur with the Rust backend's kernel size (radius ⌈2σ⌉, as
+/// imageproc's) and its clamp-to-edge border, so that both backends blur
+/// alike (OpenCV's own choice for 8-bit images is radius ⌈3σ⌉ with a
+/// reflected border).
 fn blur(src: &Mat, sigma: f64) -> Result<Mat> {
     let mut dst = Mat::default();
-    imgproc::gaussian_blur(src, &mut dst, Size::new(0, 0), sigma, sigma, BORDER_DEFAULT)
-        .map_err(cv)?;
+    let k = 2 * (2.0 * sigma).ceil() as i32 + 1;
+    imgproc::gaussian_blur(
+        src,
+        &mut dst,
+        Size::new(k, k),
+        sigma,
+        sigma,
+        BORDER_REPLICATE,
+    )
+    .map_err(cv)?;
     Ok(dst)
 }
 
@@ -56,8 +70,8 @@ fn to_grey(m: &Mat) -> Result<GrayImage> {
 
 fn sobel(src: &Mat) -> Result<(Mat, Mat, Gradient)> {
     let (mut gx, mut gy) = (Mat::default(), Mat::default());
-    imgproc::sobel(src, &mut gx, CV_32F, 1, 0, 3, 1.0, 0.0, BORDER_DEFAULT).map_err(cv)?;
-    imgproc::sobel(src, &mut gy, CV_32F, 0, 1, 3, 1.0, 0.0, BORDER_DEFAULT).map_err(cv)?;
+    imgproc::sobel(src, &mut gx, CV_32F, 1, 0, 3, 1.0, 0.0, BORDER_REPLICATE).map_err(cv)?;
+    imgproc::sobel(src, &mut gy, CV_32F, 0, 1, 3, 1.0, 0.0, BORDER_REPLICATE).map_err(cv)?;
     let g = Gradient {
         width: src.cols() as u32,
         height: src.rows() as u32,

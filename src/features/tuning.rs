@@ -88,7 +88,7 @@ impl Default for DetectorTuning {
             circle_centre_votes_per_px: 0.35,
             circle_gradient_tolerance_deg: 25.0,
             circle_radius_tolerance: 0.10,
-            circle_min_coverage: 0.8,
+            circle_min_coverage: 0.95,
             circle_duplicate_fraction: 0.5,
             region_gradient_threshold: 24.0,
             region_edges: true,
