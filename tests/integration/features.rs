@@ -136,13 +136,13 @@ fn rendered_aircraft_views_agree_with_the_ground_truth() {
         }
     }
     eprintln!("aircraft views exact per feature (h, v, c): {ok:?} of {n}; whole vector: {exact}");
-    // Measured: [22, 22, 26] of 30 per feature and 14 of 30 whole vectors
+    // Measured: [22, 22, 28] of 30 per feature and 15 of 30 whole vectors
     // (with the session-2 lines — 18 px, holes of 4 px bridged by the
     // walk, no end extension — the whole vector was right on about 1 view
     // in 10); floors a few views below.
-    assert!(exact >= 11, "whole vector exact on {exact} of {n} views");
+    assert!(exact >= 12, "whole vector exact on {exact} of {n} views");
     assert!(
-        ok[0] >= 19 && ok[1] >= 19 && ok[2] >= 23,
+        ok[0] >= 19 && ok[1] >= 19 && ok[2] >= 25,
         "exact per feature (h, v, c): {ok:?} of {n}"
     );
 }
