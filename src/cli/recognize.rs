@@ -668,8 +668,12 @@ fn table_iv(
         }
     }
     let rows = trials::table_iv([&totals[0], &totals[1], &totals[2], &totals[3]]);
-    let fmt = |x: f64| {
-        if x.fract() == 0.0 {
+    // Percentages with one decimal in every cell (92.0 beside 96.3, not
+    // 92 beside 96.333); counts as integers; averages with three decimals.
+    let fmt = |percent: bool, x: f64| {
+        if percent {
+            format!("{x:.1}")
+        } else if x.fract() == 0.0 {
             format!("{x:.0}")
         } else {
             format!("{x:.3}")
@@ -678,10 +682,15 @@ fn table_iv(
     let body: Vec<Vec<String>> = rows
         .iter()
         .map(|r| {
+            let percent = r.name.ends_with("(%)");
             let mut v = vec![r.name.clone()];
             for k in 0..4 {
-                v.push(fmt(r.ours[k]));
-                v.push(r.paper[k].map(fmt).unwrap_or_else(|| "-".into()));
+                v.push(fmt(percent, r.ours[k]));
+                v.push(
+                    r.paper[k]
+                        .map(|x| fmt(percent, x))
+                        .unwrap_or_else(|| "-".into()),
+                );
             }
             v
         })
