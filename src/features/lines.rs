@@ -438,21 +438,28 @@ mod tests {
         assert_eq!(kept.len(), 2);
     }
 
+    /// A `width` × 12 edge map with edge pixels on row y = 5 at `xs`, and
+    /// the vertical gradient of a horizontal edge everywhere.
+    fn row_edges(width: u32, xs: impl Iterator<Item = u32>) -> (GrayImage, Gradient) {
+        let mut e = GrayImage::new(width, 12);
+        for x in xs {
+            e.put_pixel(x, 5, Luma([255]));
+        }
+        let n = (width * 12) as usize;
+        let g = Gradient {
+            width,
+            height: 12,
+            gx: vec![0.0; n],
+            gy: vec![100.0; n],
+        };
+        (e, g)
+    }
+
     #[test]
     fn a_line_with_a_wide_gap_is_two_segments() {
         // Pixels of row y = 5 at x in 0..=29 and 40..=69: a 10 px gap (> 4)
         // cuts the Hough line (90°, r = 5) into two segments of ~29 px.
-        let mut e = GrayImage::new(80, 12);
-        for x in (0..30).chain(40..70) {
-            e.put_pixel(x, 5, Luma([255]));
-        }
-        // The gradient of a horizontal edge is vertical.
-        let g = Gradient {
-            width: 80,
-            height: 12,
-            gx: vec![0.0; 960],
-            gy: vec![100.0; 960],
-        };
+        let (e, g) = row_edges(80, (0..30).chain(40..70));
         let segs = segments_on(&e, &g, &hl(90.0, 5.0), &DetectorTuning::default());
         assert_eq!(segs.len(), 2);
         for s in &segs {
@@ -466,16 +473,7 @@ mod tests {
         // 43..=79. The walk (holes ≤ 1 px) gives two pieces, 0..39 and
         // 43..79; extended by 2 px at each end the 3 px hole closes and
         // they merge into one line of ~83 px (79 + 2 + 2).
-        let mut e = GrayImage::new(100, 12);
-        for x in (0..20).chain(21..40).chain(43..80) {
-            e.put_pixel(x, 5, Luma([255]));
-        }
-        let g = Gradient {
-            width: 100,
-            height: 12,
-            gx: vec![0.0; 1200],
-            gy: vec![100.0; 1200],
-        };
+        let (e, g) = row_edges(100, (0..20).chain(21..40).chain(43..80));
         let t = DetectorTuning::default();
         let cfg = DetectorConfig::default();
         let pieces = segments_on(&e, &g, &hl(90.0, 5.0), &t);
