@@ -3,6 +3,32 @@
 use aag::aag::{BuilderConfig, DecisionRule};
 use aag::metrics::DemeritConfig;
 
+/// A bad option value as the library's typed error, for `anyhow` at the
+/// CLI edge (exit code 2, the message names the option).
+pub fn config_error(name: &'static str, reason: impl Into<String>) -> anyhow::Error {
+    aag::Error::Config {
+        name,
+        reason: reason.into(),
+    }
+    .into()
+}
+
+/// Parses `--size WIDTHxHEIGHT`; `example` (e.g. `320x240`, the command's
+/// default) is shown in the error.
+pub fn parse_size(s: &str, example: &str) -> anyhow::Result<(u32, u32)> {
+    let bad = || {
+        config_error(
+            "--size",
+            format!("`{s}` is not WIDTHxHEIGHT, e.g. {example}"),
+        )
+    };
+    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
+    Ok((
+        w.trim().parse().map_err(|_| bad())?,
+        h.trim().parse().map_err(|_| bad())?,
+    ))
+}
+
 /// The AAG builder's parameters (Section II-A, III-B); defaults are for
 /// 200 sites.
 #[derive(Debug, Clone, clap::Args)]

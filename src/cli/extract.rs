@@ -11,6 +11,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde_json::json;
 
+use super::args::config_error;
 use super::GlobalArgs;
 
 /// Views per turn of the paper's turntable (Section IV-A).
@@ -81,14 +82,6 @@ pub struct ExtractReport {
     pub labels: RawAspectData,
     /// Files recorded as null sites.
     pub skipped: Vec<String>,
-}
-
-fn config_error(name: &'static str, reason: impl Into<String>) -> anyhow::Error {
-    Error::Config {
-        name,
-        reason: reason.into(),
-    }
-    .into()
 }
 
 /// The parsed, checked options.

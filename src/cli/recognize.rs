@@ -24,7 +24,7 @@ use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 
-use super::args::BuilderArgs;
+use super::args::{config_error, parse_size, BuilderArgs};
 use super::table::markdown;
 use super::GlobalArgs;
 
@@ -179,14 +179,6 @@ struct Loaded {
     backend: Backend,
 }
 
-fn config_error(name: &'static str, reason: impl Into<String>) -> anyhow::Error {
-    Error::Config {
-        name,
-        reason: reason.into(),
-    }
-    .into()
-}
-
 fn progress(quiet: bool, total: u64, what: &str) -> ProgressBar {
     if quiet {
         return ProgressBar::hidden();
@@ -200,15 +192,6 @@ fn progress(quiet: bool, total: u64, what: &str) -> ProgressBar {
     pb
 }
 
-fn parse_size(s: &str) -> anyhow::Result<(u32, u32)> {
-    let bad = || config_error("--size", format!("`{s}` is not WIDTHxHEIGHT, e.g. 320x240"));
-    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
-    Ok((
-        w.trim().parse().map_err(|_| bad())?,
-        h.trim().parse().map_err(|_| bad())?,
-    ))
-}
-
 fn features_of(kind: ModelBaseKind) -> anyhow::Result<Vec<Feature>> {
     Ok(features::parse_features(&kind.features().join(","))?)
 }
@@ -220,7 +203,7 @@ fn load_builtin(
     params: &BuilderArgs,
     quiet: bool,
 ) -> anyhow::Result<Loaded> {
-    let (width, height) = parse_size(&b.size)?;
+    let (width, height) = parse_size(&b.size, "320x240")?;
     let camera = TurntableCamera {
         width,
         height,

@@ -17,6 +17,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde_json::json;
 
+use super::args::{config_error, parse_size};
 use super::GlobalArgs;
 
 /// Arguments of `aag synth`.
@@ -76,24 +77,6 @@ pub struct SynthArgs {
     /// Also write OUT/contact_sheet.png: a grid of N views of each object.
     #[arg(long, value_name = "N", num_args = 0..=1, default_missing_value = "8")]
     pub sheet: Option<u32>,
-}
-
-fn config_error(name: &'static str, reason: impl Into<String>) -> anyhow::Error {
-    aag::Error::Config {
-        name,
-        reason: reason.into(),
-    }
-    .into()
-}
-
-/// Parses `WIDTHxHEIGHT`.
-fn parse_size(s: &str) -> anyhow::Result<(u32, u32)> {
-    let bad = || config_error("--size", format!("`{s}` is not WIDTHxHEIGHT, e.g. 320x240"));
-    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
-    Ok((
-        w.trim().parse().map_err(|_| bad())?,
-        h.trim().parse().map_err(|_| bad())?,
-    ))
 }
 
 /// Resolves the targets into models of one model base.
@@ -191,7 +174,7 @@ pub fn run(args: SynthArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     // Everything that can be wrong with the arguments is checked before
     // anything is written.
     let (base, models) = resolve_targets(&args.targets)?;
-    let (width, height) = parse_size(&args.size)?;
+    let (width, height) = parse_size(&args.size, "320x240")?;
     let camera = TurntableCamera {
         width,
         height,

@@ -38,6 +38,7 @@ use anyhow::Context;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde_json::json;
 
+use super::args::parse_size;
 use super::sphere::{PAPER_NOISE, PAPER_TABLE_III};
 use super::table::{csv, markdown, num};
 use super::GlobalArgs;
@@ -143,18 +144,6 @@ pub struct TablesArgs {
     pub calibration_refine: usize,
 }
 
-fn parse_size(s: &str) -> anyhow::Result<(u32, u32)> {
-    let bad = || Error::Config {
-        name: "--size",
-        reason: format!("`{s}` is not WIDTHxHEIGHT, e.g. 160x120"),
-    };
-    let (w, h) = s.split_once(['x', 'X']).ok_or_else(bad)?;
-    Ok((
-        w.trim().parse().map_err(|_| bad())?,
-        h.trim().parse().map_err(|_| bad())?,
-    ))
-}
-
 fn bar(quiet: bool, len: u64, msg: &str) -> ProgressBar {
     let b = if quiet {
         ProgressBar::hidden()
@@ -177,7 +166,7 @@ fn experiment(
     seed: u64,
     datasets: usize,
 ) -> anyhow::Result<ImageExperiment> {
-    let (width, height) = parse_size(&args.size)?;
+    let (width, height) = parse_size(&args.size, "160x120")?;
     let backend: Backend = args.backend.parse()?;
     let camera = TurntableCamera {
         width,
