@@ -34,9 +34,16 @@ pub fn smooth(img: &GrayImage, sigma: f32) -> GrayImage {
 /// Standard deviation of the Gaussian inside Canny (imageproc's value).
 pub const CANNY_SIGMA: f32 = 1.4;
 
-/// imageproc's Gaussian kernel: radius ⌈2σ⌉, normalised to sum 1.
+/// Radius of imageproc's Gaussian kernel for `sigma`: ⌈2σ⌉ (the OpenCV
+/// backend asks for the same kernel size).
+pub fn gaussian_radius(sigma: f64) -> usize {
+    (2.0 * sigma).ceil() as usize
+}
+
+/// imageproc's Gaussian kernel: radius [`gaussian_radius`], normalised to
+/// sum 1.
 fn gaussian_kernel(sigma: f32) -> Vec<f32> {
-    let r = (2.0 * sigma).ceil() as usize;
+    let r = gaussian_radius(sigma as f64);
     let pdf = |x: f32| {
         let s2 = 2.0 * sigma * sigma;
         (-x * x / s2).exp() / (std::f32::consts::PI * s2).sqrt()

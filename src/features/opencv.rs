@@ -19,13 +19,10 @@ use opencv::core::{
 use opencv::imgproc;
 use opencv::prelude::*;
 
-use super::edges::Gradient;
+use super::edges::{self, Gradient};
 use super::lines::HoughLine;
 use super::{circles, lines, ExtractorConfig, Feature, FeatureCounts, MIN_IMAGE_SIDE};
 use crate::error::{Error, Result};
-
-/// Sigma of the Gaussian before Canny (imageproc's fixed value).
-const CANNY_SIGMA: f64 = 1.4;
 
 fn cv(e: opencv::Error) -> Error {
     Error::Config {
@@ -46,7 +43,7 @@ fn to_mat(img: &GrayImage) -> Result<Mat> {
 /// reflected border).
 fn blur(src: &Mat, sigma: f64) -> Result<Mat> {
     let mut dst = Mat::default();
-    let k = 2 * (2.0 * sigma).ceil() as i32 + 1;
+    let k = 2 * edges::gaussian_radius(sigma) as i32 + 1;
     imgproc::gaussian_blur(
         src,
         &mut dst,
@@ -100,7 +97,7 @@ pub fn detect(
     let mut edges = Mat::default();
     if want(Feature::H) || want(Feature::V) || want(Feature::C) || region_edges {
         imgproc::canny(
-            &blur(&src, CANNY_SIGMA)?,
+            &blur(&src, edges::CANNY_SIGMA as f64)?,
             &mut edges,
             t.canny_low as f64,
             t.canny_high as f64,
