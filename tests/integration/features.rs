@@ -6,6 +6,7 @@ use std::path::Path;
 
 use aag::features::{self, Backend, ExtractorConfig, Feature};
 use aag::synth::{self, SensorNoise, TurntableCamera};
+use aag::FeatureVector;
 use assert_cmd::Command;
 use image::{GrayImage, Luma, Rgb, RgbImage};
 use imageproc::drawing::{draw_filled_circle_mut, draw_filled_rect_mut};
@@ -63,6 +64,31 @@ fn a_blank_image_has_no_features() {
     assert_eq!(c, features::FeatureCounts::default());
 }
 
+/// The grey image of view `step` of `m` under `noise` (data-set seed 1).
+fn rendered_grey(
+    m: &synth::Model,
+    cam: &TurntableCamera,
+    step: u32,
+    noise: &SensorNoise,
+) -> GrayImage {
+    let img = synth::render_view(m, cam, step, noise, 1).unwrap();
+    image::DynamicImage::ImageRgb8(img).to_luma8()
+}
+
+/// The Rust backend's vector of that view and the exact truth.
+fn detected_and_truth(
+    m: &synth::Model,
+    cam: &TurntableCamera,
+    step: u32,
+    noise: &SensorNoise,
+    feats: &[Feature],
+) -> (FeatureVector, FeatureVector) {
+    let cfg = ExtractorConfig::default();
+    let g = rendered_grey(m, cam, step, noise);
+    let got = features::feature_vector(&g, feats, &cfg, Backend::Rust).unwrap();
+    (got, synth::ground_truth(m, cam, step, &cfg.detector))
+}
+
 /// Rendered views of the polyhedron O1 (noise none), against the exact
 /// ground truth. The floors are below what was measured (per feature on
 /// these 8 views; see docs/features.md for the full table) so that they
@@ -74,20 +100,16 @@ fn rendered_views_agree_with_the_ground_truth() {
         steps: 8,
         ..TurntableCamera::default()
     };
-    let cfg = ExtractorConfig::default();
     let mut ok = [0; 3];
     let mut exact = 0;
     for s in 0..cam.steps {
-        let img = synth::render_view(&m, &cam, s, &SensorNoise::none(), 1).unwrap();
-        let g = image::DynamicImage::ImageRgb8(img).to_luma8();
-        let got = features::feature_vector(
-            &g,
+        let (got, truth) = detected_and_truth(
+            &m,
+            &cam,
+            s,
+            &SensorNoise::none(),
             &[Feature::H, Feature::V, Feature::R],
-            &cfg,
-            Backend::Rust,
-        )
-        .unwrap();
-        let truth = synth::ground_truth(&m, &cam, s, &cfg.detector);
+        );
         exact += (got == truth) as u32;
         for (n, (g, t)) in ok.iter_mut().zip(got.0.iter().zip(&truth.0)) {
             // Counts within one of the truth.
@@ -112,22 +134,13 @@ fn rendered_aircraft_views_agree_with_the_ground_truth() {
         steps: 10,
         ..TurntableCamera::default()
     };
-    let cfg = ExtractorConfig::default();
     let noise = SensorNoise::level(synth::NoiseLevel::Medium);
     let (mut ok, mut exact, mut n) = ([0; 3], 0, 0);
     for name in ["heli_1", "plane_2", "biplane"] {
         let m = synth::model_by_name(name).unwrap();
         for s in 0..cam.steps {
-            let img = synth::render_view(&m, &cam, s, &noise, 1).unwrap();
-            let g = image::DynamicImage::ImageRgb8(img).to_luma8();
-            let got = features::feature_vector(
-                &g,
-                &[Feature::H, Feature::V, Feature::C],
-                &cfg,
-                Backend::Rust,
-            )
-            .unwrap();
-            let truth = synth::ground_truth(&m, &cam, s, &cfg.detector);
+            let (got, truth) =
+                detected_and_truth(&m, &cam, s, &noise, &[Feature::H, Feature::V, Feature::C]);
             n += 1;
             exact += (got == truth) as u32;
             for (k, (g, t)) in ok.iter_mut().zip(got.0.iter().zip(&truth.0)) {
@@ -168,8 +181,7 @@ fn the_backends_agree_on_rendered_views() {
             [Feature::H, Feature::V, Feature::C]
         };
         for s in 0..cam.steps {
-            let img = synth::render_view(&m, &cam, s, &SensorNoise::none(), 1).unwrap();
-            let g = image::DynamicImage::ImageRgb8(img).to_luma8();
+            let g = rendered_grey(&m, &cam, s, &SensorNoise::none());
             let a = features::feature_vector(&g, &feats, &cfg, Backend::Rust).unwrap();
             let b = features::feature_vector(&g, &feats, &cfg, Backend::OpenCv).unwrap();
             for k in 0..3 {
