@@ -160,9 +160,9 @@ fn rendered_aircraft_views_agree_with_the_ground_truth() {
     );
 }
 
-/// Measured: 34 of 36 per-feature counts within ±1 (noise-free views;
-/// 36 of 36 with the session-2 line defaults);
-/// the floor is 90 %.
+/// Measured: 36 of 36 per-feature counts within ±1 (noise-free views;
+/// 34 of 36 between the session-3 line changes and the OpenCV blur taking
+/// the Rust kernel size); the floor is 90 %.
 #[cfg(feature = "opencv")]
 #[test]
 fn the_backends_agree_on_rendered_views() {
