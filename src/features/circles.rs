@@ -5,7 +5,8 @@
 //! 1. Centre voting: every edge pixel votes along its gradient direction,
 //!    both ways, at every radius in [r_min, r_max].
 //! 2. Centre peaks: local maxima of the (3×3 box-smoothed) accumulator with
-//!    enough votes.
+//!    enough votes, strongest first, each at least
+//!    [`centre_min_distance`] from a stronger one.
 //! 3. Radius support: for each peak, the edge pixels whose gradient points
 //!    along the radial direction are binned by distance; the radius whose
 //!    band (± `circle_radius_tolerance`) covers the most angular sectors

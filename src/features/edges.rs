@@ -104,7 +104,10 @@ pub fn gaussian(img: &GrayImage, sigma: f32) -> GrayImage {
                 *o = to_u8(a);
             }
         }
-        for x in (0..w).filter(|&x| x < r || x + r >= w) {
+        // The border columns: 0..r and w−r..w (all of them when w ≤ 2r).
+        let lo = r.min(w);
+        let hi = w.saturating_sub(r).max(lo);
+        for x in (0..lo).chain(hi..w) {
             let mut acc = 0.0f32;
             for (i, kv) in k.iter().enumerate() {
                 let xx = (x + i).saturating_sub(r).min(w - 1);
