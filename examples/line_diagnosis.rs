@@ -77,8 +77,7 @@ fn main() {
                 .collect();
             let edge = edges::canny(&g, &cfg.tuning);
             let grad = edges::sobel(&edges::smooth(&g, cfg.tuning.smoothing_sigma));
-            let cands = lines::hough_candidates(&edge, &cfg.detector, &cfg.tuning);
-            let det = lines::detect_segments_from(&edge, &grad, &cands, &cfg.detector, &cfg.tuning);
+            let det = lines::segments(&edge, &grad, &cfg.detector, &cfg.tuning);
             let dl: Vec<(usize, Segment)> = det
                 .iter()
                 .map(|l| (if l.is_horizontal(tol) { 0 } else { 1 }, *l))

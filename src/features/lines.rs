@@ -401,6 +401,18 @@ pub fn count_segments(segs: &[Segment], cfg: &DetectorConfig) -> (u32, u32) {
     (h, v)
 }
 
+/// The counted horizontal and vertical lines of an edge map with the
+/// pure-Rust Hough transform.
+pub fn segments(
+    edge: &GrayImage,
+    grad: &Gradient,
+    cfg: &DetectorConfig,
+    t: &DetectorTuning,
+) -> Vec<Segment> {
+    let cands = hough_candidates(edge, cfg, t);
+    detect_segments_from(edge, grad, &cands, cfg, t)
+}
+
 /// ⟨h⟩ and ⟨v⟩ of an edge map with the pure-Rust Hough transform.
 pub fn count_hv(
     edge: &GrayImage,
@@ -408,8 +420,7 @@ pub fn count_hv(
     cfg: &DetectorConfig,
     t: &DetectorTuning,
 ) -> (u32, u32) {
-    let cands = hough_candidates(edge, cfg, t);
-    count_segments(&detect_segments_from(edge, grad, &cands, cfg, t), cfg)
+    count_segments(&segments(edge, grad, cfg, t), cfg)
 }
 
 #[cfg(test)]
