@@ -69,7 +69,10 @@ fn bench(c: &mut Criterion) {
             b.iter(|| features::circles::detect(&edge, &grad, &cfg.detector, &cfg.tuning))
         });
         g.bench_function(format!("regions/{name}"), |b| {
-            b.iter(|| features::regions::count_with_edges(&grad, &edge, &cfg.detector, &cfg.tuning))
+            b.iter(|| {
+                let planes = std::slice::from_ref(img);
+                features::regions::count_view(&grad, Some(&edge), planes, None, &cfg.detector, &cfg.tuning)
+            })
         });
     }
     g.finish();

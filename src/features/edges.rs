@@ -12,13 +12,78 @@
 //! hysteresis follows all 8 neighbours (imageproc's follows 6 of them and
 //! can break an edge that runs up and to the right).
 
-use image::{DynamicImage, GrayImage};
+use image::{DynamicImage, GrayImage, RgbImage};
 
 use super::tuning::DetectorTuning;
 
 /// The grey image of any decoded image (colour or grey, any depth).
 pub fn grey(img: &DynamicImage) -> GrayImage {
     img.to_luma8()
+}
+
+/// The planes the detectors read: the three colour channels of a colour
+/// image, or one plane when every pixel is grey (R = G = B, or a grey
+/// image). A grey-valued colour image thus gives exactly the grey image's
+/// results (the Rec. 709 luma of (g, g, g) is g).
+pub fn planes_of_rgb(img: &RgbImage) -> Vec<GrayImage> {
+    let (w, h) = img.dimensions();
+    if img.pixels().all(|p| p[0] == p[1] && p[1] == p[2]) {
+        let raw = img.pixels().map(|p| p[0]).collect();
+        return vec![GrayImage::from_raw(w, h, raw).unwrap_or_else(|| GrayImage::new(w, h))];
+    }
+    (0..3)
+        .map(|c| {
+            let raw = img.pixels().map(|p| p[c]).collect();
+            GrayImage::from_raw(w, h, raw).unwrap_or_else(|| GrayImage::new(w, h))
+        })
+        .collect()
+}
+
+/// [`planes_of_rgb`] of any decoded image (grey images give one plane).
+pub fn planes(img: &DynamicImage) -> Vec<GrayImage> {
+    if img.color().has_color() {
+        planes_of_rgb(&img.to_rgb8())
+    } else {
+        vec![img.to_luma8()]
+    }
+}
+
+/// Of per-plane gradients (x, y responses, row-major), the one with the
+/// largest magnitude at each pixel (the first on ties): the colour
+/// gradient that OpenCV's Canny uses for a multi-channel image, so an edge
+/// between two faces of equal grey but different hue is an edge.
+pub fn strongest(per_plane: &[(Vec<f32>, Vec<f32>)]) -> (Vec<f32>, Vec<f32>) {
+    strongest_by(per_plane, |a, b| a * a + b * b)
+}
+
+/// [`strongest`] of integer responses.
+fn strongest_i32(per_plane: &[(Vec<i32>, Vec<i32>)]) -> (Vec<i32>, Vec<i32>) {
+    strongest_by(per_plane, |a, b| (a * a + b * b) as f32)
+}
+
+fn strongest_by<T: Copy>(
+    per_plane: &[(Vec<T>, Vec<T>)],
+    sq: impl Fn(T, T) -> f32,
+) -> (Vec<T>, Vec<T>) {
+    let Some(((gx0, gy0), rest)) = per_plane.split_first() else {
+        return (Vec::new(), Vec::new());
+    };
+    let (mut gx, mut gy) = (gx0.clone(), gy0.clone());
+    if rest.is_empty() {
+        return (gx, gy);
+    }
+    let mut best: Vec<f32> = gx.iter().zip(&gy).map(|(&a, &b)| sq(a, b)).collect();
+    for (px, py) in rest {
+        for (i, (&a, &b)) in px.iter().zip(py).enumerate().take(best.len()) {
+            let m = sq(a, b);
+            if m > best[i] {
+                best[i] = m;
+                gx[i] = a;
+                gy[i] = b;
+            }
+        }
+    }
+    (gx, gy)
 }
 
 /// Gaussian smoothing with standard deviation `sigma` (pixels).
@@ -184,14 +249,28 @@ fn sobel_as<T: Copy + Default>(img: &GrayImage, f: impl Fn(i32) -> T) -> (Vec<T>
 /// suppression, hysteresis between `canny_low` and `canny_high` on the
 /// gradient magnitude): 255 on an edge pixel, 0 elsewhere.
 pub fn canny(img: &GrayImage, t: &DetectorTuning) -> GrayImage {
+    canny_planes(std::slice::from_ref(img), t)
+}
+
+/// [`canny`] of a colour view: each plane blurred and differentiated, the
+/// strongest plane's gradient at each pixel ([`strongest`]), then the same
+/// suppression and hysteresis. One plane gives [`canny`] exactly.
+pub fn canny_planes(planes: &[GrayImage], t: &DetectorTuning) -> GrayImage {
     let low = t.canny_low.max(0.0);
     let high = t.canny_high.max(low);
-    let (w, h) = (img.width() as usize, img.height() as usize);
+    let (w, h) = planes
+        .first()
+        .map(|p| (p.width() as usize, p.height() as usize))
+        .unwrap_or((0, 0));
     let mut out = vec![0u8; w * h];
-    if w < 3 || h < 3 {
+    if w < 3 || h < 3 || planes.iter().any(|p| p.dimensions() != planes[0].dimensions()) {
         return GrayImage::from_raw(w as u32, h as u32, out).unwrap_or_default();
     }
-    let (gx, gy) = sobel_i32(&gaussian(img, CANNY_SIGMA));
+    let per: Vec<(Vec<i32>, Vec<i32>)> = planes
+        .iter()
+        .map(|p| sobel_i32(&gaussian(p, CANNY_SIGMA)))
+        .collect();
+    let (gx, gy) = strongest_i32(&per);
     let mag: Vec<f32> = gx
         .iter()
         .zip(&gy)
@@ -292,6 +371,29 @@ pub fn sobel(img: &GrayImage) -> Gradient {
     }
 }
 
+/// The smoothed colour gradient of a view: each plane smoothed with
+/// `sigma` ([`smooth`]) and differentiated ([`sobel`]), the strongest
+/// plane's response at each pixel ([`strongest`]). One plane gives
+/// `sobel(&smooth(plane, sigma))` exactly.
+pub fn smoothed_gradient(planes: &[GrayImage], sigma: f32) -> Gradient {
+    let (w, h) = planes.first().map(|p| p.dimensions()).unwrap_or((0, 0));
+    let per: Vec<(Vec<f32>, Vec<f32>)> = planes
+        .iter()
+        .filter(|p| p.dimensions() == (w, h))
+        .map(|p| {
+            let g = sobel(&smooth(p, sigma));
+            (g.gx, g.gy)
+        })
+        .collect();
+    let (gx, gy) = strongest(&per);
+    Gradient {
+        width: w,
+        height: h,
+        gx,
+        gy,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -309,6 +411,37 @@ mod tests {
         let e = canny(&img, &DetectorTuning::default());
         assert!((0..20).any(|x| e.get_pixel(x, 10)[0] == 255));
         assert_eq!(e.get_pixel(2, 10)[0], 0);
+    }
+
+    #[test]
+    fn the_colour_gradient_takes_the_strongest_channel() {
+        let per = vec![
+            (vec![1.0, 0.0], vec![0.0, 2.0]),
+            (vec![0.0, -3.0], vec![-2.0, 0.0]),
+        ];
+        assert_eq!(strongest(&per), (vec![0.0, -3.0], vec![-2.0, 0.0]));
+        // Equal grey, different hue: a step in red only and an opposite
+        // step in blue is an edge in colour and none in grey.
+        let img = RgbImage::from_fn(20, 20, |x, _| {
+            image::Rgb(if x < 10 { [180, 90, 90] } else { [60, 115, 200] })
+        });
+        let t = DetectorTuning::default();
+        let planes = planes_of_rgb(&img);
+        assert_eq!(planes.len(), 3);
+        assert!(canny_planes(&planes, &t).iter().any(|&p| p == 255));
+        let grey = grey(&DynamicImage::ImageRgb8(img));
+        assert!(canny(&grey, &t).iter().all(|&p| p == 0));
+        // One plane (or a grey-valued colour image) is the grey path.
+        let g = GrayImage::from_fn(20, 20, |x, y| Luma([((x * 7 + y * 3) % 200) as u8]));
+        let rgb = RgbImage::from_fn(20, 20, |x, y| {
+            let v = g.get_pixel(x, y)[0];
+            image::Rgb([v, v, v])
+        });
+        assert_eq!(planes_of_rgb(&rgb), vec![g.clone()]);
+        assert_eq!(canny_planes(&[g.clone()], &t), canny(&g, &t));
+        let a = smoothed_gradient(&[g.clone()], 1.0);
+        let b = sobel(&smooth(&g, 1.0));
+        assert_eq!((a.gx, a.gy), (b.gx, b.gy));
     }
 
     proptest::proptest! {

@@ -10,6 +10,7 @@
 //! - [`lines`], [`circles`], [`regions`]: the three detectors of the
 //!   pure-Rust backend.
 //! - `opencv` (cargo feature `opencv`): the same detectors on OpenCV.
+//! - [`scene`]: what is known of the scene (ROI, mask, empty turntable).
 //! - [`folder`]: image-folder helpers (natural order, manifests, decoding
 //!   with limits) as pure functions; the file reads are in [`crate::io`].
 //!
@@ -25,14 +26,16 @@ pub mod lines;
 pub mod opencv;
 pub mod regions;
 pub mod rendered;
+pub mod scene;
 pub mod tuning;
 
-use image::GrayImage;
+use image::{GrayImage, RgbImage};
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
 use crate::labels::FeatureVector;
 use config::DetectorConfig;
+use scene::SceneConfig;
 use tuning::DetectorTuning;
 
 /// One feature of a class-candidate.
@@ -183,21 +186,81 @@ impl FeatureCounts {
 /// features (every count 0).
 pub const MIN_IMAGE_SIDE: u32 = 8;
 
-/// Runs the detectors asked for on one grey image with the pure-Rust
-/// backend.
-pub fn detect_rust(img: &GrayImage, features: &[Feature], cfg: &ExtractorConfig) -> FeatureCounts {
+/// One view as the detectors take it: grey, or colour (8 bits a channel).
+#[derive(Debug, Clone, Copy)]
+pub enum ViewImage<'a> {
+    /// A grey view.
+    Grey(&'a GrayImage),
+    /// A colour view.
+    Rgb(&'a RgbImage),
+}
+
+impl<'a> From<&'a GrayImage> for ViewImage<'a> {
+    fn from(g: &'a GrayImage) -> Self {
+        ViewImage::Grey(g)
+    }
+}
+
+impl<'a> From<&'a RgbImage> for ViewImage<'a> {
+    fn from(c: &'a RgbImage) -> Self {
+        ViewImage::Rgb(c)
+    }
+}
+
+impl ViewImage<'_> {
+    /// Width and height.
+    pub fn dimensions(&self) -> (u32, u32) {
+        match self {
+            ViewImage::Grey(g) => g.dimensions(),
+            ViewImage::Rgb(c) => c.dimensions(),
+        }
+    }
+
+    /// The planes the detectors read ([`scene::view_planes`]).
+    pub fn planes(&self, t: &DetectorTuning) -> Vec<GrayImage> {
+        match self {
+            ViewImage::Grey(g) => vec![(*g).clone()],
+            ViewImage::Rgb(c) => scene::view_planes(c, t.colour),
+        }
+    }
+}
+
+/// Runs the detectors asked for on one view with the pure-Rust backend
+/// (the whole view, nothing known of the scene).
+pub fn detect_rust<'a>(
+    img: impl Into<ViewImage<'a>>,
+    features: &[Feature],
+    cfg: &ExtractorConfig,
+) -> FeatureCounts {
+    let planes = img.into().planes(&cfg.tuning);
+    detect_planes_rust(&planes, None, features, cfg)
+}
+
+/// The pure-Rust detectors on the planes of a view (one: grey; three:
+/// colour), with the pixels known to be background (row-major, or none).
+pub fn detect_planes_rust(
+    planes: &[GrayImage],
+    known_background: Option<&[bool]>,
+    features: &[Feature],
+    cfg: &ExtractorConfig,
+) -> FeatureCounts {
     let mut out = FeatureCounts::default();
-    if img.width() < MIN_IMAGE_SIDE || img.height() < MIN_IMAGE_SIDE {
+    let Some((w, h)) = planes.first().map(|p| p.dimensions()) else {
+        return out;
+    };
+    if w < MIN_IMAGE_SIDE || h < MIN_IMAGE_SIDE {
         return out;
     }
     let want = |f: Feature| features.contains(&f);
     let region_edges = want(Feature::R) && cfg.tuning.region_edges;
     let needs_edges = want(Feature::H) || want(Feature::V) || want(Feature::C) || region_edges;
-    let smooth = edges::smooth(img, cfg.tuning.smoothing_sigma);
-    let grad = edges::sobel(&smooth);
+    let grad = edges::smoothed_gradient(planes, cfg.tuning.smoothing_sigma);
     let mut canny = None;
     if needs_edges {
-        let edge = canny.insert(edges::canny(img, &cfg.tuning));
+        let edge = canny.insert(edges::canny_planes(planes, &cfg.tuning));
+        if let Some(k) = known_background {
+            scene::clear_background_edges(edge, k);
+        }
         if want(Feature::H) || want(Feature::V) {
             let (h, v) = lines::count_hv(edge, &grad, &cfg.detector, &cfg.tuning);
             out.h = h;
@@ -208,28 +271,52 @@ pub fn detect_rust(img: &GrayImage, features: &[Feature], cfg: &ExtractorConfig)
         }
     }
     if want(Feature::R) {
-        out.r = match (&canny, region_edges) {
-            (Some(edge), true) => {
-                regions::count_with_edges(&grad, edge, &cfg.detector, &cfg.tuning)
-            }
-            _ => regions::count(&grad, &cfg.detector, &cfg.tuning),
-        };
+        let edge = canny.as_ref().filter(|_| region_edges);
+        out.r = regions::count_view(
+            &grad,
+            edge,
+            planes,
+            known_background,
+            &cfg.detector,
+            &cfg.tuning,
+        );
     }
     out
 }
 
-/// Runs the detectors with the chosen backend. An error only when the
-/// backend is not built in (or OpenCV itself fails).
-pub fn detect(
-    img: &GrayImage,
+/// Runs the detectors with the chosen backend on the whole view. An error
+/// only when the backend is not built in (or OpenCV itself fails).
+pub fn detect<'a>(
+    img: impl Into<ViewImage<'a>>,
     features: &[Feature],
     cfg: &ExtractorConfig,
     backend: Backend,
 ) -> Result<FeatureCounts> {
+    detect_in_scene(img, features, cfg, &SceneConfig::default(), backend)
+}
+
+/// Runs the detectors with the chosen backend on a view of a known scene:
+/// the ROI cut, the mask and the empty turntable applied
+/// ([`SceneConfig::apply`]; a scene that does not fit the view is an
+/// error naming its field).
+pub fn detect_in_scene<'a>(
+    img: impl Into<ViewImage<'a>>,
+    features: &[Feature],
+    cfg: &ExtractorConfig,
+    scene: &SceneConfig,
+    backend: Backend,
+) -> Result<FeatureCounts> {
+    let img = img.into();
+    let (w, h) = img.dimensions();
+    if !scene.is_empty() {
+        scene.check(w, h)?;
+    }
+    let (planes, known) = scene.apply(img.planes(&cfg.tuning), &cfg.tuning);
+    let known = known.as_deref();
     match backend {
-        Backend::Rust => Ok(detect_rust(img, features, cfg)),
+        Backend::Rust => Ok(detect_planes_rust(&planes, known, features, cfg)),
         #[cfg(feature = "opencv")]
-        Backend::OpenCv => opencv::detect(img, features, cfg),
+        Backend::OpenCv => opencv::detect_planes(&planes, known, features, cfg),
         #[cfg(not(feature = "opencv"))]
         Backend::OpenCv => Err(Error::Config {
             name: "--backend",
@@ -238,14 +325,25 @@ pub fn detect(
     }
 }
 
-/// The feature vector of one view.
-pub fn feature_vector(
-    img: &GrayImage,
+/// The feature vector of one view (the whole view).
+pub fn feature_vector<'a>(
+    img: impl Into<ViewImage<'a>>,
     features: &[Feature],
     cfg: &ExtractorConfig,
     backend: Backend,
 ) -> Result<FeatureVector> {
     Ok(detect(img, features, cfg, backend)?.vector(features))
+}
+
+/// The feature vector of one view of a known scene ([`detect_in_scene`]).
+pub fn feature_vector_in_scene<'a>(
+    img: impl Into<ViewImage<'a>>,
+    features: &[Feature],
+    cfg: &ExtractorConfig,
+    scene: &SceneConfig,
+    backend: Backend,
+) -> Result<FeatureVector> {
+    Ok(detect_in_scene(img, features, cfg, scene, backend)?.vector(features))
 }
 
 #[cfg(test)]

@@ -8,20 +8,21 @@
 //!   clustering and merging are the shared code of [`super::lines`];
 //! - circles: HoughCircles proposes centres; acceptance by rim coverage
 //!   and duplicate suppression are the shared [`super::circles::verify`];
-//! - regions: Sobel magnitude, inverse threshold, connected components
-//!   (4-connected) with their bounding boxes; border-touching components
-//!   are background.
+//! - regions: the shared interior mask of the (colour) Sobel gradient
+//!   minus the Canny edges, OpenCV's connectedComponents (4-connected),
+//!   then the shared classification of [`super::regions::count_labelled`]
+//!   (border, known background, cast shadows).
+//!
+//! Colour views (three planes) go to OpenCV as one 3-channel image.
 
 use image::GrayImage;
-use opencv::core::{
-    self, Mat, Size, Vec2f, Vec3f, Vector, BORDER_REPLICATE, CV_32F, CV_32S, CV_8U,
-};
+use opencv::core::{Mat, Size, Vec2f, Vec3f, Vector, BORDER_REPLICATE, CV_32F, CV_32S};
 use opencv::imgproc;
 use opencv::prelude::*;
 
 use super::edges::{self, Gradient};
 use super::lines::HoughLine;
-use super::{circles, lines, ExtractorConfig, Feature, FeatureCounts, MIN_IMAGE_SIDE};
+use super::{circles, lines, regions, scene, ExtractorConfig, Feature, FeatureCounts, MIN_IMAGE_SIDE};
 use crate::error::{Error, Result};
 
 fn cv(e: opencv::Error) -> Error {
@@ -65,17 +66,49 @@ fn to_grey(m: &Mat) -> Result<GrayImage> {
     })
 }
 
-fn sobel(src: &Mat) -> Result<(Mat, Mat, Gradient)> {
+/// The planes of a view as one OpenCV image (8-bit, one or three
+/// channels, interleaved).
+fn planes_to_mat(planes: &[GrayImage]) -> Result<Mat> {
+    if planes.len() != 3 {
+        return to_mat(&planes[0]);
+    }
+    let (r, g, b) = (planes[0].as_raw(), planes[1].as_raw(), planes[2].as_raw());
+    let mut data = Vec::with_capacity(r.len() * 3);
+    for ((&r, &g), &b) in r.iter().zip(g).zip(b) {
+        data.extend_from_slice(&[r, g, b]);
+    }
+    let (w, h) = planes[0].dimensions();
+    let m = Mat::new_rows_cols_with_data(h as i32, (w * 3) as i32, &data).map_err(cv)?;
+    m.reshape(3, h as i32).map_err(cv)?.try_clone().map_err(cv)
+}
+
+/// Sobel of an image of `cn` channels, the strongest channel's response at
+/// each pixel (as the Rust backend's [`edges::strongest`]).
+fn colour_sobel(src: &Mat, cn: usize) -> Result<Gradient> {
     let (mut gx, mut gy) = (Mat::default(), Mat::default());
     imgproc::sobel(src, &mut gx, CV_32F, 1, 0, 3, 1.0, 0.0, BORDER_REPLICATE).map_err(cv)?;
     imgproc::sobel(src, &mut gy, CV_32F, 0, 1, 3, 1.0, 0.0, BORDER_REPLICATE).map_err(cv)?;
-    let g = Gradient {
-        width: src.cols() as u32,
-        height: src.rows() as u32,
-        gx: gx.data_typed::<f32>().map_err(cv)?.to_vec(),
-        gy: gy.data_typed::<f32>().map_err(cv)?.to_vec(),
+    let (w, h) = (src.cols() as u32, src.rows() as u32);
+    let flat = |m: &Mat| -> Result<Vec<f32>> {
+        let m = m.reshape(1, 0).map_err(cv)?;
+        Ok(m.data_typed::<f32>().map_err(cv)?.to_vec())
     };
-    Ok((gx, gy, g))
+    let (ax, ay) = (flat(&gx)?, flat(&gy)?);
+    let per: Vec<(Vec<f32>, Vec<f32>)> = (0..cn)
+        .map(|c| {
+            (
+                ax.iter().skip(c).step_by(cn).copied().collect(),
+                ay.iter().skip(c).step_by(cn).copied().collect(),
+            )
+        })
+        .collect();
+    let (gx, gy) = edges::strongest(&per);
+    Ok(Gradient {
+        width: w,
+        height: h,
+        gx,
+        gy,
+    })
 }
 
 /// Runs the detectors asked for on one grey image with OpenCV.
@@ -84,15 +117,35 @@ pub fn detect(
     features: &[Feature],
     cfg: &ExtractorConfig,
 ) -> Result<FeatureCounts> {
+    detect_planes(std::slice::from_ref(img), None, features, cfg)
+}
+
+/// Runs the detectors asked for on the planes of a view (one: grey;
+/// three: colour) with OpenCV, with the pixels known to be background.
+/// Canny reads a colour image as colour itself (the strongest channel's
+/// gradient); the Sobel gradient of lines and regions takes the strongest
+/// channel as the Rust backend does; HoughCircles proposes centres on the
+/// grey (it reads one channel) and the shared coverage check reads the
+/// colour edges.
+pub fn detect_planes(
+    planes: &[GrayImage],
+    known_background: Option<&[bool]>,
+    features: &[Feature],
+    cfg: &ExtractorConfig,
+) -> Result<FeatureCounts> {
     let mut out = FeatureCounts::default();
+    let Some(img) = planes.first() else {
+        return Ok(out);
+    };
     if img.width() < MIN_IMAGE_SIDE || img.height() < MIN_IMAGE_SIDE {
         return Ok(out);
     }
     let (d, t) = (&cfg.detector, &cfg.tuning);
     let want = |f: Feature| features.contains(&f);
-    let src = to_mat(img)?;
+    let cn = if planes.len() == 3 { 3 } else { 1 };
+    let src = planes_to_mat(planes)?;
     let smooth = blur(&src, t.smoothing_sigma as f64)?;
-    let (gx, gy, grad) = sobel(&smooth)?;
+    let grad = colour_sobel(&smooth, cn)?;
     let region_edges = want(Feature::R) && t.region_edges;
     let mut edges = Mat::default();
     if want(Feature::H) || want(Feature::V) || want(Feature::C) || region_edges {
@@ -105,6 +158,11 @@ pub fn detect(
             true,
         )
         .map_err(cv)?;
+        if let Some(k) = known_background {
+            let mut e = to_grey(&edges)?;
+            scene::clear_background_edges(&mut e, k);
+            edges = to_mat(&e)?;
+        }
     }
     if want(Feature::H) || want(Feature::V) || want(Feature::C) {
         let edge = to_grey(&edges)?;
@@ -154,8 +212,16 @@ pub fn detect(
             let mut found: Vector<Vec3f> = Vector::new();
             if rmax >= rmin {
                 let acc = (t.circle_centre_votes_per_px * std::f64::consts::TAU * rmin).max(1.0);
+                let grey_smooth = if cn == 3 {
+                    let mut g = Mat::default();
+                    imgproc::cvt_color_def(&smooth, &mut g, imgproc::COLOR_RGB2GRAY)
+                        .map_err(cv)?;
+                    g
+                } else {
+                    smooth.try_clone().map_err(cv)?
+                };
                 imgproc::hough_circles(
-                    &smooth,
+                    &grey_smooth,
                     &mut found,
                     imgproc::HOUGH_GRADIENT,
                     1.0,
@@ -174,50 +240,37 @@ pub fn detect(
         }
     }
     if want(Feature::R) {
-        let mut mag = Mat::default();
-        core::magnitude(&gx, &gy, &mut mag).map_err(cv)?;
-        let mut bin = Mat::default();
-        imgproc::threshold(
-            &mag,
-            &mut bin,
-            t.region_gradient_threshold as f64,
-            255.0,
-            imgproc::THRESH_BINARY_INV,
-        )
-        .map_err(cv)?;
-        let mut bin8 = Mat::default();
-        bin.convert_to(&mut bin8, CV_8U, 1.0, 0.0).map_err(cv)?;
+        // The interior mask from the shared colour gradient, OpenCV's
+        // labelling, the shared classification (border, known background,
+        // shadows).
+        let mut mask = regions::interior_mask(&grad, t);
         if region_edges {
-            // Canny edge pixels are boundary too (as in the Rust backend):
-            // 255 − 255 saturates to 0, 255 − 0 stays interior.
-            let mut closed = Mat::default();
-            core::subtract(&bin8, &edges, &mut closed, &core::no_array(), -1).map_err(cv)?;
-            bin8 = closed;
-        }
-        let (mut labels, mut stats, mut centroids) =
-            (Mat::default(), Mat::default(), Mat::default());
-        let n = imgproc::connected_components_with_stats(
-            &bin8,
-            &mut labels,
-            &mut stats,
-            &mut centroids,
-            4,
-            CV_32S,
-        )
-        .map_err(cv)?;
-        let (w, h) = (img.width() as i32, img.height() as i32);
-        let mut r = 0;
-        for l in 1..n {
-            let s = |c: i32| stats.at_2d::<i32>(l, c).copied().map_err(cv);
-            let (x0, y0) = (s(imgproc::CC_STAT_LEFT)?, s(imgproc::CC_STAT_TOP)?);
-            let (bw, bh) = (s(imgproc::CC_STAT_WIDTH)?, s(imgproc::CC_STAT_HEIGHT)?);
-            let area = s(imgproc::CC_STAT_AREA)?;
-            let border = x0 == 0 || y0 == 0 || x0 + bw == w || y0 + bh == h;
-            if !border && area as u32 >= d.min_region_area_px {
-                r += 1;
+            let e = to_grey(&edges)?;
+            for (p, &q) in mask.iter_mut().zip(e.iter()) {
+                if q != 0 {
+                    *p = 0;
+                }
             }
         }
-        out.r = r;
+        regions::open_known_background(&mut mask, known_background);
+        let mut labels = Mat::default();
+        let n = imgproc::connected_components(&to_mat(&mask)?, &mut labels, 4, CV_32S)
+            .map_err(cv)?;
+        let labels: Vec<u32> = labels
+            .data_typed::<i32>()
+            .map_err(cv)?
+            .iter()
+            .map(|&l| l.max(0) as u32)
+            .collect();
+        out.r = regions::count_labelled(
+            &labels,
+            (n - 1).max(0) as u32,
+            img.dimensions(),
+            planes,
+            known_background,
+            d,
+            t,
+        );
     }
     Ok(out)
 }

@@ -1,8 +1,13 @@
-//! Regions (⟨r⟩): sequential labelling (connected components, imageproc)
-//! of a thresholded gradient image. Pixels whose gradient magnitude is
-//! below the threshold are region interior; components that touch the
-//! image border are background; the others of at least
-//! `min_region_area_px` pixels are counted.
+//! Regions (⟨r⟩): sequential labelling (connected components) of a
+//! thresholded gradient image. Pixels whose (colour) gradient magnitude is
+//! below the threshold and that are no Canny edge pixel are region
+//! interior, so regions are closed along the creases Canny follows.
+//! Background: components that touch the image border or a pixel known
+//! to be background (a mask, an empty-turntable image: [`super::scene`]),
+//! and, in colour views, the cast shadows on them — a neighbouring
+//! component of the same chromaticity, darker by at most
+//! `shadow_min_ratio`. The others of at least `min_region_area_px` pixels
+//! are counted.
 
 use image::GrayImage;
 #[cfg(test)]
@@ -52,17 +57,14 @@ pub fn interior_mask_with_edges(
     m
 }
 
-/// Areas of the non-background components of a binary mask (non-zero =
-/// interior, 4-connected), largest first: components touching the border
-/// are background. A two-pass union-find labelling written here (the
-/// same components as imageproc's `connected_components`, checked by a
-/// proptest) because the general one was the slowest stage of ⟨h v r⟩
-/// (~1.4 ms of ~3 ms per 320×240 view) and only areas are needed.
-pub fn component_areas(mask: &GrayImage) -> Vec<u32> {
+/// Component labels of a binary mask (non-zero = interior, 4-connected):
+/// 0 on boundary pixels, 1..=n on the n components, numbered in raster
+/// order of their first pixel. A two-pass union-find labelling written
+/// here (the same components as imageproc's `connected_components`,
+/// checked by a proptest) because the general one was the slowest stage
+/// of ⟨h v r⟩ (~1.4 ms of ~3 ms per 320×240 view).
+pub fn label_components(mask: &GrayImage) -> (Vec<u32>, u32) {
     let (w, h) = (mask.width() as usize, mask.height() as usize);
-    if w == 0 || h == 0 {
-        return Vec::new();
-    }
     let m = mask.as_raw();
     const NO: u32 = u32::MAX;
     let mut label = vec![NO; w * h];
@@ -100,29 +102,238 @@ pub fn component_areas(mask: &GrayImage) -> Vec<u32> {
             };
         }
     }
-    let mut area = vec![0u32; parent.len()];
-    let mut border = vec![false; parent.len()];
-    for y in 0..h {
-        for x in 0..w {
-            let l = label[y * w + x];
-            if l == NO {
-                continue;
-            }
-            let r = find(&mut parent, l) as usize;
-            area[r] += 1;
-            if x == 0 || y == 0 || x + 1 == w || y + 1 == h {
-                border[r] = true;
-            }
+    // Roots are numbered 1.. in the order they first appear.
+    let mut compact = vec![0u32; parent.len()];
+    let mut n = 0u32;
+    for l in label.iter_mut() {
+        if *l == NO {
+            *l = 0;
+            continue;
         }
+        let r = find(&mut parent, *l) as usize;
+        if compact[r] == 0 {
+            n += 1;
+            compact[r] = n;
+        }
+        *l = compact[r];
     }
-    let mut out: Vec<u32> = area
+    (label, n)
+}
+
+/// Areas of the non-background components of a binary mask (non-zero =
+/// interior, 4-connected), largest first: components touching the border
+/// are background.
+pub fn component_areas(mask: &GrayImage) -> Vec<u32> {
+    let (labels, n) = label_components(mask);
+    let stats = component_stats(&labels, n, mask.width(), mask.height(), &[], None);
+    let mut out: Vec<u32> = stats
         .iter()
-        .zip(&border)
-        .filter(|(&a, &b)| a > 0 && !b)
-        .map(|(&a, _)| a)
+        .skip(1)
+        .filter(|c| c.area > 0 && !c.background)
+        .map(|c| c.area)
         .collect();
     out.sort_unstable_by(|a, b| b.cmp(a));
     out
+}
+
+/// What the region count knows of one labelled component.
+#[derive(Debug, Clone, Default)]
+struct Component {
+    area: u32,
+    /// Touches the image border or a pixel known to be background.
+    background: bool,
+    /// Sum of each plane's values over the component.
+    sums: [u64; 3],
+}
+
+impl Component {
+    /// Mean colour (grey images repeat their one plane).
+    fn mean(&self, planes: usize) -> [f32; 3] {
+        let a = self.area.max(1) as f32;
+        let m = |c: usize| self.sums[c.min(planes.saturating_sub(1))] as f32 / a;
+        [m(0), m(1), m(2)]
+    }
+}
+
+fn component_stats(
+    labels: &[u32],
+    n: u32,
+    w: u32,
+    h: u32,
+    planes: &[GrayImage],
+    known_background: Option<&[bool]>,
+) -> Vec<Component> {
+    let (w, h) = (w as usize, h as usize);
+    let mut c = vec![Component::default(); n as usize + 1];
+    let planes: Vec<&[u8]> = planes
+        .iter()
+        .take(3)
+        .map(|p| p.as_raw().as_slice())
+        .filter(|p| p.len() == labels.len())
+        .collect();
+    for y in 0..h {
+        for x in 0..w {
+            let i = y * w + x;
+            let l = labels[i] as usize;
+            if l == 0 {
+                continue;
+            }
+            let k = &mut c[l];
+            k.area += 1;
+            if x == 0 || y == 0 || x + 1 == w || y + 1 == h {
+                k.background = true;
+            }
+            if known_background.is_some_and(|b| b.get(i).copied().unwrap_or(false)) {
+                k.background = true;
+            }
+            for (s, p) in k.sums.iter_mut().zip(&planes) {
+                *s += p[i] as u64;
+            }
+        }
+    }
+    c
+}
+
+/// Largest boundary width (pixels) across which two components are
+/// neighbours for the shadow rule (the Canny and gradient boundaries
+/// between two regions are 1–4 px wide).
+pub const REGION_ADJACENCY_PX: usize = 4;
+
+/// Pairs of components (a < b) separated by at most
+/// [`REGION_ADJACENCY_PX`] boundary pixels along a row or a column.
+fn adjacent_pairs(labels: &[u32], w: usize, h: usize) -> Vec<(u32, u32)> {
+    let mut pairs = Vec::new();
+    let mut scan = |idx: &mut dyn Iterator<Item = usize>| {
+        let (mut last, mut gap) = (0u32, usize::MAX);
+        for i in idx {
+            let l = labels[i];
+            if l == 0 {
+                gap = gap.saturating_add(1);
+                continue;
+            }
+            if last != 0 && l != last && gap <= REGION_ADJACENCY_PX {
+                pairs.push((last.min(l), last.max(l)));
+            }
+            last = l;
+            gap = 0;
+        }
+    };
+    for y in 0..h {
+        scan(&mut (y * w..(y + 1) * w));
+    }
+    for x in 0..w {
+        scan(&mut (0..h).map(|y| y * w + x));
+    }
+    pairs.sort_unstable();
+    pairs.dedup();
+    pairs
+}
+
+/// True when a component of mean colour `c` is a cast shadow on a
+/// background component of mean colour `b`: the same chromaticity (r, g of
+/// r+g+b within `shadow_chroma_tolerance`) and a brightness between
+/// `shadow_min_ratio` and 1 (+ `shadow_chroma_tolerance`) of it.
+pub fn is_shadow_of(c: [f32; 3], b: [f32; 3], t: &DetectorTuning) -> bool {
+    let (sc, sb) = (c.iter().sum::<f32>(), b.iter().sum::<f32>());
+    // Below ~8 grey levels a channel ratio is noise.
+    if sc < 24.0 || sb < 24.0 {
+        return false;
+    }
+    let ratio = sc / sb;
+    let tol = t.shadow_chroma_tolerance;
+    let chroma_close = (0..2).all(|k| (c[k] / sc - b[k] / sb).abs() <= tol);
+    chroma_close && ratio >= t.shadow_min_ratio && ratio <= 1.0 + tol
+}
+
+/// ⟨r⟩ of labelled components (`labels`: 0 = boundary, 1..=n, row-major,
+/// `w`×`h`), whatever labelled them: components that touch the border or a
+/// pixel of `known_background` are background, then (colour views, three
+/// `planes`) every component that [`is_shadow_of`] a neighbouring
+/// background component joins the background, until none does; the rest
+/// of at least `min_region_area_px` pixels are counted.
+pub fn count_labelled(
+    labels: &[u32],
+    n: u32,
+    (w, h): (u32, u32),
+    planes: &[GrayImage],
+    known_background: Option<&[bool]>,
+    cfg: &DetectorConfig,
+    t: &DetectorTuning,
+) -> u32 {
+    if labels.len() != w as usize * h as usize {
+        return 0;
+    }
+    let mut comps = component_stats(labels, n, w, h, planes, known_background);
+    if planes.len() == 3 && t.shadow_min_ratio < 1.0 {
+        let pairs = adjacent_pairs(labels, w as usize, h as usize);
+        loop {
+            let mut changed = false;
+            for &(a, b) in &pairs {
+                let (a, b) = (a as usize, b as usize);
+                for (x, y) in [(a, b), (b, a)] {
+                    if !comps[x].background
+                        && comps[y].background
+                        && is_shadow_of(comps[x].mean(3), comps[y].mean(3), t)
+                    {
+                        comps[x].background = true;
+                        changed = true;
+                    }
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
+    }
+    comps
+        .iter()
+        .skip(1)
+        .filter(|c| !c.background && c.area >= cfg.min_region_area_px)
+        .count() as u32
+}
+
+/// ⟨r⟩ of a view by the pure-Rust backend: the interior mask of the
+/// smoothed gradient (minus the Canny edges when given, see
+/// [`interior_mask_with_edges`]; pixels of `known_background` are
+/// interior), our labelling, then [`count_labelled`].
+pub fn count_view(
+    grad: &Gradient,
+    edge: Option<&GrayImage>,
+    planes: &[GrayImage],
+    known_background: Option<&[bool]>,
+    cfg: &DetectorConfig,
+    t: &DetectorTuning,
+) -> u32 {
+    let mut mask = match edge {
+        Some(e) => interior_mask_with_edges(grad, e, t),
+        None => interior_mask(grad, t),
+    };
+    open_known_background(&mut mask, known_background);
+    let (labels, n) = label_components(&mask);
+    count_labelled(
+        &labels,
+        n,
+        mask.dimensions(),
+        planes,
+        known_background,
+        cfg,
+        t,
+    )
+}
+
+/// Makes every pixel of `known_background` interior (255) in an interior
+/// mask, so that the known background and what touches it is one
+/// background component.
+pub fn open_known_background(mask: &mut GrayImage, known_background: Option<&[bool]>) {
+    if let Some(b) = known_background {
+        if b.len() == mask.as_raw().len() {
+            for (p, &bg) in mask.iter_mut().zip(b) {
+                if bg {
+                    *p = 255;
+                }
+            }
+        }
+    }
 }
 
 /// The same areas by imageproc's labelling (the reference of the test).
@@ -157,33 +368,6 @@ fn component_areas_imageproc(mask: &GrayImage) -> Vec<u32> {
     out
 }
 
-/// ⟨r⟩ from the Sobel gradients of the smoothed image.
-pub fn count(grad: &Gradient, cfg: &DetectorConfig, t: &DetectorTuning) -> u32 {
-    count_areas(&component_areas(&interior_mask(grad, t)), cfg)
-}
-
-/// ⟨r⟩ from the Sobel gradients and the Canny edges
-/// ([`interior_mask_with_edges`]).
-pub fn count_with_edges(
-    grad: &Gradient,
-    edge: &GrayImage,
-    cfg: &DetectorConfig,
-    t: &DetectorTuning,
-) -> u32 {
-    count_areas(
-        &component_areas(&interior_mask_with_edges(grad, edge, t)),
-        cfg,
-    )
-}
-
-/// The number of areas of at least `min_region_area_px`.
-pub fn count_areas(areas: &[u32], cfg: &DetectorConfig) -> u32 {
-    areas
-        .iter()
-        .filter(|&&a| a >= cfg.min_region_area_px)
-        .count() as u32
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -202,6 +386,64 @@ mod tests {
         assert_eq!(component_areas_imageproc(&m), vec![16]);
         // A 1×1 interior pixel touches the border: background.
         assert!(component_areas(&GrayImage::from_pixel(1, 1, Luma([255]))).is_empty());
+    }
+
+    #[test]
+    fn a_shadow_is_darker_floor_of_the_same_chromaticity() {
+        let t = DetectorTuning::default();
+        let floor = [170.0, 150.0, 120.0];
+        assert!(is_shadow_of(floor.map(|c| c * 0.6), floor, &t));
+        assert!(is_shadow_of(floor, floor, &t));
+        // Too dark, brighter, or another hue: no shadow.
+        assert!(!is_shadow_of(floor.map(|c| c * 0.3), floor, &t));
+        assert!(!is_shadow_of(floor.map(|c| c * 1.3), floor, &t));
+        assert!(!is_shadow_of([150.0, 60.0, 60.0], floor, &t));
+    }
+
+    #[test]
+    fn a_shadow_next_to_the_background_joins_it() {
+        // 12×6, three planes: the border floor (label 1) around a shadow
+        // (2, cols 2..5) and an object (3, cols 7..10), each 4×4 inside a
+        // boundary ring; labels by hand.
+        let (w, h) = (12u32, 6u32);
+        let mut labels = vec![1u32; 72];
+        let mut planes = vec![GrayImage::from_pixel(w, h, Luma([0])); 3];
+        let floor = [170u8, 150, 120];
+        for y in 0..6usize {
+            for x in 0..12usize {
+                let i = y * 12 + x;
+                let (l, c) = match (x, y) {
+                    (2..=4, 2..=3) => (2, floor.map(|c| (c as f32 * 0.6) as u8)),
+                    (7..=9, 2..=3) => (3, [60, 150, 70]),
+                    (1..=5, 1..=4) | (6..=10, 1..=4) => (0, [0, 0, 0]),
+                    _ => (1, floor),
+                };
+                labels[i] = l;
+                for (p, v) in planes.iter_mut().zip(c) {
+                    p.as_mut()[i] = v;
+                }
+            }
+        }
+        let cfg = DetectorConfig {
+            min_region_area_px: 1,
+            ..Default::default()
+        };
+        let t = DetectorTuning::default();
+        assert_eq!(count_labelled(&labels, 3, (w, h), &planes, None, &cfg, &t), 1);
+        let off = DetectorTuning {
+            shadow_min_ratio: 1.0,
+            ..t.clone()
+        };
+        assert_eq!(count_labelled(&labels, 3, (w, h), &planes, None, &cfg, &off), 2);
+        // Grey views have no chromaticity: the rule does not apply.
+        assert_eq!(count_labelled(&labels, 3, (w, h), &planes[..1], None, &cfg, &t), 2);
+        // A pixel known to be background makes its component background.
+        let mut known = vec![false; 72];
+        known[2 * 12 + 8] = true;
+        assert_eq!(
+            count_labelled(&labels, 3, (w, h), &planes, Some(&known), &cfg, &t),
+            0
+        );
     }
 
     proptest::proptest! {

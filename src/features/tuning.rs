@@ -70,6 +70,24 @@ pub struct DetectorTuning {
     /// (closes the gaps of faint boundaries; see
     /// [`super::regions::interior_mask_with_edges`]).
     pub region_edges: bool,
+    /// Read colour images as colour: gradients and Canny take, at each
+    /// pixel, the colour channel with the largest gradient
+    /// ([`super::edges::strongest`]); off, they read the Rec. 709 grey.
+    /// Grey images give the same results either way.
+    pub colour: bool,
+    /// Cast shadows (colour views): a region whose mean brightness is at
+    /// least this fraction of a neighbouring background region's (and at
+    /// most equal), with the same chromaticity, is a shadow on it and
+    /// joins the background. 1 turns the rule off.
+    pub shadow_min_ratio: f32,
+    /// Largest difference of the chromaticity coordinates r/(r+g+b) and
+    /// g/(r+g+b) between a shadow and the background it falls on.
+    pub shadow_chroma_tolerance: f32,
+    /// With an empty-turntable image (`SceneConfig::background`): a pixel
+    /// is background when every channel is within this many grey levels of
+    /// the empty image's, or a shadow of it (as `shadow_min_ratio` and
+    /// `shadow_chroma_tolerance`, per pixel; colour views only).
+    pub background_tolerance: f32,
 }
 
 impl Default for DetectorTuning {
@@ -92,6 +110,10 @@ impl Default for DetectorTuning {
             circle_duplicate_fraction: 0.5,
             region_gradient_threshold: 24.0,
             region_edges: true,
+            colour: true,
+            shadow_min_ratio: 0.4,
+            shadow_chroma_tolerance: 0.03,
+            background_tolerance: 24.0,
         }
     }
 }
@@ -169,6 +191,19 @@ impl DetectorTuning {
             self.region_gradient_threshold as f64,
             0.0,
             10_000.0,
+        )?;
+        check("shadow_min_ratio", self.shadow_min_ratio as f64, 0.0, 1.0)?;
+        check(
+            "shadow_chroma_tolerance",
+            self.shadow_chroma_tolerance as f64,
+            0.0,
+            1.0,
+        )?;
+        check(
+            "background_tolerance",
+            self.background_tolerance as f64,
+            0.0,
+            255.0,
         )
     }
 }
