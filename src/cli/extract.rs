@@ -3,8 +3,10 @@
 
 use std::path::{Path, PathBuf};
 
+use aag::features::scene::{Roi, SceneConfig};
 use aag::features::{self, folder, Backend, ExtractorConfig, Feature};
 use aag::labels::{FeatureVector, RawAspectData, Topology};
+use aag::report::model::ViewThumbnails;
 use aag::{io, Error};
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -73,6 +75,18 @@ pub struct ExtractOptions {
     /// synth`) is copied into the output.
     #[arg(long, value_name = "FILE")]
     pub truth: Option<PathBuf>,
+    /// Analyse only this rectangle of every view: left,top,width,height in
+    /// pixels (what touches its border is background).
+    #[arg(long, value_name = "X,Y,W,H")]
+    pub roi: Option<String>,
+    /// A mask image of the views' size: black pixels are background (no
+    /// line, circle or region there), the rest is analysed.
+    #[arg(long, value_name = "FILE")]
+    pub mask: Option<PathBuf>,
+    /// An image of the empty turntable (same size and pose as the views):
+    /// pixels that match it, or are a shadow on it, are background.
+    #[arg(long, value_name = "FILE")]
+    pub background: Option<PathBuf>,
 }
 
 /// What an extraction produced, besides the labels.
@@ -82,13 +96,17 @@ pub struct ExtractReport {
     pub labels: RawAspectData,
     /// Files recorded as null sites.
     pub skipped: Vec<String>,
+    /// A PNG thumbnail per site, when asked for.
+    pub thumbnails: Option<Vec<Option<Vec<u8>>>>,
 }
 
 /// The parsed, checked options.
 pub struct Prepared {
-    features: Vec<Feature>,
+    /// The features, in order.
+    pub features: Vec<Feature>,
     backend: Backend,
     config: ExtractorConfig,
+    scene: SceneConfig,
 }
 
 impl ExtractOptions {
@@ -112,11 +130,57 @@ impl ExtractOptions {
             None => ExtractorConfig::default(),
         };
         config.validate()?;
+        let roi = match &self.roi {
+            Some(r) => Some(
+                r.parse::<Roi>()
+                    .map_err(|e| config_error("--roi", scene_reason(e)))?,
+            ),
+            None => None,
+        };
+        let read = |p: &Path| io::read_bytes(p).and_then(|b| folder::decode_image(p, &b));
+        let scene = SceneConfig {
+            roi,
+            mask: match &self.mask {
+                Some(p) => Some(read(p).context("--mask")?.to_luma8()),
+                None => None,
+            },
+            background: match &self.background {
+                Some(p) => Some(read(p).context("--background")?.to_rgb8()),
+                None => None,
+            },
+        };
         Ok(Prepared {
             features,
             backend,
             config,
+            scene,
         })
+    }
+
+    /// Checks the scene options against the views' size, naming the flag
+    /// and file.
+    fn check_scene(&self, scene: &SceneConfig, size: (u32, u32)) -> anyhow::Result<()> {
+        scene.check(size.0, size.1).map_err(|e| {
+            let (flag, file) = match &e {
+                Error::Config { name: "mask", .. } => ("--mask", self.mask.as_deref()),
+                Error::Config {
+                    name: "background", ..
+                } => ("--background", self.background.as_deref()),
+                _ => ("--roi", None),
+            };
+            match file {
+                Some(f) => Error::bad_file(f, format!("{flag}: {}", scene_reason(e))).into(),
+                None => config_error(flag, scene_reason(e)),
+            }
+        })
+    }
+}
+
+/// The reason of a scene error without its field name.
+fn scene_reason(e: Error) -> String {
+    match e {
+        Error::Config { reason, .. } => reason,
+        other => other.to_string(),
     }
 }
 
@@ -175,6 +239,17 @@ pub fn extract_object(
     opts: &ExtractOptions,
     quiet: bool,
 ) -> anyhow::Result<ExtractReport> {
+    extract_object_with(dir, opts, quiet, None)
+}
+
+/// [`extract_object`], also making a PNG thumbnail `thumbnail_width`
+/// pixels wide of every view when given (for the report).
+pub fn extract_object_with(
+    dir: &Path,
+    opts: &ExtractOptions,
+    quiet: bool,
+    thumbnail_width: Option<u32>,
+) -> anyhow::Result<ExtractReport> {
     let prep = opts.prepare()?;
     let images = list_images(dir, opts.manifest.as_deref())?;
     let object = match &opts.object {
@@ -219,36 +294,44 @@ pub fn extract_object(
     let Some(size) = size else {
         return Err(Error::bad_file(dir, "no readable image in the folder").into());
     };
+    opts.check_scene(&prep.scene, size)?;
 
     // Pass 2: decode, resize, detect, in parallel.
     let pb = progress(quiet, images.len() as u64, object.clone());
-    let sites: Vec<Result<Option<FeatureVector>, Error>> = images
+    type Site = (Option<FeatureVector>, Option<Vec<u8>>);
+    let sites: Vec<Result<Site, Error>> = images
         .par_iter()
         .zip(&headers)
         .map(|(p, h)| {
             let r = if h.is_err() {
-                Ok(None)
+                Ok((None, None))
             } else {
                 io::read_bytes(p)
                     .and_then(|b| folder::decode_image(p, &b))
                     .and_then(|img| {
-                        let g = features::edges::grey(&img);
-                        let g = if g.dimensions() != size {
-                            image::imageops::resize(
-                                &g,
+                        let img = if (img.width(), img.height()) != size {
+                            img.resize_exact(
                                 size.0,
                                 size.1,
                                 image::imageops::FilterType::Triangle,
                             )
                         } else {
-                            g
+                            img
                         };
-                        features::feature_vector(&g, &prep.features, &prep.config, prep.backend)
+                        let (f, c, sc, b) =
+                            (&prep.features, &prep.config, &prep.scene, prep.backend);
+                        let v = if img.color().has_color() {
+                            features::feature_vector_in_scene(&img.to_rgb8(), f, c, sc, b)
+                        } else {
+                            features::feature_vector_in_scene(&img.to_luma8(), f, c, sc, b)
+                        }?;
+                        let thumb =
+                            thumbnail_width.map(|w| ViewThumbnails::png_of(&img, w));
+                        Ok((Some(v), thumb))
                     })
-                    .map(Some)
                     .or_else(|e| {
                         if skip && matches!(e, Error::BadFile { .. }) {
-                            Ok(None)
+                            Ok((None, None))
                         } else {
                             Err(e)
                         }
@@ -260,9 +343,13 @@ pub fn extract_object(
         .collect();
     pb.finish_and_clear();
     let mut out_sites = Vec::with_capacity(sites.len());
+    let mut thumbs = Vec::with_capacity(sites.len());
     for s in sites {
-        out_sites.push(s?);
+        let (v, t) = s?;
+        out_sites.push(v);
+        thumbs.push(t);
     }
+    let thumbnails = thumbnail_width.map(|_| thumbs);
     let skipped: Vec<String> = images
         .iter()
         .zip(&out_sites)
@@ -295,6 +382,9 @@ pub fn extract_object(
             "extractor": {
                 "backend": prep.backend.name(),
                 "config": prep.config,
+                "roi": prep.scene.roi.map(|r| [r.x, r.y, r.width, r.height]),
+                "mask": opts.mask.as_ref().map(|p| p.display().to_string()),
+                "background": opts.background.as_ref().map(|p| p.display().to_string()),
             },
         })),
     };
@@ -302,7 +392,11 @@ pub fn extract_object(
         .validate()
         .map_err(Error::InvalidData)
         .context("the extracted raw aspect data is not valid")?;
-    Ok(ExtractReport { labels, skipped })
+    Ok(ExtractReport {
+        labels,
+        skipped,
+        thumbnails,
+    })
 }
 
 /// `aag::Error` is not `Clone`; rebuild the user-facing variants.

@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use aag::features::folder;
 use aag::labels::ModelBase;
+use aag::report::model::{ViewThumbnails, THUMBNAIL_WIDTH};
 use aag::{io, Error};
 use anyhow::Context;
 
@@ -103,10 +104,32 @@ fn manifest_features(dir: &Path) -> Option<String> {
 pub fn run(args: RunArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     let objects = object_folders(&args.folder)?;
     let mut opts = args.opts.clone();
+    let from_manifest = manifest_features(&args.folder);
+    let source = match (&opts.features, &from_manifest) {
+        (Some(_), _) => "--features",
+        (None, Some(_)) => "the folder's manifest.json",
+        (None, None) => "the default",
+    };
     if opts.features.is_none() {
-        opts.features = manifest_features(&args.folder);
+        opts.features = from_manifest.clone();
     }
-    opts.prepare()?;
+    let prep = opts.prepare()?;
+    let used: String = prep.features.iter().map(|f| f.name()).collect();
+    if let (Some(given), Some(m)) = (&args.opts.features, &from_manifest) {
+        let m = aag::features::parse_features(m).ok();
+        let given = aag::features::parse_features(given).ok();
+        if m.is_some() && given != m {
+            let names = |v: &[aag::features::Feature]| v.iter().map(|f| f.name()).collect::<String>();
+            eprintln!(
+                "warning: --features {used} differs from the features {} of {}; using {used}",
+                names(m.as_deref().unwrap_or_default()),
+                args.folder.join(MODEL_BASE_MANIFEST).display()
+            );
+        }
+    }
+    if !global.quiet {
+        eprintln!("features: {used} (from {source})");
+    }
     args.params.builder().validate()?;
     if objects.len() > 1
         && (opts.object.is_some() || opts.truth.is_some() || opts.manifest.is_some())
@@ -119,14 +142,19 @@ pub fn run(args: RunArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         .into());
     }
     let mut all = Vec::new();
+    let mut views = Vec::new();
     for dir in &objects {
         let mut o = opts.clone();
         if o.truth.is_none() && dir.join(TRUTH_FILE).is_file() {
             o.truth = Some(dir.join(TRUTH_FILE));
         }
-        let report = extract::extract_object(dir, &o, global.quiet)
+        let thumbs = (!args.no_report).then_some(THUMBNAIL_WIDTH);
+        let report = extract::extract_object_with(dir, &o, global.quiet, thumbs)
             .with_context(|| format!("extracting features from {}", dir.display()))?;
         extract::tell(&report, global.quiet);
+        if let Some(t) = report.thumbnails {
+            views.push((report.labels.object.clone(), ViewThumbnails::from_png(t)));
+        }
         all.push(report.labels);
     }
     // Check the model base in memory before writing anything.
@@ -144,6 +172,7 @@ pub fn run(args: RunArgs, global: &GlobalArgs) -> anyhow::Result<()> {
             out: args.out.clone(),
             no_report: args.no_report,
             params: args.params.clone(),
+            views,
         },
         global,
     )
