@@ -35,6 +35,9 @@ pub struct BuildArgs {
     /// Do not draw the HTML report (OUT/report/) and its input.
     #[arg(long)]
     pub no_report: bool,
+    /// View thumbnails per object (set by `aag run`, not a flag).
+    #[arg(skip)]
+    pub views: Vec<(String, aag::report::model::ViewThumbnails)>,
     #[command(flatten)]
     pub params: BuilderArgs,
 }
@@ -83,7 +86,14 @@ pub fn run(args: BuildArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     let mut files = run_folder_files(&args.out, None, &docs, &summary)?;
     let md = summary_markdown(&summary);
     if !args.no_report {
-        let view = model_base_view("Model base", &summary, &docs, None);
+        let mut view = model_base_view("Model base", &summary, &docs, None);
+        for o in &mut view.objects {
+            o.views = args
+                .views
+                .iter()
+                .find(|(name, _)| *name == o.name)
+                .map(|(_, v)| v.clone());
+        }
         files.extend(super::report::run_report_files(
             &view,
             &args.out,

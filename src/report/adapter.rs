@@ -50,6 +50,7 @@ pub fn object_view(doc: &AagDocument) -> ObjectView {
         census: census_view(&doc.census.percent),
         sphere: None,
         json: Some(format!("{}.aag.json", file_stem(&doc.object))),
+        views: None,
     }
 }
 
@@ -239,5 +240,6 @@ pub fn sphere_object_view(
             layout: spherical_array_layout(sphere),
         }),
         json: None,
+        views: None,
     }
 }

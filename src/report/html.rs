@@ -2,13 +2,15 @@
 //! 12–14, the objects) and one page per object (plots, aspects,
 //! ASSOC_TABLE, metrics). Plots are inline SVG; the only external
 //! references are relative links to files of the same report (PNG
-//! thumbnails, CSV, DOT, JSON). No scripts, no network. HTML is printed by
+//! thumbnails, CSV, DOT, JSON); the views of a run from images are
+//! embedded `data:` PNGs. No scripts, no network. HTML is printed by
 //! hand: a template engine would add a dependency for a few pages of fixed
 //! layout.
 
 use std::fmt::Write;
 
-use super::model::{ModelBaseView, ObjectView, SummaryRow};
+use super::model::{ModelBaseView, ObjectView, SummaryRow, ViewThumbnails};
+use super::style::class_colour;
 use super::tables::{aspect_rows, num, ASPECT_HEADER};
 
 /// Escapes text for HTML element content and attribute values.
@@ -35,7 +37,11 @@ th{background:#f3f3f3;white-space:nowrap}td:first-child,th:first-child{text-alig
 .grid{display:grid;grid-template-columns:repeat(auto-fill,minmax(330px,1fr));gap:8px}\
 .grid svg{max-width:100%;height:auto}\
 .grid2{display:grid;grid-template-columns:repeat(auto-fill,minmax(480px,1fr));gap:8px}.thumb{width:320px;height:auto;border:1px solid #ddd}\
-.note{color:#666;font-size:.9em}.scroll{overflow-x:auto}";
+.note{color:#666;font-size:.9em}.scroll{overflow-x:auto}\
+.strip{display:flex;flex-wrap:wrap;gap:2px}.strip img{width:40px;height:auto;border-bottom:5px solid;display:block}\
+.strip span{width:40px;height:30px;border-bottom:5px solid;background:#eee;display:block}\
+.aspects{display:flex;flex-wrap:wrap;gap:10px}.aspects figure{margin:0;width:170px;font-size:.85em}\
+.aspects img{width:160px;height:auto;border:4px solid;display:block}";
 
 fn page(title: &str, body: &str) -> String {
     format!(
@@ -203,6 +209,80 @@ pub struct ObjectFigures<'a> {
 /// Largest ASSOC_TABLE printed as an HTML table (bigger ones: CSV only).
 pub const MAX_HTML_ASSOC: usize = 30;
 
+/// The views of an object: a strip of every site's thumbnail underlined
+/// in its AAG class colour (the colours of the figures), then one
+/// representative view (the middle site) per aspect. Thumbnails are
+/// embedded as `data:` URIs (validated base64), so the page stays
+/// self-contained.
+fn views_section(o: &ObjectView, v: &ViewThumbnails) -> String {
+    let axis = o.class_axis();
+    let colour = |fv: &crate::labels::FeatureVector| {
+        let c = class_colour(axis.binary_search(fv).unwrap_or(0));
+        format!("#{:02x}{:02x}{:02x}", c.0, c.1, c.2)
+    };
+    let img = |j: usize| v.png_base64.get(j).cloned().flatten();
+    let mut b = String::new();
+    let _ = writeln!(
+        b,
+        "<h2>Views</h2>\n<p class=\"note\">All {} views in turntable order, underlined in the colour of their AAG class (as in the figures below); hover for the labels.</p>\n<div class=\"strip\">",
+        o.sites()
+    );
+    for (j, c) in o.cleaned.iter().enumerate() {
+        let raw = o.raw[j]
+            .as_ref()
+            .map(|r| r.to_string())
+            .unwrap_or_else(|| "missing".into());
+        let title = format!("site {j}: raw {raw}, AAG {c}");
+        match img(j) {
+            Some(d) => {
+                let _ = writeln!(
+                    b,
+                    "<img src=\"data:image/png;base64,{d}\" style=\"border-color:{}\" title=\"{}\" alt=\"view {j}\">",
+                    colour(c),
+                    esc(&title)
+                );
+            }
+            None => {
+                let _ = writeln!(
+                    b,
+                    "<span style=\"border-color:{}\" title=\"{} (no image)\"></span>",
+                    colour(c),
+                    esc(&title)
+                );
+            }
+        }
+    }
+    b.push_str("</div>\n<h2>One view per aspect</h2>\n<div class=\"aspects\">\n");
+    let g = o.sites();
+    for a in &o.aspects {
+        let mid = (a.start + a.extent / 2) % g.max(1);
+        let class = &o.cleaned[a.start % g.max(1)];
+        let _ = write!(b, "<figure>");
+        match img(mid) {
+            Some(d) => {
+                let _ = write!(
+                    b,
+                    "<img src=\"data:image/png;base64,{d}\" style=\"border-color:{}\" alt=\"aspect {} view {mid}\">",
+                    colour(class),
+                    a.id
+                );
+            }
+            None => b.push_str("<p class=\"note\">(no image)</p>"),
+        }
+        let end = (a.start + a.extent - 1) % g.max(1);
+        let _ = writeln!(
+            b,
+            "<figcaption>aspect {}: {}, sites {}–{end} ({} views), shown: {mid}</figcaption></figure>",
+            a.id,
+            esc(&class.to_string()),
+            a.start,
+            a.extent
+        );
+    }
+    b.push_str("</div>\n");
+    b
+}
+
 /// One object's page. `dir` is the folder (relative to the page) holding
 /// the object's CSV, DOT and PNG files.
 pub fn object_page(
@@ -246,6 +326,9 @@ pub fn object_page(
         let _ = write!(b, ", <a href=\"../../{}\">JSON</a>", esc(j));
     }
     b.push_str(".</p>\n");
+    if let Some(v) = &o.views {
+        b.push_str(&views_section(o, v));
+    }
     b.push_str("<h2>Metrics</h2>\n");
     b.push_str(&pairs_table(["Metric", "Value"], &o.metrics));
     if !o.census.is_empty() {

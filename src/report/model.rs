@@ -90,6 +90,56 @@ pub struct ObjectView {
     /// Link (relative to the run folder) to the object's JSON, if any.
     #[serde(default)]
     pub json: Option<String>,
+    /// Thumbnails of the views, when the raw data came from images.
+    #[serde(default)]
+    pub views: Option<ViewThumbnails>,
+}
+
+/// Small images of an object's views, one per site (PNG bytes; `None`: no
+/// view, e.g. an unreadable image). The report embeds them in the object
+/// page, so a person can check the aspects by eye.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ViewThumbnails {
+    /// One PNG per site, base64-encoded (so the report input stays text).
+    pub png_base64: Vec<Option<String>>,
+}
+
+/// Width (pixels) of the view thumbnails `aag run` embeds in the report.
+pub const THUMBNAIL_WIDTH: u32 = 96;
+
+impl ViewThumbnails {
+    /// A PNG thumbnail of a view, `width` pixels wide (at least 1; the
+    /// height keeps the aspect ratio). No file is touched.
+    pub fn png_of(img: &image::DynamicImage, width: u32) -> Vec<u8> {
+        let width = width.max(1);
+        let height = ((img.height() as u64 * width as u64) / img.width().max(1) as u64).max(1) as u32;
+        let small = img
+            .resize_exact(width, height, image::imageops::FilterType::Triangle)
+            .to_rgb8();
+        let mut out = Vec::new();
+        let enc = image::codecs::png::PngEncoder::new(&mut out);
+        // Encoding an in-memory RGB buffer of the right size cannot fail.
+        let _ = image::ImageEncoder::write_image(
+            enc,
+            small.as_raw(),
+            width,
+            height,
+            image::ExtendedColorType::Rgb8,
+        );
+        out
+    }
+
+    /// Encodes one thumbnail per site from PNG bytes.
+    pub fn from_png(pngs: Vec<Option<Vec<u8>>>) -> Self {
+        use base64::Engine;
+        let e = base64::engine::general_purpose::STANDARD;
+        ViewThumbnails {
+            png_base64: pngs
+                .into_iter()
+                .map(|p| p.map(|b| e.encode(b)))
+                .collect(),
+        }
+    }
 }
 
 /// One row of a summary table (Table I, Table II): a parameter's mean and
@@ -269,6 +319,25 @@ impl ObjectView {
                 return Err(err(
                     &format!("assoc.counts[{r}]"),
                     "counts must be finite and non-negative".into(),
+                ));
+            }
+        }
+        if let Some(v) = &self.views {
+            if v.png_base64.len() != g {
+                return Err(err(
+                    "views.png_base64",
+                    format!("has {} thumbnails but raw has {g} sites", v.png_base64.len()),
+                ));
+            }
+            let ok = |c: u8| c.is_ascii_alphanumeric() || matches!(c, b'+' | b'/' | b'=');
+            if let Some(j) = v
+                .png_base64
+                .iter()
+                .position(|t| t.as_ref().is_some_and(|t| !t.bytes().all(ok)))
+            {
+                return Err(err(
+                    &format!("views.png_base64[{j}]"),
+                    "is not base64 text".into(),
                 ));
             }
         }

@@ -204,6 +204,7 @@ pub fn sample_object(name: &str, sites: usize, rng: &mut ChaCha8Rng) -> ObjectVi
         census,
         sphere: None,
         json: None,
+        views: None,
     }
 }
 
@@ -378,6 +379,7 @@ pub fn sample_sphere_object(name: &str, q: usize, noise: f64, seed: u64) -> Obje
         census: Vec::new(),
         sphere: Some(s),
         json: None,
+        views: None,
     }
 }
 

@@ -75,6 +75,7 @@ fn tiny() -> ObjectView {
         census: vec![("Type I".into(), 0.0)],
         sphere: None,
         json: None,
+        views: None,
     }
 }
 
@@ -628,6 +629,7 @@ mod props {
             census: vec![],
             sphere: None,
             json: None,
+            views: None,
         }
     }
 
