@@ -7,6 +7,7 @@ mod features;
 mod helpers;
 mod recognize;
 mod report;
+mod scene;
 mod sphere;
 mod synth;
 mod tables;
