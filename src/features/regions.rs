@@ -196,8 +196,9 @@ fn component_stats(
 
 /// Largest boundary width (pixels) across which two components are
 /// neighbours for the shadow rule (the Canny and gradient boundaries
-/// between two regions are 1–4 px wide).
-pub const REGION_ADJACENCY_PX: usize = 4;
+/// between two regions are 1–4 px wide, a soft shadow's penumbra up to
+/// about 8).
+pub const REGION_ADJACENCY_PX: usize = 8;
 
 /// Pairs of components (a < b) separated by at most
 /// [`REGION_ADJACENCY_PX`] boundary pixels along a row or a column.
