@@ -11,13 +11,15 @@
 //! (plane_2 ⟨h v c⟩ and O6 ⟨h v r⟩, medium noise, seed 1; each image the
 //! best of 3 runs, one thread) and prints the median per image, the ratio,
 //! and each backend's accuracy against the exact truth on those views.
+//! The views are the renderer's colour images, read as colour (what `aag
+//! extract` does with the PNGs).
 
 use aag::features::{self, edges, lines, Backend, ExtractorConfig, Feature};
 use aag::synth::{self, NoiseLevel, SensorNoise, TurntableCamera};
 use criterion::{criterion_group, Criterion};
-use image::GrayImage;
+use image::RgbImage;
 
-fn views() -> Vec<(String, GrayImage, Vec<Feature>)> {
+fn views() -> Vec<(String, RgbImage, Vec<Feature>)> {
     let cam = TurntableCamera::default();
     let noise = SensorNoise::level(NoiseLevel::Medium);
     let mut out = Vec::new();
@@ -27,11 +29,7 @@ fn views() -> Vec<(String, GrayImage, Vec<Feature>)> {
     ] {
         let m = synth::model_by_name(name).expect("built-in model");
         let img = synth::render_view(&m, &cam, 37, &noise, 1).expect("render");
-        out.push((
-            name.to_string(),
-            image::DynamicImage::ImageRgb8(img).to_luma8(),
-            feats,
-        ));
+        out.push((name.to_string(), img, feats));
     }
     out
 }
@@ -54,13 +52,15 @@ fn bench(c: &mut Criterion) {
     g.finish();
     let mut g = c.benchmark_group("rust_stages");
     for (name, img, _) in &views {
+        let t = &cfg.tuning;
+        let planes = edges::planes_of_rgb(img);
         g.bench_function(format!("canny/{name}"), |b| {
-            b.iter(|| edges::canny(img, &cfg.tuning))
+            b.iter(|| edges::canny_planes(&planes, t))
         });
-        let edge = edges::canny(img, &cfg.tuning);
-        let grad = edges::sobel(&edges::smooth(img, cfg.tuning.smoothing_sigma));
+        let edge = edges::canny_planes(&planes, t);
+        let grad = edges::smoothed_gradient(&planes, t.smoothing_sigma, t.colour_gradient_weight);
         g.bench_function(format!("smooth+sobel/{name}"), |b| {
-            b.iter(|| edges::sobel(&edges::smooth(img, cfg.tuning.smoothing_sigma)))
+            b.iter(|| edges::smoothed_gradient(&planes, t.smoothing_sigma, t.colour_gradient_weight))
         });
         g.bench_function(format!("hough_lines+segments/{name}"), |b| {
             b.iter(|| lines::count_hv(&edge, &grad, &cfg.detector, &cfg.tuning))
@@ -70,8 +70,7 @@ fn bench(c: &mut Criterion) {
         });
         g.bench_function(format!("regions/{name}"), |b| {
             b.iter(|| {
-                let planes = std::slice::from_ref(img);
-                features::regions::count_view(&grad, Some(&edge), planes, None, &cfg.detector, &cfg.tuning)
+                features::regions::count_view(&grad, Some(&edge), &planes, None, &cfg.detector, t)
             })
         });
     }
@@ -115,11 +114,8 @@ fn side_by_side() {
         ("O6", vec![Feature::H, Feature::V, Feature::R]),
     ] {
         let m = synth::model_by_name(name).expect("built-in model");
-        let imgs: Vec<GrayImage> = (0..cam.steps)
-            .map(|s| {
-                let img = synth::render_view(&m, &cam, s, &noise, 1).expect("render");
-                image::DynamicImage::ImageRgb8(img).to_luma8()
-            })
+        let imgs: Vec<RgbImage> = (0..cam.steps)
+            .map(|s| synth::render_view(&m, &cam, s, &noise, 1).expect("render"))
             .collect();
         let truth = synth::truth_sequence(&m, &cam, &cfg.detector);
         let mut rust_median = None;

@@ -4,7 +4,7 @@
 //! (truth green, detections red) for the first views.
 //!
 //! cargo run --release --example line_diagnosis -- [aircraft|polyhedra] [STEPS] [SEED] [NOISE] [OUTDIR]
-use aag::features::{edges, lines, ExtractorConfig};
+use aag::features::{self, edges, lines, ExtractorConfig};
 use aag::synth::{self, ModelBaseKind, NoiseLevel, Segment, SensorNoise, TurntableCamera};
 use image::{DynamicImage, Rgb};
 
@@ -59,7 +59,6 @@ fn main() {
         let (mut mt, mut md) = ([0; 2], [0; 2]);
         for s in 0..steps {
             let img = synth::render_view(&model, &cam, s, &noise, seed).unwrap();
-            let g = DynamicImage::ImageRgb8(img.clone()).to_luma8();
             let truth = synth::truth_detail(&model, &cam, s, &cfg.detector);
             let tl: Vec<(usize, Segment)> = truth
                 .lines
@@ -75,8 +74,12 @@ fn main() {
                     }
                 })
                 .collect();
-            let edge = edges::canny(&g, &cfg.tuning);
-            let grad = edges::sobel(&edges::smooth(&g, cfg.tuning.smoothing_sigma));
+            // The planes the detectors read (colour unless the config
+            // says otherwise), as `aag extract` reads the PNG.
+            let planes = features::scene::view_planes(&img, cfg.tuning.colour);
+            let t = &cfg.tuning;
+            let edge = edges::canny_planes(&planes, t);
+            let grad = edges::smoothed_gradient(&planes, t.smoothing_sigma, t.colour_gradient_weight);
             let det = lines::segments(&edge, &grad, &cfg.detector, &cfg.tuning);
             let dl: Vec<(usize, Segment)> = det
                 .iter()

@@ -8,12 +8,16 @@
 #   STEPS     turntable steps per object (default 50)
 #   BACKENDS  space-separated, default "rust" ("rust opencv" needs a build
 #             with --features opencv: set AAG to that binary)
+# Set CONFIG to a detector configuration (JSON file of ExtractorConfig) to
+# measure other values than the defaults.
 # Prints a Markdown table on standard output.
 set -euo pipefail
 SEED=${1:-2}
 STEPS=${2:-50}
 BACKENDS=${3:-rust}
 AAG=${AAG:-${CARGO_TARGET_DIR:-target}/release/aag}
+CONFIG_ARGS=()
+[ -n "${CONFIG:-}" ] && CONFIG_ARGS=(--config "$CONFIG")
 WORK=$(mktemp -d)
 trap 'rm -rf "$WORK"' EXIT
 
@@ -27,7 +31,7 @@ for mb in aircraft polyhedra; do
       for obj in "$WORK/$mb-$noise"/*/; do
         o=$(basename "$obj")
         "$AAG" -q extract "$obj" --features "$feats" --backend "$be" \
-          --truth "$obj/truth.json" --out "$WORK/out-$mb-$noise-$be/$o.json"
+          --truth "$obj/truth.json" "${CONFIG_ARGS[@]}" --out "$WORK/out-$mb-$noise-$be/$o.json"
       done
       python3 - "$WORK/out-$mb-$noise-$be" "$mb" "$noise" "$be" <<'PY'
 import json, sys, glob

@@ -521,9 +521,9 @@ fn totals_table(t: &[TrialTotals]) -> String {
 fn observe_image(loaded: &Loaded, path: &Path) -> anyhow::Result<aag::FeatureVector> {
     let bytes = io::read_bytes(path)?;
     let img = folder::decode_image(path, &bytes)?;
-    let grey = features::edges::grey(&img);
+    let colour = img.to_rgb8();
     Ok(features::feature_vector(
-        &grey,
+        &colour,
         &loaded.features,
         &loaded.extractor,
         loaded.backend,

@@ -20,7 +20,7 @@
 //! the camera's image size, with the same [`DetectorConfig`] the detectors
 //! count by ([`scaled_detector`] scales its pixel lengths with the image).
 
-use image::{DynamicImage, RgbImage};
+use image::RgbImage;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -250,8 +250,7 @@ pub fn object_raw_data(
             } else {
                 render_view(model, cam, s, &noise, seed)?
             };
-            let grey = DynamicImage::ImageRgb8(img).to_luma8();
-            let fv = feature_vector(&grey, &features, &ext, exp.backend)?;
+            let fv = feature_vector(&img, &features, &ext, exp.backend)?;
             progress();
             Ok(fv)
         })

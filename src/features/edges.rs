@@ -53,18 +53,6 @@ pub fn planes(img: &DynamicImage) -> Vec<GrayImage> {
 /// gradient that OpenCV's Canny uses for a multi-channel image, so an edge
 /// between two faces of equal grey but different hue is an edge.
 pub fn strongest(per_plane: &[(Vec<f32>, Vec<f32>)]) -> (Vec<f32>, Vec<f32>) {
-    strongest_by(per_plane, |a, b| a * a + b * b)
-}
-
-/// [`strongest`] of integer responses.
-fn strongest_i32(per_plane: &[(Vec<i32>, Vec<i32>)]) -> (Vec<i32>, Vec<i32>) {
-    strongest_by(per_plane, |a, b| (a * a + b * b) as f32)
-}
-
-fn strongest_by<T: Copy>(
-    per_plane: &[(Vec<T>, Vec<T>)],
-    sq: impl Fn(T, T) -> f32,
-) -> (Vec<T>, Vec<T>) {
     let Some(((gx0, gy0), rest)) = per_plane.split_first() else {
         return (Vec::new(), Vec::new());
     };
@@ -72,10 +60,10 @@ fn strongest_by<T: Copy>(
     if rest.is_empty() {
         return (gx, gy);
     }
-    let mut best: Vec<f32> = gx.iter().zip(&gy).map(|(&a, &b)| sq(a, b)).collect();
+    let mut best: Vec<f32> = gx.iter().zip(&gy).map(|(&a, &b)| a * a + b * b).collect();
     for (px, py) in rest {
         for (i, (&a, &b)) in px.iter().zip(py).enumerate().take(best.len()) {
-            let m = sq(a, b);
+            let m = a * a + b * b;
             if m > best[i] {
                 best[i] = m;
                 gx[i] = a;
@@ -84,6 +72,54 @@ fn strongest_by<T: Copy>(
         }
     }
     (gx, gy)
+}
+
+/// The Rec. 709 grey of three colour planes (the `image` crate's
+/// conversion, so it equals the grey of the decoded colour image).
+pub fn luma_of(planes: &[GrayImage]) -> GrayImage {
+    let [r, g, b] = planes else {
+        return planes.first().cloned().unwrap_or_default();
+    };
+    let (w, h) = r.dimensions();
+    let mut rgb = Vec::with_capacity(r.len() * 3);
+    for ((&r, &g), &b) in r.iter().zip(g.iter()).zip(b.iter()) {
+        rgb.extend_from_slice(&[r, g, b]);
+    }
+    RgbImage::from_raw(w, h, rgb)
+        .map(|c| image::imageops::grayscale(&c))
+        .unwrap_or_else(|| GrayImage::new(w, h))
+}
+
+/// The planes whose gradients a view's gradient is the strongest of, with
+/// their weights: a grey view is its one plane; a colour view (three
+/// planes) is its grey (weight 1) and, when `colour_weight` > 0, its
+/// three channels scaled by `colour_weight` (each channel alone is
+/// noisier than the grey, which averages them).
+pub fn gradient_planes(planes: &[GrayImage], colour_weight: f32) -> Vec<(GrayImage, f32)> {
+    if planes.len() != 3 {
+        return planes.iter().take(1).map(|p| (p.clone(), 1.0)).collect();
+    }
+    let mut out = vec![(luma_of(planes), 1.0)];
+    if colour_weight > 0.0 {
+        out.extend(planes.iter().map(|p| (p.clone(), colour_weight)));
+    }
+    out
+}
+
+/// [`strongest`] of gradients each scaled by its plane's weight.
+pub fn strongest_weighted(per_plane: Vec<(Vec<f32>, Vec<f32>)>, weights: &[f32]) -> (Vec<f32>, Vec<f32>) {
+    let scaled: Vec<(Vec<f32>, Vec<f32>)> = per_plane
+        .into_iter()
+        .zip(weights)
+        .map(|((mut gx, mut gy), &w)| {
+            if w != 1.0 {
+                gx.iter_mut().for_each(|v| *v *= w);
+                gy.iter_mut().for_each(|v| *v *= w);
+            }
+            (gx, gy)
+        })
+        .collect();
+    strongest(&scaled)
 }
 
 /// Gaussian smoothing with standard deviation `sigma` (pixels).
@@ -199,12 +235,8 @@ pub fn gaussian(img: &GrayImage, sigma: f32) -> GrayImage {
     GrayImage::from_raw(w as u32, h as u32, out).unwrap_or_else(|| img.clone())
 }
 
-/// 3×3 Sobel responses (x, y) with clamp-to-edge borders, row-major.
-fn sobel_i32(img: &GrayImage) -> (Vec<i32>, Vec<i32>) {
-    sobel_as(img, |v| v)
-}
-
-/// [`sobel_i32`] with each response converted by `f` as it is written.
+/// 3×3 Sobel responses (x, y) with clamp-to-edge borders, row-major, each
+/// converted by `f` as it is written.
 fn sobel_as<T: Copy + Default>(img: &GrayImage, f: impl Fn(i32) -> T) -> (Vec<T>, Vec<T>) {
     let (w, h) = (img.width() as usize, img.height() as usize);
     let p = img.as_raw();
@@ -252,29 +284,41 @@ pub fn canny(img: &GrayImage, t: &DetectorTuning) -> GrayImage {
     canny_planes(std::slice::from_ref(img), t)
 }
 
-/// [`canny`] of a colour view: each plane blurred and differentiated, the
-/// strongest plane's gradient at each pixel ([`strongest`]), then the same
-/// suppression and hysteresis. One plane gives [`canny`] exactly.
+/// [`canny`] of a colour view: each of its [`gradient_planes`] blurred
+/// and differentiated, the strongest weighted gradient at each pixel
+/// ([`strongest_weighted`]), then the same suppression and hysteresis.
+/// One plane gives [`canny`] exactly.
 pub fn canny_planes(planes: &[GrayImage], t: &DetectorTuning) -> GrayImage {
-    let low = t.canny_low.max(0.0);
-    let high = t.canny_high.max(low);
     let (w, h) = planes
         .first()
         .map(|p| (p.width() as usize, p.height() as usize))
         .unwrap_or((0, 0));
-    let mut out = vec![0u8; w * h];
     if w < 3 || h < 3 || planes.iter().any(|p| p.dimensions() != planes[0].dimensions()) {
+        return GrayImage::from_raw(w as u32, h as u32, vec![0u8; w * h]).unwrap_or_default();
+    }
+    let gp = gradient_planes(planes, t.colour_gradient_weight);
+    let weights: Vec<f32> = gp.iter().map(|(_, w)| *w).collect();
+    let per: Vec<(Vec<f32>, Vec<f32>)> = gp
+        .iter()
+        .map(|(p, _)| sobel_as(&gaussian(p, CANNY_SIGMA), |v| v as f32))
+        .collect();
+    let (gx, gy) = strongest_weighted(per, &weights);
+    canny_from_gradient(&gx, &gy, w, h, t)
+}
+
+/// Non-maximum suppression and hysteresis of Canny on given Sobel
+/// responses (`w`×`h`, row-major); 255 on an edge pixel.
+pub fn canny_from_gradient(gx: &[f32], gy: &[f32], w: usize, h: usize, t: &DetectorTuning) -> GrayImage {
+    let low = t.canny_low.max(0.0);
+    let high = t.canny_high.max(low);
+    let mut out = vec![0u8; w * h];
+    if w < 3 || h < 3 || gx.len() != w * h || gy.len() != w * h {
         return GrayImage::from_raw(w as u32, h as u32, out).unwrap_or_default();
     }
-    let per: Vec<(Vec<i32>, Vec<i32>)> = planes
-        .iter()
-        .map(|p| sobel_i32(&gaussian(p, CANNY_SIGMA)))
-        .collect();
-    let (gx, gy) = strongest_i32(&per);
     let mag: Vec<f32> = gx
         .iter()
-        .zip(&gy)
-        .map(|(&a, &b)| ((a * a + b * b) as f32).sqrt())
+        .zip(gy)
+        .map(|(&a, &b)| (a * a + b * b).sqrt())
         .collect();
     // Non-maximum suppression along the gradient, quantised to 0°, 45°,
     // 90°, 135° as imageproc does with atan2 (here by comparing |gy| with
@@ -288,7 +332,7 @@ pub fn canny_planes(planes: &[GrayImage], t: &DetectorTuning) -> GrayImage {
             if m < low {
                 continue;
             }
-            let (ax, ay) = (gx[i] as f32, gy[i] as f32);
+            let (ax, ay) = (gx[i], gy[i]);
             let (fx, fy) = (ax.abs(), ay.abs());
             let (j, k) = if fy < t1 * fx {
                 (i - 1, i + 1)
@@ -371,21 +415,26 @@ pub fn sobel(img: &GrayImage) -> Gradient {
     }
 }
 
-/// The smoothed colour gradient of a view: each plane smoothed with
-/// `sigma` ([`smooth`]) and differentiated ([`sobel`]), the strongest
-/// plane's response at each pixel ([`strongest`]). One plane gives
+/// The smoothed colour gradient of a view: each of its
+/// [`gradient_planes`] smoothed with `sigma` ([`smooth`]) and
+/// differentiated ([`sobel`]), the strongest weighted response at each
+/// pixel ([`strongest_weighted`]). One plane gives
 /// `sobel(&smooth(plane, sigma))` exactly.
-pub fn smoothed_gradient(planes: &[GrayImage], sigma: f32) -> Gradient {
+pub fn smoothed_gradient(planes: &[GrayImage], sigma: f32, colour_weight: f32) -> Gradient {
     let (w, h) = planes.first().map(|p| p.dimensions()).unwrap_or((0, 0));
-    let per: Vec<(Vec<f32>, Vec<f32>)> = planes
+    if planes.iter().any(|p| p.dimensions() != (w, h)) {
+        return sobel(&GrayImage::new(w, h));
+    }
+    let gp = gradient_planes(planes, colour_weight);
+    let weights: Vec<f32> = gp.iter().map(|(_, w)| *w).collect();
+    let per: Vec<(Vec<f32>, Vec<f32>)> = gp
         .iter()
-        .filter(|p| p.dimensions() == (w, h))
-        .map(|p| {
+        .map(|(p, _)| {
             let g = sobel(&smooth(p, sigma));
             (g.gx, g.gy)
         })
         .collect();
-    let (gx, gy) = strongest(&per);
+    let (gx, gy) = strongest_weighted(per, &weights);
     Gradient {
         width: w,
         height: h,
@@ -429,6 +478,11 @@ mod tests {
         let planes = planes_of_rgb(&img);
         assert_eq!(planes.len(), 3);
         assert!(canny_planes(&planes, &t).iter().any(|&p| p == 255));
+        let no_colour = DetectorTuning {
+            colour_gradient_weight: 0.0,
+            ..t.clone()
+        };
+        assert!(canny_planes(&planes, &no_colour).iter().all(|&p| p == 0));
         let grey = grey(&DynamicImage::ImageRgb8(img));
         assert!(canny(&grey, &t).iter().all(|&p| p == 0));
         // One plane (or a grey-valued colour image) is the grey path.
@@ -439,7 +493,7 @@ mod tests {
         });
         assert_eq!(planes_of_rgb(&rgb), vec![g.clone()]);
         assert_eq!(canny_planes(&[g.clone()], &t), canny(&g, &t));
-        let a = smoothed_gradient(&[g.clone()], 1.0);
+        let a = smoothed_gradient(&[g.clone()], 1.0, 0.5);
         let b = sobel(&smooth(&g, 1.0));
         assert_eq!((a.gx, a.gy), (b.gx, b.gy));
     }

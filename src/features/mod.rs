@@ -254,7 +254,8 @@ pub fn detect_planes_rust(
     let want = |f: Feature| features.contains(&f);
     let region_edges = want(Feature::R) && cfg.tuning.region_edges;
     let needs_edges = want(Feature::H) || want(Feature::V) || want(Feature::C) || region_edges;
-    let grad = edges::smoothed_gradient(planes, cfg.tuning.smoothing_sigma);
+    let t = &cfg.tuning;
+    let grad = edges::smoothed_gradient(planes, t.smoothing_sigma, t.colour_gradient_weight);
     let mut canny = None;
     if needs_edges {
         let edge = canny.insert(edges::canny_planes(planes, &cfg.tuning));

@@ -13,10 +13,10 @@
 //!   then the shared classification of [`super::regions::count_labelled`]
 //!   (border, known background, cast shadows).
 //!
-//! Colour views (three planes) go to OpenCV as one 3-channel image.
+//! Colour views: see [`detect_planes`].
 
 use image::GrayImage;
-use opencv::core::{Mat, Size, Vec2f, Vec3f, Vector, BORDER_REPLICATE, CV_32F, CV_32S};
+use opencv::core::{Mat, Size, Vec2f, Vec3f, Vector, BORDER_REPLICATE, CV_16S, CV_32F, CV_32S};
 use opencv::imgproc;
 use opencv::prelude::*;
 
@@ -66,49 +66,36 @@ fn to_grey(m: &Mat) -> Result<GrayImage> {
     })
 }
 
-/// The planes of a view as one OpenCV image (8-bit, one or three
-/// channels, interleaved).
-fn planes_to_mat(planes: &[GrayImage]) -> Result<Mat> {
-    if planes.len() != 3 {
-        return to_mat(&planes[0]);
-    }
-    let (r, g, b) = (planes[0].as_raw(), planes[1].as_raw(), planes[2].as_raw());
-    let mut data = Vec::with_capacity(r.len() * 3);
-    for ((&r, &g), &b) in r.iter().zip(g).zip(b) {
-        data.extend_from_slice(&[r, g, b]);
-    }
-    let (w, h) = planes[0].dimensions();
-    let m = Mat::new_rows_cols_with_data(h as i32, (w * 3) as i32, &data).map_err(cv)?;
-    m.reshape(3, h as i32).map_err(cv)?.try_clone().map_err(cv)
+/// Sobel (3×3, clamped border, `depth` CV_32F or CV_16S) of a
+/// one-channel image: the x and y responses as f32, row-major.
+fn sobel_xy(src: &Mat, depth: i32) -> Result<(Vec<f32>, Vec<f32>)> {
+    let (mut gx, mut gy) = (Mat::default(), Mat::default());
+    imgproc::sobel(src, &mut gx, depth, 1, 0, 3, 1.0, 0.0, BORDER_REPLICATE).map_err(cv)?;
+    imgproc::sobel(src, &mut gy, depth, 0, 1, 3, 1.0, 0.0, BORDER_REPLICATE).map_err(cv)?;
+    let flat = |m: &Mat| -> Result<Vec<f32>> {
+        if depth == CV_16S {
+            Ok(m.data_typed::<i16>().map_err(cv)?.iter().map(|&v| v as f32).collect())
+        } else {
+            Ok(m.data_typed::<f32>().map_err(cv)?.to_vec())
+        }
+    };
+    Ok((flat(&gx)?, flat(&gy)?))
 }
 
-/// Sobel of an image of `cn` channels, the strongest channel's response at
-/// each pixel (as the Rust backend's [`edges::strongest`]).
-fn colour_sobel(src: &Mat, cn: usize) -> Result<Gradient> {
-    let (mut gx, mut gy) = (Mat::default(), Mat::default());
-    imgproc::sobel(src, &mut gx, CV_32F, 1, 0, 3, 1.0, 0.0, BORDER_REPLICATE).map_err(cv)?;
-    imgproc::sobel(src, &mut gy, CV_32F, 0, 1, 3, 1.0, 0.0, BORDER_REPLICATE).map_err(cv)?;
-    let (w, h) = (src.cols() as u32, src.rows() as u32);
-    let flat = |m: &Mat| -> Result<Vec<f32>> {
-        let m = m.reshape(1, 0).map_err(cv)?;
-        Ok(m.data_typed::<f32>().map_err(cv)?.to_vec())
-    };
-    let (ax, ay) = (flat(&gx)?, flat(&gy)?);
-    let per: Vec<(Vec<f32>, Vec<f32>)> = (0..cn)
-        .map(|c| {
-            (
-                ax.iter().skip(c).step_by(cn).copied().collect(),
-                ay.iter().skip(c).step_by(cn).copied().collect(),
-            )
-        })
-        .collect();
-    let (gx, gy) = edges::strongest(&per);
-    Ok(Gradient {
-        width: w,
-        height: h,
-        gx,
-        gy,
-    })
+/// The weighted strongest gradient of the [`edges::gradient_planes`], each
+/// blurred with `sigma` and differentiated by OpenCV (the Rust backend's
+/// [`edges::smoothed_gradient`]).
+fn planes_gradient(
+    gp: &[(Mat, f32)],
+    sigma: f64,
+    depth: i32,
+) -> Result<(Vec<f32>, Vec<f32>)> {
+    let per = gp
+        .iter()
+        .map(|(m, _)| sobel_xy(&blur(m, sigma)?, depth))
+        .collect::<Result<Vec<_>>>()?;
+    let weights: Vec<f32> = gp.iter().map(|(_, w)| *w).collect();
+    Ok(edges::strongest_weighted(per, &weights))
 }
 
 /// Runs the detectors asked for on one grey image with OpenCV.
@@ -122,11 +109,11 @@ pub fn detect(
 
 /// Runs the detectors asked for on the planes of a view (one: grey;
 /// three: colour) with OpenCV, with the pixels known to be background.
-/// Canny reads a colour image as colour itself (the strongest channel's
-/// gradient); the Sobel gradient of lines and regions takes the strongest
-/// channel as the Rust backend does; HoughCircles proposes centres on the
-/// grey (it reads one channel) and the shared coverage check reads the
-/// colour edges.
+/// Colour views: the gradients of the grey and the weighted channels
+/// ([`edges::gradient_planes`]) by OpenCV's blur and Sobel, the strongest
+/// at each pixel (shared code), Canny on that derivative; HoughCircles
+/// proposes centres on the grey (it reads one channel) and the shared
+/// coverage check reads the colour edges.
 pub fn detect_planes(
     planes: &[GrayImage],
     known_background: Option<&[bool]>,
@@ -142,22 +129,50 @@ pub fn detect_planes(
     }
     let (d, t) = (&cfg.detector, &cfg.tuning);
     let want = |f: Feature| features.contains(&f);
-    let cn = if planes.len() == 3 { 3 } else { 1 };
-    let src = planes_to_mat(planes)?;
-    let smooth = blur(&src, t.smoothing_sigma as f64)?;
-    let grad = colour_sobel(&smooth, cn)?;
+    let gp = edges::gradient_planes(planes, t.colour_gradient_weight)
+        .iter()
+        .map(|(p, w)| Ok((to_mat(p)?, *w)))
+        .collect::<Result<Vec<(Mat, f32)>>>()?;
+    let (gx, gy) = planes_gradient(&gp, t.smoothing_sigma as f64, CV_32F)?;
+    let grad = Gradient {
+        width: img.width(),
+        height: img.height(),
+        gx,
+        gy,
+    };
     let region_edges = want(Feature::R) && t.region_edges;
     let mut edges = Mat::default();
     if want(Feature::H) || want(Feature::V) || want(Feature::C) || region_edges {
-        imgproc::canny(
-            &blur(&src, edges::CANNY_SIGMA as f64)?,
-            &mut edges,
-            t.canny_low as f64,
-            t.canny_high as f64,
-            3,
-            true,
-        )
-        .map_err(cv)?;
+        if gp.len() == 1 {
+            imgproc::canny(
+                &blur(&gp[0].0, edges::CANNY_SIGMA as f64)?,
+                &mut edges,
+                t.canny_low as f64,
+                t.canny_high as f64,
+                3,
+                true,
+            )
+            .map_err(cv)?;
+        } else {
+            // Colour: OpenCV's Canny on the weighted strongest derivative
+            // (rounded to its 16-bit input).
+            let (dx, dy) = planes_gradient(&gp, edges::CANNY_SIGMA as f64, CV_16S)?;
+            let to16 = |v: &[f32]| -> Result<Mat> {
+                let v: Vec<i16> = v.iter().map(|&x| x.round() as i16).collect();
+                let m = Mat::new_rows_cols_with_data(img.height() as i32, img.width() as i32, &v)
+                    .map_err(cv)?;
+                m.try_clone().map_err(cv)
+            };
+            imgproc::canny_derivative(
+                &to16(&dx)?,
+                &to16(&dy)?,
+                &mut edges,
+                t.canny_low as f64,
+                t.canny_high as f64,
+                true,
+            )
+            .map_err(cv)?;
+        }
         if let Some(k) = known_background {
             let mut e = to_grey(&edges)?;
             scene::clear_background_edges(&mut e, k);
@@ -212,14 +227,7 @@ pub fn detect_planes(
             let mut found: Vector<Vec3f> = Vector::new();
             if rmax >= rmin {
                 let acc = (t.circle_centre_votes_per_px * std::f64::consts::TAU * rmin).max(1.0);
-                let grey_smooth = if cn == 3 {
-                    let mut g = Mat::default();
-                    imgproc::cvt_color_def(&smooth, &mut g, imgproc::COLOR_RGB2GRAY)
-                        .map_err(cv)?;
-                    g
-                } else {
-                    smooth.try_clone().map_err(cv)?
-                };
+                let grey_smooth = blur(&gp[0].0, t.smoothing_sigma as f64)?;
                 imgproc::hough_circles(
                     &grey_smooth,
                     &mut found,

@@ -55,8 +55,7 @@ pub fn rendered_model_base(
             .into_par_iter()
             .map(|s| {
                 let img = synth::render_view(&model, &cfg.camera, s, &cfg.noise, cfg.seed)?;
-                let g = image::DynamicImage::ImageRgb8(img).to_luma8();
-                feature_vector(&g, &feats, &cfg.extractor, cfg.backend).map(Some)
+                feature_vector(&img, &feats, &cfg.extractor, cfg.backend).map(Some)
             })
             .collect::<Result<_>>()?;
         let truth = synth::truth_sequence(&model, &cfg.camera, &cfg.extractor.detector);

@@ -70,11 +70,18 @@ pub struct DetectorTuning {
     /// (closes the gaps of faint boundaries; see
     /// [`super::regions::interior_mask_with_edges`]).
     pub region_edges: bool,
-    /// Read colour images as colour: gradients and Canny take, at each
-    /// pixel, the colour channel with the largest gradient
-    /// ([`super::edges::strongest`]); off, they read the Rec. 709 grey.
-    /// Grey images give the same results either way.
+    /// Read colour images as colour (gradients across the channels, and
+    /// the shadow rule's chromaticity); off, they are read as their Rec.
+    /// 709 grey. Grey images give the same results either way.
     pub colour: bool,
+    /// Weight of each colour channel's gradient against the grey's: the
+    /// gradient of a colour view is, at each pixel, the strongest of the
+    /// grey's and the channels' × this weight
+    /// ([`super::edges::gradient_planes`]), so two faces of equal grey and
+    /// different hue are separated where a channel steps by more than the
+    /// thresholds ÷ this weight. 0: grey gradients (colour still feeds the
+    /// shadow rule).
+    pub colour_gradient_weight: f32,
     /// Cast shadows (colour views): a region whose mean brightness is at
     /// least this fraction of a neighbouring background region's (and at
     /// most equal), with the same chromaticity, is a shadow on it and
@@ -111,6 +118,7 @@ impl Default for DetectorTuning {
             region_gradient_threshold: 24.0,
             region_edges: true,
             colour: true,
+            colour_gradient_weight: 0.5,
             shadow_min_ratio: 0.4,
             shadow_chroma_tolerance: 0.03,
             background_tolerance: 24.0,
@@ -191,6 +199,12 @@ impl DetectorTuning {
             self.region_gradient_threshold as f64,
             0.0,
             10_000.0,
+        )?;
+        check(
+            "colour_gradient_weight",
+            self.colour_gradient_weight as f64,
+            0.0,
+            1.0,
         )?;
         check("shadow_min_ratio", self.shadow_min_ratio as f64, 0.0, 1.0)?;
         check(

@@ -278,9 +278,8 @@ impl Scene {
     /// the detector on it.
     pub fn observe(&self, o: usize, step: u32, seed: u64) -> Result<View> {
         let img = synth::render_view(&self.models[o], &self.camera, step, &self.noise, seed)?;
-        let grey = image::DynamicImage::ImageRgb8(img).to_luma8();
         let observed =
-            features::feature_vector(&grey, &self.features, &self.extractor, self.backend)?;
+            features::feature_vector(&img, &self.features, &self.extractor, self.backend)?;
         Ok(View {
             observed,
             truth: self.truth[o].get(step as usize).cloned(),
