@@ -21,6 +21,12 @@ pub fn grey(img: &DynamicImage) -> GrayImage {
     img.to_luma8()
 }
 
+/// The grey of a colour image, exactly as [`grey`] of the decoded image
+/// (`imageops::grayscale` rounds differently).
+pub fn grey_of_rgb(img: &RgbImage) -> GrayImage {
+    DynamicImage::ImageRgb8(img.clone()).to_luma8()
+}
+
 /// The planes the detectors read: the three colour channels of a colour
 /// image, or one plane when every pixel is grey (R = G = B, or a grey
 /// image). A grey-valued colour image thus gives exactly the grey image's
@@ -86,7 +92,7 @@ pub fn luma_of(planes: &[GrayImage]) -> GrayImage {
         rgb.extend_from_slice(&[r, g, b]);
     }
     RgbImage::from_raw(w, h, rgb)
-        .map(|c| image::imageops::grayscale(&c))
+        .map(|c| grey_of_rgb(&c))
         .unwrap_or_else(|| GrayImage::new(w, h))
 }
 

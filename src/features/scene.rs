@@ -158,7 +158,7 @@ impl SceneConfig {
                     })
                     .collect()
             } else {
-                vec![image::imageops::grayscale(b)]
+                vec![edges::grey_of_rgb(b)]
             };
             let bplanes: Vec<GrayImage> = bplanes.iter().map(cut).collect();
             let tol = t.background_tolerance;
@@ -205,7 +205,7 @@ pub fn view_planes(img: &RgbImage, colour: bool) -> Vec<GrayImage> {
     if colour {
         edges::planes_of_rgb(img)
     } else {
-        vec![image::imageops::grayscale(img)]
+        vec![edges::grey_of_rgb(img)]
     }
 }
 
