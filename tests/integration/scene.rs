@@ -279,11 +279,21 @@ fn run_names_its_features_and_warns_when_the_manifest_disagrees() {
         .arg(&s)
         .arg("--out")
         .arg(&o)
-        .args(["--theta-min", "1", "--theta-p", "1", "--n-min", "1", "--no-report"])
+        .args(["--theta-min", "1", "--theta-p", "1", "--n-min", "1"])
         .assert()
         .success()
         .stderr(predicates::str::contains("features: hvr (from the folder's manifest.json)"))
         .stderr(predicates::str::contains("warning").not());
+    // The object page shows the four views and one view per aspect, as
+    // embedded PNGs.
+    let page = std::fs::read_to_string(o.join("report/objects/O1.html")).unwrap();
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(o.join("O1.aag.json")).unwrap()).unwrap();
+    let aspects = doc["aspects"].as_array().unwrap().len();
+    assert!(aspects >= 1);
+    assert_eq!(page.matches("<figure>").count(), aspects);
+    assert_eq!(page.matches("data:image/png;base64,").count(), 4 + aspects);
+    assert!(!page.contains("src=\"http"));
     aag()
         .arg("run")
         .arg(&s)
