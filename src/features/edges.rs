@@ -96,18 +96,45 @@ pub fn luma_of(planes: &[GrayImage]) -> GrayImage {
         .unwrap_or_else(|| GrayImage::new(w, h))
 }
 
+/// Added to r + g + b (0–765) before dividing by it in [`chromaticity`],
+/// so that the chromaticity of dark pixels, where it is mostly sensor
+/// noise, fades to 0 instead of being amplified.
+pub const CHROMA_DARK_OFFSET: f32 = 96.0;
+
+/// The chromaticity planes of a colour view: 255 · r / (r + g + b +
+/// [`CHROMA_DARK_OFFSET`]) and the same for g. Shading and shadows scale
+/// r, g and b together and hardly change them; a change of hue does.
+pub fn chromaticity(planes: &[GrayImage]) -> Vec<GrayImage> {
+    let [r, g, b] = planes else {
+        return Vec::new();
+    };
+    let (w, h) = r.dimensions();
+    let mut cr = Vec::with_capacity(r.len());
+    let mut cg = Vec::with_capacity(r.len());
+    for ((&r, &g), &b) in r.iter().zip(g.iter()).zip(b.iter()) {
+        let s = r as f32 + g as f32 + b as f32 + CHROMA_DARK_OFFSET;
+        cr.push((255.0 * r as f32 / s).round() as u8);
+        cg.push((255.0 * g as f32 / s).round() as u8);
+    }
+    [cr, cg]
+        .into_iter()
+        .map(|v| GrayImage::from_raw(w, h, v).unwrap_or_else(|| GrayImage::new(w, h)))
+        .collect()
+}
+
 /// The planes whose gradients a view's gradient is the strongest of, with
 /// their weights: a grey view is its one plane; a colour view (three
-/// planes) is its grey (weight 1) and, when `colour_weight` > 0, its
-/// three channels scaled by `colour_weight` (each channel alone is
-/// noisier than the grey, which averages them).
+/// planes) is its grey (weight 1) and, when `colour_weight` > 0, its two
+/// [`chromaticity`] planes scaled by `colour_weight`, so that two faces of
+/// equal grey and different hue are separated while the shading steps
+/// between faces of one colour stay what the grey says.
 pub fn gradient_planes(planes: &[GrayImage], colour_weight: f32) -> Vec<(GrayImage, f32)> {
     if planes.len() != 3 {
         return planes.iter().take(1).map(|p| (p.clone(), 1.0)).collect();
     }
     let mut out = vec![(luma_of(planes), 1.0)];
     if colour_weight > 0.0 {
-        out.extend(planes.iter().map(|p| (p.clone(), colour_weight)));
+        out.extend(chromaticity(planes).into_iter().map(|p| (p, colour_weight)));
     }
     out
 }

@@ -74,13 +74,12 @@ pub struct DetectorTuning {
     /// the shadow rule's chromaticity); off, they are read as their Rec.
     /// 709 grey. Grey images give the same results either way.
     pub colour: bool,
-    /// Weight of each colour channel's gradient against the grey's: the
+    /// Weight of the chromaticity gradients against the grey's: the
     /// gradient of a colour view is, at each pixel, the strongest of the
-    /// grey's and the channels' × this weight
+    /// grey's and its two chromaticity planes' × this weight
     /// ([`super::edges::gradient_planes`]), so two faces of equal grey and
-    /// different hue are separated where a channel steps by more than the
-    /// thresholds ÷ this weight. 0: grey gradients (colour still feeds the
-    /// shadow rule).
+    /// different hue are two regions. 0: grey gradients only (colour still
+    /// feeds the shadow rule).
     pub colour_gradient_weight: f32,
     /// Cast shadows (colour views): a region whose mean brightness is at
     /// least this fraction of a neighbouring background region's (and at
