@@ -60,7 +60,9 @@ fn bench(c: &mut Criterion) {
         let edge = edges::canny_planes(&planes, t);
         let grad = edges::smoothed_gradient(&planes, t.smoothing_sigma, t.colour_gradient_weight);
         g.bench_function(format!("smooth+sobel/{name}"), |b| {
-            b.iter(|| edges::smoothed_gradient(&planes, t.smoothing_sigma, t.colour_gradient_weight))
+            b.iter(|| {
+                edges::smoothed_gradient(&planes, t.smoothing_sigma, t.colour_gradient_weight)
+            })
         });
         g.bench_function(format!("hough_lines+segments/{name}"), |b| {
             b.iter(|| lines::count_hv(&edge, &grad, &cfg.detector, &cfg.tuning))

@@ -79,7 +79,8 @@ fn main() {
             let planes = features::scene::view_planes(&img, cfg.tuning.colour);
             let t = &cfg.tuning;
             let edge = edges::canny_planes(&planes, t);
-            let grad = edges::smoothed_gradient(&planes, t.smoothing_sigma, t.colour_gradient_weight);
+            let grad =
+                edges::smoothed_gradient(&planes, t.smoothing_sigma, t.colour_gradient_weight);
             let det = lines::segments(&edge, &grad, &cfg.detector, &cfg.tuning);
             let dl: Vec<(usize, Segment)> = det
                 .iter()

@@ -310,11 +310,7 @@ pub fn extract_object_with(
                     .and_then(|b| folder::decode_image(p, &b))
                     .and_then(|img| {
                         let img = if (img.width(), img.height()) != size {
-                            img.resize_exact(
-                                size.0,
-                                size.1,
-                                image::imageops::FilterType::Triangle,
-                            )
+                            img.resize_exact(size.0, size.1, image::imageops::FilterType::Triangle)
                         } else {
                             img
                         };
@@ -325,8 +321,7 @@ pub fn extract_object_with(
                         } else {
                             features::feature_vector_in_scene(&img.to_luma8(), f, c, sc, b)
                         }?;
-                        let thumb =
-                            thumbnail_width.map(|w| ViewThumbnails::png_of(&img, w));
+                        let thumb = thumbnail_width.map(|w| ViewThumbnails::png_of(&img, w));
                         Ok((Some(v), thumb))
                     })
                     .or_else(|e| {

@@ -119,7 +119,8 @@ pub fn run(args: RunArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         let m = aag::features::parse_features(m).ok();
         let given = aag::features::parse_features(given).ok();
         if m.is_some() && given != m {
-            let names = |v: &[aag::features::Feature]| v.iter().map(|f| f.name()).collect::<String>();
+            let names =
+                |v: &[aag::features::Feature]| v.iter().map(|f| f.name()).collect::<String>();
             eprintln!(
                 "warning: --features {used} differs from the features {} of {}; using {used}",
                 names(m.as_deref().unwrap_or_default()),

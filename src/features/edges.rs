@@ -140,7 +140,10 @@ pub fn gradient_planes(planes: &[GrayImage], colour_weight: f32) -> Vec<(GrayIma
 }
 
 /// [`strongest`] of gradients each scaled by its plane's weight.
-pub fn strongest_weighted(per_plane: Vec<(Vec<f32>, Vec<f32>)>, weights: &[f32]) -> (Vec<f32>, Vec<f32>) {
+pub fn strongest_weighted(
+    per_plane: Vec<(Vec<f32>, Vec<f32>)>,
+    weights: &[f32],
+) -> (Vec<f32>, Vec<f32>) {
     let scaled: Vec<(Vec<f32>, Vec<f32>)> = per_plane
         .into_iter()
         .zip(weights)
@@ -326,7 +329,12 @@ pub fn canny_planes(planes: &[GrayImage], t: &DetectorTuning) -> GrayImage {
         .first()
         .map(|p| (p.width() as usize, p.height() as usize))
         .unwrap_or((0, 0));
-    if w < 3 || h < 3 || planes.iter().any(|p| p.dimensions() != planes[0].dimensions()) {
+    if w < 3
+        || h < 3
+        || planes
+            .iter()
+            .any(|p| p.dimensions() != planes[0].dimensions())
+    {
         return GrayImage::from_raw(w as u32, h as u32, vec![0u8; w * h]).unwrap_or_default();
     }
     let gp = gradient_planes(planes, t.colour_gradient_weight);
@@ -341,7 +349,13 @@ pub fn canny_planes(planes: &[GrayImage], t: &DetectorTuning) -> GrayImage {
 
 /// Non-maximum suppression and hysteresis of Canny on given Sobel
 /// responses (`w`×`h`, row-major); 255 on an edge pixel.
-pub fn canny_from_gradient(gx: &[f32], gy: &[f32], w: usize, h: usize, t: &DetectorTuning) -> GrayImage {
+pub fn canny_from_gradient(
+    gx: &[f32],
+    gy: &[f32],
+    w: usize,
+    h: usize,
+    t: &DetectorTuning,
+) -> GrayImage {
     let low = t.canny_low.max(0.0);
     let high = t.canny_high.max(low);
     let mut out = vec![0u8; w * h];
@@ -505,12 +519,16 @@ mod tests {
         // Equal grey, different hue: a step in red only and an opposite
         // step in blue is an edge in colour and none in grey.
         let img = RgbImage::from_fn(20, 20, |x, _| {
-            image::Rgb(if x < 10 { [180, 90, 90] } else { [60, 115, 200] })
+            image::Rgb(if x < 10 {
+                [180, 90, 90]
+            } else {
+                [60, 115, 200]
+            })
         });
         let t = DetectorTuning::default();
         let planes = planes_of_rgb(&img);
         assert_eq!(planes.len(), 3);
-        assert!(canny_planes(&planes, &t).iter().any(|&p| p == 255));
+        assert!(canny_planes(&planes, &t).contains(&255));
         let no_colour = DetectorTuning {
             colour_gradient_weight: 0.0,
             ..t.clone()
@@ -525,8 +543,8 @@ mod tests {
             image::Rgb([v, v, v])
         });
         assert_eq!(planes_of_rgb(&rgb), vec![g.clone()]);
-        assert_eq!(canny_planes(&[g.clone()], &t), canny(&g, &t));
-        let a = smoothed_gradient(&[g.clone()], 1.0, 0.5);
+        assert_eq!(canny_planes(std::slice::from_ref(&g), &t), canny(&g, &t));
+        let a = smoothed_gradient(std::slice::from_ref(&g), 1.0, 0.5);
         let b = sobel(&smooth(&g, 1.0));
         assert_eq!((a.gx, a.gy), (b.gx, b.gy));
     }

@@ -22,7 +22,9 @@ use opencv::prelude::*;
 
 use super::edges::{self, Gradient};
 use super::lines::HoughLine;
-use super::{circles, lines, regions, scene, ExtractorConfig, Feature, FeatureCounts, MIN_IMAGE_SIDE};
+use super::{
+    circles, lines, regions, scene, ExtractorConfig, Feature, FeatureCounts, MIN_IMAGE_SIDE,
+};
 use crate::error::{Error, Result};
 
 fn cv(e: opencv::Error) -> Error {
@@ -74,7 +76,11 @@ fn sobel_xy(src: &Mat, depth: i32) -> Result<(Vec<f32>, Vec<f32>)> {
     imgproc::sobel(src, &mut gy, depth, 0, 1, 3, 1.0, 0.0, BORDER_REPLICATE).map_err(cv)?;
     let flat = |m: &Mat| -> Result<Vec<f32>> {
         if depth == CV_16S {
-            Ok(m.data_typed::<i16>().map_err(cv)?.iter().map(|&v| v as f32).collect())
+            Ok(m.data_typed::<i16>()
+                .map_err(cv)?
+                .iter()
+                .map(|&v| v as f32)
+                .collect())
         } else {
             Ok(m.data_typed::<f32>().map_err(cv)?.to_vec())
         }
@@ -85,11 +91,7 @@ fn sobel_xy(src: &Mat, depth: i32) -> Result<(Vec<f32>, Vec<f32>)> {
 /// The weighted strongest gradient of the [`edges::gradient_planes`], each
 /// blurred with `sigma` and differentiated by OpenCV (the Rust backend's
 /// [`edges::smoothed_gradient`]).
-fn planes_gradient(
-    gp: &[(Mat, f32)],
-    sigma: f64,
-    depth: i32,
-) -> Result<(Vec<f32>, Vec<f32>)> {
+fn planes_gradient(gp: &[(Mat, f32)], sigma: f64, depth: i32) -> Result<(Vec<f32>, Vec<f32>)> {
     let per = gp
         .iter()
         .map(|(m, _)| sobel_xy(&blur(m, sigma)?, depth))
@@ -262,8 +264,8 @@ pub fn detect_planes(
         }
         regions::open_known_background(&mut mask, known_background);
         let mut labels = Mat::default();
-        let n = imgproc::connected_components(&to_mat(&mask)?, &mut labels, 4, CV_32S)
-            .map_err(cv)?;
+        let n =
+            imgproc::connected_components(&to_mat(&mask)?, &mut labels, 4, CV_32S).map_err(cv)?;
         let labels: Vec<u32> = labels
             .data_typed::<i32>()
             .map_err(cv)?

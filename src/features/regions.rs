@@ -430,14 +430,23 @@ mod tests {
             ..Default::default()
         };
         let t = DetectorTuning::default();
-        assert_eq!(count_labelled(&labels, 3, (w, h), &planes, None, &cfg, &t), 1);
+        assert_eq!(
+            count_labelled(&labels, 3, (w, h), &planes, None, &cfg, &t),
+            1
+        );
         let off = DetectorTuning {
             shadow_min_ratio: 1.0,
             ..t.clone()
         };
-        assert_eq!(count_labelled(&labels, 3, (w, h), &planes, None, &cfg, &off), 2);
+        assert_eq!(
+            count_labelled(&labels, 3, (w, h), &planes, None, &cfg, &off),
+            2
+        );
         // Grey views have no chromaticity: the rule does not apply.
-        assert_eq!(count_labelled(&labels, 3, (w, h), &planes[..1], None, &cfg, &t), 2);
+        assert_eq!(
+            count_labelled(&labels, 3, (w, h), &planes[..1], None, &cfg, &t),
+            2
+        );
         // A pixel known to be background makes its component background.
         let mut known = vec![false; 72];
         known[2 * 12 + 8] = true;

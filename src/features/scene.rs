@@ -28,7 +28,10 @@ impl std::str::FromStr for Roi {
     type Err = Error;
     /// `x,y,w,h` (non-negative integers, w and h at least 1).
     fn from_str(s: &str) -> Result<Self> {
-        let bad = |reason: String| Error::Config { name: "roi", reason };
+        let bad = |reason: String| Error::Config {
+            name: "roi",
+            reason,
+        };
         let v: Vec<u32> = s
             .split(',')
             .map(|p| p.trim().parse::<u32>())
@@ -38,7 +41,9 @@ impl std::str::FromStr for Roi {
             return Err(bad(format!("`{s}` is not x,y,w,h (four numbers)")));
         };
         if width == 0 || height == 0 {
-            return Err(bad(format!("`{s}` is empty (width and height must be ≥ 1)")));
+            return Err(bad(format!(
+                "`{s}` is empty (width and height must be ≥ 1)"
+            )));
         }
         Ok(Roi {
             x,
@@ -153,9 +158,7 @@ impl SceneConfig {
         if let Some(b) = &self.background {
             let bplanes: Vec<GrayImage> = if planes.len() == 3 {
                 (0..3)
-                    .map(|c| {
-                        GrayImage::from_fn(w, h, |x, y| image::Luma([b.get_pixel(x, y)[c]]))
-                    })
+                    .map(|c| GrayImage::from_fn(w, h, |x, y| image::Luma([b.get_pixel(x, y)[c]])))
                     .collect()
             } else {
                 vec![edges::grey_of_rgb(b)]

@@ -112,7 +112,8 @@ impl ViewThumbnails {
     /// height keeps the aspect ratio). No file is touched.
     pub fn png_of(img: &image::DynamicImage, width: u32) -> Vec<u8> {
         let width = width.max(1);
-        let height = ((img.height() as u64 * width as u64) / img.width().max(1) as u64).max(1) as u32;
+        let height =
+            ((img.height() as u64 * width as u64) / img.width().max(1) as u64).max(1) as u32;
         let small = img
             .resize_exact(width, height, image::imageops::FilterType::Triangle)
             .to_rgb8();
@@ -134,10 +135,7 @@ impl ViewThumbnails {
         use base64::Engine;
         let e = base64::engine::general_purpose::STANDARD;
         ViewThumbnails {
-            png_base64: pngs
-                .into_iter()
-                .map(|p| p.map(|b| e.encode(b)))
-                .collect(),
+            png_base64: pngs.into_iter().map(|p| p.map(|b| e.encode(b))).collect(),
         }
     }
 }
@@ -326,7 +324,10 @@ impl ObjectView {
             if v.png_base64.len() != g {
                 return Err(err(
                     "views.png_base64",
-                    format!("has {} thumbnails but raw has {g} sites", v.png_base64.len()),
+                    format!(
+                        "has {} thumbnails but raw has {g} sites",
+                        v.png_base64.len()
+                    ),
                 ));
             }
             let ok = |c: u8| c.is_ascii_alphanumeric() || matches!(c, b'+' | b'/' | b'=');

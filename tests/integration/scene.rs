@@ -163,8 +163,8 @@ fn roi_mask_and_background_remove_the_clutter() {
         background: Some(RgbImage::new(20, 20)),
         ..Default::default()
     };
-    let e = features::detect_in_scene(&view, &[Feature::R], &cfg, &small, Backend::Rust)
-        .unwrap_err();
+    let e =
+        features::detect_in_scene(&view, &[Feature::R], &cfg, &small, Backend::Rust).unwrap_err();
     assert!(e.to_string().contains("background"), "{e}");
 }
 
@@ -269,7 +269,9 @@ fn run_names_its_features_and_warns_when_the_manifest_disagrees() {
     let d = tempfile::tempdir().unwrap();
     let s = d.path().join("s");
     aag()
-        .args(["-q", "synth", "O1", "--steps", "4", "--size", "80x60", "--out"])
+        .args([
+            "-q", "synth", "O1", "--steps", "4", "--size", "80x60", "--out",
+        ])
         .arg(&s)
         .assert()
         .success();
@@ -282,7 +284,9 @@ fn run_names_its_features_and_warns_when_the_manifest_disagrees() {
         .args(["--theta-min", "1", "--theta-p", "1", "--n-min", "1"])
         .assert()
         .success()
-        .stderr(predicates::str::contains("features: hvr (from the folder's manifest.json)"))
+        .stderr(predicates::str::contains(
+            "features: hvr (from the folder's manifest.json)",
+        ))
         .stderr(predicates::str::contains("warning").not());
     // The object page shows the four views and one view per aspect, as
     // embedded PNGs.
@@ -300,7 +304,15 @@ fn run_names_its_features_and_warns_when_the_manifest_disagrees() {
         .arg("--out")
         .arg(d.path().join("o2"))
         .args(["--features", "hvc"])
-        .args(["--theta-min", "1", "--theta-p", "1", "--n-min", "1", "--no-report"])
+        .args([
+            "--theta-min",
+            "1",
+            "--theta-p",
+            "1",
+            "--n-min",
+            "1",
+            "--no-report",
+        ])
         .assert()
         .success()
         .stderr(predicates::str::contains(
