@@ -78,8 +78,8 @@ pub enum Error {
 }
 
 impl Error {
-    /// True when the error is the user's input (exit code 2), false when it
-    /// is a failure of the program or its environment (exit code 1).
+    /// True when the error is the user's input or environment (exit code
+    /// 2), false when it is a failure of the program (exit code 1).
     pub fn is_bad_input(&self) -> bool {
         match self {
             Error::Labels { .. }
@@ -87,11 +87,16 @@ impl Error {
             | Error::BadFile { .. }
             | Error::Config { .. } => true,
             Error::Render { .. } => false,
-            Error::Io { source, .. } => matches!(
+            // Paths, permissions, full or read-only disks, name lengths,
+            // symbolic-link loops: the user's environment. Only the kinds
+            // that mean the program itself failed are internal.
+            Error::Io { source, .. } => !matches!(
                 source.kind(),
-                std::io::ErrorKind::NotFound
-                    | std::io::ErrorKind::InvalidData
-                    | std::io::ErrorKind::PermissionDenied
+                std::io::ErrorKind::Other
+                    | std::io::ErrorKind::OutOfMemory
+                    | std::io::ErrorKind::Interrupted
+                    | std::io::ErrorKind::WouldBlock
+                    | std::io::ErrorKind::Unsupported
             ),
         }
     }

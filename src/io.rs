@@ -7,10 +7,97 @@ use std::path::{Path, PathBuf};
 use crate::error::{Error, Result};
 use crate::labels::{parse_labels, ModelBase, RawAspectData};
 
-/// Reads a file to a string, naming the file on failure.
+/// Largest input file read whole (labels, AAG and report JSON, manifests,
+/// meshes, images), bytes: a device such as `/dev/zero` or a runaway file
+/// is refused instead of filling memory.
+pub const MAX_INPUT_BYTES: u64 = 1 << 30;
+
+/// The name of the marker file every output folder written by
+/// [`write_folder_atomic`] holds: a folder with it may be replaced whole by
+/// the next run; a non-empty folder without it is refused as `--out`.
+pub const OUTPUT_MARKER: &str = ".aag-output";
+
+/// The marker's contents.
+pub const OUTPUT_MARKER_TEXT: &[u8] =
+    b"This folder was written by aag and is replaced whole by the next run that writes it.\n";
+
+/// Reads a file to a string, naming the file on failure. A leading UTF-8
+/// byte-order mark is skipped.
 pub fn read_text(path: &Path) -> Result<String> {
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
-    String::from_utf8(bytes).map_err(|_| Error::bad_file(path, "not UTF-8 text"))
+    let bytes = read_bytes(path)?;
+    let mut text = String::from_utf8(bytes).map_err(|e| {
+        Error::bad_file(
+            path,
+            format!("not UTF-8 text (invalid byte at offset {})", e.utf8_error().valid_up_to()),
+        )
+    })?;
+    if text.starts_with('\u{feff}') {
+        text.drain(..'\u{feff}'.len_utf8());
+    }
+    Ok(text)
+}
+
+/// Reads a whole regular file as bytes, at most [`MAX_INPUT_BYTES`]; a
+/// folder, FIFO, device, dangling symbolic link or larger file is refused
+/// with an error naming it.
+pub fn read_bytes(path: &Path) -> Result<Vec<u8>> {
+    read_bytes_limited(path, MAX_INPUT_BYTES)
+}
+
+/// [`read_bytes`] with another size limit.
+pub fn read_bytes_limited(path: &Path, limit: u64) -> Result<Vec<u8>> {
+    use std::io::Read;
+    let meta = input_metadata(path)?;
+    let too_big = |n: u64| {
+        Error::bad_file(
+            path,
+            format!("the file is {n} bytes, above the limit of {limit} bytes"),
+        )
+    };
+    if meta.len() > limit {
+        return Err(too_big(meta.len()));
+    }
+    let file = std::fs::File::open(path).map_err(|e| Error::io(path, e))?;
+    let mut bytes = Vec::with_capacity(meta.len() as usize);
+    file.take(limit + 1)
+        .read_to_end(&mut bytes)
+        .map_err(|e| Error::io(path, e))?;
+    if bytes.len() as u64 > limit {
+        return Err(too_big(bytes.len() as u64));
+    }
+    Ok(bytes)
+}
+
+/// The metadata of a file the user gave as input: an error names a
+/// dangling symbolic link, a folder, or a FIFO/device/socket.
+pub fn input_metadata(path: &Path) -> Result<std::fs::Metadata> {
+    let meta = match std::fs::metadata(path) {
+        Ok(m) => m,
+        Err(e) => {
+            if let Ok(target) = std::fs::read_link(path) {
+                if e.kind() == std::io::ErrorKind::NotFound {
+                    return Err(Error::bad_file(
+                        path,
+                        format!(
+                            "dangling symbolic link (its target {} does not exist)",
+                            target.display()
+                        ),
+                    ));
+                }
+            }
+            return Err(Error::io(path, e));
+        }
+    };
+    if meta.is_dir() {
+        return Err(Error::bad_file(path, "is a folder, expected a file"));
+    }
+    if !meta.is_file() {
+        return Err(Error::bad_file(
+            path,
+            "not a regular file (a FIFO, device or socket), expected a file",
+        ));
+    }
+    Ok(meta)
 }
 
 /// Loads one labels file: one object, or several when the file holds a
@@ -119,7 +206,7 @@ pub fn load_mesh(path: &Path) -> Result<crate::cad::Polyhedron> {
     let ext = path.extension().and_then(|e| e.to_str()).unwrap_or("");
     let format = MeshFormat::from_extension(ext)
         .ok_or_else(|| Error::bad_file(path, "unknown mesh format: expected .obj, .stl or .off"))?;
-    let bytes = std::fs::read(path).map_err(|e| Error::io(path, e))?;
+    let bytes = read_bytes(path)?;
     parse_mesh(&bytes, format)
         .and_then(|m| Polyhedron::from_mesh(&m, &PolyhedronConfig::default()))
         .map_err(|e| Error::bad_file(path, e.reason))
@@ -133,7 +220,277 @@ pub fn list_folder(dir: &Path) -> Result<Vec<PathBuf>> {
         .collect()
 }
 
-/// Reads a whole file as bytes, naming the file on failure.
-pub fn read_bytes(path: &Path) -> Result<Vec<u8>> {
-    std::fs::read(path).map_err(|e| Error::io(path, e))
+/// The regular files of a folder and its symbolic links to missing files
+/// (so that a dangling link is reported when read, not silently dropped),
+/// unsorted; sub-folders are left out.
+pub fn list_files(dir: &Path) -> Result<Vec<PathBuf>> {
+    Ok(list_folder(dir)?
+        .into_iter()
+        .filter(|p| p.is_file() || (p.is_symlink() && !p.exists()))
+        .collect())
+}
+
+/// Checks, before any work, that `out` can become an output folder: it is
+/// absent, an empty folder, or a folder an earlier run wrote (it holds
+/// [`OUTPUT_MARKER`]); no existing ancestor is a file; and none of
+/// `inputs` lies inside it (the folder is replaced whole).
+pub fn check_output_folder(out: &Path, inputs: &[PathBuf]) -> Result<()> {
+    check_ancestors(out)?;
+    match std::fs::metadata(out) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(()),
+        Err(e) => return Err(Error::io(out, e)),
+        Ok(m) if !m.is_dir() => {
+            return Err(Error::bad_file(
+                out,
+                "exists and is not a folder (the output is a folder)",
+            ))
+        }
+        Ok(_) => {}
+    }
+    if !list_folder(out)?.is_empty() && !out.join(OUTPUT_MARKER).is_file() {
+        return Err(Error::bad_file(
+            out,
+            format!(
+                "exists, is not empty and was not written by aag (no {OUTPUT_MARKER}); the output folder is replaced whole, so choose a new or empty folder"
+            ),
+        ));
+    }
+    check_inputs_outside(out, inputs)
+}
+
+/// Checks that `out` can be written as one file: not a folder, no existing
+/// ancestor a file, and not one of `inputs`.
+pub fn check_output_file(out: &Path, inputs: &[PathBuf]) -> Result<()> {
+    check_ancestors(out)?;
+    if out.is_dir() {
+        return Err(Error::bad_file(
+            out,
+            "is a folder (the output is a file)",
+        ));
+    }
+    if let Ok(o) = std::fs::canonicalize(out) {
+        for i in inputs {
+            if std::fs::canonicalize(i).is_ok_and(|c| c == o) {
+                return Err(Error::bad_file(
+                    out,
+                    "is one of the inputs and would be overwritten: choose another output file",
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// An error when an existing ancestor of `out` is not a folder.
+fn check_ancestors(out: &Path) -> Result<()> {
+    for a in out.ancestors().skip(1) {
+        if a.as_os_str().is_empty() {
+            break;
+        }
+        match std::fs::metadata(a) {
+            Ok(m) if m.is_dir() => return Ok(()),
+            Ok(_) => {
+                return Err(Error::bad_file(
+                    out,
+                    format!("{} is a file, so nothing can be created inside it", a.display()),
+                ))
+            }
+            Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
+            Err(e) => return Err(Error::io(a, e)),
+        }
+    }
+    Ok(())
+}
+
+fn check_inputs_outside(out: &Path, inputs: &[PathBuf]) -> Result<()> {
+    let Ok(o) = std::fs::canonicalize(out) else {
+        return Ok(());
+    };
+    for i in inputs {
+        if std::fs::canonicalize(i).is_ok_and(|c| c.starts_with(&o)) {
+            return Err(Error::bad_file(
+                i,
+                format!(
+                    "is inside the output folder {}, which this run replaces whole: choose another --out",
+                    out.display()
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Writes a whole output folder so that `out` is always either its
+/// complete previous state or the complete new one, even after `kill -9`:
+/// every file (paths under `out`) and [`OUTPUT_MARKER`] are written into a
+/// staging folder beside `out`, which then takes `out`'s place in one
+/// rename (on Linux an atomic exchange with the old folder, which is then
+/// removed; elsewhere two renames). Files of an earlier run that this one
+/// does not write disappear with the old folder. Staging folders of killed
+/// runs are removed first. Errors name the final path, never the staging
+/// one.
+pub fn write_folder_atomic(out: &Path, files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
+    check_output_folder(out, &[])?;
+    let out_abs = match out.file_name() {
+        Some(_) => out.to_path_buf(),
+        None => std::fs::canonicalize(out).map_err(|e| Error::io(out, e))?,
+    };
+    let name = out_abs
+        .file_name()
+        .ok_or_else(|| Error::bad_file(out, "cannot be replaced as an output folder"))?;
+    let parent = match out_abs.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    std::fs::create_dir_all(&parent).map_err(|e| Error::io(&parent, e))?;
+    let tag = staging_tag(name);
+    remove_stale_pid_folders(&parent, &format!("{tag}-"));
+    let staging = parent.join(format!("{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&staging);
+    let result =
+        stage_files(&staging, out, files).and_then(|()| swap_into_place(&staging, &out_abs, out));
+    if result.is_err() {
+        let _ = std::fs::remove_dir_all(&staging);
+    }
+    result
+}
+
+/// The staging-folder prefix of an output folder name: a hash keeps it
+/// short whatever the name's length. FNV-1a by hand (a stable hash; std's
+/// `DefaultHasher` may change between Rust releases).
+fn staging_tag(name: &std::ffi::OsStr) -> String {
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in name.as_encoded_bytes() {
+        h ^= u64::from(*b);
+        h = h.wrapping_mul(0x0100_0000_01b3);
+    }
+    format!(".aag-stage-{h:016x}")
+}
+
+/// Removes the folders named `<prefix><pid>` (or `<prefix><pid>-…`) in
+/// `dir` whose process is gone: the staging folders of killed runs. Only on
+/// Linux, where `/proc` tells; elsewhere they are left.
+pub fn remove_stale_pid_folders(dir: &Path, prefix: &str) {
+    let Ok(entries) = list_folder(dir) else {
+        return;
+    };
+    for p in entries {
+        let name = p
+            .file_name()
+            .map(|n| n.to_string_lossy().into_owned())
+            .unwrap_or_default();
+        let Some(pid) = name
+            .strip_prefix(prefix)
+            .and_then(|r| r.split('-').next())
+            .and_then(|r| r.parse::<u32>().ok())
+        else {
+            continue;
+        };
+        if pid != std::process::id() && !process_alive(pid) {
+            let _ = std::fs::remove_dir_all(&p);
+        }
+    }
+}
+
+#[cfg(target_os = "linux")]
+fn process_alive(pid: u32) -> bool {
+    Path::new("/proc").join(pid.to_string()).exists()
+}
+
+#[cfg(not(target_os = "linux"))]
+fn process_alive(_pid: u32) -> bool {
+    true
+}
+
+/// Writes `files` (paths under `out`) and the marker into `staging`.
+fn stage_files(staging: &Path, out: &Path, files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
+    std::fs::create_dir(staging).map_err(|e| Error::io(out, e))?;
+    let marker = (out.join(OUTPUT_MARKER), OUTPUT_MARKER_TEXT.to_vec());
+    for (path, contents) in files.iter().chain(std::iter::once(&marker)) {
+        let rel = path.strip_prefix(out).map_err(|_| {
+            Error::io(
+                path,
+                std::io::Error::other(format!("not inside the output folder {}", out.display())),
+            )
+        })?;
+        let to = staging.join(rel);
+        if let Some(dir) = to.parent() {
+            std::fs::create_dir_all(dir).map_err(|e| {
+                Error::io(out.join(rel.parent().unwrap_or(Path::new(""))), e)
+            })?;
+        }
+        std::fs::write(&to, contents).map_err(|e| Error::io(path, e))?;
+    }
+    Ok(())
+}
+
+/// Puts the complete `staging` folder in `out`'s place.
+fn swap_into_place(staging: &Path, out_abs: &Path, out: &Path) -> Result<()> {
+    if std::fs::symlink_metadata(out_abs).is_err() {
+        return std::fs::rename(staging, out_abs).map_err(|e| Error::io(out, e));
+    }
+    if exchange(staging, out_abs) {
+        // `staging` now holds the previous run's files.
+        let _ = std::fs::remove_dir_all(staging);
+        return Ok(());
+    }
+    let old = staging.with_file_name(format!(
+        "{}-old",
+        staging.file_name().unwrap_or_default().to_string_lossy()
+    ));
+    std::fs::rename(out_abs, &old).map_err(|e| Error::io(out, e))?;
+    if let Err(e) = std::fs::rename(staging, out_abs) {
+        let _ = std::fs::rename(&old, out_abs);
+        return Err(Error::io(out, e));
+    }
+    let _ = std::fs::remove_dir_all(&old);
+    Ok(())
+}
+
+/// Atomically exchanges two paths (Linux `renameat2(RENAME_EXCHANGE)`);
+/// false when the system or file system cannot.
+#[cfg(target_os = "linux")]
+fn exchange(a: &Path, b: &Path) -> bool {
+    use rustix::fs::{renameat_with, RenameFlags, CWD};
+    renameat_with(CWD, a, CWD, b, RenameFlags::EXCHANGE).is_ok()
+}
+
+#[cfg(not(target_os = "linux"))]
+fn exchange(_a: &Path, _b: &Path) -> bool {
+    false
+}
+
+/// Longest file name (bytes) an object may give its output files, leaving
+/// room for the longest suffix (`.aag.json`) under the usual 255-byte
+/// limit of file systems.
+pub const MAX_FILE_STEM: usize = 240;
+
+/// Checks the file names objects get in an output folder, given as
+/// (object name, file stem) pairs: an error names the two objects whose
+/// stems are equal (also when they differ only in case, which some file
+/// systems do not tell apart) or an object whose stem is too long.
+pub fn check_file_names(names: &[(&str, String)]) -> Result<()> {
+    for (i, (object, stem)) in names.iter().enumerate() {
+        if stem.len() > MAX_FILE_STEM {
+            return Err(Error::InvalidData(crate::error::LabelsError::new(
+                format!("objects[{i}].object"),
+                format!(
+                    "the object name is {} bytes long; its output file names must stay within {MAX_FILE_STEM}",
+                    stem.len()
+                ),
+            )));
+        }
+        if let Some((other, _)) = names[..i]
+            .iter()
+            .find(|(_, s)| s.to_lowercase() == stem.to_lowercase())
+        {
+            return Err(Error::InvalidData(crate::error::LabelsError::new(
+                format!("objects[{i}].object"),
+                format!(
+                    "objects `{other}` and `{object}` would both write the files `{stem}.*` (in file names every character but letters, digits and - _ . becomes _, and case may not count): rename one"
+                ),
+            )));
+        }
+    }
+    Ok(())
 }

@@ -485,6 +485,14 @@ fn validate_object(o: &RawAspectData, at: &str) -> Result<(), LabelsError> {
             "empty: at least one feature is needed",
         ));
     }
+    for (i, f) in o.features.iter().enumerate() {
+        if o.features[..i].contains(f) {
+            return Err(LabelsError::new(
+                join(at, &format!("features[{i}]")),
+                format!("`{f}` is listed twice"),
+            ));
+        }
+    }
     let expected = o.topology.site_count();
     if expected == 0 {
         return Err(LabelsError::new(

@@ -1,12 +1,10 @@
 //! The `aag` command line: parse arguments, run, map errors to exit codes
 //! (2 for bad input, 1 for internal failure).
 
-use clap::Parser;
-
 mod cli;
 
 fn main() {
-    let cli = cli::Cli::parse();
+    let cli = cli::parse();
     match cli::run(cli) {
         Ok(()) => {}
         Err(e) => {

@@ -13,6 +13,108 @@ pub fn config_error(name: &'static str, reason: impl Into<String>) -> anyhow::Er
     .into()
 }
 
+/// Most worker threads `--threads` accepts.
+pub const MAX_THREADS: usize = 256;
+/// Largest site count a site option (Θmin, Θp, N_min, …) accepts.
+pub const MAX_SITES: usize = 1_000_000;
+/// Largest weight or distance threshold (τ, μ, ν, σ, λ) accepted: far
+/// above any useful value, small enough that η stays finite.
+pub const MAX_WEIGHT: f64 = 1e6;
+/// Largest image side `--size` accepts, pixels (the renderer's limit).
+pub const MAX_SIZE_SIDE: u32 = aag::synth::camera::MAX_IMAGE_SIDE;
+/// Smallest image side `--size` accepts, pixels (the renderer's limit).
+pub const MIN_SIZE_SIDE: u32 = 16;
+
+/// A whole number within `LO..=HI`, for clap's `value_parser`: the error
+/// (shown after clap's "invalid value for --flag") gives the bound.
+pub fn count<const LO: usize, const HI: usize>(s: &str) -> Result<usize, String> {
+    match s.trim().parse::<usize>() {
+        Ok(n) if (LO..=HI).contains(&n) => Ok(n),
+        _ => Err(format!("must be a whole number within {LO}..={HI}")),
+    }
+}
+
+/// [`count`] for `u32` options.
+pub fn count_u32<const LO: u32, const HI: u32>(s: &str) -> Result<u32, String> {
+    match s.trim().parse::<u32>() {
+        Ok(n) if (LO..=HI).contains(&n) => Ok(n),
+        _ => Err(format!("must be a whole number within {LO}..={HI}")),
+    }
+}
+
+/// A finite number within a range; `lo_open`/`hi_open` exclude the ends.
+fn real(s: &str, lo: f64, hi: f64, lo_open: bool, hi_open: bool) -> Result<f64, String> {
+    let range = format!(
+        "{}{lo}, {hi}{}",
+        if lo_open { '(' } else { '[' },
+        if hi_open { ')' } else { ']' }
+    );
+    let v: f64 = s
+        .trim()
+        .parse()
+        .map_err(|_| format!("not a number; must be within {range}"))?;
+    let above_lo = if lo_open { v > lo } else { v >= lo };
+    let below_hi = if hi_open { v < hi } else { v <= hi };
+    if v.is_finite() && above_lo && below_hi {
+        Ok(v)
+    } else {
+        Err(format!("must be a finite number within {range}"))
+    }
+}
+
+/// A probability threshold in (0, 1).
+pub fn open_unit(s: &str) -> Result<f64, String> {
+    real(s, 0.0, 1.0, true, true)
+}
+
+/// A probability threshold in (0, 1].
+pub fn positive_unit(s: &str) -> Result<f64, String> {
+    real(s, 0.0, 1.0, true, false)
+}
+
+/// A fraction or weight in [0, 1].
+pub fn unit(s: &str) -> Result<f64, String> {
+    real(s, 0.0, 1.0, false, false)
+}
+
+/// A percentage in [0, 100].
+pub fn percent(s: &str) -> Result<f64, String> {
+    real(s, 0.0, 100.0, false, false)
+}
+
+/// A weight or distance threshold in [0, [`MAX_WEIGHT`]].
+pub fn weight(s: &str) -> Result<f64, String> {
+    real(s, 0.0, MAX_WEIGHT, false, false)
+}
+
+/// A noise or error scale in [0, 64].
+pub fn scale(s: &str) -> Result<f64, String> {
+    real(s, 0.0, 64.0, false, false)
+}
+
+/// `WIDTHxHEIGHT` with each side within 16..=[`MAX_SIZE_SIDE`], checked at
+/// parse time; the text is kept (parsed again by [`parse_size`]).
+pub fn size(s: &str) -> Result<String, String> {
+    let side = |t: &str| t.trim().parse::<u32>().ok().filter(|v| (MIN_SIZE_SIDE..=MAX_SIZE_SIDE).contains(v));
+    match s.split_once(['x', 'X']) {
+        Some((w, h)) if side(w).is_some() && side(h).is_some() => Ok(s.to_string()),
+        _ => Err(format!(
+            "must be WIDTHxHEIGHT with each side a whole number within {MIN_SIZE_SIDE}..={MAX_SIZE_SIDE}, e.g. 320x240"
+        )),
+    }
+}
+
+/// An error when two values of a list option are equal (e.g. `--noise
+/// 5,5`, whose outputs would share a file name).
+pub fn distinct(name: &'static str, values: &[f64]) -> anyhow::Result<()> {
+    for (i, a) in values.iter().enumerate() {
+        if values[..i].contains(a) {
+            return Err(config_error(name, format!("{a} is given twice")));
+        }
+    }
+    Ok(())
+}
+
 /// Parses `--size WIDTHxHEIGHT`; `example` (e.g. `320x240`, the command's
 /// default) is shown in the error.
 pub fn parse_size(s: &str, example: &str) -> anyhow::Result<(u32, u32)> {
@@ -34,52 +136,52 @@ pub fn parse_size(s: &str, example: &str) -> anyhow::Result<(u32, u32)> {
 #[derive(Debug, Clone, clap::Args)]
 #[command(next_help_heading = "Builder parameters")]
 pub struct BuilderArgs {
-    /// Θmin: minimum extent (sites) of a valid aspect-candidate.
-    #[arg(long, value_name = "SITES", default_value_t = BuilderConfig::default().theta_min)]
+    /// Θmin: minimum extent (sites) of a valid aspect-candidate, 1..=10^6.
+    #[arg(long, value_name = "SITES", default_value_t = BuilderConfig::default().theta_min, value_parser = count::<1, MAX_SITES>)]
     pub theta_min: usize,
-    /// Θp: minimum extent of a prominent aspect-candidate (≥ Θmin).
-    #[arg(long, value_name = "SITES", default_value_t = BuilderConfig::default().theta_p)]
+    /// Θp: minimum extent of a prominent aspect-candidate (≥ Θmin), 1..=10^6.
+    #[arg(long, value_name = "SITES", default_value_t = BuilderConfig::default().theta_p, value_parser = count::<1, MAX_SITES>)]
     pub theta_p: usize,
     /// N_min: fewest sites (over the model base) of a valid class-candidate
-    /// that has no valid aspect-candidate.
-    #[arg(long, value_name = "SITES", default_value_t = BuilderConfig::default().n_min)]
+    /// that has no valid aspect-candidate, 0..=10^6.
+    #[arg(long, value_name = "SITES", default_value_t = BuilderConfig::default().n_min, value_parser = count::<0, MAX_SITES>)]
     pub n_min: usize,
     /// T1: association threshold on P(actual | observed), 0 < T1 < 1.
-    #[arg(long, default_value_t = BuilderConfig::default().t1)]
+    #[arg(long, default_value_t = BuilderConfig::default().t1, value_parser = open_unit)]
     pub t1: f64,
-    /// T2: Phase III rule 1 threshold (histogram maximum).
-    #[arg(long, default_value_t = BuilderConfig::default().t2)]
+    /// T2: Phase III rule 1 threshold (histogram maximum), 0 < T2 ≤ 1.
+    #[arg(long, default_value_t = BuilderConfig::default().t2, value_parser = positive_unit)]
     pub t2: f64,
-    /// T3: Phase III rule 2 threshold (neighbour's histogram entry).
-    #[arg(long, default_value_t = BuilderConfig::default().t3)]
+    /// T3: Phase III rule 2 threshold (neighbour's histogram entry), 0 < T3 ≤ 1.
+    #[arg(long, default_value_t = BuilderConfig::default().t3, value_parser = positive_unit)]
     pub t3: f64,
-    /// T4: Phase III rule 3 threshold (region growing).
-    #[arg(long, default_value_t = BuilderConfig::default().t4)]
+    /// T4: Phase III rule 3 threshold (region growing), 0 < T4 ≤ 1.
+    #[arg(long, default_value_t = BuilderConfig::default().t4, value_parser = positive_unit)]
     pub t4: f64,
-    /// Largest gap bridged by rule 3's region growing [default: Θmin].
-    #[arg(long, value_name = "SITES")]
+    /// Largest gap bridged by rule 3's region growing, 0..=10^6 [default: Θmin].
+    #[arg(long, value_name = "SITES", value_parser = count::<0, MAX_SITES>)]
     pub rule3_gap: Option<usize>,
     /// How ASSOC_TABLE estimates enter a single decision boundary.
     #[arg(long, value_enum, default_value_t = DecisionRule::default())]
     pub decision_rule: DecisionRule,
     /// Fewest sites an ASSOC_TABLE row must rest on before decision
-    /// boundaries use it [default: N_min].
-    #[arg(long, value_name = "SITES")]
+    /// boundaries use it, 0..=10^6 [default: N_min].
+    #[arg(long, value_name = "SITES", value_parser = count::<0, MAX_SITES>)]
     pub assoc_min_support: Option<usize>,
-    /// Radius of the neighbourhood 𝒢_α in the Type IV/V census [default: Θmin].
-    #[arg(long, value_name = "SITES")]
+    /// Radius of the neighbourhood 𝒢_α in the Type IV/V census, 0..=10^6 [default: Θmin].
+    #[arg(long, value_name = "SITES", value_parser = count::<0, MAX_SITES>)]
     pub census_neighbourhood: Option<usize>,
-    /// τ: steps with d > τ are prominent discontinuities (η's ρ).
-    #[arg(long, default_value_t = DemeritConfig::default().tau, help_heading = "Demerit Coefficient η")]
+    /// τ: steps with d > τ are prominent discontinuities (η's ρ); 0 ≤ value ≤ 10^6.
+    #[arg(long, default_value_t = DemeritConfig::default().tau, value_parser = weight, help_heading = "Demerit Coefficient η")]
     pub tau: f64,
-    /// μ: weight of small steps in η.
-    #[arg(long, default_value_t = DemeritConfig::default().mu, help_heading = "Demerit Coefficient η")]
+    /// μ: weight of small steps in η; 0 ≤ value ≤ 10^6.
+    #[arg(long, default_value_t = DemeritConfig::default().mu, value_parser = weight, help_heading = "Demerit Coefficient η")]
     pub mu: f64,
-    /// ν: weight of the distance to the raw data in η.
-    #[arg(long, default_value_t = DemeritConfig::default().nu, help_heading = "Demerit Coefficient η")]
+    /// ν: weight of the distance to the raw data in η; 0 ≤ value ≤ 10^6.
+    #[arg(long, default_value_t = DemeritConfig::default().nu, value_parser = weight, help_heading = "Demerit Coefficient η")]
     pub nu: f64,
-    /// σ: weight of the number of prominent discontinuities in η.
-    #[arg(long, default_value_t = DemeritConfig::default().sigma, help_heading = "Demerit Coefficient η")]
+    /// σ: weight of the number of prominent discontinuities in η; 0 ≤ value ≤ 10^6.
+    #[arg(long, default_value_t = DemeritConfig::default().sigma, value_parser = weight, help_heading = "Demerit Coefficient η")]
     pub sigma: f64,
 }
 

@@ -49,6 +49,11 @@ pub fn run_folder_files(
     docs: &[AagDocument],
     summary: &SummaryDocument,
 ) -> anyhow::Result<Vec<(PathBuf, Vec<u8>)>> {
+    let names: Vec<(&str, String)> = docs
+        .iter()
+        .map(|d| (d.object.as_str(), file_stem(&d.object)))
+        .collect();
+    io::check_file_names(&names)?;
     let mut files = Vec::new();
     for o in labels.iter().flat_map(|mb| &mb.objects) {
         files.push((
@@ -76,11 +81,24 @@ pub fn run_folder_files(
 
 /// Runs `aag build`.
 pub fn run(args: BuildArgs, global: &GlobalArgs) -> anyhow::Result<()> {
+    io::check_output_folder(&args.out, &args.labels)?;
     let mb = io::load_model_base(&args.labels)?;
+    build_and_write(&mb, &args, false, global)
+}
+
+/// Builds the AAGs of `mb` and writes the run folder `args.out` in one
+/// step (with the labels under OUT/labels/ when `with_labels`, as `aag
+/// run` writes them). Shared by `build` and `run`.
+pub fn build_and_write(
+    mb: &ModelBase,
+    args: &BuildArgs,
+    with_labels: bool,
+    global: &GlobalArgs,
+) -> anyhow::Result<()> {
     let cfg = args.params.builder();
-    let out = build_model_base(&mb, &cfg)?;
-    let (docs, summary) = documents(&mb, &out, &args.params.demerit());
-    let mut files = run_folder_files(&args.out, None, &docs, &summary)?;
+    let out = build_model_base(mb, &cfg)?;
+    let (docs, summary) = documents(mb, &out, &args.params.demerit());
+    let mut files = run_folder_files(&args.out, with_labels.then_some(mb), &docs, &summary)?;
     let md = summary_markdown(&summary);
     if !args.no_report {
         let view = model_base_view("Model base", &summary, &docs, None);
@@ -90,7 +108,7 @@ pub fn run(args: BuildArgs, global: &GlobalArgs) -> anyhow::Result<()> {
             &ReportConfig::default(),
         )?);
     }
-    io::write_all_atomic(&files)?;
+    io::write_folder_atomic(&args.out, &files)?;
     if !global.quiet {
         print!("{md}");
         println!(

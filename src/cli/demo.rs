@@ -48,30 +48,30 @@ pub struct DemoArgs {
     /// With `--source images`: the feature backend (rust, opencv).
     #[arg(long, default_value = "rust")]
     pub backend: String,
-    /// Number of data sets (seeds SEED, SEED+1, …).
-    #[arg(long, default_value_t = 20)]
+    /// Number of data sets (seeds SEED, SEED+1, …); 1..=10000.
+    #[arg(long, default_value_t = 20, value_parser = super::args::count::<1, 10_000>)]
     pub datasets: usize,
     /// Seed of the first data set.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Error level of the simulator (0 = clean, 1 = default, 2 = very noisy).
-    #[arg(long, default_value_t = 1.0)]
+    /// Error level of the simulator (0 = clean, 1 = default, 2 = very noisy); 0..=64.
+    #[arg(long, default_value_t = 1.0, value_parser = super::args::scale)]
     pub level: f64,
-    /// Fraction of missing views (null sites) to simulate.
-    #[arg(long, default_value_t = 0.0)]
+    /// Fraction of missing views (null sites) to simulate; 0..=1.
+    #[arg(long, default_value_t = 0.0, value_parser = super::args::unit)]
     pub missing: f64,
     /// Objects in the simulated model base (ignored with `--source images`:
-    /// the model base has its own).
-    #[arg(long, default_value_t = 7)]
+    /// the model base has its own); 1..=100.
+    #[arg(long, default_value_t = 7, value_parser = super::args::count::<1, 100>)]
     pub objects: usize,
-    /// Sites per object (turntable steps with `--source images`).
-    #[arg(long, default_value_t = 200)]
+    /// Sites per object (turntable steps with `--source images`); 2..=20000.
+    #[arg(long, default_value_t = 200, value_parser = super::args::count::<2, 20_000>)]
     pub sites: usize,
-    /// Window of the mode-filter baseline (sites).
-    #[arg(long, default_value_t = BaselineConfig::default().mode_window)]
+    /// Window of the mode-filter baseline (sites); 1..=1001.
+    #[arg(long, default_value_t = BaselineConfig::default().mode_window, value_parser = super::args::count::<1, 1001>)]
     pub mode_window: usize,
-    /// λ of the Potts baseline.
-    #[arg(long, default_value_t = BaselineConfig::default().potts_lambda)]
+    /// λ of the Potts baseline; 0..=10^6.
+    #[arg(long, default_value_t = BaselineConfig::default().potts_lambda, value_parser = super::args::weight)]
     pub potts_lambda: f64,
     /// Also write the first data set (labels, AAGs, summary) and the
     /// tables to this folder.
@@ -101,6 +101,9 @@ pub enum Base {
 
 /// Runs `aag demo`.
 pub fn run(args: DemoArgs, global: &GlobalArgs) -> anyhow::Result<()> {
+    if let Some(dir) = &args.out {
+        io::check_output_folder(dir, &[])?;
+    }
     if args.source == Source::Images {
         return run_images(args, global);
     }
@@ -276,7 +279,7 @@ fn write_first_data_set(
         dir,
         &ReportConfig::default(),
     )?);
-    io::write_all_atomic(&files)?;
+    io::write_folder_atomic(dir, &files)?;
     if !global.quiet {
         eprintln!(
             "Wrote the first data set and the tables to {}",

@@ -143,7 +143,7 @@ pub fn list_images(dir: &Path, manifest: Option<&Path>) -> anyhow::Result<Vec<Pa
     if entries.is_empty() {
         return Err(Error::bad_file(dir, "the folder is empty").into());
     }
-    let files: Vec<PathBuf> = entries.into_iter().filter(|p| p.is_file()).collect();
+    let files = io::list_files(dir)?;
     let images = folder::image_files(&files);
     if images.is_empty() {
         return Err(Error::bad_file(
@@ -360,6 +360,9 @@ pub fn tell(report: &ExtractReport, quiet: bool) {
 
 /// Runs `aag extract`.
 pub fn run(args: ExtractArgs, global: &GlobalArgs) -> anyhow::Result<()> {
+    let mut inputs = list_images(&args.folder, args.opts.manifest.as_deref())?;
+    inputs.extend(args.opts.manifest.iter().chain(&args.opts.truth).chain(&args.opts.config).cloned());
+    io::check_output_file(&args.out, &inputs)?;
     let report = extract_object(&args.folder, &args.opts, global.quiet)?;
     tell(&report, global.quiet);
     io::write_atomic(&args.out, report.labels.to_json().as_bytes())?;

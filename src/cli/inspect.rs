@@ -17,8 +17,8 @@ pub struct InspectArgs {
     /// An AAG file written by `aag build`.
     #[arg(value_name = "AAG.json")]
     pub aag: PathBuf,
-    /// Width of the text Gantt chart in characters.
-    #[arg(long, default_value_t = 100)]
+    /// Width of the text Gantt chart in characters; 10..=1000.
+    #[arg(long, default_value_t = 100, value_parser = super::args::count::<10, 1000>)]
     pub width: usize,
 }
 
@@ -34,7 +34,10 @@ pub fn run(args: InspectArgs) -> anyhow::Result<()> {
         )
         .into());
     }
-    print!("{}", render(&doc, args.width.max(10)));
+    if doc.labels.is_empty() {
+        return Err(Error::bad_file(&args.aag, "`labels` is empty: an AAG has at least one site").into());
+    }
+    print!("{}", render(&doc, args.width));
     Ok(())
 }
 

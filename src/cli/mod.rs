@@ -23,7 +23,7 @@ pub mod tables;
     version,
     about,
     long_about = None,
-    after_help = "Examples:\n  aag demo                                   simulated model base → AAGs → Table I\n  aag build labels/*.json --out out/         raw aspect data → one AAG per object\n  aag inspect out/plane_2.aag.json           aspects, text Gantt chart, metrics\n\nExit codes: 0 success, 2 bad input (the message names the file and the reason), 1 internal failure."
+    after_help = "Examples:\n  aag demo                                   simulated model base → AAGs → Table I\n  aag build labels/*.json --out out/         raw aspect data → one AAG per object\n  aag inspect out/plane_2.aag.json           aspects, text Gantt chart, metrics\n\nExit codes: 0 success; 2 bad input or environment (an option value, an input file, the output folder, permissions, a full disk: the message names the flag or file and the reason; nothing is written); 1 internal failure (a bug)."
 )]
 pub struct Cli {
     #[command(flatten)]
@@ -38,8 +38,8 @@ pub struct GlobalArgs {
     /// No progress bars or chatter on standard error.
     #[arg(long, short, global = true)]
     pub quiet: bool,
-    /// Worker threads (default: all cores).
-    #[arg(long, global = true, value_name = "N")]
+    /// Worker threads, 1..=256 (default: all cores).
+    #[arg(long, global = true, value_name = "N", value_parser = args::count::<1, { args::MAX_THREADS }>)]
     pub threads: Option<usize>,
 }
 
@@ -68,12 +68,31 @@ pub enum Command {
     Recognize(recognize::RecognizeArgs),
 }
 
+/// Parses the command line (exits with clap's message and code 2 on a bad
+/// one). Every option that takes a value accepts a negative number as its
+/// value (`--t1 -0.5` is a bad T1, not an unknown flag `-0`).
+pub fn parse() -> Cli {
+    use clap::{CommandFactory, FromArgMatches};
+    fn negatives(cmd: clap::Command) -> clap::Command {
+        cmd.mut_args(|a| {
+            if a.get_action().takes_values() {
+                a.allow_negative_numbers(true)
+            } else {
+                a
+            }
+        })
+        .mut_subcommands(negatives)
+    }
+    let matches = negatives(Cli::command()).get_matches();
+    Cli::from_arg_matches(&matches).unwrap_or_else(|e| e.exit())
+}
+
 /// Runs the parsed command line.
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     if let Some(n) = cli.global.threads {
         // A second initialisation (tests calling run twice) is harmless.
         let _ = rayon::ThreadPoolBuilder::new()
-            .num_threads(n.max(1))
+            .num_threads(n)
             .build_global();
     }
     match cli.command {
@@ -92,7 +111,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
 
 /// Exit code for an error: 2 when the user's input is at fault.
 pub fn exit_code(e: &anyhow::Error) -> i32 {
-    match e.downcast_ref::<aag::Error>() {
+    match e.chain().find_map(|c| c.downcast_ref::<aag::Error>()) {
         Some(err) if err.is_bad_input() => 2,
         Some(_) => 1,
         None => {

@@ -54,8 +54,8 @@ pub struct RecognizeArgs {
     /// aspect data), or both (trials only).
     #[arg(long, default_value = "aag", value_parser = ["aag", "raw", "both"])]
     pub knowledge: String,
-    /// Number of simulated trials.
-    #[arg(long, default_value_t = 100)]
+    /// Number of simulated trials; 1..=100000.
+    #[arg(long, default_value_t = 100, value_parser = super::args::count::<1, 100_000>)]
     pub trials: usize,
     /// Seed of the trials.
     #[arg(long, default_value_t = 0)]
@@ -80,8 +80,8 @@ pub struct RecognizeArgs {
     /// found through labels/<object>.json].
     #[arg(long, value_name = "DIR")]
     pub synth: Option<PathBuf>,
-    /// Hypotheses printed with --image.
-    #[arg(long, default_value_t = 10)]
+    /// Hypotheses printed with --image; 1..=1000.
+    #[arg(long, default_value_t = 10, value_parser = super::args::count::<1, 1000>)]
     pub top: usize,
 
     #[command(flatten)]
@@ -96,37 +96,37 @@ pub struct RecognizeArgs {
 #[derive(Debug, Clone, clap::Args)]
 #[command(next_help_heading = "Recognition")]
 pub struct RecognizerArgs {
-    /// Decision threshold on an object's probability.
-    #[arg(long, default_value_t = PlannerConfig::default().threshold)]
+    /// Decision threshold on an object's probability; 0 < T ≤ 1.
+    #[arg(long, default_value_t = PlannerConfig::default().threshold, value_parser = super::args::positive_unit)]
     pub threshold: f64,
-    /// Most views (images processed) per recognition.
-    #[arg(long, default_value_t = PlannerConfig::default().max_views)]
+    /// Most views (images processed) per recognition; 1..=1000.
+    #[arg(long, default_value_t = PlannerConfig::default().max_views, value_parser = super::args::count::<1, 1000>)]
     pub max_views: usize,
-    /// Search tree depth, in moves.
-    #[arg(long, default_value_t = PlannerConfig::default().depth)]
+    /// Search tree depth, in moves; 1..=4.
+    #[arg(long, default_value_t = PlannerConfig::default().depth, value_parser = super::args::count::<1, 4>)]
     pub depth: usize,
-    /// Moves expanded further at each level of the search tree.
-    #[arg(long, default_value_t = PlannerConfig::default().beam)]
+    /// Moves expanded further at each level of the search tree; 1..=64.
+    #[arg(long, default_value_t = PlannerConfig::default().beam, value_parser = super::args::count::<1, 64>)]
     pub beam: usize,
-    /// Candidate moves per turn.
-    #[arg(long, default_value_t = PlannerConfig::default().moves_per_turn)]
+    /// Candidate moves per turn; 1..=1000.
+    #[arg(long, default_value_t = PlannerConfig::default().moves_per_turn, value_parser = super::args::count::<1, 1000>)]
     pub moves_per_turn: usize,
     /// Plan by the model base's raw labels (what the detector saw) instead
     /// of the AAG's cleaned labels.
     #[arg(long)]
     pub plan_by_raw: bool,
-    /// ε: smoothing floor of the class probabilities.
-    #[arg(long, default_value_t = aag::recognize::ProbabilityConfig::default().floor)]
+    /// ε: smoothing floor of the class probabilities; 0 < ε < 1.
+    #[arg(long, default_value_t = aag::recognize::ProbabilityConfig::default().floor, value_parser = super::args::open_unit)]
     pub floor: f64,
     /// λ: weight of an AAG aspect's own observation frequencies against the
-    /// ASSOC_TABLE's P(observed | class) (0 = ASSOC only).
-    #[arg(long, default_value_t = aag::recognize::ProbabilityConfig::default().aspect_weight)]
+    /// ASSOC_TABLE's P(observed | class) (0 = ASSOC only); 0 ≤ λ ≤ 1.
+    #[arg(long, default_value_t = aag::recognize::ProbabilityConfig::default().aspect_weight, value_parser = super::args::unit)]
     pub aspect_weight: f64,
     /// μ: weight of the model base's raw label at the predicted step (what
     /// the same detector saw when the model base was built) in an AAG
     /// knowledge base's likelihood (0 = the AAG's ASSOC and aspect terms
-    /// only).
-    #[arg(long, default_value_t = aag::recognize::ProbabilityConfig::default().raw_weight)]
+    /// only); 0 ≤ μ ≤ 1.
+    #[arg(long, default_value_t = aag::recognize::ProbabilityConfig::default().raw_weight, value_parser = super::args::unit)]
     pub raw_weight: f64,
 }
 
@@ -150,12 +150,12 @@ impl RecognizerArgs {
 #[derive(Debug, Clone, clap::Args)]
 #[command(next_help_heading = "Built-in model bases")]
 pub struct BuiltinArgs {
-    /// Turntable steps per turn.
-    #[arg(long, default_value_t = 200)]
+    /// Turntable steps per turn; 1..=100000.
+    #[arg(long, default_value_t = 200, value_parser = super::args::count_u32::<1, 100_000>)]
     pub steps: u32,
     /// Image size, WIDTHxHEIGHT (the detector's pixel lengths scale with
-    /// the width; 160x120 renders and extracts ≈2.7× faster).
-    #[arg(long, default_value = "320x240")]
+    /// the width; 160x120 renders and extracts ≈2.7× faster); each side 16..=8192.
+    #[arg(long, default_value = "320x240", value_parser = super::args::size, allow_hyphen_values = true)]
     pub size: String,
     /// Sensor noise of the model base and of the trials: none, low, medium,
     /// high.
@@ -164,8 +164,8 @@ pub struct BuiltinArgs {
     /// Seed the model base is rendered with.
     #[arg(long, default_value_t = 0)]
     pub build_seed: u64,
-    /// Supersampling factor per axis.
-    #[arg(long, default_value_t = 2)]
+    /// Supersampling factor per axis; 1..=4.
+    #[arg(long, default_value_t = 2, value_parser = super::args::count_u32::<1, 4>)]
     pub supersample: u32,
 }
 
@@ -414,6 +414,11 @@ fn kinds(s: &str) -> Vec<KnowledgeKind> {
 pub fn run(args: RecognizeArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     let cfg = args.recog.config();
     cfg.validate()?;
+    match (&args.out, args.table_iv) {
+        (Some(out), true) => io::check_output_folder(out, &[])?,
+        (Some(out), false) => io::check_output_file(out, &args.image.iter().cloned().collect::<Vec<_>>())?,
+        (None, _) => {}
+    }
     if args.table_iv {
         return table_iv(&args, &cfg, global);
     }
@@ -724,7 +729,7 @@ fn table_iv(
                 .context("serialising Table IV")?
                 .into_bytes(),
         ));
-        io::write_all_atomic(&files)?;
+        io::write_folder_atomic(out, &files)?;
     }
     Ok(())
 }

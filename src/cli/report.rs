@@ -30,14 +30,16 @@ pub struct ReportArgs {
     pub no_png: bool,
     /// First write a synthetic sample input to RUN_DIR/report-input.json (to
     /// try the report without a build): N objects, N−1 of 200 sites on the
-    /// circle and (for N ≥ 2) one spherical array with Q = 14.
-    #[arg(long, value_name = "N")]
+    /// circle and (for N ≥ 2) one spherical array with Q = 14; 1..=100.
+    #[arg(long, value_name = "N", value_parser = super::args::count::<1, 100>)]
     pub sample: Option<usize>,
 }
 
 /// Runs `aag report`.
 pub fn run(args: ReportArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     let input = args.run_dir.join(REPORT_INPUT);
+    let out = args.out.unwrap_or_else(|| args.run_dir.join("report"));
+    aag::io::check_output_folder(&out, std::slice::from_ref(&input))?;
     if let Some(n) = args.sample {
         let mut v = report::sample::sample_model_base(n.saturating_sub(1).max(1), 200, 100, 1);
         if n >= 2 {
@@ -59,7 +61,6 @@ pub fn run(args: ReportArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         png: !args.no_png,
         ..ReportConfig::default()
     };
-    let out = args.out.unwrap_or_else(|| args.run_dir.join("report"));
     let n = write_report(&view, &out, &cfg)?;
     if !global.quiet {
         eprintln!(
@@ -80,7 +81,7 @@ pub fn write_report(view: &ModelBaseView, out: &Path, cfg: &ReportConfig) -> any
         .into_iter()
         .map(|f| (out.join(f.path), f.bytes))
         .collect();
-    aag::io::write_all_atomic(&files)?;
+    aag::io::write_folder_atomic(out, &files)?;
     Ok(files.len())
 }
 
@@ -97,6 +98,11 @@ pub fn run_report_files(
         .into_iter()
         .map(|f| (run_dir.join("report").join(f.path), f.bytes))
         .collect();
+    // The report folder is replaced whole by `aag report RUN_DIR`.
+    files.push((
+        run_dir.join("report").join(aag::io::OUTPUT_MARKER),
+        aag::io::OUTPUT_MARKER_TEXT.to_vec(),
+    ));
     files.push((run_dir.join(REPORT_INPUT), view.to_json().into_bytes()));
     Ok(files)
 }

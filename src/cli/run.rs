@@ -86,25 +86,36 @@ pub fn object_folders(dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
     Ok(subs)
 }
 
-/// The `features` of a model base manifest, when there is one.
-fn manifest_features(dir: &Path) -> Option<String> {
-    let text = io::read_text(&dir.join(MODEL_BASE_MANIFEST)).ok()?;
-    let v: serde_json::Value = serde_json::from_str(&text).ok()?;
-    let f: Vec<String> = v
-        .get("features")?
-        .as_array()?
-        .iter()
-        .map(|x| x.as_str().map(str::to_string))
-        .collect::<Option<_>>()?;
-    Some(f.join(","))
+/// The `features` of a model base manifest, when there is one; a
+/// manifest that is there but unreadable, not JSON (e.g. truncated) or
+/// without a list of feature names is an error naming it.
+fn manifest_features(dir: &Path) -> anyhow::Result<Option<String>> {
+    let path = dir.join(MODEL_BASE_MANIFEST);
+    if std::fs::symlink_metadata(&path).is_err() {
+        return Ok(None);
+    }
+    let text = io::read_text(&path)?;
+    let v: serde_json::Value = serde_json::from_str(&text)
+        .map_err(|e| Error::bad_file(&path, format!("not a model-base manifest: {e}")))?;
+    let f: Option<Vec<String>> = v.get("features").and_then(|f| {
+        f.as_array()?
+            .iter()
+            .map(|x| x.as_str().map(str::to_string))
+            .collect()
+    });
+    let f = f.ok_or_else(|| {
+        Error::bad_file(&path, "`features` is not a list of feature names")
+    })?;
+    Ok(Some(f.join(",")))
 }
 
 /// Runs `aag run`.
 pub fn run(args: RunArgs, global: &GlobalArgs) -> anyhow::Result<()> {
+    io::check_output_folder(&args.out, std::slice::from_ref(&args.folder))?;
     let objects = object_folders(&args.folder)?;
     let mut opts = args.opts.clone();
     if opts.features.is_none() {
-        opts.features = manifest_features(&args.folder);
+        opts.features = manifest_features(&args.folder)?;
     }
     opts.prepare()?;
     args.params.builder().validate()?;
@@ -129,22 +140,12 @@ pub fn run(args: RunArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         extract::tell(&report, global.quiet);
         all.push(report.labels);
     }
-    // Check the model base in memory before writing anything.
-    ModelBase::new(all.clone()).map_err(Error::InvalidData)?;
-    let labels_dir = args.out.join("labels");
-    let mut files = Vec::new();
-    for l in &all {
-        let p = labels_dir.join(format!("{}.json", aag::aag::document::file_stem(&l.object)));
-        files.push((p, l.to_json().into_bytes()));
-    }
-    io::write_all_atomic(&files)?;
-    build::run(
-        BuildArgs {
-            labels: files.into_iter().map(|(p, _)| p).collect(),
-            out: args.out.clone(),
-            no_report: args.no_report,
-            params: args.params.clone(),
-        },
-        global,
-    )
+    let mb = ModelBase::new(all).map_err(Error::InvalidData)?;
+    let build = BuildArgs {
+        labels: Vec::new(),
+        out: args.out.clone(),
+        no_report: args.no_report,
+        params: args.params.clone(),
+    };
+    build::build_and_write(&mb, &build, true, global)
 }

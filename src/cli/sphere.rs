@@ -67,11 +67,11 @@ pub struct SphereArgs {
     /// Mesh file (.obj, .stl, .off) or `builtin[:NAME]`.
     #[arg(default_value = "builtin", value_name = "MESH")]
     pub mesh: String,
-    /// Frequency of geodesic division Q (10Q²+2 sites).
-    #[arg(long, default_value_t = 14)]
+    /// Frequency of geodesic division Q (10Q²+2 sites); 1..=200.
+    #[arg(long, default_value_t = 14, value_parser = super::args::count::<1, 200>)]
     pub frequency: usize,
-    /// Noise levels k (% of sites redrawn), comma-separated.
-    #[arg(long, value_delimiter = ',', default_value = "0,1,5,10,15,20,25,30")]
+    /// Noise levels k (% of sites redrawn), comma-separated; each 0..=100, all different.
+    #[arg(long, value_delimiter = ',', default_value = "0,1,5,10,15,20,25,30", value_parser = super::args::percent, allow_hyphen_values = true)]
     pub noise: Vec<f64>,
     /// Seed of the noise injection (level k uses seed + its position).
     #[arg(long, default_value_t = 1)]
@@ -79,14 +79,14 @@ pub struct SphereArgs {
     /// Output folder.
     #[arg(long, short, value_name = "DIR")]
     pub out: PathBuf,
-    /// Ω_min: minimum extent (sites) of a valid aspect-candidate.
-    #[arg(long)]
+    /// Ω_min: minimum extent (sites) of a valid aspect-candidate; 1..=10^6.
+    #[arg(long, value_parser = super::args::count::<1, { super::args::MAX_SITES }>)]
     pub omega_min: Option<usize>,
-    /// Ω_p: minimum extent of a prominent aspect-candidate.
-    #[arg(long)]
+    /// Ω_p: minimum extent of a prominent aspect-candidate; 1..=10^6.
+    #[arg(long, value_parser = super::args::count::<1, { super::args::MAX_SITES }>)]
     pub omega_p: Option<usize>,
-    /// N_min: minimum total extent of a valid class-candidate.
-    #[arg(long)]
+    /// N_min: minimum total extent of a valid class-candidate; 0..=10^6.
+    #[arg(long, value_parser = super::args::count::<0, { super::args::MAX_SITES }>)]
     pub n_min: Option<usize>,
     /// Treat every candidate smaller than Ω_min as an error, even when its
     /// class-candidate is valid (the other reading; see docs/sphere.md).
@@ -114,6 +114,8 @@ pub struct Column {
 
 /// Runs `aag sphere`.
 pub fn run(args: SphereArgs, global: &GlobalArgs) -> anyhow::Result<()> {
+    super::args::distinct("--noise", &args.noise)?;
+    io::check_output_folder(&args.out, &[PathBuf::from(&args.mesh)])?;
     let (name, poly) = if let Some(rest) = args.mesh.strip_prefix("builtin") {
         let which = rest
             .strip_prefix(':')
@@ -135,15 +137,6 @@ pub fn run(args: SphereArgs, global: &GlobalArgs) -> anyhow::Result<()> {
             .unwrap_or_else(|| "mesh".into());
         (stem, poly)
     };
-    for &k in &args.noise {
-        if !(0.0..=100.0).contains(&k) {
-            return Err(Error::Config {
-                name: "--noise",
-                reason: format!("a noise level is a percentage in 0..=100, got {k}"),
-            }
-            .into());
-        }
-    }
     let pose = if args.pose == "generic" {
         GENERIC_POSE
     } else {
@@ -293,7 +286,7 @@ pub fn run(args: SphereArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         &args.out,
         &ReportConfig::default(),
     )?);
-    io::write_all_atomic(&files)?;
+    io::write_folder_atomic(&args.out, &files)?;
     if !global.quiet {
         print!("{md}");
         println!(

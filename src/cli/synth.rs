@@ -34,7 +34,7 @@ pub struct SynthArgs {
     #[arg(long, default_value_t = 0)]
     pub seed: u64,
     /// Image size, WIDTHxHEIGHT.
-    #[arg(long, default_value = "320x240")]
+    #[arg(long, default_value = "320x240", value_parser = super::args::size, allow_hyphen_values = true)]
     pub size: String,
     /// Turntable steps per turn (sites).
     #[arg(long, default_value_t = 200)]
@@ -207,6 +207,8 @@ pub fn run(args: SynthArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         return Err(aag::Error::bad_file(&args.out, "exists and is not a folder").into());
     }
 
+    // Staging folders of killed runs go first.
+    aag::io::remove_stale_pid_folders(&args.out, ".aag-synth-tmp-");
     let staging = args
         .out
         .join(format!(".aag-synth-tmp-{}", std::process::id()));

@@ -83,31 +83,31 @@ pub struct TablesArgs {
     /// Output folder.
     #[arg(long, short, value_name = "DIR")]
     pub out: PathBuf,
-    /// Data sets of Model Base I (seeds SEED, SEED+1, …).
-    #[arg(long, default_value_t = 100)]
+    /// Data sets of Model Base I (seeds SEED, SEED+1, …); 0..=1000.
+    #[arg(long, default_value_t = 100, value_parser = super::args::count::<0, 1000>)]
     pub datasets_i: usize,
-    /// Data sets of Model Base II.
-    #[arg(long, default_value_t = 4)]
+    /// Data sets of Model Base II; 0..=1000.
+    #[arg(long, default_value_t = 4, value_parser = super::args::count::<0, 1000>)]
     pub datasets_ii: usize,
     /// Seed of the first reported data set (and of the 3-DOF noise).
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
     /// Sensor noise of Model Base I, as a scale over the `medium` level
-    /// (0 = noise-free, 1 = medium; see --calibrate).
-    #[arg(long, default_value_t = NOISE_SCALE_I)]
+    /// (0 = noise-free, 1 = medium; see --calibrate); 0..=64.
+    #[arg(long, default_value_t = NOISE_SCALE_I, value_parser = super::args::scale)]
     pub noise_i: f64,
-    /// Sensor noise of Model Base II (scale over `medium`).
-    #[arg(long, default_value_t = NOISE_SCALE_II)]
+    /// Sensor noise of Model Base II (scale over `medium`); 0..=64.
+    #[arg(long, default_value_t = NOISE_SCALE_II, value_parser = super::args::scale)]
     pub noise_ii: f64,
-    /// Turntable steps (sites per object).
-    #[arg(long, default_value_t = 200)]
+    /// Turntable steps (sites per object); 1..=100000.
+    #[arg(long, default_value_t = 200, value_parser = super::args::count_u32::<1, 100_000>)]
     pub steps: u32,
-    /// Image size WxH; the detectors' pixel lengths scale with the width.
-    #[arg(long, default_value_t = format!("{DEFAULT_TABLE_WIDTH}x{DEFAULT_TABLE_HEIGHT}"))]
+    /// Image size WxH; the detectors' pixel lengths scale with the width; each side 16..=8192.
+    #[arg(long, default_value_t = format!("{DEFAULT_TABLE_WIDTH}x{DEFAULT_TABLE_HEIGHT}"), value_parser = super::args::size, allow_hyphen_values = true)]
     pub size: String,
     /// Shadings per (object, step) shared by the data sets, each with its
-    /// own turntable and lighting jitter; 0 re-shades every view.
-    #[arg(long, default_value_t = DEFAULT_SHADING_VARIANTS)]
+    /// own turntable and lighting jitter; 0 re-shades every view; 0..=64.
+    #[arg(long, default_value_t = DEFAULT_SHADING_VARIANTS, value_parser = super::args::count::<0, 64>)]
     pub shading_variants: usize,
     /// Feature-detector backend: rust or opencv.
     #[arg(long, default_value = "rust")]
@@ -115,11 +115,11 @@ pub struct TablesArgs {
     /// Seed of the first baseline-tuning data set.
     #[arg(long, default_value_t = DEFAULT_TUNING_SEED)]
     pub tuning_seed: u64,
-    /// Tuning data sets per model base.
-    #[arg(long, default_value_t = 2)]
+    /// Tuning data sets per model base; 1..=100.
+    #[arg(long, default_value_t = 2, value_parser = super::args::count::<1, 100>)]
     pub tuning_datasets: usize,
-    /// Geodesic frequency Q of the 3-DOF run (10Q²+2 sites).
-    #[arg(long, default_value_t = 14)]
+    /// Geodesic frequency Q of the 3-DOF run (10Q²+2 sites); 1..=200.
+    #[arg(long, default_value_t = 14, value_parser = super::args::count::<1, 200>)]
     pub frequency: usize,
     /// Skip parts: any of i, ii, iii (comma-separated).
     #[arg(long, value_delimiter = ',')]
@@ -130,17 +130,17 @@ pub struct TablesArgs {
     /// Only calibrate the noise scales (prints S(I) per level).
     #[arg(long)]
     pub calibrate: bool,
-    /// Calibration data sets per point.
-    #[arg(long, default_value_t = 2)]
+    /// Calibration data sets per point; 1..=100.
+    #[arg(long, default_value_t = 2, value_parser = super::args::count::<1, 100>)]
     pub calibration_datasets: usize,
     /// Seed of the first calibration data set.
     #[arg(long, default_value_t = DEFAULT_CALIBRATION_SEED)]
     pub calibration_seed: u64,
-    /// Calibration grid of noise scales (ascending).
-    #[arg(long, value_delimiter = ',', default_values_t = CALIBRATION_GRID)]
+    /// Calibration grid of noise scales (ascending); each 0..=64.
+    #[arg(long, value_delimiter = ',', default_values_t = CALIBRATION_GRID, value_parser = super::args::scale, allow_hyphen_values = true)]
     pub calibration_grid: Vec<f64>,
-    /// Bisection steps after the grid.
-    #[arg(long, default_value_t = 3)]
+    /// Bisection steps after the grid; 0..=20.
+    #[arg(long, default_value_t = 3, value_parser = super::args::count::<0, 20>)]
     pub calibration_refine: usize,
 }
 
@@ -589,7 +589,7 @@ fn run_calibration(
             serde_json::to_vec_pretty(&record).context("serialising the calibration")?,
         ),
     ];
-    io::write_all_atomic(&files)?;
+    io::write_folder_atomic(&args.out, &files)?;
     print!("{text}");
     Ok(())
 }
@@ -597,6 +597,7 @@ fn run_calibration(
 /// Runs `aag tables`.
 pub fn run(args: TablesArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     let start = Instant::now();
+    io::check_output_folder(&args.out, &[])?;
     for s in &args.skip {
         if !matches!(s.as_str(), "i" | "ii" | "iii") {
             return Err(Error::Config {
@@ -752,7 +753,7 @@ pub fn run(args: TablesArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         timings.push_str(&format!("Table III: {:.2} s\n", t.elapsed().as_secs_f64()));
     }
     files.push((args.out.join("tables.md"), text.clone().into_bytes()));
-    io::write_all_atomic(&files)?;
+    io::write_folder_atomic(&args.out, &files)?;
     print!("{text}");
     println!(
         "\n{timings}wall time {:.1} s",

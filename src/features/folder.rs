@@ -114,7 +114,12 @@ pub fn parse_manifest(path: &Path, text: &str) -> Result<Vec<String>> {
     if names.is_empty() {
         return Err(bad("the manifest lists no images".into()));
     }
-    for n in &names {
+    for (i, n) in names.iter().enumerate() {
+        if names[..i].contains(n) {
+            return Err(bad(format!(
+                "`{n}` is listed twice (each image is one turntable step)"
+            )));
+        }
         let p = Path::new(n);
         if p.is_absolute()
             || p.components()
@@ -233,6 +238,8 @@ mod tests {
         assert!(parse_manifest(p, "").is_err());
         assert!(parse_manifest(p, "../escape.png").is_err());
         assert!(parse_manifest(p, r#"{"images":[3]}"#).is_err());
+        let dup = parse_manifest(p, "a.png\nb.png\na.png\n").unwrap_err();
+        assert!(dup.to_string().contains("`a.png` is listed twice"), "{dup}");
     }
 
     #[test]
