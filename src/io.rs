@@ -28,7 +28,10 @@ pub fn read_text(path: &Path) -> Result<String> {
     let mut text = String::from_utf8(bytes).map_err(|e| {
         Error::bad_file(
             path,
-            format!("not UTF-8 text (invalid byte at offset {})", e.utf8_error().valid_up_to()),
+            format!(
+                "not UTF-8 text (invalid byte at offset {})",
+                e.utf8_error().valid_up_to()
+            ),
         )
     })?;
     if text.starts_with('\u{feff}') {
@@ -263,10 +266,7 @@ pub fn check_output_folder(out: &Path, inputs: &[PathBuf]) -> Result<()> {
 pub fn check_output_file(out: &Path, inputs: &[PathBuf]) -> Result<()> {
     check_ancestors(out)?;
     if out.is_dir() {
-        return Err(Error::bad_file(
-            out,
-            "is a folder (the output is a file)",
-        ));
+        return Err(Error::bad_file(out, "is a folder (the output is a file)"));
     }
     if let Ok(o) = std::fs::canonicalize(out) {
         for i in inputs {
@@ -292,7 +292,10 @@ fn check_ancestors(out: &Path) -> Result<()> {
             Ok(_) => {
                 return Err(Error::bad_file(
                     out,
-                    format!("{} is a file, so nothing can be created inside it", a.display()),
+                    format!(
+                        "{} is a file, so nothing can be created inside it",
+                        a.display()
+                    ),
                 ))
             }
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => {}
@@ -415,9 +418,8 @@ fn stage_files(staging: &Path, out: &Path, files: &[(PathBuf, Vec<u8>)]) -> Resu
         })?;
         let to = staging.join(rel);
         if let Some(dir) = to.parent() {
-            std::fs::create_dir_all(dir).map_err(|e| {
-                Error::io(out.join(rel.parent().unwrap_or(Path::new(""))), e)
-            })?;
+            std::fs::create_dir_all(dir)
+                .map_err(|e| Error::io(out.join(rel.parent().unwrap_or(Path::new(""))), e))?;
         }
         std::fs::write(&to, contents).map_err(|e| Error::io(path, e))?;
     }

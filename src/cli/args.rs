@@ -95,7 +95,12 @@ pub fn scale(s: &str) -> Result<f64, String> {
 /// `WIDTHxHEIGHT` with each side within 16..=[`MAX_SIZE_SIDE`], checked at
 /// parse time; the text is kept (parsed again by [`parse_size`]).
 pub fn size(s: &str) -> Result<String, String> {
-    let side = |t: &str| t.trim().parse::<u32>().ok().filter(|v| (MIN_SIZE_SIDE..=MAX_SIZE_SIDE).contains(v));
+    let side = |t: &str| {
+        t.trim()
+            .parse::<u32>()
+            .ok()
+            .filter(|v| (MIN_SIZE_SIDE..=MAX_SIZE_SIDE).contains(v))
+    };
     match s.split_once(['x', 'X']) {
         Some((w, h)) if side(w).is_some() && side(h).is_some() => Ok(s.to_string()),
         _ => Err(format!(

@@ -361,7 +361,14 @@ pub fn tell(report: &ExtractReport, quiet: bool) {
 /// Runs `aag extract`.
 pub fn run(args: ExtractArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     let mut inputs = list_images(&args.folder, args.opts.manifest.as_deref())?;
-    inputs.extend(args.opts.manifest.iter().chain(&args.opts.truth).chain(&args.opts.config).cloned());
+    inputs.extend(
+        args.opts
+            .manifest
+            .iter()
+            .chain(&args.opts.truth)
+            .chain(&args.opts.config)
+            .cloned(),
+    );
     io::check_output_file(&args.out, &inputs)?;
     let report = extract_object(&args.folder, &args.opts, global.quiet)?;
     tell(&report, global.quiet);

@@ -35,7 +35,9 @@ pub fn run(args: InspectArgs) -> anyhow::Result<()> {
         .into());
     }
     if doc.labels.is_empty() {
-        return Err(Error::bad_file(&args.aag, "`labels` is empty: an AAG has at least one site").into());
+        return Err(
+            Error::bad_file(&args.aag, "`labels` is empty: an AAG has at least one site").into(),
+        );
     }
     print!("{}", render(&doc, args.width));
     Ok(())

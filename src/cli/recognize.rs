@@ -416,7 +416,9 @@ pub fn run(args: RecognizeArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     cfg.validate()?;
     match (&args.out, args.table_iv) {
         (Some(out), true) => io::check_output_folder(out, &[])?,
-        (Some(out), false) => io::check_output_file(out, &args.image.iter().cloned().collect::<Vec<_>>())?,
+        (Some(out), false) => {
+            io::check_output_file(out, &args.image.iter().cloned().collect::<Vec<_>>())?
+        }
         (None, _) => {}
     }
     if args.table_iv {

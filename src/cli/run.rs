@@ -103,9 +103,7 @@ fn manifest_features(dir: &Path) -> anyhow::Result<Option<String>> {
             .map(|x| x.as_str().map(str::to_string))
             .collect()
     });
-    let f = f.ok_or_else(|| {
-        Error::bad_file(&path, "`features` is not a list of feature names")
-    })?;
+    let f = f.ok_or_else(|| Error::bad_file(&path, "`features` is not a list of feature names"))?;
     Ok(Some(f.join(",")))
 }
 

@@ -6,6 +6,7 @@ mod cli;
 mod features;
 mod helpers;
 mod recognize;
+mod reliability;
 mod report;
 mod sphere;
 mod synth;
