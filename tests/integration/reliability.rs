@@ -590,7 +590,7 @@ fn kill_9_during_build_and_tables_leaves_a_complete_folder() {
         v.extend(labels.iter().cloned());
         v
     };
-    let killed_build = kill_test(dir.path(), &out, [build_args("4"), build_args("6")], 16, 17);
+    let killed_build = kill_test(dir.path(), &out, [build_args("4"), build_args("6")], 20, 17);
 
     let tdir = tempfile::tempdir().unwrap();
     let tout = tdir.path().join("tables");
