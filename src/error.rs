@@ -120,3 +120,35 @@ impl Error {
 
 /// The library's result type.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn environment_errors_are_bad_input_and_program_errors_are_not() {
+        use std::io::ErrorKind as K;
+        for k in [
+            K::NotFound,
+            K::PermissionDenied,
+            K::AlreadyExists,
+            K::NotADirectory,
+            K::IsADirectory,
+            K::ReadOnlyFilesystem,
+            K::StorageFull,
+            K::QuotaExceeded,
+            K::InvalidFilename,
+        ] {
+            assert!(
+                Error::io("p", std::io::Error::from(k)).is_bad_input(),
+                "{k:?}"
+            );
+        }
+        for k in [K::OutOfMemory, K::Other, K::Unsupported] {
+            assert!(
+                !Error::io("p", std::io::Error::from(k)).is_bad_input(),
+                "{k:?}"
+            );
+        }
+    }
+}

@@ -496,3 +496,51 @@ pub fn check_file_names(names: &[(&str, String)]) -> Result<()> {
     }
     Ok(())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn reads_are_limited_and_skip_a_byte_order_mark() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("f.json");
+        std::fs::write(&p, "\u{feff}{}").unwrap();
+        assert_eq!(read_text(&p).unwrap(), "{}");
+        let e = read_bytes_limited(&p, 2).unwrap_err();
+        assert!(e.to_string().contains("above the limit of 2 bytes"), "{e}");
+        assert!(e.is_bad_input());
+        let e = read_bytes(dir.path()).unwrap_err();
+        assert!(e.to_string().contains("is a folder"), "{e}");
+    }
+
+    #[test]
+    fn an_output_folder_is_replaced_whole() {
+        let dir = tempfile::tempdir().unwrap();
+        let out = dir.path().join("run");
+        write_folder_atomic(&out, &[(out.join("a/x.txt"), b"1".to_vec())]).unwrap();
+        write_folder_atomic(&out, &[(out.join("y.txt"), b"2".to_vec())]).unwrap();
+        assert!(!out.join("a").exists(), "the old run's files are gone");
+        assert_eq!(std::fs::read(out.join("y.txt")).unwrap(), b"2");
+        assert!(out.join(OUTPUT_MARKER).is_file());
+        let names: Vec<_> = list_folder(dir.path()).unwrap();
+        assert_eq!(names, [out.clone()], "no staging folder is left");
+        // A stale staging folder of a dead process goes at the next write.
+        let tag = staging_tag(out.file_name().unwrap());
+        let stale = dir.path().join(format!("{tag}-999999999"));
+        std::fs::create_dir(&stale).unwrap();
+        write_folder_atomic(&out, &[]).unwrap();
+        assert!(!stale.exists());
+        // A file outside the folder is a bug, not the user's input.
+        let e = write_folder_atomic(&out, &[(dir.path().join("z"), Vec::new())]).unwrap_err();
+        assert!(!e.is_bad_input(), "{e}");
+    }
+
+    #[test]
+    fn file_name_collisions_name_both_objects() {
+        let names = [("a/b", "a_b".to_string()), ("A_B", "A_B".to_string())];
+        let e = check_file_names(&names).unwrap_err().to_string();
+        assert!(e.contains("`a/b`") && e.contains("`A_B`"), "{e}");
+        assert!(check_file_names(&names[..1]).is_ok());
+    }
+}
