@@ -524,7 +524,11 @@ mod tests {
         assert_eq!(std::fs::read(out.join("y.txt")).unwrap(), b"2");
         assert!(out.join(OUTPUT_MARKER).is_file());
         let names: Vec<_> = list_folder(dir.path()).unwrap();
-        assert_eq!(names, std::slice::from_ref(&out), "no staging folder is left");
+        assert_eq!(
+            names,
+            std::slice::from_ref(&out),
+            "no staging folder is left"
+        );
         // A stale staging folder of a dead process goes at the next write.
         let tag = staging_tag(out.file_name().unwrap());
         let stale = dir.path().join(format!("{tag}-999999999"));

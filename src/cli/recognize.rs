@@ -269,7 +269,49 @@ fn aag_files(dir: &Path) -> anyhow::Result<Vec<PathBuf>> {
         )
         .into());
     }
+    check_against_summary(dir, &files)?;
     Ok(files)
+}
+
+/// When the folder has the `summary.json` of the build that wrote it, its
+/// AAG files must be exactly the ones the summary lists: a folder missing
+/// some, or holding another run's, is refused.
+fn check_against_summary(dir: &Path, files: &[PathBuf]) -> anyhow::Result<()> {
+    let path = dir.join("summary.json");
+    if std::fs::symlink_metadata(&path).is_err() {
+        return Ok(());
+    }
+    let v: serde_json::Value = serde_json::from_str(&io::read_text(&path)?)
+        .map_err(|e| Error::bad_file(&path, format!("not a build summary: {e}")))?;
+    let listed: Option<Vec<&str>> = v
+        .get("objects")
+        .and_then(|o| o.as_array())
+        .and_then(|o| o.iter().map(|r| r.get("file")?.as_str()).collect());
+    let listed =
+        listed.ok_or_else(|| Error::bad_file(&path, "not a build summary: no `objects[].file`"))?;
+    let found: Vec<String> = files.iter().map(|p| folder::file_name(p)).collect();
+    let missing: Vec<&str> = listed
+        .iter()
+        .copied()
+        .filter(|l| !found.iter().any(|f| f == l))
+        .collect();
+    let extra: Vec<&str> = found
+        .iter()
+        .map(String::as_str)
+        .filter(|f| !listed.contains(f))
+        .collect();
+    if !missing.is_empty() || !extra.is_empty() {
+        return Err(Error::bad_file(
+            &path,
+            format!(
+                "an incomplete or mixed run folder: listed but missing [{}], present but not listed [{}]; rebuild it with `aag build` or `aag run`",
+                missing.join(", "),
+                extra.join(", ")
+            ),
+        )
+        .into());
+    }
+    Ok(())
 }
 
 /// The extractor settings recorded in `DIR/labels/<object>.json` by

@@ -783,3 +783,29 @@ proptest! {
         prop_assert!(matches!(o.status.code(), Some(0) | Some(2)), "{value}: {:?} {err}", o.status.code());
     }
 }
+
+// The "not atomic" part: a model base missing some of its AAGs (a folder
+// written by an older aag, or edited by hand) is refused by recognize.
+#[test]
+fn recognize_refuses_a_model_base_folder_missing_aags_of_its_summary() {
+    let dir = tempfile::tempdir().unwrap();
+    let a = write_labels(dir.path(), "alpha", &seq(&[(0, 10), (1, 10)]));
+    let b = write_labels(dir.path(), "beta", &seq(&[(1, 10), (0, 10)]));
+    let out = dir.path().join("out");
+    assert!(build(&[&a, &b], &out, &["--no-report"]).status.success());
+    let complete = aag()
+        .args(["recognize", "--trials", "1", "--model-base"])
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&complete.stderr);
+    assert!(!err.contains("summary.json"), "{err}");
+    std::fs::remove_file(out.join("beta.aag.json")).unwrap();
+    refused(
+        aag()
+            .args(["recognize", "--trials", "1", "--model-base"])
+            .arg(&out),
+        &["summary.json", "missing [beta.aag.json]"],
+        &[],
+    );
+}
