@@ -1,6 +1,7 @@
 //! The file-system edge of the library: reading labels files, image folders
-//! and meshes; writing outputs atomically (temporary file + rename), so a
-//! failed run leaves no half-written file.
+//! and meshes with size limits; writing outputs atomically (a file by
+//! temporary file + rename, a run folder by staging folder + exchange), so
+//! a failed or killed run leaves no half-written result.
 
 use std::path::{Path, PathBuf};
 
@@ -140,66 +141,27 @@ pub fn load_model_base(paths: &[PathBuf]) -> Result<ModelBase> {
 }
 
 /// Writes `contents` to `path` atomically: a temporary file in the same
-/// folder, then a rename. Creates the parent folder when needed.
+/// folder (a short name, whatever the length of `path`'s), then a rename.
+/// Creates the parent folder when needed; temporary files of killed
+/// writes of the same path are removed first. Errors name `path`.
 pub fn write_atomic(path: &Path, contents: &[u8]) -> Result<()> {
+    check_ancestors(path)?;
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
     let name = path
         .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "out".into());
-    let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
-    std::fs::write(&tmp, contents).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        Error::io(&tmp, e)
-    })?;
-    std::fs::rename(&tmp, path).map_err(|e| {
+        .ok_or_else(|| Error::bad_file(path, "not a file name"))?;
+    std::fs::create_dir_all(&dir).map_err(|e| Error::io(&dir, e))?;
+    let tag = staging_tag(name);
+    remove_stale_pid_folders(&dir, &format!("{tag}-"));
+    let tmp = dir.join(format!("{tag}-{}-file", std::process::id()));
+    let result = std::fs::write(&tmp, contents).and_then(|()| std::fs::rename(&tmp, path));
+    result.map_err(|e| {
         let _ = std::fs::remove_file(&tmp);
         Error::io(path, e)
     })
-}
-
-/// Writes several files so that either all appear or (on an error before
-/// the renames) none: every file is first written to a temporary name, then
-/// all are renamed.
-pub fn write_all_atomic(files: &[(PathBuf, Vec<u8>)]) -> Result<()> {
-    let mut staged: Vec<(PathBuf, PathBuf)> = Vec::new();
-    let cleanup = |staged: &[(PathBuf, PathBuf)]| {
-        for (tmp, _) in staged {
-            let _ = std::fs::remove_file(tmp);
-        }
-    };
-    for (path, contents) in files {
-        let dir = match path.parent() {
-            Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-            _ => PathBuf::from("."),
-        };
-        if let Err(e) = std::fs::create_dir_all(&dir) {
-            cleanup(&staged);
-            return Err(Error::io(&dir, e));
-        }
-        let name = path
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "out".into());
-        let tmp = dir.join(format!(".{name}.tmp-{}", std::process::id()));
-        if let Err(e) = std::fs::write(&tmp, contents) {
-            let _ = std::fs::remove_file(&tmp);
-            cleanup(&staged);
-            return Err(Error::io(&tmp, e));
-        }
-        staged.push((tmp, path.clone()));
-    }
-    for (i, (tmp, path)) in staged.iter().enumerate() {
-        if let Err(e) = std::fs::rename(tmp, path) {
-            cleanup(&staged[i..]);
-            return Err(Error::io(path, e));
-        }
-    }
-    Ok(())
 }
 
 /// Loads a polyhedral mesh (OBJ, STL or OFF, by extension) and validates
@@ -370,9 +332,10 @@ fn staging_tag(name: &std::ffi::OsStr) -> String {
     format!(".aag-stage-{h:016x}")
 }
 
-/// Removes the folders named `<prefix><pid>` (or `<prefix><pid>-…`) in
-/// `dir` whose process is gone: the staging folders of killed runs. Only on
-/// Linux, where `/proc` tells; elsewhere they are left.
+/// Removes the folders and files named `<prefix><pid>` (or
+/// `<prefix><pid>-…`) in `dir` whose process is gone: what killed runs
+/// were staging. Only on Linux, where `/proc` tells; elsewhere they are
+/// left.
 pub fn remove_stale_pid_folders(dir: &Path, prefix: &str) {
     let Ok(entries) = list_folder(dir) else {
         return;
@@ -390,7 +353,11 @@ pub fn remove_stale_pid_folders(dir: &Path, prefix: &str) {
             continue;
         };
         if pid != std::process::id() && !process_alive(pid) {
-            let _ = std::fs::remove_dir_all(&p);
+            if p.is_dir() {
+                let _ = std::fs::remove_dir_all(&p);
+            } else {
+                let _ = std::fs::remove_file(&p);
+            }
         }
     }
 }
@@ -538,6 +505,20 @@ mod tests {
         // A file outside the folder is a bug, not the user's input.
         let e = write_folder_atomic(&out, &[(dir.path().join("z"), Vec::new())]).unwrap_err();
         assert!(!e.is_bad_input(), "{e}");
+    }
+
+    #[test]
+    fn a_long_file_name_is_written_whole_without_a_longer_temporary_one() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join(format!("{}.json", "n".repeat(250)));
+        let tag = staging_tag(p.file_name().unwrap());
+        let stale = dir.path().join(format!("{tag}-999999999-file"));
+        std::fs::write(&stale, b"half").unwrap();
+        write_atomic(&p, b"{}").unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"{}");
+        assert_eq!(list_folder(dir.path()).unwrap(), std::slice::from_ref(&p));
+        let e = write_atomic(&p.join("below"), b"").unwrap_err().to_string();
+        assert!(e.contains("is a file"), "{e}");
     }
 
     #[test]
