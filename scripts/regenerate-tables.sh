@@ -6,7 +6,7 @@
 # output.
 #
 #   scripts/regenerate-tables.sh [OUT]               the full run (default out/tables)
-#   scripts/regenerate-tables.sh OUT --calibrate     first recalibrate the noise scales
+#   scripts/regenerate-tables.sh OUT --calibrate     first recalibrate the noise scales (into OUT-calibration)
 #
 # After --calibrate, copy the chosen scales into NOISE_SCALE_I/II
 # (src/experiment/images.rs) or pass them as --noise-i/--noise-ii. When a
@@ -22,6 +22,7 @@ cargo build --release --quiet
 aag=${CARGO_TARGET_DIR:-target}/release/aag
 if [[ "${1:-}" == "--calibrate" ]]; then
   shift
-  "$aag" tables --out "$out/calibration" --calibrate "$@"
+  # Beside OUT, not inside: `aag tables --out OUT` replaces OUT whole.
+  "$aag" tables --out "$out-calibration" --calibrate "$@"
 fi
 /usr/bin/time -f "regenerate-tables: %e s wall, %U s user" "$aag" tables --out "$out" "$@"
