@@ -243,6 +243,19 @@ pub fn check_output_file(out: &Path, inputs: &[PathBuf]) -> Result<()> {
     Ok(())
 }
 
+/// Checks that `out` can be a folder that a command writes into (without
+/// replacing it whole): not a file, and no existing ancestor a file.
+pub fn check_output_location(out: &Path) -> Result<()> {
+    check_ancestors(out)?;
+    if out.exists() && !out.is_dir() {
+        return Err(Error::bad_file(
+            out,
+            "exists and is not a folder (the output is a folder)",
+        ));
+    }
+    Ok(())
+}
+
 /// An error when an existing ancestor of `out` is not a folder.
 fn check_ancestors(out: &Path) -> Result<()> {
     for a in out.ancestors().skip(1) {

@@ -42,6 +42,14 @@ pub fn count_u32<const LO: u32, const HI: u32>(s: &str) -> Result<u32, String> {
     }
 }
 
+/// [`count`] for `u8` options.
+pub fn count_u8<const LO: u8, const HI: u8>(s: &str) -> Result<u8, String> {
+    match s.trim().parse::<u8>() {
+        Ok(n) if (LO..=HI).contains(&n) => Ok(n),
+        _ => Err(format!("must be a whole number within {LO}..={HI}")),
+    }
+}
+
 /// A finite number within a range; `lo_open`/`hi_open` exclude the ends.
 fn real(s: &str, lo: f64, hi: f64, lo_open: bool, hi_open: bool) -> Result<f64, String> {
     let range = format!(

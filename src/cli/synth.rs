@@ -36,8 +36,8 @@ pub struct SynthArgs {
     /// Image size, WIDTHxHEIGHT.
     #[arg(long, default_value = "320x240", value_parser = super::args::size, allow_hyphen_values = true)]
     pub size: String,
-    /// Turntable steps per turn (sites).
-    #[arg(long, default_value_t = 200)]
+    /// Turntable steps per turn (sites); 1..=100000.
+    #[arg(long, default_value_t = 200, value_parser = super::args::count_u32::<1, 100_000>)]
     pub steps: u32,
     /// Camera elevation above the turntable, degrees.
     #[arg(long, default_value_t = 30.0)]
@@ -62,10 +62,10 @@ pub struct SynthArgs {
     #[arg(long, value_name = "DEG")]
     pub table_jitter: Option<f64>,
     /// JPEG round trip at this quality (1–100); 0 = none.
-    #[arg(long, value_name = "QUALITY")]
+    #[arg(long, value_name = "QUALITY", value_parser = super::args::count_u8::<0, 100>)]
     pub jpeg: Option<u8>,
-    /// Supersampling factor per axis (1 = no anti-aliasing).
-    #[arg(long, default_value_t = 2)]
+    /// Supersampling factor per axis (1 = no anti-aliasing); 1..=4.
+    #[arg(long, default_value_t = 2, value_parser = super::args::count_u32::<1, 4>)]
     pub supersample: u32,
     /// Detector tolerances for the ground truth (JSON of
     /// `DetectorConfig`; missing fields take their defaults).
@@ -75,7 +75,7 @@ pub struct SynthArgs {
     #[arg(long)]
     pub no_images: bool,
     /// Also write OUT/contact_sheet.png: a grid of N views of each object.
-    #[arg(long, value_name = "N", num_args = 0..=1, default_missing_value = "8")]
+    #[arg(long, value_name = "N", num_args = 0..=1, default_missing_value = "8", value_parser = super::args::count_u32::<1, 100_000>)]
     pub sheet: Option<u32>,
 }
 
@@ -203,9 +203,7 @@ pub fn run(args: SynthArgs, global: &GlobalArgs) -> anyhow::Result<()> {
             ));
         }
     }
-    if args.out.exists() && !args.out.is_dir() {
-        return Err(aag::Error::bad_file(&args.out, "exists and is not a folder").into());
-    }
+    aag::io::check_output_location(&args.out)?;
 
     // Staging folders of killed runs go first.
     aag::io::remove_stale_pid_folders(&args.out, ".aag-synth-tmp-");

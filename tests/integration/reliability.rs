@@ -520,12 +520,16 @@ fn kill_test(parent: &Path, out: &Path, runs: [Vec<String>; 2], kills: usize, se
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         t.elapsed()
     };
-    let ta = run(&runs[0]);
+    run(&runs[0]);
     let sa = snapshot(out);
-    let tb = run(&runs[1]);
+    run(&runs[1]);
     let sb = snapshot(out);
     assert!(!sa.is_empty() && sa != sb, "the two runs must differ");
-    let longest = ta.max(tb).as_secs_f64();
+    // The median of three warm runs; the files are written at the end of
+    // a run, so most kills aim there.
+    let mut times: Vec<f64> = (0..3).map(|k| run(&runs[k % 2]).as_secs_f64()).collect();
+    times.sort_by(f64::total_cmp);
+    let typical = times[1];
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
     let (mut killed, mut mid_write) = (0, 0);
     for k in 0..kills {
@@ -536,7 +540,7 @@ fn kill_test(parent: &Path, out: &Path, runs: [Vec<String>; 2], kills: usize, se
             .spawn()
             .unwrap();
         std::thread::sleep(Duration::from_secs_f64(
-            rng.random_range(0.0..0.9) * longest,
+            rng.random_range(0.3..1.05) * typical,
         ));
         if child.try_wait().unwrap().is_none() {
             killed += 1;
@@ -549,12 +553,13 @@ fn kill_test(parent: &Path, out: &Path, runs: [Vec<String>; 2], kills: usize, se
             "after kill {k} the folder is neither complete state ({} files)",
             now.len()
         );
-        if !staging_left(parent).is_empty() {
+        let pid = format!("-{}", child.id());
+        if staging_left(parent).iter().any(|n| n.ends_with(&pid)) {
             mid_write += 1;
         }
     }
     eprintln!(
-        "kill test {}: {kills} kills, {killed} before the run ended, {mid_write} left a staging folder (killed while writing)",
+        "kill test {}: {kills} kills, {killed} before the run ended, {mid_write} of them while staging or swapping the folder",
         out.display()
     );
     // The next complete run removes what the killed runs left.
@@ -694,6 +699,19 @@ fn fuzz_command(dir: &Path, case: usize, value: &str) -> assert_cmd::Command {
         "--aspect-weight",
         "--raw-weight",
     ];
+    let synth_flags = [
+        "--steps",
+        "--size",
+        "--elevation",
+        "--gaussian",
+        "--blur",
+        "--light-jitter",
+        "--light-direction-jitter",
+        "--table-jitter",
+        "--jpeg",
+        "--supersample",
+        "--sheet",
+    ];
     let sphere_flags = [
         "--frequency",
         "--noise",
@@ -706,6 +724,7 @@ fn fuzz_command(dir: &Path, case: usize, value: &str) -> assert_cmd::Command {
         + tables_flags.len()
         + recognize_flags.len()
         + sphere_flags.len()
+        + synth_flags.len()
         + 3;
     let mut i = case % n;
     let flag_value = |flag: &str| format!("{flag}={value}");
@@ -743,6 +762,12 @@ fn fuzz_command(dir: &Path, case: usize, value: &str) -> assert_cmd::Command {
         return c;
     }
     i -= sphere_flags.len();
+    if i < synth_flags.len() {
+        c.args(["synth", "--no-images", "--out"]).arg(&blocked);
+        c.arg(flag_value(synth_flags[i]));
+        return c;
+    }
+    i -= synth_flags.len();
     match i {
         0 => c
             .arg("inspect")
@@ -772,7 +797,7 @@ fn fuzz_value() -> impl Strategy<Value = String> {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 48, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
     #[test]
     fn numeric_options_never_panic_and_exit_0_or_2(case in 0usize..1000, value in fuzz_value()) {
         let dir = tempfile::tempdir().unwrap();
