@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# Behaviour check for refactors (issue #13): builds COMMIT in a temporary
+# worktree and the working tree, runs the same commands with both binaries
+# and `diff -r`s the outputs. Exit status 0 iff every output is
+# byte-identical.
+#
+#   scripts/compare-outputs.sh COMMIT [WORKDIR]
+#
+# WORKDIR (default: a fresh temporary directory) keeps the old worktree,
+# its target dir and both output trees, so a second run rebuilds only what
+# changed. The commands are the list of issue #13:
+#   aag demo --datasets 5, aag build fixtures/labels/*.json, aag sphere
+#   builtin, aag synth polyhedra --steps 20 then aag run --features hvr,
+#   and a reduced aag tables run (the one tests/integration/tables.rs uses).
+# Wall times (stdout of `aag tables`, the first line of demo-tables.md)
+# are not compared.
+set -euo pipefail
+commit=${1:?usage: scripts/compare-outputs.sh COMMIT [WORKDIR]}
+root=$(cd "$(dirname "$0")/.." && pwd)
+work=${2:-$(mktemp -d)}
+mkdir -p "$work"
+old_tree="$work/old-tree"
+if [[ ! -d "$old_tree" ]]; then
+  git -C "$root" worktree add --detach "$old_tree" "$commit" >/dev/null
+  # Reuse the compiled dependencies of the current tree.
+  if [[ -d "$root/target/release" && ! -d "$old_tree/target" ]]; then
+    mkdir -p "$old_tree/target"
+    cp -r "$root/target/release" "$old_tree/target/" 2>/dev/null || true
+  fi
+else
+  git -C "$old_tree" checkout --quiet --detach "$commit"
+fi
+echo "building $commit in $old_tree" >&2
+(cd "$old_tree" && cargo build --release --quiet --bin aag)
+echo "building the working tree" >&2
+(cd "$root" && cargo build --release --quiet --bin aag)
+
+run_all() { # BIN OUT
+  local aag=$1 out=$2
+  rm -rf "$out"
+  mkdir -p "$out"
+  # Relative output paths: files that record their input folder then
+  # agree between the two trees.
+  (
+    cd "$out"
+    "$aag" demo --datasets 5 --out demo -q
+    "$aag" build "$root"/fixtures/labels/*.json --out build -q
+    "$aag" sphere builtin --out sphere -q
+    "$aag" synth polyhedra --steps 20 --out synth -q
+    "$aag" run synth --features hvr --out run -q
+    "$aag" tables --out tables --datasets-i 2 --datasets-ii 2 --steps 10 \
+      --size 64x48 --tuning-datasets 1 --frequency 3 --seed 5 -q --threads 2 \
+      >/dev/null
+  )
+}
+run_all "$old_tree/target/release/aag" "$work/old"
+run_all "$root/target/release/aag" "$work/new"
+# `aag demo` states its wall time in demo-tables.md: not compared.
+if diff -r -I '^aag demo: .*, built in [0-9.]* s$' "$work/old" "$work/new" >"$work/diff.txt"; then
+  echo "identical: all outputs of $commit and the working tree agree ($work)"
+else
+  echo "DIFFERENT: see $work/diff.txt ($(grep -c '' "$work/diff.txt") lines)"
+  diff -rq "$work/old" "$work/new" || true
+  exit 1
+fi
