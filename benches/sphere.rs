@@ -3,10 +3,12 @@
 //! built-in object's features with 10 % noise; and the feature computation
 //! at Q = 14.
 
-use aag::aag::sphere::{build_sphere, sphere_defaults};
+use aag::aag::sphere::sphere_defaults;
+use aag::aag::{build_with, SphereStrategy};
 use aag::cad::builtin::l_block;
 use aag::cad::polyhedron::GENERIC_POSE;
 use aag::cad::{inject_noise, sphere_labels, FeatureConfig};
+use aag::labels::ModelBase;
 use aag::viewspace::GeodesicSphere;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 
@@ -19,8 +21,10 @@ fn builder(c: &mut Criterion) {
         let clean = sphere_labels("lblock", &poly, &sphere, &FeatureConfig::default());
         let noisy = inject_noise(&clean, 10.0, 1).expect("valid noise");
         g.throughput(Throughput::Elements(sphere.len() as u64));
-        g.bench_with_input(BenchmarkId::from_parameter(q), &noisy.data, |b, d| {
-            b.iter(|| build_sphere(d, &sphere, &sphere_defaults()).expect("builds"))
+        let mb = ModelBase::new(vec![noisy.data]).expect("valid data");
+        let strategy = SphereStrategy::new(&sphere);
+        g.bench_with_input(BenchmarkId::from_parameter(q), &mb, |b, mb| {
+            b.iter(|| build_with(mb, &sphere_defaults(), &strategy).expect("builds"))
         });
     }
     g.finish();

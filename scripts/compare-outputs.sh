@@ -60,6 +60,6 @@ if diff -r -I '^aag demo: .*, built in [0-9.]* s$' "$work/old" "$work/new" >"$wo
   echo "identical: all outputs of $commit and the working tree agree ($work)"
 else
   echo "DIFFERENT: see $work/diff.txt ($(grep -c '' "$work/diff.txt") lines)"
-  diff -rq "$work/old" "$work/new" || true
+  grep -E '^(diff|Only in)' "$work/diff.txt" | awk '/^diff/ {print "differ:", $NF; next} {print}' || true
   exit 1
 fi

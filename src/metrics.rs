@@ -9,9 +9,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::aag::candidates::{circular_runs, MISSING};
-use crate::aag::{assoc, BuildOutput, ErrorType, ObjectAag};
-use crate::labels::{ClassCandidate, ModelBase};
+use crate::aag::{assoc, BuildOutput, ErrorType, ObjectAag, MISSING};
+use crate::labels::{ClassCandidate, ModelBase, Topology};
+use crate::viewspace::{Circle, GeodesicSphere, ViewSpace};
 
 /// Constants of the Demerit Coefficient η (Section III-A).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -139,13 +139,13 @@ pub struct ModelBaseMetrics {
     pub truth: Option<TruthScores>,
 }
 
-/// S of one circular label sequence of class indices (missing sites break
-/// the sum: pairs with a missing site are skipped).
-pub fn smoothness(labels: &[u32], d: impl Fn(u32, u32) -> f64) -> f64 {
-    let g = labels.len();
-    (0..g)
-        .map(|j| (labels[j], labels[(j + 1) % g]))
-        .filter(|&(a, b)| a != MISSING && b != MISSING && g > 1)
+/// S of labels (class indices) over the edges of `space`: pairs with a
+/// missing site are skipped.
+pub fn smoothness<V: ViewSpace>(space: &V, labels: &[u32], d: impl Fn(u32, u32) -> f64) -> f64 {
+    space
+        .edges()
+        .map(|(a, b)| (labels[a], labels[b]))
+        .filter(|&(a, b)| a != MISSING && b != MISSING)
         .map(|(a, b)| d(a, b))
         .sum()
 }
@@ -160,21 +160,22 @@ pub fn error_to_raw(labels: &[u32], raw: &[u32], d: impl Fn(u32, u32) -> f64) ->
         .sum()
 }
 
-/// η of labels against raw data.
-pub fn demerit(
+/// η of labels against raw data, the steps summed over the edges of
+/// `space` (the circle's consecutive sites, the sphere's site graph).
+pub fn demerit<V: ViewSpace>(
+    space: &V,
     labels: &[u32],
     raw: &[u32],
     cfg: &DemeritConfig,
     d: impl Fn(u32, u32) -> f64,
 ) -> Demerit {
-    let g = labels.len();
     let (mut smooth, mut jumps) = (0.0, 0.0);
-    for j in 0..g {
-        let (a, b) = (labels[j], labels[(j + 1) % g]);
-        if a == MISSING || b == MISSING || g < 2 {
+    for (a, b) in space.edges() {
+        let (x, y) = (labels[a], labels[b]);
+        if x == MISSING || y == MISSING {
             continue;
         }
-        let step = d(a, b);
+        let step = d(x, y);
         if step > cfg.tau {
             jumps += 1.0;
         } else {
@@ -188,11 +189,6 @@ pub fn demerit(
         jumps,
         eta: cfg.mu * smooth + cfg.nu * fidelity + cfg.sigma * jumps,
     }
-}
-
-/// Number of aspect(-candidate)s of a circular sequence.
-pub fn aspect_count(labels: &[u32]) -> usize {
-    circular_runs(labels).len()
 }
 
 /// Boundary positions j (between site j and j+1) of a circular sequence.
@@ -286,8 +282,11 @@ fn runs_of<T: PartialEq>(labels: &[T]) -> usize {
     }
 }
 
-/// Measures one object's AAG.
-pub fn object_metrics(
+/// Measures one object's AAG on its viewing space. The truth scores
+/// (aspect counts and boundary F1 are circular) are computed on the
+/// circle only.
+pub fn object_metrics<V: ViewSpace>(
+    space: &V,
     out: &BuildOutput,
     o: &ObjectAag,
     truth: Option<&[ClassCandidate]>,
@@ -296,19 +295,22 @@ pub fn object_metrics(
 ) -> ObjectMetrics {
     let d = |a: u32, b: u32| out.distance(a, b);
     let g = o.raw.len().max(1);
+    let circle = matches!(o.topology, Topology::Circle { .. });
     let cleaned: Vec<ClassCandidate> = o.labels.iter().map(|&c| out.class(c).clone()).collect();
     ObjectMetrics {
-        s_in: smoothness(&o.raw, d),
-        s_out: smoothness(&o.labels, d),
+        s_in: smoothness(space, &o.raw, d),
+        s_out: smoothness(space, &o.labels, d),
         e: error_to_raw(&o.labels, &o.raw, d),
         e_without_assoc: error_to_raw(&o.labels_without_assoc, &o.raw, d),
-        aspects_in: aspect_count(&o.raw),
+        aspects_in: o.stats.candidates,
         aspects: o.aspects.len(),
-        eta_in: demerit(&o.raw, &o.raw, cfg, d),
-        eta_out: demerit(&o.labels, &o.raw, cfg, d),
+        eta_in: demerit(space, &o.raw, &o.raw, cfg, d),
+        eta_out: demerit(space, &o.labels, &o.raw, cfg, d),
         odb: 100.0 * o.stats.odb_sites as f64 / g as f64,
         census: ErrorType::ALL.map(|t| o.census.percent(t)),
-        truth: truth.map(|t| truth_scores(raw, &cleaned, t)),
+        truth: truth
+            .filter(|_| circle)
+            .map(|t| truth_scores(raw, &cleaned, t)),
     }
 }
 
@@ -318,11 +320,31 @@ pub fn evaluate(
     out: &BuildOutput,
     cfg: &DemeritConfig,
 ) -> (Vec<ObjectMetrics>, ModelBaseMetrics) {
+    let mut spheres: Vec<GeodesicSphere> = Vec::new();
     let per: Vec<ObjectMetrics> = mb
         .objects
         .iter()
         .zip(&out.objects)
-        .map(|(raw, o)| object_metrics(out, o, raw.truth.as_deref(), &raw.sites, cfg))
+        .map(|(raw, o)| {
+            let truth = raw.truth.as_deref();
+            match o.topology {
+                Topology::Geodesic { frequency } => {
+                    if !spheres.iter().any(|s| s.frequency() == frequency) {
+                        // The builder accepted this frequency, so it is valid.
+                        if let Ok(s) = GeodesicSphere::new(frequency) {
+                            spheres.push(s);
+                        }
+                    }
+                    match spheres.iter().find(|s| s.frequency() == frequency) {
+                        Some(s) => object_metrics(s, out, o, truth, &raw.sites, cfg),
+                        None => ObjectMetrics::default(),
+                    }
+                }
+                Topology::Circle { sites } => {
+                    object_metrics(&Circle { sites }, out, o, truth, &raw.sites, cfg)
+                }
+            }
+        })
         .collect();
     let m = per.len().max(1) as f64;
     let mean = |f: &dyn Fn(&ObjectMetrics) -> f64| per.iter().map(f).sum::<f64>() / m;
@@ -361,11 +383,96 @@ pub fn evaluate(
         eta_terms_out: mean_demerit(per.iter().map(|x| &x.eta_out), m),
         odb: 100.0 * odb_sites as f64 / total_sites.max(1) as f64,
         correctness: assoc::correctness(&out.assoc_phase2, &out.assoc, out.config.t1),
-        err_redn: if e0 > 0.0 { 100.0 * (e0 - e) / e0 } else { 0.0 },
+        err_redn: err_redn(e, e0),
         census,
         truth,
     };
     (per, mbm)
+}
+
+/// Table III's record of a 3-DOF AAG (a model base of one object on the
+/// sphere): its [`ObjectMetrics`] with the model base's Correctness and
+/// Err. redn., and the site accuracies against the clean data.
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct SphereMetrics {
+    /// S(I).
+    pub s_in: f64,
+    /// S(O).
+    pub s_out: f64,
+    /// E(A): distance of the AAG to the raw data.
+    pub e: f64,
+    /// E when decisions ignore the ASSOC_TABLE.
+    pub e_without_assoc: f64,
+    /// Aspect-candidates of the raw data.
+    pub aspects_in: usize,
+    /// # aspects of the AAG.
+    pub aspects: usize,
+    /// η(I) with its terms.
+    pub eta_in: Demerit,
+    /// η(O) with its terms.
+    pub eta_out: Demerit,
+    /// O.D.B. (% of sites).
+    pub odb: f64,
+    /// Correctness of Phase II ASSOC_TABLE estimates (%).
+    pub correctness: f64,
+    /// Err. redn. (%): reduction of E due to the ASSOC_TABLE.
+    pub err_redn: f64,
+    /// Error census: percentage of sites of Type I … V.
+    pub census: [f64; 5],
+    /// Site accuracy of the raw data against the truth (%), when known.
+    pub accuracy_raw: Option<f64>,
+    /// Site accuracy of the AAG against the truth (%), when known.
+    pub accuracy_out: Option<f64>,
+}
+
+/// Table III's measures of the first object of `out` on `sphere`; `truth`
+/// (per site) gives the site accuracies.
+pub fn sphere_metrics(
+    out: &BuildOutput,
+    sphere: &GeodesicSphere,
+    demerit: &DemeritConfig,
+    truth: Option<&[ClassCandidate]>,
+) -> SphereMetrics {
+    let Some(o) = out.objects.first() else {
+        return SphereMetrics::default();
+    };
+    let m = object_metrics(sphere, out, o, None, &[], demerit);
+    let acc = |labels: &[u32]| {
+        truth.map(|t| {
+            let seen: Vec<Option<&ClassCandidate>> = labels
+                .iter()
+                .map(|&c| (c != MISSING).then(|| out.class(c)))
+                .collect();
+            let t: Vec<Option<&ClassCandidate>> = t.iter().map(Some).collect();
+            site_accuracy(&seen, &t)
+        })
+    };
+    let (e, e0) = (m.e, m.e_without_assoc);
+    SphereMetrics {
+        s_in: m.s_in,
+        s_out: m.s_out,
+        e,
+        e_without_assoc: e0,
+        aspects_in: m.aspects_in,
+        aspects: m.aspects,
+        eta_in: m.eta_in,
+        eta_out: m.eta_out,
+        odb: m.odb,
+        correctness: assoc::correctness(&out.assoc_phase2, &out.assoc, out.config.t1),
+        err_redn: err_redn(e, e0),
+        census: m.census,
+        accuracy_raw: acc(&o.raw),
+        accuracy_out: acc(&o.labels),
+    }
+}
+
+/// Err. redn. (%): the reduction of E from `e_without_assoc` to `e`.
+fn err_redn(e: f64, e_without_assoc: f64) -> f64 {
+    if e_without_assoc > 0.0 {
+        100.0 * (e_without_assoc - e) / e_without_assoc
+    } else {
+        0.0
+    }
 }
 
 fn mean_demerit<'a>(xs: impl Iterator<Item = &'a Demerit>, m: f64) -> Demerit {
@@ -404,7 +511,7 @@ mod tests {
     #[test]
     fn smoothness_is_circular() {
         // 0 0 1 1: steps 0,1,0,1 (the last wraps to the first).
-        assert_eq!(smoothness(&[0, 0, 1, 1], unit), 2.0);
+        assert_eq!(smoothness(&Circle { sites: 4 }, &[0, 0, 1, 1], unit), 2.0);
     }
 
     #[test]
@@ -416,7 +523,13 @@ mod tests {
             sigma: 100.0,
         };
         // labels 0 1 3 3 vs raw 0 1 3 2: steps 1 (small), 2 (jump), 0, 3 (jump).
-        let d = demerit(&[0, 1, 3, 3], &[0, 1, 3, 2], &cfg, unit);
+        let d = demerit(
+            &Circle { sites: 4 },
+            &[0, 1, 3, 3],
+            &[0, 1, 3, 2],
+            &cfg,
+            unit,
+        );
         assert_eq!((d.smooth, d.jumps, d.fidelity), (1.0, 2.0, 1.0));
         assert_eq!(d.eta, 1.0 + 10.0 + 200.0);
     }

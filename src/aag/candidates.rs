@@ -1,12 +1,10 @@
-//! Phase I's clustering: a 1-D version of Horn's sequential labelling on
-//! the circle of sites (Section III-B.2). Each maximal run of equal labels
-//! is an aspect-candidate; the first and last runs join when their labels
-//! are equal, since the viewing space is a circle.
+//! The run-length module: Phase I's clustering on the circle, a 1-D
+//! version of Horn's sequential labelling (Section III-B.2). Each maximal
+//! run of equal labels is an aspect-candidate; the first and last runs join
+//! when their labels are equal, since the viewing space is a circle.
+//! [`linear_runs`] is the same over a sequence that does not wrap.
 
-/// Label of a site whose view is missing (`null` in the labels file). It
-/// belongs to no class-candidate, is never valid and costs nothing in a
-/// decision boundary; the builder assigns it a class like any error site.
-pub const MISSING: u32 = u32::MAX;
+pub use super::MISSING;
 
 /// An aspect-candidate on the circle: `len` sites from `start` (wrapping).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -72,41 +70,20 @@ pub fn circular_runs(labels: &[u32]) -> Vec<Run> {
     runs
 }
 
-/// Indices (into `runs`) of the valid aspect-candidates: extent ≥ Θmin and
-/// not a missing-view run. When no run is valid, the longest observed runs
-/// (all of the greatest length) are taken as valid, so that every object has
-/// at least one anchor; the second value says whether that fallback was used.
-pub fn valid_runs(runs: &[Run], theta_min: usize) -> (Vec<usize>, bool) {
-    let v: Vec<usize> = (0..runs.len())
-        .filter(|&i| runs[i].class != MISSING && runs[i].len >= theta_min)
-        .collect();
-    if !v.is_empty() {
-        return (v, false);
+/// Runs of a non-circular sequence, in order.
+pub fn linear_runs(obs: &[u32]) -> Vec<Run> {
+    let mut runs: Vec<Run> = Vec::new();
+    for (j, &o) in obs.iter().enumerate() {
+        match runs.last_mut() {
+            Some(r) if r.class == o => r.len += 1,
+            _ => runs.push(Run {
+                start: j,
+                len: 1,
+                class: o,
+            }),
+        }
     }
-    let longest = runs
-        .iter()
-        .filter(|r| r.class != MISSING)
-        .map(|r| r.len)
-        .max()
-        .unwrap_or(0);
-    let v = (0..runs.len())
-        .filter(|&i| runs[i].class != MISSING && runs[i].len == longest)
-        .collect();
-    (v, true)
-}
-
-/// The region between two consecutive valid candidates `a` and `b` (in
-/// circular order): the sites strictly after `a` and before `b`. With a
-/// single valid candidate, `a == b` and the region is the rest of the
-/// circle.
-pub fn gap_sites(a: &Run, b: &Run, g: usize) -> Vec<usize> {
-    let from = (a.start + a.len) % g;
-    let n = if a == b {
-        g - a.len
-    } else {
-        (b.start + g - from) % g
-    };
-    (0..n).map(|k| (from + k) % g).collect()
+    runs
 }
 
 #[cfg(test)]
@@ -163,32 +140,5 @@ mod tests {
                 class: 3
             }
         );
-    }
-
-    #[test]
-    fn fallback_takes_all_longest_runs() {
-        let r = circular_runs(&[1, 1, 2, 3, 3, 4]);
-        let (v, fallback) = valid_runs(&r, 4);
-        assert!(fallback);
-        assert_eq!(
-            v.iter().map(|&i| r[i].class).collect::<Vec<_>>(),
-            vec![1, 3]
-        );
-    }
-
-    #[test]
-    fn gap_between_candidates_wraps() {
-        let a = Run {
-            start: 5,
-            len: 2,
-            class: 0,
-        };
-        let b = Run {
-            start: 1,
-            len: 2,
-            class: 1,
-        };
-        assert_eq!(gap_sites(&a, &b, 8), vec![7, 0]);
-        assert_eq!(gap_sites(&a, &a, 8), vec![7, 0, 1, 2, 3, 4]);
     }
 }

@@ -10,8 +10,8 @@
 use serde::{Deserialize, Serialize};
 
 use super::assoc::AssocTable;
-use super::candidates::{circular_runs, gap_sites, valid_runs, Run, MISSING};
-use super::BuilderConfig;
+use super::builder::{Candidate, Region, Strategy};
+use super::{BuilderConfig, MISSING};
 
 /// The five error types of Section II-A.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
@@ -93,18 +93,14 @@ pub struct ClassStats {
 }
 
 impl ClassStats {
-    /// Over the raw data of every object.
-    pub fn new(raw: &[Vec<u32>], n_classes: usize, _theta_min: usize) -> Self {
+    /// Over the raw aspect-candidates of every object.
+    pub fn new(cands: &[Vec<Candidate>], n_classes: usize) -> Self {
         let mut total = vec![0; n_classes];
         let mut max_extent = vec![0; n_classes];
-        for r in raw {
-            for run in circular_runs(r) {
-                if run.class != MISSING {
-                    total[run.class as usize] += run.len;
-                    let m = &mut max_extent[run.class as usize];
-                    *m = (*m).max(run.len);
-                }
-            }
+        for c in cands.iter().flatten().filter(|c| c.class != MISSING) {
+            total[c.class as usize] += c.len();
+            let m = &mut max_extent[c.class as usize];
+            *m = (*m).max(c.len());
         }
         ClassStats { total, max_extent }
     }
@@ -116,56 +112,51 @@ impl ClassStats {
     }
 }
 
-/// Classifies the non-valid candidates of one object's raw data.
-pub fn census(raw: &[u32], cfg: &BuilderConfig, stats: &ClassStats, assoc: &AssocTable) -> Census {
+/// Classifies the non-valid candidates of one object's raw data: every
+/// observed site of a candidate inside an error region R is of
+/// - Type I when |R| < Θmin and R lies between anchors of different
+///   classes;
+/// - Type II when |R| < Θmin, its anchors share one class c′, its own class
+///   c is not valid and P(c′ | c) ≥ T1; Type III otherwise;
+/// - Type IV (|R| ≥ Θmin) when c has a valid candidate somewhere and a
+///   candidate of c lies in its neighbourhood 𝒢_α
+///   ([`Strategy::near_same_class`]); Type V otherwise.
+pub(crate) fn census<S: Strategy>(
+    strategy: &S,
+    raw: &[u32],
+    cands: &[Candidate],
+    regions: &[Region],
+    cfg: &BuilderConfig,
+    stats: &ClassStats,
+    assoc: &AssocTable,
+) -> Census {
     let g = raw.len();
     let mut per_site: Vec<Option<ErrorType>> = vec![None; g];
-    let runs = circular_runs(raw);
-    let (valid, _) = valid_runs(&runs, cfg.theta_min);
-    let m = valid.len();
     let radius = cfg.census_neighbourhood();
-    for k in 0..m {
-        let a = runs[valid[k]];
-        let b = runs[valid[(k + 1) % m]];
-        let gap = gap_sites(&a, &b, g);
-        if gap.is_empty() {
-            continue;
-        }
-        // The candidates of the region, in order, with their offsets.
-        let inner: Vec<(usize, Run)> = region_runs(&runs, &valid, k, &gap, g);
-        let large = gap.len() >= cfg.theta_min;
-        for &(off, r) in &inner {
-            if r.class == MISSING {
+    for reg in regions {
+        let large = reg.sites.len() >= cfg.theta_min;
+        for &m in &reg.members {
+            let c = cands[m].class;
+            if c == MISSING {
                 continue;
             }
             let t = if !large {
-                if a.class != b.class {
+                if reg.classes.len() > 1 {
                     ErrorType::TypeI
-                } else if !stats.is_valid(r.class, cfg) && assoc.p(a.class, r.class) >= cfg.t1 {
+                } else if !stats.is_valid(c, cfg) && assoc.p(reg.classes[0], c) >= cfg.t1 {
                     ErrorType::TypeII
                 } else {
                     ErrorType::TypeIII
                 }
+            } else if stats.max_extent[c as usize] >= cfg.theta_min
+                && strategy.near_same_class(reg, m, cands, radius)
+            {
+                ErrorType::TypeIV
             } else {
-                // 𝒢_α: candidates of the region and the two enclosing valid
-                // ones within `radius` sites of α.
-                let lo = off as isize - radius as isize;
-                let hi = (off + r.len + radius) as isize;
-                let near_same = inner.iter().any(|&(o2, r2)| {
-                    o2 != off
-                        && r2.class == r.class
-                        && (o2 as isize) < hi
-                        && ((o2 + r2.len) as isize) > lo
-                }) || (a.class == r.class && lo < 0)
-                    || (b.class == r.class && hi > gap.len() as isize);
-                if stats.max_extent[r.class as usize] >= cfg.theta_min && near_same {
-                    ErrorType::TypeIV
-                } else {
-                    ErrorType::TypeV
-                }
+                ErrorType::TypeV
             };
-            for j in 0..r.len {
-                per_site[gap[off + j]] = Some(t);
+            for &s in &cands[m].sites {
+                per_site[s] = Some(t);
             }
         }
     }
@@ -181,37 +172,19 @@ pub fn census(raw: &[u32], cfg: &BuilderConfig, stats: &ClassStats, assoc: &Asso
     }
 }
 
-/// The runs strictly between valid candidate `k` and the next one, with
-/// their offsets into `gap`.
-fn region_runs(
-    runs: &[Run],
-    valid: &[usize],
-    k: usize,
-    gap: &[usize],
-    _g: usize,
-) -> Vec<(usize, Run)> {
-    let n = runs.len();
-    let first = (valid[k] + 1) % n;
-    let mut out = Vec::new();
-    let mut off = 0;
-    let mut i = first;
-    while off < gap.len() {
-        let r = runs[i];
-        out.push((off, r));
-        off += r.len;
-        i = (i + 1) % n;
-    }
-    out
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::aag::circle::CircleStrategy;
 
     fn run_census(raw: &[u32], n: usize, assoc: &AssocTable) -> Census {
         let cfg = BuilderConfig::default();
-        let stats = ClassStats::new(&[raw.to_vec()], n, cfg.theta_min);
-        census(raw, &cfg, &stats, assoc)
+        let circle = CircleStrategy;
+        let cands = circle.candidates(raw);
+        let stats = ClassStats::new(std::slice::from_ref(&cands), n);
+        let valid: Vec<bool> = cands.iter().map(|c| c.len() >= cfg.theta_min).collect();
+        let regions = circle.regions(&cands, &valid, raw.len());
+        census(&circle, raw, &cands, &regions, &cfg, &stats, assoc)
     }
 
     fn seq(parts: &[(u32, usize)]) -> Vec<u32> {

@@ -1,4 +1,7 @@
-//! The 1-DOF AAG construction algorithm on the viewing circle.
+//! The 1-DOF viewing circle's part of the builder ([`CircleStrategy`]):
+//! aspect-candidates are circular runs, error regions are the gaps between
+//! consecutive valid candidates, and a region is cut by single decision
+//! boundaries with prefix sums (Fig. 7; [`super::boundary`]).
 //!
 //! Reading of Fig. 7 (docs/algorithm.md has the evidence): Phase III's
 //! logical pass takes its decisions with the ASSOC_TABLE as Phase II left
@@ -7,392 +10,200 @@
 //! depend on the order in which regions or objects are visited, so rotating
 //! an object's data rotates its AAG.
 
-use std::collections::BTreeMap;
-
-use serde::{Deserialize, Serialize};
-
-use super::assoc::AssocTable;
 use super::boundary::{decision_boundary, CostModel};
-use super::candidates::{circular_runs, gap_sites, valid_runs, Run, MISSING};
-use super::census::{census, Census, ClassStats};
-use super::BuilderConfig;
+use super::builder::{Candidate, Histogram, Pass, Region, Strategy};
+use super::candidates::{circular_runs, linear_runs};
+use super::output::{Aspect, Link, PhaseStats};
+use super::MISSING;
 use crate::error::{Error, Result};
-use crate::labels::{ClassCandidate, FeatureScale, ModelBase, Topology};
+use crate::labels::{ClassCandidate, RawAspectData, Topology};
 
-/// A link from an aspect to a neighbouring one: the aspect's index in
-/// [`ObjectAag::aspects`] and the link weight (on the circle, the number of
-/// boundaries the two share: 1, or 2 when only two aspects exist).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Link {
-    /// Index of the neighbouring aspect.
-    pub aspect: usize,
-    /// Length of the common boundary.
-    pub weight: f64,
-}
+/// The builder's strategy on the turntable circle (1-DOF).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct CircleStrategy;
 
-/// An aspect of the AAG: a node of the circular list (Section II).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct Aspect {
-    /// Position in the circular list, from 0.
-    pub id: usize,
-    /// Its class, as a feature vector.
-    pub class: ClassCandidate,
-    /// Index of the class in the model base's class-candidate list.
-    pub class_index: u32,
-    /// First site.
-    pub start: usize,
-    /// Angular extent in sites.
-    pub extent: usize,
-    /// Neighbouring aspects.
-    pub neighbours: Vec<Link>,
-}
+impl Strategy for CircleStrategy {
+    fn check(&self, o: &RawAspectData) -> Result<()> {
+        if matches!(o.topology, Topology::Circle { .. }) {
+            return Ok(());
+        }
+        Err(Error::Config {
+            name: "topology",
+            reason: format!(
+                "object `{}` is on a {}: the 1-DOF builder needs a circle",
+                o.object, o.topology
+            ),
+        })
+    }
 
-/// What Phase II and III did on one object.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-pub struct Phase3Stats {
-    /// Pairs of proximal valid candidates merged in Phase II.
-    pub phase2_merges: usize,
-    /// Sites relabelled in Phase II.
-    pub phase2_sites: usize,
-    /// Large regions resolved by rule 1.
-    pub rule1: usize,
-    /// Large regions resolved by rule 2.
-    pub rule2: usize,
-    /// Aspect-candidates grown by rule 3 and kept.
-    pub rule3_grown: usize,
-    /// Single decision boundaries taken between two different classes.
-    pub boundaries: usize,
-    /// Of those, the ones where the ASSOC boundary was taken.
-    pub assoc_boundaries: usize,
-    /// Sites inside regions where a single decision boundary was taken
-    /// (numerator of O.D.B.).
-    pub odb_sites: usize,
-    /// True when no candidate reached Θmin and the longest ones were taken
-    /// as valid.
-    pub fallback_anchor: bool,
-}
-
-/// The AAG of one object.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ObjectAag {
-    /// Object name.
-    pub object: String,
-    /// The viewing space.
-    pub topology: Topology,
-    /// Raw class-candidate index per site ([`MISSING`] for a missing view).
-    pub raw: Vec<u32>,
-    /// Cleaned class-candidate index per site.
-    pub labels: Vec<u32>,
-    /// Labels the actual pass gives when decision boundaries ignore the
-    /// ASSOC_TABLE (for Err. redn.).
-    pub labels_without_assoc: Vec<u32>,
-    /// The aspects, in circular order.
-    pub aspects: Vec<Aspect>,
-    /// Error census of the raw data.
-    pub census: Census,
-    /// What the phases did.
-    pub stats: Phase3Stats,
-}
-
-impl ObjectAag {
-    /// Sites that were missing in the input and were filled.
-    pub fn filled(&self) -> Vec<usize> {
-        (0..self.raw.len())
-            .filter(|&j| self.raw[j] == MISSING)
+    fn candidates(&self, labels: &[u32]) -> Vec<Candidate> {
+        let g = labels.len();
+        circular_runs(labels)
+            .into_iter()
+            .map(|r| Candidate {
+                class: r.class,
+                sites: r.sites(g).collect(),
+            })
             .collect()
     }
-}
 
-/// The AAGs of a model base with its shared ASSOC_TABLE.
-#[derive(Debug, Clone, PartialEq)]
-pub struct BuildOutput {
-    /// The class-candidates 𝒞 of the model base, sorted; index = id.
-    pub classes: Vec<ClassCandidate>,
-    /// The normalisation of d.
-    pub scale: FeatureScale,
-    /// One AAG per object, in input order.
-    pub objects: Vec<ObjectAag>,
-    /// ASSOC_TABLE after Phase II.
-    pub assoc_phase2: AssocTable,
-    /// ASSOC_TABLE after Phase III (final).
-    pub assoc: AssocTable,
-    /// Parameters used.
-    pub config: BuilderConfig,
-}
-
-impl BuildOutput {
-    /// The feature vector of class index `i`.
-    pub fn class(&self, i: u32) -> &ClassCandidate {
-        &self.classes[i as usize]
-    }
-
-    /// d(i, j) between class indices.
-    pub fn distance(&self, i: u32, j: u32) -> f64 {
-        self.scale
-            .distance(&self.classes[i as usize], &self.classes[j as usize])
-    }
-}
-
-/// Builds the AAG of every object of a 1-DOF model base.
-pub fn build_model_base(mb: &ModelBase, cfg: &BuilderConfig) -> Result<BuildOutput> {
-    cfg.validate()?;
-    for o in &mb.objects {
-        if !matches!(o.topology, Topology::Circle { .. }) {
-            return Err(Error::Config {
-                name: "topology",
-                reason: format!(
-                    "object `{}` is on a {}: the 1-DOF builder needs a circle",
-                    o.object, o.topology
-                ),
+    /// The gap between each pair of consecutive valid candidates (the rest
+    /// of the circle when there is one), left anchor first.
+    fn regions(&self, cands: &[Candidate], valid: &[bool], _g: usize) -> Vec<Region> {
+        let v: Vec<usize> = (0..cands.len()).filter(|&k| valid[k]).collect();
+        let n = cands.len();
+        let mut out = Vec::new();
+        for (k, &a) in v.iter().enumerate() {
+            let b = v[(k + 1) % v.len()];
+            let mut members = Vec::new();
+            let mut i = (a + 1) % n;
+            while i != b {
+                members.push(i);
+                i = (i + 1) % n;
+            }
+            if members.is_empty() {
+                continue;
+            }
+            let sites = members
+                .iter()
+                .flat_map(|&m| cands[m].sites.iter().copied())
+                .collect();
+            let mut classes = vec![cands[a].class, cands[b].class];
+            classes.sort_unstable();
+            classes.dedup();
+            out.push(Region {
+                members,
+                sites,
+                anchors: vec![a, b],
+                classes,
             });
         }
+        out
     }
-    let mut classes: Vec<ClassCandidate> = mb
-        .objects
-        .iter()
-        .flat_map(|o| o.sites.iter().flatten().cloned())
-        .collect();
-    classes.sort();
-    classes.dedup();
-    let index: BTreeMap<&ClassCandidate, u32> = classes
-        .iter()
-        .enumerate()
-        .map(|(i, c)| (c, i as u32))
-        .collect();
-    let scale = mb.scale();
-    let raw: Vec<Vec<u32>> = mb
-        .objects
-        .iter()
-        .map(|o| {
-            o.sites
-                .iter()
-                .map(|s| s.as_ref().map_or(MISSING, |v| index[v]))
-                .collect()
-        })
-        .collect();
-    let dist_sq = |i: u32, j: u32| scale.distance_sq(&classes[i as usize], &classes[j as usize]);
 
-    let mut assoc = AssocTable::new(classes.len());
-    let mut counted: Vec<Vec<bool>> = raw.iter().map(|r| vec![false; r.len()]).collect();
-    let mut stats: Vec<Phase3Stats> = vec![Phase3Stats::default(); raw.len()];
+    fn aspects(&self, labels: &[u32], classes: &[ClassCandidate]) -> Vec<Aspect> {
+        aspects_of(labels, classes)
+    }
 
-    // Phase I: identification of valid class-candidates; ASSOC[c][c] starts
-    // at the extent of c's prominent candidates.
-    for (i, r) in raw.iter().enumerate() {
-        let g = r.len();
-        for run in circular_runs(r) {
-            if run.class != MISSING && run.len >= cfg.theta_p {
-                assoc.add(run.class, run.class, run.len as u64);
-                for s in run.sites(g) {
-                    counted[i][s] = true;
-                }
-            }
+    /// 𝒢_α: the candidates of the region and its two anchors within
+    /// `radius` sites of α.
+    fn near_same_class(&self, reg: &Region, m: usize, cands: &[Candidate], radius: usize) -> bool {
+        let mut offsets = Vec::with_capacity(reg.members.len());
+        let mut off = 0usize;
+        for &k in &reg.members {
+            offsets.push(off);
+            off += cands[k].len();
         }
-    }
-
-    // Phase II: merge proximal valid candidates of one class across small
-    // gaps (Types II and III).
-    let mut after2: Vec<Vec<u32>> = Vec::with_capacity(raw.len());
-    for (i, r) in raw.iter().enumerate() {
-        let (labels, merges, sites, fallback) = phase2(r, cfg, &mut assoc, &mut counted[i]);
-        stats[i].phase2_merges = merges;
-        stats[i].phase2_sites = sites;
-        stats[i].fallback_anchor = fallback;
-        after2.push(labels);
-    }
-    let assoc_phase2 = assoc.clone();
-
-    // Phase III, logical pass: decisions with the Phase II table; every
-    // site not yet counted is counted as (observed, assigned).
-    for (i, l2) in after2.iter().enumerate() {
-        let model = CostModel {
-            dist_sq: &dist_sq,
-            assoc: &assoc_phase2,
-            rule: cfg.decision_rule,
-            t1: cfg.t1,
-            min_support: cfg.assoc_min_support() as u64,
-        };
-        let (logical, _) = phase3(l2, cfg, &model);
-        for (s, (&o, &a)) in raw[i].iter().zip(&logical).enumerate() {
-            if !counted[i][s] && o != MISSING {
-                assoc.add(o, a, 1);
-                counted[i][s] = true;
-            }
-        }
-    }
-
-    // Phase III, actual pass, with the table frozen; and the same without
-    // ASSOC estimates, for Err. redn.
-    let class_stats = ClassStats::new(&raw, classes.len(), cfg.theta_min);
-    let mut objects = Vec::with_capacity(raw.len());
-    for (i, l2) in after2.iter().enumerate() {
-        let model = CostModel {
-            dist_sq: &dist_sq,
-            assoc: &assoc,
-            rule: cfg.decision_rule,
-            t1: cfg.t1,
-            min_support: cfg.assoc_min_support() as u64,
-        };
-        let (labels, s3) = phase3(l2, cfg, &model);
-        let plain = CostModel {
-            rule: cfg.decision_rule.without_assoc(),
-            ..model
-        };
-        let (labels_without_assoc, _) = phase3(l2, cfg, &plain);
-        let st = Phase3Stats {
-            phase2_merges: stats[i].phase2_merges,
-            phase2_sites: stats[i].phase2_sites,
-            fallback_anchor: stats[i].fallback_anchor,
-            ..s3
-        };
-        let o = &mb.objects[i];
-        objects.push(ObjectAag {
-            object: o.object.clone(),
-            topology: o.topology,
-            aspects: aspects_of(&labels, &classes),
-            census: census(&raw[i], cfg, &class_stats, &assoc),
-            raw: raw[i].clone(),
-            labels,
-            labels_without_assoc,
-            stats: st,
+        let at = reg.members.iter().position(|&k| k == m).unwrap_or(0);
+        let (o, len, c) = (offsets[at], cands[m].len(), cands[m].class);
+        let lo = o as isize - radius as isize;
+        let hi = (o + len + radius) as isize;
+        let near_inner = reg.members.iter().zip(&offsets).any(|(&k, &o2)| {
+            o2 != o
+                && cands[k].class == c
+                && (o2 as isize) < hi
+                && ((o2 + cands[k].len()) as isize) > lo
         });
+        let (left, right) = ends(reg, cands);
+        near_inner || (left == c && lo < 0) || (right == c && hi > reg.sites.len() as isize)
     }
-    Ok(BuildOutput {
-        classes,
-        scale,
-        objects,
-        assoc_phase2,
-        assoc,
-        config: cfg.clone(),
-    })
-}
 
-/// Phase II on one object. Returns the labels, the number of merges, the
-/// number of sites relabelled, and whether the fallback anchor was used.
-fn phase2(
-    raw: &[u32],
-    cfg: &BuilderConfig,
-    assoc: &mut AssocTable,
-    counted: &mut [bool],
-) -> (Vec<u32>, usize, usize, bool) {
-    let g = raw.len();
-    let mut labels = raw.to_vec();
-    let runs = circular_runs(raw);
-    let (valid, fallback) = valid_runs(&runs, cfg.theta_min);
-    let m = valid.len();
-    let (mut merges, mut sites) = (0, 0);
-    for k in 0..m {
-        let a = &runs[valid[k]];
-        let b = &runs[valid[(k + 1) % m]];
-        if a.class != b.class {
-            continue;
-        }
-        let gap = gap_sites(a, b, g);
-        if gap.is_empty() || gap.len() > cfg.theta_min {
-            continue;
-        }
-        merges += 1;
-        let c = a.class;
-        for &s in &gap {
-            if raw[s] != MISSING {
-                assoc.add(raw[s], c, 1);
+    fn boundary(&self, pass: &Pass, reg: &Region, labels: &mut [u32], st: &mut PhaseStats) {
+        let (left, right) = ends_of(pass, reg, labels);
+        let obs: Vec<u32> = reg.sites.iter().map(|&s| pass.raw[s]).collect();
+        let part = split(&obs, left, right, pass.model, st);
+        write(labels, &reg.sites, &part);
+    }
+
+    /// On the circle the region goes to its two neighbours, split by one
+    /// decision boundary when they differ.
+    fn rule2(
+        &self,
+        pass: &Pass,
+        reg: &Region,
+        _grow: &[u32],
+        labels: &mut [u32],
+        st: &mut PhaseStats,
+    ) {
+        self.boundary(pass, reg, labels, st);
+    }
+
+    fn rule3(
+        &self,
+        pass: &Pass,
+        reg: &Region,
+        hist: &Histogram,
+        labels: &mut [u32],
+        st: &mut PhaseStats,
+    ) {
+        let (left, right) = ends_of(pass, reg, labels);
+        let obs: Vec<u32> = reg.sites.iter().map(|&s| pass.raw[s]).collect();
+        let part = grow_and_split(&obs, left, right, hist, pass, st);
+        write(labels, &reg.sites, &part);
+    }
+
+    /// Never needed on the circle (every region has two anchors); fills
+    /// from the previous labelled site for safety.
+    fn fill_unlabelled(&self, labels: &mut [u32]) {
+        let g = labels.len();
+        let Some(first) = (0..g).find(|&s| labels[s] != MISSING) else {
+            labels.fill(0);
+            return;
+        };
+        for k in 1..g {
+            let s = (first + k) % g;
+            if labels[s] == MISSING {
+                labels[s] = labels[(s + g - 1) % g];
             }
-            counted[s] = true;
-            labels[s] = c;
-            sites += 1;
-        }
-        for run in [a, b] {
-            for s in run.sites(g) {
-                if !counted[s] {
-                    assoc.add(c, c, 1);
-                    counted[s] = true;
-                }
-            }
         }
     }
-    (labels, merges, sites, fallback)
 }
 
-/// Phase III on one object's Phase II labels: every region between
-/// consecutive valid candidates is resolved (Fig. 7).
-fn phase3(labels: &[u32], cfg: &BuilderConfig, model: &CostModel) -> (Vec<u32>, Phase3Stats) {
-    let g = labels.len();
-    let mut out = labels.to_vec();
-    let mut st = Phase3Stats::default();
-    let runs = circular_runs(labels);
-    let (valid, _) = valid_runs(&runs, cfg.theta_min);
-    let m = valid.len();
-    for k in 0..m {
-        let a = &runs[valid[k]];
-        let b = &runs[valid[(k + 1) % m]];
-        let gap = gap_sites(a, b, g);
-        if gap.is_empty() {
-            continue;
-        }
-        let obs: Vec<u32> = gap.iter().map(|&s| labels[s]).collect();
-        let assigned = resolve_region(&obs, a.class, b.class, cfg, model, &mut st);
-        for (&s, &c) in gap.iter().zip(&assigned) {
-            out[s] = c;
-        }
+/// The classes of a circle region's left and right anchors.
+fn ends(reg: &Region, cands: &[Candidate]) -> (u32, u32) {
+    let a = reg.anchors[0];
+    let b = reg.anchors.last().copied().unwrap_or(a);
+    (cands[a].class, cands[b].class)
+}
+
+/// The classes around a region during a pass: the labels of the sites just
+/// before and after it (its anchors, which no pass relabels).
+fn ends_of(pass: &Pass, reg: &Region, labels: &[u32]) -> (u32, u32) {
+    let g = pass.raw.len();
+    let first = reg.sites[0];
+    let last = reg.sites[reg.sites.len() - 1];
+    (labels[(first + g - 1) % g], labels[(last + 1) % g])
+}
+
+fn write(labels: &mut [u32], sites: &[usize], part: &[u32]) {
+    for (&s, &c) in sites.iter().zip(part) {
+        labels[s] = c;
     }
-    (out, st)
 }
 
-/// Resolves one region between a left candidate of class `left` and a
-/// right one of class `right` (Fig. 7, both cases).
-fn resolve_region(
+/// Rule 3 on a region observed as `obs` between `left` and `right`: region
+/// growing for classes with entries ≥ T4 (by decreasing entry, then class),
+/// undone when the grown candidate stays below Θmin; then step 5, single
+/// decision boundaries between consecutive anchors.
+fn grow_and_split(
     obs: &[u32],
     left: u32,
     right: u32,
-    cfg: &BuilderConfig,
-    model: &CostModel,
-    st: &mut Phase3Stats,
+    hist: &Histogram,
+    pass: &Pass,
+    st: &mut PhaseStats,
 ) -> Vec<u32> {
+    let cfg = pass.cfg;
     let d = obs.len();
-    if d < cfg.theta_min {
-        // Case 1: a single decision boundary (Type I errors).
-        return split(obs, left, right, model, st);
-    }
-    // Case 2: the normalised frequency histogram of the region.
-    let mut hist: BTreeMap<u32, usize> = BTreeMap::new();
-    for &o in obs.iter().filter(|&&o| o != MISSING) {
-        *hist.entry(o).or_insert(0) += 1;
-    }
-    let n: usize = hist.values().sum();
-    if n == 0 {
-        return split(obs, left, right, model, st);
-    }
-    // Entries by decreasing frequency, then class index (deterministic).
-    let mut entries: Vec<(u32, f64)> = hist
-        .iter()
-        .map(|(&c, &k)| (c, k as f64 / n as f64))
-        .collect();
+    let mut entries: Vec<(u32, f64)> = hist.counts.keys().map(|&c| (c, hist.h(c))).collect();
     entries.sort_by(|x, y| y.1.total_cmp(&x.1).then(x.0.cmp(&y.0)));
-    // Rule 1: the region is mostly the class of both neighbours.
-    let (top, top_h) = entries[0];
-    if top_h >= cfg.t2 && top == left && top == right {
-        st.rule1 += 1;
-        return vec![left; d];
-    }
-    // Rule 2: a neighbour's class is frequent: the region goes to the
-    // neighbour(s), with a decision boundary when they differ.
-    if entries
-        .iter()
-        .any(|&(c, h)| h >= cfg.t3 && (c == left || c == right))
-    {
-        st.rule2 += 1;
-        return split(obs, left, right, model, st);
-    }
-    // Rule 3: region growing for classes with entries ≥ T4, undone when the
-    // grown candidate stays below Θmin.
     let mut claim: Vec<Option<u32>> = vec![None; d];
     let local = linear_runs(obs);
     let bridge = cfg.rule3_gap();
-    for &(c, h) in entries.iter().filter(|&&(_, h)| h >= cfg.t4) {
-        let _ = h;
+    for &(c, _) in entries.iter().filter(|&&(_, h)| h >= cfg.t4) {
         let mut seg: Option<(usize, usize)> = None; // [start, end)
         let close =
-            |seg: Option<(usize, usize)>, claim: &mut Vec<Option<u32>>, st: &mut Phase3Stats| {
+            |seg: Option<(usize, usize)>, claim: &mut Vec<Option<u32>>, st: &mut PhaseStats| {
                 if let Some((s, e)) = seg {
                     if e - s >= cfg.theta_min {
                         for x in claim.iter_mut().take(e).skip(s) {
@@ -441,7 +252,7 @@ fn resolve_region(
         } else {
             right
         };
-        let part = split(&obs[s..k], prev, next, model, st);
+        let part = split(&obs[s..k], prev, next, pass.model, st);
         out[s..k].copy_from_slice(&part);
     }
     out
@@ -449,7 +260,7 @@ fn resolve_region(
 
 /// A single decision boundary over `obs` between `left` and `right`;
 /// between equal classes the region simply takes that class.
-fn split(obs: &[u32], left: u32, right: u32, model: &CostModel, st: &mut Phase3Stats) -> Vec<u32> {
+fn split(obs: &[u32], left: u32, right: u32, model: &CostModel, st: &mut PhaseStats) -> Vec<u32> {
     let d = obs.len();
     if left == right {
         return vec![left; d];
@@ -463,22 +274,6 @@ fn split(obs: &[u32], left: u32, right: u32, model: &CostModel, st: &mut Phase3S
     let mut out = vec![right; d];
     out[..b].fill(left);
     out
-}
-
-/// Runs of a non-circular sequence.
-fn linear_runs(obs: &[u32]) -> Vec<Run> {
-    let mut runs: Vec<Run> = Vec::new();
-    for (j, &o) in obs.iter().enumerate() {
-        match runs.last_mut() {
-            Some(r) if r.class == o => r.len += 1,
-            _ => runs.push(Run {
-                start: j,
-                len: 1,
-                class: o,
-            }),
-        }
-    }
-    runs
 }
 
 /// The aspects of a cleaned circular label sequence, with neighbours.
@@ -511,6 +306,7 @@ pub fn aspects_of(labels: &[u32], classes: &[ClassCandidate]) -> Vec<Aspect> {
                 class_index: r.class,
                 start: r.start,
                 extent: r.len,
+                sites: None,
                 neighbours,
             }
         })
@@ -520,8 +316,9 @@ pub fn aspects_of(labels: &[u32], classes: &[ClassCandidate]) -> Vec<Aspect> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::aag::DecisionRule;
-    use crate::labels::{FeatureVector, RawAspectData};
+    use crate::aag::builder::build_with;
+    use crate::aag::{build_model_base, BuildOutput, BuilderConfig, DecisionRule};
+    use crate::labels::{FeatureVector, ModelBase};
 
     /// One object whose sites are the one-feature vectors ⟨x⟩ (None for
     /// a missing view).
@@ -718,6 +515,30 @@ mod tests {
     }
 
     #[test]
+    fn regions_are_the_gaps_between_anchors_and_wrap() {
+        // Runs: 0×3 (sites 0-2), 1×1, 2×5, 3×1 (site 9), 4×2 (10-11) joining
+        // nothing; anchors (≥ Θmin = 4): the 2×5 only.
+        let labels = [0, 0, 0, 1, 2, 2, 2, 2, 2, 3, 4, 4];
+        let s = CircleStrategy;
+        let cands = s.candidates(&labels);
+        let valid: Vec<bool> = cands.iter().map(|c| c.len() >= 4).collect();
+        let regions = s.regions(&cands, &valid, labels.len());
+        assert_eq!(regions.len(), 1);
+        // The rest of the circle, in order from the anchor's end.
+        assert_eq!(regions[0].sites, vec![9, 10, 11, 0, 1, 2, 3]);
+        assert_eq!(regions[0].classes, vec![2]);
+        // Two anchors: two gaps, each left anchor first.
+        let labels = [5, 5, 5, 5, 1, 6, 6, 6, 6, 2, 3];
+        let cands = s.candidates(&labels);
+        let valid: Vec<bool> = cands.iter().map(|c| c.len() >= 4).collect();
+        let regions = s.regions(&cands, &valid, labels.len());
+        let sites: Vec<Vec<usize>> = regions.iter().map(|r| r.sites.clone()).collect();
+        assert_eq!(sites, vec![vec![4], vec![9, 10]]);
+        assert_eq!(regions[1].classes, vec![5, 6]);
+        assert_eq!(regions[1].anchors, vec![2, 0]);
+    }
+
+    #[test]
     fn rejects_bad_parameters_and_sphere_data() {
         let mb = object(&seq(&[(0, 10)]));
         let bad = BuilderConfig {
@@ -734,6 +555,6 @@ mod tests {
         let mut sphere = mb.clone();
         sphere.objects[0].topology = Topology::Geodesic { frequency: 1 };
         sphere.objects[0].sites = vec![Some(FeatureVector(vec![0])); 12];
-        assert!(build_model_base(&sphere, &BuilderConfig::default()).is_err());
+        assert!(build_with(&sphere, &BuilderConfig::default(), &CircleStrategy).is_err());
     }
 }

@@ -5,13 +5,25 @@
 use serde::{Deserialize, Serialize};
 
 use super::assoc::AssocOutput;
-use super::circle::{Aspect, BuildOutput, Phase3Stats};
+use super::output::{Aspect, BuildOutput, PhaseStats};
 use super::BuilderConfig;
 use crate::labels::{ClassCandidate, ModelBase, Topology};
 use crate::metrics::{evaluate, DemeritConfig, ModelBaseMetrics, ObjectMetrics};
 
-/// Format tag of an AAG file.
-pub const AAG_FORMAT: &str = "aag/1";
+/// Format tag of an AAG file, for both viewing spaces. Version 2 (issue
+/// #13): one document for the circle and the sphere (aspects on the sphere
+/// list their `sites`), and the phase statistics count candidates and
+/// regions.
+pub const AAG_FORMAT: &str = "aag/2";
+
+/// The AAG format tags this version reads: `aag/1` (1-DOF documents
+/// before version 2, whose fields version 2 keeps) and [`AAG_FORMAT`].
+pub const AAG_FORMATS_READ: [&str; 2] = ["aag/1", AAG_FORMAT];
+
+/// True when an AAG document with format tag `format` can be read.
+pub fn reads_format(format: &str) -> bool {
+    AAG_FORMATS_READ.contains(&format)
+}
 /// Format tag of a summary file.
 pub const SUMMARY_FORMAT: &str = "aag-summary/1";
 
@@ -64,7 +76,7 @@ pub struct AagDocument {
     /// Error census of the raw data.
     pub census: CensusDocument,
     /// What the phases did.
-    pub stats: Phase3Stats,
+    pub stats: PhaseStats,
     /// The paper's metrics for this object.
     pub metrics: ObjectMetrics,
     /// Parameters used.

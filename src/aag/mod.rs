@@ -1,27 +1,56 @@
 //! The AAG builder (Section III-B): Phases I–III with the ASSOC_TABLE, and
 //! the error census of Types I–V (Section II-A).
 //!
-//! [`build_model_base`] runs the 1-DOF algorithm over a model base of
-//! circle-topology objects. The ASSOC_TABLE is shared by the model base, as
-//! the paper's 𝒜 and 𝒞 are: Phase I runs over every object, then Phase II,
-//! then Phase III's logical pass, then its actual pass.
+//! [`build_model_base`] runs the algorithm over a model base of objects on
+//! one viewing space: the turntable circle (1-DOF) or the geodesic sphere
+//! (3-DOF). There is one builder ([`builder::build_with`]), generic over a
+//! [`builder::Strategy`] that holds only what differs between the two
+//! spaces ([`circle::CircleStrategy`], [`sphere::SphereStrategy`]). The
+//! ASSOC_TABLE is shared by the model base, as the paper's 𝒜 and 𝒞 are:
+//! Phase I runs over every object, then Phase II, then Phase III's logical
+//! pass, then its actual pass.
 
 pub mod assoc;
 pub mod boundary;
+pub mod builder;
 pub mod candidates;
 pub mod census;
 pub mod circle;
 pub mod document;
+pub mod output;
 pub mod sphere;
 
 use serde::{Deserialize, Serialize};
 
 pub use assoc::{AssocOutput, AssocTable};
 pub use boundary::DecisionRule;
+pub use builder::{build_with, Strategy};
 pub use census::{Census, ErrorType};
-pub use circle::{build_model_base, Aspect, BuildOutput, Link, ObjectAag, Phase3Stats};
+pub use circle::CircleStrategy;
+pub use output::{Aspect, BuildOutput, Link, ObjectAag, PhaseStats};
+pub use sphere::SphereStrategy;
 
 use crate::error::{Error, Result};
+use crate::labels::{ModelBase, Topology};
+use crate::viewspace::GeodesicSphere;
+
+/// Label of a site whose view is missing (`null` in the labels file). It
+/// belongs to no class-candidate, is never valid and costs nothing in a
+/// decision boundary; the builder assigns it a class like any error site.
+pub const MISSING: u32 = u32::MAX;
+
+/// Builds the AAG of every object of a model base whose objects all lie on
+/// the circle, or all on one geodesic sphere.
+pub fn build_model_base(mb: &ModelBase, cfg: &BuilderConfig) -> Result<BuildOutput> {
+    let first = mb.objects.first().map(|o| o.topology);
+    match first {
+        Some(Topology::Geodesic { frequency }) => {
+            let sphere = GeodesicSphere::new(frequency)?;
+            build_with(mb, cfg, &SphereStrategy::new(&sphere))
+        }
+        _ => build_with(mb, cfg, &CircleStrategy),
+    }
+}
 
 /// Parameters of the AAG construction algorithm (Section II-A, III-B).
 /// Defaults are for 200 sites; `docs/algorithm.md` says how they were chosen.
@@ -59,6 +88,18 @@ pub struct BuilderConfig {
     /// Radius (sites) of the neighbourhood 𝒢_α of a candidate in the Type
     /// IV/V test of the census; `None` means Θmin.
     pub census_neighbourhood: Option<usize>,
+    /// When true, a small candidate (extent < Θmin) whose class-candidate
+    /// is *valid* (observed at ≥ N_min sites, or with a valid candidate
+    /// somewhere) is an anchor like a valid candidate, not an error (the
+    /// paper's conditions 1–2 of a Type II error applied to every type).
+    /// The sphere's default ([`sphere::sphere_defaults`], docs/sphere.md);
+    /// off on the circle.
+    #[serde(skip_serializing_if = "is_false")]
+    pub anchor_valid_classes: bool,
+}
+
+fn is_false(b: &bool) -> bool {
+    !*b
 }
 
 impl Default for BuilderConfig {
@@ -75,6 +116,7 @@ impl Default for BuilderConfig {
             decision_rule: DecisionRule::default(),
             assoc_min_support: None,
             census_neighbourhood: None,
+            anchor_valid_classes: false,
         }
     }
 }

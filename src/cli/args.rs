@@ -98,6 +98,7 @@ impl BuilderArgs {
             decision_rule: self.decision_rule,
             assoc_min_support: self.assoc_min_support,
             census_neighbourhood: self.census_neighbourhood,
+            anchor_valid_classes: false,
         }
     }
 

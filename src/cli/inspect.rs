@@ -3,7 +3,7 @@
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
-use aag::aag::document::{AagDocument, AAG_FORMAT};
+use aag::aag::document::{reads_format, AagDocument, AAG_FORMAT};
 use aag::aag::ErrorType;
 use aag::{io, Error};
 
@@ -27,7 +27,7 @@ pub fn run(args: InspectArgs) -> anyhow::Result<()> {
     let text = io::read_text(&args.aag)?;
     let doc: AagDocument = serde_json::from_str(&text)
         .map_err(|e| Error::bad_file(&args.aag, format!("not an AAG file: {e}")))?;
-    if doc.format != AAG_FORMAT {
+    if !reads_format(&doc.format) {
         return Err(Error::bad_file(
             &args.aag,
             format!("format `{}`, expected `{AAG_FORMAT}`", doc.format),

@@ -4,15 +4,16 @@
 
 use std::path::PathBuf;
 
-use aag::aag::sphere::{
-    build_sphere_with, sphere_defaults, sphere_metrics, SphereMetrics, SphereReading,
-};
+use aag::aag::document::documents;
+use aag::aag::sphere::sphere_defaults;
+use aag::aag::{build_with, SphereStrategy};
 use aag::cad::builtin::{builtin, BUILTIN_NAMES};
 use aag::cad::polyhedron::GENERIC_POSE;
 use aag::cad::{inject_noise, sphere_labels, FeatureConfig};
-use aag::metrics::DemeritConfig;
+use aag::labels::ModelBase;
+use aag::metrics::{sphere_metrics, DemeritConfig, SphereMetrics};
 use aag::report::adapter::sphere_object_view;
-use aag::report::{ModelBaseView, ReportConfig};
+use aag::report::{dot, ModelBaseView, ReportConfig};
 use aag::viewspace::GeodesicSphere;
 use aag::{io, Error};
 use anyhow::Context;
@@ -165,11 +166,9 @@ pub fn run(args: SphereArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     if let Some(v) = args.n_min {
         cfg.n_min = v;
     }
+    cfg.anchor_valid_classes = !args.strict_extent;
     cfg.validate()?;
     let demerit = DemeritConfig::default();
-    let reading = SphereReading {
-        anchor_valid_classes: !args.strict_extent,
-    };
 
     let bar = if global.quiet {
         ProgressBar::hidden()
@@ -198,21 +197,18 @@ pub fn run(args: SphereArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         bar.set_message(format!("noise {k}%"));
         let seed = args.seed.wrapping_add(i as u64);
         let noisy = inject_noise(&clean, k, seed)?;
-        let aag = build_sphere_with(&noisy.data, &sphere, &cfg, reading)?;
+        let mb = ModelBase::new(vec![noisy.data.clone()]).map_err(Error::from)?;
+        let aag = build_with(&mb, &cfg, &SphereStrategy::new(&sphere))?;
         let m = sphere_metrics(&aag, &sphere, &demerit, Some(&truth));
         let tag = level_tag(k);
         files.push((
             args.out.join(format!("noise_{tag}.json")),
             noisy.data.to_json().into_bytes(),
         ));
-        let doc = aag.document(&clean.features, &m);
+        let (docs, _) = documents(&mb, &aag, &demerit);
         files.push((
             args.out.join(format!("aag_{tag}.json")),
-            serde_json::to_vec_pretty(&doc).context("serialising an AAG")?,
-        ));
-        files.push((
-            args.out.join(format!("aag_{tag}.dot")),
-            aag.to_dot().into_bytes(),
+            serde_json::to_vec_pretty(&docs[0]).context("serialising an AAG")?,
         ));
         let mut shown = vec![
             ("noise (%)".to_string(), k),
@@ -238,6 +234,10 @@ pub fn run(args: SphereArgs, global: &GlobalArgs) -> anyhow::Result<()> {
             m.census,
         );
         view.json = Some(format!("aag_{tag}.json"));
+        files.push((
+            args.out.join(format!("aag_{tag}.dot")),
+            dot::to_dot(&view).into_bytes(),
+        ));
         views.push(view);
         columns.push(Column {
             noise: k,

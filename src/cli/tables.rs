@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use aag::aag::build_model_base;
 use aag::aag::document::documents;
-use aag::aag::sphere::{sphere_defaults, SphereReading};
+use aag::aag::sphere::sphere_defaults;
 use aag::aag::BuilderConfig;
 use aag::baseline::sphere::DEFAULT_SPHERE_POTTS_LAMBDA;
 use aag::baseline::BaselineConfig;
@@ -780,7 +780,6 @@ fn run_table3(args: &TablesArgs) -> anyhow::Result<(String, Files)> {
         noise: PAPER_NOISE.to_vec(),
         seed: args.seed,
         builder: sphere_defaults(),
-        reading: SphereReading::default(),
         demerit: DemeritConfig::default(),
         potts_lambda: DEFAULT_SPHERE_POTTS_LAMBDA,
     };

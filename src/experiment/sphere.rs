@@ -9,16 +9,13 @@ use std::collections::BTreeMap;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::aag::candidates::MISSING;
-use crate::aag::sphere::{
-    build_sphere_with, components, sphere_metrics, SphereAag, SphereMetrics, SphereReading,
-};
-use crate::aag::BuilderConfig;
+use crate::aag::sphere::{build_sphere, components};
+use crate::aag::{BuildOutput, BuilderConfig, MISSING};
 use crate::baseline::sphere::potts_graph_icm;
 use crate::cad::inject_noise;
 use crate::error::Result;
 use crate::labels::{FeatureVector, RawAspectData};
-use crate::metrics::DemeritConfig;
+use crate::metrics::{sphere_metrics, DemeritConfig, SphereMetrics};
 use crate::viewspace::GeodesicSphere;
 
 /// Settings of the 3-DOF experiment.
@@ -30,8 +27,6 @@ pub struct SphereExperiment {
     pub seed: u64,
     /// The 3-DOF builder's parameters (Ω_min, Ω_p, N_min as Θ's).
     pub builder: BuilderConfig,
-    /// Reading of the extent rule.
-    pub reading: SphereReading,
     /// η constants.
     pub demerit: DemeritConfig,
     /// λ of the sphere Potts baseline.
@@ -107,7 +102,7 @@ pub fn run_sphere(
     clean: &RawAspectData,
     sphere: &GeodesicSphere,
     exp: &SphereExperiment,
-) -> Result<Vec<(SphereColumn, SphereAag)>> {
+) -> Result<Vec<(SphereColumn, BuildOutput)>> {
     exp.builder.validate()?;
     let truth: Vec<FeatureVector> = clean.sites.iter().flatten().cloned().collect();
     let mut tclasses = BTreeMap::new();
@@ -119,9 +114,10 @@ pub fn run_sphere(
         .map(|(i, &k)| {
             let seed = exp.seed.wrapping_add(i as u64);
             let noisy = inject_noise(clean, k, seed)?;
-            let aag = build_sphere_with(&noisy.data, sphere, &exp.builder, exp.reading)?;
+            let aag = build_sphere(&noisy.data, sphere, &exp.builder)?;
             let metrics = sphere_metrics(&aag, sphere, &exp.demerit, Some(&truth));
-            let potts = sphere_potts(&aag.raw, sphere, exp.potts_lambda);
+            let o = &aag.objects[0];
+            let potts = sphere_potts(&o.raw, sphere, exp.potts_lambda);
             let col = SphereColumn {
                 noise: k,
                 seed,
@@ -129,7 +125,7 @@ pub fn run_sphere(
                 potts_accuracy: accuracy(&potts, &aag.classes, &truth),
                 aspects_truth,
                 aspect_error_raw: metrics.aspects_in.abs_diff(aspects_truth),
-                aspect_error_aag: aag.aspects.len().abs_diff(aspects_truth),
+                aspect_error_aag: o.aspects.len().abs_diff(aspects_truth),
                 aspect_error_potts: regions(&potts, sphere).abs_diff(aspects_truth),
                 metrics,
             };

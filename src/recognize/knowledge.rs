@@ -19,7 +19,7 @@ use std::collections::{BTreeMap, BTreeSet};
 
 use serde::{Deserialize, Serialize};
 
-use crate::aag::document::{AagDocument, AAG_FORMAT};
+use crate::aag::document::{reads_format, AagDocument, AAG_FORMAT};
 use crate::labels::{ClassCandidate, FeatureScale, Topology};
 
 /// Which data a knowledge base was built from.
@@ -138,7 +138,7 @@ pub struct KbError {
 pub fn parse_aag_document(text: &str) -> Result<AagDocument, String> {
     let doc: AagDocument =
         serde_json::from_str(text).map_err(|e| format!("not an AAG document (aag/1): {e}"))?;
-    if doc.format != AAG_FORMAT {
+    if !reads_format(&doc.format) {
         return Err(format!(
             "format is `{}`, expected `{AAG_FORMAT}`",
             doc.format

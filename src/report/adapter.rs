@@ -194,18 +194,32 @@ pub fn spherical_array_layout(sphere: &crate::viewspace::GeodesicSphere) -> Vec<
     layout
 }
 
-/// The report view of a 3-DOF AAG: its spherical array raw and cleaned,
-/// its aspects (with their link weights) and ASSOC_TABLE, and `metrics`.
+/// The report view of a 3-DOF AAG (the first object of `out`): its
+/// spherical array raw and cleaned, its aspects (with their link weights)
+/// and ASSOC_TABLE, and `metrics`.
 pub fn sphere_object_view(
     name: &str,
     features: &[String],
-    aag: &crate::aag::sphere::SphereAag,
+    out: &crate::aag::BuildOutput,
     sphere: &crate::viewspace::GeodesicSphere,
     metrics: Vec<(String, f64)>,
     census: [f64; 5],
 ) -> ObjectView {
-    use crate::aag::candidates::MISSING;
-    let class = |c: u32| aag.classes.get(c as usize).cloned().unwrap_or_default();
+    use crate::aag::MISSING;
+    let empty = crate::aag::ObjectAag {
+        object: String::new(),
+        topology: crate::labels::Topology::Geodesic {
+            frequency: sphere.frequency(),
+        },
+        raw: Vec::new(),
+        labels: Vec::new(),
+        labels_without_assoc: Vec::new(),
+        aspects: Vec::new(),
+        census: Default::default(),
+        stats: Default::default(),
+    };
+    let aag = out.objects.first().unwrap_or(&empty);
+    let class = |c: u32| out.classes.get(c as usize).cloned().unwrap_or_default();
     ObjectView {
         name: name.to_string(),
         features: features.to_vec(),
@@ -219,17 +233,14 @@ pub fn sphere_object_view(
         aspects: aag
             .aspects
             .iter()
-            .map(|a| {
-                let start = a.sites.first().copied().unwrap_or(0);
-                aspect_view(a.id, a.class_index, start, a.extent, &a.neighbours)
-            })
+            .map(|a| aspect_view(a.id, a.class_index, a.start, a.extent, &a.neighbours))
             .collect(),
-        assoc: assoc_view(&aag.assoc.to_output(&aag.classes)),
+        assoc: assoc_view(&out.assoc.to_output(&out.classes)),
         metrics,
         census: census_view(&census),
         sphere: Some(super::model::SphereView {
             q: sphere.frequency(),
-            classes: aag.classes.clone(),
+            classes: out.classes.clone(),
             raw: aag
                 .raw
                 .iter()

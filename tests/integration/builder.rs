@@ -7,7 +7,7 @@ use aag::metrics::{evaluate, DemeritConfig};
 use aag::sim::{simulate, ErrorRates, SimConfig};
 use proptest::prelude::*;
 
-use crate::helpers::{model_base, object};
+use crate::helpers::{aag, model_base, object, seq};
 
 /// A circular sequence: runs of (class, length), cut to at most 150 sites.
 fn sequence() -> impl Strategy<Value = Vec<u32>> {
@@ -146,4 +146,49 @@ fn clean_data_is_left_alone() {
     assert_eq!(t.accuracy_out, 100.0);
     assert_eq!(m.e, 0.0);
     assert_eq!(m.census, [0.0; 5]);
+}
+
+#[test]
+fn an_object_with_every_view_missing_is_a_clear_error() {
+    // Issue #17 case 2: it used to panic (index u32::MAX) in the builder.
+    // `ModelBase::new` rejects such an object; the builder must too when
+    // handed one directly (as the simulator does).
+    let mut o = object("blind", &[0; 12]);
+    o.sites = vec![None; 12];
+    let mb = aag::labels::ModelBase {
+        features: o.features.clone(),
+        objects: vec![object("seen", &seq(&[(0, 6), (1, 6)])), o],
+    };
+    let err = build_model_base(&mb, &BuilderConfig::default()).unwrap_err();
+    assert!(err.is_bad_input());
+    let msg = err.to_string();
+    assert!(
+        msg.contains("objects[1].sites")
+            && msg.contains("`blind`")
+            && msg.contains("no observed view"),
+        "{msg}"
+    );
+    // The CLI path of the issue: exit 2, nothing panics, the object named.
+    let tmp = tempfile::tempdir().unwrap();
+    let out = aag()
+        .args([
+            "demo",
+            "--datasets",
+            "2",
+            "--sites",
+            "40",
+            "--missing",
+            "1",
+            "-q",
+            "--out",
+        ])
+        .arg(tmp.path().join("d"))
+        .assert()
+        .code(2)
+        .get_output()
+        .stderr
+        .clone();
+    let stderr = String::from_utf8(out).unwrap();
+    assert!(stderr.contains("no observed view"), "{stderr}");
+    assert!(!stderr.contains("panicked"), "{stderr}");
 }

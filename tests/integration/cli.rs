@@ -40,7 +40,7 @@ fn build_writes_one_aag_per_object_and_a_summary_and_inspect_reads_it() {
     let doc: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("first.aag.json")).unwrap())
             .unwrap();
-    assert_eq!(doc["format"], "aag/1");
+    assert_eq!(doc["format"], "aag/2");
     assert_eq!(doc["aspects"].as_array().unwrap().len(), 2);
     assert_eq!(doc["labels"].as_array().unwrap().len(), 31);
     assert_eq!(doc["assoc"]["classes"].as_array().unwrap().len(), 5);

@@ -3,14 +3,14 @@
 
 use std::path::Path;
 
-use aag::aag::sphere::{build_sphere, sphere_defaults, sphere_metrics};
+use aag::aag::sphere::{build_sphere, sphere_defaults};
 use aag::cad::builtin::l_block;
 use aag::cad::polyhedron::GENERIC_POSE;
 use aag::cad::{
     inject_noise, parse_mesh, sphere_labels, view_features, FeatureConfig, MeshFormat, Polyhedron,
     PolyhedronConfig,
 };
-use aag::metrics::DemeritConfig;
+use aag::metrics::{sphere_metrics, DemeritConfig};
 use aag::viewspace::GeodesicSphere;
 use aag::{io, Error};
 use assert_cmd::Command;
@@ -306,13 +306,13 @@ proptest! {
             }
         }
         let aag = build_sphere(&noisy.data, &sphere, &sphere_defaults()).unwrap();
-        prop_assert_eq!(aag.labels.len(), sphere.len());
-        prop_assert!(aag.labels.iter().all(|&c| (c as usize) < aag.classes.len()));
-        let total: usize = aag.aspects.iter().map(|a| a.extent).sum();
+        prop_assert_eq!(aag.objects[0].labels.len(), sphere.len());
+        prop_assert!(aag.objects[0].labels.iter().all(|&c| (c as usize) < aag.classes.len()));
+        let total: usize = aag.objects[0].aspects.iter().map(|a| a.extent).sum();
         prop_assert_eq!(total, sphere.len());
-        for a in &aag.aspects {
+        for a in &aag.objects[0].aspects {
             for l in &a.neighbours {
-                let back = aag.aspects[l.aspect].neighbours.iter().find(|m| m.aspect == a.id);
+                let back = aag.objects[0].aspects[l.aspect].neighbours.iter().find(|m| m.aspect == a.id);
                 prop_assert_eq!(back.map(|m| m.weight), Some(l.weight));
                 prop_assert!(l.weight >= 1.0);
             }

@@ -1,0 +1,478 @@
+//! The one AAG builder (Section III-B), generic over the viewing space.
+//!
+//! The paper's 3-DOF algorithm "follows exactly on the same lines as the
+//! 1-DOF algorithm"; so does this code. [`build_with`] runs the phases over
+//! a whole model base with one shared ASSOC_TABLE, and asks a [`Strategy`]
+//! only for what truly differs between the turntable circle and the
+//! geodesic sphere: how aspect-candidates and error regions are found
+//! (circular runs versus connected components), the links between aspects,
+//! the census neighbourhood 𝒢_α, and how a region is cut (the 1-D
+//! prefix-sum decision boundary versus the paper's 2-D compromise).
+//!
+//! - **Phase I**: the aspect-candidates of every object; valid when their
+//!   extent is ≥ Θmin (and, with [`BuilderConfig::anchor_valid_classes`],
+//!   whenever their class-candidate is valid); when an object has no valid
+//!   candidate, its largest observed ones are (`stats.fallback_anchor`).
+//!   ASSOC[c][c] starts at the extent of c's prominent candidates.
+//! - **Error regions**: maximal connected groups of non-valid candidates,
+//!   each with the valid candidates (anchors) around it.
+//! - **Phase II** (Types II, III): a region of at most Θmin sites whose
+//!   anchors share one class c joins c; ASSOC counts every merged site.
+//! - **Phase III**: a logical pass with the Phase II table that only adds
+//!   ASSOC counts, then the actual pass with the table frozen; each pass
+//!   resolves every remaining region by Fig. 7: a small one (< Θmin) by a
+//!   decision boundary; a large one by rule 1 (shared here), rule 2 and
+//!   rule 3 with the remaining decision boundaries (the strategy's).
+//!
+//! Regions are independent (their borders are anchors, which no pass
+//! relabels), so decisions do not depend on the order of regions or
+//! objects.
+
+use std::collections::BTreeMap;
+
+use super::assoc::AssocTable;
+use super::boundary::CostModel;
+use super::census::{census, ClassStats};
+use super::output::{Aspect, BuildOutput, ObjectAag, PhaseStats};
+use super::{BuilderConfig, MISSING};
+use crate::error::{Error, LabelsError, Result};
+use crate::labels::{ClassCandidate, ModelBase, RawAspectData};
+
+/// An aspect-candidate: a maximal connected set of sites with one label.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Candidate {
+    /// Class-candidate index, or [`MISSING`] for missing views.
+    pub class: u32,
+    /// Its sites, in the space's order (on the circle from its first site,
+    /// wrapping; on the sphere ascending).
+    pub sites: Vec<usize>,
+}
+
+impl Candidate {
+    /// The extent θ (ω on the sphere) in sites.
+    pub fn len(&self) -> usize {
+        self.sites.len()
+    }
+
+    /// True for a candidate without sites (never produced by a strategy).
+    pub fn is_empty(&self) -> bool {
+        self.sites.is_empty()
+    }
+}
+
+/// An error region: a maximal connected group of non-valid candidates.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Region {
+    /// Its candidates (indices into the object's candidate list), in the
+    /// space's order.
+    pub members: Vec<usize>,
+    /// Its sites, in the space's order (on the circle from the left anchor
+    /// to the right one; on the sphere ascending).
+    pub sites: Vec<usize>,
+    /// The valid candidates around it (on the circle `[left, right]`, equal
+    /// when the object has one valid candidate).
+    pub anchors: Vec<usize>,
+    /// The distinct classes of the anchors, ascending.
+    pub classes: Vec<u32>,
+}
+
+/// What a Phase III pass decides with.
+pub struct Pass<'a> {
+    /// The object's raw class indices.
+    pub raw: &'a [u32],
+    /// The builder's parameters.
+    pub cfg: &'a BuilderConfig,
+    /// The site costs of decision boundaries.
+    pub model: &'a CostModel<'a>,
+}
+
+/// The normalised frequency histogram of the observed classes of a region.
+pub struct Histogram {
+    /// Sites per observed class.
+    pub counts: BTreeMap<u32, usize>,
+    /// Observed (non-missing) sites of the region.
+    pub observed: usize,
+}
+
+impl Histogram {
+    /// The histogram of `raw` over `sites`.
+    pub fn of(raw: &[u32], sites: &[usize]) -> Self {
+        let mut counts = BTreeMap::new();
+        let mut observed = 0;
+        for &s in sites {
+            if raw[s] != MISSING {
+                *counts.entry(raw[s]).or_insert(0) += 1;
+                observed += 1;
+            }
+        }
+        Histogram { counts, observed }
+    }
+
+    /// The histogram entry of class `c` (0 for an empty region).
+    pub fn h(&self, c: u32) -> f64 {
+        if self.observed == 0 {
+            0.0
+        } else {
+            self.counts.get(&c).copied().unwrap_or(0) as f64 / self.observed as f64
+        }
+    }
+
+    /// The most frequent class (the smaller index on ties).
+    pub fn top(&self) -> Option<u32> {
+        self.counts
+            .iter()
+            .max_by_key(|&(&c, &n)| (n, std::cmp::Reverse(c)))
+            .map(|(&c, _)| c)
+    }
+}
+
+/// The steps where the 1-DOF and 3-DOF builders differ. Every method works
+/// on one object; `labels.len()` is its number of sites.
+pub trait Strategy: Sync {
+    /// Rejects an object that does not lie on this viewing space.
+    fn check(&self, o: &RawAspectData) -> Result<()>;
+
+    /// Phase I's clustering: the aspect-candidates of `labels`.
+    fn candidates(&self, labels: &[u32]) -> Vec<Candidate>;
+
+    /// The error regions of an object of `g` sites whose candidates are
+    /// `cands`, `valid` marking the anchors.
+    fn regions(&self, cands: &[Candidate], valid: &[bool], g: usize) -> Vec<Region>;
+
+    /// The aspects of cleaned labels, with their links.
+    fn aspects(&self, labels: &[u32], classes: &[ClassCandidate]) -> Vec<Aspect>;
+
+    /// The census's 𝒢_α test: does member `m` (an index into `cands`) of
+    /// the large region `reg` have a candidate of its own class nearby
+    /// (within `radius` sites where the space measures it)?
+    fn near_same_class(&self, reg: &Region, m: usize, cands: &[Candidate], radius: usize) -> bool;
+
+    /// A decision boundary over the whole of `reg` (a small region).
+    /// `labels` holds [`MISSING`] on the region's sites on entry; the
+    /// strategy labels them.
+    fn boundary(&self, pass: &Pass, reg: &Region, labels: &mut [u32], st: &mut PhaseStats);
+
+    /// Rule 2: the anchors whose classes are in `grow` (each with histogram
+    /// entry ≥ T3) take the region.
+    fn rule2(
+        &self,
+        pass: &Pass,
+        reg: &Region,
+        grow: &[u32],
+        labels: &mut [u32],
+        st: &mut PhaseStats,
+    );
+
+    /// Rule 3 (region growing for classes with entry ≥ T4, undone below
+    /// Θmin) and decision boundaries for what remains.
+    fn rule3(
+        &self,
+        pass: &Pass,
+        reg: &Region,
+        hist: &Histogram,
+        labels: &mut [u32],
+        st: &mut PhaseStats,
+    );
+
+    /// Labels any site a pass left [`MISSING`] (a region without labelled
+    /// border, which well-formed input does not produce).
+    fn fill_unlabelled(&self, labels: &mut [u32]);
+}
+
+/// Phase I of one object.
+struct Phase1 {
+    cands: Vec<Candidate>,
+    valid: Vec<bool>,
+    regions: Vec<Region>,
+    fallback: bool,
+}
+
+/// Builds the AAG of every object of `mb` with `strategy`'s viewing space.
+pub fn build_with<S: Strategy>(
+    mb: &ModelBase,
+    cfg: &BuilderConfig,
+    strategy: &S,
+) -> Result<BuildOutput> {
+    cfg.validate()?;
+    for (i, o) in mb.objects.iter().enumerate() {
+        strategy.check(o)?;
+        if o.sites.iter().all(Option::is_none) {
+            return Err(Error::InvalidData(LabelsError::new(
+                format!("objects[{i}].sites"),
+                format!(
+                    "object `{}` has no observed view ({} sites, all missing): the builder \
+                     needs at least one class-candidate to label its sites with",
+                    o.object,
+                    o.sites.len()
+                ),
+            )));
+        }
+    }
+    let mut classes: Vec<ClassCandidate> = mb
+        .objects
+        .iter()
+        .flat_map(|o| o.sites.iter().flatten().cloned())
+        .collect();
+    classes.sort();
+    classes.dedup();
+    let index: BTreeMap<&ClassCandidate, u32> = classes
+        .iter()
+        .enumerate()
+        .map(|(i, c)| (c, i as u32))
+        .collect();
+    let scale = mb.scale();
+    let raw: Vec<Vec<u32>> = mb
+        .objects
+        .iter()
+        .map(|o| {
+            o.sites
+                .iter()
+                .map(|s| s.as_ref().map_or(MISSING, |v| index[v]))
+                .collect()
+        })
+        .collect();
+    let dist_sq = |i: u32, j: u32| scale.distance_sq(&classes[i as usize], &classes[j as usize]);
+
+    // Phase I over every object, then the model-base facts about classes.
+    let cands: Vec<Vec<Candidate>> = raw.iter().map(|r| strategy.candidates(r)).collect();
+    let class_stats = ClassStats::new(&cands, classes.len());
+    let mut assoc = AssocTable::new(classes.len());
+    let mut counted: Vec<Vec<bool>> = raw.iter().map(|r| vec![false; r.len()]).collect();
+    let mut phase1: Vec<Phase1> = Vec::with_capacity(raw.len());
+    for (i, cands) in cands.into_iter().enumerate() {
+        let (valid, fallback) = valid_candidates(&cands, cfg, &class_stats);
+        for c in &cands {
+            if c.class != MISSING && c.len() >= cfg.theta_p {
+                assoc.add(c.class, c.class, c.len() as u64);
+                for &s in &c.sites {
+                    counted[i][s] = true;
+                }
+            }
+        }
+        let regions = strategy.regions(&cands, &valid, raw[i].len());
+        phase1.push(Phase1 {
+            cands,
+            valid,
+            regions,
+            fallback,
+        });
+    }
+
+    // Phase II.
+    let mut stats: Vec<PhaseStats> = Vec::with_capacity(raw.len());
+    let mut after2: Vec<Vec<u32>> = Vec::with_capacity(raw.len());
+    let mut resolved: Vec<Vec<bool>> = Vec::with_capacity(raw.len());
+    for (i, p) in phase1.iter().enumerate() {
+        let mut st = PhaseStats {
+            candidates: p.cands.len(),
+            valid_candidates: p.valid.iter().filter(|&&v| v).count(),
+            regions: p.regions.len(),
+            fallback_anchor: p.fallback,
+            ..PhaseStats::default()
+        };
+        let (labels, done) = phase2(&raw[i], p, cfg, &mut assoc, &mut counted[i], &mut st);
+        after2.push(labels);
+        resolved.push(done);
+        stats.push(st);
+    }
+    let assoc_phase2 = assoc.clone();
+
+    // Phase III, logical pass: decisions with the Phase II table; every
+    // site not yet counted is counted as (observed, assigned).
+    let model = |table, rule| CostModel {
+        dist_sq: &dist_sq,
+        assoc: table,
+        rule,
+        t1: cfg.t1,
+        min_support: cfg.assoc_min_support() as u64,
+    };
+    for (i, p) in phase1.iter().enumerate() {
+        let m = model(&assoc_phase2, cfg.decision_rule);
+        let (logical, _) = phase3(strategy, &raw[i], &after2[i], p, &resolved[i], cfg, &m);
+        for (s, (&o, &a)) in raw[i].iter().zip(&logical).enumerate() {
+            if !counted[i][s] && o != MISSING {
+                assoc.add(o, a, 1);
+                counted[i][s] = true;
+            }
+        }
+    }
+
+    // Phase III, actual pass with the table frozen; and the same without
+    // ASSOC estimates, for Err. redn.
+    let actual = model(&assoc, cfg.decision_rule);
+    let plain = model(&assoc, cfg.decision_rule.without_assoc());
+    let mut objects = Vec::with_capacity(raw.len());
+    for (i, p) in phase1.iter().enumerate() {
+        let (labels, s3) = phase3(strategy, &raw[i], &after2[i], p, &resolved[i], cfg, &actual);
+        let (labels_without_assoc, _) =
+            phase3(strategy, &raw[i], &after2[i], p, &resolved[i], cfg, &plain);
+        let st = &stats[i];
+        let o = &mb.objects[i];
+        objects.push(ObjectAag {
+            object: o.object.clone(),
+            topology: o.topology,
+            aspects: strategy.aspects(&labels, &classes),
+            census: census(
+                strategy,
+                &raw[i],
+                &p.cands,
+                &p.regions,
+                cfg,
+                &class_stats,
+                &assoc,
+            ),
+            raw: raw[i].clone(),
+            labels,
+            labels_without_assoc,
+            stats: PhaseStats {
+                rule1: s3.rule1,
+                rule2: s3.rule2,
+                rule3_grown: s3.rule3_grown,
+                boundaries: s3.boundaries,
+                assoc_boundaries: s3.assoc_boundaries,
+                odb_sites: s3.odb_sites,
+                ..st.clone()
+            },
+        });
+    }
+    Ok(BuildOutput {
+        classes,
+        scale,
+        objects,
+        assoc_phase2,
+        assoc,
+        config: cfg.clone(),
+    })
+}
+
+/// The anchors of Phase I: candidates of extent ≥ Θmin (or, with
+/// `anchor_valid_classes`, of a valid class-candidate); when none, every
+/// largest observed candidate, and `true`.
+fn valid_candidates(
+    cands: &[Candidate],
+    cfg: &BuilderConfig,
+    class_stats: &ClassStats,
+) -> (Vec<bool>, bool) {
+    let mut valid: Vec<bool> = cands
+        .iter()
+        .map(|c| {
+            c.class != MISSING
+                && (c.len() >= cfg.theta_min
+                    || (cfg.anchor_valid_classes && class_stats.is_valid(c.class, cfg)))
+        })
+        .collect();
+    if valid.iter().any(|&v| v) {
+        return (valid, false);
+    }
+    let observed = || cands.iter().filter(|c| c.class != MISSING);
+    let longest = observed().map(Candidate::len).max().unwrap_or(0);
+    for (v, c) in valid.iter_mut().zip(cands) {
+        *v = c.class != MISSING && c.len() == longest;
+    }
+    (valid, true)
+}
+
+/// Phase II on one object: returns its labels and which regions it
+/// resolved.
+fn phase2(
+    raw: &[u32],
+    p: &Phase1,
+    cfg: &BuilderConfig,
+    assoc: &mut AssocTable,
+    counted: &mut [bool],
+    st: &mut PhaseStats,
+) -> (Vec<u32>, Vec<bool>) {
+    let mut labels = raw.to_vec();
+    let mut resolved = vec![false; p.regions.len()];
+    for (r, reg) in p.regions.iter().enumerate() {
+        if reg.sites.len() > cfg.theta_min || reg.classes.len() != 1 {
+            continue;
+        }
+        let c = reg.classes[0];
+        for &s in &reg.sites {
+            labels[s] = c;
+            if raw[s] != MISSING && !counted[s] {
+                assoc.add(raw[s], c, 1);
+                counted[s] = true;
+            }
+        }
+        for &a in &reg.anchors {
+            for &s in &p.cands[a].sites {
+                if !counted[s] {
+                    assoc.add(c, c, 1);
+                    counted[s] = true;
+                }
+            }
+        }
+        resolved[r] = true;
+        st.phase2_merges += 1;
+        st.phase2_sites += reg.sites.len();
+    }
+    (labels, resolved)
+}
+
+/// One Phase III pass over the regions Phase II left, decisions taken with
+/// `model`.
+fn phase3<S: Strategy>(
+    strategy: &S,
+    raw: &[u32],
+    after2: &[u32],
+    p: &Phase1,
+    resolved: &[bool],
+    cfg: &BuilderConfig,
+    model: &CostModel,
+) -> (Vec<u32>, PhaseStats) {
+    let pass = Pass { raw, cfg, model };
+    let mut labels = after2.to_vec();
+    let mut st = PhaseStats::default();
+    for (reg, _) in p.regions.iter().zip(resolved).filter(|(_, &done)| !done) {
+        for &s in &reg.sites {
+            labels[s] = MISSING;
+        }
+        resolve(strategy, &pass, reg, &mut labels, &mut st);
+    }
+    if labels.contains(&MISSING) {
+        strategy.fill_unlabelled(&mut labels);
+    }
+    (labels, st)
+}
+
+/// Resolves one region (Fig. 7): a small one by a decision boundary, a
+/// large one by the histogram rules.
+fn resolve<S: Strategy>(
+    strategy: &S,
+    pass: &Pass,
+    reg: &Region,
+    labels: &mut [u32],
+    st: &mut PhaseStats,
+) {
+    let cfg = pass.cfg;
+    if reg.sites.len() < cfg.theta_min {
+        strategy.boundary(pass, reg, labels, st);
+        return;
+    }
+    let hist = Histogram::of(pass.raw, &reg.sites);
+    // Rule 1: the region is mostly the class of all its anchors.
+    if let Some(top) = hist.top() {
+        if hist.h(top) >= cfg.t2 && reg.classes[..] == [top] {
+            for &s in &reg.sites {
+                labels[s] = top;
+            }
+            st.rule1 += 1;
+            return;
+        }
+    }
+    // Rule 2: an anchor's class is frequent in the region.
+    let grow: Vec<u32> = reg
+        .classes
+        .iter()
+        .copied()
+        .filter(|&c| hist.h(c) >= cfg.t3)
+        .collect();
+    if !grow.is_empty() {
+        st.rule2 += 1;
+        strategy.rule2(pass, reg, &grow, labels, st);
+        return;
+    }
+    strategy.rule3(pass, reg, &hist, labels, st);
+}

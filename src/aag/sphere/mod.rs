@@ -1,0 +1,236 @@
+//! The 3-DOF viewing sphere's part of the builder ([`SphereStrategy`];
+//! Sections II-A, III-B.5, IV-B; DESIGN §6): the three phases of the 1-DOF
+//! algorithm over the geodesic site graph.
+//!
+//! - **Phase I** ([`phase1`]): aspect-candidates are the connected
+//!   components of equal labels; ω = size in sites, valid when ω ≥ Ω_min
+//!   ([`BuilderConfig::theta_min`]), prominent when ω ≥ Ω_p
+//!   ([`BuilderConfig::theta_p`]); links W(α₁, α₂) = min(|S₁|, |S₂|). Error
+//!   regions are connected groups of non-valid candidates; every neighbour
+//!   of a region is a valid candidate.
+//! - **Phase II** is the shared one ([`crate::aag::builder`]).
+//! - **Phase III** ([`phase3`]): rule 1 is shared; rule 2 grows the
+//!   frequent adjacent classes into the region from its border; rule 3
+//!   closes each frequent class within it; small regions and what remains
+//!   take the paper's compromise.
+//!
+//! Every step touches a site a bounded number of times (the site graph has
+//! degree ≤ 6), so the algorithm is linear in the number of sites (plus a
+//! sort of the class-candidates).
+
+pub mod phase1;
+mod phase3;
+
+pub use phase1::{aspects_of, components};
+
+use super::builder::{build_with, Candidate, Histogram, Pass, Region, Strategy};
+use super::output::{Aspect, BuildOutput, PhaseStats};
+use super::{BuilderConfig, MISSING};
+use crate::error::{Error, Result};
+use crate::labels::{ClassCandidate, ModelBase, RawAspectData, Topology};
+use crate::viewspace::GeodesicSphere;
+
+/// Default parameters for the sphere at Q = 14 (1962 sites, about 60
+/// aspects): Ω_min 2, Ω_p 6, N_min 6, T1–T4 as in 1-DOF, small candidates
+/// of valid classes as anchors — chosen by the sweep in docs/sphere.md:
+/// the best site accuracy against the clean data at every noise level on
+/// five seeds, above the raw data's everywhere.
+pub fn sphere_defaults() -> BuilderConfig {
+    BuilderConfig {
+        theta_min: 2,
+        theta_p: 6,
+        n_min: 6,
+        anchor_valid_classes: true,
+        ..BuilderConfig::default()
+    }
+}
+
+/// The builder's strategy on a geodesic sphere (3-DOF).
+#[derive(Debug, Clone, Copy)]
+pub struct SphereStrategy<'a> {
+    sphere: &'a GeodesicSphere,
+}
+
+impl<'a> SphereStrategy<'a> {
+    /// The strategy for objects on `sphere`.
+    pub fn new(sphere: &'a GeodesicSphere) -> Self {
+        SphereStrategy { sphere }
+    }
+}
+
+/// Builds the 3-DOF AAG of one object (geodesic topology matching
+/// `sphere`): a model base of that object alone.
+pub fn build_sphere(
+    data: &RawAspectData,
+    sphere: &GeodesicSphere,
+    cfg: &BuilderConfig,
+) -> Result<BuildOutput> {
+    data.validate()?;
+    let mb = ModelBase::new(vec![data.clone()])?;
+    build_with(&mb, cfg, &SphereStrategy::new(sphere))
+}
+
+impl Strategy for SphereStrategy<'_> {
+    fn check(&self, o: &RawAspectData) -> Result<()> {
+        match o.topology {
+            Topology::Geodesic { frequency } if frequency == self.sphere.frequency() => Ok(()),
+            t => Err(Error::Config {
+                name: "topology",
+                reason: format!(
+                    "object `{}` has topology {t:?}: the 3-DOF builder needs a geodesic sphere of frequency {}",
+                    o.object,
+                    self.sphere.frequency()
+                ),
+            }),
+        }
+    }
+
+    fn candidates(&self, labels: &[u32]) -> Vec<Candidate> {
+        components(labels, self.sphere).1
+    }
+
+    fn regions(&self, cands: &[Candidate], valid: &[bool], _g: usize) -> Vec<Region> {
+        phase1::regions(cands, valid, self.sphere)
+    }
+
+    fn aspects(&self, labels: &[u32], classes: &[ClassCandidate]) -> Vec<Aspect> {
+        aspects_of(labels, classes, self.sphere)
+    }
+
+    /// 𝒢_α on the sphere: another candidate of the same class in the same
+    /// error region.
+    fn near_same_class(&self, reg: &Region, m: usize, cands: &[Candidate], _radius: usize) -> bool {
+        reg.members
+            .iter()
+            .any(|&o| o != m && cands[o].class == cands[m].class)
+    }
+
+    fn boundary(&self, pass: &Pass, reg: &Region, labels: &mut [u32], st: &mut PhaseStats) {
+        phase3::compromise(self.sphere, pass, &reg.sites, labels, st);
+    }
+
+    fn rule2(
+        &self,
+        _pass: &Pass,
+        reg: &Region,
+        grow: &[u32],
+        labels: &mut [u32],
+        _st: &mut PhaseStats,
+    ) {
+        phase3::rule2(self.sphere, reg, grow, labels);
+    }
+
+    fn rule3(
+        &self,
+        pass: &Pass,
+        reg: &Region,
+        hist: &Histogram,
+        labels: &mut [u32],
+        st: &mut PhaseStats,
+    ) {
+        phase3::rule3(self.sphere, pass, reg, hist, labels, st);
+    }
+
+    /// The class of the nearest labelled site; with none at all, class 0.
+    fn fill_unlabelled(&self, labels: &mut [u32]) {
+        let rest: Vec<usize> = (0..labels.len())
+            .filter(|&s| labels[s] == MISSING)
+            .collect();
+        phase3::grow_from_border(self.sphere, &rest, labels, |_| true);
+        for l in labels.iter_mut().filter(|l| **l == MISSING) {
+            *l = 0;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::labels::FeatureVector;
+
+    fn data(q: usize, labels: &[u32]) -> RawAspectData {
+        RawAspectData {
+            object: "t".into(),
+            features: vec!["a".into()],
+            topology: Topology::Geodesic { frequency: q },
+            sites: labels
+                .iter()
+                .map(|&x| Some(FeatureVector(vec![x])))
+                .collect(),
+            truth: None,
+            directions: None,
+            source: None,
+        }
+    }
+
+    /// Hemisphere labelling: class 0 where z > 0, else 4.
+    fn hemispheres(g: &GeodesicSphere) -> Vec<u32> {
+        g.directions()
+            .iter()
+            .map(|d| if d[2] > 1e-9 { 0 } else { 4 })
+            .collect()
+    }
+
+    #[test]
+    fn clean_data_is_unchanged_and_gives_two_aspects() {
+        let g = GeodesicSphere::new(6).unwrap();
+        let lab = hemispheres(&g);
+        let aag = build_sphere(&data(6, &lab), &g, &sphere_defaults()).unwrap();
+        assert_eq!(aag.objects[0].aspects.len(), 2);
+        let out: Vec<u32> = aag.objects[0]
+            .labels
+            .iter()
+            .map(|&c| aag.classes[c as usize].0[0])
+            .collect();
+        assert_eq!(out, lab);
+        // Links are symmetric and the two hemispheres share a boundary.
+        assert_eq!(aag.objects[0].aspects[0].neighbours.len(), 1);
+        assert_eq!(
+            aag.objects[0].aspects[0].neighbours[0].weight,
+            aag.objects[0].aspects[1].neighbours[0].weight
+        );
+    }
+
+    #[test]
+    fn isolated_errors_are_removed_as_type_ii_iii() {
+        let g = GeodesicSphere::new(6).unwrap();
+        let mut lab = hemispheres(&g);
+        // Flip well-separated single sites deep inside each hemisphere: each
+        // is a region of one site surrounded by one class → Phase II.
+        let mut flipped = Vec::new();
+        for s in (0..g.len()).step_by(37) {
+            let z = g.directions()[s][2];
+            if z.abs() > 0.3
+                && g.neighbours(s)
+                    .iter()
+                    .all(|&b| !flipped.contains(&(b as usize)))
+            {
+                // A distinct class per error: each is a non-valid class.
+                lab[s] = 10 + flipped.len() as u32;
+                flipped.push(s);
+            }
+        }
+        assert!(flipped.len() > 5);
+        let aag = build_sphere(&data(6, &lab), &g, &sphere_defaults()).unwrap();
+        assert_eq!(aag.objects[0].stats.phase2_merges, flipped.len());
+        // Each is a one-site region inside one class, and Phase II counts
+        // it as (its class → the surrounding class): P = 1 ≥ T1, Type II.
+        assert_eq!(aag.objects[0].census.counts, [0, flipped.len(), 0, 0, 0]);
+        assert_eq!(aag.objects[0].aspects.len(), 2);
+        let clean = hemispheres(&g);
+        let out: Vec<u32> = aag.objects[0]
+            .labels
+            .iter()
+            .map(|&c| aag.classes[c as usize].0[0])
+            .collect();
+        assert_eq!(out, clean);
+    }
+
+    #[test]
+    fn rejects_circle_topology() {
+        let g = GeodesicSphere::new(2).unwrap();
+        let mut d = data(2, &vec![0; g.len()]);
+        d.topology = Topology::Circle { sites: g.len() };
+        assert!(build_sphere(&d, &g, &sphere_defaults()).is_err());
+    }
+}
