@@ -9,6 +9,8 @@
 //! Stages are plain functions over plain data with a config struct; only
 //! [`io`] (and the CLI) touch the file system. See `ARCHITECTURE.md`.
 
+#![warn(missing_docs)]
+
 pub mod aag;
 pub mod baseline;
 pub mod cad;
@@ -18,6 +20,7 @@ pub mod features;
 pub mod io;
 pub mod labels;
 pub mod metrics;
+pub mod paper;
 pub mod recognize;
 pub mod report;
 pub mod sim;

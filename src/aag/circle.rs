@@ -548,7 +548,7 @@ mod tests {
         assert!(matches!(
             build_model_base(&mb, &bad),
             Err(Error::Config {
-                name: "--theta-p",
+                name: "theta_p",
                 ..
             })
         ));

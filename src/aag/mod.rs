@@ -122,26 +122,28 @@ impl Default for BuilderConfig {
 }
 
 impl BuilderConfig {
-    /// Rejects parameters outside their meaning.
+    /// Rejects parameters outside their meaning. Errors name the field
+    /// (`theta_p`) and the paper's symbol (Θp); the CLI renames the field
+    /// to the flag the user typed.
     pub fn validate(&self) -> Result<()> {
         let cfg = |name, reason: String| Err(Error::Config { name, reason });
         if self.theta_min == 0 {
-            return cfg("--theta-min", "Θmin must be at least 1".into());
+            return cfg("theta_min", "Θmin must be at least 1".into());
         }
         if self.theta_p < self.theta_min {
             return cfg(
-                "--theta-p",
+                "theta_p",
                 format!(
                     "Θp ({}) must be at least Θmin ({})",
                     self.theta_p, self.theta_min
                 ),
             );
         }
-        for (name, v, open) in [
-            ("--t1", self.t1, true),
-            ("--t2", self.t2, false),
-            ("--t3", self.t3, false),
-            ("--t4", self.t4, false),
+        for (name, symbol, v, open) in [
+            ("t1", "T1", self.t1, true),
+            ("t2", "T2", self.t2, false),
+            ("t3", "T3", self.t3, false),
+            ("t4", "T4", self.t4, false),
         ] {
             let ok = if open {
                 v > 0.0 && v < 1.0
@@ -150,7 +152,7 @@ impl BuilderConfig {
             };
             if !ok || !v.is_finite() {
                 let range = if open { "0 < T < 1" } else { "0 < T ≤ 1" };
-                return cfg(name, format!("{v} is outside {range}"));
+                return cfg(name, format!("{symbol} = {v} is outside {range}"));
             }
         }
         Ok(())

@@ -83,9 +83,41 @@ pub struct BuilderArgs {
     pub sigma: f64,
 }
 
+/// The flags of [`BuilderArgs`] by the builder-config field they set.
+pub const BUILDER_FLAGS: [(&str, &str); 7] = [
+    ("theta_min", "--theta-min"),
+    ("theta_p", "--theta-p"),
+    ("n_min", "--n-min"),
+    ("t1", "--t1"),
+    ("t2", "--t2"),
+    ("t3", "--t3"),
+    ("t4", "--t4"),
+];
+
+/// A library [`aag::Error::Config`] that names a config field, renamed to
+/// the flag that sets it (`flags`: field → flag); other errors unchanged.
+pub fn flag_error(e: aag::Error, flags: &[(&str, &'static str)]) -> aag::Error {
+    match e {
+        aag::Error::Config { name, reason } => aag::Error::Config {
+            name: flags
+                .iter()
+                .find(|(field, _)| *field == name)
+                .map_or(name, |(_, flag)| flag),
+            reason,
+        },
+        other => other,
+    }
+}
+
 impl BuilderArgs {
-    /// The builder configuration.
-    pub fn builder(&self) -> BuilderConfig {
+    /// The builder configuration, validated; errors name the flag.
+    pub fn builder(&self) -> Result<BuilderConfig, aag::Error> {
+        let cfg = self.unchecked();
+        cfg.validate().map_err(|e| flag_error(e, &BUILDER_FLAGS))?;
+        Ok(cfg)
+    }
+
+    fn unchecked(&self) -> BuilderConfig {
         BuilderConfig {
             theta_min: self.theta_min,
             theta_p: self.theta_p,

@@ -77,7 +77,7 @@ pub fn run_folder_files(
 /// Runs `aag build`.
 pub fn run(args: BuildArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     let mb = io::load_model_base(&args.labels)?;
-    let cfg = args.params.builder();
+    let cfg = args.params.builder()?;
     let out = build_model_base(&mb, &cfg)?;
     let (docs, summary) = documents(&mb, &out, &args.params.demerit());
     let mut files = run_folder_files(&args.out, None, &docs, &summary)?;

@@ -7,11 +7,9 @@ use std::path::{Path, PathBuf};
 use aag::aag::build_model_base;
 use aag::aag::document::documents;
 use aag::baseline::BaselineConfig;
-use aag::experiment::{
-    baseline_rows, census_rows, run_simulated, table_rows, SimExperiment, PAPER_TABLE_II_MB1,
-    PAPER_TABLE_II_MB2, PAPER_TABLE_I_MB1, PAPER_TABLE_I_MB2,
-};
+use aag::experiment::{baseline_rows, census_rows, run_simulated, table_rows, SimExperiment};
 use aag::io;
+use aag::paper;
 use aag::report::adapter::model_base_view;
 use aag::report::ReportConfig;
 use aag::sim::{simulate, ErrorRates, SimConfig};
@@ -132,7 +130,7 @@ pub fn run(args: DemoArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     let exp = SimExperiment {
         sim: sim.clone(),
         datasets: args.datasets,
-        builder: args.params.builder(),
+        builder: args.params.builder()?,
         demerit: args.params.demerit(),
         baselines: BaselineConfig {
             mode_window: args.mode_window,
@@ -214,8 +212,10 @@ impl DemoTables {
         let sets: Vec<aag::metrics::ModelBaseMetrics> =
             results.iter().map(|r| r.metrics.clone()).collect();
         let (table_i, table_ii, paper) = match base {
-            ModelBaseKind::Aircraft => (&PAPER_TABLE_I_MB1, &PAPER_TABLE_II_MB1, "Model Base I"),
-            ModelBaseKind::Polyhedra => (&PAPER_TABLE_I_MB2, &PAPER_TABLE_II_MB2, "Model Base II"),
+            ModelBaseKind::Aircraft => (&paper::TABLE_I_MB1, &paper::TABLE_II_MB1, "Model Base I"),
+            ModelBaseKind::Polyhedra => {
+                (&paper::TABLE_I_MB2, &paper::TABLE_II_MB2, "Model Base II")
+            }
         };
         let mut rows = table_rows(&sets, table_i);
         rows.extend(baseline_rows(results));
@@ -312,8 +312,7 @@ fn run_images(args: DemoArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         Base::Aircraft => ModelBaseKind::Aircraft,
         Base::Polyhedra => ModelBaseKind::Polyhedra,
     };
-    let builder = args.params.builder();
-    builder.validate()?;
+    let builder = args.params.builder()?;
     let demerit = args.params.demerit();
     let baselines = BaselineConfig {
         mode_window: args.mode_window,

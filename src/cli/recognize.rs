@@ -213,8 +213,7 @@ fn load_builtin(
     };
     let level: NoiseLevel = b.noise.parse()?;
     let noise = SensorNoise::level(level);
-    let builder = params.builder();
-    builder.validate()?;
+    let builder = params.builder()?;
     let features = features_of(kind)?;
     // The detector's pixel lengths are set for 320-pixel-wide images; at
     // another size they are scaled so that the same things are counted (as

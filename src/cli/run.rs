@@ -107,7 +107,7 @@ pub fn run(args: RunArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         opts.features = manifest_features(&args.folder);
     }
     opts.prepare()?;
-    args.params.builder().validate()?;
+    args.params.builder()?;
     if objects.len() > 1
         && (opts.object.is_some() || opts.truth.is_some() || opts.manifest.is_some())
     {

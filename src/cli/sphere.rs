@@ -6,12 +6,13 @@ use std::path::PathBuf;
 
 use aag::aag::document::documents;
 use aag::aag::sphere::sphere_defaults;
-use aag::aag::{build_with, SphereStrategy};
+use aag::baseline::sphere::DEFAULT_SPHERE_POTTS_LAMBDA;
 use aag::cad::builtin::{builtin, BUILTIN_NAMES};
 use aag::cad::polyhedron::GENERIC_POSE;
-use aag::cad::{inject_noise, sphere_labels, FeatureConfig};
+use aag::cad::{sphere_labels, FeatureConfig};
+use aag::experiment::sphere::{run_sphere, SphereColumn, SphereExperiment};
 use aag::labels::ModelBase;
-use aag::metrics::{sphere_metrics, DemeritConfig, SphereMetrics};
+use aag::metrics::DemeritConfig;
 use aag::report::adapter::sphere_object_view;
 use aag::report::{dot, ModelBaseView, ReportConfig};
 use aag::viewspace::GeodesicSphere;
@@ -19,36 +20,7 @@ use aag::{io, Error};
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use super::table::{markdown, num};
 use super::GlobalArgs;
-
-/// The paper's Table III (3-DOF, 1962 sites), columns 0 … 30 % noise:
-/// S(I), S(O), E(A), # aspects, η(I), η(O), O.D.B. %, Correctness %,
-/// Err. redn. %.
-pub const PAPER_TABLE_III: [[f64; 8]; 9] = [
-    [
-        1405.71, 1578.89, 2281.07, 2945.86, 3338.91, 3629.05, 4347.85, 4344.85,
-    ],
-    [
-        1183.51, 1203.18, 1208.42, 1306.09, 1238.04, 1605.85, 1619.39, 1817.89,
-    ],
-    [
-        329.31, 411.99, 851.48, 1370.09, 1661.98, 1893.88, 2385.50, 2204.72,
-    ],
-    [59.0, 59.0, 57.0, 56.0, 57.0, 61.0, 63.0, 60.0],
-    [
-        2762.44, 2979.42, 3857.72, 4621.23, 5090.32, 5419.53, 6212.21, 6239.06,
-    ],
-    [
-        2427.16, 2469.35, 2457.10, 2553.13, 2504.53, 2846.96, 2962.20, 3214.79,
-    ],
-    [4.08, 5.05, 4.18, 5.86, 5.40, 3.36, 5.81, 5.35],
-    [97.78, 88.68, 90.79, 88.31, 87.84, 86.25, 95.00, 86.42],
-    [0.00, 0.18, 0.00, 0.01, 0.70, 0.25, 0.00, 0.60],
-];
-
-/// The paper's noise levels (%).
-pub const PAPER_NOISE: [f64; 8] = [0.0, 1.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0];
 
 /// The 3-DOF case: a polyhedron on the geodesic viewing sphere (Table III).
 ///
@@ -93,24 +65,19 @@ pub struct SphereArgs {
     /// class-candidate is valid (the other reading; see docs/sphere.md).
     #[arg(long)]
     pub strict_extent: bool,
-    /// Object pose: `generic` turns the object by the fixed rotation
-    /// roll 17°, pitch 23°, yaw 31° so that no site sees a face exactly
-    /// edge-on; `as-is` keeps the mesh's coordinates.
-    #[arg(long, default_value = "generic", value_parser = ["generic", "as-is"])]
-    pub pose: String,
+    /// Object pose.
+    #[arg(long, value_enum, default_value_t = Pose::Generic)]
+    pub pose: Pose,
 }
 
-/// One column of Table III.
-#[derive(Debug, Clone, serde::Serialize)]
-pub struct Column {
-    /// Noise level (%).
-    pub noise: f64,
-    /// Seed used for it.
-    pub seed: u64,
-    /// Sites redrawn.
-    pub chosen: usize,
-    /// The measures.
-    pub metrics: SphereMetrics,
+/// The pose of the object on the sphere (`--pose`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Pose {
+    /// Turned by the fixed rotation roll 17°, pitch 23°, yaw 31°, so that
+    /// no site sees a face exactly edge-on.
+    Generic,
+    /// The mesh's own coordinates.
+    AsIs,
 }
 
 /// Runs `aag sphere`.
@@ -145,15 +112,9 @@ pub fn run(args: SphereArgs, global: &GlobalArgs) -> anyhow::Result<()> {
             .into());
         }
     }
-    let pose = if args.pose == "generic" {
-        GENERIC_POSE
-    } else {
-        [0.0; 3]
-    };
-    let poly = if args.pose == "generic" {
-        poly.rotated(pose)
-    } else {
-        poly
+    let (pose, poly) = match args.pose {
+        Pose::Generic => (GENERIC_POSE, poly.rotated(GENERIC_POSE)),
+        Pose::AsIs => ([0.0; 3], poly),
     };
     let sphere = GeodesicSphere::new(args.frequency)?;
     let mut cfg = sphere_defaults();
@@ -167,7 +128,16 @@ pub fn run(args: SphereArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         cfg.n_min = v;
     }
     cfg.anchor_valid_classes = !args.strict_extent;
-    cfg.validate()?;
+    cfg.validate().map_err(|e| {
+        super::args::flag_error(
+            e,
+            &[
+                ("theta_min", "--omega-min"),
+                ("theta_p", "--omega-p"),
+                ("n_min", "--n-min"),
+            ],
+        )
+    })?;
     let demerit = DemeritConfig::default();
 
     let bar = if global.quiet {
@@ -188,30 +158,33 @@ pub fn run(args: SphereArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         m.insert("pose_roll_pitch_yaw_deg".into(), serde_json::json!(pose));
     }
     bar.inc(1);
-    let truth = clean.truth.clone().unwrap_or_default();
+    let exp = SphereExperiment {
+        noise: args.noise.clone(),
+        seed: args.seed,
+        builder: cfg.clone(),
+        demerit: demerit.clone(),
+        potts_lambda: DEFAULT_SPHERE_POTTS_LAMBDA,
+    };
+    bar.set_message("noise levels");
+    let runs = run_sphere(&clean, &sphere, &exp, &|| bar.inc(1))?;
     let mut files: Vec<(PathBuf, Vec<u8>)> =
         vec![(args.out.join("features.json"), clean.to_json().into_bytes())];
-    let mut columns = Vec::new();
     let mut views = Vec::new();
-    for (i, &k) in args.noise.iter().enumerate() {
-        bar.set_message(format!("noise {k}%"));
-        let seed = args.seed.wrapping_add(i as u64);
-        let noisy = inject_noise(&clean, k, seed)?;
-        let mb = ModelBase::new(vec![noisy.data.clone()]).map_err(Error::from)?;
-        let aag = build_with(&mb, &cfg, &SphereStrategy::new(&sphere))?;
-        let m = sphere_metrics(&aag, &sphere, &demerit, Some(&truth));
-        let tag = level_tag(k);
+    for run in &runs {
+        let (c, m) = (&run.column, &run.column.metrics);
+        let tag = level_tag(c.noise);
         files.push((
             args.out.join(format!("noise_{tag}.json")),
-            noisy.data.to_json().into_bytes(),
+            run.data.to_json().into_bytes(),
         ));
-        let (docs, _) = documents(&mb, &aag, &demerit);
+        let mb = ModelBase::new(vec![run.data.clone()]).map_err(Error::from)?;
+        let (docs, _) = documents(&mb, &run.aag, &demerit);
         files.push((
             args.out.join(format!("aag_{tag}.json")),
             serde_json::to_vec_pretty(&docs[0]).context("serialising an AAG")?,
         ));
         let mut shown = vec![
-            ("noise (%)".to_string(), k),
+            ("noise (%)".to_string(), c.noise),
             ("S(I)".into(), m.s_in),
             ("S(O)".into(), m.s_out),
             ("E".into(), m.e),
@@ -228,7 +201,7 @@ pub fn run(args: SphereArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         let mut view = sphere_object_view(
             &format!("{name}_{tag}"),
             &clean.features,
-            &aag,
+            &run.aag,
             &sphere,
             shown,
             m.census,
@@ -239,14 +212,8 @@ pub fn run(args: SphereArgs, global: &GlobalArgs) -> anyhow::Result<()> {
             dot::to_dot(&view).into_bytes(),
         ));
         views.push(view);
-        columns.push(Column {
-            noise: k,
-            seed,
-            chosen: noisy.chosen.len(),
-            metrics: m,
-        });
-        bar.inc(1);
     }
+    let columns: Vec<SphereColumn> = runs.into_iter().map(|r| r.column).collect();
     bar.finish_and_clear();
     let n_classes = {
         let mut c: Vec<_> = clean.sites.iter().flatten().collect();
@@ -317,65 +284,9 @@ fn level_tag(k: f64) -> String {
 fn table3_markdown(
     name: &str,
     args: &SphereArgs,
-    cols: &[Column],
+    cols: &[SphereColumn],
     cfg: &aag::aag::BuilderConfig,
 ) -> String {
-    let mut header: Vec<String> = vec!["".into()];
-    for c in cols {
-        header.push(format!("{}%", c.noise));
-        if let Some(_p) = paper_column(c.noise) {
-            header.push("paper".into());
-        }
-    }
-    let rows_def: [(&str, Measure, usize); 9] = [
-        ("S(I)", |m| m.s_in, 0),
-        ("S(O)", |m| m.s_out, 1),
-        ("E(A)", |m| m.e, 2),
-        ("# aspects", |m| m.aspects as f64, 3),
-        ("η(I)", |m| m.eta_in.eta, 4),
-        ("η(O)", |m| m.eta_out.eta, 5),
-        ("O.D.B. %", |m| m.odb, 6),
-        ("Correctness %", |m| m.correctness, 7),
-        ("Err. redn. %", |m| m.err_redn, 8),
-    ];
-    let mut rows: Vec<Vec<String>> = Vec::new();
-    for (label, f, pi) in rows_def {
-        let mut r = vec![label.to_string()];
-        for c in cols {
-            r.push(num(f(&c.metrics)));
-            if let Some(p) = paper_column(c.noise) {
-                r.push(num(PAPER_TABLE_III[pi][p]));
-            }
-        }
-        rows.push(r);
-    }
-    for (label, f) in [
-        (
-            "accuracy raw %",
-            (|m: &SphereMetrics| m.accuracy_raw.unwrap_or(f64::NAN)) as Measure,
-        ),
-        ("accuracy AAG %", |m: &SphereMetrics| {
-            m.accuracy_out.unwrap_or(f64::NAN)
-        }),
-        ("aspect-candidates (raw)", |m: &SphereMetrics| {
-            m.aspects_in as f64
-        }),
-        ("Type I % (census)", |m: &SphereMetrics| m.census[0]),
-        ("Type II %", |m: &SphereMetrics| m.census[1]),
-        ("Type III %", |m: &SphereMetrics| m.census[2]),
-        ("Type IV %", |m: &SphereMetrics| m.census[3]),
-        ("Type V %", |m: &SphereMetrics| m.census[4]),
-    ] {
-        let mut r = vec![label.to_string()];
-        for c in cols {
-            r.push(num(f(&c.metrics)));
-            if paper_column(c.noise).is_some() {
-                r.push("–".into());
-            }
-        }
-        rows.push(r);
-    }
-    let h: Vec<&str> = header.iter().map(|s| s.as_str()).collect();
     format!(
         "Table III (3-DOF) — object `{name}`, Q = {} ({} sites), seed {}, Ω_min {}, Ω_p {}, N_min {}\n\n{}",
         args.frequency,
@@ -384,13 +295,6 @@ fn table3_markdown(
         cfg.theta_min,
         cfg.theta_p,
         cfg.n_min,
-        markdown(&h, &rows)
+        super::tables::table3_markdown(cols)
     )
-}
-
-/// A measure read from a column's metrics.
-type Measure = fn(&SphereMetrics) -> f64;
-
-fn paper_column(k: f64) -> Option<usize> {
-    PAPER_NOISE.iter().position(|&p| p == k)
 }

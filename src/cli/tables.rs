@@ -18,17 +18,17 @@ use aag::cad::{sphere_labels, FeatureConfig};
 use aag::experiment::images::{
     calibrate, raw_model_bases, scaled_detector, scaled_noise, CalibrationPoint, ImageExperiment,
     DEFAULT_SHADING_VARIANTS, DEFAULT_TABLE_HEIGHT, DEFAULT_TABLE_WIDTH, DETECTOR_REFERENCE_WIDTH,
-    NOISE_SCALE_I, NOISE_SCALE_II, PAPER_S_IN_I, PAPER_S_IN_II,
+    NOISE_SCALE_I, NOISE_SCALE_II,
 };
 use aag::experiment::sphere::{run_sphere, tune_sphere_lambda, SphereColumn, SphereExperiment};
 use aag::experiment::{
     baseline_rows, census_rows, run_model_bases, table_rows, tune_circle_baselines, DataSetResult,
-    TableRow, TuningPoint, PAPER_TABLE_II_MB1, PAPER_TABLE_II_MB2, PAPER_TABLE_I_MB1,
-    PAPER_TABLE_I_MB2,
+    TableRow, TuningPoint,
 };
 use aag::features::config::DetectorConfig;
 use aag::features::Backend;
 use aag::metrics::{DemeritConfig, ModelBaseMetrics};
+use aag::paper;
 use aag::report::adapter::{model_base_view, sphere_object_view};
 use aag::report::{ModelBaseView, ReportConfig};
 use aag::synth::{ModelBaseKind, TurntableCamera};
@@ -39,7 +39,6 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde_json::json;
 
 use super::args::parse_size;
-use super::sphere::{PAPER_NOISE, PAPER_TABLE_III};
 use super::table::{csv, markdown, num};
 use super::GlobalArgs;
 
@@ -377,10 +376,12 @@ fn table3_rows() -> Vec<(&'static str, SphereMeasure, Option<usize>)> {
 }
 
 fn paper_col(k: f64) -> Option<usize> {
-    PAPER_NOISE.iter().position(|&p| p == k)
+    paper::table_iii_column(k)
 }
 
-fn table3_markdown(cols: &[SphereColumn]) -> String {
+/// Table III (Markdown) beside the paper's columns: the one set of rows
+/// that `aag tables` and `aag sphere` print.
+pub(super) fn table3_markdown(cols: &[SphereColumn]) -> String {
     let mut header = vec![String::new()];
     for c in cols {
         header.push(format!("{}%", c.noise));
@@ -395,7 +396,7 @@ fn table3_markdown(cols: &[SphereColumn]) -> String {
             for c in cols {
                 r.push(num(f(c)));
                 if let Some(p) = paper_col(c.noise) {
-                    r.push(pi.map_or("–".into(), |i| num(PAPER_TABLE_III[i][p])));
+                    r.push(pi.map_or("–".into(), |i| num(paper::TABLE_III[i][p])));
                 }
             }
             r
@@ -410,7 +411,7 @@ fn table3_csv(cols: &[SphereColumn]) -> String {
     for (name, f, pi) in table3_rows() {
         for c in cols {
             let paper = match (pi, paper_col(c.noise)) {
-                (Some(i), Some(p)) => format!("{}", PAPER_TABLE_III[i][p]),
+                (Some(i), Some(p)) => format!("{}", paper::TABLE_III[i][p]),
                 _ => String::new(),
             };
             rows.push(vec![
@@ -522,12 +523,12 @@ fn run_calibration(
     let mut text = String::from("Calibration: raw S(I) per noise scale (× medium)\n");
     let mut record = Vec::new();
     for (part, label, base, target) in [
-        ("i", "Model Base I", ModelBaseKind::Aircraft, PAPER_S_IN_I),
+        ("i", "Model Base I", ModelBaseKind::Aircraft, paper::S_IN_I),
         (
             "ii",
             "Model Base II",
             ModelBaseKind::Polyhedra,
-            PAPER_S_IN_II,
+            paper::S_IN_II,
         ),
     ] {
         if args.skip.iter().any(|s| s == part) {
@@ -647,8 +648,8 @@ pub fn run(args: TablesArgs, global: &GlobalArgs) -> anyhow::Result<()> {
             ModelBaseKind::Aircraft,
             args.noise_i,
             args.datasets_i,
-            &PAPER_TABLE_I_MB1,
-            &PAPER_TABLE_II_MB1,
+            &paper::TABLE_I_MB1,
+            &paper::TABLE_II_MB1,
         ),
         (
             "ii",
@@ -656,8 +657,8 @@ pub fn run(args: TablesArgs, global: &GlobalArgs) -> anyhow::Result<()> {
             ModelBaseKind::Polyhedra,
             args.noise_ii,
             args.datasets_ii,
-            &PAPER_TABLE_I_MB2,
-            &PAPER_TABLE_II_MB2,
+            &paper::TABLE_I_MB2,
+            &paper::TABLE_II_MB2,
         ),
     ] {
         if skip(part) || n == 0 {
@@ -777,7 +778,7 @@ fn run_table3(args: &TablesArgs) -> anyhow::Result<(String, Files)> {
     let sphere = GeodesicSphere::new(args.frequency)?;
     let clean = sphere_labels(name, &poly, &sphere, &FeatureConfig::default());
     let mut exp = SphereExperiment {
-        noise: PAPER_NOISE.to_vec(),
+        noise: paper::TABLE_III_NOISE.to_vec(),
         seed: args.seed,
         builder: sphere_defaults(),
         demerit: DemeritConfig::default(),
@@ -791,8 +792,8 @@ fn run_table3(args: &TablesArgs) -> anyhow::Result<(String, Files)> {
         &TUNING_SPHERE_LAMBDAS,
     )?;
     exp.potts_lambda = lambda;
-    let cols = run_sphere(&clean, &sphere, &exp)?;
-    let columns: Vec<SphereColumn> = cols.iter().map(|(c, _)| c.clone()).collect();
+    let cols = run_sphere(&clean, &sphere, &exp, &|| {})?;
+    let columns: Vec<SphereColumn> = cols.iter().map(|r| r.column.clone()).collect();
     let tuning: Vec<Vec<String>> = pts
         .iter()
         .map(|(l, a)| vec![format!("{l}"), num(*a)])
@@ -802,13 +803,13 @@ fn run_table3(args: &TablesArgs) -> anyhow::Result<(String, Files)> {
         args.frequency,
         sphere.len(),
         args.seed,
-        args.seed + PAPER_NOISE.len() as u64 - 1,
+        args.seed + paper::TABLE_III_NOISE.len() as u64 - 1,
         exp.builder.theta_min,
         exp.builder.theta_p,
         exp.builder.n_min,
         lambda,
         args.tuning_seed,
-        args.tuning_seed + PAPER_NOISE.len() as u64 - 1,
+        args.tuning_seed + paper::TABLE_III_NOISE.len() as u64 - 1,
         table3_markdown(&columns),
         markdown(&["λ", "site acc. sphere Potts %"], &tuning),
     );
@@ -832,7 +833,8 @@ fn run_table3(args: &TablesArgs) -> anyhow::Result<(String, Files)> {
     if !args.no_report {
         let views = cols
             .iter()
-            .map(|(c, aag)| {
+            .map(|run| {
+                let (c, aag) = (&run.column, &run.aag);
                 let m = &c.metrics;
                 let shown = vec![
                     ("noise (%)".to_string(), c.noise),

@@ -304,20 +304,16 @@ pub fn raw_model_bases(
 /// Noise scale (× `medium`, [`scaled_noise`]) of Model Base I in the table
 /// runs, from `aag tables --calibrate` on the issue-#4 detectors
 /// (docs/tables.md, calibration seed 2000001, 160×120): the paper's
-/// [`PAPER_S_IN_I`] = 139 is not reached at any scale (S(I) 35.6 at 0,
+/// [`crate::paper::S_IN_I`] = 139 is not reached at any scale (S(I) 35.6 at 0,
 /// 45.7 at 2, its maximum 91.5 at 4, 77.5 at 8: heavy blur erases
 /// features). Rule: the largest grid scale whose full Table I run fits the
 /// 10-minute budget on two cores; scale 4 costs about twice the CPU per
 /// view of scale 2 (benches/tables.rs) and does not fit.
 pub const NOISE_SCALE_I: f64 = 2.0;
 /// Noise scale of Model Base II in the table runs (`aag tables
-/// --calibrate`), nearest the paper's [`PAPER_S_IN_II`] = 43.99: S(I) 43.25
+/// --calibrate`), nearest the paper's [`crate::paper::S_IN_II`] = 43.99: S(I) 43.25
 /// at 1.75 (44.98 at 2.0; calibration seed 2000001, 160×120).
 pub const NOISE_SCALE_II: f64 = 1.75;
-/// The paper's mean raw smoothness S(I) of Model Base I (Table I).
-pub const PAPER_S_IN_I: f64 = 138.85;
-/// The paper's mean raw smoothness S(I) of Model Base II (Table I).
-pub const PAPER_S_IN_II: f64 = 43.99;
 
 /// One calibration point: a noise scale and the mean S(I) of its raw data.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

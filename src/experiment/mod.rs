@@ -24,54 +24,6 @@ use crate::metrics::{
 };
 use crate::sim::{simulate, SimConfig};
 
-/// Table I of the paper, Model Base I column (mean, variance), in the order
-/// of [`table_rows`]; `None` where the paper has no such row.
-pub const PAPER_TABLE_I_MB1: [Option<(f64, f64)>; 9] = [
-    Some((138.85, 4.51)),
-    Some((20.99, 0.74)),
-    Some((111.49, 5.01)),
-    Some((94.51, 4.55)),
-    Some((242.84, 7.32)),
-    Some((34.13, 1.17)),
-    Some((29.47, 1.85)),
-    Some((91.91, 4.46)),
-    Some((9.18, 2.08)),
-];
-
-/// Table I of the paper, Model Base II column (4 data sets), in the order
-/// of [`table_rows`].
-pub const PAPER_TABLE_I_MB2: [Option<(f64, f64)>; 9] = [
-    Some((43.99, 0.47)),
-    Some((18.93, 0.34)),
-    Some((27.97, 1.35)),
-    Some((80.5, 1.12)),
-    Some((67.69, 2.59)),
-    Some((28.99, 0.48)),
-    Some((7.47, 0.41)),
-    Some((94.74, 3.72)),
-    Some((4.85, 0.37)),
-];
-
-/// Table II of the paper, Model Base II (mean and variance of the % of
-/// sites), Types I–V.
-pub const PAPER_TABLE_II_MB2: [(f64, f64); 5] = [
-    (3.97, 0.03),
-    (0.19, 0.00),
-    (0.50, 0.00),
-    (0.46, 0.02),
-    (2.09, 0.02),
-];
-
-/// Table II of the paper, Model Base I (mean and variance of the % of
-/// sites), Types I–V.
-pub const PAPER_TABLE_II_MB1: [(f64, f64); 5] = [
-    (1.03, 0.19),
-    (1.19, 0.27),
-    (1.87, 1.26),
-    (11.60, 1.45),
-    (19.38, 0.62),
-];
-
 /// One row of a summary table: mean and variance over data sets.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TableRow {

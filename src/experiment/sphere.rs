@@ -96,13 +96,27 @@ pub fn sphere_potts(raw: &[u32], sphere: &GeodesicSphere, lambda: f64) -> Vec<u3
     potts_graph_icm(raw, &nb, lambda)
 }
 
+/// One noise level of Table III: its column, the noisy data it was built
+/// from and its AAG (a model base of that one object).
+#[derive(Debug, Clone)]
+pub struct SphereRun {
+    /// The column of Table III.
+    pub column: SphereColumn,
+    /// The noisy raw aspect data (truth = the clean data).
+    pub data: RawAspectData,
+    /// The 3-DOF AAG of `data`.
+    pub aag: BuildOutput,
+}
+
 /// Runs every noise level of `exp` on `clean` (whose sites are the truth),
-/// in parallel; columns in the order of `exp.noise`, each with its AAG.
+/// in parallel; runs in the order of `exp.noise`. `progress` is called once
+/// per finished level (from any thread).
 pub fn run_sphere(
     clean: &RawAspectData,
     sphere: &GeodesicSphere,
     exp: &SphereExperiment,
-) -> Result<Vec<(SphereColumn, BuildOutput)>> {
+    progress: &(dyn Fn() + Sync),
+) -> Result<Vec<SphereRun>> {
     exp.builder.validate()?;
     let truth: Vec<FeatureVector> = clean.sites.iter().flatten().cloned().collect();
     let mut tclasses = BTreeMap::new();
@@ -129,7 +143,12 @@ pub fn run_sphere(
                 aspect_error_potts: regions(&potts, sphere).abs_diff(aspects_truth),
                 metrics,
             };
-            Ok((col, aag))
+            progress();
+            Ok(SphereRun {
+                column: col,
+                data: noisy.data,
+                aag,
+            })
         })
         .collect()
 }

@@ -531,20 +531,6 @@ pub fn run_trials(
         .collect()
 }
 
-/// The paper's Table IV: (Model Base II raw, AAG, Model Base I raw, AAG)
-/// for detection errors, recoveries (`NaN`: "-"), failures, image
-/// processing operations (avg.) and search tree nodes (avg.).
-pub const PAPER_TABLE_IV: [(&str, [f64; 4]); 5] = [
-    ("Feature det. errors", [24.0, 26.0, 77.0, 40.0]),
-    ("Cases of Recovery", [f64::NAN, 6.0, f64::NAN, 16.0]),
-    ("Cases of Failure", [24.0, 20.0, 77.0, 24.0]),
-    ("Im. Proc. Opns. (avg.)", [2.322, 2.242, 2.368, 1.784]),
-    (
-        "Search tree nodes (avg.)",
-        [450.373, 136.468, 264.684, 24.431],
-    ),
-];
-
 /// One row of our Table IV beside the paper's.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct TableIvRow {
@@ -559,30 +545,34 @@ pub struct TableIvRow {
 /// Table IV from the totals of (MB II raw, MB II AAG, MB I raw, MB I AAG).
 pub fn table_iv(t: [&TrialTotals; 4]) -> Vec<TableIvRow> {
     let pick = |f: &dyn Fn(&TrialTotals) -> f64| [f(t[0]), f(t[1]), f(t[2]), f(t[3])];
-    let paper = |k: usize| PAPER_TABLE_IV[k].1.map(|x| (!x.is_nan()).then_some(x));
+    let paper = |k: usize| {
+        crate::paper::TABLE_IV[k]
+            .1
+            .map(|x| (!x.is_nan()).then_some(x))
+    };
     vec![
         TableIvRow {
-            name: PAPER_TABLE_IV[0].0.into(),
+            name: crate::paper::TABLE_IV[0].0.into(),
             ours: pick(&|x| x.detection_errors as f64),
             paper: paper(0),
         },
         TableIvRow {
-            name: PAPER_TABLE_IV[1].0.into(),
+            name: crate::paper::TABLE_IV[1].0.into(),
             ours: pick(&|x| x.recoveries as f64),
             paper: paper(1),
         },
         TableIvRow {
-            name: PAPER_TABLE_IV[2].0.into(),
+            name: crate::paper::TABLE_IV[2].0.into(),
             ours: pick(&|x| x.failures as f64),
             paper: paper(2),
         },
         TableIvRow {
-            name: PAPER_TABLE_IV[3].0.into(),
+            name: crate::paper::TABLE_IV[3].0.into(),
             ours: pick(&|x| x.mean_views),
             paper: paper(3),
         },
         TableIvRow {
-            name: PAPER_TABLE_IV[4].0.into(),
+            name: crate::paper::TABLE_IV[4].0.into(),
             ours: pick(&|x| x.mean_nodes),
             paper: paper(4),
         },

@@ -138,7 +138,7 @@ pub fn model_base_view(
             (
                 rows(&crate::experiment::table_rows(
                     one,
-                    &crate::experiment::PAPER_TABLE_I_MB1.map(|_| None),
+                    &crate::paper::TABLE_I_MB1.map(|_| None),
                 )),
                 rows(&crate::experiment::census_rows(one, None)),
                 vec![dataset_point(&summary.model_base, docs.len())],

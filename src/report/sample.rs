@@ -12,28 +12,7 @@ use super::model::{
     AspectView, AssocView, DataSetPoint, ModelBaseView, ObjectView, SphereView, SummaryRow,
 };
 use crate::labels::{FeatureScale, FeatureVector};
-
-/// Table I (Model Base I column) of the paper: (name, mean).
-pub const PAPER_TABLE_I: [(&str, f64); 9] = [
-    ("S(I)", 138.85),
-    ("S(O)", 20.99),
-    ("E(A)", 111.49),
-    ("# aspects", 94.51),
-    ("η (input data)", 242.84),
-    ("η (output data)", 34.13),
-    ("O.D.B. %", 29.47),
-    ("Correctness %", 91.91),
-    ("Err. redn. %", 9.18),
-];
-
-/// Table II (Model Base I column) of the paper: (name, mean percent).
-pub const PAPER_TABLE_II: [(&str, f64); 5] = [
-    ("Type I", 1.03),
-    ("Type II", 1.19),
-    ("Type III", 1.87),
-    ("Type IV", 11.60),
-    ("Type V", 19.38),
-];
+use crate::paper;
 
 fn random_vector(rng: &mut ChaCha8Rng) -> FeatureVector {
     FeatureVector(vec![
@@ -188,9 +167,10 @@ pub fn sample_object(name: &str, sites: usize, rng: &mut ChaCha8Rng) -> ObjectVi
         ("# aspects".to_string(), na as f64),
         ("site accuracy %".to_string(), accuracy),
     ];
-    let census = PAPER_TABLE_II
+    let census = paper::TABLE_II_ROWS
         .iter()
-        .map(|(n, m)| (n.to_string(), m * rng.random_range(0.5..1.5)))
+        .zip(paper::TABLE_II_MB1)
+        .map(|(n, (m, _))| (n.to_string(), m * rng.random_range(0.5..1.5)))
         .collect();
     ObjectView {
         name: name.to_string(),
@@ -299,8 +279,9 @@ pub fn sample_model_base(
         points.iter().map(|p| p.correctness).collect(),
         points.iter().map(|p| p.err_redn).collect(),
     ];
-    let summary_rows = PAPER_TABLE_I
+    let summary_rows = paper::TABLE_I_ROWS
         .iter()
+        .zip(paper::TABLE_I_MB1.map(|p| p.map_or(f64::NAN, |p| p.0)))
         .zip(&cols)
         .map(|((name, paper), xs)| {
             let (mean, var) = mean_var(xs);
@@ -308,12 +289,13 @@ pub fn sample_model_base(
                 name: name.to_string(),
                 mean,
                 var,
-                paper: Some(*paper),
+                paper: Some(paper),
             }
         })
         .collect();
-    let census_rows = PAPER_TABLE_II
+    let census_rows = paper::TABLE_II_ROWS
         .iter()
+        .zip(paper::TABLE_II_MB1.map(|p| p.0))
         .enumerate()
         .map(|(k, (name, paper))| {
             let xs: Vec<f64> = objs
@@ -325,7 +307,7 @@ pub fn sample_model_base(
                 name: name.to_string(),
                 mean,
                 var,
-                paper: Some(*paper),
+                paper: Some(paper),
             }
         })
         .collect();

@@ -7,7 +7,7 @@ use aag::metrics::{evaluate, DemeritConfig};
 use aag::sim::{simulate, ErrorRates, SimConfig};
 use proptest::prelude::*;
 
-use crate::helpers::{aag, model_base, object, seq};
+use crate::helpers::{aag, fails_with, model_base, object, seq};
 
 /// A circular sequence: runs of (class, length), cut to at most 150 sites.
 fn sequence() -> impl Strategy<Value = Vec<u32>> {

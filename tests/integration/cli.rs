@@ -2,7 +2,7 @@
 
 use predicates::prelude::*;
 
-use crate::helpers::{aag, object, seq};
+use crate::helpers::{aag, fails_with, object, seq};
 
 fn write_labels(dir: &std::path::Path, name: &str, sites: &[u32]) -> std::path::PathBuf {
     let p = dir.join(format!("{name}.json"));
@@ -109,33 +109,33 @@ fn bad_labels_give_one_line_exit_2_and_no_output() {
     let mut o = object("other", &[1, 1]);
     o.features = vec!["r".into()];
     std::fs::write(&other, o.to_json()).unwrap();
-    aag()
-        .arg("build")
-        .arg(&good)
-        .arg(&other)
-        .arg("--out")
-        .arg(dir.path().join("o"))
-        .assert()
-        .code(2)
-        .stderr(predicate::str::contains("feature list"));
+    fails_with(
+        aag()
+            .arg("build")
+            .arg(&good)
+            .arg(&other)
+            .arg("--out")
+            .arg(dir.path().join("o")),
+        &["feature list"],
+    );
     // A missing file and bad parameters.
-    aag()
-        .arg("build")
-        .arg(dir.path().join("nope.json"))
-        .arg("--out")
-        .arg(dir.path().join("o"))
-        .assert()
-        .code(2)
-        .stderr(predicate::str::contains("nope.json"));
-    aag()
-        .arg("build")
-        .arg(&good)
-        .args(["--theta-p", "2"])
-        .arg("--out")
-        .arg(dir.path().join("o"))
-        .assert()
-        .code(2)
-        .stderr(predicate::str::contains("Θp"));
+    fails_with(
+        aag()
+            .arg("build")
+            .arg(dir.path().join("nope.json"))
+            .arg("--out")
+            .arg(dir.path().join("o")),
+        &["nope.json"],
+    );
+    fails_with(
+        aag()
+            .arg("build")
+            .arg(&good)
+            .args(["--theta-p", "2"])
+            .arg("--out")
+            .arg(dir.path().join("o")),
+        &["--theta-p", "Θp"],
+    );
     assert!(!dir.path().join("o").exists());
 }
 
@@ -143,12 +143,7 @@ fn bad_labels_give_one_line_exit_2_and_no_output() {
 fn inspect_rejects_a_file_that_is_not_an_aag() {
     let dir = tempfile::tempdir().unwrap();
     let f = write_labels(dir.path(), "labels", &[1, 2, 3]);
-    aag()
-        .arg("inspect")
-        .arg(&f)
-        .assert()
-        .code(2)
-        .stderr(predicate::str::contains("not an AAG file"));
+    fails_with(aag().arg("inspect").arg(&f), &["not an AAG file"]);
 }
 
 #[test]

@@ -35,3 +35,16 @@ pub fn seq(parts: &[(u32, usize)]) -> Vec<u32> {
         .flat_map(|&(c, k)| std::iter::repeat_n(c, k))
         .collect()
 }
+
+/// Runs `cmd`, asserts that it exits with code 2 (bad input) without a
+/// panic and that its standard error names every one of `needles`; returns
+/// the standard error.
+pub fn fails_with(cmd: &mut assert_cmd::Command, needles: &[&str]) -> String {
+    let out = cmd.assert().code(2).get_output().stderr.clone();
+    let stderr = String::from_utf8_lossy(&out).into_owned();
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    for n in needles {
+        assert!(stderr.contains(n), "stderr does not name {n:?}: {stderr}");
+    }
+    stderr
+}

@@ -16,6 +16,8 @@ use aag::{io, Error};
 use assert_cmd::Command;
 use proptest::prelude::*;
 
+use crate::helpers::{aag, fails_with};
+
 const CUBE_V: [[f64; 3]; 8] = [
     [0.0, 0.0, 0.0],
     [1.0, 0.0, 0.0],
@@ -275,16 +277,26 @@ fn cli_writes_everything_deterministically_and_rejects_bad_meshes() {
     let bad = dir.path().join("bad.off");
     std::fs::write(&bad, "OFF\n0 0 0\n").unwrap();
     let out = dir.path().join("c");
-    Command::cargo_bin("aag")
-        .unwrap()
-        .args(["-q", "sphere"])
-        .arg(&bad)
-        .arg("--out")
-        .arg(&out)
-        .assert()
-        .code(2)
-        .stderr(predicates::str::contains("bad.off"));
+    fails_with(
+        aag().args(["-q", "sphere"]).arg(&bad).arg("--out").arg(&out),
+        &["bad.off"],
+    );
     assert!(!out.exists());
+    // A bad parameter is named by the flag typed (the library says
+    // theta_min, Θmin).
+    for (flag, value, named) in [
+        ("--omega-min", "0", "Θmin"),
+        ("--omega-p", "1", "Θp"),
+    ] {
+        fails_with(
+            aag()
+                .args(["-q", "sphere", "builtin", "--frequency", "2", flag, value])
+                .arg("--out")
+                .arg(&out),
+            &[flag, named],
+        );
+        assert!(!out.exists());
+    }
 }
 
 proptest! {
