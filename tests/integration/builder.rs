@@ -170,25 +170,11 @@ fn an_object_with_every_view_missing_is_a_clear_error() {
     );
     // The CLI path of the issue: exit 2, nothing panics, the object named.
     let tmp = tempfile::tempdir().unwrap();
-    let out = aag()
-        .args([
-            "demo",
-            "--datasets",
-            "2",
-            "--sites",
-            "40",
-            "--missing",
-            "1",
-            "-q",
-            "--out",
-        ])
-        .arg(tmp.path().join("d"))
-        .assert()
-        .code(2)
-        .get_output()
-        .stderr
-        .clone();
-    let stderr = String::from_utf8(out).unwrap();
-    assert!(stderr.contains("no observed view"), "{stderr}");
-    assert!(!stderr.contains("panicked"), "{stderr}");
+    let d = tmp.path().join("d");
+    let demo = ["demo", "--datasets", "2", "--sites", "40", "--missing", "1"];
+    fails_with(
+        aag().args(demo).arg("-q").arg("--out").arg(&d),
+        &["no observed view"],
+    );
+    assert!(!d.exists());
 }

@@ -278,16 +278,17 @@ fn cli_writes_everything_deterministically_and_rejects_bad_meshes() {
     std::fs::write(&bad, "OFF\n0 0 0\n").unwrap();
     let out = dir.path().join("c");
     fails_with(
-        aag().args(["-q", "sphere"]).arg(&bad).arg("--out").arg(&out),
+        aag()
+            .args(["-q", "sphere"])
+            .arg(&bad)
+            .arg("--out")
+            .arg(&out),
         &["bad.off"],
     );
     assert!(!out.exists());
     // A bad parameter is named by the flag typed (the library says
     // theta_min, Θmin).
-    for (flag, value, named) in [
-        ("--omega-min", "0", "Θmin"),
-        ("--omega-p", "1", "Θp"),
-    ] {
+    for (flag, value, named) in [("--omega-min", "0", "Θmin"), ("--omega-p", "1", "Θp")] {
         fails_with(
             aag()
                 .args(["-q", "sphere", "builtin", "--frequency", "2", flag, value])
