@@ -287,14 +287,18 @@ fn cli_writes_everything_deterministically_and_rejects_bad_meshes() {
     );
     assert!(!out.exists());
     // A bad parameter is named by the flag typed (the library says
-    // theta_min, Θmin).
-    for (flag, value, named) in [("--omega-min", "0", "Θmin"), ("--omega-p", "1", "Θp")] {
+    // theta_p, Θp; the parser checks --omega-min's range itself).
+    for (args, named) in [
+        (["--omega-p", "1"], ["--omega-p", "Θp"]),
+        (["--omega-min", "0"], ["--omega-min", "0"]),
+    ] {
         fails_with(
             aag()
-                .args(["-q", "sphere", "builtin", "--frequency", "2", flag, value])
+                .args(["-q", "sphere", "builtin", "--frequency", "2"])
+                .args(args)
                 .arg("--out")
                 .arg(&out),
-            &[flag, named],
+            &named,
         );
         assert!(!out.exists());
     }
