@@ -21,7 +21,7 @@ use super::candidates::MISSING;
 /// How ASSOC_TABLE estimates enter a decision boundary: the readings of a
 /// vague passage of the paper, compared against ground truth in
 /// `docs/algorithm.md`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
 #[serde(rename_all = "kebab-case")]
 pub enum DecisionRule {
     /// Minimum square error against the raw data only; ASSOC unused.

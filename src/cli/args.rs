@@ -1,7 +1,9 @@
 //! Argument groups shared by several subcommands.
 
 use aag::aag::{BuilderConfig, DecisionRule};
+use aag::features::Backend;
 use aag::metrics::DemeritConfig;
+use aag::synth::NoiseLevel;
 
 /// A bad option value as the library's typed error, for `anyhow` at the
 /// CLI edge (exit code 2, the message names the option).
@@ -144,6 +146,124 @@ pub fn parse_size(s: &str, example: &str) -> anyhow::Result<(u32, u32)> {
     ))
 }
 
+/// A named sensor noise level (`--noise` of demo, synth, recognize), as
+/// the library's [`NoiseLevel`]; clap rejects any other value and lists
+/// these.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum NoiseArg {
+    // A perfect sensor and turntable.
+    None,
+    // A good camera in a controlled lab.
+    Low,
+    // A webcam-class camera, some flicker, a worn turntable.
+    Medium,
+    // Poor light, cheap optics, heavy compression.
+    High,
+}
+
+impl NoiseArg {
+    /// The library's level.
+    pub fn level(self) -> NoiseLevel {
+        match self {
+            NoiseArg::None => NoiseLevel::None,
+            NoiseArg::Low => NoiseLevel::Low,
+            NoiseArg::Medium => NoiseLevel::Medium,
+            NoiseArg::High => NoiseLevel::High,
+        }
+    }
+
+    /// The value as typed on the command line (`none`, `low`, …).
+    pub fn name(self) -> &'static str {
+        match self {
+            NoiseArg::None => "none",
+            NoiseArg::Low => "low",
+            NoiseArg::Medium => "medium",
+            NoiseArg::High => "high",
+        }
+    }
+}
+
+impl std::fmt::Display for NoiseArg {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The feature-detector implementation (`--backend`), as the library's
+/// [`Backend`]; clap rejects any other value and lists these.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum BackendArg {
+    // image + imageproc + our own circle Hough transform (always built).
+    Rust,
+    // OpenCV's imgproc (needs a build with `--features opencv`).
+    #[value(name = "opencv")]
+    OpenCv,
+}
+
+impl BackendArg {
+    /// The library's backend; an error naming `--backend` when this build
+    /// cannot run it.
+    pub fn backend(self) -> Result<Backend, aag::Error> {
+        let b = match self {
+            BackendArg::Rust => Backend::Rust,
+            BackendArg::OpenCv => Backend::OpenCv,
+        };
+        if b.available() {
+            Ok(b)
+        } else {
+            Err(aag::Error::Config {
+                name: "--backend",
+                reason: "this build has no OpenCV backend (rebuild with `cargo build --features opencv`)"
+                    .into(),
+            })
+        }
+    }
+}
+
+/// How ASSOC_TABLE estimates enter a decision boundary (`--decision-rule`),
+/// the CLI mirror of the library's [`DecisionRule`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum DecisionRuleArg {
+    /// Minimum square error against the raw data only; ASSOC unused.
+    SquareError,
+    /// Cost (1 − P(x | o))·d(o, x)²: an association explains away part of
+    /// the disagreement with the raw data.
+    AssocWeighted,
+    /// Cost 0 when P(x | o) ≥ T1 (a known association), else d(o, x)².
+    AssocThreshold,
+    /// Cost [o ≠ x]: counts disagreeing sites, not distances; ASSOC unused.
+    /// The default: best against ground truth (docs/algorithm.md).
+    Mismatch,
+    /// Cost [o ≠ x], discounted to 1 − P(x | o) where the association is
+    /// established (P(x | o) ≥ T1): disagreeing sites, of which known
+    /// associations count less.
+    AssocMismatch,
+}
+
+impl DecisionRuleArg {
+    /// The library's rule.
+    pub fn rule(self) -> DecisionRule {
+        match self {
+            DecisionRuleArg::SquareError => DecisionRule::SquareError,
+            DecisionRuleArg::AssocWeighted => DecisionRule::AssocWeighted,
+            DecisionRuleArg::AssocThreshold => DecisionRule::AssocThreshold,
+            DecisionRuleArg::Mismatch => DecisionRule::Mismatch,
+            DecisionRuleArg::AssocMismatch => DecisionRule::AssocMismatch,
+        }
+    }
+
+    /// The mirror of a library rule (for the default).
+    pub fn of(rule: DecisionRule) -> Self {
+        match rule {
+            DecisionRule::SquareError => DecisionRuleArg::SquareError,
+            DecisionRule::AssocWeighted => DecisionRuleArg::AssocWeighted,
+            DecisionRule::AssocThreshold => DecisionRuleArg::AssocThreshold,
+            DecisionRule::Mismatch => DecisionRuleArg::Mismatch,
+            DecisionRule::AssocMismatch => DecisionRuleArg::AssocMismatch,
+        }
+    }
+}
+
 /// The AAG builder's parameters (Section II-A, III-B); defaults are for
 /// 200 sites.
 #[derive(Debug, Clone, clap::Args)]
@@ -175,8 +295,8 @@ pub struct BuilderArgs {
     #[arg(long, value_name = "SITES", value_parser = count::<0, MAX_SITES>)]
     pub rule3_gap: Option<usize>,
     /// How ASSOC_TABLE estimates enter a single decision boundary.
-    #[arg(long, value_enum, default_value_t = DecisionRule::default())]
-    pub decision_rule: DecisionRule,
+    #[arg(long, value_enum, default_value_t = DecisionRuleArg::of(BuilderConfig::default().decision_rule))]
+    pub decision_rule: DecisionRuleArg,
     /// Fewest sites an ASSOC_TABLE row must rest on before decision
     /// boundaries use it, 0..=10^6 [default: N_min].
     #[arg(long, value_name = "SITES", value_parser = count::<0, MAX_SITES>)]
@@ -242,7 +362,7 @@ impl BuilderArgs {
             t3: self.t3,
             t4: self.t4,
             rule3_gap: self.rule3_gap,
-            decision_rule: self.decision_rule,
+            decision_rule: self.decision_rule.rule(),
             assoc_min_support: self.assoc_min_support,
             census_neighbourhood: self.census_neighbourhood,
             anchor_valid_classes: false,

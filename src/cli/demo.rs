@@ -16,7 +16,7 @@ use aag::sim::{simulate, ErrorRates, SimConfig};
 use aag::synth::ModelBaseKind;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use super::args::BuilderArgs;
+use super::args::{BackendArg, BuilderArgs, NoiseArg};
 use super::build::run_folder_files;
 use super::table::summary_table;
 use super::GlobalArgs;
@@ -41,11 +41,11 @@ pub struct DemoArgs {
     pub model_base: Base,
     /// With `--source images`: the sensor noise level (none, low, medium,
     /// high; as `aag synth --noise`).
-    #[arg(long, default_value = "medium")]
-    pub noise: String,
+    #[arg(long, value_enum, default_value_t = NoiseArg::Medium)]
+    pub noise: NoiseArg,
     /// With `--source images`: the feature backend (rust, opencv).
-    #[arg(long, default_value = "rust")]
-    pub backend: String,
+    #[arg(long, value_enum, default_value_t = BackendArg::Rust)]
+    pub backend: BackendArg,
     /// Number of data sets (seeds SEED, SEED+1, …); 1..=10000.
     #[arg(long, default_value_t = 20, value_parser = super::args::count::<1, 10_000>)]
     pub datasets: usize,
@@ -293,7 +293,7 @@ fn write_first_data_set(
 /// tables as the simulated demo, the first data set written with `--out`.
 fn run_images(args: DemoArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     use aag::features::rendered::{rendered_model_base, RenderedConfig};
-    use aag::synth::{NoiseLevel, SensorNoise, TurntableCamera};
+    use aag::synth::{SensorNoise, TurntableCamera};
 
     if args.datasets == 0 || args.sites < 2 || args.sites > u32::MAX as usize {
         return Err(aag::Error::Config {
@@ -302,15 +302,8 @@ fn run_images(args: DemoArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         }
         .into());
     }
-    let level: NoiseLevel = args.noise.parse()?;
-    let backend: aag::features::Backend = args.backend.parse()?;
-    if !backend.available() {
-        return Err(aag::Error::Config {
-            name: "--backend",
-            reason: "this build has no OpenCV backend (rebuild with `--features opencv`)".into(),
-        }
-        .into());
-    }
+    let level = args.noise.level();
+    let backend = args.backend.backend()?;
     let base = match args.model_base {
         Base::Aircraft => ModelBaseKind::Aircraft,
         Base::Polyhedra => ModelBaseKind::Polyhedra,

@@ -11,7 +11,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde_json::json;
 
-use super::args::config_error;
+use super::args::BackendArg;
 use super::GlobalArgs;
 
 /// Views per turn of the paper's turntable (Section IV-A).
@@ -49,8 +49,8 @@ pub struct ExtractOptions {
     pub features: Option<String>,
     /// Detector implementation: rust, or opencv (needs a build with
     /// `--features opencv`).
-    #[arg(long, default_value = "rust")]
-    pub backend: String,
+    #[arg(long, value_enum, default_value_t = BackendArg::Rust)]
+    pub backend: BackendArg,
     /// File listing the images in order (one name a line, or a JSON array).
     #[arg(long, value_name = "FILE")]
     pub manifest: Option<PathBuf>,
@@ -96,13 +96,7 @@ impl ExtractOptions {
     /// before any image is read.
     pub fn prepare(&self) -> anyhow::Result<Prepared> {
         let features = features::parse_features(self.features.as_deref().unwrap_or("hvc"))?;
-        let backend: Backend = self.backend.parse()?;
-        if !backend.available() {
-            return Err(config_error(
-                "--backend",
-                "this build has no OpenCV backend (rebuild with `cargo build --features opencv`)",
-            ));
-        }
+        let backend = self.backend.backend()?;
         let config: ExtractorConfig = match &self.config {
             Some(p) => {
                 let text = io::read_text(p)?;

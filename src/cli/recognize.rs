@@ -18,13 +18,13 @@ use aag::features::{self, folder, Backend, ExtractorConfig, Feature};
 use aag::recognize::knowledge::{parse_aag_document, KbError};
 use aag::recognize::trials::{self, Scene, TrialRecord, TrialTotals};
 use aag::recognize::{KnowledgeBase, KnowledgeKind, PlannerConfig, RecognizeConfig, Session};
-use aag::synth::{self, ModelBaseKind, NoiseLevel, SensorNoise, TurntableCamera};
+use aag::synth::{self, ModelBaseKind, SensorNoise, TurntableCamera};
 use aag::{io, Error};
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 
-use super::args::{config_error, parse_size, BuilderArgs};
+use super::args::{config_error, parse_size, BuilderArgs, NoiseArg};
 use super::table::markdown;
 use super::GlobalArgs;
 
@@ -52,8 +52,8 @@ pub struct RecognizeArgs {
     pub model_base: Option<String>,
     /// Knowledge base: aag (the AAGs and their ASSOC_TABLE), raw (the raw
     /// aspect data), or both (trials only).
-    #[arg(long, default_value = "aag", value_parser = ["aag", "raw", "both"])]
-    pub knowledge: String,
+    #[arg(long, value_enum, default_value_t = Knowledge::Aag)]
+    pub knowledge: Knowledge,
     /// Number of simulated trials; 1..=100000.
     #[arg(long, default_value_t = 100, value_parser = super::args::count::<1, 100_000>)]
     pub trials: usize,
@@ -159,8 +159,8 @@ pub struct BuiltinArgs {
     pub size: String,
     /// Sensor noise of the model base and of the trials: none, low, medium,
     /// high.
-    #[arg(long, default_value = "medium")]
-    pub noise: String,
+    #[arg(long, value_enum, default_value_t = NoiseArg::Medium)]
+    pub noise: NoiseArg,
     /// Seed the model base is rendered with.
     #[arg(long, default_value_t = 0)]
     pub build_seed: u64,
@@ -211,8 +211,7 @@ fn load_builtin(
         supersample: b.supersample,
         ..TurntableCamera::default()
     };
-    let level: NoiseLevel = b.noise.parse()?;
-    let noise = SensorNoise::level(level);
+    let noise = SensorNoise::level(b.noise.level());
     let builder = params.builder()?;
     let features = features_of(kind)?;
     // The detector's pixel lengths are set for 320-pixel-wide images; at
@@ -443,11 +442,33 @@ fn knowledge(docs: &[AagDocument], kind: KnowledgeKind) -> anyhow::Result<Knowle
     })
 }
 
-fn kinds(s: &str) -> Vec<KnowledgeKind> {
-    match s {
-        "raw" => vec![KnowledgeKind::Raw],
-        "both" => vec![KnowledgeKind::Raw, KnowledgeKind::Aag],
-        _ => vec![KnowledgeKind::Aag],
+/// `--knowledge`: which knowledge base(s) recognition uses.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Knowledge {
+    // The AAGs and their ASSOC_TABLE.
+    Aag,
+    // The raw aspect data.
+    Raw,
+    // Both, one after the other (trials only; with --image: aag).
+    Both,
+}
+
+impl Knowledge {
+    /// The library's knowledge kinds to run, in order.
+    fn kinds(self) -> Vec<KnowledgeKind> {
+        match self {
+            Knowledge::Aag => vec![KnowledgeKind::Aag],
+            Knowledge::Raw => vec![KnowledgeKind::Raw],
+            Knowledge::Both => vec![KnowledgeKind::Raw, KnowledgeKind::Aag],
+        }
+    }
+
+    /// The one kind used to recognise given images (`both` means aag).
+    fn single(self) -> KnowledgeKind {
+        match self {
+            Knowledge::Raw => KnowledgeKind::Raw,
+            Knowledge::Aag | Knowledge::Both => KnowledgeKind::Aag,
+        }
     }
 }
 
@@ -473,12 +494,7 @@ pub fn run(args: RecognizeArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     })?;
     if let Some(img) = &args.image {
         let loaded = load(&args, &spec, false, global.quiet)?;
-        let kind = if args.knowledge == "raw" {
-            KnowledgeKind::Raw
-        } else {
-            KnowledgeKind::Aag
-        };
-        let kb = knowledge(&loaded.docs, kind)?;
+        let kb = knowledge(&loaded.docs, args.knowledge.single())?;
         return from_images(&args, &loaded, &kb, &cfg, img);
     }
     let loaded = load(&args, &spec, true, global.quiet)?;
@@ -488,7 +504,7 @@ pub fn run(args: RecognizeArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         .ok_or_else(|| config_error("--model-base", "no scene to render trials in"))?;
     let mut lines = String::new();
     let mut all_totals = Vec::new();
-    for kind in kinds(&args.knowledge) {
+    for kind in args.knowledge.kinds() {
         let kb = knowledge(&loaded.docs, kind)?;
         let (records, totals) = run_kind(&kb, scene, &cfg, args.seed, args.trials, global.quiet)?;
         for r in &records {
@@ -757,7 +773,7 @@ fn table_iv(
             "builtin": {
                 "steps": args.builtin.steps,
                 "size": args.builtin.size,
-                "noise": args.builtin.noise,
+                "noise": args.builtin.noise.name(),
                 "build_seed": args.builtin.build_seed,
             },
             "config": cfg,

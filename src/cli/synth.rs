@@ -11,13 +11,13 @@
 use std::path::{Path, PathBuf};
 
 use aag::features::config::DetectorConfig;
-use aag::synth::{self, Model, ModelBaseKind, NoiseLevel, SensorNoise, TurntableCamera};
+use aag::synth::{self, Model, ModelBaseKind, SensorNoise, TurntableCamera};
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 use serde_json::json;
 
-use super::args::{config_error, parse_size};
+use super::args::{config_error, parse_size, NoiseArg};
 use super::GlobalArgs;
 
 /// Arguments of `aag synth`.
@@ -44,8 +44,8 @@ pub struct SynthArgs {
     pub elevation: f64,
     /// Named noise level: none, low, medium, high (the knobs below override
     /// its settings).
-    #[arg(long, default_value = "medium")]
-    pub noise: String,
+    #[arg(long, value_enum, default_value_t = NoiseArg::Medium)]
+    pub noise: NoiseArg,
     /// Gaussian pixel noise, standard deviation in grey levels.
     #[arg(long, value_name = "SIGMA")]
     pub gaussian: Option<f64>,
@@ -121,8 +121,7 @@ fn resolve_targets(targets: &[String]) -> anyhow::Result<(ModelBaseKind, Vec<Mod
 }
 
 fn noise_from(args: &SynthArgs) -> anyhow::Result<SensorNoise> {
-    let level: NoiseLevel = args.noise.parse()?;
-    let mut n = SensorNoise::level(level);
+    let mut n = SensorNoise::level(args.noise.level());
     if let Some(x) = args.gaussian {
         n.gaussian_sigma = x;
     }

@@ -26,7 +26,6 @@ use aag::experiment::{
     TableRow, TuningPoint,
 };
 use aag::features::config::DetectorConfig;
-use aag::features::Backend;
 use aag::metrics::{DemeritConfig, ModelBaseMetrics};
 use aag::paper;
 use aag::report::adapter::{model_base_view, sphere_object_view};
@@ -38,9 +37,21 @@ use anyhow::Context;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde_json::json;
 
-use super::args::parse_size;
+use super::args::{parse_size, BackendArg};
 use super::table::{csv, markdown, num};
 use super::GlobalArgs;
+
+/// A part of `aag tables` (`--skip`): Model Base I, Model Base II, the
+/// 3-DOF run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Part {
+    // Model Base I (aircraft), Tables I and II.
+    I,
+    // Model Base II (polyhedra), Tables I and II.
+    Ii,
+    // The 3-DOF run, Table III.
+    Iii,
+}
 
 /// Seed of the first baseline-tuning data set (distinct from the reported
 /// seeds 1.., so parameters are chosen on one set and reported on another).
@@ -109,8 +120,8 @@ pub struct TablesArgs {
     #[arg(long, default_value_t = DEFAULT_SHADING_VARIANTS, value_parser = super::args::count::<0, 64>)]
     pub shading_variants: usize,
     /// Feature-detector backend: rust or opencv.
-    #[arg(long, default_value = "rust")]
-    pub backend: String,
+    #[arg(long, value_enum, default_value_t = BackendArg::Rust)]
+    pub backend: BackendArg,
     /// Seed of the first baseline-tuning data set.
     #[arg(long, default_value_t = DEFAULT_TUNING_SEED)]
     pub tuning_seed: u64,
@@ -121,8 +132,8 @@ pub struct TablesArgs {
     #[arg(long, default_value_t = 14, value_parser = super::args::count::<1, 200>)]
     pub frequency: usize,
     /// Skip parts: any of i, ii, iii (comma-separated).
-    #[arg(long, value_delimiter = ',')]
-    pub skip: Vec<String>,
+    #[arg(long, value_enum, value_delimiter = ',')]
+    pub skip: Vec<Part>,
     /// Do not draw the HTML reports.
     #[arg(long)]
     pub no_report: bool,
@@ -166,7 +177,7 @@ fn experiment(
     datasets: usize,
 ) -> anyhow::Result<ImageExperiment> {
     let (width, height) = parse_size(&args.size, "160x120")?;
-    let backend: Backend = args.backend.parse()?;
+    let backend = args.backend.backend()?;
     let camera = TurntableCamera {
         width,
         height,
@@ -523,15 +534,20 @@ fn run_calibration(
     let mut text = String::from("Calibration: raw S(I) per noise scale (× medium)\n");
     let mut record = Vec::new();
     for (part, label, base, target) in [
-        ("i", "Model Base I", ModelBaseKind::Aircraft, paper::S_IN_I),
         (
-            "ii",
+            Part::I,
+            "Model Base I",
+            ModelBaseKind::Aircraft,
+            paper::S_IN_I,
+        ),
+        (
+            Part::Ii,
             "Model Base II",
             ModelBaseKind::Polyhedra,
             paper::S_IN_II,
         ),
     ] {
-        if args.skip.iter().any(|s| s == part) {
+        if args.skip.contains(&part) {
             continue;
         }
         let exp = experiment(
@@ -599,15 +615,6 @@ fn run_calibration(
 pub fn run(args: TablesArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     let start = Instant::now();
     io::check_output_folder(&args.out, &[])?;
-    for s in &args.skip {
-        if !matches!(s.as_str(), "i" | "ii" | "iii") {
-            return Err(Error::Config {
-                name: "--skip",
-                reason: format!("`{s}` is not one of i, ii, iii"),
-            }
-            .into());
-        }
-    }
     if args.tuning_datasets == 0 || args.calibration_datasets == 0 {
         return Err(Error::Config {
             name: "--tuning-datasets/--calibration-datasets",
@@ -637,14 +644,14 @@ pub fn run(args: TablesArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         println!("wall time {:.1} s", start.elapsed().as_secs_f64());
         return Ok(());
     }
-    let skip = |p: &str| args.skip.iter().any(|s| s == p);
+    let skip = |p: Part| args.skip.contains(&p);
     let mut text = String::new();
     let mut timings = String::new();
     let mut files: Vec<(PathBuf, Vec<u8>)> = Vec::new();
     let mut runs: Vec<BaseRun> = Vec::new();
     for (part, label, base, scale, n, paper, pc) in [
         (
-            "i",
+            Part::I,
             "Model Base I",
             ModelBaseKind::Aircraft,
             args.noise_i,
@@ -653,7 +660,7 @@ pub fn run(args: TablesArgs, global: &GlobalArgs) -> anyhow::Result<()> {
             &paper::TABLE_II_MB1,
         ),
         (
-            "ii",
+            Part::Ii,
             "Model Base II",
             ModelBaseKind::Polyhedra,
             args.noise_ii,
@@ -682,8 +689,8 @@ pub fn run(args: TablesArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     for r in &runs {
         text.push_str(&describe(r, args.tuning_seed, args.tuning_datasets));
     }
-    let mb1 = runs.iter().find(|r| r.label == "Model Base I");
-    let mb2 = runs.iter().find(|r| r.label == "Model Base II");
+    let mb1 = runs.iter().find(|r| r.exp.base == ModelBaseKind::Aircraft);
+    let mb2 = runs.iter().find(|r| r.exp.base == ModelBaseKind::Polyhedra);
     if !runs.is_empty() {
         text.push_str(&format!(
             "\nTable I (1-DOF; mean and variance over data sets, beside the paper's; rows below Err. redn. are against the exact truth)\n\n{}",
@@ -738,15 +745,14 @@ pub fn run(args: TablesArgs, global: &GlobalArgs) -> anyhow::Result<()> {
             serde_json::to_vec_pretty(&jt)?,
         ));
         for r in &runs {
-            let dir = args.out.join(if r.label == "Model Base I" {
-                "mb1"
-            } else {
-                "mb2"
+            let dir = args.out.join(match r.exp.base {
+                ModelBaseKind::Aircraft => "mb1",
+                ModelBaseKind::Polyhedra => "mb2",
             });
             files.extend(base_files(r, &dir, &builder, &demerit, !args.no_report)?);
         }
     }
-    if !skip("iii") {
+    if !skip(Part::Iii) {
         let t = Instant::now();
         let (col_text, col_files) = run_table3(&args)?;
         text.push_str(&col_text);
