@@ -261,3 +261,94 @@ fn build_draws_the_report_and_report_redraws_it() {
         .success();
     assert!(!bare.join("report").exists());
 }
+
+/// Closed-set options are clap value enums: an unknown value exits 2 at
+/// parse time (nothing is run or written), and the message names the flag
+/// and lists the valid values (issue #17: `aag demo --noise foo` was
+/// accepted with the default simulated source; issue #13: `--knowledge`'s
+/// catch-all silently meant `aag`).
+#[test]
+fn unknown_closed_set_values_are_refused_with_the_valid_ones() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("never");
+    let o = out.to_str().unwrap();
+    let cases: [(&[&str], &[&str]); 9] = [
+        (
+            &["demo", "--noise", "foo", "--out", o],
+            &["--noise", "foo", "none, low, medium, high"],
+        ),
+        (
+            &["demo", "--source", "images", "--backend", "foo", "--out", o],
+            &["--backend", "foo", "rust, opencv"],
+        ),
+        (
+            &[
+                "recognize",
+                "--model-base",
+                "builtin:aircraft",
+                "--knowledge",
+                "foo",
+            ],
+            &["--knowledge", "foo", "aag, raw, both"],
+        ),
+        (
+            &["recognize", "--table-iv", "--noise", "loud", "--out", o],
+            &["--noise", "loud", "none, low, medium, high"],
+        ),
+        (
+            &["extract", o, "--backend", "foo", "--out", o],
+            &["--backend", "foo", "rust, opencv"],
+        ),
+        (
+            &["run", o, "--backend", "foo", "--out", o],
+            &["--backend", "foo", "rust, opencv"],
+        ),
+        (
+            &["synth", "O1", "--noise", "foo", "--out", o],
+            &["--noise", "foo", "none, low, medium, high"],
+        ),
+        (
+            &["tables", "--out", o, "--backend", "foo", "--skip", "iv"],
+            &["--backend", "foo", "rust, opencv"],
+        ),
+        (
+            &["tables", "--out", o, "--skip", "ii,iv"],
+            &["--skip", "iv", "i, ii, iii"],
+        ),
+    ];
+    for (args, needles) in cases {
+        fails_with(aag().args(args), needles);
+        assert!(!out.exists(), "{args:?} wrote output");
+    }
+    fails_with(
+        aag().args(["demo", "--decision-rule", "foo"]),
+        &["--decision-rule", "foo", "square-error", "assoc-mismatch"],
+    );
+}
+
+/// `--help` still lists the values of the closed-set options.
+#[test]
+fn help_lists_the_values_of_closed_set_options() {
+    for (cmd, needles) in [
+        (
+            "demo",
+            &["none, low, medium, high", "rust, opencv", "square-error"][..],
+        ),
+        (
+            "recognize",
+            &["aag, raw, both", "none, low, medium, high"][..],
+        ),
+        ("extract", &["rust, opencv"][..]),
+        ("tables", &["rust, opencv", "i, ii, iii"][..]),
+        ("synth", &["none, low, medium, high"][..]),
+    ] {
+        let o = aag().args([cmd, "--help"]).assert().success();
+        let text = String::from_utf8_lossy(&o.get_output().stdout).to_string();
+        for n in needles {
+            assert!(
+                text.contains(n),
+                "aag {cmd} --help does not list {n:?}:\n{text}"
+            );
+        }
+    }
+}
