@@ -98,7 +98,7 @@ pub fn build_and_write(
     with_labels: bool,
     global: &GlobalArgs,
 ) -> anyhow::Result<()> {
-    let cfg = args.params.builder();
+    let cfg = args.params.builder()?;
     let out = build_model_base(mb, &cfg)?;
     let (docs, summary) = documents(mb, &out, &args.params.demerit());
     let mut files = run_folder_files(&args.out, with_labels.then_some(mb), &docs, &summary)?;

@@ -7,18 +7,16 @@ use std::path::{Path, PathBuf};
 use aag::aag::build_model_base;
 use aag::aag::document::documents;
 use aag::baseline::BaselineConfig;
-use aag::experiment::{
-    baseline_rows, census_rows, run_simulated, table_rows, SimExperiment, PAPER_TABLE_II_MB1,
-    PAPER_TABLE_II_MB2, PAPER_TABLE_I_MB1, PAPER_TABLE_I_MB2,
-};
+use aag::experiment::{baseline_rows, census_rows, run_simulated, table_rows, SimExperiment};
 use aag::io;
+use aag::paper;
 use aag::report::adapter::model_base_view;
 use aag::report::ReportConfig;
 use aag::sim::{simulate, ErrorRates, SimConfig};
 use aag::synth::ModelBaseKind;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
-use super::args::BuilderArgs;
+use super::args::{BackendArg, BuilderArgs, NoiseArg};
 use super::build::run_folder_files;
 use super::table::summary_table;
 use super::GlobalArgs;
@@ -43,11 +41,11 @@ pub struct DemoArgs {
     pub model_base: Base,
     /// With `--source images`: the sensor noise level (none, low, medium,
     /// high; as `aag synth --noise`).
-    #[arg(long, default_value = "medium")]
-    pub noise: String,
+    #[arg(long, value_enum, default_value_t = NoiseArg::Medium)]
+    pub noise: NoiseArg,
     /// With `--source images`: the feature backend (rust, opencv).
-    #[arg(long, default_value = "rust")]
-    pub backend: String,
+    #[arg(long, value_enum, default_value_t = BackendArg::Rust)]
+    pub backend: BackendArg,
     /// Number of data sets (seeds SEED, SEED+1, …); 1..=10000.
     #[arg(long, default_value_t = 20, value_parser = super::args::count::<1, 10_000>)]
     pub datasets: usize,
@@ -135,7 +133,7 @@ pub fn run(args: DemoArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     let exp = SimExperiment {
         sim: sim.clone(),
         datasets: args.datasets,
-        builder: args.params.builder(),
+        builder: args.params.builder()?,
         demerit: args.params.demerit(),
         baselines: BaselineConfig {
             mode_window: args.mode_window,
@@ -217,8 +215,10 @@ impl DemoTables {
         let sets: Vec<aag::metrics::ModelBaseMetrics> =
             results.iter().map(|r| r.metrics.clone()).collect();
         let (table_i, table_ii, paper) = match base {
-            ModelBaseKind::Aircraft => (&PAPER_TABLE_I_MB1, &PAPER_TABLE_II_MB1, "Model Base I"),
-            ModelBaseKind::Polyhedra => (&PAPER_TABLE_I_MB2, &PAPER_TABLE_II_MB2, "Model Base II"),
+            ModelBaseKind::Aircraft => (&paper::TABLE_I_MB1, &paper::TABLE_II_MB1, "Model Base I"),
+            ModelBaseKind::Polyhedra => {
+                (&paper::TABLE_I_MB2, &paper::TABLE_II_MB2, "Model Base II")
+            }
         };
         let mut rows = table_rows(&sets, table_i);
         rows.extend(baseline_rows(results));
@@ -293,7 +293,7 @@ fn write_first_data_set(
 /// tables as the simulated demo, the first data set written with `--out`.
 fn run_images(args: DemoArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     use aag::features::rendered::{rendered_model_base, RenderedConfig};
-    use aag::synth::{NoiseLevel, SensorNoise, TurntableCamera};
+    use aag::synth::{SensorNoise, TurntableCamera};
 
     if args.datasets == 0 || args.sites < 2 || args.sites > u32::MAX as usize {
         return Err(aag::Error::Config {
@@ -302,21 +302,13 @@ fn run_images(args: DemoArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         }
         .into());
     }
-    let level: NoiseLevel = args.noise.parse()?;
-    let backend: aag::features::Backend = args.backend.parse()?;
-    if !backend.available() {
-        return Err(aag::Error::Config {
-            name: "--backend",
-            reason: "this build has no OpenCV backend (rebuild with `--features opencv`)".into(),
-        }
-        .into());
-    }
+    let level = args.noise.level();
+    let backend = args.backend.backend()?;
     let base = match args.model_base {
         Base::Aircraft => ModelBaseKind::Aircraft,
         Base::Polyhedra => ModelBaseKind::Polyhedra,
     };
-    let builder = args.params.builder();
-    builder.validate()?;
+    let builder = args.params.builder()?;
     let demerit = args.params.demerit();
     let baselines = BaselineConfig {
         mode_window: args.mode_window,

@@ -144,7 +144,7 @@ pub fn run(args: RunArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     if !global.quiet {
         eprintln!("features: {used} (from {source})");
     }
-    args.params.builder().validate()?;
+    args.params.builder()?;
     if objects.len() > 1
         && (opts.object.is_some() || opts.truth.is_some() || opts.manifest.is_some())
     {

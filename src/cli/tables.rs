@@ -8,7 +8,7 @@ use std::time::Instant;
 
 use aag::aag::build_model_base;
 use aag::aag::document::documents;
-use aag::aag::sphere::{sphere_defaults, SphereReading};
+use aag::aag::sphere::sphere_defaults;
 use aag::aag::BuilderConfig;
 use aag::baseline::sphere::DEFAULT_SPHERE_POTTS_LAMBDA;
 use aag::baseline::BaselineConfig;
@@ -18,17 +18,16 @@ use aag::cad::{sphere_labels, FeatureConfig};
 use aag::experiment::images::{
     calibrate, raw_model_bases, scaled_detector, scaled_noise, CalibrationPoint, ImageExperiment,
     DEFAULT_SHADING_VARIANTS, DEFAULT_TABLE_HEIGHT, DEFAULT_TABLE_WIDTH, DETECTOR_REFERENCE_WIDTH,
-    NOISE_SCALE_I, NOISE_SCALE_II, PAPER_S_IN_I, PAPER_S_IN_II,
+    NOISE_SCALE_I, NOISE_SCALE_II,
 };
 use aag::experiment::sphere::{run_sphere, tune_sphere_lambda, SphereColumn, SphereExperiment};
 use aag::experiment::{
     baseline_rows, census_rows, run_model_bases, table_rows, tune_circle_baselines, DataSetResult,
-    TableRow, TuningPoint, PAPER_TABLE_II_MB1, PAPER_TABLE_II_MB2, PAPER_TABLE_I_MB1,
-    PAPER_TABLE_I_MB2,
+    TableRow, TuningPoint,
 };
 use aag::features::config::DetectorConfig;
-use aag::features::Backend;
 use aag::metrics::{DemeritConfig, ModelBaseMetrics};
+use aag::paper;
 use aag::report::adapter::{model_base_view, sphere_object_view};
 use aag::report::{ModelBaseView, ReportConfig};
 use aag::synth::{ModelBaseKind, TurntableCamera};
@@ -38,10 +37,21 @@ use anyhow::Context;
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde_json::json;
 
-use super::args::parse_size;
-use super::sphere::{PAPER_NOISE, PAPER_TABLE_III};
+use super::args::{parse_size, BackendArg};
 use super::table::{csv, markdown, num};
 use super::GlobalArgs;
+
+/// A part of `aag tables` (`--skip`): Model Base I, Model Base II, the
+/// 3-DOF run.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Part {
+    // Model Base I (aircraft), Tables I and II.
+    I,
+    // Model Base II (polyhedra), Tables I and II.
+    Ii,
+    // The 3-DOF run, Table III.
+    Iii,
+}
 
 /// Seed of the first baseline-tuning data set (distinct from the reported
 /// seeds 1.., so parameters are chosen on one set and reported on another).
@@ -110,8 +120,8 @@ pub struct TablesArgs {
     #[arg(long, default_value_t = DEFAULT_SHADING_VARIANTS, value_parser = super::args::count::<0, 64>)]
     pub shading_variants: usize,
     /// Feature-detector backend: rust or opencv.
-    #[arg(long, default_value = "rust")]
-    pub backend: String,
+    #[arg(long, value_enum, default_value_t = BackendArg::Rust)]
+    pub backend: BackendArg,
     /// Seed of the first baseline-tuning data set.
     #[arg(long, default_value_t = DEFAULT_TUNING_SEED)]
     pub tuning_seed: u64,
@@ -122,8 +132,8 @@ pub struct TablesArgs {
     #[arg(long, default_value_t = 14, value_parser = super::args::count::<1, 200>)]
     pub frequency: usize,
     /// Skip parts: any of i, ii, iii (comma-separated).
-    #[arg(long, value_delimiter = ',')]
-    pub skip: Vec<String>,
+    #[arg(long, value_enum, value_delimiter = ',')]
+    pub skip: Vec<Part>,
     /// Do not draw the HTML reports.
     #[arg(long)]
     pub no_report: bool,
@@ -167,7 +177,7 @@ fn experiment(
     datasets: usize,
 ) -> anyhow::Result<ImageExperiment> {
     let (width, height) = parse_size(&args.size, "160x120")?;
-    let backend: Backend = args.backend.parse()?;
+    let backend = args.backend.backend()?;
     let camera = TurntableCamera {
         width,
         height,
@@ -377,10 +387,12 @@ fn table3_rows() -> Vec<(&'static str, SphereMeasure, Option<usize>)> {
 }
 
 fn paper_col(k: f64) -> Option<usize> {
-    PAPER_NOISE.iter().position(|&p| p == k)
+    paper::table_iii_column(k)
 }
 
-fn table3_markdown(cols: &[SphereColumn]) -> String {
+/// Table III (Markdown) beside the paper's columns: the one set of rows
+/// that `aag tables` and `aag sphere` print.
+pub(super) fn table3_markdown(cols: &[SphereColumn]) -> String {
     let mut header = vec![String::new()];
     for c in cols {
         header.push(format!("{}%", c.noise));
@@ -395,7 +407,7 @@ fn table3_markdown(cols: &[SphereColumn]) -> String {
             for c in cols {
                 r.push(num(f(c)));
                 if let Some(p) = paper_col(c.noise) {
-                    r.push(pi.map_or("–".into(), |i| num(PAPER_TABLE_III[i][p])));
+                    r.push(pi.map_or("–".into(), |i| num(paper::TABLE_III[i][p])));
                 }
             }
             r
@@ -410,7 +422,7 @@ fn table3_csv(cols: &[SphereColumn]) -> String {
     for (name, f, pi) in table3_rows() {
         for c in cols {
             let paper = match (pi, paper_col(c.noise)) {
-                (Some(i), Some(p)) => format!("{}", PAPER_TABLE_III[i][p]),
+                (Some(i), Some(p)) => format!("{}", paper::TABLE_III[i][p]),
                 _ => String::new(),
             };
             rows.push(vec![
@@ -522,15 +534,20 @@ fn run_calibration(
     let mut text = String::from("Calibration: raw S(I) per noise scale (× medium)\n");
     let mut record = Vec::new();
     for (part, label, base, target) in [
-        ("i", "Model Base I", ModelBaseKind::Aircraft, PAPER_S_IN_I),
         (
-            "ii",
+            Part::I,
+            "Model Base I",
+            ModelBaseKind::Aircraft,
+            paper::S_IN_I,
+        ),
+        (
+            Part::Ii,
             "Model Base II",
             ModelBaseKind::Polyhedra,
-            PAPER_S_IN_II,
+            paper::S_IN_II,
         ),
     ] {
-        if args.skip.iter().any(|s| s == part) {
+        if args.skip.contains(&part) {
             continue;
         }
         let exp = experiment(
@@ -598,15 +615,6 @@ fn run_calibration(
 pub fn run(args: TablesArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     let start = Instant::now();
     io::check_output_folder(&args.out, &[])?;
-    for s in &args.skip {
-        if !matches!(s.as_str(), "i" | "ii" | "iii") {
-            return Err(Error::Config {
-                name: "--skip",
-                reason: format!("`{s}` is not one of i, ii, iii"),
-            }
-            .into());
-        }
-    }
     if args.tuning_datasets == 0 || args.calibration_datasets == 0 {
         return Err(Error::Config {
             name: "--tuning-datasets/--calibration-datasets",
@@ -636,29 +644,29 @@ pub fn run(args: TablesArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         println!("wall time {:.1} s", start.elapsed().as_secs_f64());
         return Ok(());
     }
-    let skip = |p: &str| args.skip.iter().any(|s| s == p);
+    let skip = |p: Part| args.skip.contains(&p);
     let mut text = String::new();
     let mut timings = String::new();
     let mut files: Vec<(PathBuf, Vec<u8>)> = Vec::new();
     let mut runs: Vec<BaseRun> = Vec::new();
     for (part, label, base, scale, n, paper, pc) in [
         (
-            "i",
+            Part::I,
             "Model Base I",
             ModelBaseKind::Aircraft,
             args.noise_i,
             args.datasets_i,
-            &PAPER_TABLE_I_MB1,
-            &PAPER_TABLE_II_MB1,
+            &paper::TABLE_I_MB1,
+            &paper::TABLE_II_MB1,
         ),
         (
-            "ii",
+            Part::Ii,
             "Model Base II",
             ModelBaseKind::Polyhedra,
             args.noise_ii,
             args.datasets_ii,
-            &PAPER_TABLE_I_MB2,
-            &PAPER_TABLE_II_MB2,
+            &paper::TABLE_I_MB2,
+            &paper::TABLE_II_MB2,
         ),
     ] {
         if skip(part) || n == 0 {
@@ -681,8 +689,8 @@ pub fn run(args: TablesArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     for r in &runs {
         text.push_str(&describe(r, args.tuning_seed, args.tuning_datasets));
     }
-    let mb1 = runs.iter().find(|r| r.label == "Model Base I");
-    let mb2 = runs.iter().find(|r| r.label == "Model Base II");
+    let mb1 = runs.iter().find(|r| r.exp.base == ModelBaseKind::Aircraft);
+    let mb2 = runs.iter().find(|r| r.exp.base == ModelBaseKind::Polyhedra);
     if !runs.is_empty() {
         text.push_str(&format!(
             "\nTable I (1-DOF; mean and variance over data sets, beside the paper's; rows below Err. redn. are against the exact truth)\n\n{}",
@@ -737,15 +745,14 @@ pub fn run(args: TablesArgs, global: &GlobalArgs) -> anyhow::Result<()> {
             serde_json::to_vec_pretty(&jt)?,
         ));
         for r in &runs {
-            let dir = args.out.join(if r.label == "Model Base I" {
-                "mb1"
-            } else {
-                "mb2"
+            let dir = args.out.join(match r.exp.base {
+                ModelBaseKind::Aircraft => "mb1",
+                ModelBaseKind::Polyhedra => "mb2",
             });
             files.extend(base_files(r, &dir, &builder, &demerit, !args.no_report)?);
         }
     }
-    if !skip("iii") {
+    if !skip(Part::Iii) {
         let t = Instant::now();
         let (col_text, col_files) = run_table3(&args)?;
         text.push_str(&col_text);
@@ -778,10 +785,9 @@ fn run_table3(args: &TablesArgs) -> anyhow::Result<(String, Files)> {
     let sphere = GeodesicSphere::new(args.frequency)?;
     let clean = sphere_labels(name, &poly, &sphere, &FeatureConfig::default());
     let mut exp = SphereExperiment {
-        noise: PAPER_NOISE.to_vec(),
+        noise: paper::TABLE_III_NOISE.to_vec(),
         seed: args.seed,
         builder: sphere_defaults(),
-        reading: SphereReading::default(),
         demerit: DemeritConfig::default(),
         potts_lambda: DEFAULT_SPHERE_POTTS_LAMBDA,
     };
@@ -793,8 +799,8 @@ fn run_table3(args: &TablesArgs) -> anyhow::Result<(String, Files)> {
         &TUNING_SPHERE_LAMBDAS,
     )?;
     exp.potts_lambda = lambda;
-    let cols = run_sphere(&clean, &sphere, &exp)?;
-    let columns: Vec<SphereColumn> = cols.iter().map(|(c, _)| c.clone()).collect();
+    let cols = run_sphere(&clean, &sphere, &exp, &|| {})?;
+    let columns: Vec<SphereColumn> = cols.iter().map(|r| r.column.clone()).collect();
     let tuning: Vec<Vec<String>> = pts
         .iter()
         .map(|(l, a)| vec![format!("{l}"), num(*a)])
@@ -804,13 +810,13 @@ fn run_table3(args: &TablesArgs) -> anyhow::Result<(String, Files)> {
         args.frequency,
         sphere.len(),
         args.seed,
-        args.seed + PAPER_NOISE.len() as u64 - 1,
+        args.seed + paper::TABLE_III_NOISE.len() as u64 - 1,
         exp.builder.theta_min,
         exp.builder.theta_p,
         exp.builder.n_min,
         lambda,
         args.tuning_seed,
-        args.tuning_seed + PAPER_NOISE.len() as u64 - 1,
+        args.tuning_seed + paper::TABLE_III_NOISE.len() as u64 - 1,
         table3_markdown(&columns),
         markdown(&["λ", "site acc. sphere Potts %"], &tuning),
     );
@@ -834,7 +840,8 @@ fn run_table3(args: &TablesArgs) -> anyhow::Result<(String, Files)> {
     if !args.no_report {
         let views = cols
             .iter()
-            .map(|(c, aag)| {
+            .map(|run| {
+                let (c, aag) = (&run.column, &run.aag);
                 let m = &c.metrics;
                 let shown = vec![
                     ("noise (%)".to_string(), c.noise),

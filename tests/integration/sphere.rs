@@ -3,18 +3,20 @@
 
 use std::path::Path;
 
-use aag::aag::sphere::{build_sphere, sphere_defaults, sphere_metrics};
+use aag::aag::sphere::{build_sphere, sphere_defaults};
 use aag::cad::builtin::l_block;
 use aag::cad::polyhedron::GENERIC_POSE;
 use aag::cad::{
     inject_noise, parse_mesh, sphere_labels, view_features, FeatureConfig, MeshFormat, Polyhedron,
     PolyhedronConfig,
 };
-use aag::metrics::DemeritConfig;
+use aag::metrics::{sphere_metrics, DemeritConfig};
 use aag::viewspace::GeodesicSphere;
 use aag::{io, Error};
 use assert_cmd::Command;
 use proptest::prelude::*;
+
+use crate::helpers::{aag, fails_with};
 
 const CUBE_V: [[f64; 3]; 8] = [
     [0.0, 0.0, 0.0],
@@ -275,16 +277,31 @@ fn cli_writes_everything_deterministically_and_rejects_bad_meshes() {
     let bad = dir.path().join("bad.off");
     std::fs::write(&bad, "OFF\n0 0 0\n").unwrap();
     let out = dir.path().join("c");
-    Command::cargo_bin("aag")
-        .unwrap()
-        .args(["-q", "sphere"])
-        .arg(&bad)
-        .arg("--out")
-        .arg(&out)
-        .assert()
-        .code(2)
-        .stderr(predicates::str::contains("bad.off"));
+    fails_with(
+        aag()
+            .args(["-q", "sphere"])
+            .arg(&bad)
+            .arg("--out")
+            .arg(&out),
+        &["bad.off"],
+    );
     assert!(!out.exists());
+    // A bad parameter is named by the flag typed (the library says
+    // theta_p, Θp; the parser checks --omega-min's range itself).
+    for (args, named) in [
+        (["--omega-p", "1"], ["--omega-p", "Θp"]),
+        (["--omega-min", "0"], ["--omega-min", "0"]),
+    ] {
+        fails_with(
+            aag()
+                .args(["-q", "sphere", "builtin", "--frequency", "2"])
+                .args(args)
+                .arg("--out")
+                .arg(&out),
+            &named,
+        );
+        assert!(!out.exists());
+    }
 }
 
 proptest! {
@@ -306,13 +323,13 @@ proptest! {
             }
         }
         let aag = build_sphere(&noisy.data, &sphere, &sphere_defaults()).unwrap();
-        prop_assert_eq!(aag.labels.len(), sphere.len());
-        prop_assert!(aag.labels.iter().all(|&c| (c as usize) < aag.classes.len()));
-        let total: usize = aag.aspects.iter().map(|a| a.extent).sum();
+        prop_assert_eq!(aag.objects[0].labels.len(), sphere.len());
+        prop_assert!(aag.objects[0].labels.iter().all(|&c| (c as usize) < aag.classes.len()));
+        let total: usize = aag.objects[0].aspects.iter().map(|a| a.extent).sum();
         prop_assert_eq!(total, sphere.len());
-        for a in &aag.aspects {
+        for a in &aag.objects[0].aspects {
             for l in &a.neighbours {
-                let back = aag.aspects[l.aspect].neighbours.iter().find(|m| m.aspect == a.id);
+                let back = aag.objects[0].aspects[l.aspect].neighbours.iter().find(|m| m.aspect == a.id);
                 prop_assert_eq!(back.map(|m| m.weight), Some(l.weight));
                 prop_assert!(l.weight >= 1.0);
             }
