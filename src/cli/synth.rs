@@ -42,6 +42,23 @@ pub struct SynthArgs {
     /// Camera elevation above the turntable, degrees.
     #[arg(long, default_value_t = 30.0)]
     pub elevation: f64,
+    /// Camera model: orthographic (vertical edges stay vertical) or
+    /// perspective (a pinhole at --distance looking at the object's
+    /// centre; world-vertical edges lean towards the vanishing point below
+    /// the image, and the truth's v follows them: docs/synth.md).
+    #[arg(
+        long,
+        value_name = "orthographic|perspective",
+        default_value = "orthographic"
+    )]
+    pub camera: String,
+    /// Vertical field of view of the perspective camera, degrees.
+    #[arg(long, value_name = "DEG", default_value_t = aag::synth::camera::DEFAULT_FOV_DEG)]
+    pub fov: f64,
+    /// Distance of the perspective camera from the object's centre, in
+    /// bounding-sphere radii.
+    #[arg(long, value_name = "RADII", default_value_t = aag::synth::camera::DEFAULT_DISTANCE_RADII)]
+    pub distance: f64,
     /// Named noise level: none, low, medium, high (the knobs below override
     /// its settings).
     #[arg(long, default_value = "medium")]
@@ -74,6 +91,16 @@ pub struct SynthArgs {
     /// Write only truth.json and the manifest, no images.
     #[arg(long)]
     pub no_images: bool,
+    /// Also write OUT/<object>/mesh/: one PLY file per surface patch and
+    /// scene.json (materials, framing), for another renderer
+    /// (scripts/mitsuba/render.sh).
+    #[arg(long)]
+    pub export_meshes: bool,
+    /// Read the truth's contrast rule from measured face shades,
+    /// DIR/<object>/shades.json (written by scripts/mitsuba/render.py),
+    /// instead of our shading model.
+    #[arg(long, value_name = "DIR")]
+    pub face_shades: Option<PathBuf>,
     /// Also write OUT/contact_sheet.png: a grid of N views of each object.
     #[arg(long, value_name = "N", num_args = 0..=1, default_missing_value = "8")]
     pub sheet: Option<u32>,
@@ -181,9 +208,16 @@ pub fn run(args: SynthArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         steps: args.steps,
         elevation_deg: args.elevation,
         supersample: args.supersample,
+        projection: args.camera.parse()?,
+        fov_deg: args.fov,
+        distance: args.distance,
         ..TurntableCamera::default()
     };
     camera.validate()?;
+    let shades = match &args.face_shades {
+        None => None,
+        Some(dir) => Some(read_face_shades(dir, &models, camera.steps)?),
+    };
     let noise = noise_from(&args)?;
     let detector = match &args.detector {
         None => DetectorConfig::default(),
@@ -210,7 +244,16 @@ pub fn run(args: SynthArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     let staging = args
         .out
         .join(format!(".aag-synth-tmp-{}", std::process::id()));
-    let result = render_all(&args, global, &camera, &noise, &detector, &models, &staging);
+    let result = render_all(
+        &args,
+        global,
+        &camera,
+        &noise,
+        &detector,
+        &models,
+        shades.as_deref(),
+        &staging,
+    );
     let result = result.and_then(|census| {
         publish(&args, base, &camera, &noise, &detector, &models, &staging)?;
         Ok(census)
@@ -242,8 +285,41 @@ fn progress(global: &GlobalArgs, total: u64) -> ProgressBar {
     pb
 }
 
+/// Reads DIR/<object>/shades.json for every model (all before anything is
+/// written).
+fn read_face_shades(
+    dir: &Path,
+    models: &[Model],
+    steps: u32,
+) -> anyhow::Result<Vec<synth::FaceShades>> {
+    models
+        .iter()
+        .map(|m| {
+            let p = dir.join(&m.name).join("shades.json");
+            let text = aag::io::read_text(&p)?;
+            synth::FaceShades::parse(&text, m, steps)
+                .map_err(|reason| aag::Error::bad_file(&p, reason).into())
+        })
+        .collect()
+}
+
+/// Writes OUT/<object>/mesh/ (staged): scene.json and one PLY per patch.
+fn export_meshes(model: &Model, dir: &Path) -> anyhow::Result<()> {
+    let mesh_dir = dir.join("mesh");
+    std::fs::create_dir_all(&mesh_dir).map_err(|e| aag::Error::io(&mesh_dir, e))?;
+    let scene = synth::export::scene_export(model);
+    for (i, p) in scene.patches.iter().enumerate() {
+        let ply = synth::export::patch_ply(model, i);
+        aag::io::write_atomic(&mesh_dir.join(&p.file), ply.as_bytes())?;
+    }
+    let text = serde_json::to_string_pretty(&scene).context("serialising scene.json")?;
+    aag::io::write_atomic(&mesh_dir.join("scene.json"), text.as_bytes())?;
+    Ok(())
+}
+
 /// Renders every object into the staging folder; returns the aspect census
 /// (aspects, classes) of each object's truth.
+#[allow(clippy::too_many_arguments)]
 fn render_all(
     args: &SynthArgs,
     global: &GlobalArgs,
@@ -251,6 +327,7 @@ fn render_all(
     noise: &SensorNoise,
     detector: &DetectorConfig,
     models: &[Model],
+    shades: Option<&[synth::FaceShades]>,
     staging: &Path,
 ) -> anyhow::Result<Vec<(usize, usize)>> {
     let per_object = if args.no_images {
@@ -261,10 +338,13 @@ fn render_all(
     let pb = progress(global, per_object * models.len() as u64);
     let mut census = Vec::new();
     let mut sheet_rows = Vec::new();
-    for model in models {
+    for (k, model) in models.iter().enumerate() {
         pb.set_message(model.name.clone());
         let dir = staging.join(&model.name);
         std::fs::create_dir_all(&dir).map_err(|e| aag::Error::io(&dir, e))?;
+        if args.export_meshes {
+            export_meshes(model, &dir)?;
+        }
         let images: Vec<String> = (0..camera.steps)
             .map(|s| image_name(s, camera.steps))
             .collect();
@@ -286,7 +366,8 @@ fn render_all(
                 .collect::<Result<_, _>>()?;
             sheet_rows.push(row);
         }
-        let truth = synth::truth_sequence(model, camera, detector);
+        let object_shades = shades.map(|s| &s[k]);
+        let truth = synth::truth_sequence_with(model, camera, detector, object_shades);
         census.push(synth::aspect_census(&truth));
         let source = json!({
             "generator": "aag synth",
@@ -297,6 +378,10 @@ fn render_all(
             "noise": noise,
             "detector": detector,
         });
+        let mut source = source;
+        if object_shades.is_some() {
+            source["contrast"] = json!("measured face shades (shades.json)");
+        }
         let labels = synth::truth_labels(model, camera, truth, source);
         labels.validate().map_err(aag::Error::from)?;
         aag::io::write_atomic(&dir.join("truth.json"), labels.to_json().as_bytes())?;

@@ -7,15 +7,18 @@
 //!   frustum, ellipsoid, disc) with surface patches and circular rims.
 //! - [`models_aircraft`] (Model Base I, ⟨h v c⟩) and [`models_polyhedra`]
 //!   (Model Base II, ⟨h v r⟩).
-//! - [`camera`]: the turntable and the orthographic camera.
+//! - [`camera`]: the turntable and the orthographic or perspective camera.
 //! - [`raster`], [`render`]: a z-buffer rasterizer, shading, shadows.
 //! - [`noise`]: the seeded sensor model.
 //! - [`truth`]: the exact feature vector of each view, from the geometry.
+//! - [`export`]: the models as PLY meshes for another renderer, and the
+//!   face shades it measures for the truth's contrast rule.
 //!
 //! Everything here is a plain function of its inputs and the seed; no file
 //! system access (the CLI writes the files).
 
 pub mod camera;
+pub mod export;
 pub mod mesh;
 pub mod models_aircraft;
 pub mod models_polyhedra;
@@ -30,10 +33,13 @@ use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-pub use camera::TurntableCamera;
+pub use camera::{Projection, TurntableCamera};
+pub use export::FaceShades;
 pub use mesh::{Mesh, Vec3};
 pub use noise::{NoiseLevel, SensorNoise};
-pub use truth::{merge_collinear, truth_detail, Segment, TruthDetail};
+pub use truth::{
+    merge_collinear, truth_detail, truth_detail_with, Segment, TruthDetail, ViewShades,
+};
 
 use crate::error::Result;
 use crate::features::config::DetectorConfig;
@@ -201,7 +207,18 @@ pub fn ground_truth(
     step: u32,
     cfg: &DetectorConfig,
 ) -> FeatureVector {
-    let d = truth_detail(model, camera, step, cfg);
+    ground_truth_with(model, camera, step, cfg, None)
+}
+
+/// [`ground_truth`] with the contrast rule read from measured shades.
+pub fn ground_truth_with(
+    model: &Model,
+    camera: &TurntableCamera,
+    step: u32,
+    cfg: &DetectorConfig,
+    shades: Option<&ViewShades>,
+) -> FeatureVector {
+    let d = truth_detail_with(model, camera, step, cfg, shades);
     let third = match model.base {
         ModelBaseKind::Aircraft => d.circles,
         ModelBaseKind::Polyhedra => d.regions,
@@ -215,9 +232,23 @@ pub fn truth_sequence(
     camera: &TurntableCamera,
     cfg: &DetectorConfig,
 ) -> Vec<FeatureVector> {
+    truth_sequence_with(model, camera, cfg, None)
+}
+
+/// [`truth_sequence`] with the contrast rule read from measured shades,
+/// one view per step (checked by [`FaceShades::parse`]).
+pub fn truth_sequence_with(
+    model: &Model,
+    camera: &TurntableCamera,
+    cfg: &DetectorConfig,
+    shades: Option<&FaceShades>,
+) -> Vec<FeatureVector> {
     (0..camera.steps)
         .into_par_iter()
-        .map(|s| ground_truth(model, camera, s, cfg))
+        .map(|s| {
+            let view = shades.and_then(|f| f.views.get(s as usize));
+            ground_truth_with(model, camera, s, cfg, view)
+        })
         .collect()
 }
 

@@ -88,6 +88,14 @@ impl Lighting {
     }
 }
 
+/// Image sample → shadow map.
+enum ToMap<'a> {
+    /// Rows of an affine map (orthographic camera).
+    Affine([[f32; 4]; 3]),
+    /// Unproject through the view, then project into the map.
+    Exact(&'a Projector),
+}
+
 struct ShadowMap {
     buf: Buffers,
     u: Vec3,
@@ -135,22 +143,30 @@ impl ShadowMap {
         ]
     }
 
-    /// The affine map from image sample (x, y, depth) to shadow-map
-    /// (x, y, depth): unprojection and light projection are both affine.
-    fn affine_from(&self, proj: &Projector) -> [[f32; 4]; 3] {
+    /// The map from image sample (x, y, depth) to shadow-map (x, y,
+    /// depth): affine for the orthographic camera (unprojection and light
+    /// projection are both affine), exact per sample for the perspective
+    /// camera.
+    fn map_from<'a>(&self, proj: &'a Projector) -> ToMap<'a> {
+        if proj.is_perspective() {
+            return ToMap::Exact(proj);
+        }
         let o = self.to_map(&proj.unproject(0.0, 0.0, 0.0));
         let ex = self.to_map(&proj.unproject(1.0, 0.0, 0.0));
         let ey = self.to_map(&proj.unproject(0.0, 1.0, 0.0));
         let ed = self.to_map(&proj.unproject(0.0, 0.0, 1.0));
-        [0, 1, 2].map(|k| [ex[k] - o[k], ey[k] - o[k], ed[k] - o[k], o[k]])
+        ToMap::Affine([0, 1, 2].map(|k| [ex[k] - o[k], ey[k] - o[k], ed[k] - o[k], o[k]]))
     }
 
     /// Fraction of the key light reaching the image sample at (x, y,
-    /// depth), through the affine map `m` (2×2 percentage-closer
-    /// filtering); `cos_light` is the cosine between the surface normal and
-    /// the light direction (for the slope-scaled bias).
-    fn light(&self, m: &[[f32; 4]; 3], x: f32, y: f32, depth: f32, cos_light: f32) -> f32 {
-        let [x, y, d] = m.map(|r| r[0] * x + r[1] * y + r[2] * depth + r[3]);
+    /// depth), through the map `m` (2×2 percentage-closer filtering);
+    /// `cos_light` is the cosine between the surface normal and the light
+    /// direction (for the slope-scaled bias).
+    fn light(&self, m: &ToMap, x: f32, y: f32, depth: f32, cos_light: f32) -> f32 {
+        let [x, y, d] = match m {
+            ToMap::Affine(m) => m.map(|r| r[0] * x + r[1] * y + r[2] * depth + r[3]),
+            ToMap::Exact(proj) => self.to_map(&proj.unproject(x as f64, y as f64, depth as f64)),
+        };
         let c = (cos_light as f64).clamp(1e-3, 1.0);
         let tan = ((1.0 - c * c).sqrt() / c).min(SHADOW_MAX_SLOPE);
         let bias = self.texel * (SHADOW_BIAS_TEXELS + SHADOW_SLOPE_BIAS * tan) as f32;
@@ -260,20 +276,15 @@ pub fn shade_view(model: &Model, cam: &TurntableCamera, theta: f64, light: &Ligh
     // plane equation, and it never hides the object standing on it.
     let zg = model.min_z - model.centre.z;
     let g = GROUND_EXTENT * model.radius;
-    let e = cam.elevation_deg.to_radians();
-    let (sin_e, cos_e) = (e.sin(), e.cos());
     let ground_depth = |x: f64, y: f64| -> Option<f32> {
-        if sin_e < 1e-3 {
-            return None;
-        }
-        let up = (h as f64 / 2.0 - y) / proj.scale;
-        let d = (up * cos_e - zg) / sin_e;
+        let d = proj.ground_depth(x, y, zg)?;
         let q = proj.unproject(x, y, d);
         (q.x.abs() <= g && q.y.abs() <= g).then_some(d as f32)
     };
     let view = proj.toward_camera();
     for (t, tri) in mesh.triangles.iter().enumerate() {
-        if proj.turn_vector(&model.face_normals[t]).dot(&view) <= 0.0 {
+        let at = proj.view_from(&turned[tri.v[0] as usize]);
+        if proj.turn_vector(&model.face_normals[t]).dot(&at) <= 0.0 {
             continue;
         }
         buf.draw(tri.v.map(|i| screen[i as usize]), t as u32);
@@ -285,7 +296,7 @@ pub fn shade_view(model: &Model, cam: &TurntableCamera, theta: f64, light: &Ligh
     let ground_key = key_dir.z.max(0.0) as f32 * light.key;
     let ground_fill = fill_dir.z.max(0.0) as f32 * light.fill;
     let gamma = Gamma::new();
-    let to_shadow = shadow.affine_from(&proj);
+    let to_shadow = shadow.map_from(&proj);
     let backdrop: Vec<[f32; 3]> = (0..h)
         .map(|y| {
             let t = y as f32 / h as f32;

@@ -73,6 +73,13 @@ impl Segment {
     pub fn is_vertical(&self, tol: f64) -> bool {
         (self.angle_deg() - 90.0).abs() <= tol
     }
+
+    /// Within `tol` degrees of the image direction `angle_deg` (degrees,
+    /// modulo 180).
+    pub fn is_towards(&self, angle_deg: f64, tol: f64) -> bool {
+        let d = (self.angle_deg() - angle_deg).rem_euclid(180.0);
+        d.min(180.0 - d) <= tol
+    }
 }
 
 /// Merges collinear segment pieces into lines (what a Hough line detector
@@ -197,6 +204,24 @@ impl Visibility<'_> {
     }
 }
 
+/// Measured shades of one view, for a truth whose contrast rule reads
+/// another renderer's image instead of our shading model (the Mitsuba
+/// development source, `scripts/mitsuba/`): the grey level (0–255, the
+/// detectors' Rec. 709 grey of the display-encoded image) of each visible
+/// surface patch's interior and of the floor around the object, measured
+/// on a noise-free render.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ViewShades {
+    /// Turntable step.
+    pub step: u32,
+    /// Grey level of the floor around the silhouette.
+    pub background: f32,
+    /// Grey level of each patch (index into `Mesh::patches`) seen in the
+    /// render; a patch missing here has unknown shade, and its edges count
+    /// as having contrast (the geometric truth).
+    pub patches: std::collections::BTreeMap<u32, f32>,
+}
+
 /// Computes the ground truth of `model` at turntable step `step`.
 pub fn truth_detail(
     model: &Model,
@@ -204,18 +229,34 @@ pub fn truth_detail(
     step: u32,
     cfg: &DetectorConfig,
 ) -> TruthDetail {
+    truth_detail_with(model, cam, step, cfg, None)
+}
+
+/// [`truth_detail`] with the contrast rule read from measured shades
+/// (`shades`) instead of the renderer's unshadowed shading model.
+pub fn truth_detail_with(
+    model: &Model,
+    cam: &TurntableCamera,
+    step: u32,
+    cfg: &DetectorConfig,
+    shades: Option<&ViewShades>,
+) -> TruthDetail {
     let proj = Projector::new(cam, cam.angle(step), model.centre, model.radius, 1);
     let mesh = &model.mesh;
-    let view = proj.toward_camera();
-    let screen: Vec<[f64; 3]> = mesh
-        .vertices
+    let turned: Vec<Vec3> = mesh.vertices.iter().map(|v| proj.turn(v)).collect();
+    let screen: Vec<[f64; 3]> = turned.iter().map(|q| proj.project(q)).collect();
+    // Direction to the camera at each triangle (one vertex suffices: the
+    // sign of n·(camera − p) is the same everywhere on the plane).
+    let tri_view: Vec<Vec3> = mesh
+        .triangles
         .iter()
-        .map(|v| proj.project(&proj.turn(v)))
+        .map(|t| proj.view_from(&turned[t.v[0] as usize]))
         .collect();
     let front: Vec<bool> = model
         .face_normals
         .iter()
-        .map(|n| proj.turn_vector(n).dot(&view) > 1e-9)
+        .zip(&tri_view)
+        .map(|(n, view)| proj.turn_vector(n).dot(view) > 1e-9)
         .collect();
     let mut buf = Buffers::new(cam.width as usize, cam.height as usize);
     for (t, tri) in mesh.triangles.iter().enumerate() {
@@ -228,19 +269,24 @@ pub fn truth_detail(
     }
     let vis = Visibility {
         buf: &buf,
-        eps: VISIBILITY_DEPTH_TOLERANCE_PX / proj.scale,
+        eps: proj.depth_tolerance(VISIBILITY_DEPTH_TOLERANCE_PX),
     };
     // Contrast: the renderer's unshadowed shading of each front triangle
-    // under the nominal studio lights; the background is the turntable top.
+    // under the nominal studio lights, the background the turntable top;
+    // or the measured shades (NaN: unknown, always in contrast).
     let light = Lighting::studio(0.0, 0.0, 1.0);
-    let ground = ground_grey(&light);
+    let ground = shades.map_or_else(|| ground_grey(&light), |s| s.background);
     let tri_grey: Vec<f32> = (0..mesh.triangles.len())
         .map(|t| {
-            if front[t] {
-                let n = proj.turn_vector(&model.face_normals[t]).normalize();
-                surface_grey(&mesh.materials[model.tri_material[t]], &n, &light, &view)
-            } else {
+            if !front[t] {
                 ground
+            } else if let Some(s) = shades {
+                let patch = mesh.triangles[t].patch;
+                s.patches.get(&patch).copied().unwrap_or(f32::NAN)
+            } else {
+                let n = proj.turn_vector(&model.face_normals[t]).normalize();
+                let m = &mesh.materials[model.tri_material[t]];
+                surface_grey(m, &n, &light, &tri_view[t])
             }
         })
         .collect();
@@ -257,7 +303,8 @@ pub fn truth_detail(
         let d = CONTRAST_PROBE_PX;
         let g1 = grey_at(p[0] + d * n[0], p[1] + d * n[1]);
         let g2 = grey_at(p[0] - d * n[0], p[1] - d * n[1]);
-        (g1 - g2).abs() as f64 >= cfg.min_contrast_grey
+        // Written as "not below" so that an unknown (NaN) shade counts.
+        !(((g1 - g2).abs() as f64) < cfg.min_contrast_grey)
     };
 
     // Lines.
@@ -316,12 +363,26 @@ pub fn truth_detail(
         .collect();
     let tol = cfg.line_angle_tolerance_deg;
     let horizontal = long.iter().filter(|l| l.is_horizontal(tol)).count() as u32;
-    let vertical = long.iter().filter(|l| l.is_vertical(tol)).count() as u32;
+    // Vertical: within the tolerance of the image direction of a
+    // world-vertical edge at the line's midpoint (90° everywhere for the
+    // orthographic camera; leaning towards the vertical vanishing point
+    // under perspective).
+    let vertical = long
+        .iter()
+        .filter(|l| {
+            if !proj.is_perspective() {
+                return l.is_vertical(tol);
+            }
+            let m = [(l.a[0] + l.b[0]) / 2.0, (l.a[1] + l.b[1]) / 2.0];
+            l.is_towards(proj.local_vertical_deg(m[0], m[1]), tol)
+        })
+        .count() as u32;
 
     // Circles.
     let mut circles = 0;
     for rim in &mesh.rims {
         let n = proj.turn_vector(&rim.normal);
+        let view = proj.view_from(&proj.turn(&rim.centre));
         if n.dot(&view) < cfg.circle_min_axis_ratio
             || rim.radius * proj.scale < cfg.circle_min_radius_px
         {
