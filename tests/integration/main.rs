@@ -5,6 +5,8 @@ mod census;
 mod cli;
 mod features;
 mod helpers;
+mod mitsuba;
+mod perspective;
 mod recognize;
 mod report;
 mod sphere;
