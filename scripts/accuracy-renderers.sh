@@ -16,8 +16,9 @@
 #             the committed fixtures/mitsuba (low noise, JPEG) are used.
 # Environment: POLY, AIR (objects measured, default the ones of the
 # Mitsuba set: O1 O2 O4 O5 O7 O8, heli_1 plane_2 plane_3 biplane), LEFT_OUT
-# (default "O4 O8 plane_3 biplane"), RUN=1 also runs `aag run` on each
-# polyhedra folder and prints raw and AAG site accuracy.
+# (default "O4 O8 plane_3 biplane"), RUN=1 also builds the AAGs of each
+# polyhedra set from the Rust backend's labels (what `aag run` does after
+# extracting) and prints raw and AAG site accuracy against the truth.
 # Prints Markdown tables on standard output.
 set -euo pipefail
 SEED=${1:-2}
@@ -95,7 +96,7 @@ for r in aag-ortho aag-persp mitsuba; do
         done
         score "$out" "$r" "$mb" "$noise" "$be"
       done
-      [ "$mb" = polyhedra ] && RUNS+=("$r|$noise|$dir")
+      [ "$mb" = polyhedra ] && RUNS+=("$r|$noise|$WORK/labels-$r-$mb-$noise-rust")
     done
   done
 done
@@ -105,8 +106,9 @@ if [ "${RUN:-0}" = 1 ]; then
   echo "| renderer | noise | raw site accuracy % | AAG site accuracy % | objects |"
   echo "|---|---|---|---|---|"
   for entry in "${RUNS[@]}"; do
-    IFS='|' read -r r noise dir <<<"$entry"
-    "$AAG" -q run "$dir" --features hvr --out "$WORK/run-$r-$noise" --no-report >/dev/null
+    IFS='|' read -r r noise labels <<<"$entry"
+    # `aag run` is extract + build: build the labels extracted above.
+    "$AAG" -q build "$labels"/*.json --out "$WORK/run-$r-$noise" --no-report >/dev/null
     python3 - "$WORK/run-$r-$noise/summary.json" "$r" "$noise" <<'PY'
 import json, sys
 s = json.load(open(sys.argv[1]))

@@ -62,6 +62,7 @@ FILL = dict(azimuth=-60.0, elevation=20.0, distance=6.0, half_size=1.2, irradian
 SKY_RADIANCE = 0.12
 FLOOR_HALF_SIZE = 25.0  # bounding radii
 INTERIOR_ERODE_PX = 2
+SILHOUETTE_CHECK_PX = 4.0
 RING_PX = (3, 10)
 LUMA = np.array([0.2126, 0.7152, 0.0722])
 
@@ -341,14 +342,15 @@ def main():
                 floor_index = order.index("floor") + 1
                 patches, background, obj = measure(clean, ids, patch_of_index, floor_index)
                 # Self-check: Mitsuba's silhouette lies where our camera
-                # projects the mesh (bounding boxes within 2 px).
+                # projects the mesh (bounding boxes within SILHOUETTE_CHECK_PX;
+                # a thin tip can fall between the shape-index pass's samples).
                 xy = camera.project(turn(verts, theta))
                 ys, xs = np.nonzero(obj)
                 if len(xs):
                     got = np.array([xs.min(), ys.min(), xs.max() + 1, ys.max() + 1])
                     want = np.array([xy[:, 0].min(), xy[:, 1].min(), xy[:, 0].max(), xy[:, 1].max()])
                     off = np.abs(got - np.clip(want, 0, [camera.w, camera.h] * 2)).max()
-                    if off > 2.0:
+                    if off > SILHOUETTE_CHECK_PX:
                         sys.exit(f"error: {name} step {step}: Mitsuba's silhouette is {off:.1f} px "
                                  "from aag's projection (camera mismatch)")
                 views.append({"step": step, "background": background, "patches": patches})

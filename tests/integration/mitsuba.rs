@@ -78,54 +78,79 @@ fn fixture_truth_follows_from_the_committed_shades() {
             views += got.len();
         }
     }
-    assert_eq!(views, 6 * 50);
+    assert_eq!(views, 5 * 50);
 }
 
-/// Per-feature and whole-vector accuracy (%) of the pure-Rust detectors on
-/// every `VIEW_STRIDE`-th view of a model base's fixtures.
-fn accuracy(base: &str, feats: &[Feature]) -> ([f64; 3], f64, usize) {
+/// What the pure-Rust detectors do on every `VIEW_STRIDE`-th view of a
+/// model base's fixtures: per-feature and whole-vector accuracy (%), and the
+/// mean absolute count error per feature.
+struct Measured {
+    per: [f64; 3],
+    whole: f64,
+    mean_abs_error: [f64; 3],
+    views: usize,
+}
+
+fn measure(base: &str, feats: &[Feature]) -> Measured {
     let cfg = ExtractorConfig::default();
-    let (mut ok, mut whole, mut n) = ([0usize; 3], 0usize, 0usize);
+    let (mut ok, mut err, mut whole, mut n) = ([0usize; 3], [0u64; 3], 0usize, 0usize);
     for o in objects(base) {
         let (truth, images) = truth(base, &o);
         for k in (0..images.len()).step_by(VIEW_STRIDE) {
             let path = base_dir(base).join(&o).join(&images[k]);
             let grey = image::open(&path).unwrap().to_luma8();
             let got = features::feature_vector(&grey, feats, &cfg, Backend::Rust).unwrap();
-            for (f, okf) in ok.iter_mut().enumerate() {
-                *okf += (got.0[f] == truth[k].0[f]) as usize;
+            for f in 0..3 {
+                ok[f] += (got.0[f] == truth[k].0[f]) as usize;
+                err[f] += got.0[f].abs_diff(truth[k].0[f]) as u64;
             }
             whole += (got == truth[k]) as usize;
             n += 1;
         }
     }
     let pc = |x: usize| 100.0 * x as f64 / n as f64;
-    (ok.map(pc), pc(whole), n)
+    let m = Measured {
+        per: ok.map(pc),
+        whole: pc(whole),
+        mean_abs_error: err.map(|e| e as f64 / n as f64),
+        views: n,
+    };
+    eprintln!(
+        "{base}: per feature {:?} %, whole {:.1} %, mean |error| {:?}, {n} views",
+        m.per, m.whole, m.mean_abs_error
+    );
+    m
 }
 
-/// Floors below today's detectors on these views (measured: see the
-/// comments), so that they catch a broken detector, not a small change; the
-/// detectors' work (issue #14) raises them.
+fn check_floors(m: &Measured, floors: [f64; 3]) {
+    for (f, (&got, &floor)) in m.per.iter().zip(&floors).enumerate() {
+        assert!(got >= floor, "feature {f}: {got:.1} % < {floor} %");
+    }
+}
+
+/// Floors a little below today's detectors on these views, so that they
+/// catch a broken detector, not a small change; the detectors' work (issue
+/// #14) raises them. Measured on the 30 views (`cargo test --release --test
+/// integration mitsuba:: -- --nocapture`): h 90.0 %, v 33.3 %, r 0.0 %,
+/// whole 0.0 %; the region count is 35–77 too high on every view (the
+/// floor's grain and the sensor noise break the table into small regions),
+/// mean |r error| 51.4, so r is held to a ceiling on its error instead of a
+/// floor on its accuracy.
 #[test]
 fn detectors_meet_the_floors_on_the_mitsuba_polyhedra() {
-    let (per, whole, n) = accuracy("polyhedra", &[Feature::H, Feature::V, Feature::R]);
-    assert_eq!(n, 4 * 10);
-    // Measured: FLOORS_POLY
-    let floors = [0.0, 0.0, 0.0];
-    for (f, (&got, &floor)) in per.iter().zip(&floors).enumerate() {
-        assert!(got >= floor, "feature {f}: {got:.1} % < {floor} %");
-    }
-    assert!(whole >= 0.0, "whole {whole:.1} %");
+    let m = measure("polyhedra", &[Feature::H, Feature::V, Feature::R]);
+    assert_eq!(m.views, 3 * 10);
+    check_floors(&m, [80.0, 25.0, 0.0]);
+    assert!(m.mean_abs_error[2] <= 65.0, "{:?}", m.mean_abs_error);
+    assert!(m.mean_abs_error[1] <= 2.0, "{:?}", m.mean_abs_error);
 }
 
+/// Measured on the 20 views: h 65.0 %, v 90.0 %, c 25.0 % (circles
+/// over-counted by up to 5), whole 10.0 %.
 #[test]
 fn detectors_meet_the_floors_on_the_mitsuba_aircraft() {
-    let (per, whole, n) = accuracy("aircraft", &[Feature::H, Feature::V, Feature::C]);
-    assert_eq!(n, 2 * 10);
-    // Measured: FLOORS_AIR
-    let floors = [0.0, 0.0, 0.0];
-    for (f, (&got, &floor)) in per.iter().zip(&floors).enumerate() {
-        assert!(got >= floor, "feature {f}: {got:.1} % < {floor} %");
-    }
-    assert!(whole >= 0.0, "whole {whole:.1} %");
+    let m = measure("aircraft", &[Feature::H, Feature::V, Feature::C]);
+    assert_eq!(m.views, 2 * 10);
+    check_floors(&m, [55.0, 80.0, 15.0]);
+    assert!(m.whole >= 5.0, "whole {:.1} %", m.whole);
 }
