@@ -78,7 +78,7 @@ fn fixture_truth_follows_from_the_committed_shades() {
             views += got.len();
         }
     }
-    assert_eq!(views, 5 * 50);
+    assert_eq!(views, 6 * 50);
 }
 
 /// What the pure-Rust detectors do on every `VIEW_STRIDE`-th view of a
@@ -130,17 +130,18 @@ fn check_floors(m: &Measured, floors: [f64; 3]) {
 
 /// Floors a little below today's detectors on these views, so that they
 /// catch a broken detector, not a small change; the detectors' work (issue
-/// #14) raises them. Measured on the 30 views (`cargo test --release --test
-/// integration mitsuba:: -- --nocapture`): h 90.0 %, v 33.3 %, r 0.0 %,
-/// whole 0.0 %; the region count is 35–77 too high on every view (the
-/// floor's grain and the sensor noise break the table into small regions),
-/// mean |r error| 51.4, so r is held to a ceiling on its error instead of a
-/// floor on its accuracy.
+/// #14) raises them. Measured on the 40 views (`cargo test --release --test
+/// integration mitsuba:: -- --nocapture`): h 85.0 %, v 32.5 % (mean |v
+/// error| 1.3: leaning and low-contrast verticals missed), r 0.0 %, whole
+/// 0.0 %; the region count is 35–77 too high on every view (the floor's
+/// grain and the sensor noise break the table into small regions), mean |r
+/// error| 50.2, so r is held to a ceiling on its error instead of a floor on
+/// its accuracy.
 #[test]
 fn detectors_meet_the_floors_on_the_mitsuba_polyhedra() {
     let m = measure("polyhedra", &[Feature::H, Feature::V, Feature::R]);
-    assert_eq!(m.views, 3 * 10);
-    check_floors(&m, [80.0, 25.0, 0.0]);
+    assert_eq!(m.views, 4 * 10);
+    check_floors(&m, [75.0, 25.0, 0.0]);
     assert!(m.mean_abs_error[2] <= 65.0, "{:?}", m.mean_abs_error);
     assert!(m.mean_abs_error[1] <= 2.0, "{:?}", m.mean_abs_error);
 }
