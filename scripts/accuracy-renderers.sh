@@ -14,7 +14,8 @@
 #   MITSUBA   a set rendered by scripts/mitsuba/render.sh (MITSUBA/<model
 #             base>/<level>/<object>/), default out/mitsuba-s2; when absent
 #             the committed fixtures/mitsuba (low noise, JPEG) are used.
-# Environment: POLY, AIR (objects measured, default the ones of the
+# Environment: RENDERERS (default "aag-ortho aag-persp mitsuba"), BASES
+# (default "polyhedra aircraft"), POLY, AIR (objects measured, default the ones of the
 # Mitsuba set: O1 O2 O4 O5 O7 O8, heli_1 plane_2 plane_3 biplane), LEFT_OUT
 # (default "O4 O8 plane_3 biplane"), RUN=1 also builds the AAGs of each
 # polyhedra set from the Rust backend's labels (what `aag run` does after
@@ -80,8 +81,8 @@ PY
 echo "| renderer | model base | noise | backend | objects | h % | v % | c/r % | whole % | sites |"
 echo "|---|---|---|---|---|---|---|---|---|---|"
 RUNS=()
-for r in aag-ortho aag-persp mitsuba; do
-  for mb in polyhedra aircraft; do
+for r in ${RENDERERS:-aag-ortho aag-persp mitsuba}; do
+  for mb in ${BASES:-polyhedra aircraft}; do
     feats=hvc; [ "$mb" = polyhedra ] && feats=hvr
     for noise in low medium high; do
       dir=$(folder_of "$r" "$mb" "$noise")

@@ -7,7 +7,8 @@ use aag::labels::FeatureVector;
 use aag::synth::camera::Projector;
 use aag::synth::mesh::{cuboid, Material, Mesh, Place};
 use aag::synth::{self, Model, ModelBaseKind, Projection, TurntableCamera, Vec3};
-use assert_cmd::Command;
+
+use crate::helpers::aag;
 
 fn cube() -> Model {
     let mut m = Mesh::default();
@@ -152,15 +153,10 @@ fn perspective_cube_ground_truth_by_hand() {
     assert!(red(258, 120).abs() < 15, "{:?}", img.get_pixel(258, 120));
 }
 
-fn aag() -> Command {
-    Command::cargo_bin("aag").unwrap()
-}
-
 /// `--export-meshes` writes one PLY per patch and a scene description, and
 /// a truth computed from measured face shades (`--face-shades`) follows
-/// them: equal shades everywhere hide every edge between faces and join
-/// every face into one region; the shades of our own shading model give
-/// back the default truth.
+/// them: equal shades everywhere hide every edge and join every face into
+/// the background; shades far apart give back the geometric truth.
 #[test]
 fn cli_exports_meshes_and_reads_face_shades() {
     let dir = tempfile::tempdir().unwrap();
@@ -210,19 +206,24 @@ fn cli_exports_meshes_and_reads_face_shades() {
             .collect();
         serde_json::json!({"object": "O1", "views": views}).to_string()
     };
-    std::fs::write(shades_dir.join("O1/shades.json"), flat(128.0)).unwrap();
     let truth_out = dir.path().join("t");
-    aag()
-        .args(["synth", "O1"])
-        .args(cam)
-        .arg("--face-shades")
-        .arg(&shades_dir)
-        .arg("--out")
-        .arg(&truth_out)
-        .assert()
-        .success();
-    let labels = aag::io::load_labels(&truth_out.join("O1/truth.json")).unwrap();
-    let truth = labels[0].truth.clone().unwrap();
+    let truth_from = |shades: String| -> Vec<FeatureVector> {
+        std::fs::write(shades_dir.join("O1/shades.json"), shades).unwrap();
+        aag()
+            .args(["synth", "O1"])
+            .args(cam)
+            .arg("--face-shades")
+            .arg(&shades_dir)
+            .arg("--out")
+            .arg(&truth_out)
+            .assert()
+            .success();
+        aag::io::load_labels(&truth_out.join("O1/truth.json")).unwrap()[0]
+            .truth
+            .clone()
+            .unwrap()
+    };
+    let truth = truth_from(flat(128.0));
     assert!(
         truth.iter().all(|t| t.0 == vec![0, 0, 0]),
         "no contrast, nothing counts: {truth:?}"
@@ -237,20 +238,7 @@ fn cli_exports_meshes_and_reads_face_shades() {
             *g = serde_json::json!(10.0 + 35.0 * p.parse::<f64>().unwrap());
         }
     }
-    std::fs::write(shades_dir.join("O1/shades.json"), doc.to_string()).unwrap();
-    aag()
-        .args(["synth", "O1"])
-        .args(cam)
-        .arg("--face-shades")
-        .arg(&shades_dir)
-        .arg("--out")
-        .arg(&truth_out)
-        .assert()
-        .success();
-    let measured = aag::io::load_labels(&truth_out.join("O1/truth.json")).unwrap()[0]
-        .truth
-        .clone()
-        .unwrap();
+    let measured = truth_from(doc.to_string());
     let c = TurntableCamera {
         width: 160,
         height: 120,
