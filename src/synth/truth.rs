@@ -303,8 +303,9 @@ pub fn truth_detail_with(
         let d = CONTRAST_PROBE_PX;
         let g1 = grey_at(p[0] + d * n[0], p[1] + d * n[1]);
         let g2 = grey_at(p[0] - d * n[0], p[1] - d * n[1]);
-        // Written as "not below" so that an unknown (NaN) shade counts.
-        !(((g1 - g2).abs() as f64) < cfg.min_contrast_grey)
+        // An unknown (NaN) shade counts as contrast.
+        let diff = (g1 - g2).abs() as f64;
+        diff.is_nan() || diff >= cfg.min_contrast_grey
     };
 
     // Lines.
