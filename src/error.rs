@@ -78,8 +78,8 @@ pub enum Error {
 }
 
 impl Error {
-    /// True when the error is the user's input (exit code 2), false when it
-    /// is a failure of the program or its environment (exit code 1).
+    /// True when the error is the user's input or environment (exit code
+    /// 2), false when it is a failure of the program (exit code 1).
     pub fn is_bad_input(&self) -> bool {
         match self {
             Error::Labels { .. }
@@ -87,11 +87,16 @@ impl Error {
             | Error::BadFile { .. }
             | Error::Config { .. } => true,
             Error::Render { .. } => false,
-            Error::Io { source, .. } => matches!(
+            // Paths, permissions, full or read-only disks, name lengths,
+            // symbolic-link loops: the user's environment. Only the kinds
+            // that mean the program itself failed are internal.
+            Error::Io { source, .. } => !matches!(
                 source.kind(),
-                std::io::ErrorKind::NotFound
-                    | std::io::ErrorKind::InvalidData
-                    | std::io::ErrorKind::PermissionDenied
+                std::io::ErrorKind::Other
+                    | std::io::ErrorKind::OutOfMemory
+                    | std::io::ErrorKind::Interrupted
+                    | std::io::ErrorKind::WouldBlock
+                    | std::io::ErrorKind::Unsupported
             ),
         }
     }
@@ -115,3 +120,35 @@ impl Error {
 
 /// The library's result type.
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn environment_errors_are_bad_input_and_program_errors_are_not() {
+        use std::io::ErrorKind as K;
+        for k in [
+            K::NotFound,
+            K::PermissionDenied,
+            K::AlreadyExists,
+            K::NotADirectory,
+            K::IsADirectory,
+            K::ReadOnlyFilesystem,
+            K::StorageFull,
+            K::QuotaExceeded,
+            K::InvalidFilename,
+        ] {
+            assert!(
+                Error::io("p", std::io::Error::from(k)).is_bad_input(),
+                "{k:?}"
+            );
+        }
+        for k in [K::OutOfMemory, K::Other, K::Unsupported] {
+            assert!(
+                !Error::io("p", std::io::Error::from(k)).is_bad_input(),
+                "{k:?}"
+            );
+        }
+    }
+}

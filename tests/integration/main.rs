@@ -8,6 +8,7 @@ mod helpers;
 mod mitsuba;
 mod perspective;
 mod recognize;
+mod reliability;
 mod report;
 mod sphere;
 mod synth;
