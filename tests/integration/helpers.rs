@@ -35,3 +35,16 @@ pub fn seq(parts: &[(u32, usize)]) -> Vec<u32> {
         .flat_map(|&(c, k)| std::iter::repeat_n(c, k))
         .collect()
 }
+
+/// Runs `aag ARGS --out OUT --quiet` and checks that it is refused as bad
+/// input (exit 2) and leaves nothing at OUT.
+pub fn refused_leaving_nothing(args: &[&str], out: &std::path::Path) {
+    aag()
+        .args(args)
+        .arg("--out")
+        .arg(out)
+        .arg("--quiet")
+        .assert()
+        .code(2);
+    assert!(!out.exists(), "{args:?} left output behind");
+}

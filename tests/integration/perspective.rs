@@ -283,13 +283,6 @@ fn cli_rejects_bad_camera_and_shades_with_exit_2_and_writes_nothing() {
         &["synth", "O1", "O2", "--steps", "1", "--face-shades", s],
     ];
     for args in bad {
-        aag()
-            .args(*args)
-            .arg("--out")
-            .arg(&out)
-            .arg("--quiet")
-            .assert()
-            .code(2);
-        assert!(!out.exists(), "{args:?} left output behind");
+        crate::helpers::refused_leaving_nothing(args, &out);
     }
 }

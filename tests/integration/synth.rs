@@ -350,13 +350,6 @@ fn cli_rejects_bad_arguments_with_exit_2_and_writes_nothing() {
         .chain([&d1[..], &d2[..], &d3[..]])
         .collect();
     for args in bad {
-        aag()
-            .args(args)
-            .arg("--out")
-            .arg(&out)
-            .arg("--quiet")
-            .assert()
-            .code(2);
-        assert!(!out.exists(), "{args:?} left output behind");
+        crate::helpers::refused_leaving_nothing(args, &out);
     }
 }
