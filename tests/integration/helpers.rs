@@ -39,12 +39,19 @@ pub fn seq(parts: &[(u32, usize)]) -> Vec<u32> {
 /// Runs `aag ARGS --out OUT --quiet` and checks that it is refused as bad
 /// input (exit 2) and leaves nothing at OUT.
 pub fn refused_leaving_nothing(args: &[&str], out: &std::path::Path) {
-    aag()
-        .args(args)
-        .arg("--out")
-        .arg(out)
-        .arg("--quiet")
-        .assert()
-        .code(2);
+    fails_with(aag().args(args).arg("--out").arg(out).arg("--quiet"), &[]);
     assert!(!out.exists(), "{args:?} left output behind");
+}
+
+/// Runs `cmd`, asserts that it exits with code 2 (bad input) without a
+/// panic and that its standard error names every one of `needles`; returns
+/// the standard error.
+pub fn fails_with(cmd: &mut assert_cmd::Command, needles: &[&str]) -> String {
+    let out = cmd.assert().code(2).get_output().stderr.clone();
+    let stderr = String::from_utf8_lossy(&out).into_owned();
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    for n in needles {
+        assert!(stderr.contains(n), "stderr does not name {n:?}: {stderr}");
+    }
+    stderr
 }
