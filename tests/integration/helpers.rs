@@ -36,6 +36,13 @@ pub fn seq(parts: &[(u32, usize)]) -> Vec<u32> {
         .collect()
 }
 
+/// Runs `aag ARGS --out OUT --quiet` and checks that it is refused as bad
+/// input (exit 2) and leaves nothing at OUT.
+pub fn refused_leaving_nothing(args: &[&str], out: &std::path::Path) {
+    fails_with(aag().args(args).arg("--out").arg(out).arg("--quiet"), &[]);
+    assert!(!out.exists(), "{args:?} left output behind");
+}
+
 /// Runs `cmd`, asserts that it exits with code 2 (bad input) without a
 /// panic and that its standard error names every one of `needles`; returns
 /// the standard error.
