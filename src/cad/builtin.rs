@@ -1,8 +1,7 @@
 //! Built-in polyhedra: the unit cube (the feature checks of DESIGN §6) and
 //! a non-convex object in the spirit of the paper's Fig. 15.
 
-use super::parse::triangulate_polygon;
-use super::{Mesh, MeshError, Polyhedron, PolyhedronConfig};
+use super::{Mesh, Polyhedron, PolyhedronConfig};
 
 /// The names `aag sphere builtin:NAME` accepts.
 pub const BUILTIN_NAMES: &[&str] = &["lblock", "lprism", "cube"];
@@ -19,26 +18,21 @@ pub fn builtin(name: &str) -> Option<Polyhedron> {
 }
 
 /// A mesh from planar polygons (counter-clockwise seen from outside).
-pub fn mesh_from_polygons(vertices: &[[f64; 3]], polygons: &[&[usize]]) -> Result<Mesh, MeshError> {
-    let mut triangles = Vec::new();
-    for (f, p) in polygons.iter().enumerate() {
-        triangles.extend(
-            triangulate_polygon(vertices, p)
-                .ok_or_else(|| MeshError::new(format!("polygon {f} cannot be triangulated")))?,
-        );
-    }
-    Ok(Mesh {
+pub fn mesh_from_polygons(vertices: &[[f64; 3]], polygons: &[&[usize]]) -> Mesh {
+    Mesh {
         vertices: vertices.to_vec(),
-        triangles,
-    })
+        polygons: polygons.iter().map(|p| p.to_vec()).collect(),
+    }
 }
 
 fn build(vertices: &[[f64; 3]], polygons: &[&[usize]]) -> Polyhedron {
     // The built-in data is fixed and valid (tested); a failure here is a
     // programming error caught by the tests, not an input error.
-    mesh_from_polygons(vertices, polygons)
-        .and_then(|m| Polyhedron::from_mesh(&m, &PolyhedronConfig::default()))
-        .expect("built-in polyhedron is valid")
+    Polyhedron::from_mesh(
+        &mesh_from_polygons(vertices, polygons),
+        &PolyhedronConfig::default(),
+    )
+    .expect("built-in polyhedron is valid")
 }
 
 /// The unit cube [0, 1]³.

@@ -1,5 +1,6 @@
 //! CAD polyhedra for the 3-DOF case (paper, Section IV-B): mesh input
-//! ([`parse`]), validation and coplanar-face merging ([`Polyhedron`]), the
+//! ([`parse`]), planar polygons and their triangulation ([`polygon`]),
+//! validation and coplanar-face merging ([`Polyhedron`]), the
 //! ⟨n2, n3, n4, n5, f⟩ features seen orthographically from every site of a
 //! geodesic sphere ([`features`]), the built-in objects ([`builtin`]) and
 //! the paper's noise injection ([`noise`]).
@@ -11,6 +12,7 @@ pub mod builtin;
 pub mod features;
 pub mod noise;
 pub mod parse;
+pub mod polygon;
 pub mod polyhedron;
 
 pub use features::{sphere_labels, view_features, FeatureConfig, CAD_FEATURES};
@@ -18,13 +20,15 @@ pub use noise::{inject_noise, NoisyData};
 pub use parse::{parse_mesh, MeshFormat};
 pub use polyhedron::{Polyhedron, PolyhedronConfig};
 
-/// A triangle mesh as read: positions and vertex-index triples.
+/// A polygon mesh as read: positions and faces.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Mesh {
     /// Vertex positions.
     pub vertices: Vec<[f64; 3]>,
-    /// Triangles as indices into `vertices`.
-    pub triangles: Vec<[usize; 3]>,
+    /// The faces of the file, in order: polygons of vertex indices (an
+    /// STL's triangles), all counter-clockwise or all clockwise seen from
+    /// outside.
+    pub polygons: Vec<Vec<usize>>,
 }
 
 /// Why a mesh cannot be used (the caller adds the file name).

@@ -1,7 +1,7 @@
 //! Mesh input from bytes: OBJ (via `tobj`), STL ASCII or binary (via
 //! `stl_io`) and OFF (a small parser by hand: no maintained crate reads
-//! it). Polygons are triangulated by ear clipping ([`triangulate_polygon`]),
-//! so that non-convex planar faces (an L-shaped cap) stay correct.
+//! it). Polygons are kept as polygons: [`super::Polyhedron::from_mesh`]
+//! checks that each is planar and triangulates it.
 
 use super::{Mesh, MeshError};
 
@@ -36,7 +36,7 @@ pub fn parse_mesh(bytes: &[u8], format: MeshFormat) -> Result<Mesh, MeshError> {
         MeshFormat::Stl => parse_stl(bytes)?,
         MeshFormat::Off => parse_off(bytes)?,
     };
-    if mesh.vertices.is_empty() || mesh.triangles.is_empty() {
+    if mesh.vertices.is_empty() || mesh.polygons.is_empty() {
         return Err(MeshError::new("empty mesh: no vertices or no faces"));
     }
     Ok(mesh)
@@ -88,8 +88,8 @@ fn parse_obj(bytes: &[u8]) -> Result<Mesh, MeshError> {
                     "OBJ face {f} refers to vertex {bad}, but there are {n}"
                 )));
             }
-            let poly: Vec<usize> = poly.into_iter().map(|i| i + base).collect();
-            push_polygon(&mut mesh, &poly, f)?;
+            mesh.polygons
+                .push(poly.into_iter().map(|i| i + base).collect());
         }
     }
     Ok(mesh)
@@ -105,7 +105,7 @@ fn parse_stl(bytes: &[u8]) -> Result<Mesh, MeshError> {
             .iter()
             .map(|v| [v[0] as f64, v[1] as f64, v[2] as f64])
             .collect(),
-        triangles: stl.faces.iter().map(|f| f.vertices).collect(),
+        polygons: stl.faces.iter().map(|f| f.vertices.to_vec()).collect(),
     })
 }
 
@@ -187,132 +187,14 @@ fn parse_off(bytes: &[u8]) -> Result<Mesh, MeshError> {
                 "line {ln}: face {f} refers to vertex {i}, but there are {nv}"
             )));
         }
-        push_polygon(&mut mesh, &poly, f)?;
+        mesh.polygons.push(poly);
     }
     Ok(mesh)
-}
-
-fn push_polygon(mesh: &mut Mesh, poly: &[usize], f: usize) -> Result<(), MeshError> {
-    if poly.len() < 3 {
-        return Err(MeshError::new(format!(
-            "face {f} has {} vertices: a face needs at least 3",
-            poly.len()
-        )));
-    }
-    let tris = triangulate_polygon(&mesh.vertices, poly).ok_or_else(|| {
-        MeshError::new(format!(
-            "face {f} is degenerate or not a simple planar polygon"
-        ))
-    })?;
-    mesh.triangles.extend(tris);
-    Ok(())
-}
-
-/// Triangulates a simple planar polygon (vertex ids into `vertices`, in
-/// order) by ear clipping in its dominant projection plane; the triangles
-/// keep the polygon's orientation. `None` for a degenerate polygon.
-pub fn triangulate_polygon(vertices: &[[f64; 3]], poly: &[usize]) -> Option<Vec<[usize; 3]>> {
-    if poly.len() == 3 {
-        return Some(vec![[poly[0], poly[1], poly[2]]]);
-    }
-    // Newell normal → drop the dominant axis, keeping the orientation.
-    let mut n = [0.0f64; 3];
-    for k in 0..poly.len() {
-        let a = vertices[poly[k]];
-        let b = vertices[poly[(k + 1) % poly.len()]];
-        n[0] += (a[1] - b[1]) * (a[2] + b[2]);
-        n[1] += (a[2] - b[2]) * (a[0] + b[0]);
-        n[2] += (a[0] - b[0]) * (a[1] + b[1]);
-    }
-    let ax = (0..3).max_by(|&i, &j| n[i].abs().total_cmp(&n[j].abs()))?;
-    if n[ax].abs() < 1e-300 || !n[ax].is_finite() {
-        return None;
-    }
-    let (u, v) = match ax {
-        0 => (1, 2),
-        1 => (2, 0),
-        _ => (0, 1),
-    };
-    let sign = n[ax].signum();
-    let p = |i: usize| {
-        let q = vertices[i];
-        [q[u], q[v] * sign]
-    };
-    let cross = |a: [f64; 2], b: [f64; 2], c: [f64; 2]| {
-        (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
-    };
-    let scale = poly
-        .iter()
-        .map(|&i| p(i)[0].abs().max(p(i)[1].abs()))
-        .fold(0.0, f64::max)
-        .max(1e-300);
-    let eps = 1e-12 * scale * scale;
-    let mut rest: Vec<usize> = poly.to_vec();
-    let mut out = Vec::with_capacity(poly.len() - 2);
-    while rest.len() > 3 {
-        let m = rest.len();
-        let mut clipped = false;
-        for k in 0..m {
-            let (ia, ib, ic) = (rest[(k + m - 1) % m], rest[k], rest[(k + 1) % m]);
-            let (a, b, c) = (p(ia), p(ib), p(ic));
-            if cross(a, b, c) <= eps {
-                continue; // reflex or collinear: not an ear
-            }
-            let blocked = rest.iter().any(|&j| {
-                if j == ia || j == ib || j == ic {
-                    return false;
-                }
-                let q = p(j);
-                cross(a, b, q) >= -eps && cross(b, c, q) >= -eps && cross(c, a, q) >= -eps
-            });
-            if blocked {
-                continue;
-            }
-            out.push([ia, ib, ic]);
-            rest.remove(k);
-            clipped = true;
-            break;
-        }
-        if !clipped {
-            return None;
-        }
-    }
-    if cross(p(rest[0]), p(rest[1]), p(rest[2])) <= eps {
-        return None;
-    }
-    out.push([rest[0], rest[1], rest[2]]);
-    Some(out)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn ear_clipping_handles_an_l_and_collinear_points() {
-        // L-hexagon (area 3) plus a collinear point (1,0) on the bottom
-        // edge: 7 vertices → 5 triangles, total area 3.
-        let v = [
-            [0.0, 0.0, 0.0],
-            [1.0, 0.0, 0.0],
-            [2.0, 0.0, 0.0],
-            [2.0, 1.0, 0.0],
-            [1.0, 1.0, 0.0],
-            [1.0, 2.0, 0.0],
-            [0.0, 2.0, 0.0],
-        ];
-        let tris = triangulate_polygon(&v, &[0, 1, 2, 3, 4, 5, 6]).unwrap();
-        assert_eq!(tris.len(), 5);
-        let area: f64 = tris
-            .iter()
-            .map(|t| {
-                let (a, b, c) = (v[t[0]], v[t[1]], v[t[2]]);
-                0.5 * ((b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]))
-            })
-            .sum();
-        // Every triangle keeps the polygon's (counter-clockwise) orientation.
-        assert!((area - 3.0).abs() < 1e-12, "{area}");
-    }
 
     #[test]
     fn off_errors_name_the_line() {
