@@ -27,6 +27,9 @@
 //!   Crossings of an occluding contour with an edge are not corners: only
 //!   vertices of the polyhedron are.
 
+use bvh::aabb::{Aabb, Bounded, IntersectsAabb};
+use bvh::bounding_hierarchy::BHShape;
+use bvh::bvh::Bvh;
 use rayon::prelude::*;
 
 use super::polyhedron::{cross, dot, sub};
@@ -62,211 +65,207 @@ impl Default for FeatureConfig {
     }
 }
 
-/// Sample points of every face, computed once per polyhedron.
-struct Samples {
-    per_face: Vec<Vec<[f64; 3]>>,
+/// Calls `visit` on the sample points of face `face` (centroids of a k×k
+/// subdivision of each of its triangles, upright then inverted), in order,
+/// until it returns true; true when one did.
+fn any_sample(
+    p: &Polyhedron,
+    face: usize,
+    k: usize,
+    mut visit: impl FnMut([f64; 3]) -> bool,
+) -> bool {
+    let k = k.max(1);
+    let kf = k as f64;
+    for &t in &p.faces[face].triangles {
+        let [a, b, c] = p.triangles[t].map(|i| p.vertices[i]);
+        let at = |u: f64, w: f64| -> [f64; 3] {
+            std::array::from_fn(|x| a[x] + u * (b[x] - a[x]) + w * (c[x] - a[x]))
+        };
+        for i in 0..k {
+            for j in 0..k - i {
+                // Upright sub-triangle centroid.
+                if visit(at((i as f64 + 1.0 / 3.0) / kf, (j as f64 + 1.0 / 3.0) / kf)) {
+                    return true;
+                }
+                // Inverted sub-triangle centroid.
+                if i + j + 1 < k
+                    && visit(at((i as f64 + 2.0 / 3.0) / kf, (j as f64 + 2.0 / 3.0) / kf))
+                {
+                    return true;
+                }
+            }
+        }
+    }
+    false
 }
 
-impl Samples {
-    fn new(p: &Polyhedron, k: usize) -> Self {
-        let k = k.max(1);
-        let per_face = p
-            .faces
-            .iter()
-            .map(|f| {
-                let mut pts = Vec::new();
-                for &t in &f.triangles {
-                    let [a, b, c] = p.triangles[t].map(|i| p.vertices[i]);
-                    let at = |u: f64, w: f64| -> [f64; 3] {
-                        std::array::from_fn(|x| a[x] + u * (b[x] - a[x]) + w * (c[x] - a[x]))
-                    };
-                    let kf = k as f64;
-                    for i in 0..k {
-                        for j in 0..k - i {
-                            // Upright sub-triangle centroid.
-                            pts.push(at((i as f64 + 1.0 / 3.0) / kf, (j as f64 + 1.0 / 3.0) / kf));
-                            if i + j + 1 < k {
-                                // Inverted sub-triangle centroid.
-                                pts.push(at(
-                                    (i as f64 + 2.0 / 3.0) / kf,
-                                    (j as f64 + 2.0 / 3.0) / kf,
-                                ));
-                            }
-                        }
-                    }
-                }
-                pts
-            })
-            .collect();
-        Samples { per_face }
+/// A triangle in the bounding-volume hierarchy.
+struct Boxed {
+    triangle: u32,
+    aabb: Aabb<f64, 3>,
+    node: usize,
+}
+
+impl Bounded<f64, 3> for Boxed {
+    fn aabb(&self) -> Aabb<f64, 3> {
+        self.aabb
     }
 }
 
-/// Per-view occlusion oracle: triangles binned on a uniform grid in the
-/// image plane, so that a ray meets only the triangles of its cell.
-struct View<'a> {
+impl BHShape<f64, 3> for Boxed {
+    fn set_bh_node_index(&mut self, index: usize) {
+        self.node = index;
+    }
+    fn bh_node_index(&self) -> usize {
+        self.node
+    }
+}
+
+/// The half-line from `o` along `d`, as a query of the hierarchy: a box
+/// is met when the slabs overlap at some t ≥ 0 (a zero direction
+/// component: when `o` is within that slab). The boxes are padded, so the
+/// test can be loose by rounding and still never drop a triangle.
+struct HalfLine {
+    o: [f64; 3],
+    d: [f64; 3],
+}
+
+impl IntersectsAabb<f64, 3> for HalfLine {
+    fn intersects_aabb(&self, b: &Aabb<f64, 3>) -> bool {
+        let (mut t0, mut t1) = (0.0f64, f64::INFINITY);
+        for k in 0..3 {
+            let (lo, hi) = (b.min[k], b.max[k]);
+            if self.d[k] == 0.0 {
+                if self.o[k] < lo || self.o[k] > hi {
+                    return false;
+                }
+                continue;
+            }
+            let (mut x, mut y) = ((lo - self.o[k]) / self.d[k], (hi - self.o[k]) / self.d[k]);
+            if x > y {
+                std::mem::swap(&mut x, &mut y);
+            }
+            t0 = t0.max(x);
+            t1 = t1.min(y);
+            if t0 > t1 {
+                return false;
+            }
+        }
+        true
+    }
+}
+
+/// The occlusion oracle of a polyhedron, built once for all views: its
+/// triangles in a bounding-volume hierarchy (the `bvh` crate), so that a
+/// ray meets O(log n) boxes instead of every triangle.
+struct Occluder<'a> {
     p: &'a Polyhedron,
-    v: [f64; 3],
-    u: [f64; 3],
-    w: [f64; 3],
-    lo: [f64; 2],
-    cell: f64,
-    n: usize,
-    bins: Vec<Vec<u32>>,
+    bvh: Bvh<f64, 3>,
+    boxes: Vec<Boxed>,
     eps: f64,
 }
 
 /// Barycentric slack of the inclusive triangle test.
 const BARY_EPS: f64 = 1e-9;
 
-impl<'a> View<'a> {
-    fn new(p: &'a Polyhedron, v: [f64; 3]) -> Self {
-        // Orthonormal image basis (u, w) ⟂ v.
-        let helper = if v[0].abs() < 0.9 {
-            [1.0, 0.0, 0.0]
-        } else {
-            [0.0, 1.0, 0.0]
-        };
-        let u = cross(v, helper);
-        let lu = dot(u, u).sqrt();
-        let u = u.map(|x| x / lu);
-        let w = cross(v, u);
-        let proj: Vec<[f64; 2]> = p.vertices.iter().map(|&q| [dot(q, u), dot(q, w)]).collect();
-        let mut lo = [f64::INFINITY; 2];
-        let mut hi = [f64::NEG_INFINITY; 2];
-        for q in &proj {
-            for k in 0..2 {
-                lo[k] = lo[k].min(q[k]);
-                hi[k] = hi[k].max(q[k]);
-            }
-        }
-        let eps = 1e-9 * p.scale;
-        let n = ((p.triangles.len() as f64).sqrt().ceil() as usize).clamp(1, 128);
-        let cell = ((hi[0] - lo[0]).max(hi[1] - lo[1]) / n as f64).max(1e-300) * (1.0 + 1e-9);
-        let mut bins = vec![Vec::new(); n * n];
-        let clamp = |x: f64| (x.max(0.0) as usize).min(n - 1);
-        for (t, tri) in p.triangles.iter().enumerate() {
-            let pts = tri.map(|i| proj[i]);
-            let (mut a, mut b) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-            for q in pts {
-                for k in 0..2 {
-                    a[k] = a[k].min(q[k]);
-                    b[k] = b[k].max(q[k]);
+impl<'a> Occluder<'a> {
+    fn new(p: &'a Polyhedron) -> Self {
+        // Padding far above the slack of the exact test (BARY_EPS of a
+        // triangle's size, eps along the ray).
+        let pad = 1e-7 * p.scale;
+        let mut boxes: Vec<Boxed> = p
+            .triangles
+            .iter()
+            .enumerate()
+            .map(|(t, tri)| {
+                let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+                for &i in tri {
+                    for k in 0..3 {
+                        lo[k] = lo[k].min(p.vertices[i][k] - pad);
+                        hi[k] = hi[k].max(p.vertices[i][k] + pad);
+                    }
                 }
-            }
-            let (x0, x1) = (
-                clamp((a[0] - eps - lo[0]) / cell),
-                clamp((b[0] + eps - lo[0]) / cell),
-            );
-            let (y0, y1) = (
-                clamp((a[1] - eps - lo[1]) / cell),
-                clamp((b[1] + eps - lo[1]) / cell),
-            );
-            for y in y0..=y1 {
-                for x in x0..=x1 {
-                    bins[y * n + x].push(t as u32);
+                Boxed {
+                    triangle: t as u32,
+                    aabb: Aabb::with_bounds(lo.into(), hi.into()),
+                    node: 0,
                 }
-            }
-        }
-        View {
+            })
+            .collect();
+        let bvh = Bvh::build(&mut boxes);
+        Occluder {
             p,
-            v,
-            u,
-            w,
-            lo,
-            cell,
-            n,
-            bins,
-            eps,
+            bvh,
+            boxes,
+            eps: 1e-9 * p.scale,
         }
     }
 
-    /// True when the ray from `o` towards the sensor meets a triangle whose
-    /// face is not in `exclude`.
-    fn occluded(&self, o: [f64; 3], exclude: &[usize]) -> bool {
-        let (x, y) = (dot(o, self.u), dot(o, self.w));
-        let cx = ((x - self.lo[0]) / self.cell).floor();
-        let cy = ((y - self.lo[1]) / self.cell).floor();
-        if cx < 0.0 || cy < 0.0 || cx >= self.n as f64 || cy >= self.n as f64 {
-            // Outside the image of the object: nothing in front (points of
-            // the object itself project inside; rounding may push one a
-            // hair outside, into the nearest cell).
-            let cx = cx.clamp(0.0, (self.n - 1) as f64) as usize;
-            let cy = cy.clamp(0.0, (self.n - 1) as f64) as usize;
-            return self.hit_in(cy * self.n + cx, o, exclude);
-        }
-        self.hit_in(cy as usize * self.n + cx as usize, o, exclude)
+    /// True when the ray from `o` along the unit direction `d` (towards
+    /// the sensor) meets a triangle whose face is not in `exclude`
+    /// (increasing).
+    fn occluded(&self, o: [f64; 3], d: [f64; 3], exclude: &[usize]) -> bool {
+        let ray = HalfLine { o, d };
+        self.bvh
+            .traverse_iterator(&ray, &self.boxes)
+            .any(|b| self.hits(b.triangle as usize, o, d, exclude))
     }
 
-    fn hit_in(&self, bin: usize, o: [f64; 3], exclude: &[usize]) -> bool {
-        let d = self.v;
-        for &t in &self.bins[bin] {
-            let t = t as usize;
-            if exclude.contains(&self.p.triangle_face[t]) {
-                continue;
-            }
-            let [a, b, c] = self.p.triangles[t].map(|i| self.p.vertices[i]);
-            // Möller–Trumbore.
-            let e1 = sub(b, a);
-            let e2 = sub(c, a);
-            let pv = cross(d, e2);
-            let det = dot(e1, pv);
-            if det.abs() < 1e-15 * self.p.scale * self.p.scale {
-                continue; // triangle seen edge-on: it covers no area
-            }
-            let inv = 1.0 / det;
-            let s = sub(o, a);
-            let bu = dot(s, pv) * inv;
-            if !(-BARY_EPS..=1.0 + BARY_EPS).contains(&bu) {
-                continue;
-            }
-            let qv = cross(s, e1);
-            let bv = dot(d, qv) * inv;
-            if bv < -BARY_EPS || bu + bv > 1.0 + BARY_EPS {
-                continue;
-            }
-            let dist = dot(e2, qv) * inv;
-            if dist > self.eps {
-                return true;
-            }
+    fn hits(&self, t: usize, o: [f64; 3], d: [f64; 3], exclude: &[usize]) -> bool {
+        if exclude.binary_search(&self.p.triangle_face[t]).is_ok() {
+            return false;
         }
-        false
+        let [a, b, c] = self.p.triangles[t].map(|i| self.p.vertices[i]);
+        // Möller–Trumbore.
+        let e1 = sub(b, a);
+        let e2 = sub(c, a);
+        let pv = cross(d, e2);
+        let det = dot(e1, pv);
+        if det.abs() < 1e-15 * self.p.scale * self.p.scale {
+            return false; // triangle seen edge-on: it covers no area
+        }
+        let inv = 1.0 / det;
+        let s = sub(o, a);
+        let bu = dot(s, pv) * inv;
+        if !(-BARY_EPS..=1.0 + BARY_EPS).contains(&bu) {
+            return false;
+        }
+        let qv = cross(s, e1);
+        let bv = dot(d, qv) * inv;
+        if bv < -BARY_EPS || bu + bv > 1.0 + BARY_EPS {
+            return false;
+        }
+        dot(e2, qv) * inv > self.eps
     }
 }
 
 /// ⟨n2, n3, n4, n5, f⟩ of `p` seen along `dir` (from the object towards
 /// the sensor; need not be unit length, must not be zero).
 pub fn view_features(p: &Polyhedron, dir: [f64; 3], cfg: &FeatureConfig) -> [u32; 5] {
-    let samples = Samples::new(p, cfg.face_samples);
-    features_with(p, &samples, dir, cfg)
+    features_with(&Occluder::new(p), dir, cfg)
 }
 
-fn features_with(
-    p: &Polyhedron,
-    samples: &Samples,
-    dir: [f64; 3],
-    cfg: &FeatureConfig,
-) -> [u32; 5] {
+fn features_with(occ: &Occluder, dir: [f64; 3], cfg: &FeatureConfig) -> [u32; 5] {
+    let p = occ.p;
     let l = dot(dir, dir).sqrt();
     let mut out = [0u32; 5];
     if l.is_nan() || l <= 0.0 || !l.is_finite() {
         return out;
     }
     let v = dir.map(|x| x / l);
-    let view = View::new(p, v);
     let front: Vec<bool> = p
         .faces
         .iter()
         .map(|f| dot(f.normal, v) > cfg.edge_on_tolerance)
         .collect();
-    for (fi, pts) in samples.per_face.iter().enumerate() {
-        if front[fi] && pts.iter().any(|&q| !view.occluded(q, &[fi])) {
+    for (fi, &facing) in front.iter().enumerate() {
+        if facing && any_sample(p, fi, cfg.face_samples, |q| !occ.occluded(q, v, &[fi])) {
             out[4] += 1;
         }
     }
     for c in &p.corners {
         let o = p.vertices[c.vertex];
-        if view.occluded(o, &c.faces) {
+        if occ.occluded(o, v, &c.faces) {
             continue;
         }
         let mut k = 0;
@@ -282,8 +281,15 @@ fn features_with(
             };
             let q = p.vertices[other];
             let probe: [f64; 3] = std::array::from_fn(|x| o[x] + cfg.edge_probe * (q[x] - o[x]));
-            if !view.occluded(probe, &edge.faces) {
+            let faces = [
+                edge.faces[0].min(edge.faces[1]),
+                edge.faces[0].max(edge.faces[1]),
+            ];
+            if !occ.occluded(probe, v, &faces) {
                 k += 1;
+                if k > 5 {
+                    break; // the paper's vector stops at five
+                }
             }
         }
         if (2..=5).contains(&k) {
@@ -299,11 +305,11 @@ pub fn sphere_features(
     sphere: &GeodesicSphere,
     cfg: &FeatureConfig,
 ) -> Vec<FeatureVector> {
-    let samples = Samples::new(p, cfg.face_samples);
+    let occ = Occluder::new(p);
     sphere
         .directions()
         .par_iter()
-        .map(|&d| FeatureVector(features_with(p, &samples, d, cfg).to_vec()))
+        .map(|&d| FeatureVector(features_with(&occ, d, cfg).to_vec()))
         .collect()
 }
 
