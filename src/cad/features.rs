@@ -163,13 +163,27 @@ struct Occluder<'a> {
     bvh: Bvh<f64, 3>,
     boxes: Vec<Boxed>,
     eps: f64,
+    /// Every object edge convex: the solid is convex, and a ray from its
+    /// surface is blocked only when it starts into the solid (back-face
+    /// culling is exact), so no ray needs casting.
+    convex: bool,
 }
 
 /// Barycentric slack of the inclusive triangle test.
 const BARY_EPS: f64 = 1e-9;
 
 impl<'a> Occluder<'a> {
-    fn new(p: &'a Polyhedron) -> Self {
+    fn new(p: &'a Polyhedron, cast_rays: bool) -> Self {
+        let convex = !cast_rays && p.is_convex();
+        if convex {
+            return Occluder {
+                p,
+                bvh: Bvh { nodes: Vec::new() },
+                boxes: Vec::new(),
+                eps: 0.0,
+                convex,
+            };
+        }
         // Padding far above the slack of the exact test (BARY_EPS of a
         // triangle's size, eps along the ray).
         let pad = 1e-7 * p.scale;
@@ -198,6 +212,7 @@ impl<'a> Occluder<'a> {
             bvh,
             boxes,
             eps: 1e-9 * p.scale,
+            convex,
         }
     }
 
@@ -242,7 +257,7 @@ impl<'a> Occluder<'a> {
 /// ⟨n2, n3, n4, n5, f⟩ of `p` seen along `dir` (from the object towards
 /// the sensor; need not be unit length, must not be zero).
 pub fn view_features(p: &Polyhedron, dir: [f64; 3], cfg: &FeatureConfig) -> [u32; 5] {
-    features_with(&Occluder::new(p), dir, cfg)
+    features_with(&Occluder::new(p, false), dir, cfg)
 }
 
 fn features_with(occ: &Occluder, dir: [f64; 3], cfg: &FeatureConfig) -> [u32; 5] {
@@ -258,6 +273,9 @@ fn features_with(occ: &Occluder, dir: [f64; 3], cfg: &FeatureConfig) -> [u32; 5]
         .iter()
         .map(|f| dot(f.normal, v) > cfg.edge_on_tolerance)
         .collect();
+    if occ.convex {
+        return convex_features(p, v, &front);
+    }
     for (fi, &facing) in front.iter().enumerate() {
         if facing && any_sample(p, fi, cfg.face_samples, |q| !occ.occluded(q, v, &[fi])) {
             out[4] += 1;
@@ -299,13 +317,37 @@ fn features_with(occ: &Occluder, dir: [f64; 3], cfg: &FeatureConfig) -> [u32; 5]
     out
 }
 
+/// The features of a convex polyhedron: a face is visible when it faces
+/// the sensor, a corner when one of its faces has n·v > 0 (the ray from it
+/// leaves the solid), and an edge at a visible corner when one of its faces
+/// faces the sensor — what the ray casting finds on a convex solid, without
+/// casting (tested against it).
+fn convex_features(p: &Polyhedron, v: [f64; 3], front: &[bool]) -> [u32; 5] {
+    let mut out = [0u32; 5];
+    out[4] = front.iter().filter(|&&f| f).count() as u32;
+    for c in &p.corners {
+        if !c.faces.iter().any(|&f| dot(p.faces[f].normal, v) > 0.0) {
+            continue;
+        }
+        let k = c
+            .edges
+            .iter()
+            .filter(|&&e| front[p.edges[e].faces[0]] || front[p.edges[e].faces[1]])
+            .count();
+        if (2..=5).contains(&k) {
+            out[k - 2] += 1;
+        }
+    }
+    out
+}
+
 /// The features at every site of `sphere` (in parallel).
 pub fn sphere_features(
     p: &Polyhedron,
     sphere: &GeodesicSphere,
     cfg: &FeatureConfig,
 ) -> Vec<FeatureVector> {
-    let occ = Occluder::new(p);
+    let occ = Occluder::new(p, false);
     sphere
         .directions()
         .par_iter()

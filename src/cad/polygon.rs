@@ -3,7 +3,8 @@
 //! of vertices for a convex polygon and by a constrained Delaunay
 //! triangulation (`spade`) otherwise.
 //!
-//! A strictly convex polygon is cut level by level: every other vertex is
+//! A polygon that is convex up to its planarity tolerance (a finely cut
+//! circle whose rounded vertices wobble in and out) is cut level by level: every other vertex is
 //! clipped as an ear, then every other remaining one, and so on, so its
 //! n − 2 triangles are local (a level-k triangle spans about 2^k edges)
 //! instead of the n − 2 slivers of a fan. No crate triangulates a convex
@@ -65,11 +66,14 @@ pub fn deviation(
 
 /// Triangulates the planar polygon `poly` (vertex ids, in order) whose
 /// unit normal is `normal`; the triangles keep the polygon's orientation
-/// and none has zero area.
+/// and none has zero area. `flat` is the planarity tolerance (a length): a
+/// polygon whose every vertex lies within it of the boundary of its convex
+/// hull is convex up to rounding and is cut in levels.
 pub fn triangulate(
     vertices: &[[f64; 3]],
     poly: &[usize],
     normal: [f64; 3],
+    flat: f64,
 ) -> Result<Vec<[usize; 3]>, PolygonError> {
     if poly.len() == 3 {
         return Ok(vec![[poly[0], poly[1], poly[2]]]);
@@ -89,23 +93,89 @@ pub fn triangulate(
         .iter()
         .map(|&i| [dot(vertices[i], u), dot(vertices[i], w)])
         .collect();
-    if strictly_convex(&pts) {
-        Ok(level_ears(poly))
-    } else {
-        constrained_delaunay(poly, &pts)
+    if !convex_up_to(&pts, flat) {
+        return constrained_delaunay(poly, &pts);
     }
+    let (tris, rest) = level_ears(&pts);
+    let mut out: Vec<[usize; 3]> = tris.into_iter().map(|t| t.map(|k| poly[k])).collect();
+    if rest.len() > 3 {
+        // A level cut less than a quarter of the ring (long straight runs
+        // of vertices): the rest goes to the general triangulation.
+        let ids: Vec<usize> = rest.iter().map(|&k| poly[k]).collect();
+        let sub: Vec<[f64; 2]> = rest.iter().map(|&k| pts[k]).collect();
+        out.extend(constrained_delaunay(&ids, &sub)?);
+    }
+    Ok(out)
 }
 
 fn turn(a: [f64; 2], b: [f64; 2], c: [f64; 2]) -> f64 {
     (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])
 }
 
-/// True when the counter-clockwise polygon `pts` turns left at every
-/// vertex, by more than rounding (10⁻¹² of its extent squared: a vertex on
-/// the line through its neighbours is not convex), and winds once around
-/// (its turning angles add up to 2π, which rules out a star polygon).
-fn strictly_convex(pts: &[[f64; 2]]) -> bool {
+/// True when the counter-clockwise polygon `pts` is convex up to `flat`:
+/// its convex hull's vertices come in the polygon's cyclic order and every
+/// vertex lies within `flat` of the hull edge it falls between (a finely
+/// cut circle with rounded coordinates passes; an L, a crescent or a star
+/// does not). Andrew's monotone chain, O(n log n).
+fn convex_up_to(pts: &[[f64; 2]], flat: f64) -> bool {
     let n = pts.len();
+    let mut order: Vec<usize> = (0..n).collect();
+    order.sort_by(|&a, &b| {
+        pts[a][0]
+            .total_cmp(&pts[b][0])
+            .then(pts[a][1].total_cmp(&pts[b][1]))
+    });
+    let mut hull: Vec<usize> = Vec::with_capacity(n + 1);
+    for pass in 0..2 {
+        let start = hull.len();
+        let seq: Box<dyn Iterator<Item = &usize>> = if pass == 0 {
+            Box::new(order.iter())
+        } else {
+            Box::new(order.iter().rev())
+        };
+        for &i in seq {
+            while hull.len() >= start + 2
+                && turn(pts[hull[hull.len() - 2]], pts[hull[hull.len() - 1]], pts[i]) <= 0.0
+            {
+                hull.pop();
+            }
+            hull.push(i);
+        }
+        hull.pop();
+    }
+    if hull.len() < 3 {
+        return false;
+    }
+    // Hull vertices in polygon order: rotate so the smallest index leads,
+    // then they must increase.
+    let lead = (0..hull.len()).min_by_key(|&k| hull[k]).unwrap_or(0);
+    hull.rotate_left(lead);
+    if hull.windows(2).any(|w| w[0] >= w[1]) {
+        return false;
+    }
+    for (j, &h) in hull.iter().enumerate() {
+        let next = hull[(j + 1) % hull.len()];
+        let (a, b) = (pts[h], pts[next]);
+        let len = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
+        let mut k = (h + 1) % n;
+        while k != next {
+            if turn(a, b, pts[k]).abs() > flat * len {
+                return false;
+            }
+            k = (k + 1) % n;
+        }
+    }
+    true
+}
+
+/// Level-by-level ear clipping of a polygon convex up to rounding (`pts`
+/// counter-clockwise): each level walks the ring and cuts every ear that
+/// turns left by more than rounding (10⁻¹² of the extent squared), never
+/// two neighbours in one level, so a strictly convex ring halves at each
+/// level (for a quadrilateral: the diagonal from the last vertex). Stops
+/// when a level cuts less than a quarter of the ring; returns the
+/// triangles (positions in `pts`) and the ring left (empty when done).
+fn level_ears(pts: &[[f64; 2]]) -> (Vec<[usize; 3]>, Vec<usize>) {
     let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
     for p in pts {
         for k in 0..2 {
@@ -114,44 +184,39 @@ fn strictly_convex(pts: &[[f64; 2]]) -> bool {
         }
     }
     let eps = 1e-12 * ((hi[0] - lo[0]).powi(2) + (hi[1] - lo[1]).powi(2));
-    let mut total = 0.0f64;
-    for k in 0..n {
-        let (a, b, c) = (pts[(k + n - 1) % n], pts[k], pts[(k + 1) % n]);
-        if turn(a, b, c) <= eps {
-            return false;
-        }
-        let (e, f) = ([b[0] - a[0], b[1] - a[1]], [c[0] - b[0], c[1] - b[1]]);
-        total += (e[0] * f[1] - e[1] * f[0]).atan2(e[0] * f[0] + e[1] * f[1]);
-    }
-    (total - std::f64::consts::TAU).abs() < 1.0
-}
-
-/// Level-by-level ear clipping of a convex polygon: at each level the
-/// ears at even positions are cut (for an odd count, not the last, whose
-/// neighbour was cut), halving the ring. For a quadrilateral this is the
-/// diagonal from the last vertex.
-fn level_ears(poly: &[usize]) -> Vec<[usize; 3]> {
-    let mut out = Vec::with_capacity(poly.len() - 2);
-    let mut ring = poly.to_vec();
+    let mut out = Vec::with_capacity(pts.len() - 2);
+    let mut ring: Vec<usize> = (0..pts.len()).collect();
     while ring.len() > 3 {
         let m = ring.len();
-        let mut next = Vec::with_capacity(m / 2 + 1);
+        let mut next = Vec::with_capacity(m);
+        let mut first_cut = false;
         let mut i = 0;
         while i < m {
-            if i + 1 == m {
-                next.push(ring[i]);
+            let prev = next.last().copied().unwrap_or(ring[m - 1]);
+            let wraps_onto_cut = i + 1 == m && first_cut;
+            let (a, b, c) = (prev, ring[i], ring[(i + 1) % m]);
+            if !wraps_onto_cut && turn(pts[a], pts[b], pts[c]) > eps {
+                out.push([a, b, c]);
+                first_cut |= i == 0;
+                if i + 1 < m {
+                    next.push(ring[i + 1]);
+                }
+                i += 2;
             } else {
-                out.push([ring[(i + m - 1) % m], ring[i], ring[i + 1]]);
-                next.push(ring[i + 1]);
+                next.push(b);
+                i += 1;
             }
-            i += 2;
         }
+        let cut = m - next.len();
         ring = next;
+        if ring.len() > 3 && 4 * cut < m {
+            return (out, ring);
+        }
     }
     if ring.len() == 3 {
         out.push([ring[0], ring[1], ring[2]]);
     }
-    out
+    (out, Vec::new())
 }
 
 /// The constrained Delaunay triangulation of the polygon's vertices with
@@ -246,7 +311,7 @@ mod tests {
             [0.0, 2.0, 0.0],
         ];
         let poly = [0, 1, 2, 3, 4, 5, 6];
-        let tris = triangulate(&v, &poly, [0.0, 0.0, 1.0]).unwrap();
+        let tris = triangulate(&v, &poly, [0.0, 0.0, 1.0], 1e-9).unwrap();
         assert_eq!(tris.len(), 5);
         assert!((area(&v, &tris) - 3.0).abs() < 1e-12);
         for t in &tris {
@@ -267,14 +332,15 @@ mod tests {
             })
             .collect();
         let poly: Vec<usize> = (0..n).collect();
-        let tris = triangulate(&v, &poly, [0.0, 0.0, 1.0]).unwrap();
+        let tris = triangulate(&v, &poly, [0.0, 0.0, 1.0], 1e-9).unwrap();
         assert_eq!(tris.len(), n - 2);
         let want = vector_area(&v, &poly)[2];
         assert!((area(&v, &tris) - want).abs() < 1e-9);
         let uses: usize = tris.iter().filter(|t| t.contains(&(n - 1))).count();
         assert!(uses <= 20, "vertex {} in {uses} triangles", n - 1);
         // A quadrilateral keeps the diagonal from its last vertex.
-        assert_eq!(level_ears(&[0, 1, 2, 3]), vec![[3, 0, 1], [1, 2, 3]]);
+        let sq = [[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]];
+        assert_eq!(level_ears(&sq), (vec![[3, 0, 1], [1, 2, 3]], vec![]));
     }
 
     #[test]
@@ -287,7 +353,7 @@ mod tests {
             [0.0, 1.0, 0.0],
         ];
         assert_eq!(
-            triangulate(&v, &[0, 1, 2, 3], [0.0, 0.0, 1.0]),
+            triangulate(&v, &[0, 1, 2, 3], [0.0, 0.0, 1.0], 1e-9),
             Err(PolygonError::NotSimple)
         );
         let star: Vec<[f64; 3]> = (0..5)
@@ -297,7 +363,7 @@ mod tests {
             })
             .collect();
         assert_eq!(
-            triangulate(&star, &[0, 1, 2, 3, 4], [0.0, 0.0, 1.0]),
+            triangulate(&star, &[0, 1, 2, 3, 4], [0.0, 0.0, 1.0], 1e-9),
             Err(PolygonError::NotSimple)
         );
     }

@@ -61,7 +61,8 @@ pub struct Face {
 /// An object edge segment: a mesh edge between two different faces.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ObjectEdge {
-    /// End vertices.
+    /// End vertices, in the direction in which the first face's
+    /// (outward) triangles run the edge.
     pub ends: [usize; 2],
     /// The two faces it separates.
     pub faces: [usize; 2],
@@ -324,6 +325,17 @@ impl Polyhedron {
         self.edges.len() - degree.iter().filter(|&&d| d == 2).count()
     }
 
+    /// True when every object edge is convex ((n₁ × n₂)·(b − a) > 0 for
+    /// the edge a→b as its first face runs it): the solid is convex.
+    pub fn is_convex(&self) -> bool {
+        self.edges.iter().all(|e| {
+            let [f1, f2] = e.faces;
+            let [a, b] = e.ends;
+            let n = cross(self.faces[f1].normal, self.faces[f2].normal);
+            dot(n, sub(self.vertices[b], self.vertices[a])) > 0.0
+        })
+    }
+
     /// One line for the user: what the file held and what the model is.
     pub fn summary(&self) -> String {
         format!(
@@ -413,7 +425,7 @@ fn triangulate_all(
                 cfg.planarity_tolerance
             )));
         }
-        let tris = polygon::triangulate(vertices, poly, normal).map_err(|e| match e {
+        let tris = polygon::triangulate(vertices, poly, normal, flat).map_err(|e| match e {
             PolygonError::NotSimple => MeshError::new(format!(
                 "face {f} is not a simple polygon: its edges cross or touch"
             )),
@@ -619,8 +631,10 @@ fn edges_and_corners(
         if f1 != f2 {
             vertex_edges[a].push(edges.len());
             vertex_edges[b].push(edges.len());
+            let tri = triangles[t1];
+            let runs_ab = (0..3).any(|k| tri[k] == a && tri[(k + 1) % 3] == b);
             edges.push(ObjectEdge {
-                ends: [a, b],
+                ends: if runs_ab { [a, b] } else { [b, a] },
                 faces: [f1, f2],
             });
         }
