@@ -389,6 +389,7 @@ pub fn sphere_labels(
 mod tests {
     use super::*;
     use crate::cad::builtin::{cube, l_prism};
+    use crate::cad::polyhedron::GENERIC_POSE;
 
     fn f(p: &Polyhedron, d: [f64; 3]) -> [u32; 5] {
         view_features(p, d, &FeatureConfig::default())
@@ -438,6 +439,50 @@ mod tests {
         // is entirely behind the long arm: the visible faces are y = 0,
         // x = 2 and the bottom only.
         assert_eq!(f(&p, [1.0, -2.0, -0.1])[4], 3);
+    }
+
+    #[test]
+    fn convex_shortcut_equals_ray_casting() {
+        // A turned cube and a turned heptagonal prism: at every site of
+        // the Q = 8 sphere the convex rule gives what the rays give.
+        let sphere = GeodesicSphere::new(8).unwrap();
+        let radii = [1.0, 1.2, 0.9, 1.1, 1.0, 1.3, 0.95];
+        let mut v: Vec<[f64; 3]> = Vec::new();
+        for z in [-0.7, 0.8] {
+            for (i, r) in radii.iter().enumerate() {
+                let a = std::f64::consts::TAU * i as f64 / 7.0;
+                v.push([r * a.cos(), r * a.sin(), z]);
+            }
+        }
+        let bottom: Vec<usize> = (0..7).rev().collect();
+        let top: Vec<usize> = (7..14).collect();
+        let sides: Vec<Vec<usize>> = (0..7)
+            .map(|i| vec![i, (i + 1) % 7, 7 + (i + 1) % 7, 7 + i])
+            .collect();
+        let mut polys: Vec<&[usize]> = vec![&bottom, &top];
+        polys.extend(sides.iter().map(|s| s.as_slice()));
+        let prism = Polyhedron::from_mesh(
+            &crate::cad::builtin::mesh_from_polygons(&v, &polys),
+            &crate::cad::PolyhedronConfig::default(),
+        )
+        .unwrap();
+        let cfg = FeatureConfig::default();
+        for p in [
+            cube().rotated(GENERIC_POSE),
+            prism.rotated([5.0, 40.0, 70.0]),
+        ] {
+            assert!(p.is_convex());
+            let (fast, rays) = (Occluder::new(&p, false), Occluder::new(&p, true));
+            assert!(fast.convex && !rays.convex);
+            for &d in sphere.directions() {
+                assert_eq!(
+                    features_with(&fast, d, &cfg),
+                    features_with(&rays, d, &cfg),
+                    "{d:?}"
+                );
+            }
+        }
+        assert!(!l_prism().is_convex());
     }
 
     #[test]

@@ -135,6 +135,9 @@ pub fn run(args: SphereArgs, global: &GlobalArgs) -> anyhow::Result<()> {
             .unwrap_or_else(|| "mesh".into());
         (stem, poly)
     };
+    if !global.quiet {
+        eprintln!("{name}: {}", poly.summary());
+    }
     for &k in &args.noise {
         if !(0.0..=100.0).contains(&k) {
             return Err(Error::Config {

@@ -5,6 +5,7 @@ mod census;
 mod cli;
 mod features;
 mod helpers;
+mod mesh;
 mod recognize;
 mod report;
 mod sphere;
