@@ -1,12 +1,17 @@
 //! Criterion benchmarks of the 3-DOF case: the AAG builder at Q = 14 (the
 //! paper's 1962 sites) and at Q = 316 (998 562 sites, about 10⁶), on the
-//! built-in object's features with 10 % noise; and the feature computation
-//! at Q = 14.
+//! built-in object's features with 10 % noise; the feature computation
+//! at Q = 14; and a mesh with a 100 000-vertex face (a cone over a regular
+//! 100 000-gon, coordinates written with 6 decimals as OFF): reading it
+//! (parse, planarity, triangulation, merging) and its features at Q = 14.
 
 use aag::aag::sphere::{build_sphere, sphere_defaults};
 use aag::cad::builtin::l_block;
 use aag::cad::polyhedron::GENERIC_POSE;
-use aag::cad::{inject_noise, sphere_labels, FeatureConfig};
+use aag::cad::{
+    inject_noise, parse_mesh, sphere_labels, FeatureConfig, MeshFormat, Polyhedron,
+    PolyhedronConfig,
+};
 use aag::viewspace::GeodesicSphere;
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 
@@ -38,5 +43,42 @@ fn features(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, builder, features);
+/// OFF text of a cone of height 1 over the regular n-gon of radius 1
+/// (the base one face of n vertices, n side triangles), 6 decimals.
+fn cone_off(n: usize) -> String {
+    let mut s = format!("OFF\n{} {} 0\n", n + 1, n + 1);
+    for i in 0..n {
+        let a = std::f64::consts::TAU * i as f64 / n as f64;
+        s += &format!("{:.6} {:.6} 0\n", a.cos(), a.sin());
+    }
+    s += "0 0 1\n";
+    s += &n.to_string();
+    for i in (0..n).rev() {
+        s += &format!(" {i}");
+    }
+    s += "\n";
+    for i in 0..n {
+        s += &format!("3 {i} {} {n}\n", (i + 1) % n);
+    }
+    s
+}
+
+fn big_face(c: &mut Criterion) {
+    let mut g = c.benchmark_group("mesh_100k_face");
+    g.sample_size(10);
+    let text = cone_off(100_000);
+    let read = || {
+        let mesh = parse_mesh(text.as_bytes(), MeshFormat::Off).expect("parses");
+        Polyhedron::from_mesh(&mesh, &PolyhedronConfig::default()).expect("valid")
+    };
+    g.bench_function("read", |b| b.iter(read));
+    let poly = read().rotated(GENERIC_POSE);
+    let sphere = GeodesicSphere::new(14).expect("valid frequency");
+    g.bench_function("features_14", |b| {
+        b.iter(|| sphere_labels("cone", &poly, &sphere, &FeatureConfig::default()))
+    });
+    g.finish();
+}
+
+criterion_group!(benches, builder, features, big_face);
 criterion_main!(benches);
