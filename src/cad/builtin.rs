@@ -68,12 +68,20 @@ const L_BASE: [[f64; 2]; 6] = [
 /// one concave edge (above p₃). Vertices b₀…b₅ (z = 0) are 0–5, t₀…t₅
 /// (z = 1) are 6–11.
 pub fn l_prism() -> Polyhedron {
-    let mut v: Vec<[f64; 3]> = L_BASE.iter().map(|p| [p[0], p[1], 0.0]).collect();
-    v.extend(L_BASE.iter().map(|p| [p[0], p[1], 1.0]));
-    let bottom: Vec<usize> = (0..6).rev().collect();
-    let top: Vec<usize> = (6..12).collect();
-    let sides: Vec<Vec<usize>> = (0..6)
-        .map(|i| vec![i, (i + 1) % 6, 6 + (i + 1) % 6, 6 + i])
+    prism(&L_BASE, 0.0, 1.0)
+}
+
+/// The right prism over the counter-clockwise polygon `base` from z = `z0`
+/// to z = `z1`: vertices bᵢ = (baseᵢ, z0) are 0…n−1, tᵢ = (baseᵢ, z1) are
+/// n…2n−1; faces bottom, top, then the sides bᵢ bᵢ₊₁ tᵢ₊₁ tᵢ.
+pub fn prism(base: &[[f64; 2]], z0: f64, z1: f64) -> Polyhedron {
+    let n = base.len();
+    let mut v: Vec<[f64; 3]> = base.iter().map(|p| [p[0], p[1], z0]).collect();
+    v.extend(base.iter().map(|p| [p[0], p[1], z1]));
+    let bottom: Vec<usize> = (0..n).rev().collect();
+    let top: Vec<usize> = (n..2 * n).collect();
+    let sides: Vec<Vec<usize>> = (0..n)
+        .map(|i| vec![i, (i + 1) % n, n + (i + 1) % n, n + i])
         .collect();
     let mut polys: Vec<&[usize]> = vec![&bottom, &top];
     polys.extend(sides.iter().map(|s| s.as_slice()));

@@ -447,25 +447,13 @@ mod tests {
         // the Q = 8 sphere the convex rule gives what the rays give.
         let sphere = GeodesicSphere::new(8).unwrap();
         let radii = [1.0, 1.2, 0.9, 1.1, 1.0, 1.3, 0.95];
-        let mut v: Vec<[f64; 3]> = Vec::new();
-        for z in [-0.7, 0.8] {
-            for (i, r) in radii.iter().enumerate() {
+        let base: Vec<[f64; 2]> = (0..7)
+            .map(|i| {
                 let a = std::f64::consts::TAU * i as f64 / 7.0;
-                v.push([r * a.cos(), r * a.sin(), z]);
-            }
-        }
-        let bottom: Vec<usize> = (0..7).rev().collect();
-        let top: Vec<usize> = (7..14).collect();
-        let sides: Vec<Vec<usize>> = (0..7)
-            .map(|i| vec![i, (i + 1) % 7, 7 + (i + 1) % 7, 7 + i])
+                [radii[i] * a.cos(), radii[i] * a.sin()]
+            })
             .collect();
-        let mut polys: Vec<&[usize]> = vec![&bottom, &top];
-        polys.extend(sides.iter().map(|s| s.as_slice()));
-        let prism = Polyhedron::from_mesh(
-            &crate::cad::builtin::mesh_from_polygons(&v, &polys),
-            &crate::cad::PolyhedronConfig::default(),
-        )
-        .unwrap();
+        let prism = crate::cad::builtin::prism(&base, -0.7, 0.8);
         let cfg = FeatureConfig::default();
         for p in [
             cube().rotated(GENERIC_POSE),

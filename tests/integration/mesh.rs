@@ -233,6 +233,26 @@ fn degenerate_sites(p: &Polyhedron, sphere: &GeodesicSphere) -> Vec<bool> {
         .collect()
 }
 
+/// The solid from exact coordinates, its features, and its degenerate
+/// sites.
+fn exact_solid(
+    v: &[[f64; 3]],
+    faces: &[Vec<usize>],
+    sphere: &GeodesicSphere,
+) -> (Polyhedron, Vec<FeatureVector>, Vec<bool>) {
+    let exact = Polyhedron::from_mesh(
+        &Mesh {
+            vertices: v.to_vec(),
+            polygons: faces.to_vec(),
+        },
+        &PolyhedronConfig::default(),
+    )
+    .unwrap();
+    let want = features(&exact, sphere);
+    let skip = degenerate_sites(&exact, sphere);
+    (exact, want, skip)
+}
+
 /// Features of `got` equal `want` at every non-degenerate site; returns
 /// how many sites were compared.
 fn assert_same_features(
@@ -259,17 +279,8 @@ fn rounded_polygon_files_keep_their_faces_and_features() {
         let faces = hull_faces(&v0);
         assert_eq!(faces.len(), n_faces, "{name}: the test's hull");
         let v: Vec<[f64; 3]> = v0.iter().map(|&p| turn(p)).collect();
-        let exact = Polyhedron::from_mesh(
-            &Mesh {
-                vertices: v.clone(),
-                polygons: faces.clone(),
-            },
-            &PolyhedronConfig::default(),
-        )
-        .unwrap();
+        let (exact, want, skip) = exact_solid(&v, &faces, &sphere);
         assert_eq!(exact.faces.len(), n_faces, "{name}");
-        let want = features(&exact, &sphere);
-        let skip = degenerate_sites(&exact, &sphere);
         let skipped = skip.iter().filter(|&&s| s).count();
         assert!(
             skipped < sphere.len() / 20,
@@ -318,16 +329,7 @@ fn rounded_stl_triangle_soups_merge_into_the_same_faces() {
             .iter()
             .map(|&p| turn(p).map(|x| 37.0 * x + 120.0))
             .collect();
-        let exact = Polyhedron::from_mesh(
-            &Mesh {
-                vertices: v.clone(),
-                polygons: faces.clone(),
-            },
-            &PolyhedronConfig::default(),
-        )
-        .unwrap();
-        let want = features(&exact, &sphere);
-        let skip = degenerate_sites(&exact, &sphere);
+        let (_, want, skip) = exact_solid(&v, &faces, &sphere);
         for sig in [6, 7, 9] {
             let path = write(
                 dir.path(),
