@@ -354,15 +354,15 @@ fn rounded_stl_triangle_soups_merge_into_the_same_faces() {
     }
 }
 
-/// A box whose top is a ridge: two faces meeting at an angle of 2·10⁻³
-/// rad, with coordinates of magnitude 1. Written with 6 significant
-/// digits, the two halves stay two faces (their far vertices are 10⁻³ off
-/// each other's plane, 30 times the tolerance); a ridge of 10⁻⁶ rad is
-/// below the tolerance and is one face.
+/// A unit box whose top is a ridge along y at x = 0.5, raised by `rise`:
+/// two faces each at rise/0.5 rad to the horizontal. Written with 9
+/// significant digits (so the rise is in the file), a rise of 10⁻³ keeps
+/// the two halves apart (a far vertex 2·10⁻³ off the other half's plane,
+/// about 40 times δ·L = 3·10⁻⁵·√3), one of 10⁻⁵ (2·10⁻⁵ off) is one face.
 #[test]
 fn a_real_small_angle_survives_the_merge_tolerance() {
     let dir = tempfile::tempdir().unwrap();
-    for (rise, want) in [(1e-3, 7), (1e-6, 6)] {
+    for (rise, want) in [(1e-3, 7), (1e-5, 6)] {
         let v = [
             [0.0, 0.0, 0.0],
             [1.0, 0.0, 0.0],
@@ -384,7 +384,7 @@ fn a_real_small_angle_survives_the_merge_tolerance() {
             vec![4, 8, 9, 7],
             vec![8, 5, 6, 9],
         ];
-        let path = write(dir.path(), "ridge.stl", &stl_text(&v, &faces, 6));
+        let path = write(dir.path(), "ridge.stl", &stl_text(&v, &faces, 9));
         let p = io::load_mesh(&path).unwrap();
         assert_eq!(p.faces.len(), want, "rise {rise}: {}", p.summary());
     }
