@@ -7,6 +7,7 @@ mod features;
 mod helpers;
 mod mesh;
 mod recognize;
+mod reliability;
 mod report;
 mod sphere;
 mod synth;
