@@ -12,13 +12,150 @@
 //! hysteresis follows all 8 neighbours (imageproc's follows 6 of them and
 //! can break an edge that runs up and to the right).
 
-use image::{DynamicImage, GrayImage};
+use image::{DynamicImage, GrayImage, RgbImage};
 
 use super::tuning::DetectorTuning;
 
 /// The grey image of any decoded image (colour or grey, any depth).
 pub fn grey(img: &DynamicImage) -> GrayImage {
     img.to_luma8()
+}
+
+/// The grey of a colour image, exactly as [`grey`] of the decoded image
+/// (`imageops::grayscale` rounds differently).
+pub fn grey_of_rgb(img: &RgbImage) -> GrayImage {
+    DynamicImage::ImageRgb8(img.clone()).to_luma8()
+}
+
+/// The planes the detectors read: the three colour channels of a colour
+/// image, or one plane when every pixel is grey (R = G = B, or a grey
+/// image). A grey-valued colour image thus gives exactly the grey image's
+/// results (the Rec. 709 luma of (g, g, g) is g).
+pub fn planes_of_rgb(img: &RgbImage) -> Vec<GrayImage> {
+    let (w, h) = img.dimensions();
+    if img.pixels().all(|p| p[0] == p[1] && p[1] == p[2]) {
+        let raw = img.pixels().map(|p| p[0]).collect();
+        return vec![GrayImage::from_raw(w, h, raw).unwrap_or_else(|| GrayImage::new(w, h))];
+    }
+    (0..3)
+        .map(|c| {
+            let raw = img.pixels().map(|p| p[c]).collect();
+            GrayImage::from_raw(w, h, raw).unwrap_or_else(|| GrayImage::new(w, h))
+        })
+        .collect()
+}
+
+/// [`planes_of_rgb`] of any decoded image (grey images give one plane).
+pub fn planes(img: &DynamicImage) -> Vec<GrayImage> {
+    if img.color().has_color() {
+        planes_of_rgb(&img.to_rgb8())
+    } else {
+        vec![img.to_luma8()]
+    }
+}
+
+/// Of per-plane gradients (x, y responses, row-major), the one with the
+/// largest magnitude at each pixel (the first on ties): the colour
+/// gradient that OpenCV's Canny uses for a multi-channel image, so an edge
+/// between two faces of equal grey but different hue is an edge.
+pub fn strongest(per_plane: &[(Vec<f32>, Vec<f32>)]) -> (Vec<f32>, Vec<f32>) {
+    let Some(((gx0, gy0), rest)) = per_plane.split_first() else {
+        return (Vec::new(), Vec::new());
+    };
+    let (mut gx, mut gy) = (gx0.clone(), gy0.clone());
+    if rest.is_empty() {
+        return (gx, gy);
+    }
+    let mut best: Vec<f32> = gx.iter().zip(&gy).map(|(&a, &b)| a * a + b * b).collect();
+    for (px, py) in rest {
+        for (i, (&a, &b)) in px.iter().zip(py).enumerate().take(best.len()) {
+            let m = a * a + b * b;
+            if m > best[i] {
+                best[i] = m;
+                gx[i] = a;
+                gy[i] = b;
+            }
+        }
+    }
+    (gx, gy)
+}
+
+/// The Rec. 709 grey of three colour planes (the `image` crate's
+/// conversion, so it equals the grey of the decoded colour image).
+pub fn luma_of(planes: &[GrayImage]) -> GrayImage {
+    let [r, g, b] = planes else {
+        return planes.first().cloned().unwrap_or_default();
+    };
+    let (w, h) = r.dimensions();
+    let mut rgb = Vec::with_capacity(r.len() * 3);
+    for ((&r, &g), &b) in r.iter().zip(g.iter()).zip(b.iter()) {
+        rgb.extend_from_slice(&[r, g, b]);
+    }
+    RgbImage::from_raw(w, h, rgb)
+        .map(|c| grey_of_rgb(&c))
+        .unwrap_or_else(|| GrayImage::new(w, h))
+}
+
+/// Added to r + g + b (0–765) before dividing by it in [`chromaticity`],
+/// so that the chromaticity of dark pixels, where it is mostly sensor
+/// noise, fades to 0 instead of being amplified.
+pub const CHROMA_DARK_OFFSET: f32 = 96.0;
+
+/// The chromaticity planes of a colour view: 255 · r / (r + g + b +
+/// [`CHROMA_DARK_OFFSET`]) and the same for g. Shading and shadows scale
+/// r, g and b together and hardly change them; a change of hue does.
+pub fn chromaticity(planes: &[GrayImage]) -> Vec<GrayImage> {
+    let [r, g, b] = planes else {
+        return Vec::new();
+    };
+    let (w, h) = r.dimensions();
+    let mut cr = Vec::with_capacity(r.len());
+    let mut cg = Vec::with_capacity(r.len());
+    for ((&r, &g), &b) in r.iter().zip(g.iter()).zip(b.iter()) {
+        let s = r as f32 + g as f32 + b as f32 + CHROMA_DARK_OFFSET;
+        cr.push((255.0 * r as f32 / s).round() as u8);
+        cg.push((255.0 * g as f32 / s).round() as u8);
+    }
+    [cr, cg]
+        .into_iter()
+        .map(|v| GrayImage::from_raw(w, h, v).unwrap_or_else(|| GrayImage::new(w, h)))
+        .collect()
+}
+
+/// The planes whose gradients a view's gradient is the strongest of, with
+/// their weights: a grey view is its one plane; a colour view (three
+/// planes) is its grey (weight 1) and, when `colour_weight` > 0, its two
+/// [`chromaticity`] planes scaled by `colour_weight`, so that two faces of
+/// equal grey and different hue are separated while the shading steps
+/// between faces of one colour stay what the grey says.
+pub fn gradient_planes(planes: &[GrayImage], colour_weight: f32) -> Vec<(GrayImage, f32)> {
+    if planes.len() != 3 {
+        return planes.iter().take(1).map(|p| (p.clone(), 1.0)).collect();
+    }
+    let mut out = vec![(luma_of(planes), 1.0)];
+    if colour_weight > 0.0 {
+        out.extend(chromaticity(planes).into_iter().map(|p| (p, colour_weight)));
+    }
+    out
+}
+
+/// [`strongest`] of gradients each scaled by its plane's weight.
+pub fn strongest_weighted(
+    per_plane: Vec<(Vec<f32>, Vec<f32>)>,
+    weights: &[f32],
+) -> (Vec<f32>, Vec<f32>) {
+    let scaled: Vec<(Vec<f32>, Vec<f32>)> = per_plane
+        .into_iter()
+        .zip(weights)
+        .map(|((mut gx, mut gy), &w)| {
+            if w != 1.0 {
+                gx.iter_mut().for_each(|v| *v *= w);
+                gy.iter_mut().for_each(|v| *v *= w);
+            }
+            (gx, gy)
+        })
+        .collect();
+    strongest(&scaled)
 }
 
 /// Gaussian smoothing with standard deviation `sigma` (pixels).
@@ -134,12 +271,8 @@ pub fn gaussian(img: &GrayImage, sigma: f32) -> GrayImage {
     GrayImage::from_raw(w as u32, h as u32, out).unwrap_or_else(|| img.clone())
 }
 
-/// 3×3 Sobel responses (x, y) with clamp-to-edge borders, row-major.
-fn sobel_i32(img: &GrayImage) -> (Vec<i32>, Vec<i32>) {
-    sobel_as(img, |v| v)
-}
-
-/// [`sobel_i32`] with each response converted by `f` as it is written.
+/// 3×3 Sobel responses (x, y) with clamp-to-edge borders, row-major, each
+/// converted by `f` as it is written.
 fn sobel_as<T: Copy + Default>(img: &GrayImage, f: impl Fn(i32) -> T) -> (Vec<T>, Vec<T>) {
     let (w, h) = (img.width() as usize, img.height() as usize);
     let p = img.as_raw();
@@ -184,18 +317,55 @@ fn sobel_as<T: Copy + Default>(img: &GrayImage, f: impl Fn(i32) -> T) -> (Vec<T>
 /// suppression, hysteresis between `canny_low` and `canny_high` on the
 /// gradient magnitude): 255 on an edge pixel, 0 elsewhere.
 pub fn canny(img: &GrayImage, t: &DetectorTuning) -> GrayImage {
+    canny_planes(std::slice::from_ref(img), t)
+}
+
+/// [`canny`] of a colour view: each of its [`gradient_planes`] blurred
+/// and differentiated, the strongest weighted gradient at each pixel
+/// ([`strongest_weighted`]), then the same suppression and hysteresis.
+/// One plane gives [`canny`] exactly.
+pub fn canny_planes(planes: &[GrayImage], t: &DetectorTuning) -> GrayImage {
+    let (w, h) = planes
+        .first()
+        .map(|p| (p.width() as usize, p.height() as usize))
+        .unwrap_or((0, 0));
+    if w < 3
+        || h < 3
+        || planes
+            .iter()
+            .any(|p| p.dimensions() != planes[0].dimensions())
+    {
+        return GrayImage::from_raw(w as u32, h as u32, vec![0u8; w * h]).unwrap_or_default();
+    }
+    let gp = gradient_planes(planes, t.colour_gradient_weight);
+    let weights: Vec<f32> = gp.iter().map(|(_, w)| *w).collect();
+    let per: Vec<(Vec<f32>, Vec<f32>)> = gp
+        .iter()
+        .map(|(p, _)| sobel_as(&gaussian(p, CANNY_SIGMA), |v| v as f32))
+        .collect();
+    let (gx, gy) = strongest_weighted(per, &weights);
+    canny_from_gradient(&gx, &gy, w, h, t)
+}
+
+/// Non-maximum suppression and hysteresis of Canny on given Sobel
+/// responses (`w`×`h`, row-major); 255 on an edge pixel.
+pub fn canny_from_gradient(
+    gx: &[f32],
+    gy: &[f32],
+    w: usize,
+    h: usize,
+    t: &DetectorTuning,
+) -> GrayImage {
     let low = t.canny_low.max(0.0);
     let high = t.canny_high.max(low);
-    let (w, h) = (img.width() as usize, img.height() as usize);
     let mut out = vec![0u8; w * h];
-    if w < 3 || h < 3 {
+    if w < 3 || h < 3 || gx.len() != w * h || gy.len() != w * h {
         return GrayImage::from_raw(w as u32, h as u32, out).unwrap_or_default();
     }
-    let (gx, gy) = sobel_i32(&gaussian(img, CANNY_SIGMA));
     let mag: Vec<f32> = gx
         .iter()
-        .zip(&gy)
-        .map(|(&a, &b)| ((a * a + b * b) as f32).sqrt())
+        .zip(gy)
+        .map(|(&a, &b)| (a * a + b * b).sqrt())
         .collect();
     // Non-maximum suppression along the gradient, quantised to 0°, 45°,
     // 90°, 135° as imageproc does with atan2 (here by comparing |gy| with
@@ -209,7 +379,7 @@ pub fn canny(img: &GrayImage, t: &DetectorTuning) -> GrayImage {
             if m < low {
                 continue;
             }
-            let (ax, ay) = (gx[i] as f32, gy[i] as f32);
+            let (ax, ay) = (gx[i], gy[i]);
             let (fx, fy) = (ax.abs(), ay.abs());
             let (j, k) = if fy < t1 * fx {
                 (i - 1, i + 1)
@@ -292,6 +462,34 @@ pub fn sobel(img: &GrayImage) -> Gradient {
     }
 }
 
+/// The smoothed colour gradient of a view: each of its
+/// [`gradient_planes`] smoothed with `sigma` ([`smooth`]) and
+/// differentiated ([`sobel`]), the strongest weighted response at each
+/// pixel ([`strongest_weighted`]). One plane gives
+/// `sobel(&smooth(plane, sigma))` exactly.
+pub fn smoothed_gradient(planes: &[GrayImage], sigma: f32, colour_weight: f32) -> Gradient {
+    let (w, h) = planes.first().map(|p| p.dimensions()).unwrap_or((0, 0));
+    if planes.iter().any(|p| p.dimensions() != (w, h)) {
+        return sobel(&GrayImage::new(w, h));
+    }
+    let gp = gradient_planes(planes, colour_weight);
+    let weights: Vec<f32> = gp.iter().map(|(_, w)| *w).collect();
+    let per: Vec<(Vec<f32>, Vec<f32>)> = gp
+        .iter()
+        .map(|(p, _)| {
+            let g = sobel(&smooth(p, sigma));
+            (g.gx, g.gy)
+        })
+        .collect();
+    let (gx, gy) = strongest_weighted(per, &weights);
+    Gradient {
+        width: w,
+        height: h,
+        gx,
+        gy,
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -309,6 +507,46 @@ mod tests {
         let e = canny(&img, &DetectorTuning::default());
         assert!((0..20).any(|x| e.get_pixel(x, 10)[0] == 255));
         assert_eq!(e.get_pixel(2, 10)[0], 0);
+    }
+
+    #[test]
+    fn the_colour_gradient_takes_the_strongest_channel() {
+        let per = vec![
+            (vec![1.0, 0.0], vec![0.0, 2.0]),
+            (vec![0.0, -3.0], vec![-2.0, 0.0]),
+        ];
+        assert_eq!(strongest(&per), (vec![0.0, -3.0], vec![-2.0, 0.0]));
+        // Equal grey, different hue: a step in red only and an opposite
+        // step in blue is an edge in colour and none in grey.
+        let img = RgbImage::from_fn(20, 20, |x, _| {
+            image::Rgb(if x < 10 {
+                [180, 90, 90]
+            } else {
+                [60, 115, 200]
+            })
+        });
+        let t = DetectorTuning::default();
+        let planes = planes_of_rgb(&img);
+        assert_eq!(planes.len(), 3);
+        assert!(canny_planes(&planes, &t).contains(&255));
+        let no_colour = DetectorTuning {
+            colour_gradient_weight: 0.0,
+            ..t.clone()
+        };
+        assert!(canny_planes(&planes, &no_colour).iter().all(|&p| p == 0));
+        let grey = grey(&DynamicImage::ImageRgb8(img));
+        assert!(canny(&grey, &t).iter().all(|&p| p == 0));
+        // One plane (or a grey-valued colour image) is the grey path.
+        let g = GrayImage::from_fn(20, 20, |x, y| Luma([((x * 7 + y * 3) % 200) as u8]));
+        let rgb = RgbImage::from_fn(20, 20, |x, y| {
+            let v = g.get_pixel(x, y)[0];
+            image::Rgb([v, v, v])
+        });
+        assert_eq!(planes_of_rgb(&rgb), vec![g.clone()]);
+        assert_eq!(canny_planes(std::slice::from_ref(&g), &t), canny(&g, &t));
+        let a = smoothed_gradient(std::slice::from_ref(&g), 1.0, 0.5);
+        let b = sobel(&smooth(&g, 1.0));
+        assert_eq!((a.gx, a.gy), (b.gx, b.gy));
     }
 
     proptest::proptest! {

@@ -8,20 +8,23 @@
 //!   clustering and merging are the shared code of [`super::lines`];
 //! - circles: HoughCircles proposes centres; acceptance by rim coverage
 //!   and duplicate suppression are the shared [`super::circles::verify`];
-//! - regions: Sobel magnitude, inverse threshold, connected components
-//!   (4-connected) with their bounding boxes; border-touching components
-//!   are background.
+//! - regions: the shared interior mask of the (colour) Sobel gradient
+//!   minus the Canny edges, OpenCV's connectedComponents (4-connected),
+//!   then the shared classification of [`super::regions::count_labelled`]
+//!   (border, known background, cast shadows).
+//!
+//! Colour views: see [`detect_planes`].
 
 use image::GrayImage;
-use opencv::core::{
-    self, Mat, Size, Vec2f, Vec3f, Vector, BORDER_REPLICATE, CV_32F, CV_32S, CV_8U,
-};
+use opencv::core::{Mat, Size, Vec2f, Vec3f, Vector, BORDER_REPLICATE, CV_16S, CV_32F, CV_32S};
 use opencv::imgproc;
 use opencv::prelude::*;
 
 use super::edges::{self, Gradient};
 use super::lines::HoughLine;
-use super::{circles, lines, ExtractorConfig, Feature, FeatureCounts, MIN_IMAGE_SIDE};
+use super::{
+    circles, lines, regions, scene, ExtractorConfig, Feature, FeatureCounts, MIN_IMAGE_SIDE,
+};
 use crate::error::{Error, Result};
 
 fn cv(e: opencv::Error) -> Error {
@@ -65,17 +68,36 @@ fn to_grey(m: &Mat) -> Result<GrayImage> {
     })
 }
 
-fn sobel(src: &Mat) -> Result<(Mat, Mat, Gradient)> {
+/// Sobel (3×3, clamped border, `depth` CV_32F or CV_16S) of a
+/// one-channel image: the x and y responses as f32, row-major.
+fn sobel_xy(src: &Mat, depth: i32) -> Result<(Vec<f32>, Vec<f32>)> {
     let (mut gx, mut gy) = (Mat::default(), Mat::default());
-    imgproc::sobel(src, &mut gx, CV_32F, 1, 0, 3, 1.0, 0.0, BORDER_REPLICATE).map_err(cv)?;
-    imgproc::sobel(src, &mut gy, CV_32F, 0, 1, 3, 1.0, 0.0, BORDER_REPLICATE).map_err(cv)?;
-    let g = Gradient {
-        width: src.cols() as u32,
-        height: src.rows() as u32,
-        gx: gx.data_typed::<f32>().map_err(cv)?.to_vec(),
-        gy: gy.data_typed::<f32>().map_err(cv)?.to_vec(),
+    imgproc::sobel(src, &mut gx, depth, 1, 0, 3, 1.0, 0.0, BORDER_REPLICATE).map_err(cv)?;
+    imgproc::sobel(src, &mut gy, depth, 0, 1, 3, 1.0, 0.0, BORDER_REPLICATE).map_err(cv)?;
+    let flat = |m: &Mat| -> Result<Vec<f32>> {
+        if depth == CV_16S {
+            Ok(m.data_typed::<i16>()
+                .map_err(cv)?
+                .iter()
+                .map(|&v| v as f32)
+                .collect())
+        } else {
+            Ok(m.data_typed::<f32>().map_err(cv)?.to_vec())
+        }
     };
-    Ok((gx, gy, g))
+    Ok((flat(&gx)?, flat(&gy)?))
+}
+
+/// The weighted strongest gradient of the [`edges::gradient_planes`], each
+/// blurred with `sigma` and differentiated by OpenCV (the Rust backend's
+/// [`edges::smoothed_gradient`]).
+fn planes_gradient(gp: &[(Mat, f32)], sigma: f64, depth: i32) -> Result<(Vec<f32>, Vec<f32>)> {
+    let per = gp
+        .iter()
+        .map(|(m, _)| sobel_xy(&blur(m, sigma)?, depth))
+        .collect::<Result<Vec<_>>>()?;
+    let weights: Vec<f32> = gp.iter().map(|(_, w)| *w).collect();
+    Ok(edges::strongest_weighted(per, &weights))
 }
 
 /// Runs the detectors asked for on one grey image with OpenCV.
@@ -84,27 +106,80 @@ pub fn detect(
     features: &[Feature],
     cfg: &ExtractorConfig,
 ) -> Result<FeatureCounts> {
+    detect_planes(std::slice::from_ref(img), None, features, cfg)
+}
+
+/// Runs the detectors asked for on the planes of a view (one: grey;
+/// three: colour) with OpenCV, with the pixels known to be background.
+/// Colour views: the gradients of the grey and the weighted channels
+/// ([`edges::gradient_planes`]) by OpenCV's blur and Sobel, the strongest
+/// at each pixel (shared code), Canny on that derivative; HoughCircles
+/// proposes centres on the grey (it reads one channel) and the shared
+/// coverage check reads the colour edges.
+pub fn detect_planes(
+    planes: &[GrayImage],
+    known_background: Option<&[bool]>,
+    features: &[Feature],
+    cfg: &ExtractorConfig,
+) -> Result<FeatureCounts> {
     let mut out = FeatureCounts::default();
+    let Some(img) = planes.first() else {
+        return Ok(out);
+    };
     if img.width() < MIN_IMAGE_SIDE || img.height() < MIN_IMAGE_SIDE {
         return Ok(out);
     }
     let (d, t) = (&cfg.detector, &cfg.tuning);
     let want = |f: Feature| features.contains(&f);
-    let src = to_mat(img)?;
-    let smooth = blur(&src, t.smoothing_sigma as f64)?;
-    let (gx, gy, grad) = sobel(&smooth)?;
+    let gp = edges::gradient_planes(planes, t.colour_gradient_weight)
+        .iter()
+        .map(|(p, w)| Ok((to_mat(p)?, *w)))
+        .collect::<Result<Vec<(Mat, f32)>>>()?;
+    let (gx, gy) = planes_gradient(&gp, t.smoothing_sigma as f64, CV_32F)?;
+    let grad = Gradient {
+        width: img.width(),
+        height: img.height(),
+        gx,
+        gy,
+    };
     let region_edges = want(Feature::R) && t.region_edges;
     let mut edges = Mat::default();
     if want(Feature::H) || want(Feature::V) || want(Feature::C) || region_edges {
-        imgproc::canny(
-            &blur(&src, edges::CANNY_SIGMA as f64)?,
-            &mut edges,
-            t.canny_low as f64,
-            t.canny_high as f64,
-            3,
-            true,
-        )
-        .map_err(cv)?;
+        if gp.len() == 1 {
+            imgproc::canny(
+                &blur(&gp[0].0, edges::CANNY_SIGMA as f64)?,
+                &mut edges,
+                t.canny_low as f64,
+                t.canny_high as f64,
+                3,
+                true,
+            )
+            .map_err(cv)?;
+        } else {
+            // Colour: OpenCV's Canny on the weighted strongest derivative
+            // (rounded to its 16-bit input).
+            let (dx, dy) = planes_gradient(&gp, edges::CANNY_SIGMA as f64, CV_16S)?;
+            let to16 = |v: &[f32]| -> Result<Mat> {
+                let v: Vec<i16> = v.iter().map(|&x| x.round() as i16).collect();
+                let m = Mat::new_rows_cols_with_data(img.height() as i32, img.width() as i32, &v)
+                    .map_err(cv)?;
+                m.try_clone().map_err(cv)
+            };
+            imgproc::canny_derivative(
+                &to16(&dx)?,
+                &to16(&dy)?,
+                &mut edges,
+                t.canny_low as f64,
+                t.canny_high as f64,
+                true,
+            )
+            .map_err(cv)?;
+        }
+        if let Some(k) = known_background {
+            let mut e = to_grey(&edges)?;
+            scene::clear_background_edges(&mut e, k);
+            edges = to_mat(&e)?;
+        }
     }
     if want(Feature::H) || want(Feature::V) || want(Feature::C) {
         let edge = to_grey(&edges)?;
@@ -154,8 +229,9 @@ pub fn detect(
             let mut found: Vector<Vec3f> = Vector::new();
             if rmax >= rmin {
                 let acc = (t.circle_centre_votes_per_px * std::f64::consts::TAU * rmin).max(1.0);
+                let grey_smooth = blur(&gp[0].0, t.smoothing_sigma as f64)?;
                 imgproc::hough_circles(
-                    &smooth,
+                    &grey_smooth,
                     &mut found,
                     imgproc::HOUGH_GRADIENT,
                     1.0,
@@ -174,50 +250,37 @@ pub fn detect(
         }
     }
     if want(Feature::R) {
-        let mut mag = Mat::default();
-        core::magnitude(&gx, &gy, &mut mag).map_err(cv)?;
-        let mut bin = Mat::default();
-        imgproc::threshold(
-            &mag,
-            &mut bin,
-            t.region_gradient_threshold as f64,
-            255.0,
-            imgproc::THRESH_BINARY_INV,
-        )
-        .map_err(cv)?;
-        let mut bin8 = Mat::default();
-        bin.convert_to(&mut bin8, CV_8U, 1.0, 0.0).map_err(cv)?;
+        // The interior mask from the shared colour gradient, OpenCV's
+        // labelling, the shared classification (border, known background,
+        // shadows).
+        let mut mask = regions::interior_mask(&grad, t);
         if region_edges {
-            // Canny edge pixels are boundary too (as in the Rust backend):
-            // 255 − 255 saturates to 0, 255 − 0 stays interior.
-            let mut closed = Mat::default();
-            core::subtract(&bin8, &edges, &mut closed, &core::no_array(), -1).map_err(cv)?;
-            bin8 = closed;
-        }
-        let (mut labels, mut stats, mut centroids) =
-            (Mat::default(), Mat::default(), Mat::default());
-        let n = imgproc::connected_components_with_stats(
-            &bin8,
-            &mut labels,
-            &mut stats,
-            &mut centroids,
-            4,
-            CV_32S,
-        )
-        .map_err(cv)?;
-        let (w, h) = (img.width() as i32, img.height() as i32);
-        let mut r = 0;
-        for l in 1..n {
-            let s = |c: i32| stats.at_2d::<i32>(l, c).copied().map_err(cv);
-            let (x0, y0) = (s(imgproc::CC_STAT_LEFT)?, s(imgproc::CC_STAT_TOP)?);
-            let (bw, bh) = (s(imgproc::CC_STAT_WIDTH)?, s(imgproc::CC_STAT_HEIGHT)?);
-            let area = s(imgproc::CC_STAT_AREA)?;
-            let border = x0 == 0 || y0 == 0 || x0 + bw == w || y0 + bh == h;
-            if !border && area as u32 >= d.min_region_area_px {
-                r += 1;
+            let e = to_grey(&edges)?;
+            for (p, &q) in mask.iter_mut().zip(e.iter()) {
+                if q != 0 {
+                    *p = 0;
+                }
             }
         }
-        out.r = r;
+        regions::open_known_background(&mut mask, known_background);
+        let mut labels = Mat::default();
+        let n =
+            imgproc::connected_components(&to_mat(&mask)?, &mut labels, 4, CV_32S).map_err(cv)?;
+        let labels: Vec<u32> = labels
+            .data_typed::<i32>()
+            .map_err(cv)?
+            .iter()
+            .map(|&l| l.max(0) as u32)
+            .collect();
+        out.r = regions::count_labelled(
+            &labels,
+            (n - 1).max(0) as u32,
+            img.dimensions(),
+            planes,
+            known_background,
+            d,
+            t,
+        );
     }
     Ok(out)
 }

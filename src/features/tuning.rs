@@ -70,6 +70,30 @@ pub struct DetectorTuning {
     /// (closes the gaps of faint boundaries; see
     /// [`super::regions::interior_mask_with_edges`]).
     pub region_edges: bool,
+    /// Read colour images as colour (gradients across the channels, and
+    /// the shadow rule's chromaticity); off, they are read as their Rec.
+    /// 709 grey. Grey images give the same results either way.
+    pub colour: bool,
+    /// Weight of the chromaticity gradients against the grey's: the
+    /// gradient of a colour view is, at each pixel, the strongest of the
+    /// grey's and its two chromaticity planes' × this weight
+    /// ([`super::edges::gradient_planes`]), so two faces of equal grey and
+    /// different hue are two regions. 0: grey gradients only (colour still
+    /// feeds the shadow rule).
+    pub colour_gradient_weight: f32,
+    /// Cast shadows (colour views): a region whose mean brightness is at
+    /// least this fraction of a neighbouring background region's (and at
+    /// most equal), with the same chromaticity, is a shadow on it and
+    /// joins the background. 1 turns the rule off.
+    pub shadow_min_ratio: f32,
+    /// Largest difference of the chromaticity coordinates r/(r+g+b) and
+    /// g/(r+g+b) between a shadow and the background it falls on.
+    pub shadow_chroma_tolerance: f32,
+    /// With an empty-turntable image (`SceneConfig::background`): a pixel
+    /// is background when every channel is within this many grey levels of
+    /// the empty image's, or a shadow of it (as `shadow_min_ratio` and
+    /// `shadow_chroma_tolerance`, per pixel; colour views only).
+    pub background_tolerance: f32,
 }
 
 impl Default for DetectorTuning {
@@ -92,6 +116,11 @@ impl Default for DetectorTuning {
             circle_duplicate_fraction: 0.5,
             region_gradient_threshold: 24.0,
             region_edges: true,
+            colour: true,
+            colour_gradient_weight: 0.5,
+            shadow_min_ratio: 0.4,
+            shadow_chroma_tolerance: 0.03,
+            background_tolerance: 24.0,
         }
     }
 }
@@ -169,6 +198,25 @@ impl DetectorTuning {
             self.region_gradient_threshold as f64,
             0.0,
             10_000.0,
+        )?;
+        check(
+            "colour_gradient_weight",
+            self.colour_gradient_weight as f64,
+            0.0,
+            1.0,
+        )?;
+        check("shadow_min_ratio", self.shadow_min_ratio as f64, 0.0, 1.0)?;
+        check(
+            "shadow_chroma_tolerance",
+            self.shadow_chroma_tolerance as f64,
+            0.0,
+            1.0,
+        )?;
+        check(
+            "background_tolerance",
+            self.background_tolerance as f64,
+            0.0,
+            255.0,
         )
     }
 }

@@ -9,6 +9,7 @@ mod mesh;
 mod recognize;
 mod reliability;
 mod report;
+mod scene;
 mod sphere;
 mod synth;
 mod tables;
