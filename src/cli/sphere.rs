@@ -105,6 +105,9 @@ pub fn run(args: SphereArgs, global: &GlobalArgs) -> anyhow::Result<()> {
             .unwrap_or_else(|| "mesh".into());
         (stem, poly)
     };
+    if !global.quiet {
+        eprintln!("{name}: {}", poly.summary());
+    }
     let (pose, poly) = match args.pose {
         Pose::Generic => (GENERIC_POSE, poly.rotated(GENERIC_POSE)),
         Pose::AsIs => ([0.0; 3], poly),

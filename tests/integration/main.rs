@@ -5,6 +5,7 @@ mod census;
 mod cli;
 mod features;
 mod helpers;
+mod mesh;
 mod mitsuba;
 mod perspective;
 mod recognize;
