@@ -39,18 +39,36 @@ pub enum DecisionRule {
     /// established (P(x | o) ≥ T1): disagreeing sites, of which known
     /// associations count less.
     AssocMismatch,
+    /// Phase III as decoding ([`super::decode`], an extension beyond the
+    /// paper) with an uninformative confusion model: the ASSOC-free
+    /// counterpart of [`DecisionRule::AssocDecode`].
+    Decode,
+    /// Phase III as decoding with the ASSOC_TABLE as the observation model
+    /// P(observed | actual) ([`super::decode`], an extension beyond the
+    /// paper): systematic errors are explained away, not voted on.
+    AssocDecode,
 }
 
 impl DecisionRule {
     /// True when the rule uses ASSOC_TABLE estimates.
     pub fn uses_assoc(self) -> bool {
-        !matches!(self, DecisionRule::SquareError | DecisionRule::Mismatch)
+        !matches!(
+            self,
+            DecisionRule::SquareError | DecisionRule::Mismatch | DecisionRule::Decode
+        )
+    }
+
+    /// True when Phase III decodes regions ([`super::decode`]) instead of
+    /// Fig. 7's rules.
+    pub fn decodes(self) -> bool {
+        matches!(self, DecisionRule::Decode | DecisionRule::AssocDecode)
     }
 
     /// The same cost without ASSOC_TABLE estimates (for Err. redn.).
     pub fn without_assoc(self) -> DecisionRule {
         match self {
             DecisionRule::Mismatch | DecisionRule::AssocMismatch => DecisionRule::Mismatch,
+            DecisionRule::Decode | DecisionRule::AssocDecode => DecisionRule::Decode,
             _ => DecisionRule::SquareError,
         }
     }
@@ -79,7 +97,10 @@ impl CostModel<'_> {
             0.0
         } else if matches!(
             self.rule,
-            DecisionRule::Mismatch | DecisionRule::AssocMismatch
+            DecisionRule::Mismatch
+                | DecisionRule::AssocMismatch
+                | DecisionRule::Decode
+                | DecisionRule::AssocDecode
         ) {
             1.0
         } else {
@@ -98,7 +119,9 @@ impl CostModel<'_> {
             0.0
         };
         match self.rule {
-            DecisionRule::SquareError | DecisionRule::Mismatch => self.square(o, x),
+            DecisionRule::SquareError | DecisionRule::Mismatch | DecisionRule::Decode => {
+                self.square(o, x)
+            }
             DecisionRule::AssocWeighted => (1.0 - p) * self.square(o, x),
             DecisionRule::AssocThreshold => {
                 if p >= self.t1 {
@@ -107,7 +130,9 @@ impl CostModel<'_> {
                     self.square(o, x)
                 }
             }
-            DecisionRule::AssocMismatch => {
+            // Where a space has no decoder (the sphere's fallback), the
+            // decode rule cuts regions as assoc-mismatch does.
+            DecisionRule::AssocMismatch | DecisionRule::AssocDecode => {
                 if p >= self.t1 {
                     1.0 - p
                 } else {

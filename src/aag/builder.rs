@@ -33,6 +33,7 @@ use std::collections::BTreeMap;
 use super::assoc::AssocTable;
 use super::boundary::CostModel;
 use super::census::{census, ClassStats};
+use super::decode::{Decoder, ASSOC_SMOOTHING};
 use super::output::{Aspect, BuildOutput, ObjectAag, PhaseStats};
 use super::{BuilderConfig, MISSING};
 use crate::error::{Error, LabelsError, Result};
@@ -84,6 +85,9 @@ pub struct Pass<'a> {
     pub cfg: &'a BuilderConfig,
     /// The site costs of decision boundaries.
     pub model: &'a CostModel<'a>,
+    /// With a decode rule, the decoder that replaces Fig. 7 for every
+    /// region ([`super::decode`]).
+    pub decoder: Option<&'a Decoder>,
 }
 
 /// The normalised frequency histogram of the observed classes of a region.
@@ -173,6 +177,20 @@ pub trait Strategy: Sync {
         labels: &mut [u32],
         st: &mut PhaseStats,
     );
+
+    /// Phase III as decoding ([`super::decode`]): labels the whole of `reg`
+    /// with `dec` and returns true, or returns false where the space has no
+    /// decoder (Fig. 7's rules then run with the rule's fallback costs).
+    fn decode(
+        &self,
+        _pass: &Pass,
+        _dec: &Decoder,
+        _reg: &Region,
+        _labels: &mut [u32],
+        _st: &mut PhaseStats,
+    ) -> bool {
+        false
+    }
 
     /// Labels any site a pass left [`MISSING`] (a region without labelled
     /// border, which well-formed input does not produce).
@@ -286,9 +304,39 @@ pub fn build_with<S: Strategy>(
         t1: cfg.t1,
         min_support: cfg.assoc_min_support() as u64,
     };
+    // The decode rules' states: the model base's valid class-candidates.
+    let states: Vec<u32> = (0..classes.len() as u32)
+        .filter(|&c| class_stats.is_valid(c, cfg))
+        .collect();
+    let decoder = |table: &AssocTable, rule: super::DecisionRule| match rule {
+        super::DecisionRule::AssocDecode => Some(Decoder::from_assoc(
+            table,
+            &states,
+            ASSOC_SMOOTHING,
+            cfg.decode_penalty,
+            cfg.theta_min,
+        )),
+        super::DecisionRule::Decode => Some(Decoder::plain(
+            table,
+            &states,
+            cfg.decode_penalty,
+            cfg.theta_min,
+        )),
+        _ => None,
+    };
+    let logical_decoder = decoder(&assoc_phase2, cfg.decision_rule);
     for (i, p) in phase1.iter().enumerate() {
         let m = model(&assoc_phase2, cfg.decision_rule);
-        let (logical, _) = phase3(strategy, &raw[i], &after2[i], p, &resolved[i], cfg, &m);
+        let (logical, _) = phase3(
+            strategy,
+            &raw[i],
+            &after2[i],
+            p,
+            &resolved[i],
+            cfg,
+            &m,
+            logical_decoder.as_ref(),
+        );
         for (s, (&o, &a)) in raw[i].iter().zip(&logical).enumerate() {
             if !counted[i][s] && o != MISSING {
                 assoc.add(o, a, 1);
@@ -301,11 +349,31 @@ pub fn build_with<S: Strategy>(
     // ASSOC estimates, for Err. redn.
     let actual = model(&assoc, cfg.decision_rule);
     let plain = model(&assoc, cfg.decision_rule.without_assoc());
+    let actual_decoder = decoder(&assoc, cfg.decision_rule);
+    let plain_decoder = decoder(&assoc, cfg.decision_rule.without_assoc());
     let mut objects = Vec::with_capacity(raw.len());
     for (i, p) in phase1.iter().enumerate() {
-        let (labels, s3) = phase3(strategy, &raw[i], &after2[i], p, &resolved[i], cfg, &actual);
-        let (labels_without_assoc, _) =
-            phase3(strategy, &raw[i], &after2[i], p, &resolved[i], cfg, &plain);
+        let (r, a2, done) = (&raw[i], &after2[i], &resolved[i]);
+        let (labels, s3) = phase3(
+            strategy,
+            r,
+            a2,
+            p,
+            done,
+            cfg,
+            &actual,
+            actual_decoder.as_ref(),
+        );
+        let (labels_without_assoc, _) = phase3(
+            strategy,
+            r,
+            a2,
+            p,
+            done,
+            cfg,
+            &plain,
+            plain_decoder.as_ref(),
+        );
         let st = &stats[i];
         let o = &mb.objects[i];
         objects.push(ObjectAag {
@@ -412,7 +480,8 @@ fn phase2(
 }
 
 /// One Phase III pass over the regions Phase II left, decisions taken with
-/// `model`.
+/// `model` (and `decoder`, for the decode rules).
+#[allow(clippy::too_many_arguments)]
 fn phase3<S: Strategy>(
     strategy: &S,
     raw: &[u32],
@@ -421,8 +490,14 @@ fn phase3<S: Strategy>(
     resolved: &[bool],
     cfg: &BuilderConfig,
     model: &CostModel,
+    decoder: Option<&Decoder>,
 ) -> (Vec<u32>, PhaseStats) {
-    let pass = Pass { raw, cfg, model };
+    let pass = Pass {
+        raw,
+        cfg,
+        model,
+        decoder,
+    };
     let mut labels = after2.to_vec();
     let mut st = PhaseStats::default();
     for (reg, _) in p.regions.iter().zip(resolved).filter(|(_, &done)| !done) {
@@ -447,6 +522,11 @@ fn resolve<S: Strategy>(
     st: &mut PhaseStats,
 ) {
     let cfg = pass.cfg;
+    if let Some(dec) = pass.decoder {
+        if strategy.decode(pass, dec, reg, labels, st) {
+            return;
+        }
+    }
     if reg.sites.len() < cfg.theta_min {
         strategy.boundary(pass, reg, labels, st);
         return;

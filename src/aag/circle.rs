@@ -13,6 +13,7 @@
 use super::boundary::{decision_boundary, CostModel};
 use super::builder::{Candidate, Histogram, Pass, Region, Strategy};
 use super::candidates::{circular_runs, linear_runs};
+use super::decode::Decoder;
 use super::output::{Aspect, Link, PhaseStats};
 use super::MISSING;
 use crate::error::{Error, Result};
@@ -140,6 +141,27 @@ impl Strategy for CircleStrategy {
         let obs: Vec<u32> = reg.sites.iter().map(|&s| pass.raw[s]).collect();
         let part = grow_and_split(&obs, left, right, hist, pass, st);
         write(labels, &reg.sites, &part);
+    }
+
+    /// The region's sites decoded between its two anchors.
+    fn decode(
+        &self,
+        pass: &Pass,
+        dec: &Decoder,
+        reg: &Region,
+        labels: &mut [u32],
+        st: &mut PhaseStats,
+    ) -> bool {
+        let (left, right) = ends_of(pass, reg, labels);
+        let obs: Vec<u32> = reg.sites.iter().map(|&s| pass.raw[s]).collect();
+        let part = dec.decode(&obs, left, right);
+        st.boundaries += 1;
+        st.odb_sites += obs.len();
+        if pass.model.rule.uses_assoc() {
+            st.assoc_boundaries += 1;
+        }
+        write(labels, &reg.sites, &part);
+        true
     }
 
     /// Never needed on the circle (every region has two anchors); fills

@@ -16,6 +16,7 @@ pub mod builder;
 pub mod candidates;
 pub mod census;
 pub mod circle;
+pub mod decode;
 pub mod document;
 pub mod output;
 pub mod sphere;
@@ -88,6 +89,10 @@ pub struct BuilderConfig {
     /// Radius (sites) of the neighbourhood 𝒢_α of a candidate in the Type
     /// IV/V test of the census; `None` means Θmin.
     pub census_neighbourhood: Option<usize>,
+    /// λ_d: the decoder's penalty per aspect change, in −ln P units, for
+    /// the decode rules ([`DecisionRule::Decode`], [`DecisionRule::AssocDecode`];
+    /// an extension beyond the paper, which has no such symbol).
+    pub decode_penalty: f64,
     /// When true, a small candidate (extent < Θmin) whose class-candidate
     /// is *valid* (observed at ≥ N_min sites, or with a valid candidate
     /// somewhere) is an anchor like a valid candidate, not an error (the
@@ -116,6 +121,7 @@ impl Default for BuilderConfig {
             decision_rule: DecisionRule::default(),
             assoc_min_support: None,
             census_neighbourhood: None,
+            decode_penalty: decode::DEFAULT_DECODE_PENALTY,
             anchor_valid_classes: false,
         }
     }
@@ -154,6 +160,12 @@ impl BuilderConfig {
                 let range = if open { "0 < T < 1" } else { "0 < T ≤ 1" };
                 return cfg(name, format!("{symbol} = {v} is outside {range}"));
             }
+        }
+        if !(self.decode_penalty.is_finite() && self.decode_penalty >= 0.0) {
+            return cfg(
+                "decode_penalty",
+                format!("λ_d = {} must be finite and ≥ 0", self.decode_penalty),
+            );
         }
         Ok(())
     }

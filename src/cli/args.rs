@@ -238,6 +238,14 @@ pub enum DecisionRuleArg {
     /// established (P(x | o) ≥ T1): disagreeing sites, of which known
     /// associations count less.
     AssocMismatch,
+    /// Phase III decodes each region (circular Viterbi with a minimum
+    /// aspect extent Θmin) under an uninformative confusion model; ASSOC
+    /// unused.
+    Decode,
+    /// Phase III decodes each region with the ASSOC_TABLE as the
+    /// observation model P(observed | actual) (an extension beyond the
+    /// paper, docs/algorithm.md).
+    AssocDecode,
 }
 
 impl DecisionRuleArg {
@@ -249,6 +257,8 @@ impl DecisionRuleArg {
             DecisionRuleArg::AssocThreshold => DecisionRule::AssocThreshold,
             DecisionRuleArg::Mismatch => DecisionRule::Mismatch,
             DecisionRuleArg::AssocMismatch => DecisionRule::AssocMismatch,
+            DecisionRuleArg::Decode => DecisionRule::Decode,
+            DecisionRuleArg::AssocDecode => DecisionRule::AssocDecode,
         }
     }
 
@@ -260,6 +270,8 @@ impl DecisionRuleArg {
             DecisionRule::AssocThreshold => DecisionRuleArg::AssocThreshold,
             DecisionRule::Mismatch => DecisionRuleArg::Mismatch,
             DecisionRule::AssocMismatch => DecisionRuleArg::AssocMismatch,
+            DecisionRule::Decode => DecisionRuleArg::Decode,
+            DecisionRule::AssocDecode => DecisionRuleArg::AssocDecode,
         }
     }
 }
@@ -304,6 +316,10 @@ pub struct BuilderArgs {
     /// Radius of the neighbourhood 𝒢_α in the Type IV/V census, 0..=10^6 [default: Θmin].
     #[arg(long, value_name = "SITES", value_parser = count::<0, MAX_SITES>)]
     pub census_neighbourhood: Option<usize>,
+    /// λ_d: the decoder's penalty per aspect change (decode rules only;
+    /// −ln units); 0 ≤ value ≤ 10^6.
+    #[arg(long, default_value_t = BuilderConfig::default().decode_penalty, value_parser = weight)]
+    pub decode_penalty: f64,
     /// τ: steps with d > τ are prominent discontinuities (η's ρ); 0 ≤ value ≤ 10^6.
     #[arg(long, default_value_t = DemeritConfig::default().tau, value_parser = weight, help_heading = "Demerit Coefficient η")]
     pub tau: f64,
@@ -365,6 +381,7 @@ impl BuilderArgs {
             decision_rule: self.decision_rule.rule(),
             assoc_min_support: self.assoc_min_support,
             census_neighbourhood: self.census_neighbourhood,
+            decode_penalty: self.decode_penalty,
             anchor_valid_classes: false,
         }
     }

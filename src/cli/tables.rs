@@ -58,10 +58,7 @@ pub enum Part {
 pub const DEFAULT_TUNING_SEED: u64 = 1_000_001;
 /// Seed of the first calibration data set.
 pub const DEFAULT_CALIBRATION_SEED: u64 = 2_000_001;
-/// Mode-filter windows tried on the tuning seeds.
-pub const TUNING_WINDOWS: [usize; 7] = [3, 5, 7, 9, 11, 13, 15];
-/// Potts λ values tried on the tuning seeds (circle).
-pub const TUNING_LAMBDAS: [f64; 8] = [1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0];
+pub use aag::experiment::{TUNING_LAMBDAS, TUNING_WINDOWS};
 /// Sphere Potts λ values tried on the tuning seeds.
 pub const TUNING_SPHERE_LAMBDAS: [f64; 7] = [0.3, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0];
 /// Noise scales of the calibration grid (× medium).

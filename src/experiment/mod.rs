@@ -343,3 +343,207 @@ pub fn tune_circle_baselines(
     };
     Ok((cfg, wpts, lpts))
 }
+
+/// Mode-filter windows tried on the tuning seeds (the largest tried
+/// before issue #15, 15, was the chosen one on both model bases, so the
+/// grid now reaches well past it).
+pub const TUNING_WINDOWS: [usize; 11] = [3, 5, 7, 9, 11, 13, 15, 19, 23, 31, 41];
+/// Potts λ values tried on the tuning seeds (circle); like the windows,
+/// extended past the former edge (6, chosen on Model Base I).
+pub const TUNING_LAMBDAS: [f64; 13] = [
+    1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0, 16.0, 24.0,
+];
+
+/// One builder configuration tried on the tuning data sets.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct BuilderPoint {
+    /// Short description (the parameters that differ from the defaults).
+    pub label: String,
+    /// The configuration.
+    pub config: BuilderConfig,
+    /// Mean site accuracy of the AAG against the truth (%).
+    pub accuracy: f64,
+    /// Mean boundary F1 ±2 of the AAG.
+    pub f1: f64,
+}
+
+/// The grid the builder is tuned over (issue #15, one protocol for every
+/// cleaner): the decision rule (the paper's readings and the decoders),
+/// Θmin (with Θp = 2Θmin, N_min = 2Θmin as in the defaults), T2–T4 for
+/// Fig. 7's rules, and λ_d for the decoders.
+pub fn builder_grid() -> Vec<BuilderConfig> {
+    use crate::aag::DecisionRule as R;
+    let base = BuilderConfig::default();
+    let mut out = Vec::new();
+    for theta in [2usize, 3, 4, 6, 8, 12] {
+        let at = BuilderConfig {
+            theta_min: theta,
+            theta_p: 2 * theta,
+            n_min: 2 * theta,
+            ..base.clone()
+        };
+        for rule in [R::Mismatch, R::AssocMismatch, R::SquareError] {
+            for (t2, t3, t4) in [(0.6, 0.3, 0.2), (0.5, 0.2, 0.15), (0.7, 0.4, 0.3)] {
+                out.push(BuilderConfig {
+                    decision_rule: rule,
+                    t2,
+                    t3,
+                    t4,
+                    ..at.clone()
+                });
+            }
+        }
+        for rule in [R::AssocDecode, R::Decode] {
+            for pen in [1.0, 2.0, 4.0, 6.0, 8.0, 12.0, 16.0] {
+                out.push(BuilderConfig {
+                    decision_rule: rule,
+                    decode_penalty: pen,
+                    ..at.clone()
+                });
+            }
+        }
+    }
+    out
+}
+
+/// The tuned parameters of `c`, for tables.
+pub fn describe_builder(c: &BuilderConfig) -> String {
+    let rule = serde_json::to_value(c.decision_rule)
+        .ok()
+        .and_then(|v| v.as_str().map(str::to_string))
+        .unwrap_or_default();
+    let mut s = format!(
+        "{rule}, Θmin {}, Θp {}, N_min {}",
+        c.theta_min, c.theta_p, c.n_min
+    );
+    if c.decision_rule.decodes() {
+        s.push_str(&format!(", λ_d {}", c.decode_penalty));
+    } else {
+        s.push_str(&format!(", T2 {} T3 {} T4 {}", c.t2, c.t3, c.t4));
+    }
+    s
+}
+
+/// Mean site accuracy (%) and boundary F1 of the AAG labels of `out`
+/// (and of its pass without ASSOC) against `mb`'s truth; `None` without a
+/// truth.
+fn aag_scores(mb: &ModelBase, out: &BuildOutput) -> Option<[f64; 4]> {
+    let m = mb.objects.len().max(1) as f64;
+    let mut s = [0.0; 4];
+    for (raw, o) in mb.objects.iter().zip(&out.objects) {
+        let truth: &[ClassCandidate] = raw.truth.as_deref()?;
+        let t: Vec<Option<&ClassCandidate>> = truth.iter().map(Some).collect();
+        let as_vec = |labels: &[u32]| -> Vec<Option<&ClassCandidate>> {
+            labels
+                .iter()
+                .map(|&c| out.classes.get(c as usize))
+                .collect()
+        };
+        let l = as_vec(&o.labels);
+        s[0] += site_accuracy(&l, &t) / m;
+        s[1] += boundary_f1(&l, &t, BOUNDARY_TOLERANCE) / m;
+        s[2] += site_accuracy(&as_vec(&o.labels_without_assoc), &t) / m;
+        s[3] += circular_runs(&l).abs_diff(circular_runs(&t)) as f64;
+    }
+    Some(s)
+}
+
+/// The builder's parameters chosen on `sets` (the tuning data sets, never
+/// the reported ones) by the baselines' criterion: the highest mean site
+/// accuracy against the truth (ties: the earlier grid point). Returns the
+/// choice and every point tried.
+pub fn tune_builder(
+    sets: &[ModelBase],
+    grid: &[BuilderConfig],
+) -> Result<(BuilderConfig, Vec<BuilderPoint>)> {
+    for c in grid {
+        c.validate()?;
+    }
+    let pts: Vec<BuilderPoint> = grid
+        .par_iter()
+        .map(|cfg| {
+            let n = sets.len().max(1) as f64;
+            let (mut acc, mut f1) = (0.0, 0.0);
+            for mb in sets {
+                let out = build_model_base(mb, cfg)?;
+                if let Some(s) = aag_scores(mb, &out) {
+                    acc += s[0] / n;
+                    f1 += s[1] / n;
+                }
+            }
+            Ok(BuilderPoint {
+                label: describe_builder(cfg),
+                config: cfg.clone(),
+                accuracy: acc,
+                f1,
+            })
+        })
+        .collect::<Result<_>>()?;
+    let best = pts
+        .iter()
+        .fold(None::<&BuilderPoint>, |b, p| match b {
+            Some(q) if q.accuracy >= p.accuracy => Some(q),
+            _ => Some(p),
+        })
+        .map_or_else(BuilderConfig::default, |p| p.config.clone());
+    Ok((best, pts))
+}
+
+/// Every cleaner's mean scores over data sets (site accuracy %, boundary
+/// F1, aspect-count error summed over objects).
+#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
+pub struct CleanerScores {
+    /// Raw data's site accuracy.
+    pub raw: f64,
+    /// The AAG's.
+    pub aag: f64,
+    /// The AAG's pass without ASSOC.
+    pub aag_without_assoc: f64,
+    /// The AAG's boundary F1.
+    pub aag_f1: f64,
+    /// The AAG's aspect-count error.
+    pub aag_aspect_error: f64,
+    /// The mode filter's site accuracy.
+    pub mode: f64,
+    /// The mode filter's boundary F1.
+    pub mode_f1: f64,
+    /// The Potts model's site accuracy.
+    pub potts: f64,
+    /// The Potts model's boundary F1.
+    pub potts_f1: f64,
+}
+
+/// [`CleanerScores`] of the builder `cfg` and the baselines `bl` on `sets`.
+pub fn score_cleaners(
+    sets: &[ModelBase],
+    cfg: &BuilderConfig,
+    bl: &BaselineConfig,
+) -> Result<CleanerScores> {
+    let n = sets.len().max(1) as f64;
+    let mut s = CleanerScores::default();
+    for mb in sets {
+        let out = build_model_base(mb, cfg)?;
+        if let (Some(a), Some(b)) = (aag_scores(mb, &out), baseline_scores(mb, &out, bl)) {
+            let m = mb.objects.len().max(1) as f64;
+            let mut raw = 0.0;
+            for (r, o) in mb.objects.iter().zip(&out.objects) {
+                if let Some(truth) = r.truth.as_deref() {
+                    let t: Vec<Option<&ClassCandidate>> = truth.iter().map(Some).collect();
+                    let l: Vec<Option<&ClassCandidate>> =
+                        o.raw.iter().map(|&c| out.classes.get(c as usize)).collect();
+                    raw += site_accuracy(&l, &t) / m;
+                }
+            }
+            s.raw += raw / n;
+            s.aag += a[0] / n;
+            s.aag_f1 += a[1] / n;
+            s.aag_without_assoc += a[2] / n;
+            s.aag_aspect_error += a[3] / n;
+            s.mode += b.mode_accuracy / n;
+            s.mode_f1 += b.mode_f1 / n;
+            s.potts += b.potts_accuracy / n;
+            s.potts_f1 += b.potts_f1 / n;
+        }
+    }
+    Ok(s)
+}

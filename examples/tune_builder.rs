@@ -1,0 +1,78 @@
+//! The builder's parameters tuned like the baselines' (issue #15), on raw
+//! model bases rendered once and cached as JSON (rendering dominates the
+//! cost; building is milliseconds).
+//!
+//! cargo run --release --example tune_builder -- render aircraft|polyhedra NOISE SEED N OUT.json [WxH]
+//! cargo run --release --example tune_builder -- tune TUNING.json [REPORT.json]
+use aag::experiment::images::{raw_model_bases, ImageExperiment};
+use aag::experiment::{builder_grid, score_cleaners, tune_builder, tune_circle_baselines};
+use aag::experiment::{TUNING_LAMBDAS, TUNING_WINDOWS};
+use aag::labels::{ModelBase, RawAspectData};
+use aag::synth::ModelBaseKind;
+
+fn load(path: &str) -> Vec<ModelBase> {
+    let text = std::fs::read_to_string(path).expect("read cache");
+    let sets: Vec<Vec<RawAspectData>> = serde_json::from_str(&text).expect("parse cache");
+    sets.into_iter()
+        .map(|o| ModelBase::new(o).expect("valid model base"))
+        .collect()
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    match args.get(1).map(String::as_str) {
+        Some("render") => {
+            let base = match args[2].as_str() {
+                "aircraft" => ModelBaseKind::Aircraft,
+                _ => ModelBaseKind::Polyhedra,
+            };
+            let noise: f64 = args[3].parse().expect("noise");
+            let seed: u64 = args[4].parse().expect("seed");
+            let n: usize = args[5].parse().expect("n");
+            let mut exp = ImageExperiment::new(base, noise, seed, n);
+            if let Some(size) = args.get(7) {
+                let (w, h) = size.split_once('x').expect("WxH");
+                exp.camera.width = w.parse().expect("width");
+                exp.camera.height = h.parse().expect("height");
+                exp.detector = aag::experiment::images::scaled_detector(
+                    &aag::features::config::DetectorConfig::default(),
+                    exp.camera.width as f64
+                        / aag::experiment::images::DETECTOR_REFERENCE_WIDTH as f64,
+                );
+            }
+            let sets = raw_model_bases(&exp, &|| {}).expect("render");
+            let objs: Vec<&Vec<RawAspectData>> = sets.iter().map(|m| &m.objects).collect();
+            std::fs::write(&args[6], serde_json::to_vec(&objs).expect("json")).expect("write");
+        }
+        Some("tune") => {
+            let tsets = load(&args[2]);
+            let grid = builder_grid();
+            let (best, pts) = tune_builder(&tsets, &grid).expect("tune");
+            let mut sorted = pts.clone();
+            sorted.sort_by(|a, b| b.accuracy.total_cmp(&a.accuracy));
+            for p in sorted.iter().take(15) {
+                println!("{:7.2} {:5.2} {}", p.accuracy, p.f1, p.label);
+            }
+            let def = aag::aag::BuilderConfig::default();
+            let (bl, _, _) =
+                tune_circle_baselines(&tsets, &def, &TUNING_WINDOWS, &TUNING_LAMBDAS).expect("bl");
+            println!(
+                "baselines tuned: w = {}, λ = {}",
+                bl.mode_window, bl.potts_lambda
+            );
+            for (name, sets) in [("tuning", tsets.clone())]
+                .into_iter()
+                .chain(args.get(3).map(|p| ("report", load(p))))
+            {
+                for (what, cfg) in [("defaults", &def), ("tuned", &best)] {
+                    let s = score_cleaners(&sets, cfg, &bl).expect("score");
+                    println!(
+                        "{name} {what}: raw {:.2} AAG {:.2} (no ASSOC {:.2}) F1 {:.2} aspects err {:.1} | mode {:.2} F1 {:.2} | Potts {:.2} F1 {:.2}",
+                        s.raw, s.aag, s.aag_without_assoc, s.aag_f1, s.aag_aspect_error, s.mode, s.mode_f1, s.potts, s.potts_f1
+                    );
+                }
+            }
+        }
+        _ => eprintln!("usage: see the file's doc comment"),
+    }
+}

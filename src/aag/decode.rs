@@ -1,0 +1,400 @@
+//! Phase III as decoding: the ASSOC_TABLE as an observation model
+//! (issue #15; a documented extension beyond the paper, docs/algorithm.md).
+//!
+//! The paper's Fig. 7 votes inside an error region (histogram rules,
+//! decision boundaries). Here a region between its left anchor (class L)
+//! and its right anchor (class R) is instead *decoded*: the labelling
+//! x_0 … x_{δ−1} over the model base's valid class-candidates minimising
+//!
+//! Σ_k −ln P(o_k | x_k) + λ_d · (number of class changes, the step into R
+//! included)
+//!
+//! subject to every aspect the region creates lasting at least Θmin sites
+//! (a semi-Markov constraint: a new class entered inside the region must
+//! hold for Θmin sites before the next change; the run continuing L or
+//! running into R may be shorter, it joins its anchor). The emissions
+//! P(observed | actual) come from the ASSOC_TABLE's columns with additive
+//! smoothing ([`ASSOC_SMOOTHING`]), so a class that the detector
+//! *systematically* reports as another (ASSOC[b][a] large) is explained
+//! away as a: the observation b costs little under actual class a.
+//!
+//! The pass without ASSOC (for Err. redn.) decodes with the same units but
+//! an uninformative confusion: P(o | x) = 1 − ε for o = x and ε/(N − 1)
+//! otherwise, ε the table's overall off-diagonal mass.
+//!
+//! Dynamic programming over (class, age) with the age capped at Θmin:
+//! O(δ · K · Θmin) for K classes; hand-written (an HMM crate would not
+//! carry the minimum extent or the fixed ends).
+
+use super::assoc::AssocTable;
+use super::MISSING;
+
+/// Additive (Lidstone) smoothing α of the ASSOC_TABLE columns:
+/// P(o | x) = (ASSOC[o][x] + α) / (Σ_o' ASSOC[o'][x] + α·N_C). Not in the
+/// paper (which has no observation model); 0.5 is Jeffreys' prior.
+pub const ASSOC_SMOOTHING: f64 = 0.5;
+
+/// Smallest off-diagonal mass ε of the ASSOC-free emissions (keeps −ln ε
+/// finite when the table has no off-diagonal count).
+pub const MIN_PLAIN_ERROR: f64 = 1e-3;
+
+/// Default transition penalty λ_d of the decoder (−ln units; not in the
+/// paper). Chosen on the tuning seeds (docs/tables.md, `tuning.json`).
+pub const DEFAULT_DECODE_PENALTY: f64 = 4.0;
+
+/// Emission costs −ln P(o | x) for every observed class o and state x.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Decoder {
+    /// The states: valid class-candidate indices, ascending.
+    states: Vec<u32>,
+    /// Number of class-candidates N_C (rows of `cost`).
+    n_obs: usize,
+    /// `cost[o * K + k]` = −ln P(o | states[k]).
+    cost: Vec<f64>,
+    /// λ_d.
+    penalty: f64,
+    /// Θmin: the shortest aspect the decoder may create.
+    min_extent: usize,
+}
+
+impl Decoder {
+    /// Emissions from the ASSOC_TABLE's columns, smoothed by `alpha`.
+    pub fn from_assoc(
+        assoc: &AssocTable,
+        states: &[u32],
+        alpha: f64,
+        penalty: f64,
+        min_extent: usize,
+    ) -> Self {
+        let n = assoc.len();
+        let mut col = vec![0.0f64; n];
+        for (_, a, c) in assoc.entries() {
+            col[a as usize] += c as f64;
+        }
+        let k = states.len();
+        let mut cost = vec![0.0; n * k];
+        for o in 0..n {
+            for (j, &x) in states.iter().enumerate() {
+                let num = assoc.count(o as u32, x) as f64 + alpha;
+                let den = col[x as usize] + alpha * n as f64;
+                cost[o * k + j] = -(num / den).ln();
+            }
+        }
+        Decoder {
+            states: states.to_vec(),
+            n_obs: n,
+            cost,
+            penalty,
+            min_extent: min_extent.max(1),
+        }
+    }
+
+    /// The ASSOC-free emissions in the same units: 1 − ε on the diagonal,
+    /// ε/(N − 1) elsewhere, ε the table's off-diagonal mass (at least
+    /// [`MIN_PLAIN_ERROR`]).
+    pub fn plain(assoc: &AssocTable, states: &[u32], penalty: f64, min_extent: usize) -> Self {
+        let n = assoc.len();
+        let (mut diag, mut total) = (0u64, 0u64);
+        for (o, a, c) in assoc.entries() {
+            total += c;
+            if o == a {
+                diag += c;
+            }
+        }
+        let eps = if total == 0 {
+            MIN_PLAIN_ERROR
+        } else {
+            (1.0 - diag as f64 / total as f64).clamp(MIN_PLAIN_ERROR, 1.0 - MIN_PLAIN_ERROR)
+        };
+        let off = eps / (n.max(2) - 1) as f64;
+        let k = states.len();
+        let mut cost = vec![0.0; n * k];
+        for o in 0..n {
+            for (j, &x) in states.iter().enumerate() {
+                cost[o * k + j] = if o as u32 == x {
+                    -(1.0 - eps).ln()
+                } else {
+                    -off.ln()
+                };
+            }
+        }
+        Decoder {
+            states: states.to_vec(),
+            n_obs: n,
+            cost,
+            penalty,
+            min_extent: min_extent.max(1),
+        }
+    }
+
+    /// The states (valid classes), ascending.
+    pub fn states(&self) -> &[u32] {
+        &self.states
+    }
+
+    /// −ln P(o | states[k]); 0 for a missing view or an unknown class.
+    fn emit(&self, o: u32, k: usize) -> f64 {
+        if o == MISSING || o as usize >= self.n_obs {
+            0.0
+        } else {
+            self.cost[o as usize * self.states.len() + k]
+        }
+    }
+
+    /// Decodes a region observed as `obs` between a left anchor of class
+    /// `left` and a right one of class `right` (both are added to the
+    /// states when they are not valid classes). Returns one class per
+    /// site. Ties prefer staying in a class, then the smaller class index,
+    /// so the result does not depend on where the circle starts.
+    pub fn decode(&self, obs: &[u32], left: u32, right: u32) -> Vec<u32> {
+        let d = obs.len();
+        if d == 0 {
+            return Vec::new();
+        }
+        let mut states = self.states.clone();
+        for c in [left, right] {
+            if c != MISSING {
+                if let Err(pos) = states.binary_search(&c) {
+                    states.insert(pos, c);
+                }
+            }
+        }
+        // Index into self.states, or None for an extra anchor class
+        // (emission: mismatch under the worst known cost).
+        let base: Vec<Option<usize>> = states
+            .iter()
+            .map(|c| self.states.binary_search(c).ok())
+            .collect();
+        let worst = self.cost.iter().copied().fold(0.0f64, f64::max);
+        let emit = |o: u32, k: usize| -> f64 {
+            match base[k] {
+                Some(j) => self.emit(o, j),
+                None if o == MISSING || o == states[k] => 0.0,
+                None => worst,
+            }
+        };
+        let k = states.len();
+        let m = self.min_extent;
+        let li = states.iter().position(|&c| c == left);
+        let ri = states.iter().position(|&c| c == right);
+        // State s = class * m + (age − 1), age capped at m. The left
+        // anchor's run counts as full (age m): it may continue or change.
+        let n = k * m;
+        let inf = f64::INFINITY;
+        let mut cost = vec![inf; n];
+        let mut back: Vec<u32> = vec![u32::MAX; d * n];
+        // Site 0: continue L (age m) or change into class c (age 1).
+        for c in 0..k {
+            let e = emit(obs[0], c);
+            if Some(c) == li {
+                cost[c * m + m - 1] = e;
+            } else {
+                cost[c * m] = self.penalty + e;
+            }
+        }
+        let mut next = vec![inf; n];
+        for t in 1..d {
+            // Best and second-best full-age states, for changes.
+            let (mut b1, mut b1c, mut b2) = (inf, usize::MAX, inf);
+            for c in 0..k {
+                let v = cost[c * m + m - 1];
+                if v < b1 {
+                    b2 = b1;
+                    b1 = v;
+                    b1c = c;
+                } else if v < b2 {
+                    b2 = v;
+                }
+            }
+            next.fill(inf);
+            let row = &mut back[t * n..(t + 1) * n];
+            for c in 0..k {
+                let e = emit(obs[t], c);
+                // Stay: age a → a + 1 (capped).
+                for a in 0..m {
+                    let from = c * m + a;
+                    if cost[from] == inf {
+                        continue;
+                    }
+                    let to = c * m + (a + 1).min(m - 1);
+                    let v = cost[from] + e;
+                    if v < next[to] {
+                        next[to] = v;
+                        row[to] = from as u32;
+                    }
+                }
+                // Change into c from the best other full-age class.
+                let (prev, pc) = if b1c != c {
+                    (b1, b1c)
+                } else {
+                    // second best; find its class
+                    let pc = (0..k)
+                        .filter(|&x| x != c && cost[x * m + m - 1] == b2)
+                        .min()
+                        .unwrap_or(usize::MAX);
+                    (b2, pc)
+                };
+                if pc != usize::MAX && prev < inf {
+                    let v = prev + self.penalty + e;
+                    let to = c * m;
+                    // Strictly better only: ties prefer staying.
+                    if v < next[to] - 1e-12 {
+                        next[to] = v;
+                        row[to] = (pc * m + m - 1) as u32;
+                    }
+                }
+            }
+            std::mem::swap(&mut cost, &mut next);
+        }
+        // End: run into R (any age) or change into R from a full-age run.
+        let mut best = (inf, usize::MAX);
+        for (s, &v) in cost.iter().enumerate() {
+            let c = s / m;
+            let a = s % m;
+            let total = if Some(c) == ri {
+                v
+            } else if a == m - 1 {
+                v + self.penalty
+            } else {
+                inf
+            };
+            if total < best.0 - 1e-12 {
+                best = (total, s);
+            }
+        }
+        if best.1 == usize::MAX {
+            // No labelling satisfies the minimum extent (a region shorter
+            // than Θmin between different anchors): the best single change
+            // point between L and R.
+            return split_lr(obs, left, right, &emit, li, ri);
+        }
+        let mut out = vec![0u32; d];
+        let mut s = best.1;
+        for t in (0..d).rev() {
+            out[t] = states[s / m];
+            if t > 0 {
+                s = back[t * n + s] as usize;
+            }
+        }
+        out
+    }
+}
+
+/// One change point between L and R (sites before it take L), by the
+/// emissions; ties go to the middle.
+fn split_lr(
+    obs: &[u32],
+    left: u32,
+    right: u32,
+    emit: &dyn Fn(u32, usize) -> f64,
+    li: Option<usize>,
+    ri: Option<usize>,
+) -> Vec<u32> {
+    let cost = |o: u32, x: u32| -> f64 {
+        let k = if x == left { li } else { ri };
+        k.map_or(0.0, |k| emit(o, k))
+    };
+    let (b, _) = super::boundary::best_split(obs, left, right, cost);
+    let mut out = vec![right; obs.len()];
+    out[..b].fill(left);
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    /// A table where the detector reads class 0 correctly `right` times
+    /// and as class 1 `wrong` times; class 1 and 2 are read correctly.
+    fn table(right: u64, wrong: u64) -> AssocTable {
+        let mut t = AssocTable::new(3);
+        t.add(0, 0, right);
+        t.add(1, 0, wrong);
+        t.add(1, 1, 100);
+        t.add(2, 2, 100);
+        t
+    }
+
+    #[test]
+    fn a_systematic_error_is_explained_away() {
+        // Class 0 is read as 1 four times in ten. A region between two
+        // anchors of class 0 observed 1 1 1 1 1 1 0 1: the ASSOC decoder
+        // keeps 0 (1 is what 0 often looks like), the plain decoder with
+        // the same penalty creates an aspect of 1.
+        let t = table(60, 40);
+        let states = [0, 1, 2];
+        let obs = [1, 1, 1, 1, 1, 1, 0, 1];
+        let dec = Decoder::from_assoc(&t, &states, ASSOC_SMOOTHING, 3.0, 2);
+        assert_eq!(dec.decode(&obs, 0, 0), vec![0; 8]);
+        let plain = Decoder::plain(&t, &states, 3.0, 2);
+        assert_ne!(plain.decode(&obs, 0, 0), vec![0; 8]);
+    }
+
+    #[test]
+    fn a_real_aspect_is_kept() {
+        // Class 2 is never confused: eight 2s between anchors of 0 are an
+        // aspect of 2 for either decoder.
+        let t = table(60, 40);
+        let obs = [2; 8];
+        let dec = Decoder::from_assoc(&t, &[0, 1, 2], ASSOC_SMOOTHING, 1.0, 2);
+        assert_eq!(dec.decode(&obs, 0, 0), vec![2; 8]);
+    }
+
+    #[test]
+    fn the_minimum_extent_is_respected() {
+        // A single 2 inside 0s: with Θmin = 3 it may not become an aspect
+        // of its own, whatever its emission.
+        let t = table(60, 0);
+        let obs = [0, 0, 2, 0, 0];
+        let dec = Decoder::from_assoc(&t, &[0, 1, 2], ASSOC_SMOOTHING, 0.01, 3);
+        assert_eq!(dec.decode(&obs, 0, 0), vec![0; 5]);
+        // With Θmin = 1 and a tiny penalty it may.
+        let dec = Decoder::from_assoc(&t, &[0, 1, 2], ASSOC_SMOOTHING, 0.01, 1);
+        assert_eq!(dec.decode(&obs, 0, 0), vec![0, 0, 2, 0, 0]);
+    }
+
+    #[test]
+    fn the_change_from_left_to_right_follows_the_data() {
+        let t = table(100, 0);
+        let obs = [0, 0, 0, 2, 2];
+        let dec = Decoder::from_assoc(&t, &[0, 1, 2], ASSOC_SMOOTHING, 2.0, 3);
+        assert_eq!(dec.decode(&obs, 0, 2), vec![0, 0, 0, 2, 2]);
+        // Missing views cost nothing; the change still happens once.
+        let obs = [0, MISSING, MISSING, 2, 2];
+        let out = dec.decode(&obs, 0, 2);
+        assert_eq!(out[0], 0);
+        assert_eq!(out[4], 2);
+        assert_eq!(out.windows(2).filter(|w| w[0] != w[1]).count(), 1);
+    }
+
+    #[test]
+    fn anchors_outside_the_states_are_allowed() {
+        let t = table(100, 0);
+        let dec = Decoder::from_assoc(&t, &[0, 1], ASSOC_SMOOTHING, 2.0, 2);
+        let out = dec.decode(&[2, 2, 2], 0, 2);
+        assert_eq!(out, vec![2, 2, 2]);
+    }
+
+    proptest! {
+        /// Noise-free data (runs of ≥ Θmin sites of valid classes between
+        /// anchors of the first and last run's class) decodes to itself.
+        #[test]
+        fn noise_free_data_decodes_to_itself(
+            runs in proptest::collection::vec((0u32..4, 3usize..8), 1..6),
+            penalty in 0.1f64..3.0,
+        ) {
+            let mut t = AssocTable::new(4);
+            for c in 0..4 {
+                t.add(c, c, 50);
+            }
+            let obs: Vec<u32> = runs
+                .iter()
+                .flat_map(|&(c, n)| std::iter::repeat_n(c, n))
+                .collect();
+            let dec = Decoder::from_assoc(&t, &[0, 1, 2, 3], ASSOC_SMOOTHING, penalty, 3);
+            let out = dec.decode(&obs, obs[0], obs[obs.len() - 1]);
+            prop_assert_eq!(out, obs);
+        }
+    }
+}
