@@ -46,11 +46,17 @@ fn main() {
         }
         Some("tune") => {
             let tsets = load(&args[2]);
-            let grid = builder_grid();
+            let prior = aag::aag::AssocPrior::learn(tsets.iter().flat_map(|m| &m.objects));
+            let grid = builder_grid(Some(&prior));
             let (best, pts) = tune_builder(&tsets, &grid).expect("tune");
             let mut sorted = pts.clone();
             sorted.sort_by(|a, b| b.accuracy.total_cmp(&a.accuracy));
-            for p in sorted.iter().take(15) {
+            for p in sorted.iter().take(
+                std::env::var("TOP")
+                    .ok()
+                    .and_then(|v| v.parse().ok())
+                    .unwrap_or(15),
+            ) {
                 println!("{:7.2} {:5.2} {}", p.accuracy, p.f1, p.label);
             }
             let def = aag::aag::BuilderConfig::default();

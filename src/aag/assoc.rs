@@ -107,6 +107,50 @@ pub struct AssocOutput {
     pub counts: Vec<Vec<u64>>,
 }
 
+/// A prior ASSOC_TABLE over feature vectors, learned where the truth is
+/// known (rendered views of the rig, the same detector; issue #15):
+/// `(observed, actual, count)` triples. The builder maps it onto a model
+/// base's class-candidates and adds it to the ASSOC_TABLE the decoder
+/// reads ([`crate::aag::BuilderConfig::assoc_prior`]).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct AssocPrior {
+    /// `(observed, actual, count)`, sorted, one triple per pair.
+    pub pairs: Vec<(ClassCandidate, ClassCandidate, u64)>,
+}
+
+impl AssocPrior {
+    /// Counts every observed site of `objects` with a truth as
+    /// (observed, true) pairs.
+    pub fn learn<'a>(objects: impl IntoIterator<Item = &'a crate::labels::RawAspectData>) -> Self {
+        let mut m: BTreeMap<(ClassCandidate, ClassCandidate), u64> = BTreeMap::new();
+        for o in objects {
+            let Some(truth) = o.truth.as_ref() else {
+                continue;
+            };
+            for (s, t) in o.sites.iter().zip(truth) {
+                if let Some(s) = s {
+                    *m.entry((s.clone(), t.clone())).or_insert(0) += 1;
+                }
+            }
+        }
+        AssocPrior {
+            pairs: m.into_iter().map(|((o, a), n)| (o, a, n)).collect(),
+        }
+    }
+
+    /// `table` plus the prior's counts for the pairs whose two vectors are
+    /// class-candidates of `classes` (index order, sorted).
+    pub fn added_to(&self, table: &AssocTable, classes: &[ClassCandidate]) -> AssocTable {
+        let mut t = table.clone();
+        for (o, a, n) in &self.pairs {
+            if let (Ok(oi), Ok(ai)) = (classes.binary_search(o), classes.binary_search(a)) {
+                t.add(oi as u32, ai as u32, *n);
+            }
+        }
+        t
+    }
+}
+
 /// "Correctness" of Phase II estimates (Table I): the percentage of
 /// ASSOC_TABLE entries whose side of T1 — P(actual | observed) ≥ T1 or
 /// below — after Phase II is the same after Phase III. The entries judged
@@ -138,6 +182,31 @@ mod tests {
         assert_eq!(t.p(1, 0), 0.25);
         assert_eq!(t.p(1, 2), 1.0);
         assert_eq!(t.p(0, 1), 0.0, "an empty row knows nothing");
+    }
+
+    #[test]
+    fn a_prior_is_learned_from_the_truth_and_mapped_onto_classes() {
+        use crate::labels::{FeatureVector, RawAspectData, Topology};
+        let fv = |x: u32| FeatureVector(vec![x]);
+        let o = RawAspectData {
+            object: "t".into(),
+            features: vec!["x".into()],
+            topology: Topology::Circle { sites: 4 },
+            sites: vec![Some(fv(1)), Some(fv(1)), None, Some(fv(2))],
+            truth: Some(vec![fv(2), fv(1), fv(2), fv(2)]),
+            directions: None,
+            source: None,
+        };
+        let p = AssocPrior::learn([&o]);
+        assert_eq!(
+            p.pairs,
+            vec![(fv(1), fv(1), 1), (fv(1), fv(2), 1), (fv(2), fv(2), 1)]
+        );
+        // Classes ⟨1⟩ ⟨2⟩ ⟨5⟩: ⟨1⟩ observed as actual ⟨2⟩ once.
+        let t = p.added_to(&AssocTable::new(3), &[fv(1), fv(2), fv(5)]);
+        assert_eq!(t.count(0, 1), 1);
+        assert_eq!(t.count(1, 1), 1);
+        assert_eq!(t.support(2), 0);
     }
 
     #[test]

@@ -308,9 +308,23 @@ pub fn build_with<S: Strategy>(
     let states: Vec<u32> = (0..classes.len() as u32)
         .filter(|&c| class_stats.is_valid(c, cfg))
         .collect();
+    let with_prior = |table: &AssocTable| match &cfg.assoc_prior {
+        Some(p) => p.added_to(table, &classes),
+        None => table.clone(),
+    };
     let decoder = |table: &AssocTable, rule: super::DecisionRule| match rule {
+        super::DecisionRule::AssocDecode if cfg.decode_factorised => {
+            Some(Decoder::from_assoc_factorised(
+                &with_prior(table),
+                &classes,
+                &states,
+                ASSOC_SMOOTHING,
+                cfg.decode_penalty,
+                cfg.theta_min,
+            ))
+        }
         super::DecisionRule::AssocDecode => Some(Decoder::from_assoc(
-            table,
+            &with_prior(table),
             &states,
             ASSOC_SMOOTHING,
             cfg.decode_penalty,

@@ -26,8 +26,11 @@
 //! O(δ · K · Θmin) for K classes; hand-written (an HMM crate would not
 //! carry the minimum extent or the fixed ends).
 
+use std::collections::{BTreeMap, BTreeSet};
+
 use super::assoc::AssocTable;
 use super::MISSING;
+use crate::labels::ClassCandidate;
 
 /// Additive (Lidstone) smoothing α of the ASSOC_TABLE columns:
 /// P(o | x) = (ASSOC[o][x] + α) / (Σ_o' ASSOC[o'][x] + α·N_C). Not in the
@@ -78,6 +81,62 @@ impl Decoder {
                 let num = assoc.count(o as u32, x) as f64 + alpha;
                 let den = col[x as usize] + alpha * n as f64;
                 cost[o * k + j] = -(num / den).ln();
+            }
+        }
+        Decoder {
+            states: states.to_vec(),
+            n_obs: n,
+            cost,
+            penalty,
+            min_extent: min_extent.max(1),
+        }
+    }
+
+    /// Emissions factorised per feature: P(o | x) = Π_f P_f(o_f | x_f), each
+    /// P_f from the ASSOC_TABLE's counts pooled over the classes with those
+    /// feature values and smoothed by `alpha` over the values feature f
+    /// takes in `classes`. A systematic error of one feature (a circle
+    /// missed) is then learned once for every class that has it.
+    pub fn from_assoc_factorised(
+        assoc: &AssocTable,
+        classes: &[ClassCandidate],
+        states: &[u32],
+        alpha: f64,
+        penalty: f64,
+        min_extent: usize,
+    ) -> Self {
+        let n = assoc.len();
+        let nf = classes.first().map_or(0, |c| c.0.len());
+        // Per feature: counts[(observed value, actual value)], column totals
+        // by actual value, and the number of distinct values.
+        let mut pair: Vec<BTreeMap<(u32, u32), f64>> = vec![BTreeMap::new(); nf];
+        let mut col: Vec<BTreeMap<u32, f64>> = vec![BTreeMap::new(); nf];
+        let mut values: Vec<BTreeSet<u32>> = vec![BTreeSet::new(); nf];
+        for c in classes {
+            for (f, &v) in c.0.iter().enumerate().take(nf) {
+                values[f].insert(v);
+            }
+        }
+        for (o, a, c) in assoc.entries() {
+            let (ov, av) = (&classes[o as usize].0, &classes[a as usize].0);
+            for f in 0..nf.min(ov.len()).min(av.len()) {
+                *pair[f].entry((ov[f], av[f])).or_insert(0.0) += c as f64;
+                *col[f].entry(av[f]).or_insert(0.0) += c as f64;
+            }
+        }
+        let k = states.len();
+        let mut cost = vec![0.0; n * k];
+        for o in 0..n {
+            for (j, &x) in states.iter().enumerate() {
+                let (ov, xv) = (&classes[o].0, &classes[x as usize].0);
+                let mut c = 0.0;
+                for f in 0..nf.min(ov.len()).min(xv.len()) {
+                    let num = pair[f].get(&(ov[f], xv[f])).copied().unwrap_or(0.0) + alpha;
+                    let den =
+                        col[f].get(&xv[f]).copied().unwrap_or(0.0) + alpha * values[f].len() as f64;
+                    c -= (num / den).ln();
+                }
+                cost[o * k + j] = c;
             }
         }
         Decoder {

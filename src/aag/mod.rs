@@ -23,7 +23,7 @@ pub mod sphere;
 
 use serde::{Deserialize, Serialize};
 
-pub use assoc::{AssocOutput, AssocTable};
+pub use assoc::{AssocOutput, AssocPrior, AssocTable};
 pub use boundary::DecisionRule;
 pub use builder::{build_with, Strategy};
 pub use census::{Census, ErrorType};
@@ -93,6 +93,16 @@ pub struct BuilderConfig {
     /// the decode rules ([`DecisionRule::Decode`], [`DecisionRule::AssocDecode`];
     /// an extension beyond the paper, which has no such symbol).
     pub decode_penalty: f64,
+    /// With [`DecisionRule::AssocDecode`], the emissions are factorised per
+    /// feature (P(o | x) = Π_f P_f(o_f | x_f), [`decode::Decoder::from_assoc_factorised`]);
+    /// otherwise one ASSOC_TABLE column per class.
+    #[serde(skip_serializing_if = "is_false")]
+    pub decode_factorised: bool,
+    /// With [`DecisionRule::AssocDecode`], a prior ASSOC_TABLE learned
+    /// where the truth is known, added to the model base's table before the
+    /// decoder reads it (an extension beyond the paper).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub assoc_prior: Option<AssocPrior>,
     /// When true, a small candidate (extent < Θmin) whose class-candidate
     /// is *valid* (observed at ≥ N_min sites, or with a valid candidate
     /// somewhere) is an anchor like a valid candidate, not an error (the
@@ -122,6 +132,8 @@ impl Default for BuilderConfig {
             assoc_min_support: None,
             census_neighbourhood: None,
             decode_penalty: decode::DEFAULT_DECODE_PENALTY,
+            decode_factorised: false,
+            assoc_prior: None,
             anchor_valid_classes: false,
         }
     }

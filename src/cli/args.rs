@@ -320,6 +320,10 @@ pub struct BuilderArgs {
     /// −ln units); 0 ≤ value ≤ 10^6.
     #[arg(long, default_value_t = BuilderConfig::default().decode_penalty, value_parser = weight)]
     pub decode_penalty: f64,
+    /// With `--decision-rule assoc-decode`, factorise the emissions per
+    /// feature: P(o | x) = Π_f P_f(o_f | x_f).
+    #[arg(long)]
+    pub decode_factorised: bool,
     /// τ: steps with d > τ are prominent discontinuities (η's ρ); 0 ≤ value ≤ 10^6.
     #[arg(long, default_value_t = DemeritConfig::default().tau, value_parser = weight, help_heading = "Demerit Coefficient η")]
     pub tau: f64,
@@ -382,6 +386,8 @@ impl BuilderArgs {
             assoc_min_support: self.assoc_min_support,
             census_neighbourhood: self.census_neighbourhood,
             decode_penalty: self.decode_penalty,
+            decode_factorised: self.decode_factorised,
+            assoc_prior: None,
             anchor_valid_classes: false,
         }
     }

@@ -370,8 +370,9 @@ pub struct BuilderPoint {
 /// The grid the builder is tuned over (issue #15, one protocol for every
 /// cleaner): the decision rule (the paper's readings and the decoders),
 /// Θmin (with Θp = 2Θmin, N_min = 2Θmin as in the defaults), T2–T4 for
-/// Fig. 7's rules, and λ_d for the decoders.
-pub fn builder_grid() -> Vec<BuilderConfig> {
+/// Fig. 7's rules, and λ_d for the decoders; with `prior` (learned on the
+/// tuning seeds' truth) also the ASSOC decoder with that prior.
+pub fn builder_grid(prior: Option<&crate::aag::AssocPrior>) -> Vec<BuilderConfig> {
     use crate::aag::DecisionRule as R;
     let base = BuilderConfig::default();
     let mut out = Vec::new();
@@ -393,11 +394,22 @@ pub fn builder_grid() -> Vec<BuilderConfig> {
                 });
             }
         }
-        for rule in [R::AssocDecode, R::Decode] {
+        let mut decoders = vec![
+            (R::AssocDecode, false, None),
+            (R::AssocDecode, true, None),
+            (R::Decode, false, None),
+        ];
+        if let Some(p) = prior {
+            decoders.push((R::AssocDecode, false, Some(p.clone())));
+            decoders.push((R::AssocDecode, true, Some(p.clone())));
+        }
+        for (rule, fact, prior) in decoders {
             for pen in [1.0, 2.0, 4.0, 6.0, 8.0, 12.0, 16.0] {
                 out.push(BuilderConfig {
                     decision_rule: rule,
                     decode_penalty: pen,
+                    decode_factorised: fact,
+                    assoc_prior: prior.clone(),
                     ..at.clone()
                 });
             }
@@ -418,6 +430,12 @@ pub fn describe_builder(c: &BuilderConfig) -> String {
     );
     if c.decision_rule.decodes() {
         s.push_str(&format!(", λ_d {}", c.decode_penalty));
+        if c.decode_factorised {
+            s.push_str(", factorised");
+        }
+        if c.assoc_prior.is_some() {
+            s.push_str(", prior");
+        }
     } else {
         s.push_str(&format!(", T2 {} T3 {} T4 {}", c.t2, c.t3, c.t4));
     }
