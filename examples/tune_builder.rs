@@ -4,6 +4,7 @@
 //!
 //! cargo run --release --example tune_builder -- render aircraft|polyhedra NOISE SEED N OUT.json [WxH]
 //! cargo run --release --example tune_builder -- tune TUNING.json [REPORT.json]
+//! cargo run --release --example tune_builder -- loo TUNING.json REPORT.json
 use aag::experiment::images::{raw_model_bases, ImageExperiment};
 use aag::experiment::{builder_grid, score_cleaners, tune_builder, tune_circle_baselines};
 use aag::experiment::{TUNING_LAMBDAS, TUNING_WINDOWS};
@@ -78,6 +79,51 @@ fn main() {
                     );
                 }
             }
+        }
+        Some("loo") => {
+            // The tuned builder with its prior learned from the tuning
+            // seeds' *other* objects only: each object's site accuracy when
+            // its own views never entered the prior.
+            let tsets = load(&args[2]);
+            let rsets = load(&args[3]);
+            let prior = aag::aag::AssocPrior::learn(tsets.iter().flat_map(|m| &m.objects));
+            let (best, _) = tune_builder(&tsets, &builder_grid(Some(&prior))).expect("tune");
+            let names: Vec<String> = rsets[0].objects.iter().map(|o| o.object.clone()).collect();
+            let (mut with, mut without) = (0.0, 0.0);
+            for (i, name) in names.iter().enumerate() {
+                let p = aag::aag::AssocPrior::learn(
+                    tsets
+                        .iter()
+                        .flat_map(|m| m.objects.iter().filter(|o| &o.object != name)),
+                );
+                let mut acc = [0.0; 2];
+                for (k, cfg) in [
+                    best.clone(),
+                    aag::aag::BuilderConfig {
+                        assoc_prior: best.assoc_prior.as_ref().map(|_| p.clone()),
+                        ..best.clone()
+                    },
+                ]
+                .iter()
+                .enumerate()
+                {
+                    for mb in &rsets {
+                        let out = aag::aag::build_model_base(mb, cfg).expect("build");
+                        let truth = mb.objects[i].truth.as_ref().expect("truth");
+                        let l = &out.objects[i].labels;
+                        let hit = l
+                            .iter()
+                            .zip(truth)
+                            .filter(|(&c, t)| out.classes.get(c as usize) == Some(*t))
+                            .count();
+                        acc[k] += 100.0 * hit as f64 / truth.len() as f64 / rsets.len() as f64;
+                    }
+                }
+                println!("{name}: own prior {:.2}, left out {:.2}", acc[0], acc[1]);
+                with += acc[0] / names.len() as f64;
+                without += acc[1] / names.len() as f64;
+            }
+            println!("mean: prior with the object {with:.2}, object left out {without:.2}");
         }
         _ => eprintln!("usage: see the file's doc comment"),
     }

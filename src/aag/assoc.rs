@@ -138,6 +138,18 @@ impl AssocPrior {
         }
     }
 
+    /// Per class-candidate of `classes`, the prior's count of sites whose
+    /// actual class it is.
+    pub fn actual_support(&self, classes: &[ClassCandidate]) -> Vec<u64> {
+        let mut out = vec![0; classes.len()];
+        for (_, a, n) in &self.pairs {
+            if let Ok(ai) = classes.binary_search(a) {
+                out[ai] += n;
+            }
+        }
+        out
+    }
+
     /// `table` plus the prior's counts for the pairs whose two vectors are
     /// class-candidates of `classes` (index order, sorted).
     pub fn added_to(&self, table: &AssocTable, classes: &[ClassCandidate]) -> AssocTable {

@@ -305,8 +305,20 @@ pub fn build_with<S: Strategy>(
         min_support: cfg.assoc_min_support() as u64,
     };
     // The decode rules' states: the model base's valid class-candidates.
+    // With a prior, also the classes the prior has seen as actual at ≥
+    // N_min sites (true aspects the raw data rarely shows as themselves).
+    let prior_actual = cfg
+        .assoc_prior
+        .as_ref()
+        .map(|p| p.actual_support(&classes))
+        .unwrap_or_default();
     let states: Vec<u32> = (0..classes.len() as u32)
-        .filter(|&c| class_stats.is_valid(c, cfg))
+        .filter(|&c| {
+            class_stats.is_valid(c, cfg)
+                || prior_actual
+                    .get(c as usize)
+                    .is_some_and(|&n| n >= cfg.n_min as u64)
+        })
         .collect();
     let with_prior = |table: &AssocTable| match &cfg.assoc_prior {
         Some(p) => p.added_to(table, &classes),

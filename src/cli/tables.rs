@@ -9,7 +9,7 @@ use std::time::Instant;
 use aag::aag::build_model_base;
 use aag::aag::document::documents;
 use aag::aag::sphere::sphere_defaults;
-use aag::aag::BuilderConfig;
+use aag::aag::{AssocPrior, BuilderConfig};
 use aag::baseline::sphere::DEFAULT_SPHERE_POTTS_LAMBDA;
 use aag::baseline::BaselineConfig;
 use aag::cad::builtin::builtin;
@@ -22,8 +22,8 @@ use aag::experiment::images::{
 };
 use aag::experiment::sphere::{run_sphere, tune_sphere_lambda, SphereColumn, SphereExperiment};
 use aag::experiment::{
-    baseline_rows, census_rows, run_model_bases, table_rows, tune_circle_baselines, DataSetResult,
-    TableRow, TuningPoint,
+    baseline_rows, builder_grid, census_rows, describe_builder, run_model_bases, table_rows,
+    tune_builder, tune_circle_baselines, BuilderPoint, DataSetResult, TableRow, TuningPoint,
 };
 use aag::features::config::DetectorConfig;
 use aag::metrics::{DemeritConfig, ModelBaseMetrics};
@@ -59,6 +59,8 @@ pub const DEFAULT_TUNING_SEED: u64 = 1_000_001;
 /// Seed of the first calibration data set.
 pub const DEFAULT_CALIBRATION_SEED: u64 = 2_000_001;
 pub use aag::experiment::{TUNING_LAMBDAS, TUNING_WINDOWS};
+/// Builder tuning points printed (best first); `tuning.json` has all.
+pub const BUILDER_TUNING_SHOWN: usize = 12;
 /// Sphere Potts λ values tried on the tuning seeds.
 pub const TUNING_SPHERE_LAMBDAS: [f64; 7] = [0.3, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0];
 /// Noise scales of the calibration grid (× medium).
@@ -209,6 +211,9 @@ struct BaseRun {
     baselines: BaselineConfig,
     windows: Vec<TuningPoint>,
     lambdas: Vec<TuningPoint>,
+    /// The builder tuned on the tuning seeds (issue #15) and every point.
+    builder: BuilderConfig,
+    builder_points: Vec<BuilderPoint>,
     first: aag::labels::ModelBase,
     seconds_views: f64,
     seconds_build: f64,
@@ -234,6 +239,10 @@ fn run_base(
     pb.finish_and_clear();
     let (baselines, windows, lambdas) =
         tune_circle_baselines(&tsets, builder, &TUNING_WINDOWS, &TUNING_LAMBDAS)?;
+    // The builder, by the same criterion on the same seeds; the prior
+    // ASSOC is learned from the tuning seeds' truth only.
+    let prior = AssocPrior::learn(tsets.iter().flat_map(|m| &m.objects));
+    let (tuned, builder_points) = tune_builder(&tsets, &builder_grid(Some(&prior)))?;
     // Reported seeds.
     let exp = experiment(args, base, scale, args.seed, datasets)?;
     let pb = bar(global.quiet, exp.views(), &format!("{label} views"));
@@ -242,10 +251,12 @@ fn run_base(
     pb.finish_and_clear();
     let seconds_views = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
-    let results = run_model_bases(&sets, builder, demerit, &baselines)?;
+    let results = run_model_bases(&sets, &tuned, demerit, &baselines)?;
+    let untuned = run_model_bases(&sets, builder, demerit, &baselines)?;
     let seconds_build = t1.elapsed().as_secs_f64();
     let metrics: Vec<ModelBaseMetrics> = results.iter().map(|r| r.metrics.clone()).collect();
     let mut rows = table_rows(&metrics, paper);
+    rows.extend(untuned_rows(&untuned));
     rows.extend(baseline_rows(&results));
     let census = census_rows(&metrics, Some(paper_census));
     let first = sets.into_iter().next().context("no data set")?;
@@ -258,6 +269,8 @@ fn run_base(
         baselines,
         windows,
         lambdas,
+        builder: tuned,
+        builder_points,
         first,
         seconds_views,
         seconds_build,
@@ -456,6 +469,40 @@ fn tuning_md(run: &BaseRun, seeds: (u64, u64)) -> String {
     )
 }
 
+/// The truth rows of the AAG built with the untuned defaults.
+fn untuned_rows(sets: &[DataSetResult]) -> Vec<TableRow> {
+    let metrics: Vec<ModelBaseMetrics> = sets.iter().map(|r| r.metrics.clone()).collect();
+    table_rows(&metrics, &[])
+        .into_iter()
+        .filter(|r| r.name.contains("AAG") || r.name.starts_with("Err. redn."))
+        .map(|r| TableRow {
+            name: format!("{} [untuned defaults]", r.name),
+            ..r
+        })
+        .collect()
+}
+
+/// The builder's tuning: the best `BUILDER_TUNING_SHOWN` points.
+fn builder_tuning_md(run: &BaseRun, seeds: (u64, u64)) -> String {
+    let mut pts = run.builder_points.clone();
+    pts.sort_by(|a, b| b.accuracy.total_cmp(&a.accuracy));
+    let rows: Vec<Vec<String>> = pts
+        .iter()
+        .take(BUILDER_TUNING_SHOWN)
+        .map(|p| vec![p.label.clone(), num(p.accuracy), num(p.f1)])
+        .collect();
+    format!(
+        "{} builder, tuning seeds {}..{} ({} points; best {} shown; chosen: {}):\n\n{}",
+        run.label,
+        seeds.0,
+        seeds.1,
+        pts.len(),
+        BUILDER_TUNING_SHOWN,
+        describe_builder(&run.builder),
+        markdown(&["builder", "site acc. AAG %", "boundary F1"], &rows),
+    )
+}
+
 fn run_seed_range(seed: u64, n: usize) -> (u64, u64) {
     (seed, seed + n.max(1) as u64 - 1)
 }
@@ -466,7 +513,7 @@ fn describe(run: &BaseRun, tuning_seed: u64, tuning_sets: usize) -> String {
     let (a, b) = run_seed_range(e.seed, e.datasets);
     let (ta, tb) = run_seed_range(tuning_seed, tuning_sets);
     format!(
-        "{}: {} ({} objects), {} data sets (seeds {a}..{b}), {} steps, {}x{} images, noise scale {} × medium (Gaussian σ {:.2}, blur σ {:.2}, light ±{:.3}/{:.2}°, turntable {:.2}°, JPEG {:?}), {} shading variants per view, backend {}; baselines tuned on seeds {ta}..{tb}: w = {}, λ = {}\n",
+        "{}: {} ({} objects), {} data sets (seeds {a}..{b}), {} steps, {}x{} images, noise scale {} × medium (Gaussian σ {:.2}, blur σ {:.2}, light ±{:.3}/{:.2}°, turntable {:.2}°, JPEG {:?}), {} shading variants per view, backend {}; baselines tuned on seeds {ta}..{tb}: w = {}, λ = {}; builder tuned on the same seeds: {}\n",
         run.label,
         e.base.name(),
         e.base.models().len(),
@@ -485,6 +532,7 @@ fn describe(run: &BaseRun, tuning_seed: u64, tuning_sets: usize) -> String {
         e.backend.name(),
         run.baselines.mode_window,
         run.baselines.potts_lambda,
+        describe_builder(&run.builder),
     )
 }
 
@@ -707,6 +755,11 @@ pub fn run(args: TablesArgs, global: &GlobalArgs) -> anyhow::Result<()> {
                 r,
                 run_seed_range(args.tuning_seed, args.tuning_datasets),
             ));
+            text.push('\n');
+            text.push_str(&builder_tuning_md(
+                r,
+                run_seed_range(args.tuning_seed, args.tuning_datasets),
+            ));
         }
         let refs: Vec<&BaseRun> = runs.iter().collect();
         files.push((
@@ -735,7 +788,9 @@ pub fn run(args: TablesArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         ));
         let jt: Vec<_> = runs
             .iter()
-            .map(|r| json!({"model_base": r.label, "tuning_seed": args.tuning_seed, "tuning_datasets": args.tuning_datasets, "chosen": r.baselines, "windows": r.windows, "lambdas": r.lambdas}))
+            .map(|r| json!({"model_base": r.label, "tuning_seed": args.tuning_seed, "tuning_datasets": args.tuning_datasets, "chosen": r.baselines, "windows": r.windows, "lambdas": r.lambdas,
+                "builder_chosen": describe_builder(&r.builder),
+                "builder": r.builder_points.iter().map(|p| json!({"builder": p.label, "accuracy": p.accuracy, "f1": p.f1})).collect::<Vec<_>>()}))
             .collect();
         files.push((
             args.out.join("tuning.json"),
@@ -746,7 +801,7 @@ pub fn run(args: TablesArgs, global: &GlobalArgs) -> anyhow::Result<()> {
                 ModelBaseKind::Aircraft => "mb1",
                 ModelBaseKind::Polyhedra => "mb2",
             });
-            files.extend(base_files(r, &dir, &builder, &demerit, !args.no_report)?);
+            files.extend(base_files(r, &dir, &r.builder, &demerit, !args.no_report)?);
         }
     }
     if !skip(Part::Iii) {

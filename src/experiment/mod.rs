@@ -565,3 +565,40 @@ pub fn score_cleaners(
     }
     Ok(s)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::sim::{simulate, SimConfig};
+
+    #[test]
+    fn builder_tuning_takes_the_most_accurate_point_and_beats_the_defaults() {
+        let sets: Vec<ModelBase> = (0..2)
+            .map(|k| {
+                simulate(&SimConfig {
+                    seed: 500 + k,
+                    ..SimConfig::default()
+                })
+                .model_base
+            })
+            .collect();
+        let prior = crate::aag::AssocPrior::learn(sets.iter().flat_map(|m| &m.objects));
+        let grid = builder_grid(Some(&prior));
+        let (best, pts) = tune_builder(&sets, &grid).expect("tuning runs");
+        assert_eq!(pts.len(), grid.len());
+        let max = pts.iter().map(|p| p.accuracy).fold(f64::MIN, f64::max);
+        let chosen = pts
+            .iter()
+            .find(|p| p.config == best)
+            .expect("chosen is a point");
+        assert_eq!(chosen.accuracy, max);
+        // The points differ (the grid is not degenerate), and the chosen
+        // builder is at least as accurate as the defaults on these sets.
+        assert!(pts.iter().any(|p| p.accuracy < max));
+        let bl = BaselineConfig::default();
+        let tuned = score_cleaners(&sets, &best, &bl).expect("score");
+        let def = score_cleaners(&sets, &BuilderConfig::default(), &bl).expect("score");
+        assert!(tuned.aag >= def.aag, "{} < {}", tuned.aag, def.aag);
+        assert!(tuned.raw > 0.0 && tuned.raw == def.raw);
+    }
+}
