@@ -195,6 +195,90 @@ pub fn list_files(dir: &Path) -> Result<Vec<PathBuf>> {
         .collect())
 }
 
+/// An image file, read whole and decoded with the size limits of
+/// [`crate::features::folder::decode_image`].
+pub fn read_image(path: &Path) -> Result<image::DynamicImage> {
+    read_bytes(path).and_then(|b| crate::features::folder::decode_image(path, &b))
+}
+
+/// The images of an object folder, in order: from `manifest` when given
+/// (or `manifest.txt` / `images.txt` found in the folder), else the image
+/// files in natural order of their names.
+pub fn list_images(dir: &Path, manifest: Option<&Path>) -> Result<Vec<PathBuf>> {
+    use crate::features::folder;
+    let meta = std::fs::metadata(dir).map_err(|e| Error::io(dir, e))?;
+    if !meta.is_dir() {
+        return Err(Error::bad_file(dir, "not a folder"));
+    }
+    let found = folder::MANIFEST_NAMES
+        .iter()
+        .map(|n| dir.join(n))
+        .find(|p| p.is_file());
+    if let Some(m) = manifest.map(Path::to_path_buf).or(found) {
+        let names = folder::parse_manifest(&m, &read_text(&m)?)?;
+        let base = m
+            .parent()
+            .map(Path::to_path_buf)
+            .unwrap_or_else(|| dir.to_path_buf());
+        return Ok(names.iter().map(|n| base.join(n)).collect());
+    }
+    if list_folder(dir)?.is_empty() {
+        return Err(Error::bad_file(dir, "the folder is empty"));
+    }
+    let images = folder::image_files(&list_files(dir)?);
+    if images.is_empty() {
+        return Err(Error::bad_file(
+            dir,
+            "the folder holds no images (PNG, JPEG, BMP, TIFF, GIF, PNM)",
+        ));
+    }
+    Ok(images)
+}
+
+/// The folder → raw-aspect-data pipeline on a folder of turntable images
+/// of one object: [`list_images`], the `truth` file, then
+/// [`crate::features::folder::extract_images`] reading through
+/// [`read_bytes`]. The object is named by `cfg.object`, else by the
+/// folder's name.
+pub fn extract_folder(
+    dir: &Path,
+    cfg: &crate::features::folder::FolderConfig,
+    progress: &dyn crate::progress::Progress,
+) -> Result<crate::features::folder::FolderExtraction> {
+    use crate::features::folder;
+    let images = list_images(dir, cfg.manifest.as_deref())?;
+    let object = match &cfg.object {
+        Some(o) => o.clone(),
+        None => {
+            folder::file_name(&std::fs::canonicalize(dir).unwrap_or_else(|_| dir.to_path_buf()))
+        }
+    };
+    let object = if object.is_empty() {
+        "object".to_string()
+    } else {
+        object
+    };
+    let truth = match &cfg.truth {
+        Some(path) => {
+            let t = load_labels(path)?
+                .into_iter()
+                .next()
+                .and_then(|o| o.truth)
+                .ok_or_else(|| Error::bad_file(path, "has no `truth`"))?;
+            Some((path.as_path(), t))
+        }
+        None => None,
+    };
+    let input = folder::FolderImages {
+        folder: dir,
+        object,
+        images: &images,
+        read: &read_bytes,
+        truth,
+    };
+    folder::extract_images(input, cfg, progress)
+}
+
 /// Checks, before any work, that `out` can become an output folder: it is
 /// absent, an empty folder, or a folder an earlier run wrote (it holds
 /// [`OUTPUT_MARKER`]); no existing ancestor is a file; and none of

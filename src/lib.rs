@@ -21,6 +21,7 @@ pub mod io;
 pub mod labels;
 pub mod metrics;
 pub mod paper;
+pub mod progress;
 pub mod recognize;
 pub mod report;
 pub mod sim;

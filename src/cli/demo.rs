@@ -14,10 +14,10 @@ use aag::report::adapter::model_base_view;
 use aag::report::ReportConfig;
 use aag::sim::{simulate, ErrorRates, SimConfig};
 use aag::synth::ModelBaseKind;
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use super::args::{BackendArg, BuilderArgs, NoiseArg};
 use super::build::run_folder_files;
+use super::progress::Bar;
 use super::table::summary_table;
 use super::GlobalArgs;
 
@@ -140,19 +140,10 @@ pub fn run(args: DemoArgs, global: &GlobalArgs) -> anyhow::Result<()> {
             potts_lambda: args.potts_lambda,
         },
     };
-    let bar = if global.quiet {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::with_draw_target(Some(args.datasets as u64), ProgressDrawTarget::stderr())
-    };
-    bar.set_style(
-        ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} data sets ({elapsed})")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    bar.set_message("demo");
+    let bar = Bar::new(global.quiet, "demo", args.datasets as u64, "data sets");
     let start = std::time::Instant::now();
-    let results = run_simulated(&exp, &|| bar.inc(1))?;
-    bar.finish_and_clear();
+    let results = run_simulated(&exp, &bar)?;
+    bar.finish();
     let tables = DemoTables::new(&results, ModelBaseKind::Aircraft);
     let sets = &tables.sets;
     let mut text = format!(
@@ -315,19 +306,12 @@ fn run_images(args: DemoArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         potts_lambda: args.potts_lambda,
     };
     let n_obj = base.models().len() as u64;
-    let bar = if global.quiet {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::with_draw_target(
-            Some(args.datasets as u64 * n_obj),
-            ProgressDrawTarget::stderr(),
-        )
-    };
-    bar.set_style(
-        ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} objects rendered ({elapsed})")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    let bar = Bar::new(
+        global.quiet,
+        "demo (images)",
+        args.datasets as u64 * n_obj,
+        "objects rendered",
     );
-    bar.set_message("demo (images)");
     let start = std::time::Instant::now();
     let mut results = Vec::new();
     let mut first = None;
@@ -343,7 +327,7 @@ fn run_images(args: DemoArgs, global: &GlobalArgs) -> anyhow::Result<()> {
             extractor: Default::default(),
             backend,
         };
-        let mb = rendered_model_base(&cfg, &|| bar.inc(1))?;
+        let mb = rendered_model_base(&cfg, &bar)?;
         let out = build_model_base(&mb, &builder)?;
         let (_, metrics) = aag::metrics::evaluate(&mb, &out, &demerit);
         let scores = aag::experiment::baseline_scores(&mb, &out, &baselines);
@@ -355,7 +339,7 @@ fn run_images(args: DemoArgs, global: &GlobalArgs) -> anyhow::Result<()> {
             first = Some((mb, out));
         }
     }
-    bar.finish_and_clear();
+    bar.finish();
     let tables = DemoTables::new(&results, base);
     let mut text = format!(
         "aag demo --source images: {} data sets of {} ({} objects × {} rendered views, {} noise, {} backend, seeds {}..{}), rendered, extracted and built in {:.2} s\n\n",

@@ -3,18 +3,15 @@
 
 use std::path::{Path, PathBuf};
 
+use aag::features::folder::{self, FolderConfig, FolderExtraction, SceneFiles};
 use aag::features::scene::{Roi, SceneConfig};
-use aag::features::{self, folder, Backend, ExtractorConfig, Feature};
-use aag::labels::{FeatureVector, RawAspectData, Topology};
-use aag::report::model::ViewThumbnails;
+use aag::features::{self, ExtractorConfig};
 use aag::{io, Error};
 use anyhow::Context;
-use indicatif::{ProgressBar, ProgressStyle};
-use rayon::prelude::*;
-use serde_json::json;
 
 use super::args::config_error;
 use super::args::BackendArg;
+use super::progress::Bar;
 use super::GlobalArgs;
 
 /// Views per turn of the paper's turntable (Section IV-A).
@@ -90,33 +87,14 @@ pub struct ExtractOptions {
     pub background: Option<PathBuf>,
 }
 
-/// What an extraction produced, besides the labels.
-#[derive(Debug, Clone)]
-pub struct ExtractReport {
-    /// The raw aspect data.
-    pub labels: RawAspectData,
-    /// Files recorded as null sites.
-    pub skipped: Vec<String>,
-    /// A PNG thumbnail per site, when asked for.
-    pub thumbnails: Option<Vec<Option<Vec<u8>>>>,
-}
-
-/// The parsed, checked options.
-pub struct Prepared {
-    /// The features, in order.
-    pub features: Vec<Feature>,
-    backend: Backend,
-    config: ExtractorConfig,
-    scene: SceneConfig,
-}
-
 impl ExtractOptions {
-    /// Parses features, backend and config; all bad values are rejected
-    /// before any image is read.
-    pub fn prepare(&self) -> anyhow::Result<Prepared> {
+    /// Parses features, backend, config and the scene into the library's
+    /// [`FolderConfig`]; all bad values are rejected before any image of
+    /// the folder is read.
+    pub fn prepare(&self) -> anyhow::Result<FolderConfig> {
         let features = features::parse_features(self.features.as_deref().unwrap_or("hvc"))?;
         let backend = self.backend.backend()?;
-        let config: ExtractorConfig = match &self.config {
+        let extractor: ExtractorConfig = match &self.config {
             Some(p) => {
                 let text = io::read_text(p)?;
                 serde_json::from_str(&text)
@@ -124,7 +102,7 @@ impl ExtractOptions {
             }
             None => ExtractorConfig::default(),
         };
-        config.validate()?;
+        extractor.validate()?;
         let roi = match &self.roi {
             Some(r) => Some(
                 r.parse::<Roi>()
@@ -132,42 +110,59 @@ impl ExtractOptions {
             ),
             None => None,
         };
-        let read = |p: &Path| io::read_bytes(p).and_then(|b| folder::decode_image(p, &b));
         let scene = SceneConfig {
             roi,
             mask: match &self.mask {
-                Some(p) => Some(read(p).context("--mask")?.to_luma8()),
+                Some(p) => Some(io::read_image(p).context("--mask")?.to_luma8()),
                 None => None,
             },
             background: match &self.background {
-                Some(p) => Some(read(p).context("--background")?.to_rgb8()),
+                Some(p) => Some(io::read_image(p).context("--background")?.to_rgb8()),
                 None => None,
             },
         };
-        Ok(Prepared {
+        Ok(FolderConfig {
             features,
             backend,
-            config,
+            extractor,
             scene,
+            scene_files: SceneFiles {
+                mask: self.mask.clone(),
+                background: self.background.clone(),
+            },
+            manifest: self.manifest.clone(),
+            object: self.object.clone(),
+            truth: self.truth.clone(),
+            skip_unreadable: self.skip_unreadable,
+            resize: self.resize,
+            thumbnail_width: None,
         })
     }
 
-    /// Checks the scene options against the views' size, naming the flag
-    /// and file.
-    fn check_scene(&self, scene: &SceneConfig, size: (u32, u32)) -> anyhow::Result<()> {
-        scene.check(size.0, size.1).map_err(|e| {
-            let (flag, file) = match &e {
-                Error::Config { name: "mask", .. } => ("--mask", self.mask.as_deref()),
-                Error::Config {
-                    name: "background", ..
-                } => ("--background", self.background.as_deref()),
-                _ => ("--roi", None),
-            };
-            match file {
-                Some(f) => Error::bad_file(f, format!("{flag}: {}", scene_reason(e))).into(),
-                None => config_error(flag, scene_reason(e)),
+    /// The library's error with the flag the user typed: a scene that does
+    /// not fit the views names `--roi`/`--mask`/`--background` (and the
+    /// file), mixed sizes name `--resize`.
+    fn flag_error(&self, e: Error) -> anyhow::Error {
+        match e {
+            Error::Config { name, .. } if ["roi", "mask", "background"].contains(&name) => {
+                let (flag, file) = match name {
+                    "mask" => ("--mask", self.mask.as_deref()),
+                    "background" => ("--background", self.background.as_deref()),
+                    _ => ("--roi", None),
+                };
+                match file {
+                    Some(f) => Error::bad_file(f, format!("{flag}: {}", scene_reason(e))).into(),
+                    None => config_error(flag, scene_reason(e)),
+                }
             }
-        })
+            Error::BadFile { path, reason } if reason.contains(folder::RESIZE_HINT) => {
+                let hint = "use --resize to scale all images to the first one's size";
+                Error::bad_file(path, reason.replace(folder::RESIZE_HINT, hint)).into()
+            }
+            Error::InvalidData(e) => anyhow::Error::new(Error::InvalidData(e))
+                .context("the extracted raw aspect data is not valid"),
+            other => other.into(),
+        }
     }
 }
 
@@ -179,249 +174,23 @@ fn scene_reason(e: Error) -> String {
     }
 }
 
-/// The images of an object folder, in order: from the manifest when given
-/// (or found in the folder), else the image files in natural order.
-pub fn list_images(dir: &Path, manifest: Option<&Path>) -> anyhow::Result<Vec<PathBuf>> {
-    let meta = std::fs::metadata(dir).map_err(|e| Error::io(dir, e))?;
-    if !meta.is_dir() {
-        return Err(Error::bad_file(dir, "not a folder").into());
-    }
-    let found = folder::MANIFEST_NAMES
-        .iter()
-        .map(|n| dir.join(n))
-        .find(|p| p.is_file());
-    if let Some(m) = manifest.map(Path::to_path_buf).or(found) {
-        let names = folder::parse_manifest(&m, &io::read_text(&m)?)?;
-        let base = m
-            .parent()
-            .map(Path::to_path_buf)
-            .unwrap_or_else(|| dir.to_path_buf());
-        return Ok(names.iter().map(|n| base.join(n)).collect());
-    }
-    let entries = io::list_folder(dir)?;
-    if entries.is_empty() {
-        return Err(Error::bad_file(dir, "the folder is empty").into());
-    }
-    let files = io::list_files(dir)?;
-    let images = folder::image_files(&files);
-    if images.is_empty() {
-        return Err(Error::bad_file(
-            dir,
-            "the folder holds no images (PNG, JPEG, BMP, TIFF, GIF, PNM)",
-        )
-        .into());
-    }
-    Ok(images)
-}
-
-fn progress(quiet: bool, total: u64, msg: String) -> ProgressBar {
-    if quiet {
-        return ProgressBar::hidden();
-    }
-    let pb = ProgressBar::new(total);
-    if let Ok(style) =
-        ProgressStyle::with_template("{msg:>10} [{bar:40}] {pos}/{len} images ({eta})")
-    {
-        pb.set_style(style.progress_chars("=> "));
-    }
-    pb.set_message(msg);
-    pb
-}
-
-/// Extracts the raw aspect data of one object folder.
+/// Extracts the raw aspect data of one object folder with `cfg` (from
+/// [`ExtractOptions::prepare`]), drawing the bar, errors naming the flags.
 pub fn extract_object(
     dir: &Path,
     opts: &ExtractOptions,
+    cfg: &FolderConfig,
     quiet: bool,
-) -> anyhow::Result<ExtractReport> {
-    extract_object_with(dir, opts, quiet, None)
-}
-
-/// [`extract_object`], also making a PNG thumbnail `thumbnail_width`
-/// pixels wide of every view when given (for the report).
-pub fn extract_object_with(
-    dir: &Path,
-    opts: &ExtractOptions,
-    quiet: bool,
-    thumbnail_width: Option<u32>,
-) -> anyhow::Result<ExtractReport> {
-    let prep = opts.prepare()?;
-    let images = list_images(dir, opts.manifest.as_deref())?;
-    let object = match &opts.object {
-        Some(o) => o.clone(),
-        None => {
-            folder::file_name(&std::fs::canonicalize(dir).unwrap_or_else(|_| dir.to_path_buf()))
-        }
-    };
-    let object = if object.is_empty() {
-        "object".to_string()
-    } else {
-        object
-    };
-    let skip = opts.skip_unreadable;
-
-    // Pass 1: headers (sizes), in parallel; unreadable files fail or skip.
-    let headers: Vec<Result<(u32, u32), Error>> = images
-        .par_iter()
-        .map(|p| io::read_bytes(p).and_then(|b| folder::image_dimensions(p, &b)))
-        .collect();
-    let mut size: Option<(u32, u32)> = None;
-    for (p, h) in images.iter().zip(&headers) {
-        match h {
-            Ok(d) => match size {
-                None => size = Some(*d),
-                Some(s) if s != *d && !opts.resize => {
-                    return Err(Error::bad_file(
-                        p,
-                        format!(
-                            "image is {}×{} but the first image is {}×{} (use --resize to scale all images to the first one's size)",
-                            d.0, d.1, s.0, s.1
-                        ),
-                    )
-                    .into())
-                }
-                Some(_) => {}
-            },
-            Err(e) if !skip => return Err(clone_err(e).into()),
-            Err(_) => {}
-        }
-    }
-    let Some(size) = size else {
-        return Err(Error::bad_file(dir, "no readable image in the folder").into());
-    };
-    opts.check_scene(&prep.scene, size)?;
-
-    // Pass 2: decode, resize, detect, in parallel.
-    let pb = progress(quiet, images.len() as u64, object.clone());
-    type Site = (Option<FeatureVector>, Option<Vec<u8>>);
-    let sites: Vec<Result<Site, Error>> = images
-        .par_iter()
-        .zip(&headers)
-        .map(|(p, h)| {
-            let r = if h.is_err() {
-                Ok((None, None))
-            } else {
-                io::read_bytes(p)
-                    .and_then(|b| folder::decode_image(p, &b))
-                    .and_then(|img| {
-                        let img = if (img.width(), img.height()) != size {
-                            img.resize_exact(size.0, size.1, image::imageops::FilterType::Triangle)
-                        } else {
-                            img
-                        };
-                        let (f, c, sc, b) =
-                            (&prep.features, &prep.config, &prep.scene, prep.backend);
-                        let v = if img.color().has_color() {
-                            features::feature_vector_in_scene(&img.to_rgb8(), f, c, sc, b)
-                        } else {
-                            features::feature_vector_in_scene(&img.to_luma8(), f, c, sc, b)
-                        }?;
-                        let thumb = thumbnail_width.map(|w| ViewThumbnails::png_of(&img, w));
-                        Ok((Some(v), thumb))
-                    })
-                    .or_else(|e| {
-                        if skip && matches!(e, Error::BadFile { .. }) {
-                            Ok((None, None))
-                        } else {
-                            Err(e)
-                        }
-                    })
-            };
-            pb.inc(1);
-            r
-        })
-        .collect();
-    pb.finish_and_clear();
-    let mut out_sites = Vec::with_capacity(sites.len());
-    let mut thumbs = Vec::with_capacity(sites.len());
-    for s in sites {
-        let (v, t) = s?;
-        out_sites.push(v);
-        thumbs.push(t);
-    }
-    let thumbnails = thumbnail_width.map(|_| thumbs);
-    let skipped: Vec<String> = images
-        .iter()
-        .zip(&out_sites)
-        .filter(|(_, s)| s.is_none())
-        .map(|(p, _)| folder::file_name(p))
-        .collect();
-    if out_sites.iter().all(|s| s.is_none()) {
-        return Err(Error::bad_file(dir, "no image of the folder could be read").into());
-    }
-
-    let truth = match &opts.truth {
-        Some(t) => Some(load_truth(t, out_sites.len())?),
-        None => None,
-    };
-    let names: Vec<String> = prep.features.iter().map(|f| f.name().to_string()).collect();
-    let labels = RawAspectData {
-        object,
-        features: names,
-        topology: Topology::Circle {
-            sites: out_sites.len(),
-        },
-        sites: out_sites,
-        truth,
-        directions: None,
-        source: Some(json!({
-            "folder": dir.display().to_string(),
-            "images": images.iter().map(|p| folder::file_name(p)).collect::<Vec<_>>(),
-            "skipped": skipped,
-            "size": [size.0, size.1],
-            "extractor": {
-                "backend": prep.backend.name(),
-                "config": prep.config,
-                "roi": prep.scene.roi.map(|r| [r.x, r.y, r.width, r.height]),
-                "mask": opts.mask.as_ref().map(|p| p.display().to_string()),
-                "background": opts.background.as_ref().map(|p| p.display().to_string()),
-            },
-        })),
-    };
-    labels
-        .validate()
-        .map_err(Error::InvalidData)
-        .context("the extracted raw aspect data is not valid")?;
-    Ok(ExtractReport {
-        labels,
-        skipped,
-        thumbnails,
-    })
-}
-
-/// `aag::Error` is not `Clone`; rebuild the user-facing variants.
-fn clone_err(e: &Error) -> Error {
-    match e {
-        Error::BadFile { path, reason } => Error::bad_file(path.clone(), reason.clone()),
-        Error::Io { path, source } => Error::io(
-            path.clone(),
-            std::io::Error::new(source.kind(), source.to_string()),
-        ),
-        other => Error::bad_file(PathBuf::new(), other.to_string()),
-    }
-}
-
-/// The `truth` of a labels file, checked against the number of views.
-pub fn load_truth(path: &Path, n: usize) -> anyhow::Result<Vec<FeatureVector>> {
-    let objs = io::load_labels(path)?;
-    let t = objs
-        .into_iter()
-        .next()
-        .and_then(|o| o.truth)
-        .ok_or_else(|| Error::bad_file(path, "has no `truth`"))?;
-    if t.len() != n {
-        return Err(Error::bad_file(
-            path,
-            format!("has {} truth sites but the folder has {n} images", t.len()),
-        )
-        .into());
-    }
-    Ok(t)
+) -> anyhow::Result<FolderExtraction> {
+    let bar = Bar::new(quiet, "", 0, "images");
+    let r = io::extract_folder(dir, cfg, &bar);
+    bar.finish();
+    r.map_err(|e| opts.flag_error(e))
 }
 
 /// Tells the user about a view count other than 200 and about skipped
 /// files.
-pub fn tell(report: &ExtractReport, quiet: bool) {
+pub fn tell(report: &FolderExtraction, quiet: bool) {
     if quiet {
         return;
     }
@@ -444,7 +213,7 @@ pub fn tell(report: &ExtractReport, quiet: bool) {
 
 /// Runs `aag extract`.
 pub fn run(args: ExtractArgs, global: &GlobalArgs) -> anyhow::Result<()> {
-    let mut inputs = list_images(&args.folder, args.opts.manifest.as_deref())?;
+    let mut inputs = io::list_images(&args.folder, args.opts.manifest.as_deref())?;
     inputs.extend(
         args.opts
             .manifest
@@ -454,7 +223,8 @@ pub fn run(args: ExtractArgs, global: &GlobalArgs) -> anyhow::Result<()> {
             .cloned(),
     );
     io::check_output_file(&args.out, &inputs)?;
-    let report = extract_object(&args.folder, &args.opts, global.quiet)?;
+    let cfg = args.opts.prepare()?;
+    let report = extract_object(&args.folder, &args.opts, &cfg, global.quiet)?;
     tell(&report, global.quiet);
     io::write_atomic(&args.out, report.labels.to_json().as_bytes())?;
     if !global.quiet {

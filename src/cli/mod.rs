@@ -8,6 +8,7 @@ pub mod build;
 pub mod demo;
 pub mod extract;
 pub mod inspect;
+pub mod progress;
 pub mod recognize;
 pub mod report;
 pub mod run;

@@ -12,6 +12,7 @@
 use std::io::BufRead;
 use std::path::{Path, PathBuf};
 
+use super::progress::Bar;
 use aag::aag::document::{file_stem, AagDocument};
 use aag::experiment::images::{scaled_detector, DETECTOR_REFERENCE_WIDTH};
 use aag::features::{self, folder, Backend, ExtractorConfig, Feature};
@@ -21,7 +22,6 @@ use aag::recognize::{KnowledgeBase, KnowledgeKind, PlannerConfig, RecognizeConfi
 use aag::synth::{self, ModelBaseKind, SensorNoise, TurntableCamera};
 use aag::{io, Error};
 use anyhow::Context;
-use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 
 use super::args::{config_error, parse_size, BuilderArgs, NoiseArg};
@@ -179,19 +179,6 @@ struct Loaded {
     backend: Backend,
 }
 
-fn progress(quiet: bool, total: u64, what: &str) -> ProgressBar {
-    if quiet {
-        return ProgressBar::hidden();
-    }
-    let pb = ProgressBar::new(total);
-    if let Ok(style) = ProgressStyle::with_template(&format!(
-        "{{msg:>12}} [{{bar:40}}] {{pos}}/{{len}} {what} ({{eta}})"
-    )) {
-        pb.set_style(style.progress_chars("=> "));
-    }
-    pb
-}
-
 fn features_of(kind: ModelBaseKind) -> anyhow::Result<Vec<Feature>> {
     Ok(features::parse_features(&kind.features().join(","))?)
 }
@@ -231,10 +218,10 @@ fn load_builtin(
         Backend::Rust,
         b.build_seed,
     )?;
-    let pb = progress(quiet, scene.models.len() as u64 * b.steps as u64, "views");
-    pb.set_message(format!("builtin:{}", kind.name()));
-    let observed = trials::observe_all(&scene, b.build_seed, &|| pb.inc(1))?;
-    pb.finish_and_clear();
+    let total = scene.models.len() as u64 * b.steps as u64;
+    let pb = Bar::new(quiet, &format!("builtin:{}", kind.name()), total, "views");
+    let observed = trials::observe_all(&scene, b.build_seed, &pb)?;
+    pb.finish();
     let docs = trials::build_documents(&scene, observed, &builder)?;
     Ok(Loaded {
         docs,
@@ -532,10 +519,9 @@ fn run_kind(
     n: usize,
     quiet: bool,
 ) -> anyhow::Result<(Vec<TrialRecord>, TrialTotals)> {
-    let pb = progress(quiet, n as u64, "trials");
-    pb.set_message(kb.kind.name());
-    let records = trials::run_trials(kb, scene, cfg, seed, n, &|| pb.inc(1))?;
-    pb.finish_and_clear();
+    let pb = Bar::new(quiet, kb.kind.name(), n as u64, "trials");
+    let records = trials::run_trials(kb, scene, cfg, seed, n, &pb)?;
+    pb.finish();
     let totals = trials::totals(kb, &records);
     Ok((records, totals))
 }

@@ -162,8 +162,10 @@ pub fn run(args: RunArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         if o.truth.is_none() && dir.join(TRUTH_FILE).is_file() {
             o.truth = Some(dir.join(TRUTH_FILE));
         }
-        let thumbs = (!args.no_report).then_some(THUMBNAIL_WIDTH);
-        let report = extract::extract_object_with(dir, &o, global.quiet, thumbs)
+        let mut cfg = prep.clone();
+        cfg.truth = o.truth.clone();
+        cfg.thumbnail_width = (!args.no_report).then_some(THUMBNAIL_WIDTH);
+        let report = extract::extract_object(dir, &o, &cfg, global.quiet)
             .with_context(|| format!("extracting features from {}", dir.display()))?;
         extract::tell(&report, global.quiet);
         if let Some(t) = report.thumbnails {

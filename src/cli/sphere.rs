@@ -13,12 +13,14 @@ use aag::cad::{sphere_labels, FeatureConfig};
 use aag::experiment::sphere::{run_sphere, SphereColumn, SphereExperiment};
 use aag::labels::ModelBase;
 use aag::metrics::DemeritConfig;
+use aag::progress::Progress;
 use aag::report::adapter::sphere_object_view;
 use aag::report::{dot, ModelBaseView, ReportConfig};
 use aag::viewspace::GeodesicSphere;
 use aag::{io, Error};
 use anyhow::Context;
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+use super::progress::Bar;
 
 use super::GlobalArgs;
 
@@ -136,24 +138,17 @@ pub fn run(args: SphereArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     })?;
     let demerit = DemeritConfig::default();
 
-    let bar = if global.quiet {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::with_draw_target(
-            Some(args.noise.len() as u64 + 1),
-            ProgressDrawTarget::stderr(),
-        )
-    };
-    bar.set_style(
-        ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} ({elapsed})")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    let bar = Bar::new(
+        global.quiet,
+        "sphere features",
+        args.noise.len() as u64 + 1,
+        "steps",
     );
-    bar.set_message("sphere features");
     let mut clean = sphere_labels(&name, &poly, &sphere, &FeatureConfig::default());
     if let Some(serde_json::Value::Object(m)) = clean.source.as_mut() {
         m.insert("pose_roll_pitch_yaw_deg".into(), serde_json::json!(pose));
     }
-    bar.inc(1);
+    bar.tick();
     let exp = SphereExperiment {
         noise: args.noise.clone(),
         seed: args.seed,
@@ -161,8 +156,8 @@ pub fn run(args: SphereArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         demerit: demerit.clone(),
         potts_lambda: DEFAULT_SPHERE_POTTS_LAMBDA,
     };
-    bar.set_message("noise levels");
-    let runs = run_sphere(&clean, &sphere, &exp, &|| bar.inc(1))?;
+    bar.label("noise levels");
+    let runs = run_sphere(&clean, &sphere, &exp, &bar)?;
     let mut files: Vec<(PathBuf, Vec<u8>)> =
         vec![(args.out.join("features.json"), clean.to_json().into_bytes())];
     let mut views = Vec::new();
@@ -210,7 +205,7 @@ pub fn run(args: SphereArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         views.push(view);
     }
     let columns: Vec<SphereColumn> = runs.into_iter().map(|r| r.column).collect();
-    bar.finish_and_clear();
+    bar.finish();
     let n_classes = {
         let mut c: Vec<_> = clean.sites.iter().flatten().collect();
         c.sort();

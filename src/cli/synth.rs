@@ -11,9 +11,11 @@
 use std::path::{Path, PathBuf};
 
 use aag::features::config::DetectorConfig;
+use aag::progress::Progress;
 use aag::synth::{self, Model, ModelBaseKind, SensorNoise, TurntableCamera};
 use anyhow::Context;
-use indicatif::{ProgressBar, ProgressStyle};
+
+use super::progress::Bar;
 use rayon::prelude::*;
 use serde_json::json;
 
@@ -271,19 +273,6 @@ pub fn run(args: SynthArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn progress(global: &GlobalArgs, total: u64) -> ProgressBar {
-    if global.quiet {
-        return ProgressBar::hidden();
-    }
-    let pb = ProgressBar::new(total);
-    if let Ok(style) =
-        ProgressStyle::with_template("{msg:>10} [{bar:40}] {pos}/{len} views ({eta})")
-    {
-        pb.set_style(style.progress_chars("=> "));
-    }
-    pb
-}
-
 /// Reads DIR/<object>/shades.json for every model (all before anything is
 /// written).
 fn read_face_shades(
@@ -334,11 +323,11 @@ fn render_all(
     } else {
         camera.steps as u64
     };
-    let pb = progress(global, per_object * models.len() as u64);
+    let pb = Bar::new(global.quiet, "", per_object * models.len() as u64, "views");
     let mut census = Vec::new();
     let mut sheet_rows = Vec::new();
     for (k, model) in models.iter().enumerate() {
-        pb.set_message(model.name.clone());
+        pb.label(&model.name);
         let dir = staging.join(&model.name);
         std::fs::create_dir_all(&dir).map_err(|e| aag::Error::io(&dir, e))?;
         if args.export_meshes {
@@ -351,7 +340,7 @@ fn render_all(
             (0..camera.steps).into_par_iter().try_for_each(|s| {
                 let img = synth::render_view(model, camera, s, noise, args.seed)?;
                 aag::io::write_atomic(&dir.join(&images[s as usize]), &png_bytes(&img)?)?;
-                pb.inc(1);
+                pb.tick();
                 anyhow::Ok(())
             })?;
         }
@@ -385,7 +374,7 @@ fn render_all(
         labels.validate().map_err(aag::Error::from)?;
         aag::io::write_atomic(&dir.join("truth.json"), labels.to_json().as_bytes())?;
     }
-    pb.finish_and_clear();
+    pb.finish();
     if !sheet_rows.is_empty() {
         let sheet = contact_sheet(&sheet_rows);
         aag::io::write_atomic(

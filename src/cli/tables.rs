@@ -6,6 +6,7 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
+use super::progress::Bar;
 use aag::aag::build_model_base;
 use aag::aag::document::documents;
 use aag::aag::sphere::sphere_defaults;
@@ -34,7 +35,6 @@ use aag::synth::{ModelBaseKind, TurntableCamera};
 use aag::viewspace::GeodesicSphere;
 use aag::{io, Error};
 use anyhow::Context;
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde_json::json;
 
 use super::args::{parse_size, BackendArg};
@@ -154,20 +154,6 @@ pub struct TablesArgs {
     pub calibration_refine: usize,
 }
 
-fn bar(quiet: bool, len: u64, msg: &str) -> ProgressBar {
-    let b = if quiet {
-        ProgressBar::hidden()
-    } else {
-        ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::stderr())
-    };
-    b.set_style(
-        ProgressStyle::with_template("{msg} [{bar:30}] {pos}/{len} ({elapsed}, eta {eta})")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    b.set_message(msg.to_string());
-    b
-}
-
 /// The image experiment of one model base from the flags.
 fn experiment(
     args: &TablesArgs,
@@ -232,17 +218,22 @@ fn run_base(
 ) -> anyhow::Result<BaseRun> {
     // Tuning seeds: the baselines' parameters.
     let tune = experiment(args, base, scale, args.tuning_seed, args.tuning_datasets)?;
-    let pb = bar(global.quiet, tune.views(), &format!("{label} tuning views"));
-    let tsets = raw_model_bases(&tune, &|| pb.inc(1))?;
-    pb.finish_and_clear();
+    let pb = Bar::new(
+        global.quiet,
+        &format!("{label} tuning"),
+        tune.views(),
+        "views",
+    );
+    let tsets = raw_model_bases(&tune, &pb)?;
+    pb.finish();
     let (baselines, windows, lambdas) =
         tune_circle_baselines(&tsets, builder, &TUNING_WINDOWS, &TUNING_LAMBDAS)?;
     // Reported seeds.
     let exp = experiment(args, base, scale, args.seed, datasets)?;
-    let pb = bar(global.quiet, exp.views(), &format!("{label} views"));
+    let pb = Bar::new(global.quiet, label, exp.views(), "views");
     let t0 = Instant::now();
-    let sets = raw_model_bases(&exp, &|| pb.inc(1))?;
-    pb.finish_and_clear();
+    let sets = raw_model_bases(&exp, &pb)?;
+    pb.finish();
     let seconds_views = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
     let results = run_model_bases(&sets, builder, demerit, &baselines)?;

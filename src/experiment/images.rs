@@ -210,7 +210,7 @@ fn jittered_shading(
 pub fn object_raw_data(
     exp: &ImageExperiment,
     model: &Model,
-    progress: &(dyn Fn() + Sync),
+    progress: &dyn crate::progress::Progress,
 ) -> Result<(Vec<Vec<FeatureVector>>, Vec<FeatureVector>)> {
     let noise = scaled_noise(exp.noise_scale);
     let cam = &exp.camera;
@@ -251,7 +251,7 @@ pub fn object_raw_data(
                 render_view(model, cam, s, &noise, seed)?
             };
             let fv = feature_vector(&img, &features, &ext, exp.backend)?;
-            progress();
+            progress.tick();
             Ok(fv)
         })
         .collect::<Result<_>>()?;
@@ -264,7 +264,7 @@ pub fn object_raw_data(
 /// another (so only one object's shadings are held), views in parallel.
 pub fn raw_model_bases(
     exp: &ImageExperiment,
-    progress: &(dyn Fn() + Sync),
+    progress: &dyn crate::progress::Progress,
 ) -> Result<Vec<ModelBase>> {
     exp.validate()?;
     let models = exp.base.models();
@@ -329,7 +329,7 @@ pub fn mean_s_in(
     exp: &ImageExperiment,
     builder: &crate::aag::BuilderConfig,
     demerit: &crate::metrics::DemeritConfig,
-    progress: &(dyn Fn() + Sync),
+    progress: &dyn crate::progress::Progress,
 ) -> Result<f64> {
     let sets = raw_model_bases(exp, progress)?;
     let res = super::run_model_bases(

@@ -214,7 +214,7 @@ pub struct SimExperiment {
 /// once per finished data set. Results are in data-set order.
 pub fn run_simulated(
     exp: &SimExperiment,
-    progress: &(dyn Fn() + Sync),
+    progress: &dyn crate::progress::Progress,
 ) -> Result<Vec<DataSetResult>> {
     exp.builder.validate()?;
     (0..exp.datasets)
@@ -228,7 +228,7 @@ pub fn run_simulated(
             let out = build_model_base(&data.model_base, &exp.builder)?;
             let (_, metrics) = evaluate(&data.model_base, &out, &exp.demerit);
             let baselines = baseline_scores(&data.model_base, &out, &exp.baselines);
-            progress();
+            progress.tick();
             Ok(DataSetResult { metrics, baselines })
         })
         .collect()

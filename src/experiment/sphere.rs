@@ -115,7 +115,7 @@ pub fn run_sphere(
     clean: &RawAspectData,
     sphere: &GeodesicSphere,
     exp: &SphereExperiment,
-    progress: &(dyn Fn() + Sync),
+    progress: &dyn crate::progress::Progress,
 ) -> Result<Vec<SphereRun>> {
     exp.builder.validate()?;
     let truth: Vec<FeatureVector> = clean.sites.iter().flatten().cloned().collect();
@@ -143,7 +143,7 @@ pub fn run_sphere(
                 aspect_error_potts: regions(&potts, sphere).abs_diff(aspects_truth),
                 metrics,
             };
-            progress();
+            progress.tick();
             Ok(SphereRun {
                 column: col,
                 data: noisy.data,

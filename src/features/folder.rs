@@ -1,14 +1,21 @@
 //! Image-folder helpers as pure functions: which names are images, their
-//! natural order (img_2 before img_10), manifests, and decoding with size
-//! limits. The file reads themselves are in [`crate::io`].
+//! natural order (img_2 before img_10), manifests, decoding with size
+//! limits, and the folder → raw-aspect-data pipeline ([`extract_images`]).
+//! The file reads themselves are in [`crate::io`] ([`crate::io::extract_folder`]
+//! lists a folder and passes its reader in).
 
 use std::cmp::Ordering;
 use std::io::Cursor;
 use std::path::{Path, PathBuf};
 
 use image::{DynamicImage, ImageReader, Limits};
+use rayon::prelude::*;
 
+use super::scene::SceneConfig;
+use super::{Backend, ExtractorConfig, Feature};
 use crate::error::{Error, Result};
+use crate::labels::{FeatureVector, RawAspectData, Topology};
+use crate::progress::Progress;
 
 /// Largest accepted image side, pixels (a 50000×50000 header is refused
 /// before any pixel memory is allocated).
@@ -184,6 +191,289 @@ pub fn decode_image(path: &Path, bytes: &[u8]) -> Result<DynamicImage> {
     Ok(img)
 }
 
+/// Everything extraction of one image folder needs besides the images:
+/// the options of `aag extract`, as plain data.
+#[derive(Debug, Clone)]
+pub struct FolderConfig {
+    /// The features, in order.
+    pub features: Vec<Feature>,
+    /// Detector implementation.
+    pub backend: Backend,
+    /// Detector configuration.
+    pub extractor: ExtractorConfig,
+    /// ROI, mask and empty-turntable image, applied before either backend.
+    pub scene: SceneConfig,
+    /// The files `scene.mask` and `scene.background` were read from, as
+    /// recorded in the labels' `source` (no file is read from them here).
+    pub scene_files: SceneFiles,
+    /// The image list (one name a line, or a JSON array); else
+    /// `manifest.txt` / `images.txt` in the folder, else the folder's
+    /// images in natural order.
+    pub manifest: Option<PathBuf>,
+    /// Object name; else the folder's name.
+    pub object: Option<String>,
+    /// A labels file whose `truth` is copied into the output.
+    pub truth: Option<PathBuf>,
+    /// Record an unreadable or corrupt image as a missing site instead of
+    /// failing.
+    pub skip_unreadable: bool,
+    /// Resize every image to the first one's size (else mixed sizes are an
+    /// error).
+    pub resize: bool,
+    /// Also make a PNG thumbnail this many pixels wide of every view.
+    pub thumbnail_width: Option<u32>,
+}
+
+impl FolderConfig {
+    /// The defaults of `aag extract` for `features`: the pure-Rust
+    /// backend, default detectors, no scene, no manifest or truth.
+    pub fn new(features: Vec<Feature>) -> Self {
+        FolderConfig {
+            features,
+            backend: Backend::Rust,
+            extractor: ExtractorConfig::default(),
+            scene: SceneConfig::default(),
+            scene_files: SceneFiles::default(),
+            manifest: None,
+            object: None,
+            truth: None,
+            skip_unreadable: false,
+            resize: false,
+            thumbnail_width: None,
+        }
+    }
+}
+
+/// Where a [`SceneConfig`]'s images came from (recorded, never read here).
+#[derive(Debug, Clone, Default)]
+pub struct SceneFiles {
+    /// The mask image's file.
+    pub mask: Option<PathBuf>,
+    /// The empty-turntable image's file.
+    pub background: Option<PathBuf>,
+}
+
+/// What extracting a folder produced.
+#[derive(Debug, Clone)]
+pub struct FolderExtraction {
+    /// The raw aspect data, one site per image.
+    pub labels: RawAspectData,
+    /// File names recorded as missing sites (with `skip_unreadable`).
+    pub skipped: Vec<String>,
+    /// A PNG thumbnail per site, when `thumbnail_width` was given.
+    pub thumbnails: Option<Vec<Option<Vec<u8>>>>,
+}
+
+/// The images of one object, read by the caller's loader: the pipeline's
+/// input without any file-system access ([`crate::io::extract_folder`]
+/// fills it from a folder).
+pub struct FolderImages<'a> {
+    /// The folder, as recorded in the labels' `source` and named in errors.
+    pub folder: &'a Path,
+    /// The object's name.
+    pub object: String,
+    /// The image files, in turntable order.
+    pub images: &'a [PathBuf],
+    /// The bytes of one image file.
+    pub read: &'a (dyn Fn(&Path) -> Result<Vec<u8>> + Sync),
+    /// The truth file and its feature vectors, when given.
+    pub truth: Option<(&'a Path, Vec<FeatureVector>)>,
+}
+
+/// The folder → raw-aspect-data pipeline: headers (sizes) of every image,
+/// then decode, resize, detect, in parallel; one [`Progress::tick`] per
+/// image after a [`Progress::start`] named by the object. Errors name the
+/// file; a scene that does not fit the views is the [`Error::Config`] of
+/// [`SceneConfig::check`] (`roi`, `mask` or `background`).
+pub fn extract_images(
+    input: FolderImages<'_>,
+    cfg: &FolderConfig,
+    progress: &dyn Progress,
+) -> Result<FolderExtraction> {
+    let FolderImages {
+        folder,
+        object,
+        images,
+        read,
+        truth,
+    } = input;
+    let skip = cfg.skip_unreadable;
+    let headers: Vec<Result<(u32, u32)>> = images
+        .par_iter()
+        .map(|p| read(p).and_then(|b| image_dimensions(p, &b)))
+        .collect();
+    let size = common_size(folder, images, &headers, cfg)?;
+    cfg.scene.check(size.0, size.1)?;
+
+    progress.start(&object, images.len() as u64);
+    let sites: Vec<Result<Site>> = images
+        .par_iter()
+        .zip(&headers)
+        .map(|(p, h)| {
+            let r = if h.is_err() {
+                Ok((None, None))
+            } else {
+                read(p)
+                    .and_then(|b| extract_one(p, &b, size, cfg))
+                    .or_else(|e| {
+                        if skip && matches!(e, Error::BadFile { .. }) {
+                            Ok((None, None))
+                        } else {
+                            Err(e)
+                        }
+                    })
+            };
+            progress.tick();
+            r
+        })
+        .collect();
+    let mut out_sites = Vec::with_capacity(sites.len());
+    let mut thumbs = Vec::with_capacity(sites.len());
+    for s in sites {
+        let (v, t) = s?;
+        out_sites.push(v);
+        thumbs.push(t);
+    }
+    let thumbnails = cfg.thumbnail_width.map(|_| thumbs);
+    let skipped: Vec<String> = images
+        .iter()
+        .zip(&out_sites)
+        .filter(|(_, s)| s.is_none())
+        .map(|(p, _)| file_name(p))
+        .collect();
+    if out_sites.iter().all(|s| s.is_none()) {
+        return Err(Error::bad_file(
+            folder,
+            "no image of the folder could be read",
+        ));
+    }
+    let truth = match truth {
+        Some((path, t)) if t.len() != out_sites.len() => {
+            return Err(Error::bad_file(
+                path,
+                format!(
+                    "has {} truth sites but the folder has {} images",
+                    t.len(),
+                    out_sites.len()
+                ),
+            ))
+        }
+        Some((_, t)) => Some(t),
+        None => None,
+    };
+    let labels = RawAspectData {
+        object,
+        features: cfg.features.iter().map(|f| f.name().to_string()).collect(),
+        topology: Topology::Circle {
+            sites: out_sites.len(),
+        },
+        sites: out_sites,
+        truth,
+        directions: None,
+        source: Some(source_record(folder, images, &skipped, size, cfg)),
+    };
+    labels.validate().map_err(Error::InvalidData)?;
+    Ok(FolderExtraction {
+        labels,
+        skipped,
+        thumbnails,
+    })
+}
+
+/// One site's feature vector (None: skipped) and thumbnail.
+type Site = (Option<FeatureVector>, Option<Vec<u8>>);
+
+/// The views' common size: the first readable image's; another size is an
+/// error unless `resize`; an unreadable file is an error unless
+/// `skip_unreadable`.
+fn common_size(
+    folder: &Path,
+    images: &[PathBuf],
+    headers: &[Result<(u32, u32)>],
+    cfg: &FolderConfig,
+) -> Result<(u32, u32)> {
+    let mut size: Option<(u32, u32)> = None;
+    for (p, h) in images.iter().zip(headers) {
+        match h {
+            Ok(d) => match size {
+                None => size = Some(*d),
+                Some(s) if s != *d && !cfg.resize => {
+                    return Err(Error::bad_file(
+                        p,
+                        format!(
+                            "image is {}×{} but the first image is {}×{} ({RESIZE_HINT})",
+                            d.0, d.1, s.0, s.1
+                        ),
+                    ))
+                }
+                Some(_) => {}
+            },
+            Err(e) if !cfg.skip_unreadable => return Err(clone_err(e)),
+            Err(_) => {}
+        }
+    }
+    size.ok_or_else(|| Error::bad_file(folder, "no readable image in the folder"))
+}
+
+/// The end of the mixed-sizes error, naming the `resize` field (the CLI
+/// names its flag instead).
+pub const RESIZE_HINT: &str = "set `resize` to scale all images to the first one's size";
+
+/// Decodes, resizes and detects one image.
+fn extract_one(p: &Path, bytes: &[u8], size: (u32, u32), cfg: &FolderConfig) -> Result<Site> {
+    let img = decode_image(p, bytes)?;
+    let img = if (img.width(), img.height()) != size {
+        img.resize_exact(size.0, size.1, image::imageops::FilterType::Triangle)
+    } else {
+        img
+    };
+    let (f, c, sc, b) = (&cfg.features, &cfg.extractor, &cfg.scene, cfg.backend);
+    let v = if img.color().has_color() {
+        super::feature_vector_in_scene(&img.to_rgb8(), f, c, sc, b)
+    } else {
+        super::feature_vector_in_scene(&img.to_luma8(), f, c, sc, b)
+    }?;
+    let thumb = cfg
+        .thumbnail_width
+        .map(|w| crate::report::model::ViewThumbnails::png_of(&img, w));
+    Ok((Some(v), thumb))
+}
+
+/// The labels' `source`: where the data came from and how it was extracted.
+fn source_record(
+    folder: &Path,
+    images: &[PathBuf],
+    skipped: &[String],
+    size: (u32, u32),
+    cfg: &FolderConfig,
+) -> serde_json::Value {
+    serde_json::json!({
+        "folder": folder.display().to_string(),
+        "images": images.iter().map(|p| file_name(p)).collect::<Vec<_>>(),
+        "skipped": skipped,
+        "size": [size.0, size.1],
+        "extractor": {
+            "backend": cfg.backend.name(),
+            "config": cfg.extractor,
+            "roi": cfg.scene.roi.map(|r| [r.x, r.y, r.width, r.height]),
+            "mask": cfg.scene_files.mask.as_ref().map(|p| p.display().to_string()),
+            "background": cfg.scene_files.background.as_ref().map(|p| p.display().to_string()),
+        },
+    })
+}
+
+/// `Error` is not `Clone`; rebuild the user-facing variants.
+fn clone_err(e: &Error) -> Error {
+    match e {
+        Error::BadFile { path, reason } => Error::bad_file(path.clone(), reason.clone()),
+        Error::Io { path, source } => Error::io(
+            path.clone(),
+            std::io::Error::new(source.kind(), source.to_string()),
+        ),
+        other => Error::bad_file(PathBuf::new(), other.to_string()),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -246,5 +536,78 @@ mod tests {
     fn text_named_png_is_refused() {
         let e = decode_image(Path::new("t.png"), b"hello, I am text").unwrap_err();
         assert!(e.to_string().contains("t.png"), "{e}");
+    }
+
+    fn png(w: u32, h: u32) -> Vec<u8> {
+        let img = image::GrayImage::from_fn(w, h, |x, y| {
+            let inside = x > w / 4 && x < 3 * w / 4 && y > h / 4 && y < 3 * h / 4;
+            image::Luma([if inside { 40 } else { 220 }])
+        });
+        let mut out = Vec::new();
+        DynamicImage::ImageLuma8(img)
+            .write_to(&mut Cursor::new(&mut out), image::ImageFormat::Png)
+            .unwrap();
+        out
+    }
+
+    fn run(
+        files: &[(&str, Vec<u8>)],
+        cfg: &FolderConfig,
+        ticks: &std::sync::atomic::AtomicU64,
+    ) -> Result<FolderExtraction> {
+        let images: Vec<PathBuf> = files.iter().map(|(n, _)| PathBuf::from(n)).collect();
+        let read = |p: &Path| {
+            files
+                .iter()
+                .find(|(n, _)| Path::new(n) == p)
+                .map(|(_, b)| b.clone())
+                .ok_or_else(|| Error::bad_file(p, "absent"))
+        };
+        let tick = || {
+            ticks.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        };
+        let input = FolderImages {
+            folder: Path::new("obj"),
+            object: "obj".into(),
+            images: &images,
+            read: &read,
+            truth: None,
+        };
+        extract_images(input, cfg, &tick)
+    }
+
+    #[test]
+    fn extract_images_reads_through_the_loader_and_ticks_once_per_image() {
+        let ticks = std::sync::atomic::AtomicU64::new(0);
+        let cfg = FolderConfig::new(vec![Feature::H, Feature::V]);
+        let files = [
+            ("a.png", png(80, 60)),
+            ("b.png", png(80, 60)),
+            ("c.png", b"not an image".to_vec()),
+        ];
+        let e = run(&files, &cfg, &ticks).unwrap_err();
+        assert!(e.to_string().contains("c.png"), "{e}");
+        let skip = FolderConfig {
+            skip_unreadable: true,
+            ..cfg.clone()
+        };
+        let out = run(&files, &skip, &ticks).unwrap();
+        assert_eq!(ticks.load(std::sync::atomic::Ordering::Relaxed), 3);
+        assert_eq!(out.labels.sites.len(), 3);
+        assert_eq!(out.labels.sites[0], out.labels.sites[1]);
+        assert!(out.labels.sites[0].is_some() && out.labels.sites[2].is_none());
+        assert_eq!(out.skipped, ["c.png"]);
+        assert!(out.thumbnails.is_none());
+
+        let mixed = [("a.png", png(80, 60)), ("b.png", png(40, 30))];
+        let e = run(&mixed, &cfg, &ticks).unwrap_err().to_string();
+        assert!(e.contains("b.png") && e.contains(RESIZE_HINT), "{e}");
+        let resize = FolderConfig {
+            resize: true,
+            thumbnail_width: Some(16),
+            ..cfg
+        };
+        let out = run(&mixed, &resize, &ticks).unwrap();
+        assert_eq!(out.thumbnails.map(|t| t.iter().flatten().count()), Some(2));
     }
 }

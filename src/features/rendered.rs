@@ -43,7 +43,7 @@ pub fn base_features(base: ModelBaseKind) -> Vec<Feature> {
 /// `progress` is called once per object done.
 pub fn rendered_model_base(
     cfg: &RenderedConfig,
-    progress: &(dyn Fn() + Sync),
+    progress: &dyn crate::progress::Progress,
 ) -> Result<ModelBase> {
     cfg.camera.validate()?;
     cfg.noise.validate()?;
@@ -75,7 +75,7 @@ pub fn rendered_model_base(
                 "size": [cfg.camera.width, cfg.camera.height],
             })),
         });
-        progress();
+        progress.tick();
     }
     Ok(ModelBase::new(objects)?)
 }

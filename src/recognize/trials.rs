@@ -292,7 +292,7 @@ impl Scene {
 pub fn observe_all(
     scene: &Scene,
     seed: u64,
-    tick: &(dyn Fn() + Sync),
+    tick: &dyn crate::progress::Progress,
 ) -> Result<Vec<Vec<FeatureVector>>> {
     scene
         .models
@@ -303,7 +303,7 @@ pub fn observe_all(
                 .into_par_iter()
                 .map(|s| {
                     let v = scene.observe(o, s, seed).map(|v| v.observed);
-                    tick();
+                    tick.tick();
                     v
                 })
                 .collect()
@@ -504,7 +504,7 @@ pub fn run_trials(
     cfg: &RecognizeConfig,
     seed: u64,
     n: usize,
-    tick: &(dyn Fn() + Sync),
+    tick: &dyn crate::progress::Progress,
 ) -> Result<Vec<TrialRecord>> {
     cfg.validate()?;
     if scene.models.len() != kb.objects.len()
@@ -524,7 +524,7 @@ pub fn run_trials(
         .into_par_iter()
         .map(|t| {
             let r = run_trial(kb, scene, cfg, seed, t);
-            tick();
+            tick.tick();
             r
         })
         .collect()
