@@ -245,14 +245,10 @@ fn true_aspects(rng: &mut ChaCha8Rng, cfg: &SimConfig, n_pool: usize) -> (Vec<us
 /// Sites of the true sequence as (start, len, class) runs, non-circular
 /// (the simulator keeps away from the wrap when placing errors).
 fn runs(truth: &[usize]) -> Vec<(usize, usize, usize)> {
-    let mut out: Vec<(usize, usize, usize)> = Vec::new();
-    for (j, &c) in truth.iter().enumerate() {
-        match out.last_mut() {
-            Some(r) if r.2 == c => r.1 += 1,
-            _ => out.push((j, 1, c)),
-        }
-    }
-    out
+    crate::aag::candidates::linear_runs(truth)
+        .iter()
+        .map(|r| (r.start, r.len, r.class))
+        .collect()
 }
 
 #[allow(clippy::too_many_arguments)]

@@ -2,22 +2,26 @@
 //! version of Horn's sequential labelling (Section III-B.2). Each maximal
 //! run of equal labels is an aspect-candidate; the first and last runs join
 //! when their labels are equal, since the viewing space is a circle.
-//! [`linear_runs`] is the same over a sequence that does not wrap.
+//! [`linear_runs`] is the same over a sequence that does not wrap. These
+//! are the crate's only run-length encoders: the builder, the census, the
+//! simulator, the report, the experiments and the knowledge base all call
+//! them, over class indices or any other label type.
 
 pub use super::MISSING;
 
 /// An aspect-candidate on the circle: `len` sites from `start` (wrapping).
+/// Its label is a class-candidate index by default.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Run {
+pub struct Run<T = u32> {
     /// First site (0 ≤ start < G).
     pub start: usize,
     /// Extent θ in sites (≥ 1).
     pub len: usize,
-    /// Class-candidate index, or [`MISSING`].
-    pub class: u32,
+    /// The run's label: a class-candidate index, or [`MISSING`].
+    pub class: T,
 }
 
-impl Run {
+impl<T> Run<T> {
     /// The sites of the run, in order, wrapping at `g`.
     pub fn sites(&self, g: usize) -> impl Iterator<Item = usize> + '_ {
         (0..self.len).map(move |k| (self.start + k) % g)
@@ -28,7 +32,7 @@ impl Run {
 /// When every site has the same label the single run starts at 0. Otherwise
 /// the list starts with the first run that begins at or after site 0 (a run
 /// wrapping past the end is last), so rotating the input rotates the runs.
-pub fn circular_runs(labels: &[u32]) -> Vec<Run> {
+pub fn circular_runs<T: PartialEq + Copy>(labels: &[T]) -> Vec<Run<T>> {
     let g = labels.len();
     if g == 0 {
         return Vec::new();
@@ -70,9 +74,20 @@ pub fn circular_runs(labels: &[u32]) -> Vec<Run> {
     runs
 }
 
+/// [`circular_runs`] in circular order from the run that holds site 0
+/// (the run wrapping past the end, if any, comes first).
+pub fn circular_runs_from_zero<T: PartialEq + Copy>(labels: &[T]) -> Vec<Run<T>> {
+    let g = labels.len();
+    let mut runs = circular_runs(labels);
+    if runs.last().is_some_and(|r| r.start + r.len > g) {
+        runs.rotate_right(1);
+    }
+    runs
+}
+
 /// Runs of a non-circular sequence, in order.
-pub fn linear_runs(obs: &[u32]) -> Vec<Run> {
-    let mut runs: Vec<Run> = Vec::new();
+pub fn linear_runs<T: PartialEq + Copy>(obs: &[T]) -> Vec<Run<T>> {
+    let mut runs: Vec<Run<T>> = Vec::new();
     for (j, &o) in obs.iter().enumerate() {
         match runs.last_mut() {
             Some(r) if r.class == o => r.len += 1,
@@ -89,6 +104,25 @@ pub fn linear_runs(obs: &[u32]) -> Vec<Run> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn runs_from_zero_put_the_wrapping_run_first() {
+        let starts = |r: Vec<Run<i32>>| {
+            r.iter()
+                .map(|r| (r.start, r.len, r.class))
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(
+            starts(circular_runs_from_zero(&[1, 1, 2, 2, 1])),
+            [(4, 3, 1), (2, 2, 2)]
+        );
+        assert_eq!(starts(circular_runs_from_zero(&[5, 5])), [(0, 2, 5)]);
+        assert_eq!(
+            starts(circular_runs_from_zero(&[1, 2, 2, 3])),
+            [(0, 1, 1), (1, 2, 2), (3, 1, 3)]
+        );
+        assert!(circular_runs_from_zero::<u8>(&[]).is_empty());
+    }
 
     #[test]
     fn runs_join_across_the_wrap() {

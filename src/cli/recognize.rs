@@ -179,10 +179,6 @@ struct Loaded {
     backend: Backend,
 }
 
-fn features_of(kind: ModelBaseKind) -> anyhow::Result<Vec<Feature>> {
-    Ok(features::parse_features(&kind.features().join(","))?)
-}
-
 /// Renders, extracts and builds a built-in model base in memory.
 fn load_builtin(
     kind: ModelBaseKind,
@@ -200,7 +196,7 @@ fn load_builtin(
     };
     let noise = SensorNoise::level(b.noise.level());
     let builder = params.builder()?;
-    let features = features_of(kind)?;
+    let features = features::rendered::base_features(kind);
     // The detector's pixel lengths are set for 320-pixel-wide images; at
     // another size they are scaled so that the same things are counted (as
     // `aag tables` does; the identity at 320×240).

@@ -29,7 +29,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Error, Result};
 use crate::features::config::DetectorConfig;
 use crate::features::tuning::DetectorTuning;
-use crate::features::{feature_vector, Backend, ExtractorConfig, Feature};
+use crate::features::{feature_vector, Backend, ExtractorConfig};
 use crate::labels::{FeatureVector, ModelBase, RawAspectData, Topology};
 use crate::synth::noise::{apply_sensor, standard_normal};
 use crate::synth::render::{shade_view, Lighting};
@@ -89,14 +89,7 @@ pub fn scaled_noise(scale: f64) -> SensorNoise {
     }
 }
 
-/// The detectors a model base needs: ⟨h v c⟩ for Model Base I, ⟨h v r⟩
-/// for Model Base II (only these run).
-pub fn base_features(base: ModelBaseKind) -> Vec<Feature> {
-    match base {
-        ModelBaseKind::Aircraft => vec![Feature::H, Feature::V, Feature::C],
-        ModelBaseKind::Polyhedra => vec![Feature::H, Feature::V, Feature::R],
-    }
-}
+pub use crate::features::rendered::base_features;
 
 /// Settings of an image-pipeline experiment over one model base.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

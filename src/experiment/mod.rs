@@ -124,10 +124,8 @@ pub struct BaselineScores {
 
 /// Number of runs of a circular sequence (1 when it is constant), the
 /// aspect count used by the truth scores.
-fn circular_runs<T: PartialEq>(x: &[T]) -> usize {
-    let g = x.len();
-    let b = (0..g).filter(|&j| g > 1 && x[j] != x[(j + 1) % g]).count();
-    b.max(1)
+fn circular_runs<T: PartialEq + Copy>(x: &[T]) -> usize {
+    crate::aag::candidates::circular_runs(x).len().max(1)
 }
 
 /// Runs the baselines on a model base's raw data and scores them against

@@ -15,7 +15,7 @@ use crate::baseline::sphere::potts_graph_icm;
 use crate::cad::inject_noise;
 use crate::error::Result;
 use crate::labels::{FeatureVector, RawAspectData};
-use crate::metrics::{sphere_metrics, DemeritConfig, SphereMetrics};
+use crate::metrics::{site_accuracy, sphere_metrics, DemeritConfig, SphereMetrics};
 use crate::viewspace::GeodesicSphere;
 
 /// Settings of the 3-DOF experiment.
@@ -77,13 +77,12 @@ fn index_labels(
 /// Site accuracy (%) of class indices `labels` (into `classes`) against
 /// `truth` vectors.
 fn accuracy(labels: &[u32], classes: &[FeatureVector], truth: &[FeatureVector]) -> f64 {
-    let g = truth.len().max(1) as f64;
-    let ok = labels
+    let vectors: Vec<Option<&FeatureVector>> = labels
         .iter()
-        .zip(truth)
-        .filter(|&(&c, t)| c != MISSING && classes.get(c as usize) == Some(t))
-        .count();
-    100.0 * ok as f64 / g
+        .map(|&c| classes.get(c as usize).filter(|_| c != MISSING))
+        .collect();
+    let truth: Vec<Option<&FeatureVector>> = truth.iter().map(Some).collect();
+    site_accuracy(&vectors, &truth)
 }
 
 fn regions(labels: &[u32], sphere: &GeodesicSphere) -> usize {

@@ -28,7 +28,9 @@ pub struct RenderedConfig {
     pub backend: Backend,
 }
 
-/// The features of a model base, as detector features.
+/// The detectors a model base needs: ⟨h v c⟩ for Model Base I, ⟨h v r⟩
+/// for Model Base II (only these run). The one definition: the image
+/// experiments, `aag demo --source images` and recognition read it.
 pub fn base_features(base: ModelBaseKind) -> Vec<Feature> {
     match base {
         ModelBaseKind::Aircraft => vec![Feature::H, Feature::V, Feature::C],

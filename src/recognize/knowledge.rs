@@ -221,42 +221,21 @@ fn check_documents(docs: &[AagDocument]) -> Result<usize, KbError> {
 /// (first and last run joined when equal; one aspect for a constant one).
 pub fn circular_aspects(labels: &[Option<u32>]) -> (Vec<KbAspect>, Vec<usize>) {
     let n = labels.len();
-    if n == 0 {
-        return (Vec::new(), Vec::new());
-    }
-    // Start at a change of label so that no run wraps around step 0 twice.
-    let Some(first_change) = (0..n).find(|&j| labels[j] != labels[(j + n - 1) % n]) else {
-        return (
-            vec![KbAspect {
-                class: labels[0],
-                start: 0,
-                extent: n,
-            }],
-            vec![0; n],
-        );
-    };
-    let mut aspects: Vec<KbAspect> = Vec::new();
+    let runs = crate::aag::candidates::circular_runs_from_zero(labels);
     let mut aspect_of = vec![0; n];
-    for k in 0..n {
-        let j = (first_change + k) % n;
-        if k == 0 || labels[j] != labels[(j + n - 1) % n] {
-            aspects.push(KbAspect {
-                class: labels[j],
-                start: j,
-                extent: 0,
-            });
+    for (k, r) in runs.iter().enumerate() {
+        for j in r.sites(n) {
+            aspect_of[j] = k;
         }
-        let last = aspects.len() - 1;
-        aspects[last].extent += 1;
-        aspect_of[j] = last;
     }
-    // Circular order from the aspect containing step 0.
-    let zero = aspect_of[0];
-    aspects.rotate_left(zero);
-    let m = aspects.len();
-    for a in aspect_of.iter_mut() {
-        *a = (*a + m - zero) % m;
-    }
+    let aspects = runs
+        .iter()
+        .map(|r| KbAspect {
+            class: r.class,
+            start: r.start,
+            extent: r.len,
+        })
+        .collect();
     (aspects, aspect_of)
 }
 

@@ -35,14 +35,10 @@ const PANEL_CHROME: u32 = 84;
 /// Runs of equal consecutive labels of a linear sequence (the flattened
 /// circle): (start, length, label). `None` labels form runs too.
 pub fn runs<T: PartialEq + Copy>(labels: &[T]) -> Vec<(usize, usize, T)> {
-    let mut out: Vec<(usize, usize, T)> = Vec::new();
-    for (j, &l) in labels.iter().enumerate() {
-        match out.last_mut() {
-            Some((_, len, last)) if *last == l => *len += 1,
-            _ => out.push((j, 1, l)),
-        }
-    }
-    out
+    crate::aag::candidates::linear_runs(labels)
+        .iter()
+        .map(|r| (r.start, r.len, r.class))
+        .collect()
 }
 
 /// Index of `v` on a sorted class axis.

@@ -22,23 +22,13 @@ fn random_vector(rng: &mut ChaCha8Rng) -> FeatureVector {
     ])
 }
 
-/// Circular runs of equal labels (first and last joined when equal):
-/// (start, extent, label index).
+/// Circular runs of equal labels (first and last joined when equal), from
+/// the run holding site 0: (start, extent, label index).
 fn circular_runs(labels: &[usize]) -> Vec<(usize, usize, usize)> {
-    let g = labels.len();
-    let mut r: Vec<(usize, usize, usize)> = Vec::new();
-    for (j, &l) in labels.iter().enumerate() {
-        match r.last_mut() {
-            Some((_, e, c)) if *c == l => *e += 1,
-            _ => r.push((j, 1, l)),
-        }
-    }
-    if r.len() > 1 && r[0].2 == r[r.len() - 1].2 {
-        let (s, e, c) = r.pop().unwrap_or((0, 0, 0));
-        r[0] = (s, e + r[0].1, c);
-        debug_assert!(r[0].1 <= g);
-    }
-    r
+    crate::aag::candidates::circular_runs_from_zero(labels)
+        .iter()
+        .map(|r| (r.start, r.len, r.class))
+        .collect()
 }
 
 /// One synthetic object with `sites` sites (1-DOF).
@@ -158,8 +148,7 @@ pub fn sample_object(name: &str, sites: usize, rng: &mut ChaCha8Rng) -> ObjectVi
         .zip(&cleaned)
         .map(|(a, b)| scale.distance(a, b))
         .sum();
-    let accuracy =
-        100.0 * cleaned.iter().zip(&truth).filter(|(a, b)| a == b).count() as f64 / g as f64;
+    let accuracy = crate::metrics::site_accuracy(&cleaned, &truth);
     let metrics = vec![
         ("S(I)".to_string(), smooth(&raw_filled)),
         ("S(O)".to_string(), smooth(&cleaned)),
