@@ -122,7 +122,7 @@ impl CostModel<'_> {
 /// cost(o_k, R); ties go to the position nearest the middle of the region
 /// (then the smaller b), which keeps the result independent of where the
 /// circle starts. Returns (b, cost).
-pub fn best_split(
+pub(crate) fn best_split(
     obs: &[u32],
     left: u32,
     right: u32,
@@ -154,7 +154,12 @@ pub fn best_split(
 /// A single decision boundary over `obs` between classes `left` and
 /// `right` (Fig. 7, steps a–c). Returns the position b and whether the
 /// ASSOC boundary was the one taken.
-pub fn decision_boundary(obs: &[u32], left: u32, right: u32, model: &CostModel) -> (usize, bool) {
+pub(crate) fn decision_boundary(
+    obs: &[u32],
+    left: u32,
+    right: u32,
+    model: &CostModel,
+) -> (usize, bool) {
     let (b_sq, _) = best_split(obs, left, right, |o, x| model.square(o, x));
     if !model.rule.uses_assoc() {
         return (b_sq, false);

@@ -7,7 +7,7 @@
 //! simulator, the report, the experiments and the knowledge base all call
 //! them, over class indices or any other label type.
 
-pub use super::MISSING;
+pub(crate) use super::MISSING;
 
 /// An aspect-candidate on the circle: `len` sites from `start` (wrapping).
 /// Its label is a class-candidate index by default.

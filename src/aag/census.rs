@@ -85,7 +85,7 @@ impl Census {
 
 /// Model-base-wide facts about each class-candidate that the census needs.
 #[derive(Debug, Clone)]
-pub struct ClassStats {
+pub(crate) struct ClassStats {
     /// Σ_{α∈𝒜_c} θ_α: sites observed as c.
     pub total: Vec<usize>,
     /// max_{β∈𝒜_c} θ_β: the largest candidate of c.

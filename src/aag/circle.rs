@@ -277,7 +277,7 @@ fn split(obs: &[u32], left: u32, right: u32, model: &CostModel, st: &mut PhaseSt
 }
 
 /// The aspects of a cleaned circular label sequence, with neighbours.
-pub fn aspects_of(labels: &[u32], classes: &[ClassCandidate]) -> Vec<Aspect> {
+pub(crate) fn aspects_of(labels: &[u32], classes: &[ClassCandidate]) -> Vec<Aspect> {
     let runs = circular_runs(labels);
     let n = runs.len();
     runs.iter()

@@ -13,7 +13,7 @@
 pub mod assoc;
 pub mod boundary;
 pub mod builder;
-pub mod candidates;
+pub(crate) mod candidates;
 pub mod census;
 pub mod circle;
 pub mod document;

@@ -9,8 +9,8 @@ use aag::features::{self, ExtractorConfig};
 use aag::{io, Error};
 use anyhow::Context;
 
-use super::args::config_error;
 use super::args::BackendArg;
+use super::args::{config_error, flag_error};
 use super::progress::Bar;
 use super::GlobalArgs;
 
@@ -92,7 +92,8 @@ impl ExtractOptions {
     /// [`FolderConfig`]; all bad values are rejected before any image of
     /// the folder is read.
     pub fn prepare(&self) -> anyhow::Result<FolderConfig> {
-        let features = features::parse_features(self.features.as_deref().unwrap_or("hvc"))?;
+        let features = features::parse_features(self.features.as_deref().unwrap_or("hvc"))
+            .map_err(|e| flag_error(e, &[("features", "--features")]))?;
         let backend = self.backend.backend()?;
         let extractor: ExtractorConfig = match &self.config {
             Some(p) => {

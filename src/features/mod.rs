@@ -67,7 +67,7 @@ impl Feature {
 /// separated by commas or spaces). Each feature at most once, at least one.
 pub fn parse_features(s: &str) -> Result<Vec<Feature>> {
     let bad = |reason: String| Error::Config {
-        name: "--features",
+        name: "features",
         reason,
     };
     let mut out = Vec::new();
@@ -108,7 +108,7 @@ impl std::str::FromStr for Backend {
             "rust" => Ok(Backend::Rust),
             "opencv" => Ok(Backend::OpenCv),
             _ => Err(Error::Config {
-                name: "--backend",
+                name: "backend",
                 reason: format!("`{s}` is not one of rust, opencv"),
             }),
         }
@@ -320,7 +320,7 @@ pub fn detect_in_scene<'a>(
         Backend::OpenCv => opencv::detect_planes(&planes, known, features, cfg),
         #[cfg(not(feature = "opencv"))]
         Backend::OpenCv => Err(Error::Config {
-            name: "--backend",
+            name: "backend",
             reason: "this build has no OpenCV backend (rebuild with `--features opencv`)".into(),
         }),
     }

@@ -29,7 +29,7 @@ use crate::error::{Error, Result};
 
 fn cv(e: opencv::Error) -> Error {
     Error::Config {
-        name: "--backend",
+        name: "backend",
         reason: format!("OpenCV failed: {e}"),
     }
 }
@@ -63,7 +63,7 @@ fn to_grey(m: &Mat) -> Result<GrayImage> {
     let (w, h) = (m.cols() as u32, m.rows() as u32);
     let data = m.data_bytes().map_err(cv)?.to_vec();
     GrayImage::from_raw(w, h, data).ok_or_else(|| Error::Config {
-        name: "--backend",
+        name: "backend",
         reason: "OpenCV returned an image of an unexpected size".into(),
     })
 }

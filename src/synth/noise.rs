@@ -32,7 +32,7 @@ impl std::str::FromStr for NoiseLevel {
             "medium" => Ok(NoiseLevel::Medium),
             "high" => Ok(NoiseLevel::High),
             _ => Err(Error::Config {
-                name: "--noise",
+                name: "noise",
                 reason: format!("`{s}` is not one of none, low, medium, high"),
             }),
         }

@@ -18,10 +18,10 @@
 //! degree ≤ 6), so the algorithm is linear in the number of sites (plus a
 //! sort of the class-candidates).
 
-pub mod phase1;
+pub(crate) mod phase1;
 mod phase3;
 
-pub use phase1::{aspects_of, components};
+pub(crate) use phase1::{aspects_of, components};
 
 use super::builder::{build_with, Candidate, Histogram, Pass, Region, Strategy};
 use super::output::{Aspect, BuildOutput, PhaseStats};
