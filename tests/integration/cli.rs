@@ -84,15 +84,15 @@ fn bad_labels_give_one_line_exit_2_and_no_output() {
         let bad = dir.path().join(format!("bad{k}.json"));
         std::fs::write(&bad, text).unwrap();
         let out = dir.path().join(format!("out{k}"));
-        let assert = aag()
-            .arg("build")
-            .arg(&good)
-            .arg(&bad)
-            .arg("--out")
-            .arg(&out)
-            .assert()
-            .code(2);
-        let err = String::from_utf8_lossy(&assert.get_output().stderr).to_string();
+        let err = fails_with(
+            aag()
+                .arg("build")
+                .arg(&good)
+                .arg(&bad)
+                .arg("--out")
+                .arg(&out),
+            &[],
+        );
         assert!(
             err.contains(needle) && err.contains(&format!("bad{k}.json")),
             "case {k}: {err}"

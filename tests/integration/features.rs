@@ -8,6 +8,8 @@ use aag::features::{self, Backend, ExtractorConfig, Feature};
 use aag::synth::{self, SensorNoise, TurntableCamera};
 use aag::FeatureVector;
 use assert_cmd::Command;
+
+use crate::helpers::fails_with;
 use image::{GrayImage, Luma, Rgb, RgbImage};
 use imageproc::drawing::{draw_filled_circle_mut, draw_filled_rect_mut};
 use imageproc::rect::Rect;
@@ -314,19 +316,19 @@ fn colour_and_other_formats_are_read() {
 fn empty_folder_and_folder_without_images_are_bad_input() {
     let d = tempfile::tempdir().unwrap();
     let out = d.path().join("l.json");
-    aag()
-        .args(["extract", d.path().to_str().unwrap(), "--out"])
-        .arg(&out)
-        .assert()
-        .code(2)
-        .stderr(predicates::str::contains("empty"));
+    fails_with(
+        aag()
+            .args(["extract", d.path().to_str().unwrap(), "--out"])
+            .arg(&out),
+        &["empty"],
+    );
     std::fs::write(d.path().join("readme.txt"), "hello").unwrap();
-    aag()
-        .args(["extract", d.path().to_str().unwrap(), "--out"])
-        .arg(&out)
-        .assert()
-        .code(2)
-        .stderr(predicates::str::contains("no images"));
+    fails_with(
+        aag()
+            .args(["extract", d.path().to_str().unwrap(), "--out"])
+            .arg(&out),
+        &["no images"],
+    );
     assert!(!out.exists());
 }
 
@@ -379,18 +381,18 @@ fn corrupt_images_fail_or_become_null_sites() {
         views(d.path(), 3);
         std::fs::write(d.path().join("img_1.png"), &bytes).unwrap();
         let out = d.path().join("l.json");
-        aag()
-            .args([
-                "extract",
-                d.path().to_str().unwrap(),
-                "--features",
-                "hv",
-                "--out",
-            ])
-            .arg(&out)
-            .assert()
-            .code(2)
-            .stderr(predicates::str::contains("img_1.png"));
+        fails_with(
+            aag()
+                .args([
+                    "extract",
+                    d.path().to_str().unwrap(),
+                    "--features",
+                    "hv",
+                    "--out",
+                ])
+                .arg(&out),
+            &["img_1.png"],
+        );
         assert!(!out.exists(), "{what}");
         aag()
             .args([
@@ -428,18 +430,18 @@ fn mixed_sizes_need_resize() {
         image::imageops::resize(&rectangle(), 100, 75, image::imageops::FilterType::Triangle);
     save(d.path(), "img_1.png", &small);
     let out = d.path().join("l.json");
-    aag()
-        .args([
-            "extract",
-            d.path().to_str().unwrap(),
-            "--features",
-            "hv",
-            "--out",
-        ])
-        .arg(&out)
-        .assert()
-        .code(2)
-        .stderr(predicates::str::contains("--resize"));
+    fails_with(
+        aag()
+            .args([
+                "extract",
+                d.path().to_str().unwrap(),
+                "--features",
+                "hv",
+                "--out",
+            ])
+            .arg(&out),
+        &["--resize"],
+    );
     aag()
         .args([
             "-q",
@@ -462,27 +464,28 @@ fn bad_options_are_rejected_before_reading() {
     views(d.path(), 2);
     let out = d.path().join("l.json");
     for args in [["--features", "hvx"], ["--backend", "matlab"]] {
-        aag()
-            .args(["extract", d.path().to_str().unwrap()])
-            .args(args)
-            .arg("--out")
-            .arg(&out)
-            .assert()
-            .code(2);
+        fails_with(
+            aag()
+                .args(["extract", d.path().to_str().unwrap()])
+                .args(args)
+                .arg("--out")
+                .arg(&out),
+            &[],
+        );
     }
     #[cfg(not(feature = "opencv"))]
-    aag()
-        .args([
-            "extract",
-            d.path().to_str().unwrap(),
-            "--backend",
-            "opencv",
-            "--out",
-        ])
-        .arg(&out)
-        .assert()
-        .code(2)
-        .stderr(predicates::str::contains("--features opencv"));
+    fails_with(
+        aag()
+            .args([
+                "extract",
+                d.path().to_str().unwrap(),
+                "--backend",
+                "opencv",
+                "--out",
+            ])
+            .arg(&out),
+        &["--features opencv"],
+    );
 }
 
 #[test]
@@ -567,18 +570,19 @@ fn demo_runs_on_rendered_images() {
     }
     assert_eq!(sites(&out.join("labels/O1.json")).len(), 3);
     let bad = d.path().join("bad");
-    aag()
-        .args([
-            "-q",
-            "demo",
-            "--source",
-            "images",
-            "--backend",
-            "matlab",
-            "--out",
-        ])
-        .arg(&bad)
-        .assert()
-        .code(2);
+    fails_with(
+        aag()
+            .args([
+                "-q",
+                "demo",
+                "--source",
+                "images",
+                "--backend",
+                "matlab",
+                "--out",
+            ])
+            .arg(&bad),
+        &[],
+    );
     assert!(!bad.exists());
 }

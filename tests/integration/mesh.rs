@@ -12,7 +12,7 @@ use aag::io;
 use aag::labels::FeatureVector;
 use aag::viewspace::GeodesicSphere;
 
-use crate::helpers::aag;
+use crate::helpers::{aag, fails_with};
 
 const PHI: f64 = 1.618_033_988_749_895;
 
@@ -414,14 +414,14 @@ fn a_polygon_far_from_planar_is_an_error_naming_it() {
     assert!(msg.contains("vertex ") && msg.contains("e-2 off"), "{msg}");
     // The CLI: exit 2, the message, nothing written.
     let out = dir.path().join("out");
-    aag()
-        .args(["sphere"])
-        .arg(&path)
-        .args(["--frequency", "2", "--noise", "0", "--out"])
-        .arg(&out)
-        .assert()
-        .code(2)
-        .stderr(predicates::str::contains("not planar"));
+    fails_with(
+        aag()
+            .args(["sphere"])
+            .arg(&path)
+            .args(["--frequency", "2", "--noise", "0", "--out"])
+            .arg(&out),
+        &["not planar"],
+    );
     assert!(!out.exists());
 }
 

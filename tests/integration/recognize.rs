@@ -10,7 +10,7 @@ use aag::recognize::trials::{recognise, View};
 use aag::recognize::{KnowledgeBase, RecognizeConfig};
 use aag::synth::{self, TurntableCamera};
 
-use super::helpers::aag;
+use super::helpers::{aag, fails_with};
 
 fn raw(name: &str, features: &[&str], sites: Vec<FeatureVector>) -> RawAspectData {
     RawAspectData {
@@ -250,86 +250,76 @@ fn image_prints_hypotheses_and_the_next_move_and_interactive_reads_paths() {
     assert!(text.contains("view 2:"), "{text}");
     // An unreadable path on standard input is bad input, named.
     let bad = dir.path().join("nope.png");
-    aag()
-        .args(["recognize", "--model-base"])
-        .arg(&mb)
-        .arg("--image")
-        .arg(&blank)
-        .arg("--interactive")
-        .write_stdin(format!("{}\n", bad.display()))
-        .assert()
-        .code(2)
-        .stderr(predicates::str::contains("nope.png"));
+    fails_with(
+        aag()
+            .args(["recognize", "--model-base"])
+            .arg(&mb)
+            .arg("--image")
+            .arg(&blank)
+            .arg("--interactive")
+            .write_stdin(format!("{}\n", bad.display())),
+        &["nope.png"],
+    );
 }
 
 #[test]
 fn bad_inputs_exit_2_naming_the_file() {
     let dir = tempfile::tempdir().unwrap();
     let missing = dir.path().join("missing");
-    aag()
-        .args(["recognize", "--model-base"])
-        .arg(&missing)
-        .assert()
-        .code(2)
-        .stderr(predicates::str::contains("missing"));
+    fails_with(
+        aag().args(["recognize", "--model-base"]).arg(&missing),
+        &["missing"],
+    );
     let empty = dir.path().join("empty");
     std::fs::create_dir_all(&empty).unwrap();
-    aag()
-        .args(["recognize", "--model-base"])
-        .arg(&empty)
-        .assert()
-        .code(2)
-        .stderr(predicates::str::contains("not a model base"));
+    fails_with(
+        aag().args(["recognize", "--model-base"]).arg(&empty),
+        &["not a model base"],
+    );
     let broken = dir.path().join("broken");
     std::fs::create_dir_all(&broken).unwrap();
     std::fs::write(broken.join("X.aag.json"), "{\"format\": \"aag/1\"").unwrap();
-    aag()
-        .args(["recognize", "--model-base"])
-        .arg(&broken)
-        .assert()
-        .code(2)
-        .stderr(predicates::str::contains("X.aag.json"))
-        .stderr(predicates::str::contains("not an AAG document"));
-    aag()
-        .args(["recognize", "--model-base", "builtin:cars"])
-        .assert()
-        .code(2)
-        .stderr(predicates::str::contains("builtin:cars"));
+    fails_with(
+        aag().args(["recognize", "--model-base"]).arg(&broken),
+        &["X.aag.json", "not an AAG document"],
+    );
+    fails_with(
+        aag().args(["recognize", "--model-base", "builtin:cars"]),
+        &["builtin:cars"],
+    );
     // A literal model base has no synth folder: trials cannot render it.
     let mb = literal_model_base(dir.path());
-    aag()
-        .args(["recognize", "--model-base"])
-        .arg(&mb)
-        .assert()
-        .code(2)
-        .stderr(predicates::str::contains("--synth"));
+    fails_with(
+        aag().args(["recognize", "--model-base"]).arg(&mb),
+        &["--synth"],
+    );
     // Unreadable and corrupt images.
-    aag()
-        .args(["recognize", "--model-base"])
-        .arg(&mb)
-        .arg("--image")
-        .arg(dir.path().join("none.png"))
-        .assert()
-        .code(2)
-        .stderr(predicates::str::contains("none.png"));
+    fails_with(
+        aag()
+            .args(["recognize", "--model-base"])
+            .arg(&mb)
+            .arg("--image")
+            .arg(dir.path().join("none.png")),
+        &["none.png"],
+    );
     let corrupt = dir.path().join("corrupt.png");
     std::fs::write(&corrupt, b"\x89PNG\r\n\x1a\nthis is not a png").unwrap();
-    aag()
-        .args(["recognize", "--model-base"])
-        .arg(&mb)
-        .arg("--image")
-        .arg(&corrupt)
-        .assert()
-        .code(2)
-        .stderr(predicates::str::contains("corrupt.png"));
+    fails_with(
+        aag()
+            .args(["recognize", "--model-base"])
+            .arg(&mb)
+            .arg("--image")
+            .arg(&corrupt),
+        &["corrupt.png"],
+    );
     // Nonsense parameters.
-    aag()
-        .args(["recognize", "--model-base"])
-        .arg(&mb)
-        .args(["--threshold", "1.5"])
-        .assert()
-        .code(2)
-        .stderr(predicates::str::contains("--threshold"));
+    fails_with(
+        aag()
+            .args(["recognize", "--model-base"])
+            .arg(&mb)
+            .args(["--threshold", "1.5"]),
+        &["--threshold"],
+    );
 }
 
 /// The documented path: `aag synth` → `aag run` → `aag recognize DIR`; the

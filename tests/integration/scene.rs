@@ -6,6 +6,8 @@ use std::path::Path;
 use aag::features::scene::{Roi, SceneConfig};
 use aag::features::{self, Backend, ExtractorConfig, Feature};
 use assert_cmd::Command;
+
+use crate::helpers::fails_with;
 use image::{Rgb, RgbImage};
 use imageproc::drawing::draw_filled_rect_mut;
 use imageproc::rect::Rect;
@@ -250,15 +252,15 @@ fn bad_scene_options_exit_2_and_write_nothing() {
             } else {
                 out.clone()
             };
-            aag()
-                .arg(cmd)
-                .arg(&views)
-                .args(["--features", "hvr", "--out"])
-                .arg(&target)
-                .args(args)
-                .assert()
-                .code(2)
-                .stderr(predicates::str::contains(named));
+            fails_with(
+                aag()
+                    .arg(cmd)
+                    .arg(&views)
+                    .args(["--features", "hvr", "--out"])
+                    .arg(&target)
+                    .args(args),
+                &[named],
+            );
             assert!(!out.exists(), "{cmd} {args:?} wrote {}", out.display());
         }
     }

@@ -11,7 +11,7 @@ use aag::labels::FeatureVector;
 use aag::synth::{truth_sequence, ModelBaseKind, TurntableCamera};
 use aag::viewspace::GeodesicSphere;
 
-use crate::helpers::{aag, model_base, object, seq};
+use crate::helpers::{aag, fails_with, model_base, object, seq};
 
 /// A tiny image experiment: 8 steps of 64×48 views.
 fn tiny(base: ModelBaseKind, scale: f64, variants: usize, datasets: usize) -> ImageExperiment {
@@ -243,14 +243,15 @@ fn bad_tables_flags_exit_2_and_write_nothing() {
         vec!["--backend", "cuda"],
         vec!["--tuning-datasets", "0"],
     ] {
-        aag()
-            .arg("tables")
-            .arg("--out")
-            .arg(&out)
-            .args(&bad)
-            .arg("-q")
-            .assert()
-            .code(2);
+        fails_with(
+            aag()
+                .arg("tables")
+                .arg("--out")
+                .arg(&out)
+                .args(&bad)
+                .arg("-q"),
+            &[],
+        );
         assert!(!out.exists(), "{bad:?} wrote output");
     }
 }
