@@ -29,7 +29,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{Error, Result};
 use crate::features::config::DetectorConfig;
 use crate::features::tuning::DetectorTuning;
-use crate::features::{feature_vector, Backend, ExtractorConfig, Feature};
+use crate::features::{feature_vector, Backend, ExtractorConfig};
 use crate::labels::{FeatureVector, ModelBase, RawAspectData, Topology};
 use crate::synth::noise::{apply_sensor, standard_normal};
 use crate::synth::render::{shade_view, Lighting};
@@ -89,14 +89,7 @@ pub fn scaled_noise(scale: f64) -> SensorNoise {
     }
 }
 
-/// The detectors a model base needs: ⟨h v c⟩ for Model Base I, ⟨h v r⟩
-/// for Model Base II (only these run).
-pub fn base_features(base: ModelBaseKind) -> Vec<Feature> {
-    match base {
-        ModelBaseKind::Aircraft => vec![Feature::H, Feature::V, Feature::C],
-        ModelBaseKind::Polyhedra => vec![Feature::H, Feature::V, Feature::R],
-    }
-}
+pub use crate::features::rendered::base_features;
 
 /// Settings of an image-pipeline experiment over one model base.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -210,7 +203,7 @@ fn jittered_shading(
 pub fn object_raw_data(
     exp: &ImageExperiment,
     model: &Model,
-    progress: &(dyn Fn() + Sync),
+    progress: &dyn crate::progress::Progress,
 ) -> Result<(Vec<Vec<FeatureVector>>, Vec<FeatureVector>)> {
     let noise = scaled_noise(exp.noise_scale);
     let cam = &exp.camera;
@@ -251,7 +244,7 @@ pub fn object_raw_data(
                 render_view(model, cam, s, &noise, seed)?
             };
             let fv = feature_vector(&img, &features, &ext, exp.backend)?;
-            progress();
+            progress.tick();
             Ok(fv)
         })
         .collect::<Result<_>>()?;
@@ -264,7 +257,7 @@ pub fn object_raw_data(
 /// another (so only one object's shadings are held), views in parallel.
 pub fn raw_model_bases(
     exp: &ImageExperiment,
-    progress: &(dyn Fn() + Sync),
+    progress: &dyn crate::progress::Progress,
 ) -> Result<Vec<ModelBase>> {
     exp.validate()?;
     let models = exp.base.models();
@@ -329,7 +322,7 @@ pub fn mean_s_in(
     exp: &ImageExperiment,
     builder: &crate::aag::BuilderConfig,
     demerit: &crate::metrics::DemeritConfig,
-    progress: &(dyn Fn() + Sync),
+    progress: &dyn crate::progress::Progress,
 ) -> Result<f64> {
     let sets = raw_model_bases(exp, progress)?;
     let res = super::run_model_bases(

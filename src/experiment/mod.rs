@@ -124,10 +124,8 @@ pub struct BaselineScores {
 
 /// Number of runs of a circular sequence (1 when it is constant), the
 /// aspect count used by the truth scores.
-fn circular_runs<T: PartialEq>(x: &[T]) -> usize {
-    let g = x.len();
-    let b = (0..g).filter(|&j| g > 1 && x[j] != x[(j + 1) % g]).count();
-    b.max(1)
+fn circular_runs<T: PartialEq + Copy>(x: &[T]) -> usize {
+    crate::aag::candidates::circular_runs(x).len().max(1)
 }
 
 /// Runs the baselines on a model base's raw data and scores them against
@@ -214,7 +212,7 @@ pub struct SimExperiment {
 /// once per finished data set. Results are in data-set order.
 pub fn run_simulated(
     exp: &SimExperiment,
-    progress: &(dyn Fn() + Sync),
+    progress: &dyn crate::progress::Progress,
 ) -> Result<Vec<DataSetResult>> {
     exp.builder.validate()?;
     (0..exp.datasets)
@@ -228,7 +226,7 @@ pub fn run_simulated(
             let out = build_model_base(&data.model_base, &exp.builder)?;
             let (_, metrics) = evaluate(&data.model_base, &out, &exp.demerit);
             let baselines = baseline_scores(&data.model_base, &out, &exp.baselines);
-            progress();
+            progress.tick();
             Ok(DataSetResult { metrics, baselines })
         })
         .collect()

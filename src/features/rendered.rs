@@ -28,7 +28,9 @@ pub struct RenderedConfig {
     pub backend: Backend,
 }
 
-/// The features of a model base, as detector features.
+/// The detectors a model base needs: ⟨h v c⟩ for Model Base I, ⟨h v r⟩
+/// for Model Base II (only these run). The one definition: the image
+/// experiments, `aag demo --source images` and recognition read it.
 pub fn base_features(base: ModelBaseKind) -> Vec<Feature> {
     match base {
         ModelBaseKind::Aircraft => vec![Feature::H, Feature::V, Feature::C],
@@ -43,7 +45,7 @@ pub fn base_features(base: ModelBaseKind) -> Vec<Feature> {
 /// `progress` is called once per object done.
 pub fn rendered_model_base(
     cfg: &RenderedConfig,
-    progress: &(dyn Fn() + Sync),
+    progress: &dyn crate::progress::Progress,
 ) -> Result<ModelBase> {
     cfg.camera.validate()?;
     cfg.noise.validate()?;
@@ -75,7 +77,7 @@ pub fn rendered_model_base(
                 "size": [cfg.camera.width, cfg.camera.height],
             })),
         });
-        progress();
+        progress.tick();
     }
     Ok(ModelBase::new(objects)?)
 }
