@@ -8,6 +8,7 @@
 //! * [`sphere::potts_graph_icm`]: the same energy on the geodesic sphere's
 //!   site graph, by iterated conditional modes.
 
+pub mod maxflow;
 pub mod sphere;
 
 use crate::aag::candidates::MISSING;
