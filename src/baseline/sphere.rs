@@ -89,6 +89,107 @@ pub fn potts_graph_icm(labels: &[u32], neighbours: &[&[u32]], lambda: f64) -> Ve
     cur
 }
 
+/// Upper bound on alpha-expansion cycles (each accepted expansion strictly
+/// lowers the energy; a cycle without one ends the search).
+pub const MAX_EXPANSION_CYCLES: usize = 20;
+
+/// The same Potts energy minimised by alpha-expansion (Boykov, Veksler &
+/// Zabih 2001): for each label α in turn, the best labelling in which every
+/// site keeps its label or takes α is one minimum cut
+/// ([`super::maxflow::Graph`]; the Potts term is a metric, so each move is
+/// exact); repeated until a cycle over the labels lowers nothing. The
+/// result is within a factor 2 of the global minimum. Labels are the
+/// observed ones; the start is ICM's start (missing sites take their first
+/// observed neighbour's label). Deterministic: labels in ascending order,
+/// an expansion is kept only when it lowers the energy.
+pub fn potts_graph_expansion(labels: &[u32], neighbours: &[&[u32]], lambda: f64) -> Vec<u32> {
+    let g = labels.len();
+    let nb = |s: usize| -> &[u32] { neighbours.get(s).copied().unwrap_or(&[]) };
+    let mut cands: Vec<u32> = labels.iter().copied().filter(|&c| c != MISSING).collect();
+    cands.sort_unstable();
+    cands.dedup();
+    let Some(&first) = cands.first() else {
+        return labels.to_vec();
+    };
+    let mut cur: Vec<u32> = labels.to_vec();
+    for s in 0..g {
+        if cur[s] == MISSING {
+            cur[s] = nb(s)
+                .iter()
+                .find(|&&t| (t as usize) < g && labels[t as usize] != MISSING)
+                .map_or(first, |&t| labels[t as usize]);
+        }
+    }
+    let unary = |s: usize, c: u32| -> f64 {
+        if labels[s] == MISSING || labels[s] == c {
+            0.0
+        } else {
+            1.0
+        }
+    };
+    let potts = |a: u32, b: u32| if a == b { 0.0 } else { lambda };
+    let mut energy = potts_energy(&cur, labels, neighbours, lambda);
+    for _ in 0..MAX_EXPANSION_CYCLES {
+        let mut improved = false;
+        for &alpha in &cands {
+            // x_s = 0 (source side): keep cur[s]; x_s = 1 (sink side): α.
+            let mut graph = super::maxflow::Graph::new(g);
+            for s in 0..g {
+                // E(0) = unary(keep), E(1) = unary(α): source capacity is
+                // paid when s is on the sink side.
+                graph.add_tweights(s, unary(s, alpha), unary(s, cur[s]));
+            }
+            for s in 0..g {
+                for &t in nb(s) {
+                    let t = t as usize;
+                    if t <= s || t >= g {
+                        continue;
+                    }
+                    // E(x_s, x_t) = A + (C−A)x_s + (D−C)x_t + (B+C−A−D)(1−x_s)x_t.
+                    let a = potts(cur[s], cur[t]);
+                    let b = potts(cur[s], alpha);
+                    let c = potts(alpha, cur[t]);
+                    let d = 0.0;
+                    add_term1(&mut graph, s, c - a);
+                    add_term1(&mut graph, t, d - c);
+                    graph.add_edge(s, t, b + c - a - d, 0.0);
+                }
+            }
+            graph.maxflow();
+            let next: Vec<u32> = (0..g)
+                .map(|s| {
+                    if graph.in_source_segment(s) {
+                        cur[s]
+                    } else {
+                        alpha
+                    }
+                })
+                .collect();
+            let e = potts_energy(&next, labels, neighbours, lambda);
+            if e < energy - 1e-9 {
+                energy = e;
+                cur = next;
+                improved = true;
+            }
+        }
+        if !improved {
+            break;
+        }
+    }
+    cur
+}
+
+/// Adds the unary term w·x_s (x_s = 1 on the sink side) to `graph`: a
+/// source capacity w when w ≥ 0, else the constant w plus a sink capacity
+/// −w (constants do not move the cut).
+fn add_term1(graph: &mut super::maxflow::Graph, s: usize, w: f64) {
+    if w >= 0.0 {
+        graph.add_tweights(s, w, 0.0);
+    } else {
+        graph.add_tweights(s, 0.0, -w);
+    }
+}
+
 /// The Potts energy of `out` against the observed `labels` (for tests and
 /// reports): Σ_s [c_s ≠ D_s] + λ·Σ_edges [c_s ≠ c_t], each undirected edge
 /// counted once (the lists are symmetric).
@@ -119,6 +220,71 @@ mod tests {
         (0..n)
             .map(|s| vec![((s + n - 1) % n) as u32, ((s + 1) % n) as u32])
             .collect()
+    }
+
+    /// The global minimum by enumeration over the observed labels.
+    fn brute_potts(raw: &[u32], nb: &[&[u32]], lambda: f64) -> f64 {
+        let mut cands: Vec<u32> = raw.iter().copied().filter(|&c| c != MISSING).collect();
+        cands.sort_unstable();
+        cands.dedup();
+        let k = cands.len();
+        let n = raw.len();
+        let mut best = f64::INFINITY;
+        for m in 0..k.pow(n as u32) {
+            let mut x = m;
+            let out: Vec<u32> = (0..n)
+                .map(|_| {
+                    let c = cands[x % k];
+                    x /= k;
+                    c
+                })
+                .collect();
+            best = best.min(potts_energy(&out, raw, nb, lambda));
+        }
+        best
+    }
+
+    #[test]
+    fn expansion_removes_a_lone_site_like_icm() {
+        let nb = ring(6);
+        let nb: Vec<&[u32]> = nb.iter().map(|v| v.as_slice()).collect();
+        let raw = [0, 0, 0, 7, 0, 0];
+        assert_eq!(potts_graph_expansion(&raw, &nb, 0.8), vec![0; 6]);
+        assert_eq!(potts_graph_expansion(&raw, &nb, 0.3), raw.to_vec());
+    }
+
+    #[test]
+    fn expansion_escapes_a_local_minimum_of_icm() {
+        // A run of two 5s in 0s on a ring: flipping one site alone never
+        // pays (site 4: keep 5 costs λ = 1.2, taking 0 costs 1 + λ), so ICM
+        // keeps both; flipping both (cost 2 against 2λ = 2.4) does pay.
+        let nb = ring(10);
+        let nb: Vec<&[u32]> = nb.iter().map(|v| v.as_slice()).collect();
+        let raw = [0, 0, 0, 0, 5, 5, 0, 0, 0, 0];
+        let lambda = 1.2;
+        let icm = potts_graph_icm(&raw, &nb, lambda);
+        let exp = potts_graph_expansion(&raw, &nb, lambda);
+        assert_eq!(icm, raw.to_vec(), "ICM is stuck");
+        assert_eq!(exp, vec![0; 10]);
+        assert!(potts_energy(&exp, &raw, &nb, lambda) < potts_energy(&icm, &raw, &nb, lambda));
+    }
+
+    proptest::proptest! {
+        /// Alpha-expansion's energy is within a factor 2 of the global
+        /// minimum (Boykov et al.) and never above ICM's start.
+        #[test]
+        fn expansion_is_within_twice_the_minimum(
+            raw in proptest::collection::vec(0u32..3, 3..7),
+            lambda in 0.1f64..2.0,
+        ) {
+            let nb = ring(raw.len());
+            let nb: Vec<&[u32]> = nb.iter().map(|v| v.as_slice()).collect();
+            let out = potts_graph_expansion(&raw, &nb, lambda);
+            let e = potts_energy(&out, &raw, &nb, lambda);
+            let best = brute_potts(&raw, &nb, lambda);
+            proptest::prop_assert!(e <= 2.0 * best + 1e-9, "{} > 2 × {}", e, best);
+            proptest::prop_assert!(e <= potts_energy(&raw, &raw, &nb, lambda) + 1e-9);
+        }
     }
 
     #[test]

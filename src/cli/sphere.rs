@@ -155,6 +155,7 @@ pub fn run(args: SphereArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         builder: cfg.clone(),
         demerit: demerit.clone(),
         potts_lambda: DEFAULT_SPHERE_POTTS_LAMBDA,
+        expansion_lambda: DEFAULT_SPHERE_POTTS_LAMBDA,
     };
     bar.label("noise levels");
     let runs = run_sphere(&clean, &sphere, &exp, &bar)?;

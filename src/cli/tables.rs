@@ -21,7 +21,10 @@ use aag::experiment::images::{
     DEFAULT_SHADING_VARIANTS, DEFAULT_TABLE_HEIGHT, DEFAULT_TABLE_WIDTH, DETECTOR_REFERENCE_WIDTH,
     NOISE_SCALE_I, NOISE_SCALE_II,
 };
-use aag::experiment::sphere::{run_sphere, tune_sphere_lambda, SphereColumn, SphereExperiment};
+use aag::experiment::sphere::{
+    run_sphere, sphere_potts_expansion, tune_sphere_lambda, tune_sphere_lambda_with, SphereColumn,
+    SphereExperiment,
+};
 use aag::experiment::{
     baseline_rows, builder_grid, census_rows, describe_builder, run_model_bases, table_rows,
     tune_builder, tune_circle_baselines, BuilderPoint, DataSetResult, TableRow, TuningPoint,
@@ -62,7 +65,7 @@ pub use aag::experiment::{TUNING_LAMBDAS, TUNING_WINDOWS};
 /// Builder tuning points printed (best first); `tuning.json` has all.
 pub const BUILDER_TUNING_SHOWN: usize = 12;
 /// Sphere Potts λ values tried on the tuning seeds.
-pub const TUNING_SPHERE_LAMBDAS: [f64; 7] = [0.3, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0];
+pub const TUNING_SPHERE_LAMBDAS: [f64; 9] = [0.1, 0.2, 0.3, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0];
 /// Noise scales of the calibration grid (× medium).
 pub const CALIBRATION_GRID: [f64; 6] = [0.0, 0.5, 1.0, 2.0, 4.0, 8.0];
 
@@ -365,6 +368,11 @@ fn table3_rows() -> Vec<(&'static str, SphereMeasure, Option<usize>)> {
         ),
         ("Site accuracy, sphere Potts %", |c| c.potts_accuracy, None),
         (
+            "Site accuracy, Potts α-expansion %",
+            |c| c.expansion_accuracy,
+            None,
+        ),
+        (
             "Aspect-count error, raw",
             |c| c.aspect_error_raw as f64,
             None,
@@ -377,6 +385,11 @@ fn table3_rows() -> Vec<(&'static str, SphereMeasure, Option<usize>)> {
         (
             "Aspect-count error, sphere Potts",
             |c| c.aspect_error_potts as f64,
+            None,
+        ),
+        (
+            "Aspect-count error, Potts α-expansion",
+            |c| c.aspect_error_expansion as f64,
             None,
         ),
         ("Type I %", |c| c.metrics.census[0], None),
@@ -833,6 +846,7 @@ fn run_table3(args: &TablesArgs) -> anyhow::Result<(String, Files)> {
         builder: sphere_defaults(),
         demerit: DemeritConfig::default(),
         potts_lambda: DEFAULT_SPHERE_POTTS_LAMBDA,
+        expansion_lambda: DEFAULT_SPHERE_POTTS_LAMBDA,
     };
     let (lambda, pts) = tune_sphere_lambda(
         &clean,
@@ -841,15 +855,25 @@ fn run_table3(args: &TablesArgs) -> anyhow::Result<(String, Files)> {
         args.tuning_seed,
         &TUNING_SPHERE_LAMBDAS,
     )?;
+    let (exp_lambda, exp_pts) = tune_sphere_lambda_with(
+        &clean,
+        &sphere,
+        &exp,
+        args.tuning_seed,
+        &TUNING_SPHERE_LAMBDAS,
+        sphere_potts_expansion,
+    )?;
     exp.potts_lambda = lambda;
+    exp.expansion_lambda = exp_lambda;
     let cols = run_sphere(&clean, &sphere, &exp, &|| {})?;
     let columns: Vec<SphereColumn> = cols.iter().map(|r| r.column.clone()).collect();
     let tuning: Vec<Vec<String>> = pts
         .iter()
-        .map(|(l, a)| vec![format!("{l}"), num(*a)])
+        .zip(&exp_pts)
+        .map(|((l, a), (_, e))| vec![format!("{l}"), num(*a), num(*e)])
         .collect();
     let text = format!(
-        "\nTable III (3-DOF) — built-in L-block (generic pose), Q = {} ({} sites), noise seeds {}..{}, Ω_min {}, Ω_p {}, N_min {}; truth = the 0% (CAD) data; sphere Potts (ICM) λ = {} chosen on noise seeds {}..{}\n\n{}\nSphere Potts tuning (mean site accuracy over the eight levels, tuning seeds):\n\n{}",
+        "\nTable III (3-DOF) — built-in L-block (generic pose), Q = {} ({} sites), noise seeds {}..{}, Ω_min {}, Ω_p {}, N_min {}; truth = the 0% (CAD) data; sphere Potts (ICM) λ = {} and Potts by α-expansion λ = {} chosen on noise seeds {}..{}\n\n{}\nSphere Potts tuning (mean site accuracy over the eight levels, tuning seeds):\n\n{}",
         args.frequency,
         sphere.len(),
         args.seed,
@@ -858,10 +882,14 @@ fn run_table3(args: &TablesArgs) -> anyhow::Result<(String, Files)> {
         exp.builder.theta_p,
         exp.builder.n_min,
         lambda,
+        exp_lambda,
         args.tuning_seed,
         args.tuning_seed + paper::TABLE_III_NOISE.len() as u64 - 1,
         table3_markdown(&columns),
-        markdown(&["λ", "site acc. sphere Potts %"], &tuning),
+        markdown(
+            &["λ", "site acc. sphere Potts (ICM) %", "site acc. Potts α-expansion %"],
+            &tuning
+        ),
     );
     let mut files = vec![
         (
@@ -876,6 +904,7 @@ fn run_table3(args: &TablesArgs) -> anyhow::Result<(String, Files)> {
                 "sites": sphere.len(),
                 "experiment": exp,
                 "tuning": pts,
+                "tuning_expansion": exp_pts,
                 "columns": columns,
             }))?,
         ),

@@ -1,8 +1,9 @@
 //! The 3-DOF experiment (Table III): the clean CAD aspect data on the
 //! geodesic sphere, perturbed at each noise level k (k% of the sites
 //! redrawn, [`crate::cad::inject_noise`]), the 3-DOF AAG of each, and the
-//! sphere Potts baseline ([`crate::baseline::sphere::potts_graph_icm`]) on
-//! the same labels, all scored against the clean data.
+//! sphere Potts baselines (by ICM, [`crate::baseline::sphere::potts_graph_icm`],
+//! and by alpha-expansion, [`crate::baseline::sphere::potts_graph_expansion`])
+//! on the same labels, all scored against the clean data.
 
 use std::collections::BTreeMap;
 
@@ -11,7 +12,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::aag::sphere::{build_sphere, components};
 use crate::aag::{BuildOutput, BuilderConfig, MISSING};
-use crate::baseline::sphere::potts_graph_icm;
+use crate::baseline::sphere::{potts_graph_expansion, potts_graph_icm};
 use crate::cad::inject_noise;
 use crate::error::Result;
 use crate::labels::{FeatureVector, RawAspectData};
@@ -31,6 +32,14 @@ pub struct SphereExperiment {
     pub demerit: DemeritConfig,
     /// λ of the sphere Potts baseline.
     pub potts_lambda: f64,
+    /// λ of the same Potts energy minimised by alpha-expansion
+    /// ([`crate::baseline::sphere::potts_graph_expansion`]).
+    #[serde(default = "default_expansion_lambda")]
+    pub expansion_lambda: f64,
+}
+
+fn default_expansion_lambda() -> f64 {
+    crate::baseline::sphere::DEFAULT_SPHERE_POTTS_LAMBDA
 }
 
 /// One column of Table III with the truth rows.
@@ -47,6 +56,10 @@ pub struct SphereColumn {
     /// Site accuracy of the sphere Potts baseline against the clean data
     /// (%).
     pub potts_accuracy: f64,
+    /// Site accuracy of the alpha-expansion Potts baseline (%).
+    pub expansion_accuracy: f64,
+    /// |regions(alpha-expansion Potts) − aspects(truth)|.
+    pub aspect_error_expansion: usize,
     /// Connected regions of equal label in the clean data (true aspects).
     pub aspects_truth: usize,
     /// |aspect-candidates(raw) − aspects(truth)|.
@@ -95,6 +108,12 @@ pub fn sphere_potts(raw: &[u32], sphere: &GeodesicSphere, lambda: f64) -> Vec<u3
     potts_graph_icm(raw, &nb, lambda)
 }
 
+/// The sphere Potts baseline minimised by alpha-expansion with graph cuts.
+pub fn sphere_potts_expansion(raw: &[u32], sphere: &GeodesicSphere, lambda: f64) -> Vec<u32> {
+    let nb: Vec<&[u32]> = (0..sphere.len()).map(|s| sphere.neighbours(s)).collect();
+    potts_graph_expansion(raw, &nb, lambda)
+}
+
 /// One noise level of Table III: its column, the noisy data it was built
 /// from and its AAG (a model base of that one object).
 #[derive(Debug, Clone)]
@@ -131,7 +150,10 @@ pub fn run_sphere(
             let metrics = sphere_metrics(&aag, sphere, &exp.demerit, Some(&truth));
             let o = &aag.objects[0];
             let potts = sphere_potts(&o.raw, sphere, exp.potts_lambda);
+            let expansion = sphere_potts_expansion(&o.raw, sphere, exp.expansion_lambda);
             let col = SphereColumn {
+                expansion_accuracy: accuracy(&expansion, &aag.classes, &truth),
+                aspect_error_expansion: regions(&expansion, sphere).abs_diff(aspects_truth),
                 noise: k,
                 seed,
                 chosen: noisy.chosen.len(),
@@ -163,6 +185,18 @@ pub fn tune_sphere_lambda(
     tuning_seed: u64,
     lambdas: &[f64],
 ) -> Result<(f64, Vec<(f64, f64)>)> {
+    tune_sphere_lambda_with(clean, sphere, exp, tuning_seed, lambdas, sphere_potts)
+}
+
+/// [`tune_sphere_lambda`] for any Potts solver (ICM or alpha-expansion).
+pub fn tune_sphere_lambda_with(
+    clean: &RawAspectData,
+    sphere: &GeodesicSphere,
+    exp: &SphereExperiment,
+    tuning_seed: u64,
+    lambdas: &[f64],
+    solver: fn(&[u32], &GeodesicSphere, f64) -> Vec<u32>,
+) -> Result<(f64, Vec<(f64, f64)>)> {
     let truth: Vec<FeatureVector> = clean.sites.iter().flatten().cloned().collect();
     let noisy: Vec<RawAspectData> = exp
         .noise
@@ -183,7 +217,7 @@ pub fn tune_sphere_lambda(
                     for (v, i) in classes {
                         by_index[i as usize] = v;
                     }
-                    accuracy(&sphere_potts(&raw, sphere, l), &by_index, &truth)
+                    accuracy(&solver(&raw, sphere, l), &by_index, &truth)
                 })
                 .sum::<f64>()
                 / n;

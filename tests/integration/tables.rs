@@ -204,6 +204,8 @@ fn reduced_tables_run_is_byte_identical_for_the_same_seed() {
         "Aspect-count error, AAG",
         "Type V",
         "Site accuracy, sphere Potts %",
+        "Site accuracy, Potts α-expansion %",
+        "Site accuracy, AAG (%) [untuned defaults]",
     ] {
         assert!(md.contains(row), "missing row {row}");
     }
