@@ -112,9 +112,9 @@ pub fn potts_graph_expansion(labels: &[u32], neighbours: &[&[u32]], lambda: f64)
         return labels.to_vec();
     };
     let mut cur: Vec<u32> = labels.to_vec();
-    for s in 0..g {
-        if cur[s] == MISSING {
-            cur[s] = nb(s)
+    for (s, c) in cur.iter_mut().enumerate() {
+        if *c == MISSING {
+            *c = nb(s)
                 .iter()
                 .find(|&&t| (t as usize) < g && labels[t as usize] != MISSING)
                 .map_or(first, |&t| labels[t as usize]);
@@ -134,10 +134,10 @@ pub fn potts_graph_expansion(labels: &[u32], neighbours: &[&[u32]], lambda: f64)
         for &alpha in &cands {
             // x_s = 0 (source side): keep cur[s]; x_s = 1 (sink side): α.
             let mut graph = super::maxflow::Graph::new(g);
-            for s in 0..g {
+            for (s, &c) in cur.iter().enumerate() {
                 // E(0) = unary(keep), E(1) = unary(α): source capacity is
                 // paid when s is on the sink side.
-                graph.add_tweights(s, unary(s, alpha), unary(s, cur[s]));
+                graph.add_tweights(s, unary(s, alpha), unary(s, c));
             }
             for s in 0..g {
                 for &t in nb(s) {
