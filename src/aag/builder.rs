@@ -193,44 +193,9 @@ pub fn build_with<S: Strategy>(
     cfg: &BuilderConfig,
     strategy: &S,
 ) -> Result<BuildOutput> {
-    cfg.validate()?;
-    for (i, o) in mb.objects.iter().enumerate() {
-        strategy.check(o)?;
-        if o.sites.iter().all(Option::is_none) {
-            return Err(Error::InvalidData(LabelsError::new(
-                format!("objects[{i}].sites"),
-                format!(
-                    "object `{}` has no observed view ({} sites, all missing): the builder \
-                     needs at least one class-candidate to label its sites with",
-                    o.object,
-                    o.sites.len()
-                ),
-            )));
-        }
-    }
-    let mut classes: Vec<ClassCandidate> = mb
-        .objects
-        .iter()
-        .flat_map(|o| o.sites.iter().flatten().cloned())
-        .collect();
-    classes.sort();
-    classes.dedup();
-    let index: BTreeMap<&ClassCandidate, u32> = classes
-        .iter()
-        .enumerate()
-        .map(|(i, c)| (c, i as u32))
-        .collect();
+    check_inputs(mb, cfg, strategy)?;
+    let (classes, raw) = class_indices(mb);
     let scale = mb.scale();
-    let raw: Vec<Vec<u32>> = mb
-        .objects
-        .iter()
-        .map(|o| {
-            o.sites
-                .iter()
-                .map(|s| s.as_ref().map_or(MISSING, |v| index[v]))
-                .collect()
-        })
-        .collect();
     let dist_sq = |i: u32, j: u32| scale.distance_sq(&classes[i as usize], &classes[j as usize]);
 
     // Phase I over every object, then the model-base facts about classes.
@@ -238,25 +203,15 @@ pub fn build_with<S: Strategy>(
     let class_stats = ClassStats::new(&cands, classes.len());
     let mut assoc = AssocTable::new(classes.len());
     let mut counted: Vec<Vec<bool>> = raw.iter().map(|r| vec![false; r.len()]).collect();
-    let mut phase1: Vec<Phase1> = Vec::with_capacity(raw.len());
-    for (i, cands) in cands.into_iter().enumerate() {
-        let (valid, fallback) = valid_candidates(&cands, cfg, &class_stats);
-        for c in &cands {
-            if c.class != MISSING && c.len() >= cfg.theta_p {
-                assoc.add(c.class, c.class, c.len() as u64);
-                for &s in &c.sites {
-                    counted[i][s] = true;
-                }
-            }
-        }
-        let regions = strategy.regions(&cands, &valid, raw[i].len());
-        phase1.push(Phase1 {
-            cands,
-            valid,
-            regions,
-            fallback,
-        });
-    }
+    let phase1 = phase1_all(
+        strategy,
+        &raw,
+        cands,
+        cfg,
+        &class_stats,
+        &mut assoc,
+        &mut counted,
+    );
 
     // Phase II.
     let mut stats: Vec<PhaseStats> = Vec::with_capacity(raw.len());
@@ -343,6 +298,88 @@ pub fn build_with<S: Strategy>(
         assoc,
         config: cfg.clone(),
     })
+}
+
+/// The configuration and every object checked before any work: the
+/// strategy's viewing space, and at least one observed view per object.
+fn check_inputs<S: Strategy>(mb: &ModelBase, cfg: &BuilderConfig, strategy: &S) -> Result<()> {
+    cfg.validate()?;
+    for (i, o) in mb.objects.iter().enumerate() {
+        strategy.check(o)?;
+        if o.sites.iter().all(Option::is_none) {
+            return Err(Error::InvalidData(LabelsError::new(
+                format!("objects[{i}].sites"),
+                format!(
+                    "object `{}` has no observed view ({} sites, all missing): the builder \
+                     needs at least one class-candidate to label its sites with",
+                    o.object,
+                    o.sites.len()
+                ),
+            )));
+        }
+    }
+    Ok(())
+}
+
+/// The model base's class-candidates in sorted order, and every object's
+/// sites as indices into them ([`MISSING`] for a missing view).
+fn class_indices(mb: &ModelBase) -> (Vec<ClassCandidate>, Vec<Vec<u32>>) {
+    let mut classes: Vec<ClassCandidate> = mb
+        .objects
+        .iter()
+        .flat_map(|o| o.sites.iter().flatten().cloned())
+        .collect();
+    classes.sort();
+    classes.dedup();
+    let index: BTreeMap<&ClassCandidate, u32> = classes
+        .iter()
+        .enumerate()
+        .map(|(i, c)| (c, i as u32))
+        .collect();
+    let raw = mb
+        .objects
+        .iter()
+        .map(|o| {
+            o.sites
+                .iter()
+                .map(|s| s.as_ref().map_or(MISSING, |v| index[v]))
+                .collect()
+        })
+        .collect();
+    (classes, raw)
+}
+
+/// Phase I's anchors and error regions of every object; the anchors of
+/// extent ≥ Θp enter the ASSOC_TABLE as (c, c), their sites `counted`.
+fn phase1_all<S: Strategy>(
+    strategy: &S,
+    raw: &[Vec<u32>],
+    cands: Vec<Vec<Candidate>>,
+    cfg: &BuilderConfig,
+    class_stats: &ClassStats,
+    assoc: &mut AssocTable,
+    counted: &mut [Vec<bool>],
+) -> Vec<Phase1> {
+    let mut phase1: Vec<Phase1> = Vec::with_capacity(raw.len());
+    for (i, cands) in cands.into_iter().enumerate() {
+        let (valid, fallback) = valid_candidates(&cands, cfg, class_stats);
+        for c in &cands {
+            if c.class != MISSING && c.len() >= cfg.theta_p {
+                assoc.add(c.class, c.class, c.len() as u64);
+                for &s in &c.sites {
+                    counted[i][s] = true;
+                }
+            }
+        }
+        let regions = strategy.regions(&cands, &valid, raw[i].len());
+        phase1.push(Phase1 {
+            cands,
+            valid,
+            regions,
+            fallback,
+        });
+    }
+    phase1
 }
 
 /// The anchors of Phase I: candidates of extent ≥ Θmin (or, with

@@ -2,19 +2,21 @@
 //! polyhedron — features on the geodesic sphere, noisy data sets, AAGs and
 //! the table side by side with the paper's.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
 use aag::aag::document::documents;
 use aag::aag::sphere::sphere_defaults;
+use aag::aag::BuilderConfig;
 use aag::baseline::sphere::DEFAULT_SPHERE_POTTS_LAMBDA;
 use aag::cad::builtin::{builtin, BUILTIN_NAMES};
 use aag::cad::polyhedron::GENERIC_POSE;
-use aag::cad::{sphere_labels, FeatureConfig};
-use aag::experiment::sphere::{run_sphere, SphereColumn, SphereExperiment};
-use aag::labels::ModelBase;
+use aag::cad::{sphere_labels, FeatureConfig, Polyhedron};
+use aag::experiment::sphere::{run_sphere, SphereColumn, SphereExperiment, SphereRun};
+use aag::labels::{ModelBase, RawAspectData};
 use aag::metrics::DemeritConfig;
 use aag::progress::Progress;
 use aag::report::adapter::sphere_object_view;
+use aag::report::model::ObjectView;
 use aag::report::{dot, ModelBaseView, ReportConfig};
 use aag::viewspace::GeodesicSphere;
 use aag::{io, Error};
@@ -86,27 +88,7 @@ pub enum Pose {
 pub fn run(args: SphereArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     super::args::distinct("--noise", &args.noise)?;
     io::check_output_folder(&args.out, &[PathBuf::from(&args.mesh)])?;
-    let (name, poly) = if let Some(rest) = args.mesh.strip_prefix("builtin") {
-        let which = rest
-            .strip_prefix(':')
-            .unwrap_or(if rest.is_empty() { "lblock" } else { rest });
-        let poly = builtin(which).ok_or_else(|| Error::Config {
-            name: "MESH",
-            reason: format!(
-                "unknown built-in object `{which}`; known: {}",
-                BUILTIN_NAMES.join(", ")
-            ),
-        })?;
-        (which.to_string(), poly)
-    } else {
-        let path = PathBuf::from(&args.mesh);
-        let poly = io::load_mesh(&path)?;
-        let stem = path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "mesh".into());
-        (stem, poly)
-    };
+    let (name, poly) = load_object(&args.mesh)?;
     if !global.quiet {
         eprintln!("{name}: {}", poly.summary());
     }
@@ -115,29 +97,8 @@ pub fn run(args: SphereArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         Pose::AsIs => ([0.0; 3], poly),
     };
     let sphere = GeodesicSphere::new(args.frequency)?;
-    let mut cfg = sphere_defaults();
-    if let Some(v) = args.omega_min {
-        cfg.theta_min = v;
-    }
-    if let Some(v) = args.omega_p {
-        cfg.theta_p = v;
-    }
-    if let Some(v) = args.n_min {
-        cfg.n_min = v;
-    }
-    cfg.anchor_valid_classes = !args.strict_extent;
-    cfg.validate().map_err(|e| {
-        super::args::flag_error(
-            e,
-            &[
-                ("theta_min", "--omega-min"),
-                ("theta_p", "--omega-p"),
-                ("n_min", "--n-min"),
-            ],
-        )
-    })?;
+    let cfg = builder_config(&args)?;
     let demerit = DemeritConfig::default();
-
     let bar = Bar::new(
         global.quiet,
         "sphere features",
@@ -158,50 +119,12 @@ pub fn run(args: SphereArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     };
     bar.label("noise levels");
     let runs = run_sphere(&clean, &sphere, &exp, &bar)?;
-    let mut files: Vec<(PathBuf, Vec<u8>)> =
+    let mut files: Vec<OutFile> =
         vec![(args.out.join("features.json"), clean.to_json().into_bytes())];
     let mut views = Vec::new();
     for run in &runs {
-        let (c, m) = (&run.column, &run.column.metrics);
-        let tag = level_tag(c.noise);
-        files.push((
-            args.out.join(format!("noise_{tag}.json")),
-            run.data.to_json().into_bytes(),
-        ));
-        let mb = ModelBase::new(vec![run.data.clone()]).map_err(Error::from)?;
-        let (docs, _) = documents(&mb, &run.aag, &demerit);
-        files.push((
-            args.out.join(format!("aag_{tag}.json")),
-            serde_json::to_vec_pretty(&docs[0]).context("serialising an AAG")?,
-        ));
-        let mut shown = vec![
-            ("noise (%)".to_string(), c.noise),
-            ("S(I)".into(), m.s_in),
-            ("S(O)".into(), m.s_out),
-            ("E".into(), m.e),
-            ("aspects".into(), m.aspects as f64),
-            ("η(I)".into(), m.eta_in.eta),
-            ("η(O)".into(), m.eta_out.eta),
-            ("O.D.B. (%)".into(), m.odb),
-            ("Correctness (%)".into(), m.correctness),
-        ];
-        if let (Some(a), Some(b)) = (m.accuracy_raw, m.accuracy_out) {
-            shown.push(("site accuracy vs 0% data, raw (%)".into(), a));
-            shown.push(("site accuracy vs 0% data, AAG (%)".into(), b));
-        }
-        let mut view = sphere_object_view(
-            &format!("{name}_{tag}"),
-            &clean.features,
-            &run.aag,
-            &sphere,
-            shown,
-            m.census,
-        );
-        view.json = Some(format!("aag_{tag}.json"));
-        files.push((
-            args.out.join(format!("aag_{tag}.dot")),
-            dot::to_dot(&view).into_bytes(),
-        ));
+        let (f, view) = level_files(&args.out, &name, &clean, &sphere, run, &demerit)?;
+        files.extend(f);
         views.push(view);
     }
     let columns: Vec<SphereColumn> = runs.into_iter().map(|r| r.column).collect();
@@ -262,6 +185,115 @@ pub fn run(args: SphereArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         );
     }
     Ok(())
+}
+
+/// The built-in object (`builtin`, `builtin:NAME`) or the mesh file, and
+/// its name.
+fn load_object(mesh: &str) -> anyhow::Result<(String, Polyhedron)> {
+    Ok(if let Some(rest) = mesh.strip_prefix("builtin") {
+        let which = rest
+            .strip_prefix(':')
+            .unwrap_or(if rest.is_empty() { "lblock" } else { rest });
+        let poly = builtin(which).ok_or_else(|| Error::Config {
+            name: "MESH",
+            reason: format!(
+                "unknown built-in object `{which}`; known: {}",
+                BUILTIN_NAMES.join(", ")
+            ),
+        })?;
+        (which.to_string(), poly)
+    } else {
+        let path = PathBuf::from(mesh);
+        let poly = io::load_mesh(&path)?;
+        let stem = path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "mesh".into());
+        (stem, poly)
+    })
+}
+
+/// The 3-DOF defaults with the flags, validated; errors name the flag.
+fn builder_config(args: &SphereArgs) -> anyhow::Result<BuilderConfig> {
+    let mut cfg = sphere_defaults();
+    if let Some(v) = args.omega_min {
+        cfg.theta_min = v;
+    }
+    if let Some(v) = args.omega_p {
+        cfg.theta_p = v;
+    }
+    if let Some(v) = args.n_min {
+        cfg.n_min = v;
+    }
+    cfg.anchor_valid_classes = !args.strict_extent;
+    cfg.validate().map_err(|e| {
+        super::args::flag_error(
+            e,
+            &[
+                ("theta_min", "--omega-min"),
+                ("theta_p", "--omega-p"),
+                ("n_min", "--n-min"),
+            ],
+        )
+    })?;
+    Ok(cfg)
+}
+
+/// One output file: its path and bytes.
+type OutFile = (PathBuf, Vec<u8>);
+
+/// The files of one noise level (its labels, AAG and DOT) and its report
+/// view.
+fn level_files(
+    out: &Path,
+    name: &str,
+    clean: &RawAspectData,
+    sphere: &GeodesicSphere,
+    run: &SphereRun,
+    demerit: &DemeritConfig,
+) -> anyhow::Result<(Vec<OutFile>, ObjectView)> {
+    let mut files = Vec::new();
+    let (c, m) = (&run.column, &run.column.metrics);
+    let tag = level_tag(c.noise);
+    files.push((
+        out.join(format!("noise_{tag}.json")),
+        run.data.to_json().into_bytes(),
+    ));
+    let mb = ModelBase::new(vec![run.data.clone()]).map_err(Error::from)?;
+    let (docs, _) = documents(&mb, &run.aag, demerit);
+    files.push((
+        out.join(format!("aag_{tag}.json")),
+        serde_json::to_vec_pretty(&docs[0]).context("serialising an AAG")?,
+    ));
+    let mut shown = vec![
+        ("noise (%)".to_string(), c.noise),
+        ("S(I)".into(), m.s_in),
+        ("S(O)".into(), m.s_out),
+        ("E".into(), m.e),
+        ("aspects".into(), m.aspects as f64),
+        ("η(I)".into(), m.eta_in.eta),
+        ("η(O)".into(), m.eta_out.eta),
+        ("O.D.B. (%)".into(), m.odb),
+        ("Correctness (%)".into(), m.correctness),
+    ];
+    if let (Some(a), Some(b)) = (m.accuracy_raw, m.accuracy_out) {
+        shown.push(("site accuracy vs 0% data, raw (%)".into(), a));
+        shown.push(("site accuracy vs 0% data, AAG (%)".into(), b));
+    }
+    let mut view = sphere_object_view(
+        &format!("{name}_{tag}"),
+        &clean.features,
+        &run.aag,
+        sphere,
+        shown,
+        m.census,
+    );
+    view.json = Some(format!("aag_{tag}.json"));
+    files.push((
+        out.join(format!("aag_{tag}.dot")),
+        dot::to_dot(&view).into_bytes(),
+    ));
+    Ok((files, view))
 }
 
 fn level_tag(k: f64) -> String {
