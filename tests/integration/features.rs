@@ -381,29 +381,9 @@ fn corrupt_images_fail_or_become_null_sites() {
         views(d.path(), 3);
         std::fs::write(d.path().join("img_1.png"), &bytes).unwrap();
         let out = d.path().join("l.json");
-        fails_with(
-            aag()
-                .args([
-                    "extract",
-                    d.path().to_str().unwrap(),
-                    "--features",
-                    "hv",
-                    "--out",
-                ])
-                .arg(&out),
-            &["img_1.png"],
-        );
+        fails_with(&mut extract_hv(d.path(), &out, &[]), &["img_1.png"]);
         assert!(!out.exists(), "{what}");
-        aag()
-            .args([
-                "extract",
-                d.path().to_str().unwrap(),
-                "--features",
-                "hv",
-                "--skip-unreadable",
-                "--out",
-            ])
-            .arg(&out)
+        extract_hv(d.path(), &out, &["--skip-unreadable"])
             .assert()
             .success()
             .stderr(predicates::str::contains("img_1.png"));
@@ -420,6 +400,16 @@ fn corrupt_images_fail_or_become_null_sites() {
     }
 }
 
+/// `aag extract DIR --features hv EXTRA --out OUT`.
+fn extract_hv(dir: &Path, out: &Path, extra: &[&str]) -> Command {
+    let mut cmd = aag();
+    cmd.args(["extract", dir.to_str().unwrap(), "--features", "hv"])
+        .args(extra)
+        .arg("--out")
+        .arg(out);
+    cmd
+}
+
 #[test]
 fn mixed_sizes_need_resize() {
     let d = tempfile::tempdir().unwrap();
@@ -430,18 +420,7 @@ fn mixed_sizes_need_resize() {
         image::imageops::resize(&rectangle(), 100, 75, image::imageops::FilterType::Triangle);
     save(d.path(), "img_1.png", &small);
     let out = d.path().join("l.json");
-    fails_with(
-        aag()
-            .args([
-                "extract",
-                d.path().to_str().unwrap(),
-                "--features",
-                "hv",
-                "--out",
-            ])
-            .arg(&out),
-        &["--resize"],
-    );
+    fails_with(&mut extract_hv(d.path(), &out, &[]), &["--resize"]);
     aag()
         .args([
             "-q",

@@ -3,6 +3,7 @@
 mod builder;
 mod census;
 mod cli;
+mod cone;
 mod features;
 mod helpers;
 mod mesh;

@@ -454,27 +454,6 @@ fn sphere_prints_what_it_read_unless_quiet() {
     assert!(!run(true, "b").contains("faces"));
 }
 
-/// OFF text of a cone of height 1 over the regular n-gon of radius 1 (the
-/// base one polygon of n vertices, n side triangles), 6 decimals, as the
-/// `mesh_100k_face` benchmark writes it.
-fn cone_off(n: usize) -> String {
-    let mut s = format!("OFF\n{} {} 0\n", n + 1, n + 1);
-    for i in 0..n {
-        let a = std::f64::consts::TAU * i as f64 / n as f64;
-        s += &format!("{:.6} {:.6} 0\n", a.cos(), a.sin());
-    }
-    s += "0 0 1\n";
-    s += &n.to_string();
-    for i in (0..n).rev() {
-        s += &format!(" {i}");
-    }
-    s += "\n";
-    for i in 0..n {
-        s += &format!("3 {i} {} {n}\n", (i + 1) % n);
-    }
-    s
-}
-
 /// Issue #17, case 6: a face of 30 000 vertices (the old quadratic polygon
 /// code took 15–18 s on 8 000) is read as one face, and seen from below
 /// the cone shows that face alone. The time is a benchmark figure
@@ -482,7 +461,11 @@ fn cone_off(n: usize) -> String {
 #[test]
 fn a_polygon_of_thirty_thousand_vertices_is_one_face() {
     let n = 30_000;
-    let mesh = aag::cad::parse_mesh(cone_off(n).as_bytes(), aag::cad::MeshFormat::Off).unwrap();
+    let mesh = aag::cad::parse_mesh(
+        crate::cone::cone_off(n).as_bytes(),
+        aag::cad::MeshFormat::Off,
+    )
+    .unwrap();
     let p = Polyhedron::from_mesh(&mesh, &PolyhedronConfig::default()).unwrap();
     let base: Vec<_> = p.faces.iter().filter(|f| f.polygons.contains(&0)).collect();
     assert_eq!(base.len(), 1, "the base polygon is in exactly one face");
