@@ -344,6 +344,51 @@ pub fn flag_error(e: aag::Error, flags: &[(&str, &'static str)]) -> aag::Error {
     }
 }
 
+/// The library's config fields (as its [`aag::Error::Config`] names them)
+/// and the flags that set them, for the fields outside the builder (whose
+/// flags differ per subcommand and are mapped where they are parsed).
+/// [`name_flag`] applies it to any error a subcommand returns.
+pub const FIELD_FLAGS: [(&str, &str); 27] = [
+    ("features", "--features"),
+    ("backend", "--backend"),
+    ("noise", "--noise"),
+    ("noise_scale", "--noise-i/--noise-ii"),
+    ("datasets", "--datasets-i/--datasets-ii"),
+    ("shading_variants", "--shading-variants"),
+    ("model_base", "--model-base"),
+    ("floor", "--floor"),
+    ("aspect_weight", "--aspect-weight"),
+    ("raw_weight", "--raw-weight"),
+    ("threshold", "--threshold"),
+    ("max_views", "--max-views"),
+    ("depth", "--depth"),
+    ("beam", "--beam"),
+    ("moves_per_turn", "--moves-per-turn"),
+    ("projection", "--camera"),
+    ("width/height", "--size"),
+    ("steps", "--steps"),
+    ("elevation_deg", "--elevation"),
+    ("fov_deg", "--fov"),
+    ("distance", "--distance"),
+    ("supersample", "--supersample"),
+    ("gaussian_sigma", "--gaussian"),
+    ("blur_sigma", "--blur"),
+    ("light_intensity_jitter", "--light-jitter"),
+    ("light_direction_jitter_deg", "--light-direction-jitter"),
+    ("turntable_jitter_deg", "--table-jitter"),
+];
+
+/// Renames the config field of the library error in `e` (if any) to the
+/// flag that sets it ([`FIELD_FLAGS`]), keeping every context around it.
+pub fn name_flag(mut e: anyhow::Error) -> anyhow::Error {
+    if let Some(aag::Error::Config { name, .. }) = e.downcast_mut::<aag::Error>() {
+        if let Some((_, flag)) = FIELD_FLAGS.iter().find(|(field, _)| field == name) {
+            *name = flag;
+        }
+    }
+    e
+}
+
 impl BuilderArgs {
     /// The builder configuration, validated; errors name the flag.
     pub fn builder(&self) -> Result<BuilderConfig, aag::Error> {

@@ -96,7 +96,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
             .num_threads(n)
             .build_global();
     }
-    match cli.command {
+    let result = match cli.command {
         Command::Build(a) => build::run(a, &cli.global),
         Command::Inspect(a) => inspect::run(a),
         Command::Demo(a) => demo::run(a, &cli.global),
@@ -107,7 +107,8 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Run(a) => run::run(a, &cli.global),
         Command::Tables(a) => tables::run(a, &cli.global),
         Command::Recognize(a) => recognize::run(a, &cli.global),
-    }
+    };
+    result.map_err(args::name_flag)
 }
 
 /// Exit code for an error: 2 when the user's input is at fault.

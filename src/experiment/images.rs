@@ -150,25 +150,25 @@ impl ImageExperiment {
         .validate()?;
         if !self.backend.available() {
             return Err(Error::Config {
-                name: "--backend",
+                name: "backend",
                 reason: format!("the {} backend is not in this build", self.backend.name()),
             });
         }
         if !self.noise_scale.is_finite() || self.noise_scale < 0.0 {
             return Err(Error::Config {
-                name: "--noise-i/--noise-ii",
+                name: "noise_scale",
                 reason: format!("a noise scale is ≥ 0, got {}", self.noise_scale),
             });
         }
         if self.datasets == 0 {
             return Err(Error::Config {
-                name: "--datasets-i/--datasets-ii",
+                name: "datasets",
                 reason: "need at least one data set".into(),
             });
         }
         if self.shading_variants > 64 {
             return Err(Error::Config {
-                name: "--shading-variants",
+                name: "shading_variants",
                 reason: format!("{} is above 64", self.shading_variants),
             });
         }

@@ -77,31 +77,31 @@ impl PlannerConfig {
         let bad = |name, reason: String| Err(Error::Config { name, reason });
         if !(self.threshold > 0.0 && self.threshold <= 1.0) {
             return bad(
-                "--threshold",
+                "threshold",
                 format!("{} is outside 0 < T ≤ 1", self.threshold),
             );
         }
         if self.max_views == 0 {
-            return bad("--max-views", "at least one view is needed".into());
+            return bad("max_views", "at least one view is needed".into());
         }
         if self.depth == 0 || self.depth > 4 {
-            return bad("--depth", format!("{} is outside 1..=4", self.depth));
+            return bad("depth", format!("{} is outside 1..=4", self.depth));
         }
         if self.beam == 0 {
-            return bad("--beam", "the beam must hold at least one move".into());
+            return bad("beam", "the beam must hold at least one move".into());
         }
         if self.moves_per_turn == 0 {
-            return bad("--moves-per-turn", "at least one move is needed".into());
+            return bad("moves_per_turn", "at least one move is needed".into());
         }
         if !(self.plan_ratio >= 0.0 && self.plan_ratio < 1.0) {
             return bad(
-                "--plan-ratio",
+                "plan_ratio",
                 format!("{} is outside 0 ≤ r < 1", self.plan_ratio),
             );
         }
         if !(self.min_branch >= 0.0 && self.min_branch < 1.0) {
             return bad(
-                "--min-branch",
+                "min_branch",
                 format!("{} is outside 0 ≤ p < 1", self.min_branch),
             );
         }

@@ -67,25 +67,25 @@ impl ProbabilityConfig {
     pub fn validate(&self) -> Result<()> {
         if !(self.floor > 0.0 && self.floor < 1.0) {
             return Err(Error::Config {
-                name: "--floor",
+                name: "floor",
                 reason: format!("ε = {} is outside 0 < ε < 1", self.floor),
             });
         }
         if !(self.nearness_decay > 0.0 && self.nearness_decay.is_finite()) {
             return Err(Error::Config {
-                name: "--nearness-decay",
+                name: "nearness_decay",
                 reason: format!("τ = {} must be positive", self.nearness_decay),
             });
         }
         if !(0.0..=1.0).contains(&self.aspect_weight) {
             return Err(Error::Config {
-                name: "--aspect-weight",
+                name: "aspect_weight",
                 reason: format!("λ = {} is outside 0 ≤ λ ≤ 1", self.aspect_weight),
             });
         }
         if !(0.0..=1.0).contains(&self.raw_weight) {
             return Err(Error::Config {
-                name: "--raw-weight",
+                name: "raw_weight",
                 reason: format!("μ = {} is outside 0 ≤ μ ≤ 1", self.raw_weight),
             });
         }

@@ -247,7 +247,7 @@ impl Scene {
             let names: Vec<String> = features.iter().map(|f| f.name().to_string()).collect();
             if names != m.base.features() {
                 return Err(Error::Config {
-                    name: "--features",
+                    name: "features",
                     reason: format!(
                         "`{}` belongs to {} with features {:?}, not {:?}",
                         m.name,
@@ -516,7 +516,7 @@ pub fn run_trials(
         || scene.camera.steps as usize != kb.steps
     {
         return Err(Error::Config {
-            name: "--model-base",
+            name: "model_base",
             reason: "the scene's models or turntable steps do not match the knowledge base".into(),
         });
     }

@@ -31,7 +31,7 @@ impl std::str::FromStr for Projection {
             "orthographic" => Ok(Projection::Orthographic),
             "perspective" => Ok(Projection::Perspective),
             _ => Err(Error::Config {
-                name: "--camera",
+                name: "projection",
                 reason: format!("`{s}` is not one of orthographic, perspective"),
             }),
         }
@@ -94,14 +94,14 @@ impl Default for TurntableCamera {
 pub const MAX_IMAGE_SIDE: u32 = 8192;
 
 impl TurntableCamera {
-    /// Checks the set-up; every error names the CLI option.
+    /// Checks the set-up; every error names the field.
     pub fn validate(&self) -> Result<()> {
         let bad = |name: &'static str, reason: String| Err(Error::Config { name, reason });
         if !(16..=MAX_IMAGE_SIDE).contains(&self.width)
             || !(16..=MAX_IMAGE_SIDE).contains(&self.height)
         {
             return bad(
-                "--size",
+                "width/height",
                 format!(
                     "{}x{}: each side must be within 16..={MAX_IMAGE_SIDE}",
                     self.width, self.height
@@ -109,11 +109,11 @@ impl TurntableCamera {
             );
         }
         if !(1..=100_000).contains(&self.steps) {
-            return bad("--steps", format!("{} is outside 1..=100000", self.steps));
+            return bad("steps", format!("{} is outside 1..=100000", self.steps));
         }
         if !(self.elevation_deg.is_finite() && (0.0..=90.0).contains(&self.elevation_deg)) {
             return bad(
-                "--elevation",
+                "elevation_deg",
                 format!("{} is outside [0, 90] degrees", self.elevation_deg),
             );
         }
@@ -128,13 +128,13 @@ impl TurntableCamera {
         }
         if !(self.fov_deg.is_finite() && self.fov_deg >= 1.0 && self.fov_deg <= 120.0) {
             return bad(
-                "--fov",
+                "fov_deg",
                 format!("{} is outside [1, 120] degrees", self.fov_deg),
             );
         }
         if !(self.distance.is_finite() && self.distance >= 1.5 && self.distance <= 1000.0) {
             return bad(
-                "--distance",
+                "distance",
                 format!(
                     "{} is outside [1.5, 1000] bounding-sphere radii",
                     self.distance

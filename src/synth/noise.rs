@@ -86,7 +86,7 @@ impl SensorNoise {
         Self::level(NoiseLevel::None)
     }
 
-    /// Checks every knob; errors name the CLI option.
+    /// Checks every knob; errors name the field.
     pub fn validate(&self) -> Result<()> {
         let check = |name: &'static str, x: f64, hi: f64| {
             if x.is_finite() && (0.0..=hi).contains(&x) {
@@ -98,19 +98,19 @@ impl SensorNoise {
                 })
             }
         };
-        check("--gaussian", self.gaussian_sigma, 128.0)?;
-        check("--blur", self.blur_sigma, 20.0)?;
-        check("--light-jitter", self.light_intensity_jitter, 1.0)?;
+        check("gaussian_sigma", self.gaussian_sigma, 128.0)?;
+        check("blur_sigma", self.blur_sigma, 20.0)?;
+        check("light_intensity_jitter", self.light_intensity_jitter, 1.0)?;
         check(
-            "--light-direction-jitter",
+            "light_direction_jitter_deg",
             self.light_direction_jitter_deg,
             45.0,
         )?;
-        check("--table-jitter", self.turntable_jitter_deg, 180.0)?;
+        check("turntable_jitter_deg", self.turntable_jitter_deg, 180.0)?;
         if let Some(q) = self.jpeg_quality {
             if !(1..=100).contains(&q) {
                 return Err(Error::Config {
-                    name: "--jpeg",
+                    name: "jpeg_quality",
                     reason: format!("quality {q} is outside 1..=100"),
                 });
             }
