@@ -565,3 +565,47 @@ fn demo_runs_on_rendered_images() {
     );
     assert!(!bad.exists());
 }
+
+/// The library's folder pipeline (`aag::io::extract_folder`, what `aag
+/// extract` calls) gives the CLI's labels byte for byte, and reports one
+/// start and one tick per image.
+#[test]
+fn the_library_folder_pipeline_is_what_extract_writes() {
+    use std::sync::atomic::{AtomicU64, Ordering};
+    struct Count(AtomicU64, AtomicU64);
+    impl aag::progress::Progress for Count {
+        fn start(&self, what: &str, total: u64) {
+            assert_eq!((what, total), ("cube", 5));
+            self.0.fetch_add(1, Ordering::Relaxed);
+        }
+        fn tick(&self) {
+            self.1.fetch_add(1, Ordering::Relaxed);
+        }
+    }
+    let d = tempfile::tempdir().unwrap();
+    let dir = d.path().join("cube");
+    std::fs::create_dir(&dir).unwrap();
+    views(&dir, 5);
+    let out = d.path().join("l.json");
+    aag()
+        .args([
+            "-q",
+            "extract",
+            dir.to_str().unwrap(),
+            "--features",
+            "hv",
+            "--out",
+        ])
+        .arg(&out)
+        .assert()
+        .success();
+    let mut cfg = aag::features::folder::FolderConfig::new(vec![Feature::H, Feature::V]);
+    cfg.thumbnail_width = Some(8);
+    let count = Count(AtomicU64::new(0), AtomicU64::new(0));
+    let got = aag::io::extract_folder(&dir, &cfg, &count).unwrap();
+    assert_eq!(got.labels.to_json(), std::fs::read_to_string(&out).unwrap());
+    assert_eq!(count.0.load(Ordering::Relaxed), 1);
+    assert_eq!(count.1.load(Ordering::Relaxed), 5);
+    assert!(got.skipped.is_empty());
+    assert_eq!(got.thumbnails.map(|t| t.iter().flatten().count()), Some(5));
+}
