@@ -13,6 +13,12 @@
 # model base cannot reach the paper's S(I) (Model Base I on the issue-#4
 # detectors), the constant follows the rule stated in docs/tables.md
 # instead (the largest scale whose full run fits 10 minutes).
+# The baselines AND the builder (decision rule incl. the ASSOC decoder,
+# Θmin, T2–T4, λ_d, a prior ASSOC learned on the tuning seeds' truth) are
+# tuned on the tuning seeds by mean site accuracy (issue #15); the untuned
+# builder defaults are reported beside. Table III has Potts by ICM and by
+# alpha-expansion. docs/tables.md's first section quotes a reduced run
+# (--datasets-i 4 --datasets-ii 4 --no-report).
 # Extra arguments after OUT go to `aag tables`.
 set -euo pipefail
 cd "$(dirname "$0")/.."
