@@ -1,0 +1,334 @@
+//! The 3-DOF case (Section IV-B, Table III): CAD features ⟨n2 n3 n4 n5 f⟩
+//! of a polyhedron on the geodesic viewing sphere, noisy data sets and
+//! their AAGs (the library's `cad::sphere_labels` and
+//! `experiment::sphere::run_sphere`, as `aag sphere` calls them).
+
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Mutex;
+
+use aag::aag::sphere::sphere_defaults;
+use aag::baseline::sphere::DEFAULT_SPHERE_POTTS_LAMBDA;
+use aag::cad::builtin::{builtin, BUILTIN_NAMES};
+use aag::cad::polyhedron::GENERIC_POSE;
+use aag::cad::{sphere_labels, FeatureConfig, Polyhedron};
+use aag::experiment::sphere::{run_sphere, SphereColumn, SphereExperiment};
+use aag::labels::{ModelBase, RawAspectData};
+use aag::metrics::DemeritConfig;
+use aag::viewspace::GeodesicSphere;
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+
+use crate::build::{one_document, pretty, PyAag};
+use crate::convert::{bad, to_python};
+use crate::errors::{lift, Checked, Failure};
+use crate::raw::PyRaw;
+
+/// The noise levels of Table III (`aag sphere`'s default).
+pub const TABLE_III_NOISE: [f64; 8] = [0.0, 1.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0];
+
+/// A mesh argument: `builtin`, `builtin:NAME` or a mesh file (.obj, .stl,
+/// .off); returns the object's name and its polyhedron in `pose`.
+fn load(mesh: &PathBuf, pose: &str) -> Checked<(String, [f64; 3], Polyhedron)> {
+    let text = mesh.to_string_lossy();
+    let (name, poly) = if let Some(rest) = text.strip_prefix("builtin") {
+        let which = rest
+            .strip_prefix(':')
+            .unwrap_or(if rest.is_empty() { "lblock" } else { rest });
+        let poly = builtin(which).ok_or_else(|| {
+            Failure::bad(
+                "mesh",
+                format!(
+                    "unknown built-in object `{which}`; known: {}",
+                    BUILTIN_NAMES.join(", ")
+                ),
+            )
+        })?;
+        (which.to_string(), poly)
+    } else {
+        let poly = aag::io::load_mesh(mesh)?;
+        let stem = mesh
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .unwrap_or_else(|| "mesh".into());
+        (stem, poly)
+    };
+    match pose {
+        "generic" => Ok((name, GENERIC_POSE, poly.rotated(GENERIC_POSE))),
+        "as-is" | "as_is" => Ok((name, [0.0; 3], poly)),
+        other => Err(Failure::bad(
+            "pose",
+            format!("`{other}` is not generic or as-is"),
+        )),
+    }
+}
+
+fn frequency_sphere(q: usize) -> Checked<GeodesicSphere> {
+    if !(1..=200).contains(&q) {
+        return Err(Failure::bad("frequency", format!("{q} is outside 1..=200")));
+    }
+    Ok(GeodesicSphere::new(q)?)
+}
+
+/// The clean features on the sphere, with the pose in `source`.
+fn clean_labels(name: &str, pose: [f64; 3], poly: &Polyhedron, sphere: &GeodesicSphere) -> RawAspectData {
+    let mut clean = sphere_labels(name, poly, sphere, &FeatureConfig::default());
+    if let Some(serde_json::Value::Object(m)) = clean.source.as_mut() {
+        m.insert("pose_roll_pitch_yaw_deg".into(), serde_json::json!(pose));
+    }
+    clean
+}
+
+/// The CAD features ⟨n2 n3 n4 n5 f⟩ of a polyhedron at every site of the
+/// geodesic sphere of frequency Q (10Q²+2 sites), as raw aspect data with
+/// the view directions: `aag sphere`'s `features.json`. `mesh` is
+/// `"builtin"` (the L-block), `"builtin:NAME"` or a mesh file; `pose`
+/// `generic` (roll 17°, pitch 23°, yaw 31°) or `as-is`.
+#[pyfunction]
+#[pyo3(signature = (mesh=PathBuf::from("builtin"), *, frequency=14, pose="generic"))]
+pub fn sphere_features(py: Python<'_>, mesh: PathBuf, frequency: usize, pose: &str) -> PyResult<PyRaw> {
+    let r = py.detach(|| -> Checked<_> {
+        let (name, pose, poly) = load(&mesh, pose)?;
+        let sphere = frequency_sphere(frequency)?;
+        Ok(clean_labels(&name, pose, &poly, &sphere))
+    });
+    let raw = lift(py, r)?;
+    lift(py, PyRaw::new_checked(raw))
+}
+
+/// One noise level of Table III.
+#[pyclass(name = "SphereRun", module = "aag", frozen)]
+pub struct PySphereRun {
+    column: SphereColumn,
+    data: Py<PyRaw>,
+    aag: Py<PyAag>,
+}
+
+#[pymethods]
+impl PySphereRun {
+    /// The noise level k (% of sites redrawn).
+    #[getter]
+    fn noise(&self) -> f64 {
+        self.column.noise
+    }
+
+    /// The noisy raw aspect data (truth = the clean data).
+    #[getter]
+    fn data(&self, py: Python<'_>) -> Py<PyRaw> {
+        self.data.clone_ref(py)
+    }
+
+    /// Its 3-DOF AAG.
+    #[getter]
+    fn aag(&self, py: Python<'_>) -> Py<PyAag> {
+        self.aag.clone_ref(py)
+    }
+
+    /// Its column of Table III (S, E, aspects, η, O.D.B., Correctness, the
+    /// accuracy of raw, AAG and the sphere Potts baseline), as a dict.
+    #[getter]
+    fn column<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_python(py, &self.column)
+    }
+
+    fn __repr__(&self) -> String {
+        format!("SphereRun(noise={}, seed={})", self.column.noise, self.column.seed)
+    }
+}
+
+/// The 3-DOF experiment: Table III's columns with the data and AAGs.
+#[pyclass(name = "SphereResult", module = "aag", frozen)]
+pub struct PySphere {
+    features: Py<PyRaw>,
+    runs: Vec<Py<PySphereRun>>,
+    files: Vec<(String, String)>,
+    columns: Vec<SphereColumn>,
+}
+
+#[pymethods]
+impl PySphere {
+    /// The clean features on the sphere (the truth).
+    #[getter]
+    fn features(&self, py: Python<'_>) -> Py<PyRaw> {
+        self.features.clone_ref(py)
+    }
+
+    /// One run per noise level, in the order given.
+    #[getter]
+    fn runs(&self, py: Python<'_>) -> Vec<Py<PySphereRun>> {
+        self.runs.iter().map(|r| r.clone_ref(py)).collect()
+    }
+
+    /// Table III's columns, as a list of dicts (`table3.json`'s `columns`).
+    fn table<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        to_python(py, &self.columns)
+    }
+
+    /// The JSON files `aag sphere` writes, name → text, byte for byte:
+    /// `features.json`, `noise_K.json`, `aag_K.json`, `table3.json`.
+    fn files<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyDict>> {
+        let d = PyDict::new(py);
+        for (k, v) in &self.files {
+            d.set_item(k, v)?;
+        }
+        Ok(d)
+    }
+
+    fn __repr__(&self) -> String {
+        format!("SphereResult({} noise levels)", self.runs.len())
+    }
+}
+
+fn level_tag(k: f64) -> String {
+    // The same file names as `aag sphere` (`noise_0p5.json`).
+    if k.fract() == 0.0 {
+        format!("{}", k as u64)
+    } else {
+        format!("{k}").replace('.', "p")
+    }
+}
+
+/// Table III on a polyhedron, as `aag sphere` runs it: the clean features
+/// on the sphere, at each noise level k (% of sites redrawn, seed + the
+/// level's position) a noisy data set, its 3-DOF AAG and the sphere Potts
+/// baseline. Builder defaults are `sphere_defaults()`; `omega_min` (Ω_min),
+/// `omega_p` (Ω_p) and `n_min` (N_min) override them; `strict_extent`
+/// treats every candidate below Ω_min as an error. `progress(done, total)`
+/// is called after each level (from worker threads). The GIL is released.
+#[pyfunction]
+#[pyo3(signature = (mesh=PathBuf::from("builtin"), *, frequency=14, noise=TABLE_III_NOISE.to_vec(), seed=1, omega_min=None, omega_p=None, n_min=None, strict_extent=false, pose="generic", potts_lambda=DEFAULT_SPHERE_POTTS_LAMBDA, progress=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn sphere(
+    py: Python<'_>,
+    mesh: PathBuf,
+    frequency: usize,
+    noise: Vec<f64>,
+    seed: u64,
+    omega_min: Option<usize>,
+    omega_p: Option<usize>,
+    n_min: Option<usize>,
+    strict_extent: bool,
+    pose: &str,
+    potts_lambda: f64,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<PySphere> {
+    if noise.is_empty() {
+        return Err(bad(py, "noise", "give at least one noise level"));
+    }
+    for (i, &k) in noise.iter().enumerate() {
+        if !k.is_finite() || !(0.0..=100.0).contains(&k) {
+            return Err(bad(py, &format!("noise[{i}]"), format!("{k} is outside 0..=100")));
+        }
+        if noise[..i].contains(&k) {
+            return Err(bad(py, &format!("noise[{i}]"), format!("{k} is given twice")));
+        }
+    }
+    if !potts_lambda.is_finite() || potts_lambda < 0.0 {
+        return Err(bad(py, "potts_lambda", format!("{potts_lambda} is not a finite number ≥ 0")));
+    }
+    let mut cfg = sphere_defaults();
+    for (v, slot, name) in [
+        (omega_min, &mut cfg.theta_min, "omega_min"),
+        (omega_p, &mut cfg.theta_p, "omega_p"),
+        (n_min, &mut cfg.n_min, "n_min"),
+    ] {
+        if let Some(v) = v {
+            if v > 1_000_000 {
+                return Err(bad(py, name, format!("{v} is outside 0..=10^6 sites")));
+            }
+            *slot = v;
+        }
+    }
+    cfg.anchor_valid_classes = !strict_extent;
+    lift(
+        py,
+        cfg.validate().map_err(|e| match e {
+            aag::Error::Config { name, reason } => {
+                let n = match name {
+                    "theta_min" => "omega_min",
+                    "theta_p" => "omega_p",
+                    other => other,
+                };
+                Failure::bad(n, reason)
+            }
+            other => other.into(),
+        }),
+    )?;
+    let demerit = DemeritConfig::default();
+    let total = noise.len();
+    let done = AtomicUsize::new(0);
+    let callback_error: Mutex<Option<PyErr>> = Mutex::new(None);
+    let tick = || {
+        let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+        if let Some(cb) = &progress {
+            Python::attach(|py| {
+                if let Err(e) = cb.call1(py, (n, total)) {
+                    if let Ok(mut slot) = callback_error.lock() {
+                        slot.get_or_insert(e);
+                    }
+                }
+            });
+        }
+    };
+    let work = py.detach(|| -> Checked<_> {
+        let (name, pose, poly) = load(&mesh, pose)?;
+        let sphere = frequency_sphere(frequency)?;
+        let clean = clean_labels(&name, pose, &poly, &sphere);
+        let exp = SphereExperiment {
+            noise: noise.clone(),
+            seed,
+            builder: cfg.clone(),
+            demerit: demerit.clone(),
+            potts_lambda,
+        };
+        let runs = run_sphere(&clean, &sphere, &exp, &tick)?;
+        let mut files = vec![("features.json".to_string(), clean.to_json())];
+        let mut out = Vec::new();
+        for run in runs {
+            let tag = level_tag(run.column.noise);
+            files.push((format!("noise_{tag}.json"), run.data.to_json()));
+            let mb = ModelBase::new(vec![run.data.clone()])?;
+            let (doc, per) = one_document(&mb, &run.aag, &demerit);
+            files.push((format!("aag_{tag}.json"), pretty(&doc)?));
+            out.push((run.column, run.data, doc, per));
+        }
+        let n_classes = {
+            let mut c: Vec<_> = clean.sites.iter().flatten().collect();
+            c.sort();
+            c.dedup();
+            c.len()
+        };
+        let columns: Vec<SphereColumn> = out.iter().map(|r| r.0.clone()).collect();
+        files.push((
+            "table3.json".to_string(),
+            pretty(&serde_json::json!({
+                "object": name,
+                "frequency": frequency,
+                "sites": sphere.len(),
+                "faces": poly.faces.len(),
+                "corners": poly.corners.len(),
+                "classes_clean": n_classes,
+                "parameters": cfg,
+                "demerit": demerit,
+                "columns": columns,
+            }))?,
+        ));
+        Ok((clean, out, files, columns))
+    });
+    if let Some(e) = callback_error.into_inner().ok().flatten() {
+        return Err(e);
+    }
+    let (clean, out, files, columns) = lift(py, work)?;
+    let mut runs = Vec::new();
+    for (column, data, doc, per) in out {
+        let aag = Py::new(py, lift(py, PyAag::from_document(doc, Some(per)))?)?;
+        let data = Py::new(py, PyRaw { inner: data })?;
+        runs.push(Py::new(py, PySphereRun { column, data, aag })?);
+    }
+    Ok(PySphere {
+        features: Py::new(py, PyRaw { inner: clean })?,
+        runs,
+        files,
+        columns,
+    })
+}
