@@ -3,7 +3,10 @@
 
 use aag::aag::MISSING;
 use aag::baseline::sphere::{potts_graph_icm, DEFAULT_SPHERE_POTTS_LAMBDA};
-use aag::baseline::{mode_filter as lib_mode_filter, potts_circle as lib_potts, DEFAULT_MODE_WINDOW, DEFAULT_POTTS_LAMBDA};
+use aag::baseline::{
+    mode_filter as lib_mode_filter, potts_circle as lib_potts, DEFAULT_MODE_WINDOW,
+    DEFAULT_POTTS_LAMBDA,
+};
 use aag::metrics::{boundary_f1 as lib_f1, site_accuracy as lib_accuracy, BOUNDARY_TOLERANCE};
 use aag::viewspace::GeodesicSphere;
 use numpy::PyArray1;
@@ -21,7 +24,11 @@ fn dense(py: Python<'_>, x: &Bound<'_, PyAny>, field: &str) -> PyResult<(Vec<u32
     seen.sort_unstable();
     seen.dedup();
     if let Some(&l) = seen.first().filter(|&&l| l < 0) {
-        return Err(bad(py, field, format!("label {l}: labels are ≥ 0, −1 for a missing view")));
+        return Err(bad(
+            py,
+            field,
+            format!("label {l}: labels are ≥ 0, −1 for a missing view"),
+        ));
     }
     let out = v
         .iter()
@@ -48,7 +55,11 @@ fn back<'py>(py: Python<'py>, labels: Vec<u32>, table: &[i64]) -> Bound<'py, PyA
 
 fn lambda(py: Python<'_>, lam: f64) -> PyResult<f64> {
     if !lam.is_finite() || lam < 0.0 {
-        return Err(bad(py, "lam", format!("λ = {lam} is not a finite number ≥ 0")));
+        return Err(bad(
+            py,
+            "lam",
+            format!("λ = {lam} is not a finite number ≥ 0"),
+        ));
     }
     Ok(lam)
 }
@@ -57,10 +68,18 @@ fn lambda(py: Python<'_>, lam: f64) -> PyResult<f64> {
 /// frequent label around it (ties keep its own). −1 = missing.
 #[pyfunction]
 #[pyo3(signature = (labels, window=DEFAULT_MODE_WINDOW))]
-pub fn mode_filter<'py>(py: Python<'py>, labels: &Bound<'py, PyAny>, window: usize) -> PyResult<Bound<'py, PyArray1<i64>>> {
+pub fn mode_filter<'py>(
+    py: Python<'py>,
+    labels: &Bound<'py, PyAny>,
+    window: usize,
+) -> PyResult<Bound<'py, PyArray1<i64>>> {
     let (l, table) = dense(py, labels, "labels")?;
     if window == 0 || window > 1_000_000 {
-        return Err(bad(py, "window", format!("{window} is outside 1..=10^6 sites")));
+        return Err(bad(
+            py,
+            "window",
+            format!("{window} is outside 1..=10^6 sites"),
+        ));
     }
     let out = py.detach(|| lib_mode_filter(&l, window));
     Ok(back(py, out, &table))
@@ -71,7 +90,11 @@ pub fn mode_filter<'py>(py: Python<'py>, labels: &Bound<'py, PyAny>, window: usi
 /// O(G·K²) time and O(G·K) memory for K labels.
 #[pyfunction]
 #[pyo3(signature = (labels, lam=DEFAULT_POTTS_LAMBDA))]
-pub fn potts_circle<'py>(py: Python<'py>, labels: &Bound<'py, PyAny>, lam: f64) -> PyResult<Bound<'py, PyArray1<i64>>> {
+pub fn potts_circle<'py>(
+    py: Python<'py>,
+    labels: &Bound<'py, PyAny>,
+    lam: f64,
+) -> PyResult<Bound<'py, PyArray1<i64>>> {
     let lam = lambda(py, lam)?;
     let (l, table) = dense(py, labels, "labels")?;
     let out = py.detach(|| lib_potts(&l, lam));
@@ -91,14 +114,22 @@ pub fn potts_sphere<'py>(
     let lam = lambda(py, lam)?;
     let (l, table) = dense(py, labels, "labels")?;
     if !(1..=200).contains(&frequency) {
-        return Err(bad(py, "frequency", format!("{frequency} is outside 1..=200")));
+        return Err(bad(
+            py,
+            "frequency",
+            format!("{frequency} is outside 1..=200"),
+        ));
     }
     let out = py.detach(|| -> Result<Vec<u32>, Failure> {
         let sphere = GeodesicSphere::new(frequency)?;
         if sphere.len() != l.len() {
             return Err(Failure::bad(
                 "labels",
-                format!("{} sites, but the sphere of frequency {frequency} has {}", l.len(), sphere.len()),
+                format!(
+                    "{} sites, but the sphere of frequency {frequency} has {}",
+                    l.len(),
+                    sphere.len()
+                ),
             ));
         }
         let nb: Vec<&[u32]> = (0..sphere.len()).map(|s| sphere.neighbours(s)).collect();
@@ -107,18 +138,30 @@ pub fn potts_sphere<'py>(
     Ok(back(py, lift(py, out)?, &table))
 }
 
-fn pair(py: Python<'_>, a: &Bound<'_, PyAny>, b: &Bound<'_, PyAny>) -> PyResult<(Vec<i64>, Vec<i64>)> {
+fn pair(
+    py: Python<'_>,
+    a: &Bound<'_, PyAny>,
+    b: &Bound<'_, PyAny>,
+) -> PyResult<(Vec<i64>, Vec<i64>)> {
     let (_, x) = int_array(py, a, "labels", 1, "a label per site")?;
     let (_, y) = int_array(py, b, "truth", 1, "a label per site")?;
     if x.len() != y.len() {
-        return Err(bad(py, "truth", format!("{} sites but labels has {}", y.len(), x.len())));
+        return Err(bad(
+            py,
+            "truth",
+            format!("{} sites but labels has {}", y.len(), x.len()),
+        ));
     }
     Ok((x, y))
 }
 
 /// Percentage of sites whose label equals the true one.
 #[pyfunction]
-pub fn site_accuracy(py: Python<'_>, labels: &Bound<'_, PyAny>, truth: &Bound<'_, PyAny>) -> PyResult<f64> {
+pub fn site_accuracy(
+    py: Python<'_>,
+    labels: &Bound<'_, PyAny>,
+    truth: &Bound<'_, PyAny>,
+) -> PyResult<f64> {
     let (x, y) = pair(py, labels, truth)?;
     Ok(lib_accuracy(&x, &y))
 }
@@ -127,7 +170,12 @@ pub fn site_accuracy(py: Python<'_>, labels: &Bound<'_, PyAny>, truth: &Bound<'_
 /// a boundary matching within `tolerance` sites (each used once).
 #[pyfunction]
 #[pyo3(signature = (labels, truth, tolerance=BOUNDARY_TOLERANCE))]
-pub fn boundary_f1(py: Python<'_>, labels: &Bound<'_, PyAny>, truth: &Bound<'_, PyAny>, tolerance: usize) -> PyResult<f64> {
+pub fn boundary_f1(
+    py: Python<'_>,
+    labels: &Bound<'_, PyAny>,
+    truth: &Bound<'_, PyAny>,
+    tolerance: usize,
+) -> PyResult<f64> {
     let (x, y) = pair(py, labels, truth)?;
     Ok(py.detach(|| lib_f1(&x, &y, tolerance)))
 }

@@ -30,7 +30,12 @@ pub fn builder_config(py: Python<'_>, x: Option<&Bound<'_, PyAny>>) -> PyResult<
 /// non-negative.
 pub fn demerit_config(py: Python<'_>, x: Option<&Bound<'_, PyAny>>) -> PyResult<DemeritConfig> {
     let d: DemeritConfig = config_from(py, x, "demerit", &[])?;
-    for (name, v) in [("tau", d.tau), ("mu", d.mu), ("nu", d.nu), ("sigma", d.sigma)] {
+    for (name, v) in [
+        ("tau", d.tau),
+        ("mu", d.mu),
+        ("nu", d.nu),
+        ("sigma", d.sigma),
+    ] {
         if !v.is_finite() || v < 0.0 {
             return Err(crate::convert::bad(
                 py,
@@ -59,7 +64,10 @@ fn check_document(doc: &AagDocument) -> Checked<()> {
     }
     if let Some(t) = &doc.truth {
         if t.len() != g {
-            return bad("truth", format!("{} sites for a viewing space of {g}", t.len()));
+            return bad(
+                "truth",
+                format!("{} sites for a viewing space of {g}", t.len()),
+            );
         }
     }
     let mut sorted = doc.assoc.classes.clone();
@@ -127,7 +135,10 @@ pub struct PyAag {
 
 impl PyAag {
     /// Wraps a checked document.
-    pub fn from_document(doc: AagDocument, per_site: Option<Vec<Option<ErrorType>>>) -> Checked<Self> {
+    pub fn from_document(
+        doc: AagDocument,
+        per_site: Option<Vec<Option<ErrorType>>>,
+    ) -> Checked<Self> {
         check_document(&doc)?;
         Ok(PyAag {
             doc: Arc::new(doc),
@@ -169,7 +180,11 @@ fn assoc_matrix<'py>(py: Python<'py>, counts: &[Vec<u64>]) -> PyResult<Bound<'py
     matrix_u64(py, k, k, counts.iter().flatten().copied().collect())
 }
 
-fn classes_matrix<'py>(py: Python<'py>, classes: &[ClassCandidate], f: usize) -> PyResult<Bound<'py, PyAny>> {
+fn classes_matrix<'py>(
+    py: Python<'py>,
+    classes: &[ClassCandidate],
+    f: usize,
+) -> PyResult<Bound<'py, PyAny>> {
     let data: Vec<i64> = classes
         .iter()
         .flat_map(|v| v.0.iter().map(|&x| x as i64))
@@ -233,7 +248,12 @@ impl PyAag {
     #[getter]
     fn label_vectors<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let g = self.doc.labels.len();
-        vectors_matrix(py, self.doc.labels.iter().map(Some), g, self.doc.features.len())
+        vectors_matrix(
+            py,
+            self.doc.labels.iter().map(Some),
+            g,
+            self.doc.features.len(),
+        )
     }
 
     /// Raw feature vector of each site, shape `(sites, features)`; rows of
@@ -241,7 +261,12 @@ impl PyAag {
     #[getter]
     fn raw_vectors<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
         let g = self.doc.raw.len();
-        vectors_matrix(py, self.doc.raw.iter().map(|v| v.as_ref()), g, self.doc.features.len())
+        vectors_matrix(
+            py,
+            self.doc.raw.iter().map(|v| v.as_ref()),
+            g,
+            self.doc.features.len(),
+        )
     }
 
     /// True where the raw view was missing.
@@ -341,10 +366,7 @@ impl PyAag {
     #[getter]
     fn census_per_site<'py>(&self, py: Python<'py>) -> Option<Bound<'py, PyArray1<i8>>> {
         self.per_site.as_ref().map(|p| {
-            PyArray1::from_vec(
-                py,
-                p.iter().map(|t| t.map_or(0, |t| t as i8 + 1)).collect(),
-            )
+            PyArray1::from_vec(py, p.iter().map(|t| t.map_or(0, |t| t as i8 + 1)).collect())
         })
     }
 
@@ -444,7 +466,11 @@ impl PyBuild {
     /// Object names, in input order.
     #[getter]
     fn names(&self) -> Vec<String> {
-        self.summary.objects.iter().map(|o| o.object.clone()).collect()
+        self.summary
+            .objects
+            .iter()
+            .map(|o| o.object.clone())
+            .collect()
     }
 
     fn __len__(&self) -> usize {

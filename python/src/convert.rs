@@ -207,9 +207,9 @@ pub fn image_array(py: Python<'_>, x: &Bound<'_, PyAny>, field: &str) -> PyResul
                 py,
                 field,
                 format!(
-                    "shape {} is not (H, W) grey or (H, W, 3) colour (also (H, W, 1) and (H, W, 4))",
-                    shape_text(&d.shape)
-                ),
+                "shape {} is not (H, W) grey or (H, W, 3) colour (also (H, W, 1) and (H, W, 4))",
+                shape_text(&d.shape)
+            ),
             ))
         }
     };

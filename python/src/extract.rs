@@ -121,7 +121,11 @@ fn prepare(
     if let Some(m) = mask.filter(|m| !m.is_none()) {
         let img = image_array(py, m, "mask")?;
         if img.channels != 1 {
-            return Err(bad(py, "mask", "must be grey (H, W): zero pixels are background"));
+            return Err(bad(
+                py,
+                "mask",
+                "must be grey (H, W): zero pixels are background",
+            ));
         }
         match lift(py, to_view(img, false, "mask"))? {
             View::Grey(g) => scene.mask = Some(g),
@@ -195,7 +199,10 @@ pub fn extract_image<'py>(
     let img = image_array(py, image, "image")?;
     let view = lift(py, to_view(img, bgr, "image"))?;
     let v = lift(py, py.detach(|| detect(&prep, &view, "image")))?;
-    Ok(PyArray1::from_vec(py, v.0.iter().map(|&x| x as i64).collect()))
+    Ok(PyArray1::from_vec(
+        py,
+        v.0.iter().map(|&x| x as i64).collect(),
+    ))
 }
 
 /// The raw aspect data of one object from its turntable views in order
@@ -226,7 +233,13 @@ pub fn extract_images(
     let mut views = Vec::new();
     for (k, item) in images
         .try_iter()
-        .map_err(|_| bad(py, "images", "must be a sequence of images or an array of views"))?
+        .map_err(|_| {
+            bad(
+                py,
+                "images",
+                "must be a sequence of images or an array of views",
+            )
+        })?
         .enumerate()
     {
         let field = format!("images[{k}]");

@@ -216,7 +216,10 @@ impl PyRaw {
         match &self.inner.truth {
             None => Ok(None),
             Some(t) => {
-                let data = t.iter().flat_map(|v| v.0.iter().map(|&x| x as i64)).collect();
+                let data = t
+                    .iter()
+                    .flat_map(|v| v.0.iter().map(|&x| x as i64))
+                    .collect();
                 Ok(Some(matrix_i64(py, t.len(), f, data)?))
             }
         }
@@ -310,14 +313,20 @@ fn unmask<'py>(
 #[pyfunction]
 pub fn read_labels(py: Python<'_>, path: PathBuf) -> PyResult<Vec<PyRaw>> {
     let r = py.detach(|| aag::io::load_labels(&path).map_err(Failure::from));
-    Ok(lift(py, r)?.into_iter().map(|inner| PyRaw { inner }).collect())
+    Ok(lift(py, r)?
+        .into_iter()
+        .map(|inner| PyRaw { inner })
+        .collect())
 }
 
 /// Parses a labels document from text; errors name the field.
 #[pyfunction]
 pub fn loads_labels(py: Python<'_>, text: &str) -> PyResult<Vec<PyRaw>> {
     let r = parse_labels(text).map_err(Failure::from);
-    Ok(lift(py, r)?.into_iter().map(|inner| PyRaw { inner }).collect())
+    Ok(lift(py, r)?
+        .into_iter()
+        .map(|inner| PyRaw { inner })
+        .collect())
 }
 
 /// Reads several labels files as one model base (one feature list, unique

@@ -29,7 +29,7 @@ pub const TABLE_III_NOISE: [f64; 8] = [0.0, 1.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30
 
 /// A mesh argument: `builtin`, `builtin:NAME` or a mesh file (.obj, .stl,
 /// .off); returns the object's name and its polyhedron in `pose`.
-fn load(mesh: &PathBuf, pose: &str) -> Checked<(String, [f64; 3], Polyhedron)> {
+fn load(mesh: &std::path::Path, pose: &str) -> Checked<(String, [f64; 3], Polyhedron)> {
     let text = mesh.to_string_lossy();
     let (name, poly) = if let Some(rest) = text.strip_prefix("builtin") {
         let which = rest
@@ -71,7 +71,12 @@ fn frequency_sphere(q: usize) -> Checked<GeodesicSphere> {
 }
 
 /// The clean features on the sphere, with the pose in `source`.
-fn clean_labels(name: &str, pose: [f64; 3], poly: &Polyhedron, sphere: &GeodesicSphere) -> RawAspectData {
+fn clean_labels(
+    name: &str,
+    pose: [f64; 3],
+    poly: &Polyhedron,
+    sphere: &GeodesicSphere,
+) -> RawAspectData {
     let mut clean = sphere_labels(name, poly, sphere, &FeatureConfig::default());
     if let Some(serde_json::Value::Object(m)) = clean.source.as_mut() {
         m.insert("pose_roll_pitch_yaw_deg".into(), serde_json::json!(pose));
@@ -86,7 +91,12 @@ fn clean_labels(name: &str, pose: [f64; 3], poly: &Polyhedron, sphere: &Geodesic
 /// `generic` (roll 17°, pitch 23°, yaw 31°) or `as-is`.
 #[pyfunction]
 #[pyo3(signature = (mesh=PathBuf::from("builtin"), *, frequency=14, pose="generic"))]
-pub fn sphere_features(py: Python<'_>, mesh: PathBuf, frequency: usize, pose: &str) -> PyResult<PyRaw> {
+pub fn sphere_features(
+    py: Python<'_>,
+    mesh: PathBuf,
+    frequency: usize,
+    pose: &str,
+) -> PyResult<PyRaw> {
     let r = py.detach(|| -> Checked<_> {
         let (name, pose, poly) = load(&mesh, pose)?;
         let sphere = frequency_sphere(frequency)?;
@@ -132,7 +142,10 @@ impl PySphereRun {
     }
 
     fn __repr__(&self) -> String {
-        format!("SphereRun(noise={}, seed={})", self.column.noise, self.column.seed)
+        format!(
+            "SphereRun(noise={}, seed={})",
+            self.column.noise, self.column.seed
+        )
     }
 }
 
@@ -217,14 +230,26 @@ pub fn sphere(
     }
     for (i, &k) in noise.iter().enumerate() {
         if !k.is_finite() || !(0.0..=100.0).contains(&k) {
-            return Err(bad(py, &format!("noise[{i}]"), format!("{k} is outside 0..=100")));
+            return Err(bad(
+                py,
+                &format!("noise[{i}]"),
+                format!("{k} is outside 0..=100"),
+            ));
         }
         if noise[..i].contains(&k) {
-            return Err(bad(py, &format!("noise[{i}]"), format!("{k} is given twice")));
+            return Err(bad(
+                py,
+                &format!("noise[{i}]"),
+                format!("{k} is given twice"),
+            ));
         }
     }
     if !potts_lambda.is_finite() || potts_lambda < 0.0 {
-        return Err(bad(py, "potts_lambda", format!("{potts_lambda} is not a finite number ≥ 0")));
+        return Err(bad(
+            py,
+            "potts_lambda",
+            format!("{potts_lambda} is not a finite number ≥ 0"),
+        ));
     }
     let mut cfg = sphere_defaults();
     for (v, slot, name) in [

@@ -152,7 +152,11 @@ pub fn render(
         return Err(bad(py, "steps", format!("{steps} is outside 1..=100000")));
     }
     if !(1..=4).contains(&supersample) {
-        return Err(bad(py, "supersample", format!("{supersample} is outside 1..=4")));
+        return Err(bad(
+            py,
+            "supersample",
+            format!("{supersample} is outside 1..=4"),
+        ));
     }
     let defaults = TurntableCamera::default();
     let cam = TurntableCamera {
