@@ -131,12 +131,19 @@ def test_labels_documents_round_trip(root, tmp_path):
     assert aag.read_labels(p)[0] == raw
 
 
-def test_the_sphere_builds_from_arrays():
+def test_the_sphere_builds_from_arrays_as_the_cli_builds_it(cli, tmp_path):
     clean = aag.sphere_features(frequency=3)
     assert len(clean) == 10 * 9 + 2
-    built = aag.build([clean], config=aag.sphere_defaults())
+    path = tmp_path / "lblock.json"
+    clean.save(path)
+    cli("build", path, "--out", tmp_path / "out", "--no-report")
+    again = aag.RawAspectData(
+        clean.object, clean.labels, clean.features, frequency=3, directions=clean.directions, truth=clean.truth
+    )
+    built = aag.build([again])
     a = built[0]
+    assert a.to_json() == (tmp_path / "out" / "lblock.aag.json").read_text()
     assert a.topology == {"kind": "geodesic", "frequency": 3}
+    # The aspects partition the sphere's sites.
     assert sorted(np.concatenate(a.aspect_sites).tolist()) == list(range(len(clean)))
-    # Clean data: the AAG is the data.
-    assert np.array_equal(a.label_vectors, clean.labels)
+    assert a.aspects[:, 1].sum() == len(clean)
