@@ -3,7 +3,7 @@ its feature vectors from the NumPy views, build the AAGs, and plot the raw
 versus the cleaned labels of each object (a class-distribution plot, as in
 the paper's Figs. 10/11).
 
-    python examples/python/aag_walkthrough.py [--out walkthrough.png] [--steps 60]
+    python examples/python/aag_walkthrough.py [--out walkthrough.png] [--steps 100]
 
 Needs `pip install ./python` (see docs/python.md) and matplotlib. Runs in CI
 (.ci/run) with a reduced size; writes one PNG and prints Table I's rows.
@@ -25,8 +25,8 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--out", default="walkthrough.png", help="PNG to write")
     ap.add_argument("--objects", default="O1,O2,O6", help="built-in objects of one model base")
-    ap.add_argument("--steps", type=int, default=60, help="turntable steps (sites G)")
-    ap.add_argument("--size", default="160x120", help="view size WIDTHxHEIGHT")
+    ap.add_argument("--steps", type=int, default=100, help="turntable steps (sites G)")
+    ap.add_argument("--size", default="320x240", help="view size WIDTHxHEIGHT")
     ap.add_argument("--seed", type=int, default=0)
     args = ap.parse_args()
     w, h = (int(x) for x in args.size.split("x"))
@@ -48,11 +48,9 @@ def main() -> None:
         objects.append(raw)
 
     # 3. Build the model base's AAGs (Phases I–III with the shared
-    #    ASSOC_TABLE). The builder's Θmin/Θp default to 200 sites; scale them.
-    scale = args.steps / 200
-    config = {"theta_min": max(1, round(4 * scale)), "theta_p": max(1, round(8 * scale)),
-              "n_min": max(1, round(8 * scale))}
-    result = aag.build(objects, config=config)
+    #    ASSOC_TABLE), with the builder's defaults (Θmin = 4, Θp = 8,
+    #    N_min = 8 sites; aag.builder_defaults()).
+    result = aag.build(objects)
     m = result.metrics
     print(f"S(I) = {m['s_in']:.3f}  S(O) = {m['s_out']:.3f}  E(A) = {m['e']:.3f}  "
           f"aspects = {m['aspects']}  O.D.B. = {m['odb']:.1f} %  Correctness = {m['correctness']:.1f} %")
