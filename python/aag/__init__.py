@@ -12,9 +12,7 @@ Arrays in and out are NumPy arrays; every result has ``to_dict()`` and
 See docs/python.md.
 """
 
-from typing import Any, Callable, Dict, Mapping, Optional, Sequence, Union
-
-import numpy as np
+from typing import Any, Dict, Mapping, Optional, Sequence
 
 from .errors import AagError, AagValueError
 from ._aag import (
@@ -29,6 +27,7 @@ from ._aag import (
     builder_defaults,
     builtin_objects,
     demerit_defaults,
+    extract_folder,
     extract_image,
     extract_images,
     loads_aag,
@@ -124,50 +123,3 @@ def build_arrays(
         for name, arr in labels.items()
     ]
     return build(objects, config=config, demerit=demerit)
-
-
-def extract_folder(
-    folder: Union[str, "os.PathLike[str]"],
-    features: str = "hvc",
-    *,
-    object: Optional[str] = None,
-    config: Optional[Dict[str, Any]] = None,
-    backend: str = "rust",
-    roi: Optional[Sequence[int]] = None,
-    progress: Optional[Callable[[int, int], Any]] = None,
-) -> RawAspectData:
-    """Extracts the raw aspect data of one object folder (one image per
-    turntable step, in natural order of the names: img_2 before img_10).
-
-    Each image is read with :func:`read_image` (as ``aag extract`` reads it)
-    and the views go through :func:`extract_images`.
-    """
-    import os
-    import re
-
-    folder = os.fspath(folder)
-    if not os.path.isdir(folder):
-        raise AagValueError(f"{folder}: not a folder", folder)
-    exts = (".png", ".jpg", ".jpeg", ".bmp", ".tif", ".tiff", ".gif", ".pbm", ".pgm", ".ppm", ".pnm")
-
-    def natural(name: str):
-        return [int(t) if t.isdigit() else t.lower() for t in re.split(r"(\d+)", name)]
-
-    names = sorted(
-        (n for n in os.listdir(folder) if n.lower().endswith(exts) and os.path.isfile(os.path.join(folder, n))),
-        key=natural,
-    )
-    if not names:
-        raise AagValueError(f"{folder}: the folder holds no images (PNG, JPEG, BMP, TIFF, GIF, PNM)", folder)
-    images = [read_image(os.path.join(folder, n)) for n in names]
-    if object is None:
-        object = os.path.basename(os.path.normpath(os.path.abspath(folder))) or "object"
-    return extract_images(
-        images,
-        features,
-        object=object,
-        config=config,
-        backend=backend,
-        roi=tuple(roi) if roi is not None else None,
-        progress=progress,
-    )

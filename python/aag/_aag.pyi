@@ -224,6 +224,25 @@ def extract_images(
     truth: Optional[npt.ArrayLike] = None,
     progress: _Progress = None,
 ) -> RawAspectData: ...
+def extract_folder(
+    folder: _Path,
+    features: str = "hvc",
+    *,
+    object: Optional[str] = None,
+    manifest: Optional[_Path] = None,
+    truth: Optional[_Path] = None,
+    skip_unreadable: bool = False,
+    resize: bool = False,
+    config: Optional[Dict[str, Any]] = None,
+    backend: str = "rust",
+    roi: Optional[Tuple[int, int, int, int]] = None,
+    mask: Union[npt.ArrayLike, _Path, None] = None,
+    background: Union[npt.ArrayLike, _Path, None] = None,
+    channel_order: str = "rgb",
+    progress: _Progress = None,
+) -> RawAspectData:
+    """A folder of turntable images → raw aspect data, as ``aag extract``."""
+
 def read_image(path: _Path) -> npt.NDArray[np.uint8]: ...
 def render(
     objects: Union[str, Sequence[str], None] = None,

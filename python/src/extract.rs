@@ -4,8 +4,6 @@
 //! `features::feature_vector_in_scene`.
 
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
 
 use aag::features::scene::{Roi, SceneConfig};
 use aag::features::{self, folder, Backend, ExtractorConfig, Feature};
@@ -17,6 +15,7 @@ use rayon::prelude::*;
 
 use crate::convert::{bad, config_from, image_array, Image8};
 use crate::errors::{lift, Failure};
+use crate::progress::PyProgress;
 use crate::raw::{vectors, PyRaw};
 
 /// A view as the detectors take it, owned.
@@ -277,30 +276,19 @@ pub fn extract_images(
         }
         None => None,
     };
-    let total = views.len();
-    let done = AtomicUsize::new(0);
-    let callback_error: Mutex<Option<PyErr>> = Mutex::new(None);
+    let tick = PyProgress::new(progress.as_ref(), views.len() as u64);
     let sites = py.detach(|| {
         views
             .par_iter()
             .enumerate()
             .map(|(k, v)| {
                 let r = detect(&prep, v, &format!("images[{k}]"));
-                let n = done.fetch_add(1, Ordering::Relaxed) + 1;
-                if let Some(cb) = &progress {
-                    Python::attach(|py| {
-                        if let Err(e) = cb.call1(py, (n, total)) {
-                            if let Ok(mut slot) = callback_error.lock() {
-                                slot.get_or_insert(e);
-                            }
-                        }
-                    });
-                }
+                aag::progress::Progress::tick(&tick);
                 r
             })
             .collect::<Result<Vec<_>, Failure>>()
     });
-    if let Some(e) = callback_error.into_inner().ok().flatten() {
+    if let Some(e) = tick.into_error() {
         return Err(e);
     }
     let sites = lift(py, sites)?;
@@ -341,4 +329,97 @@ pub fn read_image<'py>(py: Python<'py>, path: PathBuf) -> PyResult<Bound<'py, Py
     });
     let (shape, data) = lift(py, r.map_err(Failure::from))?;
     Ok(PyArray1::from_vec(py, data).reshape(shape)?.into_any())
+}
+
+/// A mask or background argument: an array, or an image file (recorded in
+/// the labels' `source`).
+fn scene_image(
+    py: Python<'_>,
+    x: &Bound<'_, PyAny>,
+    field: &str,
+    bgr: bool,
+) -> PyResult<(View, Option<PathBuf>)> {
+    if let Ok(path) = x.extract::<PathBuf>() {
+        let r = aag::io::read_bytes(&path).and_then(|b| folder::decode_image(&path, &b));
+        let img = lift(py, r.map_err(Failure::from))?;
+        let view = if field == "mask" {
+            View::Grey(img.to_luma8())
+        } else {
+            View::Rgb(img.to_rgb8())
+        };
+        return Ok((view, Some(path)));
+    }
+    let img = image_array(py, x, field)?;
+    Ok((lift(py, to_view(img, bgr, field))?, None))
+}
+
+/// The raw aspect data of one object folder, as `aag extract FOLDER` makes
+/// it (the library's `io::extract_folder`): the images of a manifest
+/// (`manifest`, or `manifest.txt` / `images.txt` in the folder) or else
+/// the folder's images in natural order (img_2 before img_10), decoded,
+/// resized to the first one's size when `resize`, unreadable ones recorded
+/// as missing views when `skip_unreadable`, and put through the detectors
+/// in parallel with the GIL released. `truth` is a labels file whose
+/// `truth` is copied in; `mask` and `background` are images (arrays, or
+/// files). `progress(done, total)` is called after each image.
+#[pyfunction]
+#[pyo3(signature = (folder, features="hvc", *, object=None, manifest=None, truth=None, skip_unreadable=false, resize=false, config=None, backend="rust", roi=None, mask=None, background=None, channel_order="rgb", progress=None))]
+#[allow(clippy::too_many_arguments)]
+pub fn extract_folder(
+    py: Python<'_>,
+    folder: PathBuf,
+    features: &str,
+    object: Option<String>,
+    manifest: Option<PathBuf>,
+    truth: Option<PathBuf>,
+    skip_unreadable: bool,
+    resize: bool,
+    config: Option<&Bound<'_, PyAny>>,
+    backend: &str,
+    roi: Option<(u32, u32, u32, u32)>,
+    mask: Option<&Bound<'_, PyAny>>,
+    background: Option<&Bound<'_, PyAny>>,
+    channel_order: &str,
+    progress: Option<Py<PyAny>>,
+) -> PyResult<PyRaw> {
+    let bgr = self::channel_order(py, channel_order)?;
+    let prep = prepare(py, features, config, backend, roi, None, None, bgr)?;
+    let mut cfg = folder::FolderConfig::new(prep.features);
+    cfg.backend = prep.backend;
+    cfg.extractor = prep.config;
+    cfg.scene = prep.scene;
+    if let Some(m) = mask.filter(|m| !m.is_none()) {
+        let (view, file) = scene_image(py, m, "mask", false)?;
+        match view {
+            View::Grey(g) => cfg.scene.mask = Some(g),
+            View::Rgb(_) => {
+                return Err(bad(
+                    py,
+                    "mask",
+                    "must be grey (H, W): zero pixels are background",
+                ))
+            }
+        }
+        cfg.scene_files.mask = file;
+    }
+    if let Some(b) = background.filter(|b| !b.is_none()) {
+        let (view, file) = scene_image(py, b, "background", bgr)?;
+        cfg.scene.background = Some(match view {
+            View::Rgb(c) => c,
+            View::Grey(g) => image::DynamicImage::ImageLuma8(g).to_rgb8(),
+        });
+        cfg.scene_files.background = file;
+    }
+    cfg.manifest = manifest;
+    cfg.object = object;
+    cfg.truth = truth;
+    cfg.skip_unreadable = skip_unreadable;
+    cfg.resize = resize;
+    let tick = PyProgress::new(progress.as_ref(), 0);
+    let r = py.detach(|| aag::io::extract_folder(&folder, &cfg, &tick));
+    if let Some(e) = tick.into_error() {
+        return Err(e);
+    }
+    let out = lift(py, r.map_err(Failure::from))?;
+    Ok(PyRaw { inner: out.labels })
 }

@@ -12,6 +12,7 @@ mod build;
 mod convert;
 mod errors;
 mod extract;
+mod progress;
 mod raw;
 mod sphere;
 mod synth;
@@ -40,6 +41,7 @@ fn _aag(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(extract::extract_image, m)?)?;
     m.add_function(wrap_pyfunction!(extract::extract_images, m)?)?;
     m.add_function(wrap_pyfunction!(extract::read_image, m)?)?;
+    m.add_function(wrap_pyfunction!(extract::extract_folder, m)?)?;
     m.add_function(wrap_pyfunction!(synth::render, m)?)?;
     m.add_function(wrap_pyfunction!(synth::builtin_objects, m)?)?;
     m.add_function(wrap_pyfunction!(sphere::sphere_features, m)?)?;

@@ -3,10 +3,6 @@
 //! their AAGs (the library's `cad::sphere_labels` and
 //! `experiment::sphere::run_sphere`, as `aag sphere` calls them).
 
-use std::path::PathBuf;
-use std::sync::atomic::{AtomicUsize, Ordering};
-use std::sync::Mutex;
-
 use aag::aag::sphere::sphere_defaults;
 use aag::baseline::sphere::DEFAULT_SPHERE_POTTS_LAMBDA;
 use aag::cad::builtin::{builtin, BUILTIN_NAMES};
@@ -18,10 +14,12 @@ use aag::metrics::DemeritConfig;
 use aag::viewspace::GeodesicSphere;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
+use std::path::PathBuf;
 
 use crate::build::{one_document, pretty, PyAag};
 use crate::convert::{bad, to_python};
 use crate::errors::{lift, Checked, Failure};
+use crate::progress::PyProgress;
 use crate::raw::PyRaw;
 
 /// The noise levels of Table III (`aag sphere`'s default).
@@ -280,21 +278,7 @@ pub fn sphere(
         }),
     )?;
     let demerit = DemeritConfig::default();
-    let total = noise.len();
-    let done = AtomicUsize::new(0);
-    let callback_error: Mutex<Option<PyErr>> = Mutex::new(None);
-    let tick = || {
-        let n = done.fetch_add(1, Ordering::Relaxed) + 1;
-        if let Some(cb) = &progress {
-            Python::attach(|py| {
-                if let Err(e) = cb.call1(py, (n, total)) {
-                    if let Ok(mut slot) = callback_error.lock() {
-                        slot.get_or_insert(e);
-                    }
-                }
-            });
-        }
-    };
+    let tick = PyProgress::new(progress.as_ref(), noise.len() as u64);
     let work = py.detach(|| -> Checked<_> {
         let (name, pose, poly) = load(&mesh, pose)?;
         let sphere = frequency_sphere(frequency)?;
@@ -340,7 +324,7 @@ pub fn sphere(
         ));
         Ok((clean, out, files, columns))
     });
-    if let Some(e) = callback_error.into_inner().ok().flatten() {
+    if let Some(e) = tick.into_error() {
         return Err(e);
     }
     let (clean, out, files, columns) = lift(py, work)?;

@@ -52,11 +52,28 @@ def test_extraction_of_arrays_equals_aag_extract(cli, synth_folder, rendered, tm
 
 def test_extract_folder_equals_aag_extract(cli, synth_folder, tmp_path):
     out = tmp_path / "O1.json"
-    cli("extract", synth_folder / "O1", "--features", "hvr", "--out", out)
-    [expected] = aag.read_labels(out)
-    got = aag.extract_folder(synth_folder / "O1", "hvr")
+    truth = synth_folder / "O1" / "truth.json"
+    cli("extract", synth_folder / "O1", "--features", "hvr", "--truth", truth, "--out", out)
+    calls = []
+    got = aag.extract_folder(synth_folder / "O1", "hvr", truth=truth, progress=lambda d, t: calls.append((d, t)))
+    assert got.to_json() == out.read_text()
     assert got.object == "O1"
-    assert np.array_equal(got.labels, expected.labels)
+    assert sorted(calls) == [(k, STEPS) for k in range(1, STEPS + 1)]
+
+
+def test_extract_folder_skips_or_names_a_corrupt_image(cli, synth_folder, tmp_path):
+    import shutil
+
+    folder = tmp_path / "O1"
+    shutil.copytree(synth_folder / "O1", folder)
+    (folder / "img_003.png").write_bytes(b"not a png")
+    with pytest.raises(aag.AagValueError, match="img_003.png"):
+        aag.extract_folder(folder, "hvr")
+    out = tmp_path / "skip.json"
+    cli("extract", folder, "--features", "hvr", "--skip-unreadable", "--out", out)
+    got = aag.extract_folder(folder, "hvr", skip_unreadable=True)
+    assert got.missing.nonzero()[0].tolist() == [3]
+    assert got.to_json() == out.read_text()
 
 
 def test_channel_order_bgr_is_opencvs(rendered):
