@@ -6,6 +6,7 @@ side in one run, interleaved, median of N repeats.
 
 Three ways, same model base, same parameters, same result (checked):
   numpy  aag.build_arrays(arrays)               arrays → AAGs (+ documents in memory)
+         (and, alone, the arrays → RawAspectData conversion it starts with)
   json   aag.build(aag.read_model_base(files))  labels files → AAGs, in Python
   cli    `aag --quiet build FILES --out D --no-report`  a process: read, build, write
 Model bases: random piecewise-constant ⟨h v c⟩ sequences with flicker, seeded.
@@ -57,8 +58,8 @@ def main():
     args = ap.parse_args()
     print(f"CLI: {args.aag}; {os.cpu_count()} cores; load average {os.getloadavg()[0]:.1f}")
     print()
-    print("| model base | numpy → AAG (Python) | JSON files → AAG (Python) | `aag build` (process) | numpy / cli |")
-    print("|---|---|---|---|---|")
+    print("| model base | numpy → AAG (Python) | of which arrays → RawAspectData | JSON files → AAG (Python) | `aag build` (process) | numpy / cli |")
+    print("|---|---|---|---|---|---|")
     for spec in args.sizes.split(","):
         m, g = (int(x) for x in spec.split("x"))
         labels, truth = model_base(m, g, seed=m * 100003 + g)
@@ -70,12 +71,14 @@ def main():
                 p = tmp / f"{o.object}.json"
                 o.save(p)
                 files.append(p)
-            times = {"numpy": [], "json": [], "cli": []}
+            times = {"numpy": [], "arrays": [], "json": [], "cli": []}
             out_dir = tmp / "out"
             ref = None
             for r in range(args.repeats):
                 t, res = timed(lambda: aag.build_arrays(labels, ["h", "v", "c"], truth=truth))
                 times["numpy"].append(t)
+                t, objs = timed(lambda: [aag.RawAspectData(n, x, ["h", "v", "c"], truth=truth[n]) for n, x in labels.items()])
+                times["arrays"].append(t)
                 t, res2 = timed(lambda: aag.build(aag.read_model_base(files)))
                 times["json"].append(t)
                 t, _ = timed(
@@ -92,7 +95,7 @@ def main():
                         assert (out_dir / name).read_text() == text, name
             med = {k: statistics.median(v) for k, v in times.items()}
             print(
-                f"| {m} objects × {g} sites | {med['numpy'] * 1e3:.1f} ms | {med['json'] * 1e3:.1f} ms "
+                f"| {m} objects × {g} sites | {med['numpy'] * 1e3:.1f} ms | {med['arrays'] * 1e3:.2f} ms | {med['json'] * 1e3:.1f} ms "
                 f"| {med['cli'] * 1e3:.1f} ms | {med['numpy'] / med['cli']:.2f} |"
             )
 

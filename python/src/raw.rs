@@ -40,7 +40,13 @@ pub fn vectors(
     for (j, row) in values.chunks(features.max(1)).enumerate().take(shape[0]) {
         let mut v = Vec::with_capacity(features);
         for (k, &x) in row.iter().enumerate().take(features) {
-            v.push(feature_value(py, &format!("{field}[{j}][{k}]"), x)?);
+            match u32::try_from(x) {
+                Ok(x) => v.push(x),
+                // The field is formatted only for the error.
+                Err(_) => {
+                    feature_value(py, &format!("{field}[{j}][{k}]"), x)?;
+                }
+            }
         }
         out.push(FeatureVector(v));
     }
