@@ -12,7 +12,7 @@ use aag::viewspace::GeodesicSphere;
 use numpy::PyArray1;
 use pyo3::prelude::*;
 
-use crate::convert::{bad, int_array};
+use crate::convert::{bad, in_range, int_array};
 use crate::errors::{lift, Failure};
 
 /// Labels as dense class indices (the library's baselines index arrays by
@@ -67,20 +67,14 @@ fn lambda(py: Python<'_>, lam: f64) -> PyResult<f64> {
 /// The circular mode filter of window w (sites): each site takes the most
 /// frequent label around it (ties keep its own). −1 = missing.
 #[pyfunction]
-#[pyo3(signature = (labels, window=DEFAULT_MODE_WINDOW))]
+#[pyo3(signature = (labels, window=DEFAULT_MODE_WINDOW as i64))]
 pub fn mode_filter<'py>(
     py: Python<'py>,
     labels: &Bound<'py, PyAny>,
-    window: usize,
+    window: i64,
 ) -> PyResult<Bound<'py, PyArray1<i64>>> {
     let (l, table) = dense(py, labels, "labels")?;
-    if window == 0 || window > 1_000_000 {
-        return Err(bad(
-            py,
-            "window",
-            format!("{window} is outside 1..=10^6 sites"),
-        ));
-    }
+    let window = in_range(py, "window", window, 1, 1_000_000)? as usize;
     let out = py.detach(|| lib_mode_filter(&l, window));
     Ok(back(py, out, &table))
 }
@@ -108,18 +102,12 @@ pub fn potts_circle<'py>(
 pub fn potts_sphere<'py>(
     py: Python<'py>,
     labels: &Bound<'py, PyAny>,
-    frequency: usize,
+    frequency: i64,
     lam: f64,
 ) -> PyResult<Bound<'py, PyArray1<i64>>> {
     let lam = lambda(py, lam)?;
     let (l, table) = dense(py, labels, "labels")?;
-    if !(1..=200).contains(&frequency) {
-        return Err(bad(
-            py,
-            "frequency",
-            format!("{frequency} is outside 1..=200"),
-        ));
-    }
+    let frequency = in_range(py, "frequency", frequency, 1, 200)? as usize;
     let out = py.detach(|| -> Result<Vec<u32>, Failure> {
         let sphere = GeodesicSphere::new(frequency)?;
         if sphere.len() != l.len() {
@@ -169,13 +157,14 @@ pub fn site_accuracy(
 /// F1 of the boundaries of `labels` against those of `truth` on the circle,
 /// a boundary matching within `tolerance` sites (each used once).
 #[pyfunction]
-#[pyo3(signature = (labels, truth, tolerance=BOUNDARY_TOLERANCE))]
+#[pyo3(signature = (labels, truth, tolerance=BOUNDARY_TOLERANCE as i64))]
 pub fn boundary_f1(
     py: Python<'_>,
     labels: &Bound<'_, PyAny>,
     truth: &Bound<'_, PyAny>,
-    tolerance: usize,
+    tolerance: i64,
 ) -> PyResult<f64> {
     let (x, y) = pair(py, labels, truth)?;
+    let tolerance = in_range(py, "tolerance", tolerance, 0, 1_000_000)? as usize;
     Ok(py.detach(|| lib_f1(&x, &y, tolerance)))
 }

@@ -341,3 +341,35 @@ pub fn dict_json(
         _ => Err(bad(py, field, "must be a dict with string keys")),
     }
 }
+
+/// An integer argument within `lo..=hi` (taken as i64 so that a negative
+/// value is an `AagValueError` naming it, not an `OverflowError`).
+pub fn in_range(py: Python<'_>, name: &str, v: i64, lo: i64, hi: i64) -> PyResult<u64> {
+    if v < lo || v > hi {
+        return Err(bad(py, name, format!("{v} is outside {lo}..={hi}")));
+    }
+    Ok(v as u64)
+}
+
+/// A seed: any integer in 0..=2⁶⁴−1 (a negative one is refused by name).
+pub fn seed_arg(py: Python<'_>, name: &str, v: &Bound<'_, PyAny>) -> PyResult<u64> {
+    v.extract::<u64>()
+        .map_err(|_| bad(py, name, "must be an integer in 0..=2^64-1"))
+}
+
+/// A region of interest `(x, y, width, height)` in pixels.
+pub fn roi_arg(
+    py: Python<'_>,
+    roi: Option<(i64, i64, i64, i64)>,
+) -> PyResult<Option<(u32, u32, u32, u32)>> {
+    let Some((x, y, w, h)) = roi else {
+        return Ok(None);
+    };
+    let m = u32::MAX as i64;
+    Ok(Some((
+        in_range(py, "roi", x, 0, m)? as u32,
+        in_range(py, "roi", y, 0, m)? as u32,
+        in_range(py, "roi", w, 1, m)? as u32,
+        in_range(py, "roi", h, 1, m)? as u32,
+    )))
+}

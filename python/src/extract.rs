@@ -189,11 +189,12 @@ pub fn extract_image<'py>(
     channel_order: &str,
     config: Option<&Bound<'py, PyAny>>,
     backend: &str,
-    roi: Option<(u32, u32, u32, u32)>,
+    roi: Option<(i64, i64, i64, i64)>,
     mask: Option<&Bound<'py, PyAny>>,
     background: Option<&Bound<'py, PyAny>>,
 ) -> PyResult<Bound<'py, PyArray1<i64>>> {
     let bgr = self::channel_order(py, channel_order)?;
+    let roi = crate::convert::roi_arg(py, roi)?;
     let prep = prepare(py, features, config, backend, roi, mask, background, bgr)?;
     let img = image_array(py, image, "image")?;
     let view = lift(py, to_view(img, bgr, "image"))?;
@@ -221,13 +222,14 @@ pub fn extract_images(
     channel_order: &str,
     config: Option<&Bound<'_, PyAny>>,
     backend: &str,
-    roi: Option<(u32, u32, u32, u32)>,
+    roi: Option<(i64, i64, i64, i64)>,
     mask: Option<&Bound<'_, PyAny>>,
     background: Option<&Bound<'_, PyAny>>,
     truth: Option<&Bound<'_, PyAny>>,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<PyRaw> {
     let bgr = self::channel_order(py, channel_order)?;
+    let roi = crate::convert::roi_arg(py, roi)?;
     let prep = prepare(py, features, config, backend, roi, mask, background, bgr)?;
     let mut views = Vec::new();
     for (k, item) in images
@@ -376,13 +378,14 @@ pub fn extract_folder(
     resize: bool,
     config: Option<&Bound<'_, PyAny>>,
     backend: &str,
-    roi: Option<(u32, u32, u32, u32)>,
+    roi: Option<(i64, i64, i64, i64)>,
     mask: Option<&Bound<'_, PyAny>>,
     background: Option<&Bound<'_, PyAny>>,
     channel_order: &str,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<PyRaw> {
     let bgr = self::channel_order(py, channel_order)?;
+    let roi = crate::convert::roi_arg(py, roi)?;
     let prep = prepare(py, features, config, backend, roi, None, None, bgr)?;
     let mut cfg = folder::FolderConfig::new(prep.features);
     cfg.backend = prep.backend;

@@ -86,9 +86,14 @@ impl PyRaw {
         features: Vec<String>,
         missing: Option<&Bound<'_, PyAny>>,
         truth: Option<&Bound<'_, PyAny>>,
-        frequency: Option<usize>,
+        frequency: Option<i64>,
         directions: Option<&Bound<'_, PyAny>>,
     ) -> PyResult<Self> {
+        // Q up to 10^5 (10^11 sites): 10Q²+2 cannot overflow.
+        let frequency = match frequency {
+            Some(q) => Some(crate::convert::in_range(py, "frequency", q, 1, 100_000)? as usize),
+            None => None,
+        };
         let f = features.len();
         let mut missing_mask = None;
         if let Some(m) = missing.filter(|m| !m.is_none()) {

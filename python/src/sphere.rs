@@ -17,7 +17,7 @@ use pyo3::types::PyDict;
 use std::path::PathBuf;
 
 use crate::build::{one_document, pretty, PyAag};
-use crate::convert::{bad, to_python};
+use crate::convert::{bad, in_range, seed_arg, to_python};
 use crate::errors::{lift, Checked, Failure};
 use crate::progress::PyProgress;
 use crate::raw::PyRaw;
@@ -92,9 +92,10 @@ fn clean_labels(
 pub fn sphere_features(
     py: Python<'_>,
     mesh: PathBuf,
-    frequency: usize,
+    frequency: i64,
     pose: &str,
 ) -> PyResult<PyRaw> {
+    let frequency = in_range(py, "frequency", frequency, 1, 200)? as usize;
     let r = py.detach(|| -> Checked<_> {
         let (name, pose, poly) = load(&mesh, pose)?;
         let sphere = frequency_sphere(frequency)?;
@@ -207,22 +208,27 @@ fn level_tag(k: f64) -> String {
 /// treats every candidate below Ω_min as an error. `progress(done, total)`
 /// is called after each level (from worker threads). The GIL is released.
 #[pyfunction]
-#[pyo3(signature = (mesh=PathBuf::from("builtin"), *, frequency=14, noise=TABLE_III_NOISE.to_vec(), seed=1, omega_min=None, omega_p=None, n_min=None, strict_extent=false, pose="generic", potts_lambda=DEFAULT_SPHERE_POTTS_LAMBDA, progress=None))]
+#[pyo3(signature = (mesh=PathBuf::from("builtin"), *, frequency=14, noise=TABLE_III_NOISE.to_vec(), seed=None, omega_min=None, omega_p=None, n_min=None, strict_extent=false, pose="generic", potts_lambda=DEFAULT_SPHERE_POTTS_LAMBDA, progress=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn sphere(
     py: Python<'_>,
     mesh: PathBuf,
-    frequency: usize,
+    frequency: i64,
     noise: Vec<f64>,
-    seed: u64,
-    omega_min: Option<usize>,
-    omega_p: Option<usize>,
-    n_min: Option<usize>,
+    seed: Option<&Bound<'_, PyAny>>,
+    omega_min: Option<i64>,
+    omega_p: Option<i64>,
+    n_min: Option<i64>,
     strict_extent: bool,
     pose: &str,
     potts_lambda: f64,
     progress: Option<Py<PyAny>>,
 ) -> PyResult<PySphere> {
+    let frequency = in_range(py, "frequency", frequency, 1, 200)? as usize;
+    let seed = match seed {
+        Some(s) => seed_arg(py, "seed", s)?,
+        None => 1,
+    };
     if noise.is_empty() {
         return Err(bad(py, "noise", "give at least one noise level"));
     }
@@ -256,10 +262,7 @@ pub fn sphere(
         (n_min, &mut cfg.n_min, "n_min"),
     ] {
         if let Some(v) = v {
-            if v > 1_000_000 {
-                return Err(bad(py, name, format!("{v} is outside 0..=10^6 sites")));
-            }
-            *slot = v;
+            *slot = in_range(py, name, v, 0, 1_000_000)? as usize;
         }
     }
     cfg.anchor_valid_classes = !strict_extent;

@@ -11,7 +11,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use rayon::prelude::*;
 
-use crate::convert::{bad, config_from, dict_json, to_python};
+use crate::convert::{bad, config_from, dict_json, in_range, seed_arg, to_python};
 use crate::errors::{lift, Checked, Failure};
 use crate::raw::PyRaw;
 
@@ -120,20 +120,20 @@ impl PyRendered {
 /// `orthographic` or `perspective`. `progress(done, total)` is called
 /// after each object. The GIL is released while rendering.
 #[pyfunction]
-#[pyo3(signature = (objects=None, *, steps=200, size=(320, 240), elevation=30.0, camera="orthographic", fov=None, distance=None, supersample=2, noise=None, seed=0, detector=None, images=true, progress=None))]
+#[pyo3(signature = (objects=None, *, steps=200, size=(320, 240), elevation=30.0, camera="orthographic", fov=None, distance=None, supersample=2, noise=None, seed=None, detector=None, images=true, progress=None))]
 #[allow(clippy::too_many_arguments)]
 pub fn render(
     py: Python<'_>,
     objects: Option<&Bound<'_, PyAny>>,
-    steps: u32,
-    size: (u32, u32),
+    steps: i64,
+    size: (i64, i64),
     elevation: f64,
     camera: &str,
     fov: Option<f64>,
     distance: Option<f64>,
-    supersample: u32,
+    supersample: i64,
     noise: Option<&Bound<'_, PyAny>>,
-    seed: u64,
+    seed: Option<&Bound<'_, PyAny>>,
     detector: Option<&Bound<'_, PyAny>>,
     images: bool,
     progress: Option<Py<PyAny>>,
@@ -148,16 +148,16 @@ pub fn render(
         },
     };
     let (base, models) = lift(py, resolve(&targets))?;
-    if !(1..=100_000).contains(&steps) {
-        return Err(bad(py, "steps", format!("{steps} is outside 1..=100000")));
-    }
-    if !(1..=4).contains(&supersample) {
-        return Err(bad(
-            py,
-            "supersample",
-            format!("{supersample} is outside 1..=4"),
-        ));
-    }
+    let steps = in_range(py, "steps", steps, 1, 100_000)? as u32;
+    let supersample = in_range(py, "supersample", supersample, 1, 4)? as u32;
+    let size = (
+        in_range(py, "size", size.0, 0, u32::MAX as i64)? as u32,
+        in_range(py, "size", size.1, 0, u32::MAX as i64)? as u32,
+    );
+    let seed = match seed {
+        Some(s) => seed_arg(py, "seed", s)?,
+        None => 0,
+    };
     let defaults = TurntableCamera::default();
     let cam = TurntableCamera {
         width: size.0,

@@ -141,3 +141,17 @@ def test_baseline_arguments():
     raises(lambda: aag.potts_circle(np.array([0, 1]), lam=float("nan")), "lam")
     raises(lambda: aag.potts_sphere(np.zeros(10, dtype=int), 2), "labels", "42")
     raises(lambda: aag.site_accuracy(np.zeros(3, int), np.zeros(4, int)), "truth")
+
+
+def test_negative_integer_arguments_name_the_argument():
+    raises(lambda: aag.render("O1", steps=-1), "steps", "-1")
+    raises(lambda: aag.render("O1", steps=1, seed=-1), "seed")
+    raises(lambda: aag.render("O1", steps=1, size=(-5, 10)), "size")
+    raises(lambda: aag.extract_image(np.zeros((30, 30), np.uint8), roi=(-1, 0, 3, 3)), "roi", "-1")
+    raises(lambda: aag.RawAspectData("a", labels(), ["h", "v", "c"], frequency=-1), "frequency")
+    raises(lambda: aag.RawAspectData("a", labels(), ["h", "v", "c"], frequency=0), "frequency")
+    raises(lambda: aag.sphere(frequency=-2), "frequency")
+    raises(lambda: aag.sphere(frequency=2, seed=-3), "seed")
+    raises(lambda: aag.sphere(frequency=2, omega_min=-1), "omega_min")
+    raises(lambda: aag.mode_filter(np.array([0, 1]), window=-3), "window")
+    raises(lambda: aag.boundary_f1(np.array([0, 1]), np.array([0, 1]), tolerance=-1), "tolerance")
