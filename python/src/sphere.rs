@@ -140,6 +140,27 @@ impl PySphereRun {
         to_python(py, &self.column)
     }
 
+    /// `{"column": ..., "data": labels document, "aag": AAG document}`.
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let d = PyDict::new(py);
+        d.set_item("column", to_python(py, &self.column)?)?;
+        d.set_item("data", to_python(py, &self.data.get().inner)?)?;
+        d.set_item("aag", to_python(py, self.aag.get().document())?)?;
+        Ok(d.into_any())
+    }
+
+    /// `to_dict()` as JSON text.
+    fn to_json(&self, py: Python<'_>) -> PyResult<String> {
+        lift(
+            py,
+            pretty(&serde_json::json!({
+                "column": &self.column,
+                "data": &self.data.get().inner,
+                "aag": self.aag.get().document(),
+            })),
+        )
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "SphereRun(noise={}, seed={})",
@@ -184,6 +205,25 @@ impl PySphere {
             d.set_item(k, v)?;
         }
         Ok(d)
+    }
+
+    /// `table3.json` (Table III with the run's parameters) as a dict.
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let text = self
+            .files
+            .iter()
+            .find(|(k, _)| k == "table3.json")
+            .map_or("null", |(_, v)| v.as_str());
+        py.import("json")?.call_method1("loads", (text,))
+    }
+
+    /// `table3.json`, as `aag sphere` writes it.
+    fn to_json(&self) -> String {
+        self.files
+            .iter()
+            .find(|(k, _)| k == "table3.json")
+            .map(|(_, v)| v.clone())
+            .unwrap_or_default()
     }
 
     fn __repr__(&self) -> String {

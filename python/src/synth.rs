@@ -104,6 +104,43 @@ impl PyRendered {
         Ok(d)
     }
 
+    /// `{"model_base", "objects", "truth": {name: labels document}}` (the
+    /// views stay arrays: `images`).
+    fn to_dict<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyAny>> {
+        let d = PyDict::new(py);
+        d.set_item("model_base", &self.model_base)?;
+        d.set_item("objects", &self.names)?;
+        let t = PyDict::new(py);
+        for (n, raw) in self.names.iter().zip(&self.truth) {
+            t.set_item(n, to_python(py, &raw.get().inner)?)?;
+        }
+        d.set_item("truth", t)?;
+        Ok(d.into_any())
+    }
+
+    /// `to_dict()` as JSON text.
+    fn to_json(&self, py: Python<'_>) -> PyResult<String> {
+        let truth: serde_json::Map<String, serde_json::Value> = self
+            .names
+            .iter()
+            .zip(&self.truth)
+            .map(|(n, raw)| {
+                (
+                    n.clone(),
+                    serde_json::to_value(&raw.get().inner).unwrap_or_default(),
+                )
+            })
+            .collect();
+        lift(
+            py,
+            crate::build::pretty(&serde_json::json!({
+                "model_base": &self.model_base,
+                "objects": &self.names,
+                "truth": truth,
+            })),
+        )
+    }
+
     fn __repr__(&self) -> String {
         format!(
             "RenderedModelBase({}, objects={:?})",

@@ -35,6 +35,10 @@ def test_render_gives_the_cli_pixels_and_truth(synth_folder, rendered):
     assert np.array_equal(ours.truth, truth.truth)
     assert np.array_equal(ours.labels, truth.labels)
     assert ours.features == ["h", "v", "r"] == truth.features
+    d = rendered.to_dict()
+    assert d["model_base"] == "polyhedra" and d["objects"] == ["O1"]
+    assert d["truth"]["O1"]["truth"] == truth.to_dict()["truth"]
+    assert json.loads(rendered.to_json()) == d
 
 
 def test_extraction_of_arrays_equals_aag_extract(cli, synth_folder, rendered, tmp_path):

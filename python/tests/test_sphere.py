@@ -22,6 +22,10 @@ def test_sphere_run_equals_the_cli(cli, tmp_path):
     assert [r.noise for r in result.runs] == [0, 10, 20]
     table = json.loads((out / "table3.json").read_text())
     assert result.table() == table["columns"]
+    assert result.to_dict() == table and result.to_json() == (out / "table3.json").read_text()
+    run = json.loads(result.runs[1].to_json())
+    assert run["aag"] == json.loads((out / "aag_10.json").read_text())
+    assert run == result.runs[1].to_dict()
 
 
 def test_sphere_from_a_mesh_file(cli, tmp_path):
