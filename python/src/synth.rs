@@ -202,12 +202,34 @@ pub fn render(
         steps,
         elevation_deg: elevation,
         supersample,
-        projection: lift(py, camera.parse().map_err(Failure::from))?,
+        projection: lift(
+            py,
+            camera.parse().map_err(|e| match e {
+                aag::Error::Config { reason, .. } => Failure::bad("camera", reason),
+                other => other.into(),
+            }),
+        )?,
         fov_deg: fov.unwrap_or(defaults.fov_deg),
         distance: distance.unwrap_or(defaults.distance),
         ..defaults
     };
-    lift(py, cam.validate().map_err(Failure::from))?;
+    lift(
+        py,
+        cam.validate().map_err(|e| match e {
+            // The camera's fields, renamed to this function's arguments.
+            aag::Error::Config { name, reason } => {
+                let arg = match name {
+                    "width/height" | "width" | "height" => "size",
+                    "fov_deg" => "fov",
+                    "projection" => "camera",
+                    "elevation_deg" => "elevation",
+                    other => other,
+                };
+                Failure::bad(arg, reason)
+            }
+            other => other.into(),
+        }),
+    )?;
     let noise = match noise.filter(|n| !n.is_none()) {
         None => SensorNoise::level(NoiseLevel::Medium),
         Some(n) => match n.extract::<String>() {
