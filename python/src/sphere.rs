@@ -332,6 +332,8 @@ pub fn sphere(
             builder: cfg.clone(),
             demerit: demerit.clone(),
             potts_lambda,
+            // As `aag sphere`: alpha-expansion's λ is the library default.
+            expansion_lambda: aag::baseline::sphere::DEFAULT_SPHERE_POTTS_LAMBDA,
         };
         let runs = run_sphere(&clean, &sphere, &exp, &tick)?;
         let mut files = vec![("features.json".to_string(), clean.to_json())];
