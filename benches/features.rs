@@ -65,7 +65,15 @@ fn bench(c: &mut Criterion) {
             })
         });
         g.bench_function(format!("hough_lines+segments/{name}"), |b| {
-            b.iter(|| lines::count_hv(&edge, &grad, &cfg.detector, &cfg.tuning))
+            b.iter(|| {
+                lines::count_hv(
+                    &edge,
+                    &grad,
+                    &lines::Vertical::image(),
+                    &cfg.detector,
+                    &cfg.tuning,
+                )
+            })
         });
         g.bench_function(format!("circles/{name}"), |b| {
             b.iter(|| features::circles::detect(&edge, &grad, &cfg.detector, &cfg.tuning))

@@ -81,13 +81,14 @@ fn main() {
             let edge = edges::canny_planes(&planes, t);
             let grad =
                 edges::smoothed_gradient(&planes, t.smoothing_sigma, t.colour_gradient_weight);
-            let det = lines::segments(&edge, &grad, &cfg.detector, &cfg.tuning);
+            let vertical = lines::Vertical::from_camera(&cam, img.width(), img.height());
+            let det = lines::segments(&edge, &grad, &vertical, &cfg.detector, &cfg.tuning);
             let dl: Vec<(usize, Segment)> = det
                 .iter()
                 .map(|l| (if l.is_horizontal(tol) { 0 } else { 1 }, *l))
                 .collect();
             let (th, tv) = (truth.horizontal, truth.vertical);
-            let (dh, dv) = lines::count_segments(&det, &cfg.detector);
+            let (dh, dv) = lines::count_segments(&det, &vertical, &cfg.detector);
             n += 1;
             sum_ideal[0] += th;
             sum_ideal[1] += tv;

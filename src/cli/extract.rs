@@ -3,10 +3,12 @@
 
 use std::path::{Path, PathBuf};
 
-use aag::features::scene::{Roi, SceneConfig};
+use aag::features::lines::Vertical;
+use aag::features::scene::{self, Roi, SceneConfig};
 use aag::features::{self, folder, Backend, ExtractorConfig, Feature};
 use aag::labels::{FeatureVector, RawAspectData, Topology};
 use aag::report::model::ViewThumbnails;
+use aag::synth::{Projection, TurntableCamera};
 use aag::{io, Error};
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
@@ -88,6 +90,18 @@ pub struct ExtractOptions {
     /// pixels that match it, or are a shadow on it, are background.
     #[arg(long, value_name = "FILE")]
     pub background: Option<PathBuf>,
+    /// The camera's vertical field of view, degrees (with --elevation): a
+    /// pinhole camera, principal point at the centre; v then counts
+    /// world-vertical edges about the local vertical (towards the vertical
+    /// vanishing point) [default: the `camera` of the folder's or its
+    /// parent's manifest.json, as `aag synth` and scripts/mitsuba write;
+    /// without one, the image vertical].
+    #[arg(long, value_name = "DEG", requires = "elevation")]
+    pub fov: Option<f64>,
+    /// The camera's elevation above the turntable plane, degrees (with
+    /// --fov).
+    #[arg(long, value_name = "DEG", requires = "fov")]
+    pub elevation: Option<f64>,
 }
 
 /// What an extraction produced, besides the labels.
@@ -135,6 +149,7 @@ impl ExtractOptions {
         let read = |p: &Path| io::read_bytes(p).and_then(|b| folder::decode_image(p, &b));
         let scene = SceneConfig {
             roi,
+            vertical: Vertical::image(),
             mask: match &self.mask {
                 Some(p) => Some(read(p).context("--mask")?.to_luma8()),
                 None => None,
@@ -169,6 +184,45 @@ impl ExtractOptions {
             }
         })
     }
+}
+
+/// What is vertical in the views of `dir` (`size`): from `--fov` and
+/// `--elevation`, else from the `camera` of `dir`'s or its parent's
+/// `manifest.json`, else the image vertical. Also says where from.
+fn vertical_of(
+    dir: &Path,
+    opts: &ExtractOptions,
+    size: (u32, u32),
+) -> anyhow::Result<(Vertical, Option<String>)> {
+    if let (Some(fov), Some(elevation)) = (opts.fov, opts.elevation) {
+        let cam = TurntableCamera {
+            width: size.0,
+            height: size.1,
+            projection: Projection::Perspective,
+            fov_deg: fov,
+            elevation_deg: elevation,
+            ..Default::default()
+        };
+        cam.validate()?;
+        return Ok((
+            Vertical::from_camera(&cam, size.0, size.1),
+            Some("--fov/--elevation".into()),
+        ));
+    }
+    let abs = std::fs::canonicalize(dir).unwrap_or_else(|_| dir.to_path_buf());
+    for d in [Some(abs.as_path()), abs.parent()].into_iter().flatten() {
+        let m = d.join("manifest.json");
+        if !m.is_file() {
+            continue;
+        }
+        if let Some(cam) = scene::camera_of_manifest(&m, &io::read_text(&m)?)? {
+            return Ok((
+                Vertical::from_camera(&cam, size.0, size.1),
+                Some(m.display().to_string()),
+            ));
+        }
+    }
+    Ok((Vertical::image(), None))
 }
 
 /// The reason of a scene error without its field name.
@@ -245,7 +299,7 @@ pub fn extract_object_with(
     quiet: bool,
     thumbnail_width: Option<u32>,
 ) -> anyhow::Result<ExtractReport> {
-    let prep = opts.prepare()?;
+    let mut prep = opts.prepare()?;
     let images = list_images(dir, opts.manifest.as_deref())?;
     let object = match &opts.object {
         Some(o) => o.clone(),
@@ -290,6 +344,8 @@ pub fn extract_object_with(
         return Err(Error::bad_file(dir, "no readable image in the folder").into());
     };
     opts.check_scene(&prep.scene, size)?;
+    let (vertical, vertical_from) = vertical_of(dir, opts, size)?;
+    prep.scene.vertical = vertical;
 
     // Pass 2: decode, resize, detect, in parallel.
     let pb = progress(quiet, images.len() as u64, object.clone());
@@ -375,6 +431,8 @@ pub fn extract_object_with(
                 "roi": prep.scene.roi.map(|r| [r.x, r.y, r.width, r.height]),
                 "mask": opts.mask.as_ref().map(|p| p.display().to_string()),
                 "background": opts.background.as_ref().map(|p| p.display().to_string()),
+                "vertical_vanishing_point": vertical.vanishing_point,
+                "camera_from": vertical_from,
             },
         })),
     };

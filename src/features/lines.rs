@@ -12,10 +12,12 @@
 
 use image::GrayImage;
 
+use serde::{Deserialize, Serialize};
+
 use super::config::DetectorConfig;
 use super::edges::Gradient;
 use super::tuning::DetectorTuning;
-use crate::synth::{merge_collinear, Segment};
+use crate::synth::{merge_collinear, Projection, Segment, TurntableCamera};
 
 /// Non-maximum suppression radius in the Hough accumulator (bins of 1 px
 /// and 1°).
@@ -25,6 +27,104 @@ const WALK_STEP_PX: f64 = 1.0;
 /// A segment is a duplicate of a kept one when more than this fraction of
 /// its samples lie near the kept one.
 const DUPLICATE_OVERLAP: f64 = 0.5;
+
+/// What "vertical" means at each pixel of a view. The paper's ⟨v⟩ counts
+/// the object's vertical edges; under an orthographic camera (or a level
+/// one) they are vertical in the image, under a perspective camera that
+/// looks down they lean towards the vertical vanishing point below the
+/// image (with the default camera by 8.6° at the top corners and 11.1° at
+/// the bottom ones), and the
+/// ground truth counts them about that local vertical
+/// ([`TurntableCamera::local_vertical_deg`]). The detectors do the same
+/// when they know the vanishing point: the Hough search for vertical lines
+/// widens by the largest lean in the image, and a line counts as vertical
+/// when it is within `line_angle_tolerance_deg` of the local vertical at
+/// its midpoint. Without a vanishing point (captured photos without a
+/// camera; the default) vertical is the image vertical.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+pub struct Vertical {
+    /// The vertical vanishing point in the view's pixel coordinates (x
+    /// right, y down), or `None`: world-vertical edges are image-vertical.
+    pub vanishing_point: Option<[f64; 2]>,
+}
+
+impl Vertical {
+    /// The image vertical everywhere (orthographic camera, or unknown).
+    pub fn image() -> Self {
+        Vertical::default()
+    }
+
+    /// The vertical of a turntable camera's views, for views `width` ×
+    /// `height` pixels (the camera's own size scaled to them: a scaled
+    /// image keeps its vanishing point at the scaled position). A
+    /// perspective camera at elevation e with vertical field of view φ
+    /// has its principal point at the centre, focal length f = H/2 ÷
+    /// tan(φ/2), and the vanishing point at (W/2, H/2 + f·cot e); a level
+    /// camera (e = 0) or an orthographic one has none.
+    pub fn from_camera(cam: &TurntableCamera, width: u32, height: u32) -> Self {
+        let e = cam.elevation_deg.to_radians();
+        if cam.projection == Projection::Orthographic || e.sin() < 1e-9 || cam.height == 0 {
+            return Vertical::image();
+        }
+        let f = cam.height as f64 / 2.0 / (cam.fov_deg.to_radians() / 2.0).tan();
+        let (sx, sy) = (
+            width as f64 / cam.width.max(1) as f64,
+            height as f64 / cam.height as f64,
+        );
+        Vertical {
+            vanishing_point: Some([
+                sx * cam.width as f64 / 2.0,
+                sy * (cam.height as f64 / 2.0 + f * e.cos() / e.sin()),
+            ]),
+        }
+    }
+
+    /// The same vertical in the coordinates of a cut of the view whose
+    /// top-left corner is pixel (`x`, `y`) (a region of interest).
+    pub fn shifted(self, x: f64, y: f64) -> Self {
+        Vertical {
+            vanishing_point: self.vanishing_point.map(|[vx, vy]| [vx - x, vy - y]),
+        }
+    }
+
+    /// The image angle, degrees in [0, 180) (90 = vertical), of a
+    /// world-vertical edge through (`x`, `y`).
+    pub fn angle_at(&self, x: f64, y: f64) -> f64 {
+        match self.vanishing_point {
+            None => 90.0,
+            Some([vx, vy]) => {
+                if (vx - x).hypot(vy - y) < 1e-9 {
+                    return 90.0;
+                }
+                (vy - y).atan2(vx - x).to_degrees().rem_euclid(180.0)
+            }
+        }
+    }
+
+    /// The largest lean of the local vertical off the image vertical over
+    /// a `width` × `height` view, degrees (0 without a vanishing point).
+    pub fn max_lean_deg(&self, width: u32, height: u32) -> f64 {
+        if self.vanishing_point.is_none() {
+            return 0.0;
+        }
+        let (w, h) = (width as f64, height as f64);
+        [[0.0, 0.0], [w, 0.0], [0.0, h], [w, h]]
+            .iter()
+            .map(|&[x, y]| (self.angle_at(x, y) - 90.0).abs())
+            .fold(0.0, f64::max)
+            .min(45.0)
+    }
+
+    /// True when `s` is within `tol` degrees of the local vertical at its
+    /// midpoint.
+    pub fn is_vertical(&self, s: &Segment, tol: f64) -> bool {
+        if self.vanishing_point.is_none() {
+            return s.is_vertical(tol);
+        }
+        let m = [(s.a[0] + s.b[0]) / 2.0, (s.a[1] + s.b[1]) / 2.0];
+        s.is_towards(self.angle_at(m[0], m[1]), tol)
+    }
+}
 
 /// A Hough line: normal angle in whole degrees (0..180) and signed
 /// distance r from the origin (top-left pixel): x cos θ + y sin θ = r.
@@ -66,6 +166,7 @@ fn off_axis(angle_deg: f64) -> (f64, f64) {
 /// strongest of each cluster.
 pub fn hough_candidates(
     edge: &GrayImage,
+    vertical: &Vertical,
     cfg: &DetectorConfig,
     t: &DetectorTuning,
 ) -> Vec<HoughLine> {
@@ -74,22 +175,34 @@ pub fn hough_candidates(
         .max(2.0) as u32;
     // One degree of slack: the accumulator's angle bins are 1° wide.
     let tol = cfg.line_angle_tolerance_deg + 1.0;
-    cluster(hough_hv(edge, votes, tol), cfg)
+    let lean = vertical.max_lean_deg(edge.width(), edge.height());
+    cluster(
+        hough_hv(edge, votes, tol, tol + lean),
+        edge.dimensions(),
+        vertical,
+        cfg,
+    )
 }
 
 /// A standard Hough transform (1 px × 1° bins, x cos θ + y sin θ = r, θ
 /// the normal's angle in whole degrees 0..180) restricted to the normal
-/// angles within `tol_deg` of 0°/180° (vertical lines) and 90°
-/// (horizontal lines): only h and v lines count, so the other ~150 angle
+/// angles within `tol_v_deg` of 0°/180° (vertical lines) and `tol_h_deg`
+/// of 90° (horizontal lines): only h and v lines count, so the other ~150 angle
 /// columns of imageproc's `detect_lines` were wasted work (written here
 /// because imageproc's transform has no angle range). Cells with at least
 /// `vote_threshold` votes that are the maximum of their
 /// ±[`HOUGH_SUPPRESSION_RADIUS`] neighbourhood (ties: the first in
 /// (angle, r) order) are returned, votes = the cell's count.
-pub fn hough_hv(edge: &GrayImage, vote_threshold: u32, tol_deg: f64) -> Vec<HoughLine> {
+pub fn hough_hv(
+    edge: &GrayImage,
+    vote_threshold: u32,
+    tol_h_deg: f64,
+    tol_v_deg: f64,
+) -> Vec<HoughLine> {
     let (w, h) = edge.dimensions();
-    let tol = tol_deg.clamp(0.0, 45.0).floor() as i64;
-    let mut angles: Vec<i64> = (0..=tol).chain(90 - tol..=90 + tol).collect();
+    let tol_h = tol_h_deg.clamp(0.0, 45.0).floor() as i64;
+    let tol = tol_v_deg.clamp(0.0, 45.0).floor() as i64;
+    let mut angles: Vec<i64> = (0..=tol).chain(90 - tol_h..=90 + tol_h).collect();
     angles.extend((180 - tol).max(tol + 1)..180);
     angles.sort_unstable();
     angles.dedup();
@@ -152,13 +265,21 @@ pub fn hough_hv(edge: &GrayImage, vote_threshold: u32, tol_deg: f64) -> Vec<Houg
     out
 }
 
-/// Keeps lines near horizontal/vertical and clusters near-duplicates.
-pub fn cluster(mut lines: Vec<HoughLine>, cfg: &DetectorConfig) -> Vec<HoughLine> {
+/// Keeps lines near horizontal or near the vertical (within the largest
+/// lean of the local vertical over a view of `size`) and clusters
+/// near-duplicates.
+pub fn cluster(
+    mut lines: Vec<HoughLine>,
+    size: (u32, u32),
+    vertical: &Vertical,
+    cfg: &DetectorConfig,
+) -> Vec<HoughLine> {
     // One degree of slack: the accumulator's angle bins are 1° wide.
     let tol = cfg.line_angle_tolerance_deg + 1.0;
+    let tol_v = tol + vertical.max_lean_deg(size.0, size.1);
     lines.retain(|l| {
         let (h, v) = off_axis(l.angle_deg);
-        h <= tol || v <= tol
+        h <= tol || v <= tol_v
     });
     lines.sort_by(|a, b| {
         b.votes
@@ -375,6 +496,7 @@ pub fn detect_segments_from(
     edge: &GrayImage,
     grad: &Gradient,
     candidates: &[HoughLine],
+    vertical: &Vertical,
     cfg: &DetectorConfig,
     t: &DetectorTuning,
 ) -> Vec<Segment> {
@@ -388,16 +510,19 @@ pub fn detect_segments_from(
     merged
         .into_iter()
         .filter(|s| {
-            s.length() >= cfg.min_line_length_px && (s.is_horizontal(tol) || s.is_vertical(tol))
+            s.length() >= cfg.min_line_length_px
+                && (s.is_horizontal(tol) || vertical.is_vertical(s, tol))
         })
         .collect()
 }
 
-/// Counts (h, v) from a list of segments.
-pub fn count_segments(segs: &[Segment], cfg: &DetectorConfig) -> (u32, u32) {
+/// Counts (h, v) from a list of segments: horizontal within the tolerance
+/// of the image horizontal, vertical within it of the local vertical
+/// (as the ground truth counts them).
+pub fn count_segments(segs: &[Segment], vertical: &Vertical, cfg: &DetectorConfig) -> (u32, u32) {
     let tol = cfg.line_angle_tolerance_deg;
     let h = segs.iter().filter(|s| s.is_horizontal(tol)).count() as u32;
-    let v = segs.iter().filter(|s| s.is_vertical(tol)).count() as u32;
+    let v = segs.iter().filter(|s| vertical.is_vertical(s, tol)).count() as u32;
     (h, v)
 }
 
@@ -406,21 +531,24 @@ pub fn count_segments(segs: &[Segment], cfg: &DetectorConfig) -> (u32, u32) {
 pub fn segments(
     edge: &GrayImage,
     grad: &Gradient,
+    vertical: &Vertical,
     cfg: &DetectorConfig,
     t: &DetectorTuning,
 ) -> Vec<Segment> {
-    let cands = hough_candidates(edge, cfg, t);
-    detect_segments_from(edge, grad, &cands, cfg, t)
+    let cands = hough_candidates(edge, vertical, cfg, t);
+    detect_segments_from(edge, grad, &cands, vertical, cfg, t)
 }
 
-/// ⟨h⟩ and ⟨v⟩ of an edge map with the pure-Rust Hough transform.
+/// ⟨h⟩ and ⟨v⟩ of an edge map with the pure-Rust Hough transform, v about
+/// `vertical`.
 pub fn count_hv(
     edge: &GrayImage,
     grad: &Gradient,
+    vertical: &Vertical,
     cfg: &DetectorConfig,
     t: &DetectorTuning,
 ) -> (u32, u32) {
-    count_segments(&segments(edge, grad, cfg, t), cfg)
+    count_segments(&segments(edge, grad, vertical, cfg, t), vertical, cfg)
 }
 
 #[cfg(test)]
@@ -444,6 +572,8 @@ mod tests {
         assert!(!same_line(&hl(0.0, 10.0), &hl(179.0, 10.0), 2.0, 2.0));
         let kept = cluster(
             vec![hl(0.0, 10.0), hl(179.0, -10.0), hl(90.0, 5.0)],
+            (100, 100),
+            &Vertical::image(),
             &DetectorConfig::default(),
         );
         assert_eq!(kept.len(), 2);
@@ -489,7 +619,7 @@ mod tests {
         let cfg = DetectorConfig::default();
         let pieces = segments_on(&e, &g, &hl(90.0, 5.0), &t);
         assert_eq!(pieces.len(), 2, "{pieces:?}");
-        let lines = detect_segments_from(&e, &g, &[hl(90.0, 5.0)], &cfg, &t);
+        let lines = detect_segments_from(&e, &g, &[hl(90.0, 5.0)], &Vertical::image(), &cfg, &t);
         assert_eq!(lines.len(), 1, "{lines:?}");
         assert!((lines[0].length() - 83.0).abs() <= 1.0, "{lines:?}");
         // Without the extension and with a merge gap of 2 px the 4 px
@@ -503,8 +633,70 @@ mod tests {
             ..cfg
         };
         assert_eq!(
-            detect_segments_from(&e, &g, &[hl(90.0, 5.0)], &tight, &t0).len(),
+            detect_segments_from(&e, &g, &[hl(90.0, 5.0)], &Vertical::image(), &tight, &t0).len(),
             2
         );
+    }
+
+    #[test]
+    fn the_vertical_follows_the_cameras_vanishing_point() {
+        let cam = TurntableCamera {
+            projection: Projection::Perspective,
+            ..Default::default()
+        };
+        let v = Vertical::from_camera(&cam, cam.width, cam.height);
+        for (x, y) in [(0.0, 0.0), (319.0, 10.0), (160.0, 120.0), (40.0, 230.0)] {
+            let want = cam.local_vertical_deg(x, y);
+            assert!((v.angle_at(x, y) - want).abs() < 1e-9, "({x}, {y})");
+        }
+        // The default camera leans the verticals by 8.6° at the top
+        // corners and 11.1° at the bottom ones; the orthographic camera
+        // not at all.
+        assert!((v.max_lean_deg(320, 240) - 11.1).abs() < 0.1, "{v:?}");
+        let ortho = Vertical::from_camera(&TurntableCamera::default(), 320, 240);
+        assert_eq!(ortho, Vertical::image());
+        // A view cut at (100, 50) sees the same direction at the cut pixel.
+        let cut = v.shifted(100.0, 50.0);
+        assert!((cut.angle_at(0.0, 0.0) - v.angle_at(100.0, 50.0)).abs() < 1e-9);
+        // Twice the size: the same angles at the scaled pixels.
+        let big = Vertical::from_camera(&cam, 640, 480);
+        assert!((big.angle_at(20.0, 40.0) - v.angle_at(10.0, 20.0)).abs() < 1e-9);
+    }
+
+    #[test]
+    fn a_leaning_vertical_edge_counts_only_about_the_local_vertical() {
+        // A 60 px edge leaning 7° off the image vertical, drawn with its
+        // gradient along its normal: with the vanishing point the lines
+        // through it lean that way too, without it the edge is outside
+        // the 5° tolerance.
+        let (w, h) = (120u32, 100u32);
+        let lean = 7f64.to_radians();
+        let mut e = GrayImage::new(w, h);
+        let n = (w * h) as usize;
+        let (mut gx, mut gy) = (vec![0.0; n], vec![0.0; n]);
+        for k in 0..60 {
+            let y = 20.0 + k as f64;
+            let x = 60.0 + (y - 50.0) * lean.tan();
+            let (xi, yi) = (x.round() as u32, y as u32);
+            e.put_pixel(xi, yi, Luma([255]));
+            let i = (yi * w + xi) as usize;
+            gx[i] = 100.0 * lean.cos() as f32;
+            gy[i] = -100.0 * lean.sin() as f32;
+        }
+        let g = Gradient {
+            width: w,
+            height: h,
+            gx,
+            gy,
+        };
+        let cfg = DetectorConfig::default();
+        let t = DetectorTuning::default();
+        // Vanishing point below the image, on the edge's line.
+        let vp = [60.0 + 1000.0 * lean.tan(), 1050.0];
+        let leaning = Vertical {
+            vanishing_point: Some(vp),
+        };
+        assert_eq!(count_hv(&e, &g, &leaning, &cfg, &t), (0, 1));
+        assert_eq!(count_hv(&e, &g, &Vertical::image(), &cfg, &t), (0, 0));
     }
 }

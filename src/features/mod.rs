@@ -233,14 +233,16 @@ pub fn detect_rust<'a>(
     cfg: &ExtractorConfig,
 ) -> FeatureCounts {
     let planes = img.into().planes(&cfg.tuning);
-    detect_planes_rust(&planes, None, features, cfg)
+    detect_planes_rust(&planes, None, &lines::Vertical::image(), features, cfg)
 }
 
 /// The pure-Rust detectors on the planes of a view (one: grey; three:
-/// colour), with the pixels known to be background (row-major, or none).
+/// colour), with the pixels known to be background (row-major, or none)
+/// and what is vertical at each pixel (v is counted about it).
 pub fn detect_planes_rust(
     planes: &[GrayImage],
     known_background: Option<&[bool]>,
+    vertical: &lines::Vertical,
     features: &[Feature],
     cfg: &ExtractorConfig,
 ) -> FeatureCounts {
@@ -263,7 +265,7 @@ pub fn detect_planes_rust(
             scene::clear_background_edges(edge, k);
         }
         if want(Feature::H) || want(Feature::V) {
-            let (h, v) = lines::count_hv(edge, &grad, &cfg.detector, &cfg.tuning);
+            let (h, v) = lines::count_hv(edge, &grad, vertical, &cfg.detector, &cfg.tuning);
             out.h = h;
             out.v = v;
         }
@@ -314,10 +316,11 @@ pub fn detect_in_scene<'a>(
     }
     let (planes, known) = scene.apply(img.planes(&cfg.tuning), &cfg.tuning);
     let known = known.as_deref();
+    let vertical = scene.vertical_in_cut();
     match backend {
-        Backend::Rust => Ok(detect_planes_rust(&planes, known, features, cfg)),
+        Backend::Rust => Ok(detect_planes_rust(&planes, known, &vertical, features, cfg)),
         #[cfg(feature = "opencv")]
-        Backend::OpenCv => opencv::detect_planes(&planes, known, features, cfg),
+        Backend::OpenCv => opencv::detect_planes(&planes, known, &vertical, features, cfg),
         #[cfg(not(feature = "opencv"))]
         Backend::OpenCv => Err(Error::Config {
             name: "--backend",

@@ -106,11 +106,18 @@ pub fn detect(
     features: &[Feature],
     cfg: &ExtractorConfig,
 ) -> Result<FeatureCounts> {
-    detect_planes(std::slice::from_ref(img), None, features, cfg)
+    detect_planes(
+        std::slice::from_ref(img),
+        None,
+        &lines::Vertical::image(),
+        features,
+        cfg,
+    )
 }
 
 /// Runs the detectors asked for on the planes of a view (one: grey;
-/// three: colour) with OpenCV, with the pixels known to be background.
+/// three: colour) with OpenCV, with the pixels known to be background and
+/// what is vertical at each pixel.
 /// Colour views: the gradients of the grey and the weighted channels
 /// ([`edges::gradient_planes`]) by OpenCV's blur and Sobel, the strongest
 /// at each pixel (shared code), Canny on that derivative; HoughCircles
@@ -119,6 +126,7 @@ pub fn detect(
 pub fn detect_planes(
     planes: &[GrayImage],
     known_background: Option<&[bool]>,
+    vertical: &lines::Vertical,
     features: &[Feature],
     cfg: &ExtractorConfig,
 ) -> Result<FeatureCounts> {
@@ -218,9 +226,9 @@ pub fn detect_planes(
                     ..l
                 })
                 .collect();
-            let cands = lines::cluster(cands, d);
-            let segs = lines::detect_segments_from(&edge, &grad, &cands, d, t);
-            let (h, v) = lines::count_segments(&segs, d);
+            let cands = lines::cluster(cands, img.dimensions(), vertical, d);
+            let segs = lines::detect_segments_from(&edge, &grad, &cands, vertical, d, t);
+            let (h, v) = lines::count_segments(&segs, vertical, d);
             out.h = h;
             out.v = v;
         }

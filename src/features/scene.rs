@@ -7,6 +7,7 @@
 use image::{GrayImage, RgbImage};
 
 use super::edges;
+use super::lines::Vertical;
 use super::regions::is_shadow_of;
 use super::tuning::DetectorTuning;
 use crate::error::{Error, Result};
@@ -67,10 +68,23 @@ pub struct SceneConfig {
     /// The empty turntable, same size and pose as the views: pixels that
     /// match it (or are a shadow on it) are known background.
     pub background: Option<RgbImage>,
+    /// What "vertical" is at each pixel of the whole view (from the
+    /// camera: [`Vertical::from_camera`]); the image vertical by default.
+    pub vertical: Vertical,
 }
 
 impl SceneConfig {
-    /// True when nothing is known (the detectors see the whole view).
+    /// The vertical in the coordinates of the planes [`SceneConfig::apply`]
+    /// returns (shifted by the ROI's corner).
+    pub fn vertical_in_cut(&self) -> Vertical {
+        match self.roi {
+            Some(r) => self.vertical.shifted(r.x as f64, r.y as f64),
+            None => self.vertical,
+        }
+    }
+
+    /// True when nothing is known of the pixels (the detectors see the
+    /// whole view; the vertical is not pixel knowledge).
     pub fn is_empty(&self) -> bool {
         self.roi.is_none() && self.mask.is_none() && self.background.is_none()
     }
@@ -202,6 +216,32 @@ pub fn clear_background_edges(edge: &mut GrayImage, known: &[bool]) {
     }
 }
 
+/// The camera of a folder's manifest (`aag synth`'s and
+/// `scripts/mitsuba/render.py`'s `manifest.json`, or a labels/truth file's
+/// `source`): its `camera` object, or `None` when there is none. A
+/// `camera` that is there but not a camera is an error naming `path`.
+pub fn camera_of_manifest(
+    path: &std::path::Path,
+    text: &str,
+) -> Result<Option<crate::synth::TurntableCamera>> {
+    let v: serde_json::Value = match serde_json::from_str(text) {
+        Ok(v) => v,
+        // A plain-text manifest (one name a line) has no camera.
+        Err(_) => return Ok(None),
+    };
+    let cam = v
+        .get("camera")
+        .or_else(|| v.get("source").and_then(|s| s.get("camera")));
+    let Some(cam) = cam else {
+        return Ok(None);
+    };
+    let cam: crate::synth::TurntableCamera = serde_json::from_value(cam.clone())
+        .map_err(|e| Error::bad_file(path, format!("`camera` is not a camera: {e}")))?;
+    cam.validate()
+        .map_err(|e| Error::bad_file(path, format!("`camera`: {e}")))?;
+    Ok(Some(cam))
+}
+
 /// The planes a view is read as: colour channels when `colour` and the
 /// view has colour ([`edges::planes_of_rgb`]), else its grey.
 pub fn view_planes(img: &RgbImage, colour: bool) -> Vec<GrayImage> {
@@ -244,7 +284,7 @@ mod tests {
                 height: 2,
             }),
             mask: Some(mask),
-            background: None,
+            ..Default::default()
         };
         let (p, known) = s.apply(planes, &DetectorTuning::default());
         assert_eq!(p[0].dimensions(), (2, 2));

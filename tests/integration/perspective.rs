@@ -286,3 +286,83 @@ fn cli_rejects_bad_camera_and_shades_with_exit_2_and_writes_nothing() {
         crate::helpers::refused_leaving_nothing(args, &out);
     }
 }
+
+/// `aag extract` counts v about the local vertical of the camera in the
+/// folder's manifest (or given by `--fov/--elevation`), and about the
+/// image vertical without one: on perspective views of O1 the first gets
+/// more of the truth's v right.
+#[test]
+fn extract_reads_the_camera_for_v_under_perspective() {
+    let dir = tempfile::tempdir().unwrap();
+    let set = dir.path().join("s");
+    aag()
+        .args(["synth", "O1", "--camera", "perspective", "--steps", "8"])
+        .args(["--noise", "low", "--quiet", "--out"])
+        .arg(&set)
+        .assert()
+        .success();
+    let v_right = |folder: &std::path::Path, extra: &[&str]| -> (usize, serde_json::Value) {
+        let out = dir.path().join(format!("l{}.json", extra.len()));
+        aag()
+            .args(["extract", "--features", "hvr", "--quiet"])
+            .arg(folder)
+            .arg("--truth")
+            .arg(set.join("O1/truth.json"))
+            .args(extra)
+            .arg("--out")
+            .arg(&out)
+            .assert()
+            .success();
+        let l: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+        let sites = l["sites"].as_array().unwrap();
+        let truth = l["truth"].as_array().unwrap();
+        let right = sites
+            .iter()
+            .zip(truth)
+            .filter(|(s, t)| s[1] == t[1])
+            .count();
+        (right, l["source"]["extractor"].clone())
+    };
+    let (with, ex) = v_right(&set.join("O1"), &[]);
+    assert!(ex["camera_from"]
+        .as_str()
+        .unwrap()
+        .ends_with("manifest.json"));
+    assert!(ex["vertical_vanishing_point"][1].as_f64().unwrap() > 1000.0);
+    // The same images without the manifest: the image vertical.
+    let bare = dir.path().join("bare/O1");
+    std::fs::create_dir_all(&bare).unwrap();
+    for e in std::fs::read_dir(set.join("O1")).unwrap() {
+        let p = e.unwrap().path();
+        if p.extension().is_some_and(|x| x == "png") {
+            std::fs::copy(&p, bare.join(p.file_name().unwrap())).unwrap();
+        }
+    }
+    let (without, ex0) = v_right(&bare, &[]);
+    assert!(ex0["camera_from"].is_null());
+    let (given, ex1) = v_right(&bare, &["--fov", "25", "--elevation", "30"]);
+    assert_eq!(ex1["camera_from"], "--fov/--elevation");
+    assert_eq!(given, with);
+    assert!(
+        with >= without + 3,
+        "v right: {with} with the camera, {without} without"
+    );
+    // --fov without --elevation, or out of range: exit 2, nothing written.
+    let out = dir.path().join("never.json");
+    crate::helpers::refused_leaving_nothing(
+        &["extract", bare.to_str().unwrap(), "--fov", "25"],
+        &out,
+    );
+    crate::helpers::refused_leaving_nothing(
+        &[
+            "extract",
+            bare.to_str().unwrap(),
+            "--fov",
+            "500",
+            "--elevation",
+            "30",
+        ],
+        &out,
+    );
+}
