@@ -230,6 +230,187 @@ fn adjacent_pairs(labels: &[u32], w: usize, h: usize) -> Vec<(u32, u32)> {
     pairs
 }
 
+/// Rec. 709 luma of a mean colour (the grey `to_luma8` gives).
+fn luma(c: [f32; 3]) -> f32 {
+    0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]
+}
+
+/// Joins neighbouring components of low contrast (`region_merge_contrast`,
+/// `region_merge_chroma`): the pairs in order of increasing grey
+/// difference of their current joined means (a union-find whose roots
+/// carry the joined sums and area), so a small piece between a face and
+/// the floor joins the closer one first and cannot chain them. The root
+/// of every component afterwards, with the joined sums, area and
+/// background flag on the roots.
+fn merge_low_contrast(
+    comps: &mut [Component],
+    pairs: &[(u32, u32)],
+    planes: usize,
+    t: &DetectorTuning,
+) -> Vec<usize> {
+    let mut parent: Vec<usize> = (0..comps.len()).collect();
+    if t.region_merge_contrast <= 0.0 {
+        return parent;
+    }
+    fn find(p: &mut [usize], mut x: usize) -> usize {
+        while p[x] != x {
+            p[x] = p[p[x]];
+            x = p[x];
+        }
+        x
+    }
+    let grey = |c: &Component| {
+        let m = c.mean(planes);
+        if planes == 3 {
+            luma(m)
+        } else {
+            m[0]
+        }
+    };
+    let close_chroma = |a: &Component, b: &Component| {
+        if planes != 3 {
+            return true;
+        }
+        let (ma, mb) = (a.mean(3), b.mean(3));
+        let (sa, sb) = (ma.iter().sum::<f32>(), mb.iter().sum::<f32>());
+        // Below ~8 grey levels a channel ratio is noise: grey decides.
+        if sa < 24.0 || sb < 24.0 {
+            return true;
+        }
+        (0..2).all(|k| (ma[k] / sa - mb[k] / sb).abs() <= t.region_merge_chroma)
+    };
+    let mut order: Vec<(f32, usize, usize)> = pairs
+        .iter()
+        .map(|&(a, b)| {
+            let (a, b) = (a as usize, b as usize);
+            ((grey(&comps[a]) - grey(&comps[b])).abs(), a, b)
+        })
+        .filter(|&(d, _, _)| d < t.region_merge_contrast)
+        .collect();
+    order.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
+    for (_, a, b) in order {
+        let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));
+        if ra == rb {
+            continue;
+        }
+        let (ca, cb) = (&comps[ra], &comps[rb]);
+        if (grey(ca) - grey(cb)).abs() >= t.region_merge_contrast || !close_chroma(ca, cb) {
+            continue;
+        }
+        let (keep, gone) = (ra.min(rb), ra.max(rb));
+        let g = std::mem::take(&mut comps[gone]);
+        let k = &mut comps[keep];
+        k.area += g.area;
+        k.background |= g.background;
+        for (s, x) in k.sums.iter_mut().zip(g.sums) {
+            *s += x;
+        }
+        parent[gone] = keep;
+    }
+    (0..comps.len()).map(|i| find(&mut parent, i)).collect()
+}
+
+/// Rows per band of the floor model: the floor's brightness changes down
+/// the image (light fall-off, the view's slant), so its grey range is
+/// taken per band of this many rows.
+pub const FLOOR_BAND_PX: usize = 16;
+
+/// The floor model (colour views, `floor_model`): the pixels of the
+/// background regions (border-connected or known) give the floor's mean
+/// chromaticity and, per band of [`FLOOR_BAND_PX`] rows, its grey range
+/// (the `floor_grey_quantile` and 1 − `floor_grey_quantile` quantiles).
+/// A region whose mean chromaticity is within `floor_chroma_tolerance` of
+/// the floor's and whose mean grey lies in the range of the band of its
+/// centre row is a piece of floor texture (grain and blotches cut off by
+/// their own edges) and joins the background.
+fn floor_model(
+    comps: &mut [Component],
+    root: &[usize],
+    labels: &[u32],
+    (w, h): (u32, u32),
+    planes: &[GrayImage],
+    t: &DetectorTuning,
+) {
+    let (w, h) = (w as usize, h as usize);
+    let p: Vec<&[u8]> = planes
+        .iter()
+        .take(3)
+        .map(|p| p.as_raw().as_slice())
+        .collect();
+    if p.len() != 3 || p.iter().any(|q| q.len() != w * h) {
+        return;
+    }
+    let bands = h.div_ceil(FLOOR_BAND_PX);
+    let mut hist = vec![[0u32; 256]; bands];
+    let mut sums = [0f64; 3];
+    let mut rows = vec![(0u64, 0u32); comps.len()];
+    for y in 0..h {
+        for x in 0..w {
+            let i = y * w + x;
+            let l = labels[i] as usize;
+            if l == 0 {
+                continue;
+            }
+            let r = root[l];
+            if comps[r].background {
+                let c = [p[0][i], p[1][i], p[2][i]];
+                let g = luma(c.map(|v| v as f32)).round().clamp(0.0, 255.0) as usize;
+                hist[y / FLOOR_BAND_PX][g] += 1;
+                for k in 0..3 {
+                    sums[k] += c[k] as f64;
+                }
+            } else {
+                rows[r].0 += y as u64;
+                rows[r].1 += 1;
+            }
+        }
+    }
+    let total: f64 = sums.iter().sum();
+    if total <= 0.0 {
+        return;
+    }
+    let chroma = [sums[0] / total, sums[1] / total];
+    let q = t.floor_grey_quantile.clamp(0.0, 0.5) as f64;
+    let range: Vec<Option<(f32, f32)>> = hist
+        .iter()
+        .map(|hb| {
+            let n: u32 = hb.iter().sum();
+            // Too few floor pixels in a band to say what the floor is.
+            if n < (w as u32).max(1) {
+                return None;
+            }
+            let at = |f: f64| {
+                let target = (f * n as f64).ceil().max(1.0) as u32;
+                let mut acc = 0;
+                for (g, &c) in hb.iter().enumerate() {
+                    acc += c;
+                    if acc >= target {
+                        return g as f32;
+                    }
+                }
+                255.0
+            };
+            Some((at(q), at(1.0 - q)))
+        })
+        .collect();
+    for (i, c) in comps.iter_mut().enumerate().skip(1) {
+        if root[i] != i || c.background || rows[i].1 == 0 {
+            continue;
+        }
+        let m = c.mean(3);
+        let s: f32 = m.iter().sum();
+        if s < 24.0 {
+            continue;
+        }
+        let close = (0..2).all(|k| (m[k] / s - chroma[k] as f32).abs() <= t.floor_chroma_tolerance);
+        let band = (rows[i].0 / rows[i].1 as u64) as usize / FLOOR_BAND_PX;
+        let g = luma(m);
+        if close && range[band.min(bands - 1)].is_some_and(|(lo, hi)| g >= lo && g <= hi) {
+            c.background = true;
+        }
+    }
+}
+
 /// True when a component of mean colour `c` is a cast shadow on a
 /// background component of mean colour `b`: the same chromaticity (r, g of
 /// r+g+b within `shadow_chroma_tolerance`) and a brightness between
@@ -255,18 +436,60 @@ pub fn is_shadow_of(c: [f32; 3], b: [f32; 3], t: &DetectorTuning) -> bool {
 pub fn count_labelled(
     labels: &[u32],
     n: u32,
-    (w, h): (u32, u32),
+    size: (u32, u32),
     planes: &[GrayImage],
     known_background: Option<&[bool]>,
     cfg: &DetectorConfig,
     t: &DetectorTuning,
 ) -> u32 {
+    counted_regions(labels, n, size, planes, known_background, cfg, t).len() as u32
+}
+
+/// One region [`count_labelled`] counts.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CountedRegion {
+    /// The component label it is known by (the smallest of those joined).
+    pub label: u32,
+    /// Every component label joined into it (`label` among them).
+    pub labels: Vec<u32>,
+    /// Pixels.
+    pub area: u32,
+    /// Mean colour (a grey view repeats its plane).
+    pub mean: [f32; 3],
+}
+
+/// The regions [`count_labelled`] counts, by smallest label.
+pub fn counted_regions(
+    labels: &[u32],
+    n: u32,
+    (w, h): (u32, u32),
+    planes: &[GrayImage],
+    known_background: Option<&[bool]>,
+    cfg: &DetectorConfig,
+    t: &DetectorTuning,
+) -> Vec<CountedRegion> {
     if labels.len() != w as usize * h as usize {
-        return 0;
+        return Vec::new();
     }
     let mut comps = component_stats(labels, n, w, h, planes, known_background);
+    let np = if planes.len() == 3 { 3 } else { 1 };
+    let pairs = adjacent_pairs(labels, w as usize, h as usize);
+    let root = merge_low_contrast(&mut comps, &pairs, np, t);
+    // The pairs between the joined regions.
+    let mut pairs: Vec<(u32, u32)> = pairs
+        .iter()
+        .map(|&(a, b)| {
+            let (a, b) = (root[a as usize] as u32, root[b as usize] as u32);
+            (a.min(b), a.max(b))
+        })
+        .filter(|(a, b)| a != b)
+        .collect();
+    pairs.sort_unstable();
+    pairs.dedup();
+    if planes.len() == 3 && t.floor_model {
+        floor_model(&mut comps, &root, labels, (w, h), planes, t);
+    }
     if planes.len() == 3 && t.shadow_min_ratio < 1.0 {
-        let pairs = adjacent_pairs(labels, w as usize, h as usize);
         loop {
             let mut changed = false;
             for &(a, b) in &pairs {
@@ -286,11 +509,24 @@ pub fn count_labelled(
             }
         }
     }
-    comps
+    let mut out: Vec<CountedRegion> = comps
         .iter()
+        .enumerate()
         .skip(1)
-        .filter(|c| !c.background && c.area >= cfg.min_region_area_px)
-        .count() as u32
+        .filter(|&(i, c)| root[i] == i && !c.background && c.area >= cfg.min_region_area_px)
+        .map(|(i, c)| CountedRegion {
+            label: i as u32,
+            labels: Vec::new(),
+            area: c.area,
+            mean: c.mean(np),
+        })
+        .collect();
+    for (i, &r) in root.iter().enumerate().skip(1) {
+        if let Ok(k) = out.binary_search_by_key(&(r as u32), |c| c.label) {
+            out[k].labels.push(i as u32);
+        }
+    }
+    out
 }
 
 /// ⟨r⟩ of a view by the pure-Rust backend: the interior mask of the

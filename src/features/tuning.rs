@@ -94,6 +94,31 @@ pub struct DetectorTuning {
     /// the empty image's, or a shadow of it (as `shadow_min_ratio` and
     /// `shadow_chroma_tolerance`, per pixel; colour views only).
     pub background_tolerance: f32,
+    /// Region contrast (grey levels): two neighbouring components whose
+    /// mean greys differ by less than this (and, in colour views, whose
+    /// chromaticities differ by at most `region_merge_chroma`) are one
+    /// region — the detector's reading of the truth's `min_contrast_grey`
+    /// (surfaces closer than that in shade are one region). Components are
+    /// joined in order of increasing contrast with their joined means, so
+    /// the grain of a textured floor, cut into many pieces by its Canny
+    /// edges, becomes one background. 0 turns it off.
+    pub region_merge_contrast: f32,
+    /// Largest difference of the chromaticity coordinates r/(r+g+b) and
+    /// g/(r+g+b) between two neighbouring components joined by
+    /// `region_merge_contrast` (colour views): two faces of equal grey and
+    /// different hue stay two.
+    pub region_merge_chroma: f32,
+    /// The floor model (colour views): a region of the floor's
+    /// chromaticity whose mean grey lies within the grey range of the
+    /// border-connected background at its height is floor texture and
+    /// background (`regions::FLOOR_BAND_PX`).
+    pub floor_model: bool,
+    /// The floor's grey range at a height is from this quantile of the
+    /// background's greys there to 1 minus it.
+    pub floor_grey_quantile: f32,
+    /// Largest difference of the chromaticity coordinates r/(r+g+b) and
+    /// g/(r+g+b) between a floor region and the floor.
+    pub floor_chroma_tolerance: f32,
 }
 
 impl Default for DetectorTuning {
@@ -121,6 +146,11 @@ impl Default for DetectorTuning {
             shadow_min_ratio: 0.4,
             shadow_chroma_tolerance: 0.03,
             background_tolerance: 24.0,
+            region_merge_contrast: 14.0,
+            region_merge_chroma: 0.03,
+            floor_model: true,
+            floor_grey_quantile: 0.05,
+            floor_chroma_tolerance: 0.02,
         }
     }
 }
@@ -217,6 +247,30 @@ impl DetectorTuning {
             self.background_tolerance as f64,
             0.0,
             255.0,
+        )?;
+        check(
+            "region_merge_contrast",
+            self.region_merge_contrast as f64,
+            0.0,
+            255.0,
+        )?;
+        check(
+            "region_merge_chroma",
+            self.region_merge_chroma as f64,
+            0.0,
+            1.0,
+        )?;
+        check(
+            "floor_grey_quantile",
+            self.floor_grey_quantile as f64,
+            0.0,
+            0.5,
+        )?;
+        check(
+            "floor_chroma_tolerance",
+            self.floor_chroma_tolerance as f64,
+            0.0,
+            1.0,
         )
     }
 }
