@@ -270,7 +270,24 @@ pub fn detect_planes_rust(
             out.v = v;
         }
         if want(Feature::C) {
-            out.c = circles::detect(edge, &grad, &cfg.detector, &cfg.tuning).len() as u32;
+            let floor_free;
+            let circle_edges = if t.circle_ignore_floor_edges && planes.len() == 3 {
+                // The floor's grain and shadow edges vote for no circle.
+                let bg = regions::background_pixels(
+                    &grad,
+                    Some(&*edge).filter(|_| t.region_edges),
+                    planes,
+                    known_background,
+                    t,
+                );
+                let mut e = edge.clone();
+                scene::clear_background_edges(&mut e, &bg);
+                floor_free = e;
+                &floor_free
+            } else {
+                &*edge
+            };
+            out.c = circles::detect(circle_edges, &grad, &cfg.detector, &cfg.tuning).len() as u32;
         }
     }
     if want(Feature::R) {

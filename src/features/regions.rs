@@ -445,35 +445,20 @@ pub fn count_labelled(
     counted_regions(labels, n, size, planes, known_background, cfg, t).len() as u32
 }
 
-/// One region [`count_labelled`] counts.
-#[derive(Debug, Clone, PartialEq)]
-pub struct CountedRegion {
-    /// The component label it is known by (the smallest of those joined).
-    pub label: u32,
-    /// Every component label joined into it (`label` among them).
-    pub labels: Vec<u32>,
-    /// Pixels.
-    pub area: u32,
-    /// Mean colour (a grey view repeats its plane).
-    pub mean: [f32; 3],
-}
-
-/// The regions [`count_labelled`] counts, by smallest label.
-pub fn counted_regions(
+/// The components of a labelling joined and classified: the joined
+/// components (sums and background flag on the roots) and the root of
+/// every component (see [`count_labelled`]).
+fn classify(
     labels: &[u32],
     n: u32,
     (w, h): (u32, u32),
     planes: &[GrayImage],
     known_background: Option<&[bool]>,
-    cfg: &DetectorConfig,
     t: &DetectorTuning,
-) -> Vec<CountedRegion> {
-    if labels.len() != w as usize * h as usize {
-        return Vec::new();
-    }
+) -> (Vec<Component>, Vec<usize>) {
     let mut comps = component_stats(labels, n, w, h, planes, known_background);
-    let np = if planes.len() == 3 { 3 } else { 1 };
     let pairs = adjacent_pairs(labels, w as usize, h as usize);
+    let np = if planes.len() == 3 { 3 } else { 1 };
     let root = merge_low_contrast(&mut comps, &pairs, np, t);
     // The pairs between the joined regions.
     let mut pairs: Vec<(u32, u32)> = pairs
@@ -509,6 +494,91 @@ pub fn counted_regions(
             }
         }
     }
+    (comps, root)
+}
+
+/// Distance (pixels) within which a boundary pixel looks for labelled
+/// pixels in [`background_pixels`].
+pub const BACKGROUND_EDGE_RADIUS_PX: usize = 2;
+
+/// The pixels of a view that the region classification calls background
+/// (border-connected, known, floor texture, cast shadows), row-major; a
+/// boundary pixel is background when every labelled pixel within
+/// [`BACKGROUND_EDGE_RADIUS_PX`] is (and there is one): the edges of the
+/// floor's grain, not a silhouette. Used to keep the floor's edges from
+/// voting for circles.
+pub fn background_pixels(
+    grad: &Gradient,
+    edge: Option<&GrayImage>,
+    planes: &[GrayImage],
+    known_background: Option<&[bool]>,
+    t: &DetectorTuning,
+) -> Vec<bool> {
+    let mut mask = match edge {
+        Some(e) => interior_mask_with_edges(grad, e, t),
+        None => interior_mask(grad, t),
+    };
+    open_known_background(&mut mask, known_background);
+    let (labels, n) = label_components(&mask);
+    let (w, h) = mask.dimensions();
+    let (comps, root) = classify(&labels, n, (w, h), planes, known_background, t);
+    let (w, h) = (w as usize, h as usize);
+    let state = |i: usize| -> Option<bool> {
+        match labels[i] {
+            0 => None,
+            l => Some(comps[root[l as usize]].background),
+        }
+    };
+    let k = BACKGROUND_EDGE_RADIUS_PX;
+    (0..w * h)
+        .map(|i| match state(i) {
+            Some(b) => b,
+            None => {
+                let (x, y) = (i % w, i / w);
+                let mut any = false;
+                for yy in y.saturating_sub(k)..(y + k + 1).min(h) {
+                    for xx in x.saturating_sub(k)..(x + k + 1).min(w) {
+                        match state(yy * w + xx) {
+                            Some(false) => return false,
+                            Some(true) => any = true,
+                            None => {}
+                        }
+                    }
+                }
+                any
+            }
+        })
+        .collect()
+}
+
+/// One region [`count_labelled`] counts.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CountedRegion {
+    /// The component label it is known by (the smallest of those joined).
+    pub label: u32,
+    /// Every component label joined into it (`label` among them).
+    pub labels: Vec<u32>,
+    /// Pixels.
+    pub area: u32,
+    /// Mean colour (a grey view repeats its plane).
+    pub mean: [f32; 3],
+}
+
+/// The regions [`count_labelled`] counts, by smallest label.
+pub fn counted_regions(
+    labels: &[u32],
+    n: u32,
+    (w, h): (u32, u32),
+    planes: &[GrayImage],
+    known_background: Option<&[bool]>,
+    cfg: &DetectorConfig,
+    t: &DetectorTuning,
+) -> Vec<CountedRegion> {
+    if labels.len() != w as usize * h as usize {
+        return Vec::new();
+    }
+    let np = if planes.len() == 3 { 3 } else { 1 };
+    let (comps, root) = classify(labels, n, (w, h), planes, known_background, t);
     let mut out: Vec<CountedRegion> = comps
         .iter()
         .enumerate()

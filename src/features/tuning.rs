@@ -119,12 +119,16 @@ pub struct DetectorTuning {
     /// Largest difference of the chromaticity coordinates r/(r+g+b) and
     /// g/(r+g+b) between a floor region and the floor.
     pub floor_chroma_tolerance: f32,
+    /// Circles (colour views): the Canny edges that the region
+    /// classification puts wholly in the background (the floor's grain,
+    /// cast shadows: `regions::background_pixels`) vote for no circle.
+    pub circle_ignore_floor_edges: bool,
 }
 
 impl Default for DetectorTuning {
     fn default() -> Self {
         DetectorTuning {
-            smoothing_sigma: 1.0,
+            smoothing_sigma: 1.4,
             canny_low: 10.0,
             canny_high: 30.0,
             line_vote_fraction: 0.7,
@@ -147,10 +151,11 @@ impl Default for DetectorTuning {
             shadow_chroma_tolerance: 0.03,
             background_tolerance: 24.0,
             region_merge_contrast: 14.0,
-            region_merge_chroma: 0.03,
+            region_merge_chroma: 0.05,
             floor_model: true,
             floor_grey_quantile: 0.05,
             floor_chroma_tolerance: 0.02,
+            circle_ignore_floor_edges: true,
         }
     }
 }
