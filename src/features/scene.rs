@@ -68,18 +68,24 @@ pub struct SceneConfig {
     /// The empty turntable, same size and pose as the views: pixels that
     /// match it (or are a shadow on it) are known background.
     pub background: Option<RgbImage>,
-    /// What "vertical" is at each pixel of the whole view (from the
-    /// camera: [`Vertical::from_camera`]); the image vertical by default.
-    pub vertical: Vertical,
+    /// The camera, when known (a folder's manifest, or `--fov` and
+    /// `--elevation`): v is then counted about its local vertical
+    /// ([`Vertical::from_camera`], scaled to the views' size); without one,
+    /// about the image vertical.
+    pub camera: Option<crate::synth::TurntableCamera>,
 }
 
 impl SceneConfig {
-    /// The vertical in the coordinates of the planes [`SceneConfig::apply`]
-    /// returns (shifted by the ROI's corner).
-    pub fn vertical_in_cut(&self) -> Vertical {
+    /// The vertical of views `w`×`h` in the coordinates of the planes
+    /// [`SceneConfig::apply`] returns (shifted by the ROI's corner).
+    pub fn vertical_in_cut(&self, w: u32, h: u32) -> Vertical {
+        let v = match &self.camera {
+            Some(c) => Vertical::from_camera(c, w, h),
+            None => Vertical::image(),
+        };
         match self.roi {
-            Some(r) => self.vertical.shifted(r.x as f64, r.y as f64),
-            None => self.vertical,
+            Some(r) => v.shifted(r.x as f64, r.y as f64),
+            None => v,
         }
     }
 

@@ -325,11 +325,8 @@ fn extract_reads_the_camera_for_v_under_perspective() {
         (right, l["source"]["extractor"].clone())
     };
     let (with, ex) = v_right(&set.join("O1"), &[]);
-    assert!(ex["camera_from"]
-        .as_str()
-        .unwrap()
-        .ends_with("manifest.json"));
-    assert!(ex["vertical_vanishing_point"][1].as_f64().unwrap() > 1000.0);
+    assert_eq!(ex["camera"]["projection"], "perspective");
+    assert_eq!(ex["camera"]["fov_deg"], 25.0);
     // The same images without the manifest: the image vertical.
     let bare = dir.path().join("bare/O1");
     std::fs::create_dir_all(&bare).unwrap();
@@ -340,9 +337,9 @@ fn extract_reads_the_camera_for_v_under_perspective() {
         }
     }
     let (without, ex0) = v_right(&bare, &[]);
-    assert!(ex0["camera_from"].is_null());
+    assert!(ex0["camera"].is_null());
     let (given, ex1) = v_right(&bare, &["--fov", "25", "--elevation", "30"]);
-    assert_eq!(ex1["camera_from"], "--fov/--elevation");
+    assert_eq!(ex1["camera"]["elevation_deg"], 30.0);
     assert_eq!(given, with);
     assert!(
         with >= without + 3,
