@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 
 use aag::features::folder::{self, FolderConfig, FolderExtraction, SceneFiles};
 use aag::features::scene::{self, Roi, SceneConfig};
-use aag::synth::{Projection, TurntableCamera};
 use aag::features::{self, ExtractorConfig};
+use aag::synth::{Projection, TurntableCamera};
 use aag::{io, Error};
 use anyhow::Context;
 

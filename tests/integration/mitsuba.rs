@@ -93,13 +93,20 @@ struct Measured {
 
 fn measure(base: &str, feats: &[Feature]) -> Measured {
     let cfg = ExtractorConfig::default();
+    // As `aag extract` reads them: colour, v about the manifest camera's
+    // local vertical.
+    let scene = aag::features::scene::SceneConfig {
+        camera: Some(camera(base)),
+        ..Default::default()
+    };
     let (mut ok, mut err, mut whole, mut n) = ([0usize; 3], [0u64; 3], 0usize, 0usize);
     for o in objects(base) {
         let (truth, images) = truth(base, &o);
         for k in (0..images.len()).step_by(VIEW_STRIDE) {
             let path = base_dir(base).join(&o).join(&images[k]);
-            let grey = image::open(&path).unwrap().to_luma8();
-            let got = features::feature_vector(&grey, feats, &cfg, Backend::Rust).unwrap();
+            let rgb = image::open(&path).unwrap().to_rgb8();
+            let got = features::feature_vector_in_scene(&rgb, feats, &cfg, &scene, Backend::Rust)
+                .unwrap();
             for f in 0..3 {
                 ok[f] += (got.0[f] == truth[k].0[f]) as usize;
                 err[f] += got.0[f].abs_diff(truth[k].0[f]) as u64;
@@ -129,29 +136,29 @@ fn check_floors(m: &Measured, floors: [f64; 3]) {
 }
 
 /// Floors a little below today's detectors on these views, so that they
-/// catch a broken detector, not a small change; the detectors' work (issue
-/// #14) raises them. Measured on the 40 views (`cargo test --release --test
-/// integration mitsuba:: -- --nocapture`): h 85.0 %, v 32.5 % (mean |v
-/// error| 1.3: leaning and low-contrast verticals missed), r 0.0 %, whole
-/// 0.0 %; the region count is 35–77 too high on every view (the floor's
-/// grain and the sensor noise break the table into small regions), mean |r
-/// error| 50.2, so r is held to a ceiling on its error instead of a floor on
-/// its accuracy.
+/// catch a broken detector, not a small change. Measured on the 40 views
+/// (`cargo test --release --test integration mitsuba:: -- --nocapture`),
+/// issue #14 session 5 (read as colour, v about the manifest camera's local
+/// vertical, low-contrast neighbours joined, the floor model): h 82.5 %,
+/// v 60.0 %, r 20.0 % (mean |r error| 1.85; before: r 0.0 %, mean |r error|
+/// 50.2 read as grey), whole 10.0 %.
 #[test]
 fn detectors_meet_the_floors_on_the_mitsuba_polyhedra() {
     let m = measure("polyhedra", &[Feature::H, Feature::V, Feature::R]);
     assert_eq!(m.views, 4 * 10);
-    check_floors(&m, [75.0, 25.0, 0.0]);
-    assert!(m.mean_abs_error[2] <= 65.0, "{:?}", m.mean_abs_error);
-    assert!(m.mean_abs_error[1] <= 2.0, "{:?}", m.mean_abs_error);
+    check_floors(&m, [75.0, 52.0, 12.0]);
+    assert!(m.whole >= 5.0, "whole {:.1} %", m.whole);
+    assert!(m.mean_abs_error[2] <= 2.5, "{:?}", m.mean_abs_error);
+    assert!(m.mean_abs_error[1] <= 1.0, "{:?}", m.mean_abs_error);
 }
 
-/// Measured on the 20 views: h 65.0 %, v 90.0 %, c 25.0 % (circles
-/// over-counted by up to 5), whole 10.0 %.
+/// Measured on the 20 views (session 5): h 75.0 %, v 90.0 %, c 90.0 %
+/// (before: 25.0 %, the floor's grain voting for circles), whole 60.0 %
+/// (before: 10.0 %).
 #[test]
 fn detectors_meet_the_floors_on_the_mitsuba_aircraft() {
     let m = measure("aircraft", &[Feature::H, Feature::V, Feature::C]);
     assert_eq!(m.views, 2 * 10);
-    check_floors(&m, [55.0, 80.0, 15.0]);
-    assert!(m.whole >= 5.0, "whole {:.1} %", m.whole);
+    check_floors(&m, [65.0, 80.0, 80.0]);
+    assert!(m.whole >= 50.0, "whole {:.1} %", m.whole);
 }
