@@ -61,8 +61,8 @@ fn main() {
                 let s = &mut stats[l];
                 s.0 += 1;
                 let p = img.get_pixel(x, y).0;
-                for c in 0..3 {
-                    s.1[c] += p[c] as u64;
+                for (acc, v) in s.1.iter_mut().zip(p) {
+                    *acc += v as u64;
                 }
                 s.2 = [s.2[0].min(x), s.2[1].min(y), s.2[2].max(x), s.2[3].max(y)];
                 s.3 |= x == 0 || y == 0 || x + 1 == w || y + 1 == h;
