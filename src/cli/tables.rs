@@ -10,7 +10,7 @@ use super::progress::Bar;
 use aag::aag::build_model_base;
 use aag::aag::document::documents;
 use aag::aag::sphere::sphere_defaults;
-use aag::aag::BuilderConfig;
+use aag::aag::{AssocPrior, BuilderConfig};
 use aag::baseline::sphere::DEFAULT_SPHERE_POTTS_LAMBDA;
 use aag::baseline::BaselineConfig;
 use aag::cad::builtin::builtin;
@@ -21,10 +21,13 @@ use aag::experiment::images::{
     DEFAULT_SHADING_VARIANTS, DEFAULT_TABLE_HEIGHT, DEFAULT_TABLE_WIDTH, DETECTOR_REFERENCE_WIDTH,
     NOISE_SCALE_I, NOISE_SCALE_II,
 };
-use aag::experiment::sphere::{run_sphere, tune_sphere_lambda, SphereColumn, SphereExperiment};
+use aag::experiment::sphere::{
+    run_sphere, sphere_potts_expansion, tune_sphere_lambda, tune_sphere_lambda_with, SphereColumn,
+    SphereExperiment,
+};
 use aag::experiment::{
-    baseline_rows, census_rows, run_model_bases, table_rows, tune_circle_baselines, DataSetResult,
-    TableRow, TuningPoint,
+    baseline_rows, builder_grid, census_rows, describe_builder, run_model_bases, table_rows,
+    tune_builder, tune_circle_baselines, BuilderPoint, DataSetResult, TableRow, TuningPoint,
 };
 use aag::features::config::DetectorConfig;
 use aag::metrics::{DemeritConfig, ModelBaseMetrics};
@@ -58,12 +61,11 @@ pub enum Part {
 pub const DEFAULT_TUNING_SEED: u64 = 1_000_001;
 /// Seed of the first calibration data set.
 pub const DEFAULT_CALIBRATION_SEED: u64 = 2_000_001;
-/// Mode-filter windows tried on the tuning seeds.
-pub const TUNING_WINDOWS: [usize; 7] = [3, 5, 7, 9, 11, 13, 15];
-/// Potts λ values tried on the tuning seeds (circle).
-pub const TUNING_LAMBDAS: [f64; 8] = [1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0];
+pub use aag::experiment::{TUNING_LAMBDAS, TUNING_WINDOWS};
+/// Builder tuning points printed (best first); `tuning.json` has all.
+pub const BUILDER_TUNING_SHOWN: usize = 12;
 /// Sphere Potts λ values tried on the tuning seeds.
-pub const TUNING_SPHERE_LAMBDAS: [f64; 7] = [0.3, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0];
+pub const TUNING_SPHERE_LAMBDAS: [f64; 9] = [0.1, 0.2, 0.3, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0];
 /// Noise scales of the calibration grid (× medium).
 pub const CALIBRATION_GRID: [f64; 6] = [0.0, 0.5, 1.0, 2.0, 4.0, 8.0];
 
@@ -198,6 +200,9 @@ struct BaseRun {
     baselines: BaselineConfig,
     windows: Vec<TuningPoint>,
     lambdas: Vec<TuningPoint>,
+    /// The builder tuned on the tuning seeds (issue #15) and every point.
+    builder: BuilderConfig,
+    builder_points: Vec<BuilderPoint>,
     first: aag::labels::ModelBase,
     seconds_views: f64,
     seconds_build: f64,
@@ -228,6 +233,10 @@ fn run_base(
     pb.finish();
     let (baselines, windows, lambdas) =
         tune_circle_baselines(&tsets, builder, &TUNING_WINDOWS, &TUNING_LAMBDAS)?;
+    // The builder, by the same criterion on the same seeds; the prior
+    // ASSOC is learned from the tuning seeds' truth only.
+    let prior = AssocPrior::learn(tsets.iter().flat_map(|m| &m.objects));
+    let (tuned, builder_points) = tune_builder(&tsets, &builder_grid(Some(&prior)))?;
     // Reported seeds.
     let exp = experiment(args, base, scale, args.seed, datasets)?;
     let pb = Bar::new(global.quiet, label, exp.views(), "views");
@@ -236,10 +245,12 @@ fn run_base(
     pb.finish();
     let seconds_views = t0.elapsed().as_secs_f64();
     let t1 = Instant::now();
-    let results = run_model_bases(&sets, builder, demerit, &baselines)?;
+    let results = run_model_bases(&sets, &tuned, demerit, &baselines)?;
+    let untuned = run_model_bases(&sets, builder, demerit, &baselines)?;
     let seconds_build = t1.elapsed().as_secs_f64();
     let metrics: Vec<ModelBaseMetrics> = results.iter().map(|r| r.metrics.clone()).collect();
     let mut rows = table_rows(&metrics, paper);
+    rows.extend(untuned_rows(&untuned));
     rows.extend(baseline_rows(&results));
     let census = census_rows(&metrics, Some(paper_census));
     let first = sets.into_iter().next().context("no data set")?;
@@ -252,6 +263,8 @@ fn run_base(
         baselines,
         windows,
         lambdas,
+        builder: tuned,
+        builder_points,
         first,
         seconds_views,
         seconds_build,
@@ -355,6 +368,11 @@ fn table3_rows() -> Vec<(&'static str, SphereMeasure, Option<usize>)> {
         ),
         ("Site accuracy, sphere Potts %", |c| c.potts_accuracy, None),
         (
+            "Site accuracy, Potts α-expansion %",
+            |c| c.expansion_accuracy,
+            None,
+        ),
+        (
             "Aspect-count error, raw",
             |c| c.aspect_error_raw as f64,
             None,
@@ -367,6 +385,11 @@ fn table3_rows() -> Vec<(&'static str, SphereMeasure, Option<usize>)> {
         (
             "Aspect-count error, sphere Potts",
             |c| c.aspect_error_potts as f64,
+            None,
+        ),
+        (
+            "Aspect-count error, Potts α-expansion",
+            |c| c.aspect_error_expansion as f64,
             None,
         ),
         ("Type I %", |c| c.metrics.census[0], None),
@@ -450,6 +473,40 @@ fn tuning_md(run: &BaseRun, seeds: (u64, u64)) -> String {
     )
 }
 
+/// The truth rows of the AAG built with the untuned defaults.
+fn untuned_rows(sets: &[DataSetResult]) -> Vec<TableRow> {
+    let metrics: Vec<ModelBaseMetrics> = sets.iter().map(|r| r.metrics.clone()).collect();
+    table_rows(&metrics, &[])
+        .into_iter()
+        .filter(|r| r.name.contains("AAG") || r.name.starts_with("Err. redn."))
+        .map(|r| TableRow {
+            name: format!("{} [untuned defaults]", r.name),
+            ..r
+        })
+        .collect()
+}
+
+/// The builder's tuning: the best `BUILDER_TUNING_SHOWN` points.
+fn builder_tuning_md(run: &BaseRun, seeds: (u64, u64)) -> String {
+    let mut pts = run.builder_points.clone();
+    pts.sort_by(|a, b| b.accuracy.total_cmp(&a.accuracy));
+    let rows: Vec<Vec<String>> = pts
+        .iter()
+        .take(BUILDER_TUNING_SHOWN)
+        .map(|p| vec![p.label.clone(), num(p.accuracy), num(p.f1)])
+        .collect();
+    format!(
+        "{} builder, tuning seeds {}..{} ({} points; best {} shown; chosen: {}):\n\n{}",
+        run.label,
+        seeds.0,
+        seeds.1,
+        pts.len(),
+        BUILDER_TUNING_SHOWN,
+        describe_builder(&run.builder),
+        markdown(&["builder", "site acc. AAG %", "boundary F1"], &rows),
+    )
+}
+
 fn run_seed_range(seed: u64, n: usize) -> (u64, u64) {
     (seed, seed + n.max(1) as u64 - 1)
 }
@@ -460,7 +517,7 @@ fn describe(run: &BaseRun, tuning_seed: u64, tuning_sets: usize) -> String {
     let (a, b) = run_seed_range(e.seed, e.datasets);
     let (ta, tb) = run_seed_range(tuning_seed, tuning_sets);
     format!(
-        "{}: {} ({} objects), {} data sets (seeds {a}..{b}), {} steps, {}x{} images, noise scale {} × medium (Gaussian σ {:.2}, blur σ {:.2}, light ±{:.3}/{:.2}°, turntable {:.2}°, JPEG {:?}), {} shading variants per view, backend {}; baselines tuned on seeds {ta}..{tb}: w = {}, λ = {}\n",
+        "{}: {} ({} objects), {} data sets (seeds {a}..{b}), {} steps, {}x{} images, noise scale {} × medium (Gaussian σ {:.2}, blur σ {:.2}, light ±{:.3}/{:.2}°, turntable {:.2}°, JPEG {:?}), {} shading variants per view, backend {}; baselines tuned on seeds {ta}..{tb}: w = {}, λ = {}; builder tuned on the same seeds: {}\n",
         run.label,
         e.base.name(),
         e.base.models().len(),
@@ -479,6 +536,7 @@ fn describe(run: &BaseRun, tuning_seed: u64, tuning_sets: usize) -> String {
         e.backend.name(),
         run.baselines.mode_window,
         run.baselines.potts_lambda,
+        describe_builder(&run.builder),
     )
 }
 
@@ -701,6 +759,11 @@ pub fn run(args: TablesArgs, global: &GlobalArgs) -> anyhow::Result<()> {
                 r,
                 run_seed_range(args.tuning_seed, args.tuning_datasets),
             ));
+            text.push('\n');
+            text.push_str(&builder_tuning_md(
+                r,
+                run_seed_range(args.tuning_seed, args.tuning_datasets),
+            ));
         }
         let refs: Vec<&BaseRun> = runs.iter().collect();
         files.push((
@@ -729,7 +792,9 @@ pub fn run(args: TablesArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         ));
         let jt: Vec<_> = runs
             .iter()
-            .map(|r| json!({"model_base": r.label, "tuning_seed": args.tuning_seed, "tuning_datasets": args.tuning_datasets, "chosen": r.baselines, "windows": r.windows, "lambdas": r.lambdas}))
+            .map(|r| json!({"model_base": r.label, "tuning_seed": args.tuning_seed, "tuning_datasets": args.tuning_datasets, "chosen": r.baselines, "windows": r.windows, "lambdas": r.lambdas,
+                "builder_chosen": describe_builder(&r.builder),
+                "builder": r.builder_points.iter().map(|p| json!({"builder": p.label, "accuracy": p.accuracy, "f1": p.f1})).collect::<Vec<_>>()}))
             .collect();
         files.push((
             args.out.join("tuning.json"),
@@ -740,7 +805,7 @@ pub fn run(args: TablesArgs, global: &GlobalArgs) -> anyhow::Result<()> {
                 ModelBaseKind::Aircraft => "mb1",
                 ModelBaseKind::Polyhedra => "mb2",
             });
-            files.extend(base_files(r, &dir, &builder, &demerit, !args.no_report)?);
+            files.extend(base_files(r, &dir, &r.builder, &demerit, !args.no_report)?);
         }
     }
     if !skip(Part::Iii) {
@@ -781,6 +846,7 @@ fn run_table3(args: &TablesArgs) -> anyhow::Result<(String, Files)> {
         builder: sphere_defaults(),
         demerit: DemeritConfig::default(),
         potts_lambda: DEFAULT_SPHERE_POTTS_LAMBDA,
+        expansion_lambda: DEFAULT_SPHERE_POTTS_LAMBDA,
     };
     let (lambda, pts) = tune_sphere_lambda(
         &clean,
@@ -789,15 +855,25 @@ fn run_table3(args: &TablesArgs) -> anyhow::Result<(String, Files)> {
         args.tuning_seed,
         &TUNING_SPHERE_LAMBDAS,
     )?;
+    let (exp_lambda, exp_pts) = tune_sphere_lambda_with(
+        &clean,
+        &sphere,
+        &exp,
+        args.tuning_seed,
+        &TUNING_SPHERE_LAMBDAS,
+        sphere_potts_expansion,
+    )?;
     exp.potts_lambda = lambda;
+    exp.expansion_lambda = exp_lambda;
     let cols = run_sphere(&clean, &sphere, &exp, &|| {})?;
     let columns: Vec<SphereColumn> = cols.iter().map(|r| r.column.clone()).collect();
     let tuning: Vec<Vec<String>> = pts
         .iter()
-        .map(|(l, a)| vec![format!("{l}"), num(*a)])
+        .zip(&exp_pts)
+        .map(|((l, a), (_, e))| vec![format!("{l}"), num(*a), num(*e)])
         .collect();
     let text = format!(
-        "\nTable III (3-DOF) — built-in L-block (generic pose), Q = {} ({} sites), noise seeds {}..{}, Ω_min {}, Ω_p {}, N_min {}; truth = the 0% (CAD) data; sphere Potts (ICM) λ = {} chosen on noise seeds {}..{}\n\n{}\nSphere Potts tuning (mean site accuracy over the eight levels, tuning seeds):\n\n{}",
+        "\nTable III (3-DOF) — built-in L-block (generic pose), Q = {} ({} sites), noise seeds {}..{}, Ω_min {}, Ω_p {}, N_min {}; truth = the 0% (CAD) data; sphere Potts (ICM) λ = {} and Potts by α-expansion λ = {} chosen on noise seeds {}..{}\n\n{}\nSphere Potts tuning (mean site accuracy over the eight levels, tuning seeds):\n\n{}",
         args.frequency,
         sphere.len(),
         args.seed,
@@ -806,10 +882,14 @@ fn run_table3(args: &TablesArgs) -> anyhow::Result<(String, Files)> {
         exp.builder.theta_p,
         exp.builder.n_min,
         lambda,
+        exp_lambda,
         args.tuning_seed,
         args.tuning_seed + paper::TABLE_III_NOISE.len() as u64 - 1,
         table3_markdown(&columns),
-        markdown(&["λ", "site acc. sphere Potts %"], &tuning),
+        markdown(
+            &["λ", "site acc. sphere Potts (ICM) %", "site acc. Potts α-expansion %"],
+            &tuning
+        ),
     );
     let mut files = vec![
         (
@@ -824,6 +904,7 @@ fn run_table3(args: &TablesArgs) -> anyhow::Result<(String, Files)> {
                 "sites": sphere.len(),
                 "experiment": exp,
                 "tuning": pts,
+                "tuning_expansion": exp_pts,
                 "columns": columns,
             }))?,
         ),
