@@ -4,8 +4,9 @@
 use std::path::{Path, PathBuf};
 
 use aag::features::folder::{self, FolderConfig, FolderExtraction, SceneFiles};
-use aag::features::scene::{Roi, SceneConfig};
+use aag::features::scene::{self, Roi, SceneConfig};
 use aag::features::{self, ExtractorConfig};
+use aag::synth::{Projection, TurntableCamera};
 use aag::{io, Error};
 use anyhow::Context;
 
@@ -85,6 +86,18 @@ pub struct ExtractOptions {
     /// pixels that match it, or are a shadow on it, are background.
     #[arg(long, value_name = "FILE")]
     pub background: Option<PathBuf>,
+    /// The camera's vertical field of view, degrees (with --elevation): a
+    /// pinhole camera, principal point at the centre; v then counts
+    /// world-vertical edges about the local vertical (towards the vertical
+    /// vanishing point) [default: the `camera` of the folder's or its
+    /// parent's manifest.json, as `aag synth` and scripts/mitsuba write;
+    /// without one, the image vertical].
+    #[arg(long, value_name = "DEG", requires = "elevation")]
+    pub fov: Option<f64>,
+    /// The camera's elevation above the turntable plane, degrees (with
+    /// --fov).
+    #[arg(long, value_name = "DEG", requires = "fov")]
+    pub elevation: Option<f64>,
 }
 
 impl ExtractOptions {
@@ -121,6 +134,7 @@ impl ExtractOptions {
                 Some(p) => Some(io::read_image(p).context("--background")?.to_rgb8()),
                 None => None,
             },
+            camera: self.given_camera()?,
         };
         Ok(FolderConfig {
             features,
@@ -167,6 +181,44 @@ impl ExtractOptions {
     }
 }
 
+impl ExtractOptions {
+    /// The camera of `--fov` and `--elevation` (a pinhole; its size is
+    /// scaled to the views'), checked.
+    fn given_camera(&self) -> anyhow::Result<Option<TurntableCamera>> {
+        let (Some(fov), Some(elevation)) = (self.fov, self.elevation) else {
+            return Ok(None);
+        };
+        let cam = TurntableCamera {
+            projection: Projection::Perspective,
+            fov_deg: fov,
+            elevation_deg: elevation,
+            ..Default::default()
+        };
+        cam.validate()?;
+        Ok(Some(cam))
+    }
+}
+
+/// The camera of an object folder's views: `--fov/--elevation` when given
+/// (already in `cfg`), else the `camera` of the folder's or its parent's
+/// `manifest.json` (the layout of `aag synth` and scripts/mitsuba), else
+/// none (v about the image vertical).
+fn camera_of_folder(dir: &Path, cfg: &FolderConfig) -> anyhow::Result<Option<TurntableCamera>> {
+    if cfg.scene.camera.is_some() {
+        return Ok(cfg.scene.camera.clone());
+    }
+    let abs = std::fs::canonicalize(dir).unwrap_or_else(|_| dir.to_path_buf());
+    for d in [Some(abs.as_path()), abs.parent()].into_iter().flatten() {
+        let m = d.join("manifest.json");
+        if m.is_file() {
+            if let Some(cam) = scene::camera_of_manifest(&m, &io::read_text(&m)?)? {
+                return Ok(Some(cam));
+            }
+        }
+    }
+    Ok(None)
+}
+
 /// The reason of a scene error without its field name.
 fn scene_reason(e: Error) -> String {
     match e {
@@ -183,6 +235,16 @@ pub fn extract_object(
     cfg: &FolderConfig,
     quiet: bool,
 ) -> anyhow::Result<FolderExtraction> {
+    let camera = camera_of_folder(dir, cfg)?;
+    let with_camera;
+    let cfg = if camera != cfg.scene.camera {
+        let mut c = cfg.clone();
+        c.scene.camera = camera;
+        with_camera = c;
+        &with_camera
+    } else {
+        cfg
+    };
     let bar = Bar::new(quiet, "", 0, "images");
     let r = io::extract_folder(dir, cfg, &bar);
     bar.finish();

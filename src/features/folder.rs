@@ -456,6 +456,7 @@ fn source_record(
             "backend": cfg.backend.name(),
             "config": cfg.extractor,
             "roi": cfg.scene.roi.map(|r| [r.x, r.y, r.width, r.height]),
+            "camera": cfg.scene.camera,
             "mask": cfg.scene_files.mask.as_ref().map(|p| p.display().to_string()),
             "background": cfg.scene_files.background.as_ref().map(|p| p.display().to_string()),
         },

@@ -233,14 +233,16 @@ pub fn detect_rust<'a>(
     cfg: &ExtractorConfig,
 ) -> FeatureCounts {
     let planes = img.into().planes(&cfg.tuning);
-    detect_planes_rust(&planes, None, features, cfg)
+    detect_planes_rust(&planes, None, &lines::Vertical::image(), features, cfg)
 }
 
 /// The pure-Rust detectors on the planes of a view (one: grey; three:
-/// colour), with the pixels known to be background (row-major, or none).
+/// colour), with the pixels known to be background (row-major, or none)
+/// and what is vertical at each pixel (v is counted about it).
 pub fn detect_planes_rust(
     planes: &[GrayImage],
     known_background: Option<&[bool]>,
+    vertical: &lines::Vertical,
     features: &[Feature],
     cfg: &ExtractorConfig,
 ) -> FeatureCounts {
@@ -263,12 +265,29 @@ pub fn detect_planes_rust(
             scene::clear_background_edges(edge, k);
         }
         if want(Feature::H) || want(Feature::V) {
-            let (h, v) = lines::count_hv(edge, &grad, &cfg.detector, &cfg.tuning);
+            let (h, v) = lines::count_hv(edge, &grad, vertical, &cfg.detector, &cfg.tuning);
             out.h = h;
             out.v = v;
         }
         if want(Feature::C) {
-            out.c = circles::detect(edge, &grad, &cfg.detector, &cfg.tuning).len() as u32;
+            let floor_free;
+            let circle_edges = if t.circle_ignore_floor_edges && planes.len() == 3 {
+                // The floor's grain and shadow edges vote for no circle.
+                let bg = regions::background_pixels(
+                    &grad,
+                    Some(&*edge).filter(|_| t.region_edges),
+                    planes,
+                    known_background,
+                    t,
+                );
+                let mut e = edge.clone();
+                scene::clear_background_edges(&mut e, &bg);
+                floor_free = e;
+                &floor_free
+            } else {
+                &*edge
+            };
+            out.c = circles::detect(circle_edges, &grad, &cfg.detector, &cfg.tuning).len() as u32;
         }
     }
     if want(Feature::R) {
@@ -314,10 +333,11 @@ pub fn detect_in_scene<'a>(
     }
     let (planes, known) = scene.apply(img.planes(&cfg.tuning), &cfg.tuning);
     let known = known.as_deref();
+    let vertical = scene.vertical_in_cut(w, h);
     match backend {
-        Backend::Rust => Ok(detect_planes_rust(&planes, known, features, cfg)),
+        Backend::Rust => Ok(detect_planes_rust(&planes, known, &vertical, features, cfg)),
         #[cfg(feature = "opencv")]
-        Backend::OpenCv => opencv::detect_planes(&planes, known, features, cfg),
+        Backend::OpenCv => opencv::detect_planes(&planes, known, &vertical, features, cfg),
         #[cfg(not(feature = "opencv"))]
         Backend::OpenCv => Err(Error::Config {
             name: "backend",
