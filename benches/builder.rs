@@ -25,7 +25,7 @@ fn data(sites: usize) -> aag::ModelBase {
 fn bench(c: &mut Criterion) {
     let mut g = c.benchmark_group("build_1dof");
     let cfg = BuilderConfig::default();
-    for sites in [200usize, 10_000, 100_000, 1_000_000] {
+    for sites in [200usize, 1_000, 10_000, 100_000, 1_000_000] {
         let mb = data(sites);
         if sites >= 100_000 {
             g.sample_size(10);

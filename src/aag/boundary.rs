@@ -129,19 +129,20 @@ pub fn best_split(
     cost: impl Fn(u32, u32) -> f64,
 ) -> (usize, f64) {
     let d = obs.len();
-    // prefix_l[b] = Σ_{k<b} cost(o_k, L); suffix part via the total of R.
-    let mut prefix_l = Vec::with_capacity(d + 1);
-    let mut prefix_r = Vec::with_capacity(d + 1);
-    prefix_l.push(0.0);
-    prefix_r.push(0.0);
-    for &o in obs {
-        prefix_l.push(prefix_l.last().copied().unwrap_or(0.0) + cost(o, left));
-        prefix_r.push(prefix_r.last().copied().unwrap_or(0.0) + cost(o, right));
-    }
-    let total_r = prefix_r[d];
+    // c(b) = Σ_{k<b} cost(o_k, L) + (Σ_k cost(o_k, R) − Σ_{k<b} cost(o_k, R)),
+    // the prefix sums kept as running totals (accumulated in the same
+    // order as stored prefix arrays would be, so the same values) rather
+    // than two arrays allocated per boundary.
+    let total_r = obs.iter().fold(0.0, |acc, &o| acc + cost(o, right));
+    let (mut prefix_l, mut prefix_r) = (0.0, 0.0);
     let mut best = (0usize, f64::INFINITY);
     for b in 0..=d {
-        let c = prefix_l[b] + (total_r - prefix_r[b]);
+        if b > 0 {
+            let o = obs[b - 1];
+            prefix_l += cost(o, left);
+            prefix_r += cost(o, right);
+        }
+        let c = prefix_l + (total_r - prefix_r);
         let better = c < best.1 - 1e-12
             || ((c - best.1).abs() <= 1e-12 && (2 * b).abs_diff(d) < (2 * best.0).abs_diff(d));
         if better {

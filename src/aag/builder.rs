@@ -28,7 +28,9 @@
 //! relabels), so decisions do not depend on the order of regions or
 //! objects.
 
-use std::collections::BTreeMap;
+use std::collections::{BTreeMap, HashMap};
+
+use foldhash::fast::FixedState;
 
 use super::assoc::AssocTable;
 use super::boundary::CostModel;
@@ -36,7 +38,7 @@ use super::census::{census, ClassStats};
 use super::output::{Aspect, BuildOutput, ObjectAag, PhaseStats};
 use super::{BuilderConfig, MISSING};
 use crate::error::{Error, LabelsError, Result};
-use crate::labels::{ClassCandidate, ModelBase, RawAspectData};
+use crate::labels::{ClassCandidate, FeatureScale, ModelBase, RawAspectData};
 
 /// An aspect-candidate: a maximal connected set of sites with one label.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -208,29 +210,9 @@ pub fn build_with<S: Strategy>(
             )));
         }
     }
-    let mut classes: Vec<ClassCandidate> = mb
-        .objects
-        .iter()
-        .flat_map(|o| o.sites.iter().flatten().cloned())
-        .collect();
-    classes.sort();
-    classes.dedup();
-    let index: BTreeMap<&ClassCandidate, u32> = classes
-        .iter()
-        .enumerate()
-        .map(|(i, c)| (c, i as u32))
-        .collect();
-    let scale = mb.scale();
-    let raw: Vec<Vec<u32>> = mb
-        .objects
-        .iter()
-        .map(|o| {
-            o.sites
-                .iter()
-                .map(|s| s.as_ref().map_or(MISSING, |v| index[v]))
-                .collect()
-        })
-        .collect();
+    let (classes, raw) = intern_classes(mb);
+    // The ranges over the distinct classes are the ranges over every site.
+    let scale = FeatureScale::from_data(mb.features.len(), &classes);
     let dist_sq = |i: u32, j: u32| scale.distance_sq(&classes[i as usize], &classes[j as usize]);
 
     // Phase I over every object, then the model-base facts about classes.
@@ -343,6 +325,60 @@ pub fn build_with<S: Strategy>(
         assoc,
         config: cfg.clone(),
     })
+}
+
+/// The model base's distinct class-candidates in ascending order, and each
+/// object's sites as indices into them ([`MISSING`] for a missing view).
+///
+/// One hash look-up per site (none where a site repeats its predecessor's
+/// class-candidate, the common case), then a sort of the distinct classes
+/// only: linear in the number of sites, where sorting and deduplicating a
+/// clone of every site's feature vector was O(G log G) with an allocation
+/// per site.
+fn intern_classes(mb: &ModelBase) -> (Vec<ClassCandidate>, Vec<Vec<u32>>) {
+    // foldhash with a fixed seed: fast on short keys, and the ids do not
+    // depend on the hash anyway (assigned in site order, then sorted).
+    let mut ids: HashMap<&ClassCandidate, u32, FixedState> = HashMap::default();
+    let mut distinct: Vec<&ClassCandidate> = Vec::new();
+    let mut raw: Vec<Vec<u32>> = Vec::with_capacity(mb.objects.len());
+    for o in &mb.objects {
+        let mut prev: Option<(&ClassCandidate, u32)> = None;
+        let ids_of_object = o
+            .sites
+            .iter()
+            .map(|s| {
+                let Some(v) = s else { return MISSING };
+                if let Some((p, id)) = prev {
+                    if p == v {
+                        return id;
+                    }
+                }
+                let id = *ids.entry(v).or_insert_with(|| {
+                    distinct.push(v);
+                    (distinct.len() - 1) as u32
+                });
+                prev = Some((v, id));
+                id
+            })
+            .collect();
+        raw.push(ids_of_object);
+    }
+    let mut order: Vec<u32> = (0..distinct.len() as u32).collect();
+    order.sort_unstable_by(|&a, &b| distinct[a as usize].cmp(distinct[b as usize]));
+    let mut rank = vec![0u32; distinct.len()];
+    for (r, &p) in order.iter().enumerate() {
+        rank[p as usize] = r as u32;
+    }
+    for ids_of_object in &mut raw {
+        for id in ids_of_object.iter_mut().filter(|id| **id != MISSING) {
+            *id = rank[*id as usize];
+        }
+    }
+    let classes = order
+        .iter()
+        .map(|&p| distinct[p as usize].clone())
+        .collect();
+    (classes, raw)
 }
 
 /// The anchors of Phase I: candidates of extent ≥ Θmin (or, with

@@ -20,7 +20,10 @@ pub struct Run {
 impl Run {
     /// The sites of the run, in order, wrapping at `g`.
     pub fn sites(&self, g: usize) -> impl Iterator<Item = usize> + '_ {
-        (0..self.len).map(move |k| (self.start + k) % g)
+        // Two plain ranges (to the end of the circle, then from site 0)
+        // rather than a modulo per site.
+        let end = self.start + self.len;
+        (self.start..end.min(g)).chain(0..end.saturating_sub(g))
     }
 }
 
@@ -34,7 +37,13 @@ pub fn circular_runs(labels: &[u32]) -> Vec<Run> {
         return Vec::new();
     }
     // Find a run boundary: a site whose label differs from its predecessor.
-    let first_break = (0..g).find(|&j| labels[j] != labels[(j + g - 1) % g]);
+    // One pass over the sites in circular order from the first break,
+    // each compared with its predecessor (no modulo per site).
+    let first_break = if labels[0] != labels[g - 1] {
+        Some(0)
+    } else {
+        (1..g).find(|&j| labels[j] != labels[j - 1])
+    };
     let Some(b) = first_break else {
         return vec![Run {
             start: 0,
@@ -45,24 +54,26 @@ pub fn circular_runs(labels: &[u32]) -> Vec<Run> {
     let mut runs = Vec::new();
     let mut start = b;
     let mut len = 1;
-    for k in 1..g {
-        let j = (b + k) % g;
-        if labels[j] == labels[(j + g - 1) % g] {
+    let mut prev = labels[b];
+    for j in (b + 1..g).chain(0..b) {
+        let l = labels[j];
+        if l == prev {
             len += 1;
         } else {
             runs.push(Run {
                 start,
                 len,
-                class: labels[start],
+                class: prev,
             });
             start = j;
             len = 1;
+            prev = l;
         }
     }
     runs.push(Run {
         start,
         len,
-        class: labels[start],
+        class: prev,
     });
     // `b` is the first break at or after 0, so runs are already in order of
     // their start, except that the one containing site 0 (if it wraps)

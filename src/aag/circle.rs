@@ -64,10 +64,10 @@ impl Strategy for CircleStrategy {
             if members.is_empty() {
                 continue;
             }
-            let sites = members
-                .iter()
-                .flat_map(|&m| cands[m].sites.iter().copied())
-                .collect();
+            let mut sites = Vec::with_capacity(members.iter().map(|&m| cands[m].len()).sum());
+            for &m in &members {
+                sites.extend_from_slice(&cands[m].sites);
+            }
             let mut classes = vec![cands[a].class, cands[b].class];
             classes.sort_unstable();
             classes.dedup();
@@ -111,8 +111,10 @@ impl Strategy for CircleStrategy {
     fn boundary(&self, pass: &Pass, reg: &Region, labels: &mut [u32], st: &mut PhaseStats) {
         let (left, right) = ends_of(pass, reg, labels);
         let obs: Vec<u32> = reg.sites.iter().map(|&s| pass.raw[s]).collect();
-        let part = split(&obs, left, right, pass.model, st);
-        write(labels, &reg.sites, &part);
+        let b = split(&obs, left, right, pass.model, st);
+        for (k, &s) in reg.sites.iter().enumerate() {
+            labels[s] = if k < b { left } else { right };
+        }
     }
 
     /// On the circle the region goes to its two neighbours, split by one
@@ -252,18 +254,21 @@ fn grow_and_split(
         } else {
             right
         };
-        let part = split(&obs[s..k], prev, next, pass.model, st);
-        out[s..k].copy_from_slice(&part);
+        let b = split(&obs[s..k], prev, next, pass.model, st);
+        out[s..s + b].fill(prev);
+        out[s + b..k].fill(next);
     }
     out
 }
 
-/// A single decision boundary over `obs` between `left` and `right`;
-/// between equal classes the region simply takes that class.
-fn split(obs: &[u32], left: u32, right: u32, model: &CostModel, st: &mut PhaseStats) -> Vec<u32> {
+/// A single decision boundary over `obs` between `left` and `right`: the
+/// sites before the returned position take `left`, the rest `right`;
+/// between equal classes the region simply takes that class (position
+/// `obs.len()`).
+fn split(obs: &[u32], left: u32, right: u32, model: &CostModel, st: &mut PhaseStats) -> usize {
     let d = obs.len();
     if left == right {
-        return vec![left; d];
+        return d;
     }
     let (b, used_assoc) = decision_boundary(obs, left, right, model);
     st.boundaries += 1;
@@ -271,9 +276,7 @@ fn split(obs: &[u32], left: u32, right: u32, model: &CostModel, st: &mut PhaseSt
     if used_assoc {
         st.assoc_boundaries += 1;
     }
-    let mut out = vec![right; d];
-    out[..b].fill(left);
-    out
+    b
 }
 
 /// The aspects of a cleaned circular label sequence, with neighbours.
