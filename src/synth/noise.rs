@@ -128,41 +128,64 @@ pub fn standard_normal(rng: &mut ChaCha8Rng) -> f64 {
 }
 
 /// Applies the image-side part of the sensor model in camera order: blur
-/// (optics), additive noise (sensor), JPEG round trip (encoder).
+/// (optics), additive noise (sensor), JPEG round trip (encoder). Each
+/// stage is its own function ([`blur`], [`add_noise`], [`jpeg_round_trip`])
+/// so that `benches/synth.rs` can time them one by one.
 pub fn apply_sensor(img: RgbImage, noise: &SensorNoise, rng: &mut ChaCha8Rng) -> Result<RgbImage> {
-    let mut img = if noise.blur_sigma > 0.0 {
-        imageproc::filter::gaussian_blur_f32(&img, noise.blur_sigma as f32)
+    let mut img = blur(img, noise.blur_sigma);
+    add_noise(&mut img, noise.gaussian_sigma, rng);
+    match noise.jpeg_quality {
+        Some(q) => jpeg_round_trip(&img, q),
+        None => Ok(img),
+    }
+}
+
+/// The optics: a Gaussian blur of standard deviation `sigma` pixels (none
+/// when `sigma` is 0).
+pub fn blur(img: RgbImage, sigma: f64) -> RgbImage {
+    if sigma > 0.0 {
+        imageproc::filter::gaussian_blur_f32(&img, sigma as f32)
     } else {
         img
-    };
-    if noise.gaussian_sigma > 0.0 {
-        // Per-pixel noise is approximately Gaussian: the Irwin–Hall sum of
-        // four uniforms (16 bits each, one 64-bit draw), scaled to unit
-        // variance — indistinguishable here and ten times cheaper than
-        // Box–Muller.
-        const SCALE: f32 = 1.732_050_8 / 65535.0; // √3 = 1/σ(sum of 4 U(0,1))
-        let sigma = noise.gaussian_sigma as f32 * SCALE;
-        for v in img.iter_mut() {
-            let r: u64 = rng.random();
-            let sum = (r & 0xffff) + ((r >> 16) & 0xffff) + ((r >> 32) & 0xffff) + (r >> 48);
-            let z = sum as f32 - 2.0 * 65535.0;
-            let x = *v as f32 + 0.5 + sigma * z;
-            *v = x.clamp(0.0, 255.0) as u8;
-        }
     }
-    if let Some(q) = noise.jpeg_quality {
-        let mut bytes = Vec::new();
-        let enc = image::codecs::jpeg::JpegEncoder::new_with_quality(&mut bytes, q);
-        img.write_with_encoder(enc).map_err(|e| Error::Config {
-            name: "--jpeg",
-            reason: format!("JPEG encoding failed: {e}"),
-        })?;
-        img = image::load_from_memory_with_format(&bytes, image::ImageFormat::Jpeg)
+}
+
+/// The sensor: additive, approximately Gaussian noise of standard
+/// deviation `sigma` grey levels on every channel, drawn from `rng` (no
+/// draw when `sigma` is 0).
+pub fn add_noise(img: &mut RgbImage, sigma: f64, rng: &mut ChaCha8Rng) {
+    if sigma <= 0.0 {
+        return;
+    }
+    // Per-pixel noise is approximately Gaussian: the Irwin–Hall sum of
+    // four uniforms (16 bits each, one 64-bit draw), scaled to unit
+    // variance — indistinguishable here and ten times cheaper than
+    // Box–Muller.
+    const SCALE: f32 = 1.732_050_8 / 65535.0; // √3 = 1/σ(sum of 4 U(0,1))
+    let sigma = sigma as f32 * SCALE;
+    for v in img.iter_mut() {
+        let r: u64 = rng.random();
+        let sum = (r & 0xffff) + ((r >> 16) & 0xffff) + ((r >> 32) & 0xffff) + (r >> 48);
+        let z = sum as f32 - 2.0 * 65535.0;
+        let x = *v as f32 + 0.5 + sigma * z;
+        *v = x.clamp(0.0, 255.0) as u8;
+    }
+}
+
+/// The encoder: the image written as a JPEG of quality `q` and read back.
+pub fn jpeg_round_trip(img: &RgbImage, q: u8) -> Result<RgbImage> {
+    let mut bytes = Vec::new();
+    let enc = image::codecs::jpeg::JpegEncoder::new_with_quality(&mut bytes, q);
+    img.write_with_encoder(enc).map_err(|e| Error::Config {
+        name: "--jpeg",
+        reason: format!("JPEG encoding failed: {e}"),
+    })?;
+    Ok(
+        image::load_from_memory_with_format(&bytes, image::ImageFormat::Jpeg)
             .map_err(|e| Error::Config {
                 name: "--jpeg",
                 reason: format!("JPEG decoding failed: {e}"),
             })?
-            .to_rgb8();
-    }
-    Ok(img)
+            .to_rgb8(),
+    )
 }
