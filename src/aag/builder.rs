@@ -195,22 +195,8 @@ pub fn build_with<S: Strategy>(
     cfg: &BuilderConfig,
     strategy: &S,
 ) -> Result<BuildOutput> {
-    cfg.validate()?;
-    for (i, o) in mb.objects.iter().enumerate() {
-        strategy.check(o)?;
-        if o.sites.iter().all(Option::is_none) {
-            return Err(Error::InvalidData(LabelsError::new(
-                format!("objects[{i}].sites"),
-                format!(
-                    "object `{}` has no observed view ({} sites, all missing): the builder \
-                     needs at least one class-candidate to label its sites with",
-                    o.object,
-                    o.sites.len()
-                ),
-            )));
-        }
-    }
-    let (classes, raw) = intern_classes(mb);
+    check_inputs(mb, cfg, strategy)?;
+    let (classes, raw) = class_indices(mb);
     // The ranges over the distinct classes are the ranges over every site.
     let scale = FeatureScale::from_data(mb.features.len(), &classes);
     let dist_sq = |i: u32, j: u32| scale.distance_sq(&classes[i as usize], &classes[j as usize]);
@@ -220,25 +206,15 @@ pub fn build_with<S: Strategy>(
     let class_stats = ClassStats::new(&cands, classes.len());
     let mut assoc = AssocTable::new(classes.len());
     let mut counted: Vec<Vec<bool>> = raw.iter().map(|r| vec![false; r.len()]).collect();
-    let mut phase1: Vec<Phase1> = Vec::with_capacity(raw.len());
-    for (i, cands) in cands.into_iter().enumerate() {
-        let (valid, fallback) = valid_candidates(&cands, cfg, &class_stats);
-        for c in &cands {
-            if c.class != MISSING && c.len() >= cfg.theta_p {
-                assoc.add(c.class, c.class, c.len() as u64);
-                for &s in &c.sites {
-                    counted[i][s] = true;
-                }
-            }
-        }
-        let regions = strategy.regions(&cands, &valid, raw[i].len());
-        phase1.push(Phase1 {
-            cands,
-            valid,
-            regions,
-            fallback,
-        });
-    }
+    let phase1 = phase1_all(
+        strategy,
+        &raw,
+        cands,
+        cfg,
+        &class_stats,
+        &mut assoc,
+        &mut counted,
+    );
 
     // Phase II.
     let mut stats: Vec<PhaseStats> = Vec::with_capacity(raw.len());
@@ -327,6 +303,27 @@ pub fn build_with<S: Strategy>(
     })
 }
 
+/// The configuration and every object checked before any work: the
+/// strategy's viewing space, and at least one observed view per object.
+fn check_inputs<S: Strategy>(mb: &ModelBase, cfg: &BuilderConfig, strategy: &S) -> Result<()> {
+    cfg.validate()?;
+    for (i, o) in mb.objects.iter().enumerate() {
+        strategy.check(o)?;
+        if o.sites.iter().all(Option::is_none) {
+            return Err(Error::InvalidData(LabelsError::new(
+                format!("objects[{i}].sites"),
+                format!(
+                    "object `{}` has no observed view ({} sites, all missing): the builder \
+                     needs at least one class-candidate to label its sites with",
+                    o.object,
+                    o.sites.len()
+                ),
+            )));
+        }
+    }
+    Ok(())
+}
+
 /// The model base's distinct class-candidates in ascending order, and each
 /// object's sites as indices into them ([`MISSING`] for a missing view).
 ///
@@ -335,7 +332,7 @@ pub fn build_with<S: Strategy>(
 /// only: linear in the number of sites, where sorting and deduplicating a
 /// clone of every site's feature vector was O(G log G) with an allocation
 /// per site.
-fn intern_classes(mb: &ModelBase) -> (Vec<ClassCandidate>, Vec<Vec<u32>>) {
+fn class_indices(mb: &ModelBase) -> (Vec<ClassCandidate>, Vec<Vec<u32>>) {
     // foldhash with a fixed seed: fast on short keys, and the ids do not
     // depend on the hash anyway (assigned in site order, then sorted).
     let mut ids: HashMap<&ClassCandidate, u32, FixedState> = HashMap::default();
@@ -379,6 +376,39 @@ fn intern_classes(mb: &ModelBase) -> (Vec<ClassCandidate>, Vec<Vec<u32>>) {
         .map(|&p| distinct[p as usize].clone())
         .collect();
     (classes, raw)
+}
+
+/// Phase I's anchors and error regions of every object; the anchors of
+/// extent ≥ Θp enter the ASSOC_TABLE as (c, c), their sites `counted`.
+fn phase1_all<S: Strategy>(
+    strategy: &S,
+    raw: &[Vec<u32>],
+    cands: Vec<Vec<Candidate>>,
+    cfg: &BuilderConfig,
+    class_stats: &ClassStats,
+    assoc: &mut AssocTable,
+    counted: &mut [Vec<bool>],
+) -> Vec<Phase1> {
+    let mut phase1: Vec<Phase1> = Vec::with_capacity(raw.len());
+    for (i, cands) in cands.into_iter().enumerate() {
+        let (valid, fallback) = valid_candidates(&cands, cfg, class_stats);
+        for c in &cands {
+            if c.class != MISSING && c.len() >= cfg.theta_p {
+                assoc.add(c.class, c.class, c.len() as u64);
+                for &s in &c.sites {
+                    counted[i][s] = true;
+                }
+            }
+        }
+        let regions = strategy.regions(&cands, &valid, raw[i].len());
+        phase1.push(Phase1 {
+            cands,
+            valid,
+            regions,
+            fallback,
+        });
+    }
+    phase1
 }
 
 /// The anchors of Phase I: candidates of extent ≥ Θmin (or, with
