@@ -163,12 +163,21 @@ pub fn add_noise(img: &mut RgbImage, sigma: f64, rng: &mut ChaCha8Rng) {
     // Box–Muller.
     const SCALE: f32 = 1.732_050_8 / 65535.0; // √3 = 1/σ(sum of 4 U(0,1))
     let sigma = sigma as f32 * SCALE;
-    for v in img.iter_mut() {
-        let r: u64 = rng.random();
-        let sum = (r & 0xffff) + ((r >> 16) & 0xffff) + ((r >> 32) & 0xffff) + (r >> 48);
-        let z = sum as f32 - 2.0 * 65535.0;
-        let x = *v as f32 + 0.5 + sigma * z;
-        *v = x.clamp(0.0, 255.0) as u8;
+    // The draws a block at a time (`fill` yields the same stream as one
+    // `random::<u64>()` per value: ChaCha's words in order, little-endian),
+    // so that the arithmetic loop has no generator call in it.
+    const BLOCK: usize = 1024;
+    let mut draws = [0u64; BLOCK];
+    let data: &mut [u8] = img;
+    for chunk in data.chunks_mut(BLOCK) {
+        let draws = &mut draws[..chunk.len()];
+        rng.fill(draws);
+        for (v, &r) in chunk.iter_mut().zip(draws.iter()) {
+            let sum = (r & 0xffff) + ((r >> 16) & 0xffff) + ((r >> 32) & 0xffff) + (r >> 48);
+            let z = sum as f32 - 2.0 * 65535.0;
+            let x = *v as f32 + 0.5 + sigma * z;
+            *v = x.clamp(0.0, 255.0) as u8;
+        }
     }
 }
 
