@@ -16,13 +16,14 @@ pub mod builder;
 pub(crate) mod candidates;
 pub mod census;
 pub mod circle;
+pub mod decode;
 pub mod document;
 pub mod output;
 pub mod sphere;
 
 use serde::{Deserialize, Serialize};
 
-pub use assoc::{AssocOutput, AssocTable};
+pub use assoc::{AssocOutput, AssocPrior, AssocTable};
 pub use boundary::DecisionRule;
 pub use builder::{build_with, Strategy};
 pub use census::{Census, ErrorType};
@@ -88,6 +89,20 @@ pub struct BuilderConfig {
     /// Radius (sites) of the neighbourhood 𝒢_α of a candidate in the Type
     /// IV/V test of the census; `None` means Θmin.
     pub census_neighbourhood: Option<usize>,
+    /// λ_d: the decoder's penalty per aspect change, in −ln P units, for
+    /// the decode rules ([`DecisionRule::Decode`], [`DecisionRule::AssocDecode`];
+    /// an extension beyond the paper, which has no such symbol).
+    pub decode_penalty: f64,
+    /// With [`DecisionRule::AssocDecode`], the emissions are factorised per
+    /// feature (P(o | x) = Π_f P_f(o_f | x_f), [`decode::Decoder::from_assoc_factorised`]);
+    /// otherwise one ASSOC_TABLE column per class.
+    #[serde(skip_serializing_if = "is_false")]
+    pub decode_factorised: bool,
+    /// With [`DecisionRule::AssocDecode`], a prior ASSOC_TABLE learned
+    /// where the truth is known, added to the model base's table before the
+    /// decoder reads it (an extension beyond the paper).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub assoc_prior: Option<AssocPrior>,
     /// When true, a small candidate (extent < Θmin) whose class-candidate
     /// is *valid* (observed at ≥ N_min sites, or with a valid candidate
     /// somewhere) is an anchor like a valid candidate, not an error (the
@@ -116,6 +131,9 @@ impl Default for BuilderConfig {
             decision_rule: DecisionRule::default(),
             assoc_min_support: None,
             census_neighbourhood: None,
+            decode_penalty: decode::DEFAULT_DECODE_PENALTY,
+            decode_factorised: false,
+            assoc_prior: None,
             anchor_valid_classes: false,
         }
     }
@@ -154,6 +172,12 @@ impl BuilderConfig {
                 let range = if open { "0 < T < 1" } else { "0 < T ≤ 1" };
                 return cfg(name, format!("{symbol} = {v} is outside {range}"));
             }
+        }
+        if !(self.decode_penalty.is_finite() && self.decode_penalty >= 0.0) {
+            return cfg(
+                "decode_penalty",
+                format!("λ_d = {} must be finite and ≥ 0", self.decode_penalty),
+            );
         }
         Ok(())
     }

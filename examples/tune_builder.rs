@@ -1,0 +1,130 @@
+//! The builder's parameters tuned like the baselines' (issue #15), on raw
+//! model bases rendered once and cached as JSON (rendering dominates the
+//! cost; building is milliseconds).
+//!
+//! cargo run --release --example tune_builder -- render aircraft|polyhedra NOISE SEED N OUT.json [WxH]
+//! cargo run --release --example tune_builder -- tune TUNING.json [REPORT.json]
+//! cargo run --release --example tune_builder -- loo TUNING.json REPORT.json
+use aag::experiment::images::{raw_model_bases, ImageExperiment};
+use aag::experiment::{builder_grid, score_cleaners, tune_builder, tune_circle_baselines};
+use aag::experiment::{TUNING_LAMBDAS, TUNING_WINDOWS};
+use aag::labels::{ModelBase, RawAspectData};
+use aag::synth::ModelBaseKind;
+
+fn load(path: &str) -> Vec<ModelBase> {
+    let text = std::fs::read_to_string(path).expect("read cache");
+    let sets: Vec<Vec<RawAspectData>> = serde_json::from_str(&text).expect("parse cache");
+    sets.into_iter()
+        .map(|o| ModelBase::new(o).expect("valid model base"))
+        .collect()
+}
+
+fn main() {
+    let args: Vec<String> = std::env::args().collect();
+    match args.get(1).map(String::as_str) {
+        Some("render") => {
+            let base = match args[2].as_str() {
+                "aircraft" => ModelBaseKind::Aircraft,
+                _ => ModelBaseKind::Polyhedra,
+            };
+            let noise: f64 = args[3].parse().expect("noise");
+            let seed: u64 = args[4].parse().expect("seed");
+            let n: usize = args[5].parse().expect("n");
+            let mut exp = ImageExperiment::new(base, noise, seed, n);
+            if let Some(size) = args.get(7) {
+                let (w, h) = size.split_once('x').expect("WxH");
+                exp.camera.width = w.parse().expect("width");
+                exp.camera.height = h.parse().expect("height");
+                exp.detector = aag::experiment::images::scaled_detector(
+                    &aag::features::config::DetectorConfig::default(),
+                    exp.camera.width as f64
+                        / aag::experiment::images::DETECTOR_REFERENCE_WIDTH as f64,
+                );
+            }
+            let sets = raw_model_bases(&exp, &|| {}).expect("render");
+            let objs: Vec<&Vec<RawAspectData>> = sets.iter().map(|m| &m.objects).collect();
+            std::fs::write(&args[6], serde_json::to_vec(&objs).expect("json")).expect("write");
+        }
+        Some("tune") => {
+            let tsets = load(&args[2]);
+            let prior = aag::aag::AssocPrior::learn(tsets.iter().flat_map(|m| &m.objects));
+            let grid = builder_grid(Some(&prior));
+            let (best, pts) = tune_builder(&tsets, &grid).expect("tune");
+            let mut sorted = pts.clone();
+            sorted.sort_by(|a, b| b.accuracy.total_cmp(&a.accuracy));
+            for p in sorted.iter().take(
+                std::env::var("TOP")
+                    .ok()
+                    .and_then(|v| v.parse().ok())
+                    .unwrap_or(15),
+            ) {
+                println!("{:7.2} {:5.2} {}", p.accuracy, p.f1, p.label);
+            }
+            let def = aag::aag::BuilderConfig::default();
+            let (bl, _, _) =
+                tune_circle_baselines(&tsets, &def, &TUNING_WINDOWS, &TUNING_LAMBDAS).expect("bl");
+            println!(
+                "baselines tuned: w = {}, λ = {}",
+                bl.mode_window, bl.potts_lambda
+            );
+            for (name, sets) in [("tuning", tsets.clone())]
+                .into_iter()
+                .chain(args.get(3).map(|p| ("report", load(p))))
+            {
+                for (what, cfg) in [("defaults", &def), ("tuned", &best)] {
+                    let s = score_cleaners(&sets, cfg, &bl).expect("score");
+                    println!(
+                        "{name} {what}: raw {:.2} AAG {:.2} (no ASSOC {:.2}) F1 {:.2} aspects err {:.1} | mode {:.2} F1 {:.2} | Potts {:.2} F1 {:.2}",
+                        s.raw, s.aag, s.aag_without_assoc, s.aag_f1, s.aag_aspect_error, s.mode, s.mode_f1, s.potts, s.potts_f1
+                    );
+                }
+            }
+        }
+        Some("loo") => {
+            // The tuned builder with its prior learned from the tuning
+            // seeds' *other* objects only: each object's site accuracy when
+            // its own views never entered the prior.
+            let tsets = load(&args[2]);
+            let rsets = load(&args[3]);
+            let prior = aag::aag::AssocPrior::learn(tsets.iter().flat_map(|m| &m.objects));
+            let (best, _) = tune_builder(&tsets, &builder_grid(Some(&prior))).expect("tune");
+            let names: Vec<String> = rsets[0].objects.iter().map(|o| o.object.clone()).collect();
+            let (mut with, mut without) = (0.0, 0.0);
+            for (i, name) in names.iter().enumerate() {
+                let p = aag::aag::AssocPrior::learn(
+                    tsets
+                        .iter()
+                        .flat_map(|m| m.objects.iter().filter(|o| &o.object != name)),
+                );
+                let mut acc = [0.0; 2];
+                for (k, cfg) in [
+                    best.clone(),
+                    aag::aag::BuilderConfig {
+                        assoc_prior: best.assoc_prior.as_ref().map(|_| p.clone()),
+                        ..best.clone()
+                    },
+                ]
+                .iter()
+                .enumerate()
+                {
+                    for mb in &rsets {
+                        let out = aag::aag::build_model_base(mb, cfg).expect("build");
+                        let truth = mb.objects[i].truth.as_ref().expect("truth");
+                        let l = &out.objects[i].labels;
+                        let hit = l
+                            .iter()
+                            .zip(truth)
+                            .filter(|(&c, t)| out.classes.get(c as usize) == Some(*t))
+                            .count();
+                        acc[k] += 100.0 * hit as f64 / truth.len() as f64 / rsets.len() as f64;
+                    }
+                }
+                println!("{name}: own prior {:.2}, left out {:.2}", acc[0], acc[1]);
+                with += acc[0] / names.len() as f64;
+                without += acc[1] / names.len() as f64;
+            }
+            println!("mean: prior with the object {with:.2}, object left out {without:.2}");
+        }
+        _ => eprintln!("usage: see the file's doc comment"),
+    }
+}
