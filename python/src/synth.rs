@@ -15,46 +15,14 @@ use crate::convert::{bad, config_from, dict_json, in_range, seed_arg, to_python}
 use crate::errors::{lift, Checked, Failure};
 use crate::raw::PyRaw;
 
-/// The models a target list names (`aircraft`, `polyhedra`, or object
-/// names of one model base), as `aag synth` resolves them.
+/// The models a target list names (`aag synth`'s resolution, the
+/// library's `synth::resolve_targets`), its errors named by the argument
+/// `objects`.
 fn resolve(targets: &[String]) -> Checked<(ModelBaseKind, Vec<Model>)> {
-    let mut models: Vec<Model> = Vec::new();
-    for t in targets {
-        let found = match t.as_str() {
-            "aircraft" => ModelBaseKind::Aircraft.models(),
-            "polyhedra" => ModelBaseKind::Polyhedra.models(),
-            name => vec![synth::model_by_name(name).ok_or_else(|| {
-                Failure::bad(
-                    "objects",
-                    format!(
-                        "`{name}` is not aircraft, polyhedra or a built-in object ({})",
-                        synth::model_names().join(", ")
-                    ),
-                )
-            })?],
-        };
-        for m in found {
-            if !models.iter().any(|x| x.name == m.name) {
-                models.push(m);
-            }
-        }
-    }
-    let base = models
-        .first()
-        .map(|m| m.base)
-        .ok_or_else(|| Failure::bad("objects", "nothing to render"))?;
-    if let Some(m) = models.iter().find(|m| m.base != base) {
-        return Err(Failure::bad(
-            "objects",
-            format!(
-                "`{}` belongs to {} but the others to {}: one model base has one feature list",
-                m.name,
-                m.base.name(),
-                base.name()
-            ),
-        ));
-    }
-    Ok((base, models))
+    synth::resolve_targets(targets).map_err(|e| match e {
+        aag::Error::Config { reason, .. } => Failure::bad("objects", reason),
+        other => other.into(),
+    })
 }
 
 /// A rendered model base: per object, its views as one uint8 array

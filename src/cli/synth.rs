@@ -108,45 +108,13 @@ pub struct SynthArgs {
     pub sheet: Option<u32>,
 }
 
-/// Resolves the targets into models of one model base.
+/// Resolves the targets into models of one model base (the library's
+/// `synth::resolve_targets`), its errors named by the argument `OBJECT`.
 fn resolve_targets(targets: &[String]) -> anyhow::Result<(ModelBaseKind, Vec<Model>)> {
-    let mut models: Vec<Model> = Vec::new();
-    for t in targets {
-        let found = match t.as_str() {
-            "aircraft" => ModelBaseKind::Aircraft.models(),
-            "polyhedra" => ModelBaseKind::Polyhedra.models(),
-            name => vec![synth::model_by_name(name).ok_or_else(|| {
-                config_error(
-                    "OBJECT",
-                    format!(
-                        "`{name}` is not aircraft, polyhedra or a built-in object ({})",
-                        synth::model_names().join(", ")
-                    ),
-                )
-            })?],
-        };
-        for m in found {
-            if !models.iter().any(|x| x.name == m.name) {
-                models.push(m);
-            }
-        }
-    }
-    let base = models
-        .first()
-        .map(|m| m.base)
-        .ok_or_else(|| config_error("OBJECT", "nothing to render"))?;
-    if let Some(m) = models.iter().find(|m| m.base != base) {
-        return Err(config_error(
-            "OBJECT",
-            format!(
-                "`{}` belongs to {} but the others to {}: one run renders one model base (one feature list)",
-                m.name,
-                m.base.name(),
-                base.name()
-            ),
-        ));
-    }
-    Ok((base, models))
+    synth::resolve_targets(targets).map_err(|e| match e {
+        aag::Error::Config { reason, .. } => config_error("OBJECT", reason),
+        other => other.into(),
+    })
 }
 
 fn noise_from(args: &SynthArgs) -> anyhow::Result<SensorNoise> {

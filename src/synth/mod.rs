@@ -158,6 +158,49 @@ pub fn model_by_name(name: &str) -> Option<Model> {
     models_aircraft::by_name(name).or_else(|| models_polyhedra::by_name(name))
 }
 
+/// The models a list of render targets names — `aircraft`, `polyhedra` or
+/// built-in object names, duplicates dropped, in order — and their one
+/// model base. Errors name the field `targets`: a name that is no target,
+/// an empty list, or objects of two model bases (one run renders one model
+/// base, whose objects share one feature list).
+pub fn resolve_targets(targets: &[String]) -> crate::Result<(ModelBaseKind, Vec<Model>)> {
+    let bad = |reason: String| crate::Error::Config {
+        name: "targets",
+        reason,
+    };
+    let mut models: Vec<Model> = Vec::new();
+    for t in targets {
+        let found = match t.as_str() {
+            "aircraft" => ModelBaseKind::Aircraft.models(),
+            "polyhedra" => ModelBaseKind::Polyhedra.models(),
+            name => vec![model_by_name(name).ok_or_else(|| {
+                bad(format!(
+                    "`{name}` is not aircraft, polyhedra or a built-in object ({})",
+                    model_names().join(", ")
+                ))
+            })?],
+        };
+        for m in found {
+            if !models.iter().any(|x| x.name == m.name) {
+                models.push(m);
+            }
+        }
+    }
+    let base = models
+        .first()
+        .map(|m| m.base)
+        .ok_or_else(|| bad("nothing to render".to_string()))?;
+    if let Some(m) = models.iter().find(|m| m.base != base) {
+        return Err(bad(format!(
+            "`{}` belongs to {} but the others to {}: one run renders one model base (one feature list)",
+            m.name,
+            m.base.name(),
+            base.name()
+        )));
+    }
+    Ok((base, models))
+}
+
 /// The seed of one view's generator, from the data set's seed, the object
 /// and the step (FNV-1a of the name, mixed by SplitMix64): views are
 /// independent of each other and of the rendering order.
