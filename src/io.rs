@@ -236,7 +236,8 @@ pub fn list_images(dir: &Path, manifest: Option<&Path>) -> Result<Vec<PathBuf>> 
 }
 
 /// The folder → raw-aspect-data pipeline on a folder of turntable images
-/// of one object: [`list_images`], the `truth` file, then
+/// of one object: [`list_images`], the `truth` file, the camera
+/// ([`camera_of_folder`]), then
 /// [`crate::features::folder::extract_images`] reading through
 /// [`read_bytes`]. The object is named by `cfg.object`, else by the
 /// folder's name.
@@ -269,6 +270,16 @@ pub fn extract_folder(
         }
         None => None,
     };
+    let camera = camera_of_folder(dir, cfg)?;
+    let with_camera;
+    let cfg = if camera != cfg.scene.camera {
+        let mut c = cfg.clone();
+        c.scene.camera = camera;
+        with_camera = c;
+        &with_camera
+    } else {
+        cfg
+    };
     let input = folder::FolderImages {
         folder: dir,
         object,
@@ -277,6 +288,29 @@ pub fn extract_folder(
         truth,
     };
     folder::extract_images(input, cfg, progress)
+}
+
+/// The camera of an object folder's views: `cfg.scene.camera` when set
+/// (the CLI's `--fov/--elevation`), else the `camera` of the folder's or
+/// its parent's `manifest.json` (the layout of `aag synth` and
+/// scripts/mitsuba), else none (v about the image vertical).
+pub fn camera_of_folder(
+    dir: &Path,
+    cfg: &crate::features::folder::FolderConfig,
+) -> Result<Option<crate::synth::TurntableCamera>> {
+    if cfg.scene.camera.is_some() {
+        return Ok(cfg.scene.camera.clone());
+    }
+    let abs = std::fs::canonicalize(dir).unwrap_or_else(|_| dir.to_path_buf());
+    for d in [Some(abs.as_path()), abs.parent()].into_iter().flatten() {
+        let m = d.join("manifest.json");
+        if m.is_file() {
+            if let Some(cam) = crate::features::scene::camera_of_manifest(&m, &read_text(&m)?)? {
+                return Ok(Some(cam));
+            }
+        }
+    }
+    Ok(None)
 }
 
 /// Checks, before any work, that `out` can become an output folder: it is

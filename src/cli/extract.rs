@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use aag::features::folder::{self, FolderConfig, FolderExtraction, SceneFiles};
-use aag::features::scene::{self, Roi, SceneConfig};
+use aag::features::scene::{Roi, SceneConfig};
 use aag::features::{self, ExtractorConfig};
 use aag::synth::{Projection, TurntableCamera};
 use aag::{io, Error};
@@ -199,26 +199,6 @@ impl ExtractOptions {
     }
 }
 
-/// The camera of an object folder's views: `--fov/--elevation` when given
-/// (already in `cfg`), else the `camera` of the folder's or its parent's
-/// `manifest.json` (the layout of `aag synth` and scripts/mitsuba), else
-/// none (v about the image vertical).
-fn camera_of_folder(dir: &Path, cfg: &FolderConfig) -> anyhow::Result<Option<TurntableCamera>> {
-    if cfg.scene.camera.is_some() {
-        return Ok(cfg.scene.camera.clone());
-    }
-    let abs = std::fs::canonicalize(dir).unwrap_or_else(|_| dir.to_path_buf());
-    for d in [Some(abs.as_path()), abs.parent()].into_iter().flatten() {
-        let m = d.join("manifest.json");
-        if m.is_file() {
-            if let Some(cam) = scene::camera_of_manifest(&m, &io::read_text(&m)?)? {
-                return Ok(Some(cam));
-            }
-        }
-    }
-    Ok(None)
-}
-
 /// The reason of a scene error without its field name.
 fn scene_reason(e: Error) -> String {
     match e {
@@ -235,16 +215,6 @@ pub fn extract_object(
     cfg: &FolderConfig,
     quiet: bool,
 ) -> anyhow::Result<FolderExtraction> {
-    let camera = camera_of_folder(dir, cfg)?;
-    let with_camera;
-    let cfg = if camera != cfg.scene.camera {
-        let mut c = cfg.clone();
-        c.scene.camera = camera;
-        with_camera = c;
-        &with_camera
-    } else {
-        cfg
-    };
     let bar = Bar::new(quiet, "", 0, "images");
     let r = io::extract_folder(dir, cfg, &bar);
     bar.finish();
