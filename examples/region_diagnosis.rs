@@ -23,8 +23,8 @@ fn main() {
         let planes = scene::view_planes(&img, t.colour);
         let grad = edges::smoothed_gradient(&planes, t.smoothing_sigma, t.colour_gradient_weight);
         let edge = edges::canny_planes(&planes, t);
-        let mask = regions::interior_mask_with_edges(&grad, &edge, t);
-        let (labels, n) = regions::label_components(&mask);
+        let edge = Some(&edge).filter(|_| t.region_edges);
+        let (labels, n) = regions::label_view(&grad, edge, &planes, None, t);
         let r = aag::features::detect_rust(&img, &[Feature::R], &cfg).r;
         let counted = regions::counted_regions(
             &labels,

@@ -21,6 +21,7 @@ pub mod circles;
 pub mod config;
 pub mod edges;
 pub mod folder;
+pub mod graph;
 pub mod lines;
 #[cfg(feature = "opencv")]
 pub mod opencv;

@@ -257,7 +257,12 @@ pub fn detect_planes(
             out.c = circles::verify(&pts, &centres, rmin, rmax, t).len() as u32;
         }
     }
-    if want(Feature::R) {
+    if want(Feature::R) && t.region_segmentation == super::tuning::RegionSegmentation::Graph {
+        // The graph segmentation is the shared (pure-Rust) one.
+        let (labels, n) = super::graph::segment(planes, t);
+        out.r =
+            regions::count_labelled(&labels, n, img.dimensions(), planes, known_background, d, t);
+    } else if want(Feature::R) {
         // The interior mask from the shared colour gradient, OpenCV's
         // labelling, the shared classification (border, known background,
         // shadows).

@@ -17,7 +17,7 @@ use imageproc::region_labelling::{connected_components, Connectivity};
 
 use super::config::DetectorConfig;
 use super::edges::Gradient;
-use super::tuning::DetectorTuning;
+use super::tuning::{DetectorTuning, RegionSegmentation};
 
 /// The interior mask: 255 where the gradient magnitude is below the
 /// threshold, 0 on boundaries.
@@ -228,6 +228,191 @@ fn adjacent_pairs(labels: &[u32], w: usize, h: usize) -> Vec<(u32, u32)> {
     pairs.sort_unstable();
     pairs.dedup();
     pairs
+}
+
+/// Depth (pixels) into each side at which [`boundary_sides`] samples the
+/// colour across a boundary: past the blended pixels of the crease.
+pub const BOUNDARY_SAMPLE_DEPTH_PX: usize = 2;
+
+/// The colour on the two sides of the boundary between each pair of
+/// neighbouring components (a < b, as [`adjacent_pairs`]): sums of the
+/// planes at [`BOUNDARY_SAMPLE_DEPTH_PX`] into a's side and into b's side
+/// (the last pixel of that component before it when the component is
+/// thinner), over every row and column crossing of that boundary, and
+/// the number of crossings. What the step across the shared boundary is,
+/// as against the difference of the two components' means (which an area
+/// light's fall-off across one face makes large).
+fn boundary_sides(
+    labels: &[u32],
+    w: usize,
+    h: usize,
+    planes: &[&[u8]],
+) -> std::collections::HashMap<(u32, u32), ([f64; 3], [f64; 3], u32)> {
+    let mut out: std::collections::HashMap<(u32, u32), ([f64; 3], [f64; 3], u32)> =
+        std::collections::HashMap::new();
+    let d = BOUNDARY_SAMPLE_DEPTH_PX;
+    let colour = |i: usize| -> [f64; 3] {
+        let m = |c: usize| planes[c.min(planes.len() - 1)][i] as f64;
+        [m(0), m(1), m(2)]
+    };
+    if planes.is_empty() {
+        return out;
+    }
+    let mut scan = |idx: &[usize]| {
+        let (mut last, mut last_at, mut gap) = (0u32, 0usize, usize::MAX);
+        for (k, &i) in idx.iter().enumerate() {
+            let l = labels[i];
+            if l == 0 {
+                gap = gap.saturating_add(1);
+                continue;
+            }
+            if last != 0 && l != last && gap <= REGION_ADJACENCY_PX {
+                // Step back into `last` and forward into `l` by d pixels,
+                // staying on each component.
+                let mut back = last_at;
+                for j in (last_at.saturating_sub(d)..last_at).rev() {
+                    if labels[idx[j]] != last {
+                        break;
+                    }
+                    back = j;
+                }
+                let mut fwd = k;
+                for (j, &q) in idx
+                    .iter()
+                    .enumerate()
+                    .take((k + d + 1).min(idx.len()))
+                    .skip(k + 1)
+                {
+                    if labels[q] != l {
+                        break;
+                    }
+                    fwd = j;
+                }
+                let (ca, cb) = (colour(idx[back]), colour(idx[fwd]));
+                let key = (last.min(l), last.max(l));
+                let (sa, sb) = if last < l { (ca, cb) } else { (cb, ca) };
+                let e = out.entry(key).or_insert(([0.0; 3], [0.0; 3], 0));
+                for c in 0..3 {
+                    e.0[c] += sa[c];
+                    e.1[c] += sb[c];
+                }
+                e.2 += 1;
+            }
+            last = l;
+            last_at = k;
+            gap = 0;
+        }
+    };
+    let mut idx: Vec<usize> = Vec::with_capacity(w.max(h));
+    for y in 0..h {
+        idx.clear();
+        idx.extend(y * w..(y + 1) * w);
+        scan(&idx);
+    }
+    for x in 0..w {
+        idx.clear();
+        idx.extend((0..h).map(|y| y * w + x));
+        scan(&idx);
+    }
+    out
+}
+
+/// Joins, after [`merge_low_contrast`], the neighbouring regions whose
+/// colours on the two sides of their shared boundary
+/// ([`boundary_sides`], summed over every pair of components between the
+/// two) differ by less than `region_merge_contrast` in grey and at most
+/// `region_merge_chroma` in chromaticity, over at least
+/// `region_boundary_min_px` crossings: a face split by a smooth change of
+/// shade is one region; two faces meeting at a crease keep the step.
+/// Pairs in order of increasing step; `root` is updated.
+fn merge_boundary_contrast(
+    comps: &mut [Component],
+    root: &mut [usize],
+    labels: &[u32],
+    (w, h): (usize, usize),
+    planes: &[GrayImage],
+    t: &DetectorTuning,
+) {
+    if t.region_merge_contrast <= 0.0 || t.region_boundary_min_px == 0 {
+        return;
+    }
+    let p: Vec<&[u8]> = planes
+        .iter()
+        .take(3)
+        .map(|p| p.as_raw().as_slice())
+        .filter(|p| p.len() == labels.len())
+        .collect();
+    if p.is_empty() {
+        return;
+    }
+    let colour_view = p.len() == 3;
+    let mut sides: std::collections::HashMap<(usize, usize), ([f64; 3], [f64; 3], u32)> =
+        std::collections::HashMap::new();
+    for ((a, b), (sa, sb, n)) in boundary_sides(labels, w, h, &p) {
+        let (ra, rb) = (root[a as usize], root[b as usize]);
+        if ra == rb {
+            continue;
+        }
+        let (key, sa, sb) = if ra < rb {
+            ((ra, rb), sa, sb)
+        } else {
+            ((rb, ra), sb, sa)
+        };
+        let e = sides.entry(key).or_insert(([0.0; 3], [0.0; 3], 0));
+        for c in 0..3 {
+            e.0[c] += sa[c];
+            e.1[c] += sb[c];
+        }
+        e.2 += n;
+    }
+    let grey = |c: [f32; 3]| if colour_view { luma(c) } else { c[0] };
+    let chroma_close = |a: [f32; 3], b: [f32; 3]| {
+        if !colour_view {
+            return true;
+        }
+        let (sa, sb) = (a.iter().sum::<f32>(), b.iter().sum::<f32>());
+        if sa < 24.0 || sb < 24.0 {
+            return true;
+        }
+        (0..2).all(|k| (a[k] / sa - b[k] / sb).abs() <= t.region_merge_chroma)
+    };
+    let mut order: Vec<(f32, usize, usize)> = sides
+        .iter()
+        .filter(|(_, v)| v.2 >= t.region_boundary_min_px)
+        .filter_map(|(&(a, b), &(sa, sb, n))| {
+            let ma = sa.map(|x| (x / n as f64) as f32);
+            let mb = sb.map(|x| (x / n as f64) as f32);
+            let d = (grey(ma) - grey(mb)).abs();
+            (d < t.region_merge_contrast && chroma_close(ma, mb)).then_some((d, a, b))
+        })
+        .collect();
+    order.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
+    fn find(p: &mut [usize], mut x: usize) -> usize {
+        while p[x] != x {
+            p[x] = p[p[x]];
+            x = p[x];
+        }
+        x
+    }
+    let mut parent: Vec<usize> = (0..comps.len()).collect();
+    for (_, a, b) in order {
+        let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));
+        if ra == rb {
+            continue;
+        }
+        let (keep, gone) = (ra.min(rb), ra.max(rb));
+        let g = std::mem::take(&mut comps[gone]);
+        let k = &mut comps[keep];
+        k.area += g.area;
+        k.background |= g.background;
+        for (s, x) in k.sums.iter_mut().zip(g.sums) {
+            *s += x;
+        }
+        parent[gone] = keep;
+    }
+    for r in root.iter_mut() {
+        *r = find(&mut parent, *r);
+    }
 }
 
 /// Rec. 709 luma of a mean colour (the grey `to_luma8` gives).
@@ -459,7 +644,15 @@ fn classify(
     let mut comps = component_stats(labels, n, w, h, planes, known_background);
     let pairs = adjacent_pairs(labels, w as usize, h as usize);
     let np = if planes.len() == 3 { 3 } else { 1 };
-    let root = merge_low_contrast(&mut comps, &pairs, np, t);
+    let mut root = merge_low_contrast(&mut comps, &pairs, np, t);
+    merge_boundary_contrast(
+        &mut comps,
+        &mut root,
+        labels,
+        (w as usize, h as usize),
+        planes,
+        t,
+    );
     // The pairs between the joined regions.
     let mut pairs: Vec<(u32, u32)> = pairs
         .iter()
@@ -514,13 +707,11 @@ pub fn background_pixels(
     known_background: Option<&[bool]>,
     t: &DetectorTuning,
 ) -> Vec<bool> {
-    let mut mask = match edge {
-        Some(e) => interior_mask_with_edges(grad, e, t),
-        None => interior_mask(grad, t),
-    };
-    open_known_background(&mut mask, known_background);
-    let (labels, n) = label_components(&mask);
-    let (w, h) = mask.dimensions();
+    let (labels, n) = label_view(grad, edge, planes, known_background, t);
+    let (w, h) = (grad.width, grad.height);
+    if labels.len() != w as usize * h as usize {
+        return vec![false; w as usize * h as usize];
+    }
     let (comps, root) = classify(&labels, n, (w, h), planes, known_background, t);
     let (w, h) = (w as usize, h as usize);
     let state = |i: usize| -> Option<bool> {
@@ -611,21 +802,39 @@ pub fn count_view(
     cfg: &DetectorConfig,
     t: &DetectorTuning,
 ) -> u32 {
-    let mut mask = match edge {
-        Some(e) => interior_mask_with_edges(grad, e, t),
-        None => interior_mask(grad, t),
-    };
-    open_known_background(&mut mask, known_background);
-    let (labels, n) = label_components(&mask);
+    let (labels, n) = label_view(grad, edge, planes, known_background, t);
     count_labelled(
         &labels,
         n,
-        mask.dimensions(),
+        (grad.width, grad.height),
         planes,
         known_background,
         cfg,
         t,
     )
+}
+
+/// The components of a view the region count classifies, by
+/// `region_segmentation`: the edge-closed interior mask of the smoothed
+/// gradient (minus the Canny edges when given; pixels of
+/// `known_background` are interior) labelled by [`label_components`], or
+/// the graph segmentation of the planes ([`super::graph::segment`]).
+pub fn label_view(
+    grad: &Gradient,
+    edge: Option<&GrayImage>,
+    planes: &[GrayImage],
+    known_background: Option<&[bool]>,
+    t: &DetectorTuning,
+) -> (Vec<u32>, u32) {
+    if t.region_segmentation == RegionSegmentation::Graph {
+        return super::graph::segment(planes, t);
+    }
+    let mut mask = match edge {
+        Some(e) => interior_mask_with_edges(grad, e, t),
+        None => interior_mask(grad, t),
+    };
+    open_known_background(&mut mask, known_background);
+    label_components(&mask)
 }
 
 /// Makes every pixel of `known_background` interior (255) in an interior
@@ -759,6 +968,63 @@ mod tests {
         assert_eq!(
             count_labelled(&labels, 3, (w, h), &planes, Some(&known), &cfg, &t),
             0
+        );
+    }
+
+    #[test]
+    fn a_face_split_by_fall_off_is_one_region_and_a_crease_two() {
+        // 44×20 grey, one object inside a floor ring (label 1, 255): the
+        // columns 2..=41 labelled by hand as two components (2: x < 22,
+        // 3: x ≥ 22) with one boundary column (x = 22).
+        let (w, h) = (44u32, 20u32);
+        let labels: Vec<u32> = (0..w * h)
+            .map(|i| {
+                let (x, y) = (i % w, i / w);
+                match (x, y) {
+                    (2..=21, 2..=17) => 2,
+                    (23..=41, 2..=17) => 3,
+                    (0 | 43, _) | (_, 0 | 19) => 1,
+                    _ => 0,
+                }
+            })
+            .collect();
+        let cfg = DetectorConfig {
+            min_region_area_px: 1,
+            ..Default::default()
+        };
+        let t = DetectorTuning::default();
+        // A ramp of 2 grey levels a column (fall-off): the two halves'
+        // means differ by 40, the step across their boundary is 4.
+        let ramp = GrayImage::from_fn(w, h, |x, y| {
+            Luma([if (2..=41).contains(&x) && (2..=17).contains(&y) {
+                40 + 2 * x as u8
+            } else {
+                255
+            }])
+        });
+        assert_eq!(
+            count_labelled(&labels, 3, (w, h), &[ramp.clone()], None, &cfg, &t),
+            1
+        );
+        let off = DetectorTuning {
+            region_boundary_min_px: 0,
+            ..t.clone()
+        };
+        assert_eq!(
+            count_labelled(&labels, 3, (w, h), &[ramp], None, &cfg, &off),
+            2
+        );
+        // The same means with a crease: each half flat, a step of 40.
+        let crease = GrayImage::from_fn(w, h, |x, y| {
+            Luma([match (x, y) {
+                (2..=21, 2..=17) => 62,
+                (22..=41, 2..=17) => 102,
+                _ => 255,
+            }])
+        });
+        assert_eq!(
+            count_labelled(&labels, 3, (w, h), &[crease], None, &cfg, &t),
+            2
         );
     }
 

@@ -123,6 +123,47 @@ pub struct DetectorTuning {
     /// classification puts wholly in the background (the floor's grain,
     /// cast shadows: `regions::background_pixels`) vote for no circle.
     pub circle_ignore_floor_edges: bool,
+    /// How the region count cuts a view into components: `edges`, the
+    /// edge-closed interior mask (`region_gradient_threshold`,
+    /// `region_edges`), or `graph`, the graph-based segmentation of
+    /// [`super::graph`]; the background, contrast, floor and shadow rules
+    /// apply to either.
+    pub region_segmentation: RegionSegmentation,
+    /// Graph segmentation: the scale k of Felzenszwalb–Huttenlocher (grey
+    /// levels × pixels): a component of s pixels takes an edge up to its
+    /// internal difference + k / s; larger k, larger regions.
+    pub graph_k: f32,
+    /// Graph segmentation: standard deviation (pixels) of the Gaussian
+    /// smoothing before the edge weights.
+    pub graph_sigma: f32,
+    /// Graph segmentation: components smaller than this (pixels) join
+    /// their lightest neighbour.
+    pub graph_min_size: u32,
+    /// Graph segmentation: a component with no pixel farther than this
+    /// (pixels, Chebyshev) from another component is a strip along a
+    /// boundary (blended silhouette pixels, a penumbra) and is boundary,
+    /// not a region. 0 keeps every component.
+    pub graph_strip_px: u32,
+    /// Region contrast across the shared boundary: after the joining by
+    /// mean greys, two neighbouring regions whose colours sampled on the
+    /// two sides of their boundary (`regions::BOUNDARY_SAMPLE_DEPTH_PX`
+    /// deep) differ by less than `region_merge_contrast` (the truth's
+    /// `min_contrast_grey`) and `region_merge_chroma` are one, when the
+    /// boundary has at least this many row and column crossings (a face
+    /// whose shade changes smoothly across it). 0 turns it off.
+    pub region_boundary_min_px: u32,
+}
+
+/// How the region count cuts a view into components
+/// (`DetectorTuning::region_segmentation`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum RegionSegmentation {
+    /// Components of the interior mask (low gradient, no Canny edge).
+    #[default]
+    Edges,
+    /// Felzenszwalb–Huttenlocher graph segmentation ([`super::graph`]).
+    Graph,
 }
 
 impl Default for DetectorTuning {
@@ -153,9 +194,15 @@ impl Default for DetectorTuning {
             region_merge_contrast: 14.0,
             region_merge_chroma: 0.05,
             floor_model: true,
-            floor_grey_quantile: 0.05,
+            floor_grey_quantile: 0.01,
             floor_chroma_tolerance: 0.02,
             circle_ignore_floor_edges: true,
+            region_segmentation: RegionSegmentation::Edges,
+            graph_k: 300.0,
+            graph_sigma: 1.0,
+            graph_min_size: 20,
+            graph_strip_px: 2,
+            region_boundary_min_px: 10,
         }
     }
 }
@@ -276,7 +323,11 @@ impl DetectorTuning {
             self.floor_chroma_tolerance as f64,
             0.0,
             1.0,
-        )
+        )?;
+        check("graph_k", self.graph_k as f64, 0.0, 1e7)?;
+        check("graph_sigma", self.graph_sigma as f64, 0.0, 20.0)?;
+        check("graph_min_size", self.graph_min_size as f64, 0.0, 1e6)?;
+        check("graph_strip_px", self.graph_strip_px as f64, 0.0, 50.0)
     }
 }
 
