@@ -191,7 +191,9 @@ impl std::fmt::Display for NoiseArg {
 
 /// The feature-detector implementation (`--backend`), as the library's
 /// [`Backend`]; clap rejects any other value and lists these.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, serde::Serialize, serde::Deserialize,
+)]
 pub enum BackendArg {
     // image + imageproc + our own circle Hough transform (always built).
     Rust,

@@ -8,6 +8,7 @@ pub mod build;
 pub mod demo;
 pub mod extract;
 pub mod inspect;
+pub mod merge;
 pub mod progress;
 pub mod recognize;
 pub mod report;
@@ -67,6 +68,8 @@ pub enum Command {
     Tables(tables::TablesArgs),
     /// Recognise objects by active next-view planning: trials, Table IV, images.
     Recognize(recognize::RecognizeArgs),
+    /// Combine the shards of `aag tables --shard` or `aag recognize --table-iv --shard` into the unsharded run's outputs.
+    Merge(merge::MergeArgs),
 }
 
 /// Parses the command line (exits with clap's message and code 2 on a bad
@@ -107,6 +110,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Run(a) => run::run(a, &cli.global),
         Command::Tables(a) => tables::run(a, &cli.global),
         Command::Recognize(a) => recognize::run(a, &cli.global),
+        Command::Merge(a) => merge::run(a, &cli.global),
     };
     result.map_err(args::name_flag)
 }

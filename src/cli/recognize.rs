@@ -25,6 +25,7 @@ use anyhow::Context;
 use serde_json::json;
 
 use super::args::{config_error, parse_size, BuilderArgs, NoiseArg};
+use super::merge::{shard_files, LoadedShard, PartRecord};
 use super::table::markdown;
 use super::GlobalArgs;
 
@@ -80,6 +81,12 @@ pub struct RecognizeArgs {
     /// found through labels/<object>.json].
     #[arg(long, value_name = "DIR")]
     pub synth: Option<PathBuf>,
+    /// With --table-iv: run shard I of N only (1 ≤ I ≤ N), its slice of
+    /// the trials of each model base and knowledge kind (trial t is seeded
+    /// by its index, so it is the same in any shard), to --out as a shard
+    /// folder for `aag merge`.
+    #[arg(long, value_name = "I/N", value_parser = super::merge::parse_shard, requires = "table_iv")]
+    pub shard: Option<aag::experiment::shard::Shard>,
     /// Hypotheses printed with --image; 1..=1000.
     #[arg(long, default_value_t = 10, value_parser = super::args::count::<1, 1000>)]
     pub top: usize,
@@ -467,6 +474,12 @@ pub fn run(args: RecognizeArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         (None, _) => {}
     }
     if args.table_iv {
+        if let Some(shard) = args.shard {
+            let out = args.out.as_ref().ok_or_else(|| {
+                config_error("--out", "a shard (--shard) is written to an --out folder")
+            })?;
+            return table_iv_shard(&args, &cfg, shard, out, global);
+        }
         return table_iv(&args, &cfg, global);
     }
     let spec = args.model_base.clone().ok_or_else(|| {
@@ -668,32 +681,220 @@ fn from_images(
     }
 }
 
+/// What Table IV's outputs say about the run (and what its shards must
+/// share): recorded in each shard folder and read back by the merge.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TableIvSettings {
+    /// Trials per model base and knowledge kind.
+    pub trials: usize,
+    /// Seed of the trials.
+    pub seed: u64,
+    /// Turntable steps.
+    pub steps: u32,
+    /// Image size WxH.
+    pub size: String,
+    /// Sensor noise level name.
+    pub noise: String,
+    /// Seed the model bases are rendered with.
+    pub build_seed: u64,
+    /// Supersampling factor.
+    pub supersample: u32,
+    /// Recognition parameters.
+    pub config: RecognizeConfig,
+    /// Builder parameters (compared only).
+    pub builder: serde_json::Value,
+}
+
+impl TableIvSettings {
+    fn of(args: &RecognizeArgs, cfg: &RecognizeConfig) -> anyhow::Result<Self> {
+        Ok(TableIvSettings {
+            trials: args.trials,
+            seed: args.seed,
+            steps: args.builtin.steps,
+            size: args.builtin.size.clone(),
+            noise: args.builtin.noise.name().to_string(),
+            build_seed: args.builtin.build_seed,
+            supersample: args.builtin.supersample,
+            config: cfg.clone(),
+            builder: serde_json::to_value(args.params.builder()?)?,
+        })
+    }
+}
+
+/// Table IV's model bases and knowledge kinds, in column order.
+const TABLE_IV_COLUMNS: [(ModelBaseKind, KnowledgeKind); 4] = [
+    (ModelBaseKind::Polyhedra, KnowledgeKind::Raw),
+    (ModelBaseKind::Polyhedra, KnowledgeKind::Aag),
+    (ModelBaseKind::Aircraft, KnowledgeKind::Raw),
+    (ModelBaseKind::Aircraft, KnowledgeKind::Aag),
+];
+
+/// The trials file (and shard part) name of a column.
+fn trials_name(kind: ModelBaseKind, k: KnowledgeKind) -> String {
+    format!("trials-{}-{}", kind.name(), k.name())
+}
+
 /// `--table-iv`: MB II and MB I, raw and AAG, beside the paper.
 fn table_iv(
     args: &RecognizeArgs,
     cfg: &RecognizeConfig,
     global: &GlobalArgs,
 ) -> anyhow::Result<()> {
+    let settings = TableIvSettings::of(args, cfg)?;
     let mut totals: Vec<TrialTotals> = Vec::new();
-    let mut files: Vec<(PathBuf, Vec<u8>)> = Vec::new();
+    let mut lines: Vec<String> = Vec::new();
     for kind in [ModelBaseKind::Polyhedra, ModelBaseKind::Aircraft] {
         let loaded = load_builtin(kind, &args.builtin, &args.params, global.quiet)?;
         let scene = loaded.scene.as_ref().context("built-in scene")?;
         for k in [KnowledgeKind::Raw, KnowledgeKind::Aag] {
             let kb = knowledge(&loaded.docs, k)?;
             let (records, t) = run_kind(&kb, scene, cfg, args.seed, args.trials, global.quiet)?;
-            if let Some(out) = &args.out {
-                let mut s = String::new();
-                for r in &records {
-                    s.push_str(&serde_json::to_string(r).context("serialising a trial")?);
-                    s.push('\n');
-                }
-                files.push((
-                    out.join(format!("trials-{}-{}.jsonl", kind.name(), k.name())),
-                    s.into_bytes(),
-                ));
+            let mut s = String::new();
+            for r in &records {
+                s.push_str(&serde_json::to_string(r).context("serialising a trial")?);
+                s.push('\n');
             }
+            lines.push(s);
             totals.push(t);
+        }
+    }
+    table_iv_outputs(&settings, &totals, lines, args.out.as_deref())
+}
+
+/// `--table-iv --shard I/N`: both model bases built in full (as every
+/// shard and the unsharded run build them), shard I's slice of each
+/// column's trials, written as a shard folder.
+fn table_iv_shard(
+    args: &RecognizeArgs,
+    cfg: &RecognizeConfig,
+    shard: aag::experiment::shard::Shard,
+    out: &Path,
+    global: &GlobalArgs,
+) -> anyhow::Result<()> {
+    let settings = TableIvSettings::of(args, cfg)?;
+    let mut parts = Vec::new();
+    for kind in [ModelBaseKind::Polyhedra, ModelBaseKind::Aircraft] {
+        let loaded = load_builtin(kind, &args.builtin, &args.params, global.quiet)?;
+        let scene = loaded.scene.as_ref().context("built-in scene")?;
+        for k in [KnowledgeKind::Raw, KnowledgeKind::Aag] {
+            let kb = knowledge(&loaded.docs, k)?;
+            let mut part = PartRecord::new(&trials_name(kind, k), shard, args.trials);
+            part.aspects = Some(kb.aspect_count());
+            part.classes = Some(kb.classes.len());
+            let range = part.start..part.end;
+            let pb = Bar::new(
+                global.quiet,
+                &format!("{} shard {shard}", kb.kind.name()),
+                range.len() as u64,
+                "trials",
+            );
+            let records = trials::run_trials_range(&kb, scene, cfg, args.seed, range, &pb)?;
+            pb.finish();
+            let mut s = String::new();
+            for r in &records {
+                s.push_str(&serde_json::to_string(r).context("serialising a trial")?);
+                s.push('\n');
+            }
+            parts.push((part, s));
+        }
+    }
+    let files = shard_files(
+        out,
+        "table-iv",
+        shard,
+        serde_json::to_value(&settings)?,
+        parts,
+    )?;
+    io::write_folder_atomic(out, &files)?;
+    if !global.quiet {
+        eprintln!("Wrote Table IV shard {shard} to {}", out.display());
+    }
+    Ok(())
+}
+
+/// `aag merge` of `aag recognize --table-iv` shards: each column's trial
+/// lines concatenated in shard order, the totals counted from them.
+pub fn merge_table_iv(
+    settings: &serde_json::Value,
+    shards: &[LoadedShard],
+    out: &Path,
+    _global: &GlobalArgs,
+) -> anyhow::Result<()> {
+    let first = shards.first().context("no shard")?;
+    let record_path = first.dir.join(super::merge::SHARD_RECORD);
+    let settings: TableIvSettings = serde_json::from_value(settings.clone()).map_err(|e| {
+        Error::bad_file(
+            &record_path,
+            format!("settings are not those of this aag recognize --table-iv: {e}"),
+        )
+    })?;
+    let mut totals = Vec::new();
+    let mut all_lines = Vec::new();
+    for (kind, k) in TABLE_IV_COLUMNS {
+        let name = trials_name(kind, k);
+        let mut text = String::new();
+        let mut records: Vec<TrialRecord> = Vec::new();
+        let mut counts: Option<(usize, usize)> = None;
+        for s in shards {
+            let part = s.record.parts.iter().find(|p| p.name == name);
+            let c = part.and_then(|p| Some((p.aspects?, p.classes?)));
+            let bad =
+                |reason: String| Error::bad_file(s.dir.join(super::merge::SHARD_RECORD), reason);
+            let c =
+                c.ok_or_else(|| bad(format!("part {name} lacks its aspect and class counts")))?;
+            if counts.is_some_and(|x| x != c) {
+                return Err(bad(format!("part {name}'s knowledge base differs from the other shards' (aspects, classes {c:?})")).into());
+            }
+            counts = Some(c);
+            for (i, line) in s.lines(&name)?.into_iter().enumerate() {
+                let r: TrialRecord = serde_json::from_str(&line).map_err(|e| {
+                    Error::bad_file(
+                        s.dir.join(format!("{name}.jsonl")),
+                        format!("line {}: {e}", i + 1),
+                    )
+                })?;
+                records.push(r);
+                text.push_str(&line);
+                text.push('\n');
+            }
+        }
+        let (aspects, classes) = counts.context("no shard")?;
+        if records
+            .iter()
+            .enumerate()
+            .any(|(t, r)| r.trial != t || r.knowledge != k)
+        {
+            return Err(Error::bad_file(
+                &record_path,
+                format!(
+                    "the shards' {name} trials are not 0..{} in order",
+                    settings.trials
+                ),
+            )
+            .into());
+        }
+        totals.push(trials::totals_of(k, aspects, classes, &records));
+        all_lines.push(text);
+    }
+    table_iv_outputs(&settings, &totals, all_lines, Some(out))
+}
+
+/// Prints Table IV and, with `out`, writes table-iv.md, table-iv.json and
+/// each column's trials (`lines`, in [`TABLE_IV_COLUMNS`] order).
+fn table_iv_outputs(
+    s: &TableIvSettings,
+    totals: &[TrialTotals],
+    lines: Vec<String>,
+    out: Option<&Path>,
+) -> anyhow::Result<()> {
+    let mut files: Vec<(PathBuf, Vec<u8>)> = Vec::new();
+    if let Some(out) = out {
+        for ((kind, k), text) in TABLE_IV_COLUMNS.iter().zip(lines) {
+            files.push((
+                out.join(format!("{}.jsonl", trials_name(*kind, *k))),
+                text.into_bytes(),
+            ));
         }
     }
     let rows = trials::table_iv([&totals[0], &totals[1], &totals[2], &totals[3]]);
@@ -726,12 +927,12 @@ fn table_iv(
         .collect();
     let md = format!(
         "Table IV: trials {} seed {}, {} steps, {} images, noise {}, build seed {}\n\n{}",
-        args.trials,
-        args.seed,
-        args.builtin.steps,
-        args.builtin.size,
-        args.builtin.noise,
-        args.builtin.build_seed,
+        s.trials,
+        s.seed,
+        s.steps,
+        s.size,
+        s.noise,
+        s.build_seed,
         markdown(
             &[
                 "",
@@ -748,17 +949,17 @@ fn table_iv(
         )
     );
     print!("{md}");
-    if let Some(out) = &args.out {
+    if let Some(out) = out {
         let j = json!({
-            "trials": args.trials,
-            "seed": args.seed,
+            "trials": s.trials,
+            "seed": s.seed,
             "builtin": {
-                "steps": args.builtin.steps,
-                "size": args.builtin.size,
-                "noise": args.builtin.noise.name(),
-                "build_seed": args.builtin.build_seed,
+                "steps": s.steps,
+                "size": s.size,
+                "noise": s.noise,
+                "build_seed": s.build_seed,
             },
-            "config": cfg,
+            "config": s.config,
             "columns": ["MB II raw", "MB II AAG", "MB I raw", "MB I AAG"],
             "totals": totals,
             "rows": rows,

@@ -17,10 +17,11 @@ use aag::cad::builtin::builtin;
 use aag::cad::polyhedron::GENERIC_POSE;
 use aag::cad::{sphere_labels, FeatureConfig};
 use aag::experiment::images::{
-    calibrate, raw_model_bases, scaled_detector, scaled_noise, CalibrationPoint, ImageExperiment,
-    DEFAULT_SHADING_VARIANTS, DEFAULT_TABLE_HEIGHT, DEFAULT_TABLE_WIDTH, DETECTOR_REFERENCE_WIDTH,
-    NOISE_SCALE_I, NOISE_SCALE_II,
+    calibrate, raw_model_bases, raw_model_bases_range, scaled_detector, scaled_noise,
+    CalibrationPoint, ImageExperiment, DEFAULT_SHADING_VARIANTS, DEFAULT_TABLE_HEIGHT,
+    DEFAULT_TABLE_WIDTH, DETECTOR_REFERENCE_WIDTH, NOISE_SCALE_I, NOISE_SCALE_II,
 };
+use aag::experiment::shard::Shard;
 use aag::experiment::sphere::{
     run_sphere, sphere_potts_expansion, tune_sphere_lambda, tune_sphere_lambda_with, SphereColumn,
     SphereExperiment,
@@ -30,6 +31,7 @@ use aag::experiment::{
     tune_builder, tune_circle_baselines, BuilderPoint, DataSetResult, TableRow, TuningPoint,
 };
 use aag::features::config::DetectorConfig;
+use aag::labels::{ModelBase, RawAspectData};
 use aag::metrics::{DemeritConfig, ModelBaseMetrics};
 use aag::paper;
 use aag::report::adapter::{model_base_view, sphere_object_view};
@@ -41,12 +43,15 @@ use anyhow::Context;
 use serde_json::json;
 
 use super::args::{parse_size, BackendArg};
+use super::merge::{shard_files, LoadedShard, PartRecord};
 use super::table::{csv, markdown, num};
 use super::GlobalArgs;
 
 /// A part of `aag tables` (`--skip`): Model Base I, Model Base II, the
 /// 3-DOF run.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, serde::Serialize, serde::Deserialize,
+)]
 pub enum Part {
     // Model Base I (aircraft), Tables I and II.
     I,
@@ -87,14 +92,29 @@ pub const CALIBRATION_GRID: [f64; 6] = [0.0, 0.5, 1.0, 2.0, 4.0, 8.0];
 /// With --calibrate, only measures the raw S(I) of each model base over a
 /// grid of noise scales (plus bisection) on the calibration seeds, and
 /// prints the scale nearest the paper's S(I).
-#[derive(Debug, clap::Args)]
+///
+/// With --shard I/N, renders and extracts only shard I's slice of each
+/// model base's data sets (data set k is seeded by its global index, so it
+/// is the same in any shard) and writes them to OUT as a shard folder
+/// (format aag-shard/1, see `aag merge`); `aag merge` of shards 1..N
+/// writes what the unsharded run writes, byte for byte (the tuning, the
+/// 3-DOF part and the reports are computed once, in the merge).
+#[derive(Debug, clap::Args, serde::Serialize, serde::Deserialize)]
+#[serde(deny_unknown_fields)]
 #[command(
     after_help = "Examples:\n  aag tables --out out/tables                      full run (100 + 4 data sets, ~10 min)\n  aag tables --out out/small --datasets-i 2 --datasets-ii 1 --steps 50\n  aag tables --out out/cal --calibrate              choose the noise scales\n  aag tables --out out/t --noise-i 1.5 --noise-ii 0.5 --seed 7"
 )]
 pub struct TablesArgs {
     /// Output folder.
     #[arg(long, short, value_name = "DIR")]
+    #[serde(skip)]
     pub out: PathBuf,
+    /// Run shard I of N only (1 ≤ I ≤ N): its slice of the data sets, to
+    /// OUT as a shard folder for `aag merge` (the 3-DOF part and the
+    /// tuning are left to the merge).
+    #[arg(long, value_name = "I/N", value_parser = super::merge::parse_shard, conflicts_with = "calibrate")]
+    #[serde(skip)]
+    pub shard: Option<Shard>,
     /// Data sets of Model Base I (seeds SEED, SEED+1, …); 0..=1000.
     #[arg(long, default_value_t = 100, value_parser = super::args::count::<0, 1000>)]
     pub datasets_i: usize,
@@ -208,6 +228,25 @@ struct BaseRun {
     seconds_build: f64,
 }
 
+/// The reported data sets `range` of one model base, rendered and
+/// extracted, with the seconds it took.
+fn render_sets(
+    global: &GlobalArgs,
+    label: &str,
+    exp: &ImageExperiment,
+    range: std::ops::Range<usize>,
+) -> anyhow::Result<(Vec<ModelBase>, f64)> {
+    let views = range.len() as u64 * exp.base.models().len() as u64 * exp.camera.steps as u64;
+    let pb = Bar::new(global.quiet, label, views, "views");
+    let t0 = Instant::now();
+    let sets = raw_model_bases_range(exp, range, &pb)?;
+    pb.finish();
+    Ok((sets, t0.elapsed().as_secs_f64()))
+}
+
+/// One model base: tuning, then the reported data sets — `given` (a
+/// merge's, from the shards) or rendered here — built, scored and
+/// summarised.
 #[allow(clippy::too_many_arguments)]
 fn run_base(
     args: &TablesArgs,
@@ -220,6 +259,7 @@ fn run_base(
     demerit: &DemeritConfig,
     paper: &[Option<(f64, f64)>],
     paper_census: &[(f64, f64); 5],
+    given: Option<Vec<ModelBase>>,
 ) -> anyhow::Result<BaseRun> {
     // Tuning seeds: the baselines' parameters.
     let tune = experiment(args, base, scale, args.tuning_seed, args.tuning_datasets)?;
@@ -239,11 +279,10 @@ fn run_base(
     let (tuned, builder_points) = tune_builder(&tsets, &builder_grid(Some(&prior)))?;
     // Reported seeds.
     let exp = experiment(args, base, scale, args.seed, datasets)?;
-    let pb = Bar::new(global.quiet, label, exp.views(), "views");
-    let t0 = Instant::now();
-    let sets = raw_model_bases(&exp, &pb)?;
-    pb.finish();
-    let seconds_views = t0.elapsed().as_secs_f64();
+    let (sets, seconds_views) = match given {
+        Some(sets) => (sets, 0.0),
+        None => render_sets(global, label, &exp, 0..datasets)?,
+    };
     let t1 = Instant::now();
     let results = run_model_bases(&sets, &tuned, demerit, &baselines)?;
     let untuned = run_model_bases(&sets, builder, demerit, &baselines)?;
@@ -660,8 +699,134 @@ fn run_calibration(
     Ok(())
 }
 
+/// The model bases of `aag tables`: part, label, shard part name, kind,
+/// noise scale, data sets, the paper's Table I and II columns.
+type BaseSpec = (
+    Part,
+    &'static str,
+    &'static str,
+    ModelBaseKind,
+    f64,
+    usize,
+    &'static [Option<(f64, f64)>],
+    &'static [(f64, f64); 5],
+);
+
+fn base_specs(args: &TablesArgs) -> [BaseSpec; 2] {
+    [
+        (
+            Part::I,
+            "Model Base I",
+            "mb1",
+            ModelBaseKind::Aircraft,
+            args.noise_i,
+            args.datasets_i,
+            &paper::TABLE_I_MB1,
+            &paper::TABLE_II_MB1,
+        ),
+        (
+            Part::Ii,
+            "Model Base II",
+            "mb2",
+            ModelBaseKind::Polyhedra,
+            args.noise_ii,
+            args.datasets_ii,
+            &paper::TABLE_I_MB2,
+            &paper::TABLE_II_MB2,
+        ),
+    ]
+}
+
 /// Runs `aag tables`.
 pub fn run(args: TablesArgs, global: &GlobalArgs) -> anyhow::Result<()> {
+    run_with(args, global, None)
+}
+
+/// `--shard I/N`: shard I's slice of each model base's data sets, rendered
+/// and extracted, written as a shard folder (one data set's objects a
+/// line).
+fn run_shard(args: &TablesArgs, global: &GlobalArgs, shard: Shard) -> anyhow::Result<()> {
+    let start = Instant::now();
+    let mut parts = Vec::new();
+    for (part, label, name, base, scale, n, _, _) in base_specs(args) {
+        let n = if args.skip.contains(&part) { 0 } else { n };
+        let rec = PartRecord::new(name, shard, n);
+        let mut lines = String::new();
+        if rec.start < rec.end {
+            let exp = experiment(args, base, scale, args.seed, n)?;
+            let (sets, _) = render_sets(
+                global,
+                &format!("{label} shard {shard}"),
+                &exp,
+                rec.start..rec.end,
+            )?;
+            for mb in &sets {
+                lines.push_str(&serde_json::to_string(&mb.objects)?);
+                lines.push('\n');
+            }
+        }
+        parts.push((rec, lines));
+    }
+    let settings = serde_json::to_value(args)?;
+    let files = shard_files(&args.out, "tables", shard, settings, parts)?;
+    io::write_folder_atomic(&args.out, &files)?;
+    println!(
+        "shard {shard}: wall time {:.1} s",
+        start.elapsed().as_secs_f64()
+    );
+    if !global.quiet {
+        eprintln!("Wrote shard {shard} to {}", args.out.display());
+    }
+    Ok(())
+}
+
+/// `aag merge` of `aag tables` shards: the settings recorded in the shards
+/// with OUT, the data sets read back in order, then the unsharded run.
+pub fn merge(
+    settings: &serde_json::Value,
+    shards: &[LoadedShard],
+    out: &Path,
+    global: &GlobalArgs,
+) -> anyhow::Result<()> {
+    let first = shards.first().context("no shard")?;
+    let mut args: TablesArgs = serde_json::from_value(settings.clone()).map_err(|e| {
+        Error::bad_file(
+            first.dir.join(super::merge::SHARD_RECORD),
+            format!("settings are not those of this aag tables: {e}"),
+        )
+    })?;
+    args.out = out.to_path_buf();
+    let mut given: [Option<Vec<ModelBase>>; 2] = [None, None];
+    for (slot, (part, _, name, _, _, n, _, _)) in given.iter_mut().zip(base_specs(&args)) {
+        if args.skip.contains(&part) || n == 0 {
+            continue;
+        }
+        let mut sets = Vec::with_capacity(n);
+        for s in shards {
+            for (i, line) in s.lines(name)?.iter().enumerate() {
+                let bad = |reason: String| {
+                    Error::bad_file(
+                        s.dir.join(format!("{name}.jsonl")),
+                        format!("line {}: {reason}", i + 1),
+                    )
+                };
+                let objects: Vec<RawAspectData> =
+                    serde_json::from_str(line).map_err(|e| bad(e.to_string()))?;
+                sets.push(ModelBase::new(objects).map_err(|e| bad(e.to_string()))?);
+            }
+        }
+        *slot = Some(sets);
+    }
+    run_with(args, global, Some(given))
+}
+
+/// Runs `aag tables`, or with `given` (a merge's data sets per model base)
+/// the unsharded run on those.
+fn run_with(
+    args: TablesArgs,
+    global: &GlobalArgs,
+    mut given: Option<[Option<Vec<ModelBase>>; 2]>,
+) -> anyhow::Result<()> {
     let start = Instant::now();
     io::check_output_folder(&args.out, &[])?;
     if args.tuning_datasets == 0 || args.calibration_datasets == 0 {
@@ -688,6 +853,9 @@ pub fn run(args: TablesArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         args.seed,
         args.datasets_ii.max(1),
     )?;
+    if let Some(shard) = args.shard {
+        return run_shard(&args, global, shard);
+    }
     if args.calibrate {
         run_calibration(&args, global, &builder, &demerit)?;
         println!("wall time {:.1} s", start.elapsed().as_secs_f64());
@@ -698,32 +866,16 @@ pub fn run(args: TablesArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     let mut timings = String::new();
     let mut files: Vec<(PathBuf, Vec<u8>)> = Vec::new();
     let mut runs: Vec<BaseRun> = Vec::new();
-    for (part, label, base, scale, n, paper, pc) in [
-        (
-            Part::I,
-            "Model Base I",
-            ModelBaseKind::Aircraft,
-            args.noise_i,
-            args.datasets_i,
-            &paper::TABLE_I_MB1,
-            &paper::TABLE_II_MB1,
-        ),
-        (
-            Part::Ii,
-            "Model Base II",
-            ModelBaseKind::Polyhedra,
-            args.noise_ii,
-            args.datasets_ii,
-            &paper::TABLE_I_MB2,
-            &paper::TABLE_II_MB2,
-        ),
-    ] {
+    for (k, (part, label, _, base, scale, n, paper, pc)) in
+        base_specs(&args).into_iter().enumerate()
+    {
         if skip(part) || n == 0 {
             continue;
         }
         let t = Instant::now();
+        let sets = given.as_mut().and_then(|g| g[k].take());
         let r = run_base(
-            &args, global, label, base, scale, n, &builder, &demerit, paper, pc,
+            &args, global, label, base, scale, n, &builder, &demerit, paper, pc, sets,
         )?;
         timings.push_str(&format!(
             "{label}: {} views rendered and extracted in {:.1} s ({:.2} ms/view wall), built and scored in {:.2} s; with tuning {:.1} s\n",

@@ -205,6 +205,21 @@ pub fn object_raw_data(
     model: &Model,
     progress: &dyn crate::progress::Progress,
 ) -> Result<(Vec<Vec<FeatureVector>>, Vec<FeatureVector>)> {
+    object_raw_data_range(exp, model, 0..exp.datasets, progress)
+}
+
+/// [`object_raw_data`] for the data sets `range` only (a shard of the
+/// experiment, `aag tables --shard`): data set k still uses seed + k and
+/// the shadings are those of the whole experiment, so each data set's
+/// views are the same whichever slice it is computed in. Returns
+/// `[k - range.start][step]`.
+pub fn object_raw_data_range(
+    exp: &ImageExperiment,
+    model: &Model,
+    range: std::ops::Range<usize>,
+    progress: &dyn crate::progress::Progress,
+) -> Result<(Vec<Vec<FeatureVector>>, Vec<FeatureVector>)> {
+    let range = range.start.min(exp.datasets)..range.end.min(exp.datasets);
     let noise = scaled_noise(exp.noise_scale);
     let cam = &exp.camera;
     let steps = cam.steps as usize;
@@ -217,7 +232,7 @@ pub fn object_raw_data(
     // With fewer data sets than variants, only as many shadings as data
     // sets are drawn (each data set uses one shading per view anyway).
     let v = exp.shading_variants.min(exp.datasets);
-    let shadings: Vec<RgbImage> = if v > 0 {
+    let shadings: Vec<RgbImage> = if v > 0 && !range.is_empty() {
         (0..steps * v)
             .into_par_iter()
             .map(|i| {
@@ -231,7 +246,7 @@ pub fn object_raw_data(
     } else {
         Vec::new()
     };
-    let flat: Vec<FeatureVector> = (0..exp.datasets * steps)
+    let flat: Vec<FeatureVector> = (range.start * steps..range.end * steps)
         .into_par_iter()
         .map(|i| {
             let (k, s) = (i / steps, (i % steps) as u32);
@@ -259,13 +274,26 @@ pub fn raw_model_bases(
     exp: &ImageExperiment,
     progress: &dyn crate::progress::Progress,
 ) -> Result<Vec<ModelBase>> {
+    raw_model_bases_range(exp, 0..exp.datasets, progress)
+}
+
+/// [`raw_model_bases`] for the data sets `range` only (clamped to the
+/// experiment's): the same model bases as the whole run's `range` slice,
+/// byte for byte ([`object_raw_data_range`]). An empty range gives none.
+pub fn raw_model_bases_range(
+    exp: &ImageExperiment,
+    range: std::ops::Range<usize>,
+    progress: &dyn crate::progress::Progress,
+) -> Result<Vec<ModelBase>> {
     exp.validate()?;
+    let range = range.start.min(exp.datasets)..range.end.min(exp.datasets);
     let models = exp.base.models();
-    let mut objects: Vec<Vec<RawAspectData>> = vec![Vec::new(); exp.datasets];
+    let mut objects: Vec<Vec<RawAspectData>> = vec![Vec::new(); range.len()];
     for model in &models {
-        let (sets, truth) = object_raw_data(exp, model, progress)?;
-        for (k, sites) in sets.into_iter().enumerate() {
-            objects[k].push(RawAspectData {
+        let (sets, truth) = object_raw_data_range(exp, model, range.clone(), progress)?;
+        for (j, sites) in sets.into_iter().enumerate() {
+            let k = range.start + j;
+            objects[j].push(RawAspectData {
                 object: model.name.clone(),
                 features: exp.base.features(),
                 topology: Topology::Circle {

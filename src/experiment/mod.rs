@@ -4,11 +4,13 @@
 //!
 //! * [`images`]: Model Bases I and II through render → extract (raw aspect
 //!   data with exact truth, one model base per data set).
+//! * [`shard`]: `--shard I/N`, a run split into disjoint slices by index.
 //! * [`sphere`]: the 3-DOF columns of Table III with the sphere Potts
 //!   baseline.
 //! * here: Table I/II rows, the circle baselines' scores and their tuning.
 
 pub mod images;
+pub mod shard;
 pub mod sphere;
 
 use rayon::prelude::*;

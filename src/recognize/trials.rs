@@ -421,6 +421,17 @@ pub struct TrialTotals {
 
 /// Sums trials.
 pub fn totals(kb: &KnowledgeBase, trials: &[TrialRecord]) -> TrialTotals {
+    totals_of(kb.kind, kb.aspect_count(), kb.classes.len(), trials)
+}
+
+/// [`totals`] from the knowledge base's kind, aspect and class counts
+/// (what merging shards of trials has, without the knowledge base).
+pub fn totals_of(
+    knowledge: KnowledgeKind,
+    aspects: usize,
+    classes: usize,
+    trials: &[TrialRecord],
+) -> TrialTotals {
     let n = trials.len();
     let correct = trials.iter().filter(|t| t.correct).count();
     let mean = |f: &dyn Fn(&TrialRecord) -> usize| {
@@ -431,7 +442,7 @@ pub fn totals(kb: &KnowledgeBase, trials: &[TrialRecord]) -> TrialTotals {
         }
     };
     TrialTotals {
-        knowledge: kb.kind,
+        knowledge,
         trials: n,
         correct,
         failures: n - correct,
@@ -453,8 +464,8 @@ pub fn totals(kb: &KnowledgeBase, trials: &[TrialRecord]) -> TrialTotals {
         },
         mean_views: mean(&|t| t.views),
         mean_nodes: mean(&|t| t.nodes),
-        aspects: kb.aspect_count(),
-        classes: kb.classes.len(),
+        aspects,
+        classes,
     }
 }
 
@@ -506,6 +517,21 @@ pub fn run_trials(
     n: usize,
     tick: &dyn crate::progress::Progress,
 ) -> Result<Vec<TrialRecord>> {
+    run_trials_range(kb, scene, cfg, seed, 0..n, tick)
+}
+
+/// [`run_trials`] for the trials `range` only (a shard, `aag recognize
+/// --table-iv --shard`): trial t is seeded by [`trial_seed`]`(seed, t)`
+/// whatever slice it runs in, so the records are those of the whole run's
+/// slice.
+pub fn run_trials_range(
+    kb: &KnowledgeBase,
+    scene: &Scene,
+    cfg: &RecognizeConfig,
+    seed: u64,
+    range: std::ops::Range<usize>,
+    tick: &dyn crate::progress::Progress,
+) -> Result<Vec<TrialRecord>> {
     cfg.validate()?;
     if scene.models.len() != kb.objects.len()
         || scene
@@ -520,7 +546,7 @@ pub fn run_trials(
             reason: "the scene's models or turntable steps do not match the knowledge base".into(),
         });
     }
-    (0..n)
+    range
         .into_par_iter()
         .map(|t| {
             let r = run_trial(kb, scene, cfg, seed, t);
