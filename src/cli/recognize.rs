@@ -85,7 +85,7 @@ pub struct RecognizeArgs {
     /// the trials of each model base and knowledge kind (trial t is seeded
     /// by its index, so it is the same in any shard), to --out as a shard
     /// folder for `aag merge`.
-    #[arg(long, value_name = "I/N", value_parser = super::merge::parse_shard, requires = "table_iv")]
+    #[arg(long, value_name = "I/N", value_parser = super::merge::parse_shard)]
     pub shard: Option<aag::experiment::shard::Shard>,
     /// Hypotheses printed with --image; 1..=1000.
     #[arg(long, default_value_t = 10, value_parser = super::args::count::<1, 1000>)]
@@ -466,6 +466,13 @@ impl Knowledge {
 pub fn run(args: RecognizeArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     let cfg = args.recog.config();
     cfg.validate()?;
+    if args.shard.is_some() && !args.table_iv {
+        // clap's `requires` counts a flag's default as present.
+        return Err(config_error(
+            "--shard",
+            "shards only Table IV's trials: give it with --table-iv",
+        ));
+    }
     match (&args.out, args.table_iv) {
         (Some(out), true) => io::check_output_folder(out, &[])?,
         (Some(out), false) => {

@@ -13,6 +13,7 @@ mod recognize;
 mod reliability;
 mod report;
 mod scene;
+mod shard;
 mod sphere;
 mod synth;
 mod tables;
