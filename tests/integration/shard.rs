@@ -278,3 +278,90 @@ fn four_table_iv_shards_under_parallel_merge_to_the_unsharded_run() {
         &["tables", "different runs"],
     );
 }
+
+/// scripts/slurm-tables.sh under a stand-in `sbatch` that runs each array
+/// task (and then the dependent merge) at once, as Slurm would on the
+/// nodes: the merged folder equals the unsharded run's.
+#[test]
+fn slurm_script_submits_the_shards_and_a_dependent_merge() {
+    let tmp = tempfile::tempdir().unwrap();
+    let bin = tmp.path().join("bin");
+    std::fs::create_dir(&bin).unwrap();
+    let log = tmp.path().join("sbatch.log");
+    // The stand-in: records its arguments, applies --export, runs the
+    // script once per array index (or once), prints a job id.
+    let fake = format!(
+        r#"#!/usr/bin/env bash
+set -euo pipefail
+echo "$*" >> '{log}'
+array='' ; exports=''
+while [ $# -gt 0 ]; do
+  case "$1" in
+    --array) array=$2; shift 2 ;;
+    --export) exports=$2; shift 2 ;;
+    --parsable) shift ;;
+    --*) shift 2 ;;
+    *) break ;;
+  esac
+done
+IFS=, read -ra kv <<< "$exports"
+for e in "${{kv[@]}}"; do [ "$e" = ALL ] || export "$e"; done
+if [ -n "$array" ]; then
+  for i in $(seq "${{array%-*}}" "${{array#*-}}"); do SLURM_ARRAY_TASK_ID=$i bash "$@" >/dev/null; done
+else
+  bash "$@" >/dev/null
+fi
+echo 4242
+"#,
+        log = log.display()
+    );
+    let sbatch = bin.join("sbatch");
+    std::fs::write(&sbatch, fake).unwrap();
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(&sbatch, std::fs::Permissions::from_mode(0o755)).unwrap();
+    let args = [
+        "--datasets-i",
+        "2",
+        "--datasets-ii",
+        "1",
+        "--steps",
+        "8",
+        "--size",
+        "64x48",
+        "--tuning-datasets",
+        "1",
+        "--skip",
+        "iii",
+        "--no-report",
+    ];
+    let full = tmp.path().join("full");
+    aag()
+        .arg("tables")
+        .args(args)
+        .args(["-q", "--out"])
+        .arg(&full)
+        .assert()
+        .success();
+    let out = tmp.path().join("slurm");
+    let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("scripts/slurm-tables.sh");
+    let path = format!(
+        "{}:{}",
+        bin.display(),
+        std::env::var("PATH").unwrap_or_default()
+    );
+    let status = std::process::Command::new("bash")
+        .arg(&script)
+        .arg("3")
+        .arg(&out)
+        .args(args)
+        .env("PATH", path)
+        .env("AAG", assert_cmd::cargo::cargo_bin("aag"))
+        .env("CPUS", "1")
+        .status()
+        .unwrap();
+    assert!(status.success());
+    assert_same_tree(&full, &out);
+    let calls = std::fs::read_to_string(&log).unwrap();
+    assert!(calls.contains("--array 1-3"), "{calls}");
+    assert!(calls.contains("--dependency afterok:4242"), "{calls}");
+}
