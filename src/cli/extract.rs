@@ -63,6 +63,14 @@ pub struct ExtractOptions {
     /// sizes are an error).
     #[arg(long)]
     pub resize: bool,
+    /// Long side of the working image, pixels: larger views (full-size
+    /// photos) are decoded downscaled to it (JPEG in the DCT domain) and
+    /// detected there, the detector's pixel lengths scaled by the long
+    /// side / 320 as `aag tables --size` scales them (--roi, --mask and
+    /// --background are then in working pixels); views at or below it are
+    /// detected as they are. 0 = always full size; else 16..=16384.
+    #[arg(long, value_name = "PX", default_value_t = folder::DEFAULT_WORK_SIZE, value_parser = work_size)]
+    pub work_size: u32,
     /// Detector configuration (JSON of `ExtractorConfig`: `detector` and
     /// `tuning`; missing fields take their defaults).
     #[arg(long, value_name = "FILE")]
@@ -151,6 +159,7 @@ impl ExtractOptions {
             skip_unreadable: self.skip_unreadable,
             resize: self.resize,
             thumbnail_width: None,
+            work_size: (self.work_size > 0).then_some(self.work_size),
         })
     }
 
@@ -200,6 +209,18 @@ impl ExtractOptions {
 }
 
 /// The reason of a scene error without its field name.
+/// The value parser of `--work-size`: 0 (off) or a side within 16..=16384.
+fn work_size(s: &str) -> Result<u32, String> {
+    match s.trim().parse::<u32>() {
+        Ok(0) => Ok(0),
+        Ok(n) if (16..=folder::MAX_IMAGE_SIDE).contains(&n) => Ok(n),
+        _ => Err(format!(
+            "must be 0 (full size) or a whole number of pixels within 16..={}",
+            folder::MAX_IMAGE_SIDE
+        )),
+    }
+}
+
 fn scene_reason(e: Error) -> String {
     match e {
         Error::Config { reason, .. } => reason,

@@ -22,6 +22,12 @@ use crate::progress::Progress;
 pub const MAX_IMAGE_SIDE: u32 = 16_384;
 /// Largest decoder allocation, bytes.
 pub const MAX_DECODE_BYTES: u64 = 1 << 30;
+/// Default long side of the working image, pixels ([`FolderConfig::work_size`],
+/// `aag extract/run --work-size`): twice the detectors' reference width
+/// ([`crate::experiment::images::DETECTOR_REFERENCE_WIDTH`]), so 640×480
+/// views and anything smaller are detected at their own size, as before,
+/// and a 12-megapixel photo at 640×480.
+pub const DEFAULT_WORK_SIZE: u32 = 640;
 /// Names of the manifest files looked for in an image folder, in order.
 pub const MANIFEST_NAMES: [&str; 2] = ["manifest.txt", "images.txt"];
 
@@ -191,6 +197,91 @@ pub fn decode_image(path: &Path, bytes: &[u8]) -> Result<DynamicImage> {
     Ok(img)
 }
 
+/// The working size of a view of `size` for the long-side limit `work`:
+/// `size` itself when its long side is at most `work` (or without a
+/// limit; views are never enlarged), else scaled so that its long side is
+/// `work` (each side rounded, at least 1).
+pub fn work_dimensions(size: (u32, u32), work: Option<u32>) -> (u32, u32) {
+    let (w, h) = size;
+    let long = w.max(h);
+    match work {
+        Some(n) if n >= 1 && long > n => {
+            let side = |x: u32| ((x as f64 * n as f64 / long as f64).round() as u32).clamp(1, n);
+            (side(w), side(h))
+        }
+        _ => size,
+    }
+}
+
+/// Decodes an image straight to `target` (smaller than the image): a JPEG
+/// by DCT-domain downscaled decoding (jpeg-decoder's `scale`: the smallest
+/// of 1/8, 1/4, 1/2, 1 of the coded size that is at least `target`, so only
+/// that many pixels are ever reconstructed), other formats whole; then
+/// resized to exactly `target` with a triangle (bilinear, widened to the
+/// scale: every source pixel counts) filter. Limits and errors as
+/// [`decode_image`].
+pub fn decode_image_at(path: &Path, bytes: &[u8], target: (u32, u32)) -> Result<DynamicImage> {
+    let (w, h) = image_dimensions(path, bytes)?;
+    let img = if image::guess_format(bytes).ok() == Some(image::ImageFormat::Jpeg) {
+        match decode_jpeg_scaled(bytes, target) {
+            Some(Ok(img)) => img,
+            Some(Err(reason)) => {
+                return Err(Error::bad_file(path, format!("corrupt image: {reason}")))
+            }
+            // A pixel format the scaled decoder does not convert (CMYK):
+            // the full decode.
+            None => decode_image(path, bytes)?,
+        }
+    } else {
+        decode_image(path, bytes)?
+    };
+    if img.width() > w || img.height() > h {
+        return Err(Error::bad_file(
+            path,
+            "decoded size differs from the header",
+        ));
+    }
+    Ok(if (img.width(), img.height()) != target {
+        img.resize_exact(target.0, target.1, image::imageops::FilterType::Triangle)
+    } else {
+        img
+    })
+}
+
+/// A JPEG decoded at the smallest DCT scale at least `target`; `None` for
+/// a pixel format other than grey or RGB.
+fn decode_jpeg_scaled(
+    bytes: &[u8],
+    target: (u32, u32),
+) -> Option<std::result::Result<DynamicImage, String>> {
+    let mut dec = jpeg_decoder::Decoder::new(Cursor::new(bytes));
+    dec.set_max_decoding_buffer_size(MAX_DECODE_BYTES as usize);
+    let side = |x: u32| x.clamp(1, u16::MAX as u32) as u16;
+    let (w, h) = match dec.scale(side(target.0), side(target.1)) {
+        Ok(d) => d,
+        Err(e) => return Some(Err(e.to_string())),
+    };
+    let format = dec.info().map(|i| i.pixel_format);
+    if !matches!(
+        format,
+        Some(jpeg_decoder::PixelFormat::L8 | jpeg_decoder::PixelFormat::RGB24)
+    ) {
+        return None;
+    }
+    let pixels = match dec.decode() {
+        Ok(p) => p,
+        Err(e) => return Some(Err(e.to_string())),
+    };
+    let (w, h) = (u32::from(w), u32::from(h));
+    let img = match format {
+        Some(jpeg_decoder::PixelFormat::L8) => {
+            image::GrayImage::from_raw(w, h, pixels).map(DynamicImage::ImageLuma8)
+        }
+        _ => image::RgbImage::from_raw(w, h, pixels).map(DynamicImage::ImageRgb8),
+    };
+    Some(img.ok_or_else(|| "decoded data shorter than the image".to_string()))
+}
+
 /// Everything extraction of one image folder needs besides the images:
 /// the options of `aag extract`, as plain data.
 #[derive(Debug, Clone)]
@@ -222,6 +313,15 @@ pub struct FolderConfig {
     pub resize: bool,
     /// Also make a PNG thumbnail this many pixels wide of every view.
     pub thumbnail_width: Option<u32>,
+    /// Long side of the working image, pixels: views whose long side is
+    /// larger are decoded downscaled ([`decode_image_at`]) and detected at
+    /// [`work_dimensions`], with the detector's pixel lengths scaled by
+    /// (working long side) / [`crate::experiment::images::DETECTOR_REFERENCE_WIDTH`]
+    /// as `aag tables --size` scales them (`scaled_detector`), and the
+    /// scene's ROI, mask and background are in working pixels. Views at or
+    /// below it are detected at their own size with the configuration as
+    /// given. `None`: always the full size.
+    pub work_size: Option<u32>,
 }
 
 impl FolderConfig {
@@ -240,7 +340,24 @@ impl FolderConfig {
             skip_unreadable: false,
             resize: false,
             thumbnail_width: None,
+            work_size: Some(DEFAULT_WORK_SIZE),
         }
+    }
+
+    /// The working size of views of `size` and the configuration they are
+    /// detected with there (`self` unchanged at full size; the detector's
+    /// pixel lengths scaled when downscaled, see [`FolderConfig::work_size`]).
+    pub fn at_work_size(&self, size: (u32, u32)) -> ((u32, u32), FolderConfig) {
+        let work = work_dimensions(size, self.work_size);
+        let mut cfg = self.clone();
+        if work != size {
+            let long = work.0.max(work.1) as f64;
+            cfg.extractor.detector = crate::experiment::images::scaled_detector(
+                &self.extractor.detector,
+                long / crate::experiment::images::DETECTOR_REFERENCE_WIDTH as f64,
+            );
+        }
+        (work, cfg)
     }
 }
 
@@ -302,7 +419,13 @@ pub fn extract_images(
         .par_iter()
         .map(|p| read(p).and_then(|b| image_dimensions(p, &b)))
         .collect();
-    let size = common_size(folder, images, &headers, cfg)?;
+    let full = common_size(folder, images, &headers, cfg)?;
+    // Views are detected at the working size, with the configuration for
+    // it; decoded one per worker at a time (rayon's map streams: each
+    // worker holds one image's bytes and pixels, only the feature vectors
+    // are collected), so memory does not grow with the folder.
+    let (size, work_cfg) = cfg.at_work_size(full);
+    let cfg = &work_cfg;
     cfg.scene.check(size.0, size.1)?;
 
     progress.start(&object, images.len() as u64);
@@ -314,7 +437,7 @@ pub fn extract_images(
                 Ok((None, None))
             } else {
                 read(p)
-                    .and_then(|b| extract_one(p, &b, size, cfg))
+                    .and_then(|b| extract_one(p, &b, full, size, cfg))
                     .or_else(|e| {
                         if skip && matches!(e, Error::BadFile { .. }) {
                             Ok((None, None))
@@ -370,7 +493,7 @@ pub fn extract_images(
         sites: out_sites,
         truth,
         directions: None,
-        source: Some(source_record(folder, images, &skipped, size, cfg)),
+        source: Some(source_record(folder, images, &skipped, full, size, cfg)),
     };
     labels.validate().map_err(Error::InvalidData)?;
     Ok(FolderExtraction {
@@ -419,9 +542,20 @@ fn common_size(
 /// names its flag instead).
 pub const RESIZE_HINT: &str = "set `resize` to scale all images to the first one's size";
 
-/// Decodes, resizes and detects one image.
-fn extract_one(p: &Path, bytes: &[u8], size: (u32, u32), cfg: &FolderConfig) -> Result<Site> {
-    let img = decode_image(p, bytes)?;
+/// Decodes, resizes and detects one image: the folder's views are `full`,
+/// detected at `size` (downscaled on decoding when smaller).
+fn extract_one(
+    p: &Path,
+    bytes: &[u8],
+    full: (u32, u32),
+    size: (u32, u32),
+    cfg: &FolderConfig,
+) -> Result<Site> {
+    let img = if size != full {
+        decode_image_at(p, bytes, size)?
+    } else {
+        decode_image(p, bytes)?
+    };
     let img = if (img.width(), img.height()) != size {
         img.resize_exact(size.0, size.1, image::imageops::FilterType::Triangle)
     } else {
@@ -445,9 +579,10 @@ fn source_record(
     images: &[PathBuf],
     skipped: &[String],
     size: (u32, u32),
+    work: (u32, u32),
     cfg: &FolderConfig,
 ) -> serde_json::Value {
-    serde_json::json!({
+    let mut v = serde_json::json!({
         "folder": folder.display().to_string(),
         "images": images.iter().map(|p| file_name(p)).collect::<Vec<_>>(),
         "skipped": skipped,
@@ -460,7 +595,13 @@ fn source_record(
             "mask": cfg.scene_files.mask.as_ref().map(|p| p.display().to_string()),
             "background": cfg.scene_files.background.as_ref().map(|p| p.display().to_string()),
         },
-    })
+    });
+    // Recorded only when the views were downscaled (the extractor's
+    // `config` above is then the scaled one they were detected with).
+    if work != size {
+        v["work_size"] = serde_json::json!([work.0, work.1]);
+    }
+    v
 }
 
 /// `Error` is not `Clone`; rebuild the user-facing variants.
