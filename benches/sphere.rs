@@ -5,8 +5,7 @@
 //! 100 000-gon, coordinates written with 6 decimals as OFF): reading it
 //! (parse, planarity, triangulation, merging) and its features at Q = 14.
 
-use aag::aag::sphere::sphere_defaults;
-use aag::aag::{build_with, SphereStrategy};
+use aag::aag::sphere::{build_sphere_base, sphere_defaults};
 use aag::cad::builtin::l_block;
 use aag::cad::polyhedron::GENERIC_POSE;
 use aag::cad::{
@@ -27,9 +26,8 @@ fn builder(c: &mut Criterion) {
         let noisy = inject_noise(&clean, 10.0, 1).expect("valid noise");
         g.throughput(Throughput::Elements(sphere.len() as u64));
         let mb = ModelBase::new(vec![noisy.data]).expect("valid data");
-        let strategy = SphereStrategy::new(&sphere);
         g.bench_with_input(BenchmarkId::from_parameter(q), &mb, |b, mb| {
-            b.iter(|| build_with(mb, &sphere_defaults(), &strategy).expect("builds"))
+            b.iter(|| build_sphere_base(mb, &sphere, &sphere_defaults()).expect("builds"))
         });
     }
     g.finish();

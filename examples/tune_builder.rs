@@ -114,7 +114,7 @@ fn main() {
                         let hit = l
                             .iter()
                             .zip(truth)
-                            .filter(|(&c, t)| out.classes.get(c as usize) == Some(*t))
+                            .filter(|(&c, t)| out.class(c) == *t)
                             .count();
                         acc[k] += 100.0 * hit as f64 / truth.len() as f64 / rsets.len() as f64;
                     }

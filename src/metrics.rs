@@ -9,7 +9,7 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::aag::{assoc, BuildOutput, ErrorType, ObjectAag, MISSING};
+use crate::aag::{assoc, BuildOutput, ClassId, ErrorType, ObjectAag, SiteLabel};
 use crate::labels::{ClassCandidate, ModelBase, Topology};
 use crate::viewspace::{Circle, GeodesicSphere, ViewSpace};
 
@@ -141,40 +141,46 @@ pub struct ModelBaseMetrics {
 
 /// S of labels (class indices) over the edges of `space`: pairs with a
 /// missing site are skipped.
-pub fn smoothness<V: ViewSpace>(space: &V, labels: &[u32], d: impl Fn(u32, u32) -> f64) -> f64 {
+pub fn smoothness<V: ViewSpace, L: SiteLabel>(
+    space: &V,
+    labels: &[L],
+    d: impl Fn(ClassId, ClassId) -> f64,
+) -> f64 {
     space
         .edges()
-        .map(|(a, b)| (labels[a], labels[b]))
-        .filter(|&(a, b)| a != MISSING && b != MISSING)
+        .filter_map(|(a, b)| Some((labels[a].class()?, labels[b].class()?)))
         .map(|(a, b)| d(a, b))
         .sum()
 }
 
 /// E of labels against raw data.
-pub fn error_to_raw(labels: &[u32], raw: &[u32], d: impl Fn(u32, u32) -> f64) -> f64 {
+pub fn error_to_raw<L: SiteLabel>(
+    labels: &[L],
+    raw: &[Option<ClassId>],
+    d: impl Fn(ClassId, ClassId) -> f64,
+) -> f64 {
     labels
         .iter()
         .zip(raw)
-        .filter(|&(&c, &o)| c != MISSING && o != MISSING)
-        .map(|(&c, &o)| d(c, o))
+        .filter_map(|(&c, &o)| Some((c.class()?, o?)))
+        .map(|(c, o)| d(c, o))
         .sum()
 }
 
 /// η of labels against raw data, the steps summed over the edges of
 /// `space` (the circle's consecutive sites, the sphere's site graph).
-pub fn demerit<V: ViewSpace>(
+pub fn demerit<V: ViewSpace, L: SiteLabel>(
     space: &V,
-    labels: &[u32],
-    raw: &[u32],
+    labels: &[L],
+    raw: &[Option<ClassId>],
     cfg: &DemeritConfig,
-    d: impl Fn(u32, u32) -> f64,
+    d: impl Fn(ClassId, ClassId) -> f64,
 ) -> Demerit {
     let (mut smooth, mut jumps) = (0.0, 0.0);
     for (a, b) in space.edges() {
-        let (x, y) = (labels[a], labels[b]);
-        if x == MISSING || y == MISSING {
+        let (Some(x), Some(y)) = (labels[a].class(), labels[b].class()) else {
             continue;
-        }
+        };
         let step = d(x, y);
         if step > cfg.tau {
             jumps += 1.0;
@@ -293,7 +299,7 @@ pub fn object_metrics<V: ViewSpace>(
     raw: &[Option<ClassCandidate>],
     cfg: &DemeritConfig,
 ) -> ObjectMetrics {
-    let d = |a: u32, b: u32| out.distance(a, b);
+    let d = |a: ClassId, b: ClassId| out.distance(a, b);
     let g = o.raw.len().max(1);
     let circle = matches!(o.topology, Topology::Circle { .. });
     let cleaned: Vec<ClassCandidate> = o.labels.iter().map(|&c| out.class(c).clone()).collect();
@@ -437,12 +443,10 @@ pub fn sphere_metrics(
         return SphereMetrics::default();
     };
     let m = object_metrics(sphere, out, o, None, &[], demerit);
-    let acc = |labels: &[u32]| {
+    let acc = |labels: Vec<Option<ClassId>>| {
         truth.map(|t| {
-            let seen: Vec<Option<&ClassCandidate>> = labels
-                .iter()
-                .map(|&c| (c != MISSING).then(|| out.class(c)))
-                .collect();
+            let seen: Vec<Option<&ClassCandidate>> =
+                labels.iter().map(|c| c.map(|c| out.class(c))).collect();
             let t: Vec<Option<&ClassCandidate>> = t.iter().map(Some).collect();
             site_accuracy(&seen, &t)
         })
@@ -461,8 +465,8 @@ pub fn sphere_metrics(
         correctness: assoc::correctness(&out.assoc_phase2, &out.assoc, out.config.t1),
         err_redn: err_redn(e, e0),
         census: m.census,
-        accuracy_raw: acc(&o.raw),
-        accuracy_out: acc(&o.labels),
+        accuracy_raw: acc(o.raw.clone()),
+        accuracy_out: acc(o.labels.iter().copied().map(Some).collect()),
     }
 }
 
@@ -503,15 +507,23 @@ pub fn mean_var(xs: &[f64]) -> (f64, f64) {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::aag::class_id::ids;
 
-    fn unit(a: u32, b: u32) -> f64 {
-        (a as f64 - b as f64).abs()
+    fn raw(xs: &[u32]) -> Vec<Option<ClassId>> {
+        ids(xs).into_iter().map(Some).collect()
+    }
+
+    fn unit(a: ClassId, b: ClassId) -> f64 {
+        (a.get() as f64 - b.get() as f64).abs()
     }
 
     #[test]
     fn smoothness_is_circular() {
         // 0 0 1 1: steps 0,1,0,1 (the last wraps to the first).
-        assert_eq!(smoothness(&Circle { sites: 4 }, &[0, 0, 1, 1], unit), 2.0);
+        assert_eq!(
+            smoothness(&Circle { sites: 4 }, &ids(&[0, 0, 1, 1]), unit),
+            2.0
+        );
     }
 
     #[test]
@@ -525,8 +537,8 @@ mod tests {
         // labels 0 1 3 3 vs raw 0 1 3 2: steps 1 (small), 2 (jump), 0, 3 (jump).
         let d = demerit(
             &Circle { sites: 4 },
-            &[0, 1, 3, 3],
-            &[0, 1, 3, 2],
+            &ids(&[0, 1, 3, 3]),
+            &raw(&[0, 1, 3, 2]),
             &cfg,
             unit,
         );

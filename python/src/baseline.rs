@@ -1,7 +1,7 @@
 //! The baselines (other ways to clean the same labels) and the measures
 //! against the truth, over 1-D label arrays (−1 = missing view).
 
-use aag::aag::MISSING;
+use aag::aag::ClassId;
 use aag::baseline::sphere::{potts_graph_icm, DEFAULT_SPHERE_POTTS_LAMBDA};
 use aag::baseline::{
     mode_filter as lib_mode_filter, potts_circle as lib_potts, DEFAULT_MODE_WINDOW,
@@ -18,7 +18,11 @@ use crate::errors::{lift, Failure};
 /// Labels as dense class indices (the library's baselines index arrays by
 /// label), with the table back to the caller's labels. −1 is a missing
 /// view; other negative values are refused.
-fn dense(py: Python<'_>, x: &Bound<'_, PyAny>, field: &str) -> PyResult<(Vec<u32>, Vec<i64>)> {
+fn dense(
+    py: Python<'_>,
+    x: &Bound<'_, PyAny>,
+    field: &str,
+) -> PyResult<(Vec<Option<ClassId>>, Vec<i64>)> {
     let (_, v) = int_array(py, x, field, 1, "a label per site")?;
     let mut seen: Vec<i64> = v.iter().copied().filter(|&l| l != -1).collect();
     seen.sort_unstable();
@@ -34,21 +38,25 @@ fn dense(py: Python<'_>, x: &Bound<'_, PyAny>, field: &str) -> PyResult<(Vec<u32
         .iter()
         .map(|&l| {
             if l == -1 {
-                MISSING
+                None
             } else {
-                seen.binary_search(&l).map_or(MISSING, |i| i as u32)
+                seen.binary_search(&l).ok().and_then(ClassId::from_index)
             }
         })
         .collect();
     Ok((out, seen))
 }
 
-fn back<'py>(py: Python<'py>, labels: Vec<u32>, table: &[i64]) -> Bound<'py, PyArray1<i64>> {
+fn back<'py>(
+    py: Python<'py>,
+    labels: Vec<Option<ClassId>>,
+    table: &[i64],
+) -> Bound<'py, PyArray1<i64>> {
     PyArray1::from_vec(
         py,
         labels
             .into_iter()
-            .map(|c| table.get(c as usize).copied().unwrap_or(-1))
+            .map(|c| c.and_then(|c| table.get(c.index()).copied()).unwrap_or(-1))
             .collect(),
     )
 }
@@ -108,7 +116,7 @@ pub fn potts_sphere<'py>(
     let lam = lambda(py, lam)?;
     let (l, table) = dense(py, labels, "labels")?;
     let frequency = in_range(py, "frequency", frequency, 1, 200)? as usize;
-    let out = py.detach(|| -> Result<Vec<u32>, Failure> {
+    let out = py.detach(|| -> Result<Vec<Option<ClassId>>, Failure> {
         let sphere = GeodesicSphere::new(frequency)?;
         if sphere.len() != l.len() {
             return Err(Failure::bad(

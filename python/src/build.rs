@@ -102,7 +102,7 @@ fn check_document(doc: &AagDocument) -> Checked<()> {
         }
     }
     for (i, a) in doc.aspects.iter().enumerate() {
-        if a.class_index as usize >= k || a.start >= g || a.extent > g {
+        if a.class_index.index() >= k || a.start >= g || a.extent > g {
             return bad(
                 &format!("aspects[{i}]"),
                 format!("class index, start or extent outside {k} classes and {g} sites"),
@@ -304,7 +304,7 @@ impl PyAag {
             .doc
             .aspects
             .iter()
-            .flat_map(|a| [a.start as i64, a.extent as i64, a.class_index as i64])
+            .flat_map(|a| [a.start as i64, a.extent as i64, a.class_index.get() as i64])
             .collect();
         matrix_i64(py, self.doc.aspects.len(), 3, data)
     }

@@ -13,12 +13,13 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
+use super::ClassId;
 use crate::labels::ClassCandidate;
 
 /// Sparse ASSOC_TABLE over the class-candidates of a model base.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct AssocTable {
-    rows: Vec<BTreeMap<u32, u64>>,
+    rows: Vec<BTreeMap<ClassId, u64>>,
     totals: Vec<u64>,
 }
 
@@ -42,18 +43,18 @@ impl AssocTable {
     }
 
     /// Adds `n` to ASSOC[observed][actual].
-    pub fn add(&mut self, observed: u32, actual: u32, n: u64) {
+    pub fn add(&mut self, observed: ClassId, actual: ClassId, n: u64) {
         if n == 0 {
             return;
         }
-        let o = observed as usize;
+        let o = observed.index();
         *self.rows[o].entry(actual).or_insert(0) += n;
         self.totals[o] += n;
     }
 
     /// ASSOC[observed][actual].
-    pub fn count(&self, observed: u32, actual: u32) -> u64 {
-        self.rows[observed as usize]
+    pub fn count(&self, observed: ClassId, actual: ClassId) -> u64 {
+        self.rows[observed.index()]
             .get(&actual)
             .copied()
             .unwrap_or(0)
@@ -61,8 +62,8 @@ impl AssocTable {
 
     /// P(actual | observed) = ASSOC[o][a] / Σ_a' ASSOC[o][a']; 0 for a row
     /// with no counts (nothing is known about `observed` yet).
-    pub fn p(&self, actual: u32, observed: u32) -> f64 {
-        let t = self.totals[observed as usize];
+    pub fn p(&self, actual: ClassId, observed: ClassId) -> f64 {
+        let t = self.totals[observed.index()];
         if t == 0 {
             0.0
         } else {
@@ -71,16 +72,16 @@ impl AssocTable {
     }
 
     /// Σ_a ASSOC[observed][a]: how many sites the row's estimates rest on.
-    pub fn support(&self, observed: u32) -> u64 {
-        self.totals[observed as usize]
+    pub fn support(&self, observed: ClassId) -> u64 {
+        self.totals[observed.index()]
     }
 
     /// Non-zero entries `(observed, actual, count)` in index order.
-    pub fn entries(&self) -> impl Iterator<Item = (u32, u32, u64)> + '_ {
-        self.rows
-            .iter()
-            .enumerate()
-            .flat_map(|(o, row)| row.iter().map(move |(&a, &n)| (o as u32, a, n)))
+    pub fn entries(&self) -> impl Iterator<Item = (ClassId, ClassId, u64)> + '_ {
+        self.rows.iter().enumerate().flat_map(|(o, row)| {
+            row.iter()
+                .map(move |(&a, &n)| (ClassId::new(o as u32), a, n))
+        })
     }
 
     /// Dense form for output, with the class vectors.
@@ -88,7 +89,7 @@ impl AssocTable {
         let n = self.len();
         let mut counts = vec![vec![0u64; n]; n];
         for (o, a, c) in self.entries() {
-            counts[o as usize][a as usize] = c;
+            counts[o.index()][a.index()] = c;
         }
         AssocOutput {
             classes: classes.to_vec(),
@@ -156,7 +157,7 @@ impl AssocPrior {
         let mut t = table.clone();
         for (o, a, n) in &self.pairs {
             if let (Ok(oi), Ok(ai)) = (classes.binary_search(o), classes.binary_search(a)) {
-                t.add(oi as u32, ai as u32, *n);
+                t.add(ClassId::new(oi as u32), ClassId::new(ai as u32), *n);
             }
         }
         t
@@ -169,7 +170,7 @@ impl AssocPrior {
 /// are the estimates Phase II made: the (observed, actual) pairs with a
 /// non-zero count after Phase II. 100 when there are none.
 pub fn correctness(after_phase2: &AssocTable, after_phase3: &AssocTable, t1: f64) -> f64 {
-    let pairs: Vec<(u32, u32)> = after_phase2.entries().map(|(o, a, _)| (o, a)).collect();
+    let pairs: Vec<(ClassId, ClassId)> = after_phase2.entries().map(|(o, a, _)| (o, a)).collect();
     if pairs.is_empty() {
         return 100.0;
     }
@@ -183,17 +184,18 @@ pub fn correctness(after_phase2: &AssocTable, after_phase3: &AssocTable, t1: f64
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::aag::class_id::c;
 
     #[test]
     fn probabilities_are_row_normalised() {
         let mut t = AssocTable::new(3);
-        t.add(0, 0, 6);
-        t.add(0, 1, 2);
-        t.add(2, 1, 1);
-        assert_eq!(t.p(0, 0), 0.75);
-        assert_eq!(t.p(1, 0), 0.25);
-        assert_eq!(t.p(1, 2), 1.0);
-        assert_eq!(t.p(0, 1), 0.0, "an empty row knows nothing");
+        t.add(c(0), c(0), 6);
+        t.add(c(0), c(1), 2);
+        t.add(c(2), c(1), 1);
+        assert_eq!(t.p(c(0), c(0)), 0.75);
+        assert_eq!(t.p(c(1), c(0)), 0.25);
+        assert_eq!(t.p(c(1), c(2)), 1.0);
+        assert_eq!(t.p(c(0), c(1)), 0.0, "an empty row knows nothing");
     }
 
     #[test]
@@ -216,20 +218,20 @@ mod tests {
         );
         // Classes ⟨1⟩ ⟨2⟩ ⟨5⟩: ⟨1⟩ observed as actual ⟨2⟩ once.
         let t = p.added_to(&AssocTable::new(3), &[fv(1), fv(2), fv(5)]);
-        assert_eq!(t.count(0, 1), 1);
-        assert_eq!(t.count(1, 1), 1);
-        assert_eq!(t.support(2), 0);
+        assert_eq!(t.count(c(0), c(1)), 1);
+        assert_eq!(t.count(c(1), c(1)), 1);
+        assert_eq!(t.support(c(2)), 0);
     }
 
     #[test]
     fn correctness_counts_entries_that_keep_their_side() {
         let mut a = AssocTable::new(2);
-        a.add(1, 0, 3); // P(0|1) = 1 ≥ 0.5
-        a.add(0, 0, 10);
+        a.add(c(1), c(0), 3); // P(0|1) = 1 ≥ 0.5
+        a.add(c(0), c(0), 10);
         let mut b = a.clone();
-        b.add(1, 1, 7); // P(0|1) = 0.3 < 0.5; (1,1) is new in Phase III
-                        // Phase II's entries: (0,0) keeps its side, (1,0) flips; (1,1) is
-                        // not a Phase II estimate and is not judged.
+        b.add(c(1), c(1), 7); // P(0|1) = 0.3 < 0.5; (1,1) is new in Phase III
+                              // Phase II's entries: (0,0) keeps its side, (1,0) flips; (1,1) is
+                              // not a Phase II estimate and is not judged.
         let c = correctness(&a, &b, 0.5);
         assert!((c - 50.0).abs() < 1e-9, "{c}");
     }

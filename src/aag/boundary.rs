@@ -16,7 +16,7 @@
 use serde::{Deserialize, Serialize};
 
 use super::assoc::AssocTable;
-use super::candidates::MISSING;
+use super::{ClassId, MISSING};
 
 /// How ASSOC_TABLE estimates enter a decision boundary: the readings of a
 /// vague passage of the paper, compared against ground truth in
@@ -75,9 +75,9 @@ impl DecisionRule {
 }
 
 /// What a decision boundary needs to know besides the region.
-pub struct CostModel<'a> {
+pub(crate) struct CostModel<'a> {
     /// d(i, j)² between class-candidate indices.
-    pub dist_sq: &'a dyn Fn(u32, u32) -> f64,
+    pub dist_sq: &'a dyn Fn(ClassId, ClassId) -> f64,
     /// Current ASSOC_TABLE estimates.
     pub assoc: &'a AssocTable,
     /// The reading in use.
@@ -92,7 +92,7 @@ pub struct CostModel<'a> {
 impl CostModel<'_> {
     /// The plain (ASSOC-free) error of class `x` at a site observed as
     /// `o`: d(o, x)², or [o ≠ x] for the mismatch rules.
-    pub fn square(&self, o: u32, x: u32) -> f64 {
+    pub fn square(&self, o: ClassId, x: ClassId) -> f64 {
         if o == MISSING || o == x {
             0.0
         } else if matches!(
@@ -109,7 +109,7 @@ impl CostModel<'_> {
     }
 
     /// ASSOC-aware error of class `x` at a site observed as `o`.
-    pub fn with_assoc(&self, o: u32, x: u32) -> f64 {
+    pub fn with_assoc(&self, o: ClassId, x: ClassId) -> f64 {
         if o == MISSING || o == x {
             return 0.0;
         }
@@ -148,10 +148,10 @@ impl CostModel<'_> {
 /// (then the smaller b), which keeps the result independent of where the
 /// circle starts. Returns (b, cost).
 pub(crate) fn best_split(
-    obs: &[u32],
-    left: u32,
-    right: u32,
-    cost: impl Fn(u32, u32) -> f64,
+    obs: &[ClassId],
+    left: ClassId,
+    right: ClassId,
+    cost: impl Fn(ClassId, ClassId) -> f64,
 ) -> (usize, f64) {
     let d = obs.len();
     // c(b) = Σ_{k<b} cost(o_k, L) + (Σ_k cost(o_k, R) − Σ_{k<b} cost(o_k, R)),
@@ -181,9 +181,9 @@ pub(crate) fn best_split(
 /// `right` (Fig. 7, steps a–c). Returns the position b and whether the
 /// ASSOC boundary was the one taken.
 pub(crate) fn decision_boundary(
-    obs: &[u32],
-    left: u32,
-    right: u32,
+    obs: &[ClassId],
+    left: ClassId,
+    right: ClassId,
     model: &CostModel,
 ) -> (usize, bool) {
     let (b_sq, _) = best_split(obs, left, right, |o, x| model.square(o, x));
@@ -207,16 +207,17 @@ pub(crate) fn decision_boundary(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::aag::class_id::{c, ids};
 
-    fn unit(a: u32, b: u32) -> f64 {
-        let d = a as f64 - b as f64;
+    fn unit(a: ClassId, b: ClassId) -> f64 {
+        let d = a.get() as f64 - b.get() as f64;
         d * d
     }
 
     #[test]
     fn split_follows_the_data() {
         // L=0, R=4; observations 0 1 3 4 → boundary between 1 and 3 (b=2).
-        let (b, c) = best_split(&[0, 1, 3, 4], 0, 4, unit);
+        let (b, c) = best_split(&ids(&[0, 1, 3, 4]), c(0), c(4), unit);
         assert_eq!(b, 2);
         assert_eq!(c, 2.0);
     }
@@ -224,7 +225,7 @@ mod tests {
     #[test]
     fn ties_go_to_the_middle() {
         // All missing: every b costs 0; δ = 4 → b = 2.
-        let (b, _) = best_split(&[MISSING; 4], 0, 1, |o, x| {
+        let (b, _) = best_split(&[MISSING; 4], c(0), c(1), |o, x| {
             if o == MISSING {
                 0.0
             } else {
@@ -240,8 +241,8 @@ mod tests {
         // sites with R (b=0). If ASSOC says 8 is what 0 looks like
         // (P(0|8) = 1), the ASSOC boundary gives the two 8s to L (b=2).
         let mut assoc = AssocTable::new(10);
-        assoc.add(8, 0, 5);
-        let d = |a: u32, b: u32| unit(a, b);
+        assoc.add(c(8), c(0), 5);
+        let d = |a: ClassId, b: ClassId| unit(a, b);
         let model = CostModel {
             dist_sq: &d,
             assoc: &assoc,
@@ -249,11 +250,17 @@ mod tests {
             t1: 0.5,
             min_support: 1,
         };
-        assert_eq!(decision_boundary(&[8, 8, 9, 9], 0, 9, &model), (2, true));
+        assert_eq!(
+            decision_boundary(&ids(&[8, 8, 9, 9]), c(0), c(9), &model),
+            (2, true)
+        );
         let plain = CostModel {
             rule: DecisionRule::SquareError,
             ..model
         };
-        assert_eq!(decision_boundary(&[8, 8, 9, 9], 0, 9, &plain), (0, false));
+        assert_eq!(
+            decision_boundary(&ids(&[8, 8, 9, 9]), c(0), c(9), &plain),
+            (0, false)
+        );
     }
 }

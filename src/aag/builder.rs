@@ -35,17 +35,18 @@ use foldhash::fast::FixedState;
 use super::assoc::AssocTable;
 use super::boundary::CostModel;
 use super::census::{census, ClassStats};
+use super::class_id::class_range;
 use super::decode::{Decoder, ASSOC_SMOOTHING};
 use super::output::{Aspect, BuildOutput, ObjectAag, PhaseStats};
-use super::{BuilderConfig, MISSING};
+use super::{BuilderConfig, ClassId, MISSING};
 use crate::error::{Error, LabelsError, Result};
 use crate::labels::{ClassCandidate, FeatureScale, ModelBase, RawAspectData};
 
 /// An aspect-candidate: a maximal connected set of sites with one label.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Candidate {
+pub(crate) struct Candidate {
     /// Class-candidate index, or [`MISSING`] for missing views.
-    pub class: u32,
+    pub class: ClassId,
     /// Its sites, in the space's order (on the circle from its first site,
     /// wrapping; on the sphere ascending).
     pub sites: Vec<usize>,
@@ -56,16 +57,11 @@ impl Candidate {
     pub fn len(&self) -> usize {
         self.sites.len()
     }
-
-    /// True for a candidate without sites (never produced by a strategy).
-    pub fn is_empty(&self) -> bool {
-        self.sites.is_empty()
-    }
 }
 
 /// An error region: a maximal connected group of non-valid candidates.
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub struct Region {
+pub(crate) struct Region {
     /// Its candidates (indices into the object's candidate list), in the
     /// space's order.
     pub members: Vec<usize>,
@@ -76,13 +72,13 @@ pub struct Region {
     /// when the object has one valid candidate).
     pub anchors: Vec<usize>,
     /// The distinct classes of the anchors, ascending.
-    pub classes: Vec<u32>,
+    pub classes: Vec<ClassId>,
 }
 
 /// What a Phase III pass decides with.
-pub struct Pass<'a> {
+pub(crate) struct Pass<'a> {
     /// The object's raw class indices.
-    pub raw: &'a [u32],
+    pub raw: &'a [ClassId],
     /// The builder's parameters.
     pub cfg: &'a BuilderConfig,
     /// The site costs of decision boundaries.
@@ -93,16 +89,16 @@ pub struct Pass<'a> {
 }
 
 /// The normalised frequency histogram of the observed classes of a region.
-pub struct Histogram {
+pub(crate) struct Histogram {
     /// Sites per observed class.
-    pub counts: BTreeMap<u32, usize>,
+    pub counts: BTreeMap<ClassId, usize>,
     /// Observed (non-missing) sites of the region.
     pub observed: usize,
 }
 
 impl Histogram {
     /// The histogram of `raw` over `sites`.
-    pub fn of(raw: &[u32], sites: &[usize]) -> Self {
+    pub fn of(raw: &[ClassId], sites: &[usize]) -> Self {
         let mut counts = BTreeMap::new();
         let mut observed = 0;
         for &s in sites {
@@ -115,7 +111,7 @@ impl Histogram {
     }
 
     /// The histogram entry of class `c` (0 for an empty region).
-    pub fn h(&self, c: u32) -> f64 {
+    pub fn h(&self, c: ClassId) -> f64 {
         if self.observed == 0 {
             0.0
         } else {
@@ -124,7 +120,7 @@ impl Histogram {
     }
 
     /// The most frequent class (the smaller index on ties).
-    pub fn top(&self) -> Option<u32> {
+    pub fn top(&self) -> Option<ClassId> {
         self.counts
             .iter()
             .max_by_key(|&(&c, &n)| (n, std::cmp::Reverse(c)))
@@ -134,19 +130,19 @@ impl Histogram {
 
 /// The steps where the 1-DOF and 3-DOF builders differ. Every method works
 /// on one object; `labels.len()` is its number of sites.
-pub trait Strategy: Sync {
+pub(crate) trait Strategy: Sync {
     /// Rejects an object that does not lie on this viewing space.
     fn check(&self, o: &RawAspectData) -> Result<()>;
 
     /// Phase I's clustering: the aspect-candidates of `labels`.
-    fn candidates(&self, labels: &[u32]) -> Vec<Candidate>;
+    fn candidates(&self, labels: &[ClassId]) -> Vec<Candidate>;
 
     /// The error regions of an object of `g` sites whose candidates are
     /// `cands`, `valid` marking the anchors.
     fn regions(&self, cands: &[Candidate], valid: &[bool], g: usize) -> Vec<Region>;
 
     /// The aspects of cleaned labels, with their links.
-    fn aspects(&self, labels: &[u32], classes: &[ClassCandidate]) -> Vec<Aspect>;
+    fn aspects(&self, labels: &[ClassId], classes: &[ClassCandidate]) -> Vec<Aspect>;
 
     /// The census's 𝒢_α test: does member `m` (an index into `cands`) of
     /// the large region `reg` have a candidate of its own class nearby
@@ -156,7 +152,7 @@ pub trait Strategy: Sync {
     /// A decision boundary over the whole of `reg` (a small region).
     /// `labels` holds [`MISSING`] on the region's sites on entry; the
     /// strategy labels them.
-    fn boundary(&self, pass: &Pass, reg: &Region, labels: &mut [u32], st: &mut PhaseStats);
+    fn boundary(&self, pass: &Pass, reg: &Region, labels: &mut [ClassId], st: &mut PhaseStats);
 
     /// Rule 2: the anchors whose classes are in `grow` (each with histogram
     /// entry ≥ T3) take the region.
@@ -164,8 +160,8 @@ pub trait Strategy: Sync {
         &self,
         pass: &Pass,
         reg: &Region,
-        grow: &[u32],
-        labels: &mut [u32],
+        grow: &[ClassId],
+        labels: &mut [ClassId],
         st: &mut PhaseStats,
     );
 
@@ -176,7 +172,7 @@ pub trait Strategy: Sync {
         pass: &Pass,
         reg: &Region,
         hist: &Histogram,
-        labels: &mut [u32],
+        labels: &mut [ClassId],
         st: &mut PhaseStats,
     );
 
@@ -188,7 +184,7 @@ pub trait Strategy: Sync {
         _pass: &Pass,
         _dec: &Decoder,
         _reg: &Region,
-        _labels: &mut [u32],
+        _labels: &mut [ClassId],
         _st: &mut PhaseStats,
     ) -> bool {
         false
@@ -196,7 +192,7 @@ pub trait Strategy: Sync {
 
     /// Labels any site a pass left [`MISSING`] (a region without labelled
     /// border, which well-formed input does not produce).
-    fn fill_unlabelled(&self, labels: &mut [u32]);
+    fn fill_unlabelled(&self, labels: &mut [ClassId]);
 }
 
 /// Phase I of one object.
@@ -208,7 +204,7 @@ struct Phase1 {
 }
 
 /// Builds the AAG of every object of `mb` with `strategy`'s viewing space.
-pub fn build_with<S: Strategy>(
+pub(crate) fn build_with<S: Strategy>(
     mb: &ModelBase,
     cfg: &BuilderConfig,
     strategy: &S,
@@ -217,7 +213,8 @@ pub fn build_with<S: Strategy>(
     let (classes, raw) = class_indices(mb);
     // The ranges over the distinct classes are the ranges over every site.
     let scale = FeatureScale::from_data(mb.features.len(), &classes);
-    let dist_sq = |i: u32, j: u32| scale.distance_sq(&classes[i as usize], &classes[j as usize]);
+    let dist_sq =
+        |i: ClassId, j: ClassId| scale.distance_sq(&classes[i.index()], &classes[j.index()]);
 
     // Phase I over every object, then the model-base facts about classes.
     let cands: Vec<Vec<Candidate>> = raw.iter().map(|r| strategy.candidates(r)).collect();
@@ -236,7 +233,7 @@ pub fn build_with<S: Strategy>(
 
     // Phase II.
     let mut stats: Vec<PhaseStats> = Vec::with_capacity(raw.len());
-    let mut after2: Vec<Vec<u32>> = Vec::with_capacity(raw.len());
+    let mut after2: Vec<Vec<ClassId>> = Vec::with_capacity(raw.len());
     let mut resolved: Vec<Vec<bool>> = Vec::with_capacity(raw.len());
     for (i, p) in phase1.iter().enumerate() {
         let mut st = PhaseStats {
@@ -270,11 +267,11 @@ pub fn build_with<S: Strategy>(
         .as_ref()
         .map(|p| p.actual_support(&classes))
         .unwrap_or_default();
-    let states: Vec<u32> = (0..classes.len() as u32)
+    let states: Vec<ClassId> = class_range(classes.len())
         .filter(|&c| {
             class_stats.is_valid(c, cfg)
                 || prior_actual
-                    .get(c as usize)
+                    .get(c.index())
                     .is_some_and(|&n| n >= cfg.n_min as u64)
         })
         .collect();
@@ -373,7 +370,7 @@ pub fn build_with<S: Strategy>(
                 &class_stats,
                 &assoc,
             ),
-            raw: raw[i].clone(),
+            raw: raw[i].iter().map(|c| c.observed()).collect(),
             labels,
             labels_without_assoc,
             stats: PhaseStats {
@@ -426,14 +423,14 @@ fn check_inputs<S: Strategy>(mb: &ModelBase, cfg: &BuilderConfig, strategy: &S) 
 /// only: linear in the number of sites, where sorting and deduplicating a
 /// clone of every site's feature vector was O(G log G) with an allocation
 /// per site.
-fn class_indices(mb: &ModelBase) -> (Vec<ClassCandidate>, Vec<Vec<u32>>) {
+fn class_indices(mb: &ModelBase) -> (Vec<ClassCandidate>, Vec<Vec<ClassId>>) {
     // foldhash with a fixed seed: fast on short keys, and the ids do not
     // depend on the hash anyway (assigned in site order, then sorted).
     let mut ids: HashMap<&ClassCandidate, u32, FixedState> = HashMap::default();
     let mut distinct: Vec<&ClassCandidate> = Vec::new();
-    let mut raw: Vec<Vec<u32>> = Vec::with_capacity(mb.objects.len());
+    let mut raw: Vec<Vec<ClassId>> = Vec::with_capacity(mb.objects.len());
     for o in &mb.objects {
-        let mut prev: Option<(&ClassCandidate, u32)> = None;
+        let mut prev: Option<(&ClassCandidate, ClassId)> = None;
         let ids_of_object = o
             .sites
             .iter()
@@ -444,10 +441,10 @@ fn class_indices(mb: &ModelBase) -> (Vec<ClassCandidate>, Vec<Vec<u32>>) {
                         return id;
                     }
                 }
-                let id = *ids.entry(v).or_insert_with(|| {
+                let id = ClassId::new(*ids.entry(v).or_insert_with(|| {
                     distinct.push(v);
                     (distinct.len() - 1) as u32
-                });
+                }));
                 prev = Some((v, id));
                 id
             })
@@ -462,7 +459,7 @@ fn class_indices(mb: &ModelBase) -> (Vec<ClassCandidate>, Vec<Vec<u32>>) {
     }
     for ids_of_object in &mut raw {
         for id in ids_of_object.iter_mut().filter(|id| **id != MISSING) {
-            *id = rank[*id as usize];
+            *id = ClassId::new(rank[id.index()]);
         }
     }
     let classes = order
@@ -476,7 +473,7 @@ fn class_indices(mb: &ModelBase) -> (Vec<ClassCandidate>, Vec<Vec<u32>>) {
 /// extent ≥ Θp enter the ASSOC_TABLE as (c, c), their sites `counted`.
 fn phase1_all<S: Strategy>(
     strategy: &S,
-    raw: &[Vec<u32>],
+    raw: &[Vec<ClassId>],
     cands: Vec<Vec<Candidate>>,
     cfg: &BuilderConfig,
     class_stats: &ClassStats,
@@ -535,13 +532,13 @@ fn valid_candidates(
 /// Phase II on one object: returns its labels and which regions it
 /// resolved.
 fn phase2(
-    raw: &[u32],
+    raw: &[ClassId],
     p: &Phase1,
     cfg: &BuilderConfig,
     assoc: &mut AssocTable,
     counted: &mut [bool],
     st: &mut PhaseStats,
-) -> (Vec<u32>, Vec<bool>) {
+) -> (Vec<ClassId>, Vec<bool>) {
     let mut labels = raw.to_vec();
     let mut resolved = vec![false; p.regions.len()];
     for (r, reg) in p.regions.iter().enumerate() {
@@ -576,14 +573,14 @@ fn phase2(
 #[allow(clippy::too_many_arguments)]
 fn phase3<S: Strategy>(
     strategy: &S,
-    raw: &[u32],
-    after2: &[u32],
+    raw: &[ClassId],
+    after2: &[ClassId],
     p: &Phase1,
     resolved: &[bool],
     cfg: &BuilderConfig,
     model: &CostModel,
     decoder: Option<&Decoder>,
-) -> (Vec<u32>, PhaseStats) {
+) -> (Vec<ClassId>, PhaseStats) {
     let pass = Pass {
         raw,
         cfg,
@@ -610,7 +607,7 @@ fn resolve<S: Strategy>(
     strategy: &S,
     pass: &Pass,
     reg: &Region,
-    labels: &mut [u32],
+    labels: &mut [ClassId],
     st: &mut PhaseStats,
 ) {
     let cfg = pass.cfg;
@@ -635,7 +632,7 @@ fn resolve<S: Strategy>(
         }
     }
     // Rule 2: an anchor's class is frequent in the region.
-    let grow: Vec<u32> = reg
+    let grow: Vec<ClassId> = reg
         .classes
         .iter()
         .copied()

@@ -7,8 +7,6 @@
 //! simulator, the report, the experiments and the knowledge base all call
 //! them, over class indices or any other label type.
 
-pub(crate) use super::MISSING;
-
 /// An aspect-candidate on the circle: `len` sites from `start` (wrapping).
 /// Its label is a class-candidate index by default.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -17,7 +15,8 @@ pub struct Run<T = u32> {
     pub start: usize,
     /// Extent θ in sites (≥ 1).
     pub len: usize,
-    /// The run's label: a class-candidate index, or [`MISSING`].
+    /// The run's label (in the builder a class index, the sentinel
+    /// `MISSING` for missing views).
     pub class: T,
 }
 

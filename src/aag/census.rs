@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use super::assoc::AssocTable;
 use super::builder::{Candidate, Region, Strategy};
-use super::{BuilderConfig, MISSING};
+use super::{BuilderConfig, ClassId, MISSING};
 
 /// The five error types of Section II-A.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
@@ -98,16 +98,16 @@ impl ClassStats {
         let mut total = vec![0; n_classes];
         let mut max_extent = vec![0; n_classes];
         for c in cands.iter().flatten().filter(|c| c.class != MISSING) {
-            total[c.class as usize] += c.len();
-            let m = &mut max_extent[c.class as usize];
+            total[c.class.index()] += c.len();
+            let m = &mut max_extent[c.class.index()];
             *m = (*m).max(c.len());
         }
         ClassStats { total, max_extent }
     }
 
     /// A valid class-candidate: total ≥ N_min or a valid candidate.
-    pub fn is_valid(&self, c: u32, cfg: &BuilderConfig) -> bool {
-        let c = c as usize;
+    pub fn is_valid(&self, c: ClassId, cfg: &BuilderConfig) -> bool {
+        let c = c.index();
         self.total[c] >= cfg.n_min || self.max_extent[c] >= cfg.theta_min
     }
 }
@@ -123,7 +123,7 @@ impl ClassStats {
 ///   ([`Strategy::near_same_class`]); Type V otherwise.
 pub(crate) fn census<S: Strategy>(
     strategy: &S,
-    raw: &[u32],
+    raw: &[ClassId],
     cands: &[Candidate],
     regions: &[Region],
     cfg: &BuilderConfig,
@@ -148,7 +148,7 @@ pub(crate) fn census<S: Strategy>(
                 } else {
                     ErrorType::TypeIII
                 }
-            } else if stats.max_extent[c as usize] >= cfg.theta_min
+            } else if stats.max_extent[c.index()] >= cfg.theta_min
                 && strategy.near_same_class(reg, m, cands, radius)
             {
                 ErrorType::TypeIV
@@ -176,8 +176,9 @@ pub(crate) fn census<S: Strategy>(
 mod tests {
     use super::*;
     use crate::aag::circle::CircleStrategy;
+    use crate::aag::class_id::{c, ids};
 
-    fn run_census(raw: &[u32], n: usize, assoc: &AssocTable) -> Census {
+    fn run_census(raw: &[ClassId], n: usize, assoc: &AssocTable) -> Census {
         let cfg = BuilderConfig::default();
         let circle = CircleStrategy;
         let cands = circle.candidates(raw);
@@ -187,11 +188,12 @@ mod tests {
         census(&circle, raw, &cands, &regions, &cfg, &stats, assoc)
     }
 
-    fn seq(parts: &[(u32, usize)]) -> Vec<u32> {
-        parts
+    fn seq(parts: &[(u32, usize)]) -> Vec<ClassId> {
+        let flat: Vec<u32> = parts
             .iter()
             .flat_map(|&(c, k)| std::iter::repeat_n(c, k))
-            .collect()
+            .collect();
+        ids(&flat)
     }
 
     #[test]
@@ -208,7 +210,7 @@ mod tests {
         // 0×10, 2×1, 0×10, 1×10: the blip of class 2 inside class 0.
         let raw = seq(&[(0, 10), (2, 1), (0, 10), (1, 10)]);
         let mut assoc = AssocTable::new(3);
-        assoc.add(2, 0, 1); // P(0 | 2) = 1 ≥ T1
+        assoc.add(c(2), c(0), 1); // P(0 | 2) = 1 ≥ T1
         assert_eq!(run_census(&raw, 3, &assoc).counts, [0, 1, 0, 0, 0]);
         assert_eq!(
             run_census(&raw, 3, &AssocTable::new(3)).counts,

@@ -15,13 +15,13 @@ use super::builder::{Candidate, Histogram, Pass, Region, Strategy};
 use super::candidates::{circular_runs, linear_runs};
 use super::decode::Decoder;
 use super::output::{Aspect, Link, PhaseStats};
-use super::MISSING;
+use super::{ClassId, MISSING};
 use crate::error::{Error, Result};
 use crate::labels::{ClassCandidate, RawAspectData, Topology};
 
 /// The builder's strategy on the turntable circle (1-DOF).
 #[derive(Debug, Clone, Copy, Default)]
-pub struct CircleStrategy;
+pub(crate) struct CircleStrategy;
 
 impl Strategy for CircleStrategy {
     fn check(&self, o: &RawAspectData) -> Result<()> {
@@ -37,7 +37,7 @@ impl Strategy for CircleStrategy {
         })
     }
 
-    fn candidates(&self, labels: &[u32]) -> Vec<Candidate> {
+    fn candidates(&self, labels: &[ClassId]) -> Vec<Candidate> {
         let g = labels.len();
         circular_runs(labels)
             .into_iter()
@@ -82,7 +82,7 @@ impl Strategy for CircleStrategy {
         out
     }
 
-    fn aspects(&self, labels: &[u32], classes: &[ClassCandidate]) -> Vec<Aspect> {
+    fn aspects(&self, labels: &[ClassId], classes: &[ClassCandidate]) -> Vec<Aspect> {
         aspects_of(labels, classes)
     }
 
@@ -109,9 +109,9 @@ impl Strategy for CircleStrategy {
         near_inner || (left == c && lo < 0) || (right == c && hi > reg.sites.len() as isize)
     }
 
-    fn boundary(&self, pass: &Pass, reg: &Region, labels: &mut [u32], st: &mut PhaseStats) {
+    fn boundary(&self, pass: &Pass, reg: &Region, labels: &mut [ClassId], st: &mut PhaseStats) {
         let (left, right) = ends_of(pass, reg, labels);
-        let obs: Vec<u32> = reg.sites.iter().map(|&s| pass.raw[s]).collect();
+        let obs: Vec<ClassId> = reg.sites.iter().map(|&s| pass.raw[s]).collect();
         let b = split(&obs, left, right, pass.model, st);
         for (k, &s) in reg.sites.iter().enumerate() {
             labels[s] = if k < b { left } else { right };
@@ -124,8 +124,8 @@ impl Strategy for CircleStrategy {
         &self,
         pass: &Pass,
         reg: &Region,
-        _grow: &[u32],
-        labels: &mut [u32],
+        _grow: &[ClassId],
+        labels: &mut [ClassId],
         st: &mut PhaseStats,
     ) {
         self.boundary(pass, reg, labels, st);
@@ -136,11 +136,11 @@ impl Strategy for CircleStrategy {
         pass: &Pass,
         reg: &Region,
         hist: &Histogram,
-        labels: &mut [u32],
+        labels: &mut [ClassId],
         st: &mut PhaseStats,
     ) {
         let (left, right) = ends_of(pass, reg, labels);
-        let obs: Vec<u32> = reg.sites.iter().map(|&s| pass.raw[s]).collect();
+        let obs: Vec<ClassId> = reg.sites.iter().map(|&s| pass.raw[s]).collect();
         let part = grow_and_split(&obs, left, right, hist, pass, st);
         write(labels, &reg.sites, &part);
     }
@@ -151,11 +151,11 @@ impl Strategy for CircleStrategy {
         pass: &Pass,
         dec: &Decoder,
         reg: &Region,
-        labels: &mut [u32],
+        labels: &mut [ClassId],
         st: &mut PhaseStats,
     ) -> bool {
         let (left, right) = ends_of(pass, reg, labels);
-        let obs: Vec<u32> = reg.sites.iter().map(|&s| pass.raw[s]).collect();
+        let obs: Vec<ClassId> = reg.sites.iter().map(|&s| pass.raw[s]).collect();
         let part = dec.decode(&obs, left, right);
         st.boundaries += 1;
         st.odb_sites += obs.len();
@@ -168,10 +168,10 @@ impl Strategy for CircleStrategy {
 
     /// Never needed on the circle (every region has two anchors); fills
     /// from the previous labelled site for safety.
-    fn fill_unlabelled(&self, labels: &mut [u32]) {
+    fn fill_unlabelled(&self, labels: &mut [ClassId]) {
         let g = labels.len();
         let Some(first) = (0..g).find(|&s| labels[s] != MISSING) else {
-            labels.fill(0);
+            labels.fill(ClassId::new(0));
             return;
         };
         for k in 1..g {
@@ -184,7 +184,7 @@ impl Strategy for CircleStrategy {
 }
 
 /// The classes of a circle region's left and right anchors.
-fn ends(reg: &Region, cands: &[Candidate]) -> (u32, u32) {
+fn ends(reg: &Region, cands: &[Candidate]) -> (ClassId, ClassId) {
     let a = reg.anchors[0];
     let b = reg.anchors.last().copied().unwrap_or(a);
     (cands[a].class, cands[b].class)
@@ -192,14 +192,14 @@ fn ends(reg: &Region, cands: &[Candidate]) -> (u32, u32) {
 
 /// The classes around a region during a pass: the labels of the sites just
 /// before and after it (its anchors, which no pass relabels).
-fn ends_of(pass: &Pass, reg: &Region, labels: &[u32]) -> (u32, u32) {
+fn ends_of(pass: &Pass, reg: &Region, labels: &[ClassId]) -> (ClassId, ClassId) {
     let g = pass.raw.len();
     let first = reg.sites[0];
     let last = reg.sites[reg.sites.len() - 1];
     (labels[(first + g - 1) % g], labels[(last + 1) % g])
 }
 
-fn write(labels: &mut [u32], sites: &[usize], part: &[u32]) {
+fn write(labels: &mut [ClassId], sites: &[usize], part: &[ClassId]) {
     for (&s, &c) in sites.iter().zip(part) {
         labels[s] = c;
     }
@@ -210,24 +210,24 @@ fn write(labels: &mut [u32], sites: &[usize], part: &[u32]) {
 /// undone when the grown candidate stays below Θmin; then step 5, single
 /// decision boundaries between consecutive anchors.
 fn grow_and_split(
-    obs: &[u32],
-    left: u32,
-    right: u32,
+    obs: &[ClassId],
+    left: ClassId,
+    right: ClassId,
     hist: &Histogram,
     pass: &Pass,
     st: &mut PhaseStats,
-) -> Vec<u32> {
+) -> Vec<ClassId> {
     let cfg = pass.cfg;
     let d = obs.len();
-    let mut entries: Vec<(u32, f64)> = hist.counts.keys().map(|&c| (c, hist.h(c))).collect();
+    let mut entries: Vec<(ClassId, f64)> = hist.counts.keys().map(|&c| (c, hist.h(c))).collect();
     entries.sort_by(|x, y| y.1.total_cmp(&x.1).then(x.0.cmp(&y.0)));
-    let mut claim: Vec<Option<u32>> = vec![None; d];
+    let mut claim: Vec<Option<ClassId>> = vec![None; d];
     let local = linear_runs(obs);
     let bridge = cfg.rule3_gap();
     for &(c, _) in entries.iter().filter(|&&(_, h)| h >= cfg.t4) {
         let mut seg: Option<(usize, usize)> = None; // [start, end)
         let close =
-            |seg: Option<(usize, usize)>, claim: &mut Vec<Option<u32>>, st: &mut PhaseStats| {
+            |seg: Option<(usize, usize)>, claim: &mut Vec<Option<ClassId>>, st: &mut PhaseStats| {
                 if let Some((s, e)) = seg {
                     if e - s >= cfg.theta_min {
                         for x in claim.iter_mut().take(e).skip(s) {
@@ -287,7 +287,13 @@ fn grow_and_split(
 /// sites before the returned position take `left`, the rest `right`;
 /// between equal classes the region simply takes that class (position
 /// `obs.len()`).
-fn split(obs: &[u32], left: u32, right: u32, model: &CostModel, st: &mut PhaseStats) -> usize {
+fn split(
+    obs: &[ClassId],
+    left: ClassId,
+    right: ClassId,
+    model: &CostModel,
+    st: &mut PhaseStats,
+) -> usize {
     let d = obs.len();
     if left == right {
         return d;
@@ -302,7 +308,7 @@ fn split(obs: &[u32], left: u32, right: u32, model: &CostModel, st: &mut PhaseSt
 }
 
 /// The aspects of a cleaned circular label sequence, with neighbours.
-pub(crate) fn aspects_of(labels: &[u32], classes: &[ClassCandidate]) -> Vec<Aspect> {
+pub(crate) fn aspects_of(labels: &[ClassId], classes: &[ClassCandidate]) -> Vec<Aspect> {
     let runs = circular_runs(labels);
     let n = runs.len();
     runs.iter()
@@ -327,7 +333,7 @@ pub(crate) fn aspects_of(labels: &[u32], classes: &[ClassCandidate]) -> Vec<Aspe
             };
             Aspect {
                 id,
-                class: classes.get(r.class as usize).cloned().unwrap_or_default(),
+                class: classes.get(r.class.index()).cloned().unwrap_or_default(),
                 class_index: r.class,
                 start: r.start,
                 extent: r.len,
@@ -342,6 +348,7 @@ pub(crate) fn aspects_of(labels: &[u32], classes: &[ClassCandidate]) -> Vec<Aspe
 mod tests {
     use super::*;
     use crate::aag::builder::build_with;
+    use crate::aag::class_id::{c, ids};
     use crate::aag::{build_model_base, BuildOutput, BuilderConfig, DecisionRule};
     use crate::labels::{FeatureVector, ModelBase};
 
@@ -414,7 +421,9 @@ mod tests {
         let (v, out) = clean(&mb, &BuilderConfig::default());
         assert_eq!(v, flat(&[(0, 21), (3, 10)]));
         let x = out.classes.iter().position(|c| c.0 == vec![7]).unwrap() as u32;
+        let x = c(x);
         let a = out.classes.iter().position(|c| c.0 == vec![0]).unwrap() as u32;
+        let a = c(a);
         assert_eq!(out.assoc_phase2.count(x, a), 1);
         assert_eq!(out.objects[0].stats.phase2_merges, 1);
         assert_eq!(out.objects[0].census.counts, [0, 1, 0, 0, 0]);
@@ -543,7 +552,7 @@ mod tests {
     fn regions_are_the_gaps_between_anchors_and_wrap() {
         // Runs: 0×3 (sites 0-2), 1×1, 2×5, 3×1 (site 9), 4×2 (10-11) joining
         // nothing; anchors (≥ Θmin = 4): the 2×5 only.
-        let labels = [0, 0, 0, 1, 2, 2, 2, 2, 2, 3, 4, 4];
+        let labels = ids(&[0, 0, 0, 1, 2, 2, 2, 2, 2, 3, 4, 4]);
         let s = CircleStrategy;
         let cands = s.candidates(&labels);
         let valid: Vec<bool> = cands.iter().map(|c| c.len() >= 4).collect();
@@ -551,15 +560,15 @@ mod tests {
         assert_eq!(regions.len(), 1);
         // The rest of the circle, in order from the anchor's end.
         assert_eq!(regions[0].sites, vec![9, 10, 11, 0, 1, 2, 3]);
-        assert_eq!(regions[0].classes, vec![2]);
+        assert_eq!(regions[0].classes, ids(&[2]));
         // Two anchors: two gaps, each left anchor first.
-        let labels = [5, 5, 5, 5, 1, 6, 6, 6, 6, 2, 3];
+        let labels = ids(&[5, 5, 5, 5, 1, 6, 6, 6, 6, 2, 3]);
         let cands = s.candidates(&labels);
         let valid: Vec<bool> = cands.iter().map(|c| c.len() >= 4).collect();
         let regions = s.regions(&cands, &valid, labels.len());
         let sites: Vec<Vec<usize>> = regions.iter().map(|r| r.sites.clone()).collect();
         assert_eq!(sites, vec![vec![4], vec![9, 10]]);
-        assert_eq!(regions[1].classes, vec![5, 6]);
+        assert_eq!(regions[1].classes, ids(&[5, 6]));
         assert_eq!(regions[1].anchors, vec![2, 0]);
     }
 

@@ -29,7 +29,7 @@
 use std::collections::{BTreeMap, BTreeSet};
 
 use super::assoc::AssocTable;
-use super::MISSING;
+use super::{ClassId, MISSING};
 use crate::labels::ClassCandidate;
 
 /// Additive (Lidstone) smoothing α of the ASSOC_TABLE columns:
@@ -49,7 +49,7 @@ pub const DEFAULT_DECODE_PENALTY: f64 = 4.0;
 #[derive(Debug, Clone, PartialEq)]
 pub struct Decoder {
     /// The states: valid class-candidate indices, ascending.
-    states: Vec<u32>,
+    states: Vec<ClassId>,
     /// Number of class-candidates N_C (rows of `cost`).
     n_obs: usize,
     /// `cost[o * K + k]` = −ln P(o | states[k]).
@@ -64,7 +64,7 @@ impl Decoder {
     /// Emissions from the ASSOC_TABLE's columns, smoothed by `alpha`.
     pub fn from_assoc(
         assoc: &AssocTable,
-        states: &[u32],
+        states: &[ClassId],
         alpha: f64,
         penalty: f64,
         min_extent: usize,
@@ -72,14 +72,14 @@ impl Decoder {
         let n = assoc.len();
         let mut col = vec![0.0f64; n];
         for (_, a, c) in assoc.entries() {
-            col[a as usize] += c as f64;
+            col[a.index()] += c as f64;
         }
         let k = states.len();
         let mut cost = vec![0.0; n * k];
         for o in 0..n {
             for (j, &x) in states.iter().enumerate() {
-                let num = assoc.count(o as u32, x) as f64 + alpha;
-                let den = col[x as usize] + alpha * n as f64;
+                let num = assoc.count(ClassId::new(o as u32), x) as f64 + alpha;
+                let den = col[x.index()] + alpha * n as f64;
                 cost[o * k + j] = -(num / den).ln();
             }
         }
@@ -100,7 +100,7 @@ impl Decoder {
     pub fn from_assoc_factorised(
         assoc: &AssocTable,
         classes: &[ClassCandidate],
-        states: &[u32],
+        states: &[ClassId],
         alpha: f64,
         penalty: f64,
         min_extent: usize,
@@ -118,7 +118,7 @@ impl Decoder {
             }
         }
         for (o, a, c) in assoc.entries() {
-            let (ov, av) = (&classes[o as usize].0, &classes[a as usize].0);
+            let (ov, av) = (&classes[o.index()].0, &classes[a.index()].0);
             for f in 0..nf.min(ov.len()).min(av.len()) {
                 *pair[f].entry((ov[f], av[f])).or_insert(0.0) += c as f64;
                 *col[f].entry(av[f]).or_insert(0.0) += c as f64;
@@ -128,7 +128,7 @@ impl Decoder {
         let mut cost = vec![0.0; n * k];
         for o in 0..n {
             for (j, &x) in states.iter().enumerate() {
-                let (ov, xv) = (&classes[o].0, &classes[x as usize].0);
+                let (ov, xv) = (&classes[o].0, &classes[x.index()].0);
                 let mut c = 0.0;
                 for f in 0..nf.min(ov.len()).min(xv.len()) {
                     let num = pair[f].get(&(ov[f], xv[f])).copied().unwrap_or(0.0) + alpha;
@@ -151,7 +151,7 @@ impl Decoder {
     /// The ASSOC-free emissions in the same units: 1 − ε on the diagonal,
     /// ε/(N − 1) elsewhere, ε the table's off-diagonal mass (at least
     /// [`MIN_PLAIN_ERROR`]).
-    pub fn plain(assoc: &AssocTable, states: &[u32], penalty: f64, min_extent: usize) -> Self {
+    pub fn plain(assoc: &AssocTable, states: &[ClassId], penalty: f64, min_extent: usize) -> Self {
         let n = assoc.len();
         let (mut diag, mut total) = (0u64, 0u64);
         for (o, a, c) in assoc.entries() {
@@ -170,7 +170,7 @@ impl Decoder {
         let mut cost = vec![0.0; n * k];
         for o in 0..n {
             for (j, &x) in states.iter().enumerate() {
-                cost[o * k + j] = if o as u32 == x {
+                cost[o * k + j] = if o == x.index() {
                     -(1.0 - eps).ln()
                 } else {
                     -off.ln()
@@ -187,16 +187,16 @@ impl Decoder {
     }
 
     /// The states (valid classes), ascending.
-    pub fn states(&self) -> &[u32] {
+    pub fn states(&self) -> &[ClassId] {
         &self.states
     }
 
     /// −ln P(o | states[k]); 0 for a missing view or an unknown class.
-    fn emit(&self, o: u32, k: usize) -> f64 {
-        if o == MISSING || o as usize >= self.n_obs {
+    fn emit(&self, o: ClassId, k: usize) -> f64 {
+        if o == MISSING || o.index() >= self.n_obs {
             0.0
         } else {
-            self.cost[o as usize * self.states.len() + k]
+            self.cost[o.index() * self.states.len() + k]
         }
     }
 
@@ -205,7 +205,7 @@ impl Decoder {
     /// states when they are not valid classes). Returns one class per
     /// site. Ties prefer staying in a class, then the smaller class index,
     /// so the result does not depend on where the circle starts.
-    pub fn decode(&self, obs: &[u32], left: u32, right: u32) -> Vec<u32> {
+    pub(crate) fn decode(&self, obs: &[ClassId], left: ClassId, right: ClassId) -> Vec<ClassId> {
         let d = obs.len();
         if d == 0 {
             return Vec::new();
@@ -225,7 +225,7 @@ impl Decoder {
             .map(|c| self.states.binary_search(c).ok())
             .collect();
         let worst = self.cost.iter().copied().fold(0.0f64, f64::max);
-        let emit = |o: u32, k: usize| -> f64 {
+        let emit = |o: ClassId, k: usize| -> f64 {
             match base[k] {
                 Some(j) => self.emit(o, j),
                 None if o == MISSING || o == states[k] => 0.0,
@@ -327,7 +327,7 @@ impl Decoder {
             // point between L and R.
             return split_lr(obs, left, right, &emit, li, ri);
         }
-        let mut out = vec![0u32; d];
+        let mut out = vec![ClassId::default(); d];
         let mut s = best.1;
         for t in (0..d).rev() {
             out[t] = states[s / m];
@@ -342,14 +342,14 @@ impl Decoder {
 /// One change point between L and R (sites before it take L), by the
 /// emissions; ties go to the middle.
 fn split_lr(
-    obs: &[u32],
-    left: u32,
-    right: u32,
-    emit: &dyn Fn(u32, usize) -> f64,
+    obs: &[ClassId],
+    left: ClassId,
+    right: ClassId,
+    emit: &dyn Fn(ClassId, usize) -> f64,
     li: Option<usize>,
     ri: Option<usize>,
-) -> Vec<u32> {
-    let cost = |o: u32, x: u32| -> f64 {
+) -> Vec<ClassId> {
+    let cost = |o: ClassId, x: ClassId| -> f64 {
         let k = if x == left { li } else { ri };
         k.map_or(0.0, |k| emit(o, k))
     };
@@ -362,16 +362,31 @@ fn split_lr(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::aag::class_id::{c, ids};
     use proptest::prelude::*;
+
+    /// [`Decoder::decode`] over plain numbers.
+    trait DecodeNumbers {
+        fn decode_n(&self, obs: &[u32], left: u32, right: u32) -> Vec<u32>;
+    }
+
+    impl DecodeNumbers for Decoder {
+        fn decode_n(&self, obs: &[u32], left: u32, right: u32) -> Vec<u32> {
+            self.decode(&ids(obs), c(left), c(right))
+                .iter()
+                .map(|x| x.get())
+                .collect()
+        }
+    }
 
     /// A table where the detector reads class 0 correctly `right` times
     /// and as class 1 `wrong` times; class 1 and 2 are read correctly.
     fn table(right: u64, wrong: u64) -> AssocTable {
         let mut t = AssocTable::new(3);
-        t.add(0, 0, right);
-        t.add(1, 0, wrong);
-        t.add(1, 1, 100);
-        t.add(2, 2, 100);
+        t.add(c(0), c(0), right);
+        t.add(c(1), c(0), wrong);
+        t.add(c(1), c(1), 100);
+        t.add(c(2), c(2), 100);
         t
     }
 
@@ -384,10 +399,10 @@ mod tests {
         let t = table(60, 40);
         let states = [0, 1, 2];
         let obs = [1, 1, 1, 1, 1, 1, 0, 1];
-        let dec = Decoder::from_assoc(&t, &states, ASSOC_SMOOTHING, 3.0, 2);
-        assert_eq!(dec.decode(&obs, 0, 0), vec![0; 8]);
-        let plain = Decoder::plain(&t, &states, 3.0, 2);
-        assert_ne!(plain.decode(&obs, 0, 0), vec![0; 8]);
+        let dec = Decoder::from_assoc(&t, &ids(&states), ASSOC_SMOOTHING, 3.0, 2);
+        assert_eq!(dec.decode_n(&obs, 0, 0), vec![0; 8]);
+        let plain = Decoder::plain(&t, &ids(&states), 3.0, 2);
+        assert_ne!(plain.decode_n(&obs, 0, 0), vec![0; 8]);
     }
 
     #[test]
@@ -396,8 +411,8 @@ mod tests {
         // aspect of 2 for either decoder.
         let t = table(60, 40);
         let obs = [2; 8];
-        let dec = Decoder::from_assoc(&t, &[0, 1, 2], ASSOC_SMOOTHING, 1.0, 2);
-        assert_eq!(dec.decode(&obs, 0, 0), vec![2; 8]);
+        let dec = Decoder::from_assoc(&t, &ids(&[0, 1, 2]), ASSOC_SMOOTHING, 1.0, 2);
+        assert_eq!(dec.decode_n(&obs, 0, 0), vec![2; 8]);
     }
 
     #[test]
@@ -406,22 +421,22 @@ mod tests {
         // of its own, whatever its emission.
         let t = table(60, 0);
         let obs = [0, 0, 2, 0, 0];
-        let dec = Decoder::from_assoc(&t, &[0, 1, 2], ASSOC_SMOOTHING, 0.01, 3);
-        assert_eq!(dec.decode(&obs, 0, 0), vec![0; 5]);
+        let dec = Decoder::from_assoc(&t, &ids(&[0, 1, 2]), ASSOC_SMOOTHING, 0.01, 3);
+        assert_eq!(dec.decode_n(&obs, 0, 0), vec![0; 5]);
         // With Θmin = 1 and a tiny penalty it may.
-        let dec = Decoder::from_assoc(&t, &[0, 1, 2], ASSOC_SMOOTHING, 0.01, 1);
-        assert_eq!(dec.decode(&obs, 0, 0), vec![0, 0, 2, 0, 0]);
+        let dec = Decoder::from_assoc(&t, &ids(&[0, 1, 2]), ASSOC_SMOOTHING, 0.01, 1);
+        assert_eq!(dec.decode_n(&obs, 0, 0), vec![0, 0, 2, 0, 0]);
     }
 
     #[test]
     fn the_change_from_left_to_right_follows_the_data() {
         let t = table(100, 0);
         let obs = [0, 0, 0, 2, 2];
-        let dec = Decoder::from_assoc(&t, &[0, 1, 2], ASSOC_SMOOTHING, 2.0, 3);
-        assert_eq!(dec.decode(&obs, 0, 2), vec![0, 0, 0, 2, 2]);
+        let dec = Decoder::from_assoc(&t, &ids(&[0, 1, 2]), ASSOC_SMOOTHING, 2.0, 3);
+        assert_eq!(dec.decode_n(&obs, 0, 2), vec![0, 0, 0, 2, 2]);
         // Missing views cost nothing; the change still happens once.
-        let obs = [0, MISSING, MISSING, 2, 2];
-        let out = dec.decode(&obs, 0, 2);
+        let obs = [0, MISSING.get(), MISSING.get(), 2, 2];
+        let out = dec.decode_n(&obs, 0, 2);
         assert_eq!(out[0], 0);
         assert_eq!(out[4], 2);
         assert_eq!(out.windows(2).filter(|w| w[0] != w[1]).count(), 1);
@@ -430,8 +445,8 @@ mod tests {
     #[test]
     fn anchors_outside_the_states_are_allowed() {
         let t = table(100, 0);
-        let dec = Decoder::from_assoc(&t, &[0, 1], ASSOC_SMOOTHING, 2.0, 2);
-        let out = dec.decode(&[2, 2, 2], 0, 2);
+        let dec = Decoder::from_assoc(&t, &ids(&[0, 1]), ASSOC_SMOOTHING, 2.0, 2);
+        let out = dec.decode_n(&[2, 2, 2], 0, 2);
         assert_eq!(out, vec![2, 2, 2]);
     }
 
@@ -444,15 +459,15 @@ mod tests {
             penalty in 0.1f64..3.0,
         ) {
             let mut t = AssocTable::new(4);
-            for c in 0..4 {
-                t.add(c, c, 50);
+            for k in 0..4 {
+                t.add(c(k), c(k), 50);
             }
             let obs: Vec<u32> = runs
                 .iter()
                 .flat_map(|&(c, n)| std::iter::repeat_n(c, n))
                 .collect();
-            let dec = Decoder::from_assoc(&t, &[0, 1, 2, 3], ASSOC_SMOOTHING, penalty, 3);
-            let out = dec.decode(&obs, obs[0], obs[obs.len() - 1]);
+            let dec = Decoder::from_assoc(&t, &ids(&[0, 1, 2, 3]), ASSOC_SMOOTHING, penalty, 3);
+            let out = dec.decode_n(&obs, obs[0], obs[obs.len() - 1]);
             prop_assert_eq!(out, obs);
         }
     }

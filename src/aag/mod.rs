@@ -16,6 +16,7 @@ pub mod builder;
 pub(crate) mod candidates;
 pub mod census;
 pub mod circle;
+pub mod class_id;
 pub mod decode;
 pub mod document;
 pub mod output;
@@ -25,20 +26,16 @@ use serde::{Deserialize, Serialize};
 
 pub use assoc::{AssocOutput, AssocPrior, AssocTable};
 pub use boundary::DecisionRule;
-pub use builder::{build_with, Strategy};
+pub(crate) use builder::build_with;
 pub use census::{Census, ErrorType};
-pub use circle::CircleStrategy;
+pub(crate) use circle::CircleStrategy;
+pub(crate) use class_id::MISSING;
+pub use class_id::{ClassId, SiteLabel};
 pub use output::{Aspect, BuildOutput, Link, ObjectAag, PhaseStats};
-pub use sphere::SphereStrategy;
 
 use crate::error::{Error, Result};
 use crate::labels::{ModelBase, Topology};
 use crate::viewspace::GeodesicSphere;
-
-/// Label of a site whose view is missing (`null` in the labels file). It
-/// belongs to no class-candidate, is never valid and costs nothing in a
-/// decision boundary; the builder assigns it a class like any error site.
-pub const MISSING: u32 = u32::MAX;
 
 /// Builds the AAG of every object of a model base whose objects all lie on
 /// the circle, or all on one geodesic sphere.
@@ -47,7 +44,7 @@ pub fn build_model_base(mb: &ModelBase, cfg: &BuilderConfig) -> Result<BuildOutp
     match first {
         Some(Topology::Geodesic { frequency }) => {
             let sphere = GeodesicSphere::new(frequency)?;
-            build_with(mb, cfg, &SphereStrategy::new(&sphere))
+            sphere::build_sphere_base(mb, &sphere, cfg)
         }
         _ => build_with(mb, cfg, &CircleStrategy),
     }

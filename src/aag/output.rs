@@ -6,7 +6,7 @@ use serde::{Deserialize, Serialize};
 
 use super::assoc::AssocTable;
 use super::census::Census;
-use super::{BuilderConfig, MISSING};
+use super::{BuilderConfig, ClassId};
 use crate::labels::{ClassCandidate, FeatureScale, Topology};
 
 /// A link from an aspect to a neighbouring one: the aspect's index in
@@ -31,7 +31,7 @@ pub struct Aspect {
     /// Its class, as a feature vector.
     pub class: ClassCandidate,
     /// Index of the class in the model base's class-candidate list.
-    pub class_index: u32,
+    pub class_index: ClassId,
     /// First site (on the sphere, the smallest site id).
     #[serde(default)]
     pub start: usize,
@@ -86,13 +86,13 @@ pub struct ObjectAag {
     pub object: String,
     /// The viewing space.
     pub topology: Topology,
-    /// Raw class-candidate index per site ([`MISSING`] for a missing view).
-    pub raw: Vec<u32>,
-    /// Cleaned class-candidate index per site.
-    pub labels: Vec<u32>,
+    /// Raw class-candidate per site (`None` for a missing view).
+    pub raw: Vec<Option<ClassId>>,
+    /// Cleaned class-candidate per site.
+    pub labels: Vec<ClassId>,
     /// Labels the actual pass gives when decision boundaries ignore the
     /// ASSOC_TABLE (for Err. redn.).
-    pub labels_without_assoc: Vec<u32>,
+    pub labels_without_assoc: Vec<ClassId>,
     /// The aspects.
     pub aspects: Vec<Aspect>,
     /// Error census of the raw data.
@@ -105,7 +105,7 @@ impl ObjectAag {
     /// Sites that were missing in the input and were filled.
     pub fn filled(&self) -> Vec<usize> {
         (0..self.raw.len())
-            .filter(|&j| self.raw[j] == MISSING)
+            .filter(|&j| self.raw[j].is_none())
             .collect()
     }
 }
@@ -128,14 +128,14 @@ pub struct BuildOutput {
 }
 
 impl BuildOutput {
-    /// The feature vector of class index `i`.
-    pub fn class(&self, i: u32) -> &ClassCandidate {
-        &self.classes[i as usize]
+    /// The feature vector of class `i`.
+    pub fn class(&self, i: ClassId) -> &ClassCandidate {
+        &self.classes[i.index()]
     }
 
-    /// d(i, j) between class indices.
-    pub fn distance(&self, i: u32, j: u32) -> f64 {
+    /// d(i, j) between classes.
+    pub fn distance(&self, i: ClassId, j: ClassId) -> f64 {
         self.scale
-            .distance(&self.classes[i as usize], &self.classes[j as usize])
+            .distance(&self.classes[i.index()], &self.classes[j.index()])
     }
 }

@@ -1,6 +1,6 @@
 //! Other ways to clean raw aspect data, for comparison with the AAG
-//! builder: each is a plain function over the same labels (class indices,
-//! [`MISSING`] for a missing view) that returns a full labelling.
+//! builder: each is a plain function over the same labels (a class per
+//! site, `None` for a missing view) that returns a full labelling.
 //!
 //! * [`mode_filter`]: a circular majority filter of window w.
 //! * [`potts_circle`]: the exact minimiser of
@@ -11,7 +11,28 @@
 pub mod maxflow;
 pub mod sphere;
 
-use crate::aag::candidates::MISSING;
+use crate::aag::ClassId;
+
+/// The builder's sentinel as a number: the baselines' loops run over
+/// `u32` labels, `MISSING` for a missing view (crate-private; the public
+/// functions take and return `Option<ClassId>`).
+pub(crate) const MISSING: u32 = crate::aag::MISSING.get();
+
+/// API labels as the loops' numbers.
+pub(crate) fn dense(labels: &[Option<ClassId>]) -> Vec<u32> {
+    labels
+        .iter()
+        .map(|c| c.map_or(MISSING, ClassId::get))
+        .collect()
+}
+
+/// The loops' numbers as API labels.
+pub(crate) fn sparse(labels: Vec<u32>) -> Vec<Option<ClassId>> {
+    labels
+        .into_iter()
+        .map(|c| (c != MISSING).then_some(ClassId::new(c)))
+        .collect()
+}
 
 /// Default window of the mode filter (chosen on seeds 1..50 of the demo
 /// simulator, `scripts/tune-baselines.sh`).
@@ -25,7 +46,11 @@ pub const DEFAULT_POTTS_LAMBDA: f64 = 3.0;
 /// Ties keep the site's own label when it is among the most frequent, else
 /// take the smallest index. A window with no observed site takes the
 /// nearest observed label. All-missing input is returned unchanged.
-pub fn mode_filter(labels: &[u32], window: usize) -> Vec<u32> {
+pub fn mode_filter(labels: &[Option<ClassId>], window: usize) -> Vec<Option<ClassId>> {
+    sparse(mode_filter_dense(&dense(labels), window))
+}
+
+fn mode_filter_dense(labels: &[u32], window: usize) -> Vec<u32> {
     let g = labels.len();
     if g == 0 || labels.iter().all(|&x| x == MISSING) {
         return labels.to_vec();
@@ -99,7 +124,11 @@ impl Default for BaselineConfig {
 /// observed one (0 at a missing site) and labels drawn from the classes the
 /// object's raw data shows. Viterbi with a fixed label at site 0, once per
 /// label: O(G·K²) for K labels. Ties go to the smaller label index.
-pub fn potts_circle(labels: &[u32], lambda: f64) -> Vec<u32> {
+pub fn potts_circle(labels: &[Option<ClassId>], lambda: f64) -> Vec<Option<ClassId>> {
+    sparse(potts_circle_dense(&dense(labels), lambda))
+}
+
+fn potts_circle_dense(labels: &[u32], lambda: f64) -> Vec<u32> {
     let g = labels.len();
     let mut cands: Vec<u32> = labels.iter().copied().filter(|&x| x != MISSING).collect();
     cands.sort_unstable();
@@ -174,14 +203,14 @@ mod tests {
     #[test]
     fn mode_filter_removes_a_blip_and_keeps_boundaries() {
         let raw = [0, 0, 0, 0, 9, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 0];
-        let out = mode_filter(&raw, 5);
+        let out = mode_filter_dense(&raw, 5);
         assert_eq!(out, vec![0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1, 1, 1, 0]);
     }
 
     #[test]
     fn mode_filter_fills_missing_views() {
         let raw = [2, 2, MISSING, MISSING, MISSING, MISSING, MISSING, 3];
-        let out = mode_filter(&raw, 3);
+        let out = mode_filter_dense(&raw, 3);
         assert!(out.iter().all(|&x| x != MISSING), "{out:?}");
     }
 
@@ -190,15 +219,15 @@ mod tests {
         // A 2-site blip costs 2 to remove and saves 2 boundaries (2λ):
         // removed when λ > 1, kept when λ < 1.
         let raw = [0, 0, 0, 0, 0, 5, 5, 0, 0, 0, 0, 0];
-        assert_eq!(potts_circle(&raw, 1.5), vec![0; 12]);
-        assert_eq!(potts_circle(&raw, 0.5), raw.to_vec());
+        assert_eq!(potts_circle_dense(&raw, 1.5), vec![0; 12]);
+        assert_eq!(potts_circle_dense(&raw, 0.5), raw.to_vec());
     }
 
     #[test]
     fn potts_handles_the_wrap() {
         // The run of 1s crosses the end of the circle.
         let raw = [1, 1, 0, 0, 0, 0, 0, 0, 7, 0, 0, 1, 1, 1];
-        let out = potts_circle(&raw, 2.0);
+        let out = potts_circle_dense(&raw, 2.0);
         assert_eq!(out, vec![1, 1, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1]);
     }
 }

@@ -9,7 +9,8 @@
 //! Deterministic: sites are visited in index order, ties keep the current
 //! label, else take the smaller index.
 
-use crate::aag::candidates::MISSING;
+use super::{dense, sparse, MISSING};
+use crate::aag::ClassId;
 
 /// Default λ of the sphere Potts model (chosen on the tuning seeds of
 /// `aag tables`, docs/tables.md).
@@ -26,7 +27,15 @@ pub const MAX_ICM_SWEEPS: usize = 100;
 /// observed neighbour's label (or left missing when it has none). Only the
 /// site's own observation and its neighbours' current labels are tried: any
 /// other label costs 1 + λ·deg, which the neighbour's label never exceeds.
-pub fn potts_graph_icm(labels: &[u32], neighbours: &[&[u32]], lambda: f64) -> Vec<u32> {
+pub fn potts_graph_icm(
+    labels: &[Option<ClassId>],
+    neighbours: &[&[u32]],
+    lambda: f64,
+) -> Vec<Option<ClassId>> {
+    sparse(potts_graph_icm_dense(&dense(labels), neighbours, lambda))
+}
+
+fn potts_graph_icm_dense(labels: &[u32], neighbours: &[&[u32]], lambda: f64) -> Vec<u32> {
     let g = labels.len();
     let nb = |s: usize| -> &[u32] { neighbours.get(s).copied().unwrap_or(&[]) };
     let mut cur: Vec<u32> = labels.to_vec();
@@ -102,7 +111,19 @@ pub const MAX_EXPANSION_CYCLES: usize = 20;
 /// observed ones; the start is ICM's start (missing sites take their first
 /// observed neighbour's label). Deterministic: labels in ascending order,
 /// an expansion is kept only when it lowers the energy.
-pub fn potts_graph_expansion(labels: &[u32], neighbours: &[&[u32]], lambda: f64) -> Vec<u32> {
+pub fn potts_graph_expansion(
+    labels: &[Option<ClassId>],
+    neighbours: &[&[u32]],
+    lambda: f64,
+) -> Vec<Option<ClassId>> {
+    sparse(potts_graph_expansion_dense(
+        &dense(labels),
+        neighbours,
+        lambda,
+    ))
+}
+
+fn potts_graph_expansion_dense(labels: &[u32], neighbours: &[&[u32]], lambda: f64) -> Vec<u32> {
     let g = labels.len();
     let nb = |s: usize| -> &[u32] { neighbours.get(s).copied().unwrap_or(&[]) };
     let mut cands: Vec<u32> = labels.iter().copied().filter(|&c| c != MISSING).collect();
@@ -128,7 +149,7 @@ pub fn potts_graph_expansion(labels: &[u32], neighbours: &[&[u32]], lambda: f64)
         }
     };
     let potts = |a: u32, b: u32| if a == b { 0.0 } else { lambda };
-    let mut energy = potts_energy(&cur, labels, neighbours, lambda);
+    let mut energy = potts_energy_dense(&cur, labels, neighbours, lambda);
     for _ in 0..MAX_EXPANSION_CYCLES {
         let mut improved = false;
         for &alpha in &cands {
@@ -165,7 +186,7 @@ pub fn potts_graph_expansion(labels: &[u32], neighbours: &[&[u32]], lambda: f64)
                     }
                 })
                 .collect();
-            let e = potts_energy(&next, labels, neighbours, lambda);
+            let e = potts_energy_dense(&next, labels, neighbours, lambda);
             if e < energy - 1e-9 {
                 energy = e;
                 cur = next;
@@ -193,7 +214,16 @@ fn add_term1(graph: &mut super::maxflow::Graph, s: usize, w: f64) {
 /// The Potts energy of `out` against the observed `labels` (for tests and
 /// reports): Σ_s [c_s ≠ D_s] + λ·Σ_edges [c_s ≠ c_t], each undirected edge
 /// counted once (the lists are symmetric).
-pub fn potts_energy(out: &[u32], labels: &[u32], neighbours: &[&[u32]], lambda: f64) -> f64 {
+pub fn potts_energy(
+    out: &[Option<ClassId>],
+    labels: &[Option<ClassId>],
+    neighbours: &[&[u32]],
+    lambda: f64,
+) -> f64 {
+    potts_energy_dense(&dense(out), &dense(labels), neighbours, lambda)
+}
+
+fn potts_energy_dense(out: &[u32], labels: &[u32], neighbours: &[&[u32]], lambda: f64) -> f64 {
     let unary = out
         .iter()
         .zip(labels)
@@ -239,7 +269,7 @@ mod tests {
                     c
                 })
                 .collect();
-            best = best.min(potts_energy(&out, raw, nb, lambda));
+            best = best.min(potts_energy_dense(&out, raw, nb, lambda));
         }
         best
     }
@@ -249,8 +279,8 @@ mod tests {
         let nb = ring(6);
         let nb: Vec<&[u32]> = nb.iter().map(|v| v.as_slice()).collect();
         let raw = [0, 0, 0, 7, 0, 0];
-        assert_eq!(potts_graph_expansion(&raw, &nb, 0.8), vec![0; 6]);
-        assert_eq!(potts_graph_expansion(&raw, &nb, 0.3), raw.to_vec());
+        assert_eq!(potts_graph_expansion_dense(&raw, &nb, 0.8), vec![0; 6]);
+        assert_eq!(potts_graph_expansion_dense(&raw, &nb, 0.3), raw.to_vec());
     }
 
     #[test]
@@ -262,11 +292,14 @@ mod tests {
         let nb: Vec<&[u32]> = nb.iter().map(|v| v.as_slice()).collect();
         let raw = [0, 0, 0, 0, 5, 5, 0, 0, 0, 0];
         let lambda = 1.2;
-        let icm = potts_graph_icm(&raw, &nb, lambda);
-        let exp = potts_graph_expansion(&raw, &nb, lambda);
+        let icm = potts_graph_icm_dense(&raw, &nb, lambda);
+        let exp = potts_graph_expansion_dense(&raw, &nb, lambda);
         assert_eq!(icm, raw.to_vec(), "ICM is stuck");
         assert_eq!(exp, vec![0; 10]);
-        assert!(potts_energy(&exp, &raw, &nb, lambda) < potts_energy(&icm, &raw, &nb, lambda));
+        assert!(
+            potts_energy_dense(&exp, &raw, &nb, lambda)
+                < potts_energy_dense(&icm, &raw, &nb, lambda)
+        );
     }
 
     proptest::proptest! {
@@ -279,11 +312,11 @@ mod tests {
         ) {
             let nb = ring(raw.len());
             let nb: Vec<&[u32]> = nb.iter().map(|v| v.as_slice()).collect();
-            let out = potts_graph_expansion(&raw, &nb, lambda);
-            let e = potts_energy(&out, &raw, &nb, lambda);
+            let out = potts_graph_expansion_dense(&raw, &nb, lambda);
+            let e = potts_energy_dense(&out, &raw, &nb, lambda);
             let best = brute_potts(&raw, &nb, lambda);
             proptest::prop_assert!(e <= 2.0 * best + 1e-9, "{} > 2 × {}", e, best);
-            proptest::prop_assert!(e <= potts_energy(&raw, &raw, &nb, lambda) + 1e-9);
+            proptest::prop_assert!(e <= potts_energy_dense(&raw, &raw, &nb, lambda) + 1e-9);
         }
     }
 
@@ -294,8 +327,8 @@ mod tests {
         let nb = ring(6);
         let nb: Vec<&[u32]> = nb.iter().map(|v| v.as_slice()).collect();
         let raw = [0, 0, 0, 7, 0, 0];
-        assert_eq!(potts_graph_icm(&raw, &nb, 0.8), vec![0; 6]);
-        assert_eq!(potts_graph_icm(&raw, &nb, 0.3), raw.to_vec());
+        assert_eq!(potts_graph_icm_dense(&raw, &nb, 0.8), vec![0; 6]);
+        assert_eq!(potts_graph_icm_dense(&raw, &nb, 0.3), raw.to_vec());
     }
 
     #[test]
@@ -303,13 +336,15 @@ mod tests {
         let nb = ring(8);
         let nb: Vec<&[u32]> = nb.iter().map(|v| v.as_slice()).collect();
         let raw = [1, 1, MISSING, 1, 2, 2, 2, 5];
-        let out = potts_graph_icm(&raw, &nb, 1.0);
+        let out = potts_graph_icm_dense(&raw, &nb, 1.0);
         assert!(out.iter().all(|&c| c != MISSING), "{out:?}");
         // The missing site takes its first observed neighbour's label (1);
         // the lone 5 at site 7 sits between 2 and 1: keeping it costs 2λ =
         // 2, taking 1 or 2 costs 1 + λ = 2 — a tie, so it stays.
         assert_eq!(out, vec![1, 1, 1, 1, 2, 2, 2, 5]);
         let start = [1, 1, 1, 1, 2, 2, 2, 5];
-        assert!(potts_energy(&out, &raw, &nb, 1.0) <= potts_energy(&start, &raw, &nb, 1.0));
+        assert!(
+            potts_energy_dense(&out, &raw, &nb, 1.0) <= potts_energy_dense(&start, &raw, &nb, 1.0)
+        );
     }
 }

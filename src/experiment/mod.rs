@@ -14,7 +14,7 @@ pub mod sphere;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::aag::{build_model_base, BuildOutput, BuilderConfig, ErrorType};
+use crate::aag::{build_model_base, BuildOutput, BuilderConfig, ClassId, ErrorType};
 use crate::baseline::{mode_filter, potts_circle, BaselineConfig};
 use crate::error::Result;
 use crate::labels::{ClassCandidate, ModelBase};
@@ -140,10 +140,10 @@ pub fn baseline_scores(
     for (raw, o) in mb.objects.iter().zip(&out.objects) {
         let truth: &[ClassCandidate] = raw.truth.as_deref()?;
         let t: Vec<Option<&ClassCandidate>> = truth.iter().map(Some).collect();
-        let as_vec = |labels: Vec<u32>| -> Vec<Option<&ClassCandidate>> {
+        let as_vec = |labels: Vec<Option<ClassId>>| -> Vec<Option<&ClassCandidate>> {
             labels
                 .into_iter()
-                .map(|c| out.classes.get(c as usize))
+                .map(|c| c.map(|c| out.class(c)))
                 .collect()
         };
         let mode = as_vec(mode_filter(&o.raw, cfg.mode_window));
@@ -449,11 +449,8 @@ fn aag_scores(mb: &ModelBase, out: &BuildOutput) -> Option<[f64; 4]> {
     for (raw, o) in mb.objects.iter().zip(&out.objects) {
         let truth: &[ClassCandidate] = raw.truth.as_deref()?;
         let t: Vec<Option<&ClassCandidate>> = truth.iter().map(Some).collect();
-        let as_vec = |labels: &[u32]| -> Vec<Option<&ClassCandidate>> {
-            labels
-                .iter()
-                .map(|&c| out.classes.get(c as usize))
-                .collect()
+        let as_vec = |labels: &[ClassId]| -> Vec<Option<&ClassCandidate>> {
+            labels.iter().map(|&c| Some(out.class(c))).collect()
         };
         let l = as_vec(&o.labels);
         s[0] += site_accuracy(&l, &t) / m;
@@ -546,7 +543,7 @@ pub fn score_cleaners(
                 if let Some(truth) = r.truth.as_deref() {
                     let t: Vec<Option<&ClassCandidate>> = truth.iter().map(Some).collect();
                     let l: Vec<Option<&ClassCandidate>> =
-                        o.raw.iter().map(|&c| out.classes.get(c as usize)).collect();
+                        o.raw.iter().map(|&c| c.map(|c| out.class(c))).collect();
                     raw += site_accuracy(&l, &t) / m;
                 }
             }

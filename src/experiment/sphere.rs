@@ -11,7 +11,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::aag::sphere::{build_sphere, components};
-use crate::aag::{BuildOutput, BuilderConfig, MISSING};
+use crate::aag::{BuildOutput, BuilderConfig, ClassId};
 use crate::baseline::sphere::{potts_graph_expansion, potts_graph_icm};
 use crate::cad::inject_noise;
 use crate::error::Result;
@@ -70,46 +70,55 @@ pub struct SphereColumn {
     pub aspect_error_potts: usize,
 }
 
-/// Indices of feature vectors (first seen first), MISSING for `None`.
+/// Indices of feature vectors (first seen first).
 fn index_labels(
     sites: &[Option<FeatureVector>],
-    classes: &mut BTreeMap<FeatureVector, u32>,
-) -> Vec<u32> {
+    classes: &mut BTreeMap<FeatureVector, ClassId>,
+) -> Vec<Option<ClassId>> {
     sites
         .iter()
-        .map(|s| match s {
-            None => MISSING,
-            Some(v) => {
-                let n = classes.len() as u32;
-                *classes.entry(v.clone()).or_insert(n)
-            }
+        .map(|s| {
+            let v = s.as_ref()?;
+            let n = ClassId::new(classes.len() as u32);
+            Some(*classes.entry(v.clone()).or_insert(n))
         })
         .collect()
 }
 
 /// Site accuracy (%) of class indices `labels` (into `classes`) against
 /// `truth` vectors.
-fn accuracy(labels: &[u32], classes: &[FeatureVector], truth: &[FeatureVector]) -> f64 {
+fn accuracy(labels: &[Option<ClassId>], classes: &[FeatureVector], truth: &[FeatureVector]) -> f64 {
     let vectors: Vec<Option<&FeatureVector>> = labels
         .iter()
-        .map(|&c| classes.get(c as usize).filter(|_| c != MISSING))
+        .map(|&c| c.and_then(|c| classes.get(c.index())))
         .collect();
     let truth: Vec<Option<&FeatureVector>> = truth.iter().map(Some).collect();
     site_accuracy(&vectors, &truth)
 }
 
-fn regions(labels: &[u32], sphere: &GeodesicSphere) -> usize {
-    components(labels, sphere).1.len()
+/// Connected regions of equal label (missing views one label of their
+/// own, as in Phase I).
+fn regions(labels: &[Option<ClassId>], sphere: &GeodesicSphere) -> usize {
+    let dense: Vec<ClassId> = labels.iter().map(|&c| ClassId::or_missing(c)).collect();
+    components(&dense, sphere).1.len()
 }
 
 /// The sphere Potts baseline on an AAG's raw labels (its class indices).
-pub fn sphere_potts(raw: &[u32], sphere: &GeodesicSphere, lambda: f64) -> Vec<u32> {
+pub fn sphere_potts(
+    raw: &[Option<ClassId>],
+    sphere: &GeodesicSphere,
+    lambda: f64,
+) -> Vec<Option<ClassId>> {
     let nb: Vec<&[u32]> = (0..sphere.len()).map(|s| sphere.neighbours(s)).collect();
     potts_graph_icm(raw, &nb, lambda)
 }
 
 /// The sphere Potts baseline minimised by alpha-expansion with graph cuts.
-pub fn sphere_potts_expansion(raw: &[u32], sphere: &GeodesicSphere, lambda: f64) -> Vec<u32> {
+pub fn sphere_potts_expansion(
+    raw: &[Option<ClassId>],
+    sphere: &GeodesicSphere,
+    lambda: f64,
+) -> Vec<Option<ClassId>> {
     let nb: Vec<&[u32]> = (0..sphere.len()).map(|s| sphere.neighbours(s)).collect();
     potts_graph_expansion(raw, &nb, lambda)
 }
@@ -188,6 +197,10 @@ pub fn tune_sphere_lambda(
     tune_sphere_lambda_with(clean, sphere, exp, tuning_seed, lambdas, sphere_potts)
 }
 
+/// A sphere Potts solver ([`sphere_potts`], [`sphere_potts_expansion`]):
+/// raw labels, the sphere and λ to a labelling.
+pub type PottsSolver = fn(&[Option<ClassId>], &GeodesicSphere, f64) -> Vec<Option<ClassId>>;
+
 /// [`tune_sphere_lambda`] for any Potts solver (ICM or alpha-expansion).
 pub fn tune_sphere_lambda_with(
     clean: &RawAspectData,
@@ -195,7 +208,7 @@ pub fn tune_sphere_lambda_with(
     exp: &SphereExperiment,
     tuning_seed: u64,
     lambdas: &[f64],
-    solver: fn(&[u32], &GeodesicSphere, f64) -> Vec<u32>,
+    solver: PottsSolver,
 ) -> Result<(f64, Vec<(f64, f64)>)> {
     let truth: Vec<FeatureVector> = clean.sites.iter().flatten().cloned().collect();
     let noisy: Vec<RawAspectData> = exp
@@ -215,7 +228,7 @@ pub fn tune_sphere_lambda_with(
                     let raw = index_labels(&d.sites, &mut classes);
                     let mut by_index = vec![FeatureVector(Vec::new()); classes.len()];
                     for (v, i) in classes {
-                        by_index[i as usize] = v;
+                        by_index[i.index()] = v;
                     }
                     accuracy(&solver(&raw, sphere, l), &by_index, &truth)
                 })

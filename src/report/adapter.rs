@@ -43,7 +43,7 @@ pub fn object_view(doc: &AagDocument) -> ObjectView {
         aspects: doc
             .aspects
             .iter()
-            .map(|a| aspect_view(a.id, a.class_index, a.start, a.extent, &a.neighbours))
+            .map(|a| aspect_view(a.id, a.class_index.get(), a.start, a.extent, &a.neighbours))
             .collect(),
         assoc: assoc_view(&doc.assoc),
         metrics,
@@ -206,7 +206,6 @@ pub fn sphere_object_view(
     metrics: Vec<(String, f64)>,
     census: [f64; 5],
 ) -> ObjectView {
-    use crate::aag::MISSING;
     let empty = crate::aag::ObjectAag {
         object: String::new(),
         topology: crate::labels::Topology::Geodesic {
@@ -220,21 +219,17 @@ pub fn sphere_object_view(
         stats: Default::default(),
     };
     let aag = out.objects.first().unwrap_or(&empty);
-    let class = |c: u32| out.classes.get(c as usize).cloned().unwrap_or_default();
+    let class = |c: crate::aag::ClassId| out.class(c).clone();
     ObjectView {
         name: name.to_string(),
         features: features.to_vec(),
-        raw: aag
-            .raw
-            .iter()
-            .map(|&c| (c != MISSING).then(|| class(c)))
-            .collect(),
+        raw: aag.raw.iter().map(|&c| c.map(class)).collect(),
         cleaned: aag.labels.iter().map(|&c| class(c)).collect(),
         truth: None,
         aspects: aag
             .aspects
             .iter()
-            .map(|a| aspect_view(a.id, a.class_index, a.start, a.extent, &a.neighbours))
+            .map(|a| aspect_view(a.id, a.class_index.get(), a.start, a.extent, &a.neighbours))
             .collect(),
         assoc: assoc_view(&out.assoc.to_output(&out.classes)),
         metrics,
@@ -242,12 +237,8 @@ pub fn sphere_object_view(
         sphere: Some(super::model::SphereView {
             q: sphere.frequency(),
             classes: out.classes.clone(),
-            raw: aag
-                .raw
-                .iter()
-                .map(|&c| (c != MISSING).then_some(c as usize))
-                .collect(),
-            cleaned: aag.labels.iter().map(|&c| c as usize).collect(),
+            raw: aag.raw.iter().map(|&c| c.map(|c| c.index())).collect(),
+            cleaned: aag.labels.iter().map(|c| c.index()).collect(),
             layout: spherical_array_layout(sphere),
         }),
         json: None,

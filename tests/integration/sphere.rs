@@ -324,7 +324,7 @@ proptest! {
         }
         let aag = build_sphere(&noisy.data, &sphere, &sphere_defaults()).unwrap();
         prop_assert_eq!(aag.objects[0].labels.len(), sphere.len());
-        prop_assert!(aag.objects[0].labels.iter().all(|&c| (c as usize) < aag.classes.len()));
+        prop_assert!(aag.objects[0].labels.iter().all(|&c| c.index() < aag.classes.len()));
         let total: usize = aag.objects[0].aspects.iter().map(|a| a.extent).sum();
         prop_assert_eq!(total, sphere.len());
         for a in &aag.objects[0].aspects {

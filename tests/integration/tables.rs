@@ -4,6 +4,7 @@
 //! reproducibility, bad input.
 
 use aag::aag::BuilderConfig;
+use aag::aag::ClassId;
 use aag::baseline::sphere::{potts_energy, potts_graph_icm};
 use aag::experiment::images::{raw_model_bases, ImageExperiment};
 use aag::experiment::tune_circle_baselines;
@@ -116,12 +117,13 @@ fn sphere_potts_smooths_isolated_sites_on_the_geodesic_sphere() {
     // and 1 to flip, so with λ = 0.5 ICM flips all three.
     let sphere = GeodesicSphere::new(2).unwrap();
     let nb: Vec<&[u32]> = (0..sphere.len()).map(|s| sphere.neighbours(s)).collect();
-    let mut raw = vec![0u32; sphere.len()];
-    raw[0] = 3;
-    raw[20] = 4;
-    raw[41] = 5;
+    let class = |i| Some(ClassId::new(i));
+    let mut raw = vec![class(0); sphere.len()];
+    raw[0] = class(3);
+    raw[20] = class(4);
+    raw[41] = class(5);
     let out = potts_graph_icm(&raw, &nb, 0.5);
-    assert_eq!(out, vec![0; sphere.len()]);
+    assert_eq!(out, vec![class(0); sphere.len()]);
     assert!(potts_energy(&out, &raw, &nb, 0.5) < potts_energy(&raw, &raw, &nb, 0.5));
     // With λ = 0.1 keeping costs ≤ 0.6 < 1: nothing changes.
     assert_eq!(potts_graph_icm(&raw, &nb, 0.1), raw);

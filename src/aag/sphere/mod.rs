@@ -25,7 +25,7 @@ pub(crate) use phase1::{aspects_of, components};
 
 use super::builder::{build_with, Candidate, Histogram, Pass, Region, Strategy};
 use super::output::{Aspect, BuildOutput, PhaseStats};
-use super::{BuilderConfig, MISSING};
+use super::{BuilderConfig, ClassId, MISSING};
 use crate::error::{Error, Result};
 use crate::labels::{ClassCandidate, ModelBase, RawAspectData, Topology};
 use crate::viewspace::GeodesicSphere;
@@ -47,7 +47,7 @@ pub fn sphere_defaults() -> BuilderConfig {
 
 /// The builder's strategy on a geodesic sphere (3-DOF).
 #[derive(Debug, Clone, Copy)]
-pub struct SphereStrategy<'a> {
+pub(crate) struct SphereStrategy<'a> {
     sphere: &'a GeodesicSphere,
 }
 
@@ -67,7 +67,18 @@ pub fn build_sphere(
 ) -> Result<BuildOutput> {
     data.validate()?;
     let mb = ModelBase::new(vec![data.clone()])?;
-    build_with(&mb, cfg, &SphereStrategy::new(sphere))
+    build_sphere_base(&mb, sphere, cfg)
+}
+
+/// Builds the 3-DOF AAGs of a model base whose objects lie on `sphere`,
+/// with one shared ASSOC_TABLE ([`crate::aag::build_model_base`] with a
+/// sphere built once by the caller).
+pub fn build_sphere_base(
+    mb: &ModelBase,
+    sphere: &GeodesicSphere,
+    cfg: &BuilderConfig,
+) -> Result<BuildOutput> {
+    build_with(mb, cfg, &SphereStrategy::new(sphere))
 }
 
 impl Strategy for SphereStrategy<'_> {
@@ -85,7 +96,7 @@ impl Strategy for SphereStrategy<'_> {
         }
     }
 
-    fn candidates(&self, labels: &[u32]) -> Vec<Candidate> {
+    fn candidates(&self, labels: &[ClassId]) -> Vec<Candidate> {
         components(labels, self.sphere).1
     }
 
@@ -93,7 +104,7 @@ impl Strategy for SphereStrategy<'_> {
         phase1::regions(cands, valid, self.sphere)
     }
 
-    fn aspects(&self, labels: &[u32], classes: &[ClassCandidate]) -> Vec<Aspect> {
+    fn aspects(&self, labels: &[ClassId], classes: &[ClassCandidate]) -> Vec<Aspect> {
         aspects_of(labels, classes, self.sphere)
     }
 
@@ -105,7 +116,7 @@ impl Strategy for SphereStrategy<'_> {
             .any(|&o| o != m && cands[o].class == cands[m].class)
     }
 
-    fn boundary(&self, pass: &Pass, reg: &Region, labels: &mut [u32], st: &mut PhaseStats) {
+    fn boundary(&self, pass: &Pass, reg: &Region, labels: &mut [ClassId], st: &mut PhaseStats) {
         phase3::compromise(self.sphere, pass, &reg.sites, labels, st);
     }
 
@@ -113,8 +124,8 @@ impl Strategy for SphereStrategy<'_> {
         &self,
         _pass: &Pass,
         reg: &Region,
-        grow: &[u32],
-        labels: &mut [u32],
+        grow: &[ClassId],
+        labels: &mut [ClassId],
         _st: &mut PhaseStats,
     ) {
         phase3::rule2(self.sphere, reg, grow, labels);
@@ -125,20 +136,20 @@ impl Strategy for SphereStrategy<'_> {
         pass: &Pass,
         reg: &Region,
         hist: &Histogram,
-        labels: &mut [u32],
+        labels: &mut [ClassId],
         st: &mut PhaseStats,
     ) {
         phase3::rule3(self.sphere, pass, reg, hist, labels, st);
     }
 
     /// The class of the nearest labelled site; with none at all, class 0.
-    fn fill_unlabelled(&self, labels: &mut [u32]) {
+    fn fill_unlabelled(&self, labels: &mut [ClassId]) {
         let rest: Vec<usize> = (0..labels.len())
             .filter(|&s| labels[s] == MISSING)
             .collect();
         phase3::grow_from_border(self.sphere, &rest, labels, |_| true);
         for l in labels.iter_mut().filter(|l| **l == MISSING) {
-            *l = 0;
+            *l = ClassId::new(0);
         }
     }
 }
@@ -180,7 +191,7 @@ mod tests {
         let out: Vec<u32> = aag.objects[0]
             .labels
             .iter()
-            .map(|&c| aag.classes[c as usize].0[0])
+            .map(|&c| aag.class(c).0[0])
             .collect();
         assert_eq!(out, lab);
         // Links are symmetric and the two hemispheres share a boundary.
@@ -221,7 +232,7 @@ mod tests {
         let out: Vec<u32> = aag.objects[0]
             .labels
             .iter()
-            .map(|&c| aag.classes[c as usize].0[0])
+            .map(|&c| aag.class(c).0[0])
             .collect();
         assert_eq!(out, clean);
     }

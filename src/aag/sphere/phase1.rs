@@ -9,13 +9,14 @@ use std::collections::{BTreeSet, HashMap, VecDeque};
 
 use crate::aag::builder::{Candidate, Region};
 use crate::aag::output::{Aspect, Link};
+use crate::aag::ClassId;
 use crate::labels::ClassCandidate;
 use crate::viewspace::GeodesicSphere;
 
 /// Connected components of equal labels over the site graph: the
 /// component of each site and the components (class, sites ascending), in
 /// the order of their smallest site.
-pub fn components(labels: &[u32], sphere: &GeodesicSphere) -> (Vec<u32>, Vec<Candidate>) {
+pub fn components(labels: &[ClassId], sphere: &GeodesicSphere) -> (Vec<u32>, Vec<Candidate>) {
     let n = labels.len();
     let mut comp = vec![u32::MAX; n];
     let mut out = Vec::new();
@@ -121,7 +122,7 @@ pub(crate) fn regions(cands: &[Candidate], valid: &[bool], sphere: &GeodesicSphe
             .flat_map(|&m| cands[m].sites.iter().copied())
             .collect();
         sites.sort_unstable();
-        let mut classes: Vec<u32> = anchors.iter().map(|&a| cands[a].class).collect();
+        let mut classes: Vec<ClassId> = anchors.iter().map(|&a| cands[a].class).collect();
         classes.sort_unstable();
         classes.dedup();
         out.push(Region {
@@ -136,7 +137,7 @@ pub(crate) fn regions(cands: &[Candidate], valid: &[bool], sphere: &GeodesicSphe
 
 /// The aspects (connected components) of cleaned labels, with links.
 pub fn aspects_of(
-    labels: &[u32],
+    labels: &[ClassId],
     classes: &[ClassCandidate],
     sphere: &GeodesicSphere,
 ) -> Vec<Aspect> {
@@ -147,7 +148,7 @@ pub fn aspects_of(
         .enumerate()
         .map(|(id, c)| Aspect {
             id,
-            class: classes.get(c.class as usize).cloned().unwrap_or_default(),
+            class: classes.get(c.class.index()).cloned().unwrap_or_default(),
             class_index: c.class,
             start: c.sites.first().copied().unwrap_or(0),
             extent: c.sites.len(),

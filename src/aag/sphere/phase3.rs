@@ -18,13 +18,18 @@ use std::collections::{BTreeMap, VecDeque};
 use crate::aag::boundary::CostModel;
 use crate::aag::builder::{Histogram, Pass, Region};
 use crate::aag::output::PhaseStats;
-use crate::aag::MISSING;
+use crate::aag::{ClassId, MISSING};
 use crate::viewspace::GeodesicSphere;
 
 /// Rule 2: the anchors of the classes in `grow` take the region, growing
 /// breadth-first from its border; sites they cannot reach stay
 /// [`MISSING`].
-pub(crate) fn rule2(sphere: &GeodesicSphere, reg: &Region, grow: &[u32], labels: &mut [u32]) {
+pub(crate) fn rule2(
+    sphere: &GeodesicSphere,
+    reg: &Region,
+    grow: &[ClassId],
+    labels: &mut [ClassId],
+) {
     grow_from_border(sphere, &reg.sites, labels, |c| grow.contains(&c));
 }
 
@@ -38,13 +43,13 @@ pub(crate) fn rule3(
     pass: &Pass,
     reg: &Region,
     hist: &Histogram,
-    labels: &mut [u32],
+    labels: &mut [ClassId],
     st: &mut PhaseStats,
 ) {
     let cfg = pass.cfg;
     let raw = pass.raw;
     let in_region = |b: usize| reg.sites.binary_search(&b).is_ok();
-    let frequent: Vec<u32> = hist
+    let frequent: Vec<ClassId> = hist
         .counts
         .keys()
         .copied()
@@ -142,8 +147,8 @@ fn pieces(
 pub(crate) fn grow_from_border(
     sphere: &GeodesicSphere,
     sites: &[usize],
-    labels: &mut [u32],
-    allow: impl Fn(u32) -> bool,
+    labels: &mut [ClassId],
+    allow: impl Fn(ClassId) -> bool,
 ) {
     let mut queue = VecDeque::new();
     for &s in sites {
@@ -197,16 +202,16 @@ pub(crate) fn compromise(
     sphere: &GeodesicSphere,
     pass: &Pass,
     sites: &[usize],
-    labels: &mut [u32],
+    labels: &mut [ClassId],
     st: &mut PhaseStats,
 ) {
     let model: &CostModel = pass.model;
     let raw = pass.raw;
     // Adjacent classes with their boundary weight (sites of the piece
     // touching them).
-    let mut weight: BTreeMap<u32, usize> = BTreeMap::new();
+    let mut weight: BTreeMap<ClassId, usize> = BTreeMap::new();
     for &s in sites {
-        let mut seen: Vec<u32> = Vec::with_capacity(6);
+        let mut seen: Vec<ClassId> = Vec::with_capacity(6);
         for &b in sphere.neighbours(s) {
             let c = labels[b as usize];
             if c != MISSING && !seen.contains(&c) {
@@ -218,14 +223,14 @@ pub(crate) fn compromise(
     if weight.is_empty() {
         return; // isolated piece: nothing to decide against
     }
-    let judge = |o: u32, x: u32| {
+    let judge = |o: ClassId, x: ClassId| {
         if model.rule.uses_assoc() {
             model.with_assoc(o, x)
         } else {
             model.square(o, x)
         }
     };
-    let cost_of = |assign: &[u32]| -> f64 {
+    let cost_of = |assign: &[ClassId]| -> f64 {
         sites
             .iter()
             .zip(assign)
@@ -235,13 +240,13 @@ pub(crate) fn compromise(
     // (b) split by growth from the borders (written into `labels`, read
     // back, and undone: the piece's sites are MISSING again).
     grow_from_border(sphere, sites, labels, |_| true);
-    let split: Vec<u32> = sites.iter().map(|&s| labels[s]).collect();
+    let split: Vec<ClassId> = sites.iter().map(|&s| labels[s]).collect();
     for &s in sites {
         labels[s] = MISSING;
     }
     let mut best = (cost_of(&split), split, false);
     // (a) the whole piece to each adjacent class, heaviest link first.
-    let mut by_weight: Vec<(u32, usize)> = weight.iter().map(|(&c, &w)| (c, w)).collect();
+    let mut by_weight: Vec<(ClassId, usize)> = weight.iter().map(|(&c, &w)| (c, w)).collect();
     by_weight.sort_by_key(|&(c, w)| (std::cmp::Reverse(w), c));
     for &(c, _) in &by_weight {
         let all = vec![c; sites.len()];
@@ -254,7 +259,7 @@ pub(crate) fn compromise(
     if model.rule.uses_assoc() {
         // Group sites by raw class (a raw candidate inside a piece is a set
         // of equal raw labels).
-        let mut choice: BTreeMap<u32, u32> = BTreeMap::new();
+        let mut choice: BTreeMap<ClassId, ClassId> = BTreeMap::new();
         for &s in sites {
             let o = raw[s];
             if choice.contains_key(&o) {
@@ -269,7 +274,7 @@ pub(crate) fn compromise(
             }
             choice.insert(o, pick.1);
         }
-        let assign: Vec<u32> = sites.iter().map(|&s| choice[&raw[s]]).collect();
+        let assign: Vec<ClassId> = sites.iter().map(|&s| choice[&raw[s]]).collect();
         let e = cost_of(&assign);
         if e < best.0 - 1e-12 {
             best = (e, assign, true);
