@@ -17,3 +17,4 @@ mod shard;
 mod sphere;
 mod synth;
 mod tables;
+mod worksize;
