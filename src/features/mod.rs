@@ -257,10 +257,17 @@ pub fn detect_planes_rust(
     let region_edges = want(Feature::R) && cfg.tuning.region_edges;
     let needs_edges = want(Feature::H) || want(Feature::V) || want(Feature::C) || region_edges;
     let t = &cfg.tuning;
-    let grad = edges::smoothed_gradient(planes, t.smoothing_sigma, t.colour_gradient_weight);
+    // The grey and chromaticity planes, made once for both gradients (a
+    // blank plane when the planes disagree in size: no gradient, no edge).
+    let gp = if planes.iter().all(|p| p.dimensions() == (w, h)) {
+        edges::gradient_planes(planes, t.colour_gradient_weight)
+    } else {
+        vec![(GrayImage::new(w, h), 1.0)]
+    };
+    let grad = edges::smoothed_gradient_of(&gp, t.smoothing_sigma);
     let mut canny = None;
     if needs_edges {
-        let edge = canny.insert(edges::canny_planes(planes, &cfg.tuning));
+        let edge = canny.insert(edges::canny_of_gradient_planes(&gp, &cfg.tuning));
         if let Some(k) = known_background {
             scene::clear_background_edges(edge, k);
         }
