@@ -8,6 +8,7 @@ use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
 use crate::error::{Error, Result};
+use crate::features::edges::separable_blur_u8;
 
 /// Named noise levels (`--noise`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -142,12 +143,44 @@ pub fn apply_sensor(img: RgbImage, noise: &SensorNoise, rng: &mut ChaCha8Rng) ->
 
 /// The optics: a Gaussian blur of standard deviation `sigma` pixels (none
 /// when `sigma` is 0).
+///
+/// The same bytes as `imageproc::filter::gaussian_blur_f32` (its kernel,
+/// its sums in its order, its rounding: a test checks), computed by
+/// [`crate::features::edges::separable_blur_u8`] over whole rows.
 pub fn blur(img: RgbImage, sigma: f64) -> RgbImage {
     if sigma > 0.0 {
-        imageproc::filter::gaussian_blur_f32(&img, sigma as f32)
+        let (w, h) = img.dimensions();
+        let out = separable_blur_u8(
+            img.as_raw(),
+            w as usize,
+            h as usize,
+            3,
+            &imageproc_gaussian_kernel(sigma as f32),
+        );
+        RgbImage::from_raw(w, h, out).unwrap_or(img)
     } else {
         img
     }
+}
+
+/// imageproc's `gaussian_kernel_f32` (private there), term for term:
+/// radius ⌈2σ⌉, the normal density at each integer offset, normalised to
+/// sum 1.
+fn imageproc_gaussian_kernel(sigma: f32) -> Vec<f32> {
+    let pdf = |x: f32| {
+        (sigma * (2.0 * std::f32::consts::PI).sqrt()).recip()
+            * (-x.powi(2) / (2.0 * sigma.powi(2))).exp()
+    };
+    let r = (2.0 * sigma).ceil() as usize;
+    let mut k = vec![0.0f32; 2 * r + 1];
+    for i in 0..=r {
+        let v = pdf(i as f32);
+        k[r + i] = v;
+        k[r - i] = v;
+    }
+    let sum: f32 = k.iter().sum();
+    k.iter_mut().for_each(|x| *x /= sum);
+    k
 }
 
 /// The sensor: additive, approximately Gaussian noise of standard
@@ -197,4 +230,33 @@ pub fn jpeg_round_trip(img: &RgbImage, q: u8) -> Result<RgbImage> {
             })?
             .to_rgb8(),
     )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    proptest::proptest! {
+        /// The row-wise blur is imageproc's, byte for byte (random colour
+        /// images, including ones narrower or lower than the kernel, at
+        /// the sensor levels' σ and others).
+        #[test]
+        fn blur_is_imageprocs_gaussian(
+            w in 1u32..40, h in 1u32..40, seed in 0u64..1000,
+            sigma in proptest::sample::select(vec![0.5f64, 0.8, 1.2, 2.7]),
+        ) {
+            let mut s = seed;
+            let img = RgbImage::from_fn(w, h, |_, _| {
+                let mut px = [0u8; 3];
+                for c in &mut px {
+                    s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                    *c = (s >> 56) as u8;
+                }
+                image::Rgb(px)
+            });
+            let theirs = imageproc::filter::gaussian_blur_f32(&img, sigma as f32);
+            let ours = blur(img, sigma);
+            proptest::prop_assert_eq!(ours.as_raw(), theirs.as_raw());
+        }
+    }
 }
