@@ -87,29 +87,37 @@ pub fn detect(
     // 1. Centre voting.
     let mut acc = vec![0u32; w * h];
     let n_r = ((rmax - rmin) / RADIUS_STEP_PX).floor() as usize + 1;
+    let radii: Vec<f64> = (0..n_r).map(|k| rmin + k as f64 * RADIUS_STEP_PX).collect();
+    let (wi, hi) = (w as i64, h as i64);
+    let mut vote = |cx: f64, cy: f64| {
+        let (cx, cy) = (round_i64(cx), round_i64(cy));
+        if cx >= 0 && cy >= 0 && cx < wi && cy < hi {
+            acc[cy as usize * w + cx as usize] += 1;
+        }
+    };
     for &(x, y, ux, uy) in &pts {
-        for k in 0..n_r {
-            let r = rmin + k as f64 * RADIUS_STEP_PX;
-            for sgn in [-1.0, 1.0] {
-                let cx = (x + sgn * r * ux).round();
-                let cy = (y + sgn * r * uy).round();
-                if cx >= 0.0 && cy >= 0.0 && (cx as usize) < w && (cy as usize) < h {
-                    acc[cy as usize * w + cx as usize] += 1;
-                }
-            }
+        for &r in &radii {
+            // x ± r·ux: the same value as x + (±1 · r) · ux.
+            let (du, dv) = (r * ux, r * uy);
+            vote(x - du, y - dv);
+            vote(x + du, y + dv);
         }
     }
-    // 3×3 box smoothing (votes of a real centre scatter by rounding).
+    // 3×3 box smoothing (votes of a real centre scatter by rounding),
+    // clamped at the border: separable integer sums, the same totals.
+    let mut rows = vec![0u32; w * h];
+    for (src, dst) in acc.chunks_exact(w).zip(rows.chunks_exact_mut(w)) {
+        for (x, d) in dst.iter_mut().enumerate() {
+            *d = src[x.saturating_sub(1)..=(x + 1).min(w - 1)].iter().sum();
+        }
+    }
     let mut sm = vec![0u32; w * h];
     for y in 0..h {
-        for x in 0..w {
-            let mut s = 0;
-            for yy in y.saturating_sub(1)..=(y + 1).min(h - 1) {
-                for xx in x.saturating_sub(1)..=(x + 1).min(w - 1) {
-                    s += acc[yy * w + xx];
-                }
+        let out = &mut sm[y * w..(y + 1) * w];
+        for yy in y.saturating_sub(1)..=(y + 1).min(h - 1) {
+            for (o, &v) in out.iter_mut().zip(&rows[yy * w..(yy + 1) * w]) {
+                *o += v;
             }
-            sm[y * w + x] = s;
         }
     }
 
@@ -160,6 +168,15 @@ pub fn detect(
         }
     }
     verify(&pts, &centres, rmin, rmax, t)
+}
+
+/// `v.round() as i64` (half away from zero) for |v| < 2⁵², without the
+/// libm call `f64::round` is on the baseline x86-64 target: the
+/// truncation t moved by one when the fraction v − t (exact) reaches ½.
+fn round_i64(v: f64) -> i64 {
+    let t = v as i64;
+    let f = v - t as f64;
+    t + i64::from(f >= 0.5) - i64::from(f <= -0.5)
 }
 
 /// Smallest distance (pixels) between two circle centres: twice the
@@ -300,5 +317,30 @@ mod tests {
             &DetectorTuning::default(),
         );
         assert_eq!((lo, hi), (6.0, 60.0));
+    }
+
+    #[test]
+    fn round_i64_is_f64_round() {
+        let mut s = 7u64;
+        let mut vals = vec![
+            -0.5,
+            0.5,
+            -1.5,
+            1.5,
+            2.5,
+            -0.49999999999999994,
+            0.49999999999999994,
+        ];
+        for _ in 0..10_000 {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            let u = (s >> 11) as f64 / (1u64 << 53) as f64;
+            vals.push((u - 0.5) * 1000.0);
+            vals.push(((u * 2000.0).round() - 1000.0) / 2.0);
+        }
+        for v in vals {
+            assert_eq!(round_i64(v), v.round() as i64, "{v}");
+        }
     }
 }
