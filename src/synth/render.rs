@@ -158,18 +158,27 @@ impl ShadowMap {
         ToMap::Affine([0, 1, 2].map(|k| [ex[k] - o[k], ey[k] - o[k], ed[k] - o[k], o[k]]))
     }
 
-    /// Fraction of the key light reaching the image sample at (x, y,
-    /// depth), through the map `m` (2×2 percentage-closer filtering);
-    /// `cos_light` is the cosine between the surface normal and the light
-    /// direction (for the slope-scaled bias).
-    fn light(&self, m: &ToMap, x: f32, y: f32, depth: f32, cos_light: f32) -> f32 {
-        let [x, y, d] = match m {
-            ToMap::Affine(m) => m.map(|r| r[0] * x + r[1] * y + r[2] * depth + r[3]),
-            ToMap::Exact(proj) => self.to_map(&proj.unproject(x as f64, y as f64, depth as f64)),
-        };
+    /// The depth bias of the shadow test on a surface whose normal makes
+    /// cosine `cos_light` with the light direction (constant plus
+    /// slope-scaled, in map depth units).
+    fn bias(&self, cos_light: f32) -> f32 {
         let c = (cos_light as f64).clamp(1e-3, 1.0);
         let tan = ((1.0 - c * c).sqrt() / c).min(SHADOW_MAX_SLOPE);
-        let bias = self.texel * (SHADOW_BIAS_TEXELS + SHADOW_SLOPE_BIAS * tan) as f32;
+        self.texel * (SHADOW_BIAS_TEXELS + SHADOW_SLOPE_BIAS * tan) as f32
+    }
+
+    /// Fraction of the key light reaching the image sample at (x, y,
+    /// depth), through the map `m` (2×2 percentage-closer filtering), with
+    /// the depth bias `bias` ([`ShadowMap::bias`] of the surface).
+    #[inline(always)]
+    fn light(&self, m: &ToMap, x: f32, y: f32, depth: f32, bias: f32) -> f32 {
+        let [x, y, d] = match m {
+            ToMap::Affine(m) => {
+                let at = |r: &[f32; 4]| r[0] * x + r[1] * y + r[2] * depth + r[3];
+                [at(&m[0]), at(&m[1]), at(&m[2])]
+            }
+            ToMap::Exact(proj) => self.to_map(&proj.unproject(x as f64, y as f64, depth as f64)),
+        };
         // Shifted by a positive offset so that truncation is floor (no libm
         // call in the hot loop).
         const OFF: f32 = 4096.0;
@@ -202,6 +211,12 @@ impl ShadowMap {
 struct Gamma([u8; 4097]);
 
 impl Gamma {
+    /// The one table (built once per process: 4 097 `powf` calls were a
+    /// visible part of every view).
+    fn get() -> &'static Self {
+        static TABLE: std::sync::OnceLock<Gamma> = std::sync::OnceLock::new();
+        TABLE.get_or_init(Gamma::new)
+    }
     fn new() -> Self {
         let mut t = [0u8; 4097];
         for (i, v) in t.iter_mut().enumerate() {
@@ -295,7 +310,7 @@ pub fn shade_view(model: &Model, cam: &TurntableCamera, theta: f64, light: &Ligh
     let half_vec = (key_dir + view).normalize();
     let ground_key = key_dir.z.max(0.0) as f32 * light.key;
     let ground_fill = fill_dir.z.max(0.0) as f32 * light.fill;
-    let gamma = Gamma::new();
+    let gamma = Gamma::get();
     let to_shadow = shadow.map_from(&proj);
     let backdrop: Vec<[f32; 3]> = (0..h)
         .map(|y| {
@@ -304,29 +319,40 @@ pub fn shade_view(model: &Model, cam: &TurntableCamera, theta: f64, light: &Ligh
         })
         .collect();
     let inv = 1.0 / (ss * ss) as f32;
+    // The shadow bias per front-facing triangle (from its geometric normal:
+    // a shading normal may lean towards the light on a face that is lit
+    // at a grazing angle) and of the ground, computed once.
+    let ground_bias = shadow.bias(key_dir.z as f32);
+    let tri_bias: Vec<f32> = model
+        .face_normals
+        .iter()
+        .map(|n| shadow.bias(proj.turn_vector(n).normalize().dot(&key_dir) as f32))
+        .collect();
     let background = |x: f32, y: f32| -> [f32; 3] {
         match ground_depth(x as f64, y as f64) {
             Some(d) => {
-                let lit = shadow.light(&to_shadow, x, y, d, key_dir.z as f32);
+                let lit = shadow.light(&to_shadow, x, y, d, ground_bias);
                 let e = AMBIENT + lit * ground_key + ground_fill;
-                GROUND_ALBEDO.map(|a| a * e)
+                let g = GROUND_ALBEDO;
+                [g[0] * e, g[1] * e, g[2] * e]
             }
             None => backdrop[(y.max(0.0) as usize).min(h - 1)],
         }
     };
     let shade_object = |t: usize, sxp: f32, syp: f32, depth: f32| -> [f32; 3] {
         let tri = &mesh.triangles[t];
-        let [a, b, c] = tri.v.map(|v| screen[v as usize]);
+        let (a, b, c) = (
+            screen[tri.v[0] as usize],
+            screen[tri.v[1] as usize],
+            screen[tri.v[2] as usize],
+        );
         let area = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
         let b1 = ((sxp - a[0]) * (c[1] - a[1]) - (syp - a[1]) * (c[0] - a[0])) / area;
         let b2 = ((b[0] - a[0]) * (syp - a[1]) - (b[1] - a[1]) * (sxp - a[0])) / area;
         let b0 = 1.0 - b1 - b2;
         let n = tri.n[0] * b0 as f64 + tri.n[1] * b1 as f64 + tri.n[2] * b2 as f64;
         let n = proj.turn_vector(&n).normalize();
-        // The geometric normal decides the bias (a shading normal may lean
-        // towards the light on a face that is lit at a grazing angle).
-        let ng = proj.turn_vector(&model.face_normals[t]).normalize();
-        let lit = shadow.light(&to_shadow, sxp, syp, depth, ng.dot(&key_dir) as f32);
+        let lit = shadow.light(&to_shadow, sxp, syp, depth, tri_bias[t]);
         let m = &mesh.materials[model.tri_material[t]];
         let diff = AMBIENT * (0.6 + 0.4 * n.z.max(0.0) as f32)
             + lit * light.key * n.dot(&key_dir).max(0.0) as f32
@@ -339,7 +365,12 @@ pub fn shade_view(model: &Model, cam: &TurntableCamera, theta: f64, light: &Ligh
         } else {
             0.0
         };
-        m.albedo.map(|a| a * diff + spec)
+        let al = m.albedo;
+        [
+            al[0] * diff + spec,
+            al[1] * diff + spec,
+            al[2] * diff + spec,
+        ]
     };
     let ssu = ss as usize;
     let mut img = RgbImage::new(cam.width, cam.height);
@@ -366,7 +397,7 @@ pub fn shade_view(model: &Model, cam: &TurntableCamera, theta: f64, light: &Ligh
                 } else {
                     shade_object(first as usize, cx, cy, depth_sum * inv)
                 };
-                *pixel = image::Rgb(c.map(|a| gamma.apply(a)));
+                *pixel = image::Rgb([gamma.apply(c[0]), gamma.apply(c[1]), gamma.apply(c[2])]);
                 continue;
             }
             let mut acc = [0.0f32; 3];
@@ -387,7 +418,11 @@ pub fn shade_view(model: &Model, cam: &TurntableCamera, theta: f64, light: &Ligh
                     }
                 }
             }
-            *pixel = image::Rgb(acc.map(|a| gamma.apply(a * inv)));
+            *pixel = image::Rgb([
+                gamma.apply(acc[0] * inv),
+                gamma.apply(acc[1] * inv),
+                gamma.apply(acc[2] * inv),
+            ]);
         }
     }
     img
