@@ -141,14 +141,17 @@ fn check_floors(m: &Measured, floors: [f64; 3]) {
 /// issue #14 session 5 (read as colour, v about the manifest camera's local
 /// vertical, low-contrast neighbours joined, the floor model): h 82.5 %,
 /// v 60.0 %, r 20.0 % (mean |r error| 1.85; before: r 0.0 %, mean |r error|
-/// 50.2 read as grey), whole 10.0 %.
+/// 50.2 read as grey), whole 10.0 %. Session 6 (the boundary-step merge):
+/// h 82.5 %, v 60.0 %, r 17.5 %, mean |r error| 1.1, whole 7.5 % (r and
+/// whole one site lower on these 40 views, the r error 40 % smaller; the
+/// 200 views of `scripts/accuracy-renderers.sh`: r 25.5 → 30.5 %).
 #[test]
 fn detectors_meet_the_floors_on_the_mitsuba_polyhedra() {
     let m = measure("polyhedra", &[Feature::H, Feature::V, Feature::R]);
     assert_eq!(m.views, 4 * 10);
     check_floors(&m, [75.0, 52.0, 12.0]);
     assert!(m.whole >= 5.0, "whole {:.1} %", m.whole);
-    assert!(m.mean_abs_error[2] <= 2.5, "{:?}", m.mean_abs_error);
+    assert!(m.mean_abs_error[2] <= 1.5, "{:?}", m.mean_abs_error);
     assert!(m.mean_abs_error[1] <= 1.0, "{:?}", m.mean_abs_error);
 }
 
