@@ -89,7 +89,7 @@ pub fn segment(planes: &[GrayImage], t: &DetectorTuning) -> (Vec<u32>, u32) {
     }
     let ends = |e: u32| -> (usize, usize) {
         let i = e as usize / 2;
-        if e % 2 == 0 {
+        if e.is_multiple_of(2) {
             (i, i + 1)
         } else {
             (i, i + w)
@@ -254,7 +254,7 @@ mod tests {
             graph_sigma: 0.0,
             ..tuning()
         };
-        let (labels, n) = segment(&[img.clone()], &fine);
+        let (labels, n) = segment(std::slice::from_ref(&img), &fine);
         assert_eq!(n, 2);
         assert_eq!(labels[30], 0);
         let keep = DetectorTuning {

@@ -9,6 +9,8 @@
 //! `shadow_min_ratio`. The others of at least `min_region_area_px` pixels
 //! are counted.
 
+use std::collections::HashMap;
+
 use image::GrayImage;
 #[cfg(test)]
 use image::Luma;
@@ -230,6 +232,10 @@ fn adjacent_pairs(labels: &[u32], w: usize, h: usize) -> Vec<(u32, u32)> {
     pairs
 }
 
+/// Colour sums on the two sides of one boundary and its number of
+/// crossings ([`boundary_sides`]).
+type Sides = ([f64; 3], [f64; 3], u32);
+
 /// Depth (pixels) into each side at which [`boundary_sides`] samples the
 /// colour across a boundary: past the blended pixels of the crease.
 pub const BOUNDARY_SAMPLE_DEPTH_PX: usize = 2;
@@ -247,9 +253,8 @@ fn boundary_sides(
     w: usize,
     h: usize,
     planes: &[&[u8]],
-) -> std::collections::HashMap<(u32, u32), ([f64; 3], [f64; 3], u32)> {
-    let mut out: std::collections::HashMap<(u32, u32), ([f64; 3], [f64; 3], u32)> =
-        std::collections::HashMap::new();
+) -> HashMap<(u32, u32), Sides> {
+    let mut out: HashMap<(u32, u32), Sides> = HashMap::new();
     let d = BOUNDARY_SAMPLE_DEPTH_PX;
     let colour = |i: usize| -> [f64; 3] {
         let m = |c: usize| planes[c.min(planes.len() - 1)][i] as f64;
@@ -346,8 +351,7 @@ fn merge_boundary_contrast(
         return;
     }
     let colour_view = p.len() == 3;
-    let mut sides: std::collections::HashMap<(usize, usize), ([f64; 3], [f64; 3], u32)> =
-        std::collections::HashMap::new();
+    let mut sides: HashMap<(usize, usize), Sides> = HashMap::new();
     for ((a, b), (sa, sb, n)) in boundary_sides(labels, w, h, &p) {
         let (ra, rb) = (root[a as usize], root[b as usize]);
         if ra == rb {
@@ -1003,7 +1007,15 @@ mod tests {
             }])
         });
         assert_eq!(
-            count_labelled(&labels, 3, (w, h), &[ramp.clone()], None, &cfg, &t),
+            count_labelled(
+                &labels,
+                3,
+                (w, h),
+                std::slice::from_ref(&ramp),
+                None,
+                &cfg,
+                &t
+            ),
             1
         );
         let off = DetectorTuning {
