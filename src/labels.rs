@@ -82,12 +82,28 @@ pub enum Topology {
 }
 
 impl Topology {
-    /// The number of sites G of this viewing space.
-    pub fn site_count(&self) -> usize {
+    /// The number of sites G of this viewing space (10·Q²+2 on the
+    /// sphere), or `None` when it does not fit in a `usize`.
+    pub fn checked_site_count(&self) -> Option<usize> {
         match *self {
-            Topology::Circle { sites } => sites,
-            Topology::Geodesic { frequency } => 10 * frequency * frequency + 2,
+            Topology::Circle { sites } => Some(sites),
+            Topology::Geodesic { frequency } => frequency
+                .checked_mul(frequency)
+                .and_then(|q2| q2.checked_mul(10))
+                .and_then(|n| n.checked_add(2)),
         }
+    }
+
+    /// The number of sites G of this viewing space; an error naming the
+    /// field `frequency` (the paper's Q) when 10·Q²+2 does not fit in a
+    /// `usize`.
+    pub fn site_count(&self) -> Result<usize, crate::Error> {
+        self.checked_site_count()
+            .ok_or_else(|| crate::Error::Config {
+                name: "frequency",
+                reason: "the frequency Q is too large: 10·Q²+2 sites do not fit in a machine word"
+                    .into(),
+            })
     }
 }
 
@@ -96,11 +112,11 @@ impl std::fmt::Display for Topology {
         match *self {
             Topology::Circle { sites } => write!(f, "circle of {sites} sites"),
             Topology::Geodesic { frequency } => {
-                write!(
-                    f,
-                    "geodesic sphere of frequency {frequency} ({} sites)",
-                    self.site_count()
-                )
+                write!(f, "geodesic sphere of frequency {frequency} (")?;
+                match self.checked_site_count() {
+                    Some(n) => write!(f, "{n} sites)"),
+                    None => write!(f, "more sites than fit in a machine word)"),
+                }
             }
         }
     }
@@ -493,7 +509,12 @@ fn validate_object(o: &RawAspectData, at: &str) -> Result<(), LabelsError> {
             ));
         }
     }
-    let expected = o.topology.site_count();
+    let Some(expected) = o.topology.checked_site_count() else {
+        return Err(LabelsError::new(
+            join(at, "topology.frequency"),
+            "the frequency Q is too large: 10·Q²+2 sites do not fit in a machine word",
+        ));
+    };
     if expected == 0 {
         return Err(LabelsError::new(
             join(at, "topology"),
@@ -632,6 +653,38 @@ mod tests {
 
     #[test]
     fn geodesic_site_count() {
-        assert_eq!(Topology::Geodesic { frequency: 14 }.site_count(), 1962);
+        assert_eq!(
+            Topology::Geodesic { frequency: 14 }.site_count().unwrap(),
+            1962
+        );
+    }
+
+    #[test]
+    fn a_frequency_whose_site_count_overflows_is_refused() {
+        // Q = 2^32: 10·Q² + 2 does not fit in 64 bits.
+        let huge = Topology::Geodesic { frequency: 1 << 32 };
+        assert_eq!(huge.checked_site_count(), None);
+        let e = huge.site_count().unwrap_err();
+        assert!(
+            matches!(
+                e,
+                crate::Error::Config {
+                    name: "frequency",
+                    ..
+                }
+            ),
+            "{e}"
+        );
+        assert!(huge.to_string().contains("more sites than fit"), "{huge}");
+        // A large Q that fits is still counted.
+        let q = 1usize << 30;
+        assert_eq!(
+            Topology::Geodesic { frequency: q }.checked_site_count(),
+            Some(10 * q * q + 2)
+        );
+        let text = r#"{"object":"a","features":["h"],"topology":{"kind":"geodesic","frequency":4294967296},"sites":[[1]]}"#;
+        let e = parse_labels(text).unwrap_err();
+        assert_eq!(e.field, "topology.frequency");
+        assert!(e.reason.contains("too large"), "{e}");
     }
 }

@@ -50,10 +50,15 @@ pub fn demerit_config(py: Python<'_>, x: Option<&Bound<'_, PyAny>>) -> PyResult<
 /// Checks that an AAG document is consistent (read from JSON it may not
 /// be), so that no accessor can index out of range.
 fn check_document(doc: &AagDocument) -> Checked<()> {
-    let g = doc.topology.site_count();
     let f = doc.features.len();
     let k = doc.assoc.classes.len();
     let bad = |field: &str, reason: String| Err(Failure::bad(field, reason));
+    let Some(g) = doc.topology.checked_site_count() else {
+        return bad(
+            "topology.frequency",
+            "the frequency Q is too large: 10·Q²+2 sites do not fit in a machine word".into(),
+        );
+    };
     if g == 0 {
         return bad("topology", "the viewing space has no site".into());
     }

@@ -368,7 +368,7 @@ pub fn flag_error(e: aag::Error, flags: &[(&str, &'static str)]) -> aag::Error {
 /// and the flags that set them, for the fields outside the builder (whose
 /// flags differ per subcommand and are mapped where they are parsed).
 /// [`name_flag`] applies it to any error a subcommand returns.
-pub const FIELD_FLAGS: [(&str, &str); 27] = [
+pub const FIELD_FLAGS: [(&str, &str); 28] = [
     ("features", "--features"),
     ("backend", "--backend"),
     ("noise", "--noise"),
@@ -396,6 +396,7 @@ pub const FIELD_FLAGS: [(&str, &str); 27] = [
     ("light_intensity_jitter", "--light-jitter"),
     ("light_direction_jitter_deg", "--light-direction-jitter"),
     ("turntable_jitter_deg", "--table-jitter"),
+    ("jpeg_quality", "--jpeg"),
 ];
 
 /// Renames the config field of the library error in `e` (if any) to the

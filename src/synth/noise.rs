@@ -186,14 +186,14 @@ pub fn jpeg_round_trip(img: &RgbImage, q: u8) -> Result<RgbImage> {
     let mut bytes = Vec::new();
     let enc = image::codecs::jpeg::JpegEncoder::new_with_quality(&mut bytes, q);
     img.write_with_encoder(enc).map_err(|e| Error::Config {
-        name: "--jpeg",
-        reason: format!("JPEG encoding failed: {e}"),
+        name: "jpeg_quality",
+        reason: format!("JPEG encoding at quality {q} failed: {e}"),
     })?;
     Ok(
         image::load_from_memory_with_format(&bytes, image::ImageFormat::Jpeg)
             .map_err(|e| Error::Config {
-                name: "--jpeg",
-                reason: format!("JPEG decoding failed: {e}"),
+                name: "jpeg_quality",
+                reason: format!("JPEG decoding at quality {q} failed: {e}"),
             })?
             .to_rgb8(),
     )

@@ -136,6 +136,28 @@ fn bad_labels_give_one_line_exit_2_and_no_output() {
             .arg(dir.path().join("o")),
         &["--theta-p", "Θp"],
     );
+    // A geodesic frequency whose 10·Q²+2 sites overflow: the file and the
+    // field named, not a panic; the flag named where Q is a flag.
+    let huge = dir.path().join("huge.json");
+    std::fs::write(
+        &huge,
+        r#"{"object":"a","features":["h"],"topology":{"kind":"geodesic","frequency":4294967296},"sites":[[1]]}"#,
+    )
+    .unwrap();
+    fails_with(
+        aag()
+            .arg("build")
+            .arg(&huge)
+            .arg("--out")
+            .arg(dir.path().join("o")),
+        &["huge.json", "topology.frequency", "too large"],
+    );
+    fails_with(
+        aag()
+            .args(["sphere", "builtin", "--frequency", "4294967296", "--out"])
+            .arg(dir.path().join("o")),
+        &["--frequency"],
+    );
     assert!(!dir.path().join("o").exists());
 }
 
