@@ -177,6 +177,34 @@ pub fn load_mesh(path: &Path) -> Result<crate::cad::Polyhedron> {
         .map_err(|e| Error::bad_file(path, e.reason))
 }
 
+/// The object of a Table III run (`aag sphere MESH`, the Python
+/// `sphere(mesh)`): `builtin` (the L-block), `builtin:NAME`, or a mesh
+/// file read by [`load_mesh`] and named by its stem. An unknown built-in
+/// name is an error naming the field `mesh` and the known names.
+pub fn load_sphere_object(mesh: &str) -> Result<(String, crate::cad::Polyhedron)> {
+    use crate::cad::builtin::{builtin, BUILTIN_NAMES};
+    if let Some(rest) = mesh.strip_prefix("builtin") {
+        let which = rest
+            .strip_prefix(':')
+            .unwrap_or(if rest.is_empty() { "lblock" } else { rest });
+        let poly = builtin(which).ok_or_else(|| Error::Config {
+            name: "mesh",
+            reason: format!(
+                "unknown built-in object `{which}`; known: {}",
+                BUILTIN_NAMES.join(", ")
+            ),
+        })?;
+        return Ok((which.to_string(), poly));
+    }
+    let path = Path::new(mesh);
+    let poly = load_mesh(path)?;
+    let stem = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "mesh".into());
+    Ok((stem, poly))
+}
+
 /// The entries (files and folders) of a folder, unsorted; an error names
 /// the folder.
 pub fn list_folder(dir: &Path) -> Result<Vec<PathBuf>> {

@@ -105,6 +105,23 @@ pub struct ObjectMetrics {
     pub census: [f64; 5],
     /// Against the truth, when known.
     pub truth: Option<TruthScores>,
+    /// Correctness of the Phase II ASSOC_TABLE estimates (%), where the
+    /// object is a model base of its own (Table III, [`sphere_metrics`]);
+    /// a model base's objects share it ([`ModelBaseMetrics::correctness`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub correctness: Option<f64>,
+    /// Err. redn. (%): the reduction of E due to the ASSOC_TABLE, where the
+    /// object is a model base of its own (Table III).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub err_redn: Option<f64>,
+    /// Site accuracy of the raw data against the truth (%), where the
+    /// truth is known and [`TruthScores`] (circular) does not apply: the
+    /// sphere (Table III).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub accuracy_raw: Option<f64>,
+    /// Site accuracy of the AAG against the truth (%), likewise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub accuracy_out: Option<f64>,
 }
 
 /// The measures of a model base (one data set): Table I's rows.
@@ -317,6 +334,7 @@ pub fn object_metrics<V: ViewSpace>(
         truth: truth
             .filter(|_| circle)
             .map(|t| truth_scores(raw, &cleaned, t)),
+        ..ObjectMetrics::default()
     }
 }
 
@@ -397,50 +415,17 @@ pub fn evaluate(
 }
 
 /// Table III's record of a 3-DOF AAG (a model base of one object on the
-/// sphere): its [`ObjectMetrics`] with the model base's Correctness and
-/// Err. redn., and the site accuracies against the clean data.
-#[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
-pub struct SphereMetrics {
-    /// S(I).
-    pub s_in: f64,
-    /// S(O).
-    pub s_out: f64,
-    /// E(A): distance of the AAG to the raw data.
-    pub e: f64,
-    /// E when decisions ignore the ASSOC_TABLE.
-    pub e_without_assoc: f64,
-    /// Aspect-candidates of the raw data.
-    pub aspects_in: usize,
-    /// # aspects of the AAG.
-    pub aspects: usize,
-    /// η(I) with its terms.
-    pub eta_in: Demerit,
-    /// η(O) with its terms.
-    pub eta_out: Demerit,
-    /// O.D.B. (% of sites).
-    pub odb: f64,
-    /// Correctness of Phase II ASSOC_TABLE estimates (%).
-    pub correctness: f64,
-    /// Err. redn. (%): reduction of E due to the ASSOC_TABLE.
-    pub err_redn: f64,
-    /// Error census: percentage of sites of Type I … V.
-    pub census: [f64; 5],
-    /// Site accuracy of the raw data against the truth (%), when known.
-    pub accuracy_raw: Option<f64>,
-    /// Site accuracy of the AAG against the truth (%), when known.
-    pub accuracy_out: Option<f64>,
-}
-
-/// Table III's measures of the first object of `out` on `sphere`; `truth`
-/// (per site) gives the site accuracies.
+/// sphere): the first object's [`ObjectMetrics`] with the model base's
+/// Correctness and Err. redn. and, from `truth` (per site), the site
+/// accuracies.
 pub fn sphere_metrics(
     out: &BuildOutput,
     sphere: &GeodesicSphere,
     demerit: &DemeritConfig,
     truth: Option<&[ClassCandidate]>,
-) -> SphereMetrics {
+) -> ObjectMetrics {
     let Some(o) = out.objects.first() else {
-        return SphereMetrics::default();
+        return ObjectMetrics::default();
     };
     let m = object_metrics(sphere, out, o, None, &[], demerit);
     let acc = |labels: Vec<Option<ClassId>>| {
@@ -451,22 +436,16 @@ pub fn sphere_metrics(
             site_accuracy(&seen, &t)
         })
     };
-    let (e, e0) = (m.e, m.e_without_assoc);
-    SphereMetrics {
-        s_in: m.s_in,
-        s_out: m.s_out,
-        e,
-        e_without_assoc: e0,
-        aspects_in: m.aspects_in,
-        aspects: m.aspects,
-        eta_in: m.eta_in,
-        eta_out: m.eta_out,
-        odb: m.odb,
-        correctness: assoc::correctness(&out.assoc_phase2, &out.assoc, out.config.t1),
-        err_redn: err_redn(e, e0),
-        census: m.census,
+    ObjectMetrics {
+        correctness: Some(assoc::correctness(
+            &out.assoc_phase2,
+            &out.assoc,
+            out.config.t1,
+        )),
+        err_redn: Some(err_redn(m.e, m.e_without_assoc)),
         accuracy_raw: acc(o.raw.clone()),
         accuracy_out: acc(o.labels.iter().copied().map(Some).collect()),
+        ..m
     }
 }
 

@@ -5,12 +5,14 @@
 
 use aag::aag::sphere::sphere_defaults;
 use aag::baseline::sphere::DEFAULT_SPHERE_POTTS_LAMBDA;
-use aag::cad::builtin::{builtin, BUILTIN_NAMES};
-use aag::cad::polyhedron::GENERIC_POSE;
-use aag::cad::{sphere_labels, FeatureConfig, Polyhedron};
-use aag::experiment::sphere::{run_sphere, SphereColumn, SphereExperiment};
-use aag::labels::{ModelBase, RawAspectData};
+use aag::cad::Polyhedron;
+use aag::experiment::sphere::{
+    clean_sphere_labels, level_tag, run_sphere, Pose, SphereColumn, SphereExperiment,
+    Table3Document,
+};
+use aag::labels::ModelBase;
 use aag::metrics::DemeritConfig;
+use aag::paper::TABLE_III_NOISE;
 use aag::viewspace::GeodesicSphere;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
@@ -22,43 +24,22 @@ use crate::errors::{lift, Checked, Failure};
 use crate::progress::PyProgress;
 use crate::raw::PyRaw;
 
-/// The noise levels of Table III (`aag sphere`'s default).
-pub const TABLE_III_NOISE: [f64; 8] = [0.0, 1.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0];
-
-/// A mesh argument: `builtin`, `builtin:NAME` or a mesh file (.obj, .stl,
-/// .off); returns the object's name and its polyhedron in `pose`.
-fn load(mesh: &std::path::Path, pose: &str) -> Checked<(String, [f64; 3], Polyhedron)> {
-    let text = mesh.to_string_lossy();
-    let (name, poly) = if let Some(rest) = text.strip_prefix("builtin") {
-        let which = rest
-            .strip_prefix(':')
-            .unwrap_or(if rest.is_empty() { "lblock" } else { rest });
-        let poly = builtin(which).ok_or_else(|| {
-            Failure::bad(
-                "mesh",
-                format!(
-                    "unknown built-in object `{which}`; known: {}",
-                    BUILTIN_NAMES.join(", ")
-                ),
-            )
-        })?;
-        (which.to_string(), poly)
-    } else {
-        let poly = aag::io::load_mesh(mesh)?;
-        let stem = mesh
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "mesh".into());
-        (stem, poly)
+/// A mesh argument (`builtin`, `builtin:NAME` or a mesh file: the
+/// library's [`aag::io::load_sphere_object`]) in `pose`; returns the
+/// object's name, the pose and the posed polyhedron.
+fn load(mesh: &std::path::Path, pose: &str) -> Checked<(String, Pose, Polyhedron)> {
+    let pose = match pose {
+        "generic" => Pose::Generic,
+        "as-is" | "as_is" => Pose::AsIs,
+        other => {
+            return Err(Failure::bad(
+                "pose",
+                format!("`{other}` is not generic or as-is"),
+            ))
+        }
     };
-    match pose {
-        "generic" => Ok((name, GENERIC_POSE, poly.rotated(GENERIC_POSE))),
-        "as-is" | "as_is" => Ok((name, [0.0; 3], poly)),
-        other => Err(Failure::bad(
-            "pose",
-            format!("`{other}` is not generic or as-is"),
-        )),
-    }
+    let (name, poly) = aag::io::load_sphere_object(&mesh.to_string_lossy())?;
+    Ok((name, pose, pose.apply(poly)))
 }
 
 fn frequency_sphere(q: usize) -> Checked<GeodesicSphere> {
@@ -66,20 +47,6 @@ fn frequency_sphere(q: usize) -> Checked<GeodesicSphere> {
         return Err(Failure::bad("frequency", format!("{q} is outside 1..=200")));
     }
     Ok(GeodesicSphere::new(q)?)
-}
-
-/// The clean features on the sphere, with the pose in `source`.
-fn clean_labels(
-    name: &str,
-    pose: [f64; 3],
-    poly: &Polyhedron,
-    sphere: &GeodesicSphere,
-) -> RawAspectData {
-    let mut clean = sphere_labels(name, poly, sphere, &FeatureConfig::default());
-    if let Some(serde_json::Value::Object(m)) = clean.source.as_mut() {
-        m.insert("pose_roll_pitch_yaw_deg".into(), serde_json::json!(pose));
-    }
-    clean
 }
 
 /// The CAD features ⟨n2 n3 n4 n5 f⟩ of a polyhedron at every site of the
@@ -99,7 +66,7 @@ pub fn sphere_features(
     let r = py.detach(|| -> Checked<_> {
         let (name, pose, poly) = load(&mesh, pose)?;
         let sphere = frequency_sphere(frequency)?;
-        Ok(clean_labels(&name, pose, &poly, &sphere))
+        Ok(clean_sphere_labels(&name, pose, &poly, &sphere))
     });
     let raw = lift(py, r)?;
     lift(py, PyRaw::new_checked(raw))
@@ -231,15 +198,6 @@ impl PySphere {
     }
 }
 
-fn level_tag(k: f64) -> String {
-    // The same file names as `aag sphere` (`noise_0p5.json`).
-    if k.fract() == 0.0 {
-        format!("{}", k as u64)
-    } else {
-        format!("{k}").replace('.', "p")
-    }
-}
-
 /// Table III on a polyhedron, as `aag sphere` runs it: the clean features
 /// on the sphere, at each noise level k (% of sites redrawn, seed + the
 /// level's position) a noisy data set, its 3-DOF AAG and the sphere Potts
@@ -325,7 +283,7 @@ pub fn sphere(
     let work = py.detach(|| -> Checked<_> {
         let (name, pose, poly) = load(&mesh, pose)?;
         let sphere = frequency_sphere(frequency)?;
-        let clean = clean_labels(&name, pose, &poly, &sphere);
+        let clean = clean_sphere_labels(&name, pose, &poly, &sphere);
         let exp = SphereExperiment {
             noise: noise.clone(),
             seed,
@@ -346,27 +304,9 @@ pub fn sphere(
             files.push((format!("aag_{tag}.json"), pretty(&doc)?));
             out.push((run.column, run.data, doc, per));
         }
-        let n_classes = {
-            let mut c: Vec<_> = clean.sites.iter().flatten().collect();
-            c.sort();
-            c.dedup();
-            c.len()
-        };
         let columns: Vec<SphereColumn> = out.iter().map(|r| r.0.clone()).collect();
-        files.push((
-            "table3.json".to_string(),
-            pretty(&serde_json::json!({
-                "object": name,
-                "frequency": frequency,
-                "sites": sphere.len(),
-                "faces": poly.faces.len(),
-                "corners": poly.corners.len(),
-                "classes_clean": n_classes,
-                "parameters": cfg,
-                "demerit": demerit,
-                "columns": columns,
-            }))?,
-        ));
+        let doc = Table3Document::new(&name, &poly, &sphere, &clean, &exp, columns.clone());
+        files.push(("table3.json".to_string(), pretty(&doc)?));
         Ok((clean, out, files, columns))
     });
     if let Some(e) = tick.into_error() {

@@ -368,7 +368,7 @@ pub fn flag_error(e: aag::Error, flags: &[(&str, &'static str)]) -> aag::Error {
 /// and the flags that set them, for the fields outside the builder (whose
 /// flags differ per subcommand and are mapped where they are parsed).
 /// [`name_flag`] applies it to any error a subcommand returns.
-pub const FIELD_FLAGS: [(&str, &str); 28] = [
+pub const FIELD_FLAGS: [(&str, &str); 29] = [
     ("features", "--features"),
     ("backend", "--backend"),
     ("noise", "--noise"),
@@ -397,6 +397,7 @@ pub const FIELD_FLAGS: [(&str, &str); 28] = [
     ("light_direction_jitter_deg", "--light-direction-jitter"),
     ("turntable_jitter_deg", "--table-jitter"),
     ("jpeg_quality", "--jpeg"),
+    ("mesh", "MESH"),
 ];
 
 /// Renames the config field of the library error in `e` (if any) to the

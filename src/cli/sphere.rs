@@ -8,10 +8,10 @@ use aag::aag::document::documents;
 use aag::aag::sphere::sphere_defaults;
 use aag::aag::BuilderConfig;
 use aag::baseline::sphere::DEFAULT_SPHERE_POTTS_LAMBDA;
-use aag::cad::builtin::{builtin, BUILTIN_NAMES};
-use aag::cad::polyhedron::GENERIC_POSE;
-use aag::cad::{sphere_labels, FeatureConfig, Polyhedron};
-use aag::experiment::sphere::{run_sphere, SphereColumn, SphereExperiment, SphereRun};
+use aag::experiment::sphere::{
+    clean_sphere_labels, level_tag, run_sphere, SphereColumn, SphereExperiment, SphereRun,
+    Table3Document,
+};
 use aag::labels::{ModelBase, RawAspectData};
 use aag::metrics::DemeritConfig;
 use aag::progress::Progress;
@@ -88,14 +88,15 @@ pub enum Pose {
 pub fn run(args: SphereArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     super::args::distinct("--noise", &args.noise)?;
     io::check_output_folder(&args.out, &[PathBuf::from(&args.mesh)])?;
-    let (name, poly) = load_object(&args.mesh)?;
+    let (name, poly) = io::load_sphere_object(&args.mesh)?;
     if !global.quiet {
         eprintln!("{name}: {}", poly.summary());
     }
-    let (pose, poly) = match args.pose {
-        Pose::Generic => (GENERIC_POSE, poly.rotated(GENERIC_POSE)),
-        Pose::AsIs => ([0.0; 3], poly),
+    let pose = match args.pose {
+        Pose::Generic => aag::experiment::sphere::Pose::Generic,
+        Pose::AsIs => aag::experiment::sphere::Pose::AsIs,
     };
+    let poly = pose.apply(poly);
     let sphere = GeodesicSphere::new(args.frequency)?;
     let cfg = builder_config(&args)?;
     let demerit = DemeritConfig::default();
@@ -105,10 +106,7 @@ pub fn run(args: SphereArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         args.noise.len() as u64 + 1,
         "steps",
     );
-    let mut clean = sphere_labels(&name, &poly, &sphere, &FeatureConfig::default());
-    if let Some(serde_json::Value::Object(m)) = clean.source.as_mut() {
-        m.insert("pose_roll_pitch_yaw_deg".into(), serde_json::json!(pose));
-    }
+    let clean = clean_sphere_labels(&name, pose, &poly, &sphere);
     bar.tick();
     let exp = SphereExperiment {
         noise: args.noise.clone(),
@@ -130,28 +128,12 @@ pub fn run(args: SphereArgs, global: &GlobalArgs) -> anyhow::Result<()> {
     }
     let columns: Vec<SphereColumn> = runs.into_iter().map(|r| r.column).collect();
     bar.finish();
-    let n_classes = {
-        let mut c: Vec<_> = clean.sites.iter().flatten().collect();
-        c.sort();
-        c.dedup();
-        c.len()
-    };
     let md = table3_markdown(&name, &args, &columns, &cfg);
     files.push((args.out.join("table3.md"), md.clone().into_bytes()));
+    let doc = Table3Document::new(&name, &poly, &sphere, &clean, &exp, columns);
     files.push((
         args.out.join("table3.json"),
-        serde_json::to_vec_pretty(&serde_json::json!({
-            "object": name,
-            "frequency": args.frequency,
-            "sites": sphere.len(),
-            "faces": poly.faces.len(),
-            "corners": poly.corners.len(),
-            "classes_clean": n_classes,
-            "parameters": cfg,
-            "demerit": demerit,
-            "columns": columns,
-        }))
-        .context("serialising Table III")?,
+        serde_json::to_vec_pretty(&doc).context("serialising Table III")?,
     ));
     let view = ModelBaseView {
         title: format!(
@@ -186,32 +168,6 @@ pub fn run(args: SphereArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         );
     }
     Ok(())
-}
-
-/// The built-in object (`builtin`, `builtin:NAME`) or the mesh file, and
-/// its name.
-fn load_object(mesh: &str) -> anyhow::Result<(String, Polyhedron)> {
-    Ok(if let Some(rest) = mesh.strip_prefix("builtin") {
-        let which = rest
-            .strip_prefix(':')
-            .unwrap_or(if rest.is_empty() { "lblock" } else { rest });
-        let poly = builtin(which).ok_or_else(|| Error::Config {
-            name: "MESH",
-            reason: format!(
-                "unknown built-in object `{which}`; known: {}",
-                BUILTIN_NAMES.join(", ")
-            ),
-        })?;
-        (which.to_string(), poly)
-    } else {
-        let path = PathBuf::from(mesh);
-        let poly = io::load_mesh(&path)?;
-        let stem = path
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "mesh".into());
-        (stem, poly)
-    })
 }
 
 /// The 3-DOF defaults with the flags, validated; errors name the flag.
@@ -275,7 +231,7 @@ fn level_files(
         ("η(I)".into(), m.eta_in.eta),
         ("η(O)".into(), m.eta_out.eta),
         ("O.D.B. (%)".into(), m.odb),
-        ("Correctness (%)".into(), m.correctness),
+        ("Correctness (%)".into(), m.correctness.unwrap_or(f64::NAN)),
     ];
     if let (Some(a), Some(b)) = (m.accuracy_raw, m.accuracy_out) {
         shown.push(("site accuracy vs 0% data, raw (%)".into(), a));
@@ -295,14 +251,6 @@ fn level_files(
         dot::to_dot(&view).into_bytes(),
     ));
     Ok((files, view))
-}
-
-fn level_tag(k: f64) -> String {
-    if k.fract() == 0.0 {
-        format!("{}", k as u64)
-    } else {
-        format!("{k}").replace('.', "p")
-    }
 }
 
 fn table3_markdown(

@@ -343,6 +343,11 @@ fn table_csv(runs: &[&BaseRun], pick: fn(&BaseRun) -> &Vec<TableRow>) -> String 
     )
 }
 
+/// Format tag of `aag tables`' `table3.json` (its run, tuning and
+/// columns). Version 2 (issue #13): the columns' metrics are
+/// `ObjectMetrics` (version 1 had no tag and `SphereMetrics`' order).
+const TABLES_TABLE3_FORMAT: &str = "aag-tables-table3/2";
+
 type SphereMeasure = fn(&SphereColumn) -> f64;
 
 fn table3_rows() -> Vec<(&'static str, SphereMeasure, Option<usize>)> {
@@ -354,8 +359,16 @@ fn table3_rows() -> Vec<(&'static str, SphereMeasure, Option<usize>)> {
         ("η(I)", |c| c.metrics.eta_in.eta, Some(4)),
         ("η(O)", |c| c.metrics.eta_out.eta, Some(5)),
         ("O.D.B. %", |c| c.metrics.odb, Some(6)),
-        ("Correctness %", |c| c.metrics.correctness, Some(7)),
-        ("Err. redn. %", |c| c.metrics.err_redn, Some(8)),
+        (
+            "Correctness %",
+            |c| c.metrics.correctness.unwrap_or(f64::NAN),
+            Some(7),
+        ),
+        (
+            "Err. redn. %",
+            |c| c.metrics.err_redn.unwrap_or(f64::NAN),
+            Some(8),
+        ),
         (
             "Site accuracy, raw %",
             |c| c.metrics.accuracy_raw.unwrap_or(f64::NAN),
@@ -899,6 +912,7 @@ fn run_table3(args: &TablesArgs) -> anyhow::Result<(String, Files)> {
         (
             args.out.join("table3.json"),
             serde_json::to_vec_pretty(&json!({
+                "format": TABLES_TABLE3_FORMAT,
                 "object": name,
                 "frequency": args.frequency,
                 "sites": sphere.len(),

@@ -13,10 +13,10 @@ use serde::{Deserialize, Serialize};
 use crate::aag::sphere::{build_sphere, components};
 use crate::aag::{BuildOutput, BuilderConfig, ClassId};
 use crate::baseline::sphere::{potts_graph_expansion, potts_graph_icm};
-use crate::cad::inject_noise;
-use crate::error::Result;
+use crate::cad::{inject_noise, sphere_labels, FeatureConfig, Polyhedron};
+use crate::error::{Error, LabelsError, Result};
 use crate::labels::{FeatureVector, RawAspectData};
-use crate::metrics::{site_accuracy, sphere_metrics, DemeritConfig, SphereMetrics};
+use crate::metrics::{site_accuracy, sphere_metrics, DemeritConfig, ObjectMetrics};
 use crate::viewspace::GeodesicSphere;
 
 /// Settings of the 3-DOF experiment.
@@ -52,7 +52,7 @@ pub struct SphereColumn {
     /// Sites redrawn.
     pub chosen: usize,
     /// Table III's measures (with raw and AAG site accuracy).
-    pub metrics: SphereMetrics,
+    pub metrics: ObjectMetrics,
     /// Site accuracy of the sphere Potts baseline against the clean data
     /// (%).
     pub potts_accuracy: f64,
@@ -245,4 +245,156 @@ pub fn tune_sphere_lambda_with(
         })
         .map_or(exp.potts_lambda, |p| p.0);
     Ok((best, pts))
+}
+
+/// How the object is turned before its features are computed (`aag
+/// sphere --pose`, the Python `pose`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Pose {
+    /// Turned by [`crate::cad::polyhedron::GENERIC_POSE`] (roll 17°,
+    /// pitch 23°, yaw 31°), so that no site sees a face exactly edge-on.
+    #[default]
+    Generic,
+    /// The mesh's own coordinates.
+    AsIs,
+}
+
+impl Pose {
+    /// The roll, pitch and yaw (degrees) of the pose.
+    pub fn angles(self) -> [f64; 3] {
+        match self {
+            Pose::Generic => crate::cad::polyhedron::GENERIC_POSE,
+            Pose::AsIs => [0.0; 3],
+        }
+    }
+
+    /// `poly` in this pose.
+    pub fn apply(self, poly: Polyhedron) -> Polyhedron {
+        match self {
+            Pose::Generic => poly.rotated(crate::cad::polyhedron::GENERIC_POSE),
+            Pose::AsIs => poly,
+        }
+    }
+}
+
+/// The clean CAD features of `poly` (already in `pose`) on `sphere`: the
+/// truth of Table III, with the pose's angles recorded in `source`.
+pub fn clean_sphere_labels(
+    name: &str,
+    pose: Pose,
+    poly: &Polyhedron,
+    sphere: &GeodesicSphere,
+) -> RawAspectData {
+    let mut clean = sphere_labels(name, poly, sphere, &FeatureConfig::default());
+    if let Some(serde_json::Value::Object(m)) = clean.source.as_mut() {
+        m.insert(
+            "pose_roll_pitch_yaw_deg".into(),
+            serde_json::json!(pose.angles()),
+        );
+    }
+    clean
+}
+
+/// The tag of noise level `k` in file names: `noise_5.json`,
+/// `noise_0p5.json`.
+pub fn level_tag(k: f64) -> String {
+    if k.fract() == 0.0 {
+        format!("{}", k as u64)
+    } else {
+        format!("{k}").replace('.', "p")
+    }
+}
+
+/// Format tag of `table3.json`. Version 2 (issue #13): the columns'
+/// `metrics` are [`ObjectMetrics`], the one metrics type (Table III's
+/// Correctness, Err. redn. and site accuracies are its optional fields,
+/// after the census and `truth`), and the document names its format.
+pub const TABLE3_FORMAT: &str = "aag-table3/2";
+
+/// The `table3.json` formats this version reads: version 1 (no `format`
+/// field; the metrics in the order of the former `SphereMetrics`) and
+/// [`TABLE3_FORMAT`].
+pub const TABLE3_FORMATS_READ: [&str; 2] = ["aag-table3/1", TABLE3_FORMAT];
+
+fn table3_v1() -> String {
+    TABLE3_FORMATS_READ[0].to_string()
+}
+
+/// Table III of one object as `aag sphere` writes it (`table3.json`, also
+/// the Python `sphere(...).to_json()`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Table3Document {
+    /// [`TABLE3_FORMAT`] when written; a version-1 document has none.
+    #[serde(default = "table3_v1")]
+    pub format: String,
+    /// Object name.
+    pub object: String,
+    /// The frequency Q of the sphere.
+    pub frequency: usize,
+    /// Its sites, 10·Q²+2.
+    pub sites: usize,
+    /// Faces of the polyhedron.
+    pub faces: usize,
+    /// Corners of the polyhedron.
+    pub corners: usize,
+    /// Distinct class-candidates of the clean data.
+    pub classes_clean: usize,
+    /// The builder's parameters.
+    pub parameters: BuilderConfig,
+    /// η constants.
+    pub demerit: DemeritConfig,
+    /// One column per noise level, in the order run.
+    pub columns: Vec<SphereColumn>,
+}
+
+impl Table3Document {
+    /// The document of the runs of `exp` on `clean` (the features of
+    /// `poly` on `sphere`).
+    pub fn new(
+        name: &str,
+        poly: &Polyhedron,
+        sphere: &GeodesicSphere,
+        clean: &RawAspectData,
+        exp: &SphereExperiment,
+        columns: Vec<SphereColumn>,
+    ) -> Self {
+        let mut classes: Vec<&FeatureVector> = clean.sites.iter().flatten().collect();
+        classes.sort();
+        classes.dedup();
+        Table3Document {
+            format: TABLE3_FORMAT.to_string(),
+            object: name.to_string(),
+            frequency: sphere.frequency(),
+            sites: sphere.len(),
+            faces: poly.faces.len(),
+            corners: poly.corners.len(),
+            classes_clean: classes.len(),
+            parameters: exp.builder.clone(),
+            demerit: exp.demerit.clone(),
+            columns,
+        }
+    }
+
+    /// Reads a `table3.json` of any format in [`TABLE3_FORMATS_READ`];
+    /// errors name the field.
+    pub fn from_json(text: &str) -> Result<Self> {
+        let doc: Table3Document = serde_json::from_str(text).map_err(|e| {
+            Error::InvalidData(LabelsError::new(
+                "table3.json",
+                format!("not a Table III document: {e}"),
+            ))
+        })?;
+        if !TABLE3_FORMATS_READ.contains(&doc.format.as_str()) {
+            return Err(Error::InvalidData(LabelsError::new(
+                "format",
+                format!(
+                    "`{}` is not one of {}",
+                    doc.format,
+                    TABLE3_FORMATS_READ.join(", ")
+                ),
+            )));
+        }
+        Ok(doc)
+    }
 }
