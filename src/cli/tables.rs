@@ -874,10 +874,19 @@ fn run_with(
         }
         let t = Instant::now();
         let sets = given.as_mut().and_then(|g| g[k].take());
+        let merged = sets.is_some();
         let r = run_base(
             &args, global, label, base, scale, n, &builder, &demerit, paper, pc, sets,
         )?;
-        timings.push_str(&format!(
+        if merged {
+            timings.push_str(&format!(
+                "{label}: {} views merged from the shards, built and scored in {:.2} s; with tuning {:.1} s\n",
+                r.exp.views(),
+                r.seconds_build,
+                t.elapsed().as_secs_f64()
+            ));
+        } else {
+            timings.push_str(&format!(
             "{label}: {} views rendered and extracted in {:.1} s ({:.2} ms/view wall), built and scored in {:.2} s; with tuning {:.1} s\n",
             r.exp.views(),
             r.seconds_views,
@@ -885,6 +894,7 @@ fn run_with(
             r.seconds_build,
             t.elapsed().as_secs_f64()
         ));
+        }
         runs.push(r);
     }
     for r in &runs {
