@@ -406,6 +406,34 @@ pub fn canny_of_gradient_planes(gp: &[(GrayImage, f32)], t: &DetectorTuning) -> 
     canny_from_gradient(&gx, &gy, w, h, t)
 }
 
+/// [`canny_of_gradient_planes`] for a view whose [`smoothed_gradient_of`]
+/// the same planes, `grad`, was made with smoothing `grad_sigma`: when
+/// that is Canny's own σ ([`CANNY_SIGMA`], the default smoothing) the
+/// per-plane blur, Sobel and strongest response are the same computation,
+/// so `grad` is reused (the same edges, half the work); otherwise Canny
+/// blurs the planes itself.
+pub fn canny_reusing(
+    gp: &[(GrayImage, f32)],
+    grad: &Gradient,
+    grad_sigma: f32,
+    t: &DetectorTuning,
+) -> GrayImage {
+    let same_size = gp
+        .first()
+        .is_some_and(|(p, _)| p.dimensions() == (grad.width, grad.height));
+    if grad_sigma == CANNY_SIGMA && same_size {
+        canny_from_gradient(
+            &grad.gx,
+            &grad.gy,
+            grad.width as usize,
+            grad.height as usize,
+            t,
+        )
+    } else {
+        canny_of_gradient_planes(gp, t)
+    }
+}
+
 /// Non-maximum suppression and hysteresis of Canny on given Sobel
 /// responses (`w`×`h`, row-major); 255 on an edge pixel.
 pub fn canny_from_gradient(
@@ -614,6 +642,35 @@ mod tests {
         let a = smoothed_gradient(std::slice::from_ref(&g), 1.0, 0.5);
         let b = sobel(&smooth(&g, 1.0));
         assert_eq!((a.gx, a.gy), (b.gx, b.gy));
+    }
+
+    #[test]
+    fn canny_reusing_the_smoothed_gradient_gives_the_same_edges() {
+        // A colour image with hue and grey steps and some texture.
+        let img = RgbImage::from_fn(40, 30, |x, y| {
+            let v = ((x * 37 + y * 91) % 23) as u8;
+            image::Rgb(if (x as i32 - 20).pow(2) + (y as i32 - 15).pow(2) < 90 {
+                [180 + v, 90, 90]
+            } else if x < 12 {
+                [60, 115 + v, 200]
+            } else {
+                [100 + v, 100, 100 + v]
+            })
+        });
+        let t = DetectorTuning::default();
+        assert_eq!(t.smoothing_sigma, CANNY_SIGMA);
+        let planes = planes_of_rgb(&img);
+        let gp = gradient_planes(&planes, t.colour_gradient_weight);
+        let grad = smoothed_gradient_of(&gp, t.smoothing_sigma);
+        let reused = canny_reusing(&gp, &grad, t.smoothing_sigma, &t);
+        assert!(reused.contains(&255));
+        assert_eq!(reused, canny_planes(&planes, &t));
+        // Another smoothing: Canny blurs with its own σ.
+        let grad2 = smoothed_gradient_of(&gp, 2.0);
+        assert_eq!(
+            canny_reusing(&gp, &grad2, 2.0, &t),
+            canny_planes(&planes, &t)
+        );
     }
 
     proptest::proptest! {

@@ -267,7 +267,7 @@ pub fn detect_planes_rust(
     let grad = edges::smoothed_gradient_of(&gp, t.smoothing_sigma);
     let mut canny = None;
     if needs_edges {
-        let edge = canny.insert(edges::canny_of_gradient_planes(&gp, &cfg.tuning));
+        let edge = canny.insert(edges::canny_reusing(&gp, &grad, t.smoothing_sigma, t));
         if let Some(k) = known_background {
             scene::clear_background_edges(edge, k);
         }
