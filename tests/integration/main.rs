@@ -13,6 +13,8 @@ mod recognize;
 mod reliability;
 mod report;
 mod scene;
+mod shard;
 mod sphere;
 mod synth;
 mod tables;
+mod worksize;
