@@ -2,9 +2,18 @@
 //! model bases rendered once and cached as JSON (rendering dominates the
 //! cost; building is milliseconds).
 //!
-//! cargo run --release --example tune_builder -- render aircraft|polyhedra NOISE SEED N OUT.json [WxH]
+//! [STEPS=200] cargo run --release --example tune_builder -- render aircraft|polyhedra NOISE SEED N OUT.json [WxH]
 //! cargo run --release --example tune_builder -- tune TUNING.json [REPORT.json]
 //! cargo run --release --example tune_builder -- loo TUNING.json REPORT.json
+//! cargo run --release --example tune_builder -- scale TUNING.json:REPORT.json|simG...
+//!
+//! `scale` chooses the defaults that scale with the sampling: Θmin, Θp and
+//! N_min as fractions of the sites, one choice for every (model base, step
+//! count) pair given, by the mean AAG site accuracy on the tuning files
+//! among the choices never below the raw data there; then prints the
+//! report files' scores (`simG`: the label simulator at G sites, tuning
+//! seeds 1000001..1000010, report seeds 1001..1020) for the choice, the former absolute defaults
+//! (4, 8, 8) and `BuilderConfig::default()`.
 use aag::experiment::images::{raw_model_bases, ImageExperiment};
 use aag::experiment::{builder_grid, score_cleaners, tune_builder, tune_circle_baselines};
 use aag::experiment::{TUNING_LAMBDAS, TUNING_WINDOWS};
@@ -31,6 +40,9 @@ fn main() {
             let seed: u64 = args[4].parse().expect("seed");
             let n: usize = args[5].parse().expect("n");
             let mut exp = ImageExperiment::new(base, noise, seed, n);
+            if let Some(steps) = std::env::var("STEPS").ok().and_then(|v| v.parse().ok()) {
+                exp.camera.steps = steps;
+            }
             if let Some(size) = args.get(7) {
                 let (w, h) = size.split_once('x').expect("WxH");
                 exp.camera.width = w.parse().expect("width");
@@ -125,6 +137,106 @@ fn main() {
             }
             println!("mean: prior with the object {with:.2}, object left out {without:.2}");
         }
+        Some("scale") => scale(&args[2..]),
         _ => eprintln!("usage: see the file's doc comment"),
+    }
+}
+
+/// The `scale` mode (see the file's doc comment).
+fn scale(pairs: &[String]) {
+    use aag::aag::{BuilderConfig, DecisionRule, Extent};
+    let data: Vec<(String, Vec<ModelBase>, Vec<ModelBase>)> = pairs
+        .iter()
+        .map(|p| match p.strip_prefix("sim") {
+            // simG: the label simulator at G sites, its aspects and error
+            // runs scaled from its 200-site defaults.
+            Some(g) => {
+                let g: usize = g.parse().expect("simG");
+                let sim = |seed: u64, n: usize| -> Vec<ModelBase> {
+                    (0..n as u64)
+                        .map(|k| {
+                            let c = aag::sim::SimConfig {
+                                sites: g,
+                                min_extent: (8 * g).div_ceil(200).max(2),
+                                theta_min: (4 * g).div_ceil(200).max(2),
+                                seed: seed + k,
+                                ..aag::sim::SimConfig::default()
+                            };
+                            aag::sim::simulate(&c).model_base
+                        })
+                        .collect()
+                };
+                (p.clone(), sim(1_000_001, 10), sim(1001, 20))
+            }
+            None => {
+                let (t, r) = p.split_once(':').expect("TUNING:REPORT");
+                (r.to_string(), load(t), load(r))
+            }
+        })
+        .collect();
+    let def = BuilderConfig::default();
+    let mut grid = Vec::new();
+    for theta in [0.01, 0.015, 0.02, 0.03, 0.04, 0.06, 0.08] {
+        for least in [1, 2, 3, 4] {
+            for p in [1.0, 2.0, 3.0] {
+                for n in [1.0, 2.0, 4.0] {
+                    for rule in [DecisionRule::Mismatch, DecisionRule::Decode] {
+                        grid.push(BuilderConfig {
+                            theta_min: Extent::fraction_at_least(theta, least),
+                            theta_p: Extent::fraction_at_least(theta * p, least),
+                            n_min: Extent::fraction_at_least(theta * n, least),
+                            decision_rule: rule,
+                            ..def.clone()
+                        });
+                    }
+                }
+            }
+        }
+    }
+    let baselines: Vec<_> = data
+        .iter()
+        .map(|(_, t, _)| {
+            tune_circle_baselines(t, &def, &TUNING_WINDOWS, &TUNING_LAMBDAS)
+                .expect("baselines")
+                .0
+        })
+        .collect();
+    let mut best: Option<(f64, BuilderConfig)> = None;
+    for cfg in &grid {
+        let mut mean = 0.0;
+        let mut worst = f64::INFINITY;
+        for ((_, t, _), bl) in data.iter().zip(&baselines) {
+            let s = score_cleaners(t, cfg, bl).expect("score");
+            mean += s.aag / data.len() as f64;
+            worst = worst.min(s.aag - s.raw);
+        }
+        println!(
+            "tuning {:>40} mean AAG {mean:6.2} worst AAG − raw {worst:+6.2}",
+            aag::experiment::describe_builder(cfg)
+        );
+        if worst >= 0.0 && best.as_ref().is_none_or(|(m, _)| mean > *m) {
+            best = Some((mean, cfg.clone()));
+        }
+    }
+    let chosen = best.map_or_else(|| def.clone(), |(_, c)| c);
+    println!("chosen: {}", aag::experiment::describe_builder(&chosen));
+    let old = BuilderConfig {
+        theta_min: Extent::Sites(4),
+        theta_p: Extent::Sites(8),
+        n_min: Extent::Sites(8),
+        ..def.clone()
+    };
+    for ((name, _, r), bl) in data.iter().zip(&baselines) {
+        for (what, cfg) in [
+            ("absolute 4/8/8", &old),
+            ("default", &def),
+            ("chosen", &chosen),
+        ] {
+            let s = score_cleaners(r, cfg, bl).expect("score");
+            println!(
+                "report {name} {what}: raw {:.2} AAG {:.2} F1 {:.2} aspects err {:.1} | mode (w {}) {:.2} | Potts (λ {}) {:.2}",
+                s.raw, s.aag, s.aag_f1, s.aag_aspect_error, bl.mode_window, s.mode, bl.potts_lambda, s.potts
+            );
+        }
     }
 }

@@ -302,7 +302,7 @@ pub fn sphere(
         (n_min, &mut cfg.n_min, "n_min"),
     ] {
         if let Some(v) = v {
-            *slot = in_range(py, name, v, 0, 1_000_000)? as usize;
+            *slot = aag::aag::Extent::Sites(in_range(py, name, v, 0, 1_000_000)? as usize);
         }
     }
     cfg.anchor_valid_classes = !strict_extent;

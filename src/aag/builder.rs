@@ -213,6 +213,11 @@ pub fn build_with<S: Strategy>(
     cfg: &BuilderConfig,
     strategy: &S,
 ) -> Result<BuildOutput> {
+    cfg.validate()?;
+    // Fractions of the sites (Θmin, Θp, N_min) become counts at this model
+    // base's sampling: the largest object's site count.
+    let sites = mb.objects.iter().map(|o| o.sites.len()).max().unwrap_or(0);
+    let cfg = &cfg.at_sites(sites)?;
     check_inputs(mb, cfg, strategy)?;
     let (classes, raw) = class_indices(mb);
     // The ranges over the distinct classes are the ranges over every site.
@@ -275,7 +280,7 @@ pub fn build_with<S: Strategy>(
             class_stats.is_valid(c, cfg)
                 || prior_actual
                     .get(c as usize)
-                    .is_some_and(|&n| n >= cfg.n_min as u64)
+                    .is_some_and(|&n| n >= cfg.n_min() as u64)
         })
         .collect();
     let with_prior = |table: &AssocTable| match &cfg.assoc_prior {
@@ -290,7 +295,7 @@ pub fn build_with<S: Strategy>(
                 &states,
                 ASSOC_SMOOTHING,
                 cfg.decode_penalty,
-                cfg.theta_min,
+                cfg.theta_min(),
             ))
         }
         super::DecisionRule::AssocDecode => Some(Decoder::from_assoc(
@@ -298,13 +303,13 @@ pub fn build_with<S: Strategy>(
             &states,
             ASSOC_SMOOTHING,
             cfg.decode_penalty,
-            cfg.theta_min,
+            cfg.theta_min(),
         )),
         super::DecisionRule::Decode => Some(Decoder::plain(
             table,
             &states,
             cfg.decode_penalty,
-            cfg.theta_min,
+            cfg.theta_min(),
         )),
         _ => None,
     };
@@ -487,7 +492,7 @@ fn phase1_all<S: Strategy>(
     for (i, cands) in cands.into_iter().enumerate() {
         let (valid, fallback) = valid_candidates(&cands, cfg, class_stats);
         for c in &cands {
-            if c.class != MISSING && c.len() >= cfg.theta_p {
+            if c.class != MISSING && c.len() >= cfg.theta_p() {
                 assoc.add(c.class, c.class, c.len() as u64);
                 for &s in &c.sites {
                     counted[i][s] = true;
@@ -517,7 +522,7 @@ fn valid_candidates(
         .iter()
         .map(|c| {
             c.class != MISSING
-                && (c.len() >= cfg.theta_min
+                && (c.len() >= cfg.theta_min()
                     || (cfg.anchor_valid_classes && class_stats.is_valid(c.class, cfg)))
         })
         .collect();
@@ -545,7 +550,7 @@ fn phase2(
     let mut labels = raw.to_vec();
     let mut resolved = vec![false; p.regions.len()];
     for (r, reg) in p.regions.iter().enumerate() {
-        if reg.sites.len() > cfg.theta_min || reg.classes.len() != 1 {
+        if reg.sites.len() > cfg.theta_min() || reg.classes.len() != 1 {
             continue;
         }
         let c = reg.classes[0];
@@ -619,7 +624,7 @@ fn resolve<S: Strategy>(
             return;
         }
     }
-    if reg.sites.len() < cfg.theta_min {
+    if reg.sites.len() < cfg.theta_min() {
         strategy.boundary(pass, reg, labels, st);
         return;
     }

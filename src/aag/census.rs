@@ -108,7 +108,7 @@ impl ClassStats {
     /// A valid class-candidate: total ≥ N_min or a valid candidate.
     pub fn is_valid(&self, c: u32, cfg: &BuilderConfig) -> bool {
         let c = c as usize;
-        self.total[c] >= cfg.n_min || self.max_extent[c] >= cfg.theta_min
+        self.total[c] >= cfg.n_min() || self.max_extent[c] >= cfg.theta_min()
     }
 }
 
@@ -134,7 +134,7 @@ pub(crate) fn census<S: Strategy>(
     let mut per_site: Vec<Option<ErrorType>> = vec![None; g];
     let radius = cfg.census_neighbourhood();
     for reg in regions {
-        let large = reg.sites.len() >= cfg.theta_min;
+        let large = reg.sites.len() >= cfg.theta_min();
         for &m in &reg.members {
             let c = cands[m].class;
             if c == MISSING {
@@ -148,7 +148,7 @@ pub(crate) fn census<S: Strategy>(
                 } else {
                     ErrorType::TypeIII
                 }
-            } else if stats.max_extent[c as usize] >= cfg.theta_min
+            } else if stats.max_extent[c as usize] >= cfg.theta_min()
                 && strategy.near_same_class(reg, m, cands, radius)
             {
                 ErrorType::TypeIV
@@ -182,7 +182,7 @@ mod tests {
         let circle = CircleStrategy;
         let cands = circle.candidates(raw);
         let stats = ClassStats::new(std::slice::from_ref(&cands), n);
-        let valid: Vec<bool> = cands.iter().map(|c| c.len() >= cfg.theta_min).collect();
+        let valid: Vec<bool> = cands.iter().map(|c| c.len() >= cfg.theta_min()).collect();
         let regions = circle.regions(&cands, &valid, raw.len());
         census(&circle, raw, &cands, &regions, &cfg, &stats, assoc)
     }

@@ -229,7 +229,7 @@ fn grow_and_split(
         let close =
             |seg: Option<(usize, usize)>, claim: &mut Vec<Option<u32>>, st: &mut PhaseStats| {
                 if let Some((s, e)) = seg {
-                    if e - s >= cfg.theta_min {
+                    if e - s >= cfg.theta_min() {
                         for x in claim.iter_mut().take(e).skip(s) {
                             *x = Some(c);
                         }
@@ -341,8 +341,14 @@ pub(crate) fn aspects_of(labels: &[u32], classes: &[ClassCandidate]) -> Vec<Aspe
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The defaults resolved at 200 steps (Θmin 4, Θp 8, N_min 8): the
+    /// rules' cases below are written for them, whatever their length.
+    fn at200() -> BuilderConfig {
+        BuilderConfig::default().at_sites(200).unwrap()
+    }
     use crate::aag::builder::build_with;
-    use crate::aag::{build_model_base, BuildOutput, BuilderConfig, DecisionRule};
+    use crate::aag::{build_model_base, BuildOutput, BuilderConfig, DecisionRule, Extent};
     use crate::labels::{FeatureVector, ModelBase};
 
     /// One object whose sites are the one-feature vectors ⟨x⟩ (None for
@@ -392,7 +398,7 @@ mod tests {
         let mb = object(&seq(&[(0, 10), (1, 2), (5, 10)]));
         let cfg = BuilderConfig {
             decision_rule: DecisionRule::SquareError,
-            ..BuilderConfig::default()
+            ..at200()
         };
         let (v, out) = clean(&mb, &cfg);
         assert_eq!(v, flat(&[(0, 12), (5, 10)]));
@@ -401,7 +407,7 @@ mod tests {
         assert_eq!(out.objects[0].census.counts, [2, 0, 0, 0, 0]);
         // The mismatch rule sees a tie (each site disagrees with both) and
         // puts the boundary in the middle of the region.
-        let (v, _) = clean(&mb, &BuilderConfig::default());
+        let (v, _) = clean(&mb, &at200());
         assert_eq!(v, flat(&[(0, 11), (5, 11)]));
     }
 
@@ -411,7 +417,7 @@ mod tests {
         // merges X into A and records ASSOC[X][A] = 1, so P(A | X) = 1 ≥ T1
         // and X is a Type II error (X is seen once: not a valid class).
         let mb = object(&seq(&[(0, 10), (7, 1), (0, 10), (3, 10)]));
-        let (v, out) = clean(&mb, &BuilderConfig::default());
+        let (v, out) = clean(&mb, &at200());
         assert_eq!(v, flat(&[(0, 21), (3, 10)]));
         let x = out.classes.iter().position(|c| c.0 == vec![7]).unwrap() as u32;
         let a = out.classes.iter().position(|c| c.0 == vec![0]).unwrap() as u32;
@@ -435,7 +441,7 @@ mod tests {
             (0, 10),
             (3, 10),
         ]));
-        let (v, out) = clean(&mb, &BuilderConfig::default());
+        let (v, out) = clean(&mb, &at200());
         assert_eq!(v, flat(&[(0, 28), (3, 10)]));
         assert_eq!(out.objects[0].stats.rule1, 1);
     }
@@ -454,7 +460,7 @@ mod tests {
             (2, 2),
             (5, 10),
         ]));
-        let (v, out) = clean(&mb, &BuilderConfig::default());
+        let (v, out) = clean(&mb, &at200());
         assert_eq!(v, flat(&[(0, 10), (2, 8), (5, 10)]));
         assert_eq!(out.objects[0].stats.rule3_grown, 1);
         assert_eq!(out.objects[0].aspects.len(), 3);
@@ -476,7 +482,7 @@ mod tests {
             (2, 1),
             (5, 10),
         ]));
-        let (v, out) = clean(&mb, &BuilderConfig::default());
+        let (v, out) = clean(&mb, &at200());
         assert_eq!(out.objects[0].stats.rule3_grown, 0);
         assert_eq!(out.objects[0].stats.boundaries, 1);
         assert!(v.iter().all(|&x| x == 0 || x == 5));
@@ -498,7 +504,7 @@ mod tests {
             (10, 1),
             (5, 10),
         ]));
-        let (v, out) = clean(&mb, &BuilderConfig::default());
+        let (v, out) = clean(&mb, &at200());
         assert_eq!(out.objects[0].stats.rule2, 1);
         assert!(v.iter().all(|&x| x == 0 || x == 5));
         assert_eq!(out.objects[0].aspects.len(), 2);
@@ -510,7 +516,7 @@ mod tests {
         // first: the circle joins them.
         let mut s = vec![Some(7)];
         s.extend(seq(&[(0, 10), (3, 10), (0, 10)]));
-        let (v, out) = clean(&object(&s), &BuilderConfig::default());
+        let (v, out) = clean(&object(&s), &at200());
         assert_eq!(v[0], 0);
         assert_eq!(&v[1..], flat(&[(0, 10), (3, 10), (0, 10)]).as_slice());
         assert_eq!(out.objects[0].aspects.len(), 2);
@@ -523,7 +529,7 @@ mod tests {
         let mut s = seq(&[(0, 10)]);
         s.extend([None, None]);
         s.extend(seq(&[(5, 10)]));
-        let (v, out) = clean(&object(&s), &BuilderConfig::default());
+        let (v, out) = clean(&object(&s), &at200());
         assert_eq!(out.objects[0].filled(), vec![10, 11]);
         assert_eq!(v, flat(&[(0, 11), (5, 11)]));
         assert_eq!(out.objects[0].census.missing, 2);
@@ -531,10 +537,7 @@ mod tests {
 
     #[test]
     fn no_valid_candidate_falls_back_to_the_longest() {
-        let (v, out) = clean(
-            &object(&seq(&[(1, 2), (2, 1), (3, 2), (4, 1)])),
-            &BuilderConfig::default(),
-        );
+        let (v, out) = clean(&object(&seq(&[(1, 2), (2, 1), (3, 2), (4, 1)])), &at200());
         assert!(out.objects[0].stats.fallback_anchor);
         assert!(v.iter().all(|&x| x == 1 || x == 3), "{v:?}");
     }
@@ -567,8 +570,9 @@ mod tests {
     fn rejects_bad_parameters_and_sphere_data() {
         let mb = object(&seq(&[(0, 10)]));
         let bad = BuilderConfig {
-            theta_p: 2,
-            ..BuilderConfig::default()
+            theta_min: Extent::Sites(4),
+            theta_p: Extent::Sites(2),
+            ..at200()
         };
         assert!(matches!(
             build_model_base(&mb, &bad),
@@ -580,6 +584,6 @@ mod tests {
         let mut sphere = mb.clone();
         sphere.objects[0].topology = Topology::Geodesic { frequency: 1 };
         sphere.objects[0].sites = vec![Some(FeatureVector(vec![0])); 12];
-        assert!(build_with(&sphere, &BuilderConfig::default(), &CircleStrategy).is_err());
+        assert!(build_with(&sphere, &at200(), &CircleStrategy).is_err());
     }
 }

@@ -53,18 +53,116 @@ pub fn build_model_base(mb: &ModelBase, cfg: &BuilderConfig) -> Result<BuildOutp
     }
 }
 
+/// The number of sites per object the builder's defaults were first set
+/// for (DESIGN.md's 200-step turntable): a [`Extent::Fraction`] `f` is
+/// `f × REFERENCE_SITES` sites there, and [`Extent::sites`] reads an
+/// unresolved fraction at this count.
+pub const REFERENCE_SITES: usize = 200;
+
+/// A site-count threshold of the builder (Θmin, Θp, N_min): an absolute
+/// number of sites, or a fraction of one object's viewing space (the turn
+/// on the circle, the site count 10Q² + 2 on the sphere), so that the same
+/// configuration means the same aspect extent at 36, 50 or 200 steps.
+/// [`build_with`] resolves fractions against the model base's site count
+/// ([`BuilderConfig::at_sites`]) before Phase I. In JSON an absolute
+/// value is a number (`4`), a fraction `{"fraction": 0.02}`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum Extent {
+    /// Exactly this many sites at any sampling.
+    Sites(usize),
+    /// This fraction of one object's sites, rounded to the nearest count,
+    /// and at least `at_least` sites (sensor errors come per view, so
+    /// their runs do not shorten with the sampling as aspects do).
+    Fraction {
+        /// The fraction, 0 < f ≤ 1.
+        fraction: f64,
+        /// The fewest sites, whatever the sampling.
+        #[serde(default = "one")]
+        at_least: usize,
+    },
+}
+
+fn one() -> usize {
+    1
+}
+
+impl Extent {
+    /// A fraction of the sites, at least one site.
+    pub const fn fraction(fraction: f64) -> Self {
+        Extent::Fraction {
+            fraction,
+            at_least: 1,
+        }
+    }
+
+    /// A fraction of the sites, at least `at_least` sites.
+    pub const fn fraction_at_least(fraction: f64, at_least: usize) -> Self {
+        Extent::Fraction { fraction, at_least }
+    }
+
+    /// The count at `sites` sites per object: a fraction rounded to the
+    /// nearest integer, at least `floor`.
+    pub fn at(self, sites: usize, floor: usize) -> usize {
+        match self {
+            Extent::Sites(n) => n,
+            Extent::Fraction { fraction, at_least } => ((fraction * sites as f64).round() as usize)
+                .max(at_least)
+                .max(floor),
+        }
+    }
+
+    /// The count in force: an absolute value as it is; a fraction not yet
+    /// resolved against a model base is read at [`REFERENCE_SITES`] (the
+    /// builder itself only sees resolved values).
+    pub fn sites(self) -> usize {
+        self.at(REFERENCE_SITES, 1)
+    }
+}
+
+impl From<usize> for Extent {
+    fn from(n: usize) -> Self {
+        Extent::Sites(n)
+    }
+}
+
+impl std::fmt::Display for Extent {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Extent::Sites(n) => write!(f, "{n}"),
+            Extent::Fraction { fraction, at_least } if *at_least > 1 => {
+                write!(f, "{}% of the sites (≥ {at_least})", 100.0 * fraction)
+            }
+            Extent::Fraction { fraction, .. } => write!(f, "{}% of the sites", 100.0 * fraction),
+        }
+    }
+}
+
+/// Θmin's default: 2 % of the sites, at least 2 (4 at 200 steps, 2 at 36
+/// or 50). Chosen on the tuning seeds at 36, 50, 100 and 200 steps for both
+/// image model bases and the simulator (docs/algorithm.md, "Defaults that
+/// scale with the sampling").
+pub const DEFAULT_THETA_MIN: Extent = Extent::fraction_at_least(0.02, 2);
+/// Θp's default: 4 % of the sites, at least 2 (8 at 200 steps).
+pub const DEFAULT_THETA_P: Extent = Extent::fraction_at_least(0.04, 2);
+/// N_min's default: 4 % of one object's sites, at least 2 (8 at 200 steps).
+pub const DEFAULT_N_MIN: Extent = Extent::fraction_at_least(0.04, 2);
+
 /// Parameters of the AAG construction algorithm (Section II-A, III-B).
-/// Defaults are for 200 sites; `docs/algorithm.md` says how they were chosen.
+/// The site-count defaults are fractions of the sites ([`Extent`]), so
+/// they follow the sampling; `docs/algorithm.md` says how they were chosen.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default)]
 pub struct BuilderConfig {
-    /// Θmin: minimum extent (sites) of a *valid* aspect-candidate.
-    pub theta_min: usize,
+    /// Θmin: minimum extent (sites, or a fraction of the sites) of a
+    /// *valid* aspect-candidate.
+    pub theta_min: Extent,
     /// Θp: minimum extent of a *prominent* aspect-candidate (Θp ≥ Θmin).
-    pub theta_p: usize,
+    pub theta_p: Extent,
     /// N_min: a class-candidate observed at fewer sites over the model base,
-    /// with no valid aspect-candidate, is not a valid class-candidate.
-    pub n_min: usize,
+    /// with no valid aspect-candidate, is not a valid class-candidate (a
+    /// fraction is of one object's sites).
+    pub n_min: Extent,
     /// T1: association threshold on P(c'_actual | c_observed) (Type II vs
     /// Type III, and the Correctness metric), 0 < T1 < 1.
     pub t1: f64,
@@ -120,9 +218,9 @@ fn is_false(b: &bool) -> bool {
 impl Default for BuilderConfig {
     fn default() -> Self {
         BuilderConfig {
-            theta_min: 4,
-            theta_p: 8,
-            n_min: 8,
+            theta_min: DEFAULT_THETA_MIN,
+            theta_p: DEFAULT_THETA_P,
+            n_min: DEFAULT_N_MIN,
             t1: 0.5,
             t2: 0.6,
             t3: 0.3,
@@ -145,10 +243,39 @@ impl BuilderConfig {
     /// to the flag the user typed.
     pub fn validate(&self) -> Result<()> {
         let cfg = |name, reason: String| Err(Error::Config { name, reason });
-        if self.theta_min == 0 {
+        for (name, symbol, e) in [
+            ("theta_min", "Θmin", self.theta_min),
+            ("theta_p", "Θp", self.theta_p),
+            ("n_min", "N_min", self.n_min),
+        ] {
+            if let Extent::Fraction { fraction, .. } = e {
+                if !(fraction.is_finite() && fraction > 0.0 && fraction <= 1.0) {
+                    return cfg(
+                        name,
+                        format!("{symbol} = {fraction} of the sites is outside 0 < f ≤ 1"),
+                    );
+                }
+            }
+        }
+        if self.theta_min == Extent::Sites(0) {
             return cfg("theta_min", "Θmin must be at least 1".into());
         }
-        if self.theta_p < self.theta_min {
+        let shorter = match (self.theta_p, self.theta_min) {
+            (Extent::Sites(p), Extent::Sites(m)) => p < m,
+            (
+                Extent::Fraction {
+                    fraction: p,
+                    at_least: ap,
+                },
+                Extent::Fraction {
+                    fraction: m,
+                    at_least: am,
+                },
+            ) => p < m && ap <= am,
+            // Mixed: checked once resolved (`at_sites`).
+            _ => false,
+        };
+        if shorter {
             return cfg(
                 "theta_p",
                 format!(
@@ -182,18 +309,122 @@ impl BuilderConfig {
         Ok(())
     }
 
+    /// The configuration at `sites` sites per object: every fraction
+    /// resolved to a count ([`Extent::at`]; Θmin and Θp at least 1, a
+    /// fractional Θp at least Θmin), then validated (an absolute Θp below
+    /// a resolved Θmin is an error naming `theta_p`). Absolute values and
+    /// the other fields are kept.
+    pub fn at_sites(&self, sites: usize) -> Result<BuilderConfig> {
+        let theta_min = self.theta_min.at(sites, 1);
+        let theta_p = self.theta_p.at(sites, 1);
+        let theta_p = match self.theta_p {
+            Extent::Fraction { .. } => theta_p.max(theta_min),
+            Extent::Sites(_) => theta_p,
+        };
+        let out = BuilderConfig {
+            theta_min: Extent::Sites(theta_min),
+            theta_p: Extent::Sites(theta_p),
+            n_min: Extent::Sites(self.n_min.at(sites, 1)),
+            ..self.clone()
+        };
+        out.validate()?;
+        Ok(out)
+    }
+
+    /// Θmin in force (resolved; [`Extent::sites`]).
+    pub fn theta_min(&self) -> usize {
+        self.theta_min.sites()
+    }
+
+    /// Θp in force.
+    pub fn theta_p(&self) -> usize {
+        self.theta_p.sites()
+    }
+
+    /// N_min in force.
+    pub fn n_min(&self) -> usize {
+        self.n_min.sites()
+    }
+
     /// The rule-3 gap in force.
     pub fn rule3_gap(&self) -> usize {
-        self.rule3_gap.unwrap_or(self.theta_min)
+        self.rule3_gap.unwrap_or(self.theta_min())
     }
 
     /// The ASSOC row support in force.
     pub fn assoc_min_support(&self) -> usize {
-        self.assoc_min_support.unwrap_or(self.n_min)
+        self.assoc_min_support.unwrap_or(self.n_min())
     }
 
     /// The census neighbourhood radius in force.
     pub fn census_neighbourhood(&self) -> usize {
-        self.census_neighbourhood.unwrap_or(self.theta_min)
+        self.census_neighbourhood.unwrap_or(self.theta_min())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_thresholds_follow_the_sampling_with_a_floor() {
+        let d = BuilderConfig::default();
+        let at = |g| {
+            let c = d.at_sites(g).unwrap();
+            (c.theta_min(), c.theta_p(), c.n_min())
+        };
+        // 200 steps keeps DESIGN.md's starting points; fewer steps shrink
+        // them down to the floor of 2 sites; more grow them.
+        assert_eq!(at(200), (4, 8, 8));
+        assert_eq!(at(100), (2, 4, 4));
+        assert_eq!(at(50), (2, 2, 2));
+        assert_eq!(at(36), (2, 2, 2));
+        assert_eq!(at(400), (8, 16, 16));
+    }
+
+    #[test]
+    fn absolute_values_are_kept_and_mixed_ones_checked_once_resolved() {
+        let c = BuilderConfig {
+            theta_min: Extent::Sites(3),
+            ..BuilderConfig::default()
+        };
+        let r = c.at_sites(50).unwrap();
+        // Θmin as given; a fractional Θp never below it.
+        assert_eq!((r.theta_min(), r.theta_p()), (3, 3));
+        let bad = BuilderConfig {
+            theta_min: Extent::fraction(0.1),
+            theta_p: Extent::Sites(4),
+            ..BuilderConfig::default()
+        };
+        assert!(bad.validate().is_ok());
+        let e = bad.at_sites(200).unwrap_err().to_string();
+        assert!(e.contains("theta_p"), "{e}");
+    }
+
+    #[test]
+    fn fractions_outside_the_unit_interval_are_refused() {
+        for f in [0.0, -0.1, 1.5, f64::NAN] {
+            let c = BuilderConfig {
+                n_min: Extent::fraction(f),
+                ..BuilderConfig::default()
+            };
+            let e = c.validate().unwrap_err().to_string();
+            assert!(e.contains("n_min"), "{f}: {e}");
+        }
+    }
+
+    #[test]
+    fn extents_read_and_write_both_json_forms() {
+        let c: BuilderConfig = serde_json::from_str(
+            r#"{"theta_min": 5, "theta_p": {"fraction": 0.05}, "n_min": {"fraction": 0.1, "at_least": 3}}"#,
+        )
+        .unwrap();
+        assert_eq!(c.theta_min, Extent::Sites(5));
+        assert_eq!(c.theta_p, Extent::fraction(0.05));
+        assert_eq!(c.n_min, Extent::fraction_at_least(0.1, 3));
+        let back: BuilderConfig =
+            serde_json::from_str(&serde_json::to_string(&c).unwrap()).unwrap();
+        assert_eq!(back, c);
+        assert_eq!(c.n_min.at(20, 1), 3);
     }
 }

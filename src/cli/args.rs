@@ -1,6 +1,6 @@
 //! Argument groups shared by several subcommands.
 
-use aag::aag::{BuilderConfig, DecisionRule};
+use aag::aag::{BuilderConfig, DecisionRule, Extent};
 use aag::features::Backend;
 use aag::metrics::DemeritConfig;
 use aag::synth::NoiseLevel;
@@ -276,21 +276,24 @@ impl DecisionRuleArg {
     }
 }
 
-/// The AAG builder's parameters (Section II-A, III-B); defaults are for
-/// 200 sites.
+/// The AAG builder's parameters (Section II-A, III-B); the site-count
+/// defaults are fractions of the sites, so they follow the sampling.
 #[derive(Debug, Clone, clap::Args)]
 #[command(next_help_heading = "Builder parameters")]
 pub struct BuilderArgs {
-    /// Θmin: minimum extent (sites) of a valid aspect-candidate, 1..=10^6.
-    #[arg(long, value_name = "SITES", default_value_t = BuilderConfig::default().theta_min, value_parser = count::<1, MAX_SITES>)]
-    pub theta_min: usize,
-    /// Θp: minimum extent of a prominent aspect-candidate (≥ Θmin), 1..=10^6.
-    #[arg(long, value_name = "SITES", default_value_t = BuilderConfig::default().theta_p, value_parser = count::<1, MAX_SITES>)]
-    pub theta_p: usize,
+    /// Θmin: minimum extent (sites) of a valid aspect-candidate, 1..=10^6
+    /// [default: scaled, 2 % of the sites per object, at least 2].
+    #[arg(long, value_name = "SITES", value_parser = count::<1, MAX_SITES>)]
+    pub theta_min: Option<usize>,
+    /// Θp: minimum extent of a prominent aspect-candidate (≥ Θmin), 1..=10^6
+    /// [default: scaled, 4 % of the sites, at least 2 and Θmin].
+    #[arg(long, value_name = "SITES", value_parser = count::<1, MAX_SITES>)]
+    pub theta_p: Option<usize>,
     /// N_min: fewest sites (over the model base) of a valid class-candidate
-    /// that has no valid aspect-candidate, 0..=10^6.
-    #[arg(long, value_name = "SITES", default_value_t = BuilderConfig::default().n_min, value_parser = count::<0, MAX_SITES>)]
-    pub n_min: usize,
+    /// that has no valid aspect-candidate, 0..=10^6 [default: scaled, 4 %
+    /// of the sites per object, at least 2].
+    #[arg(long, value_name = "SITES", value_parser = count::<0, MAX_SITES>)]
+    pub n_min: Option<usize>,
     /// T1: association threshold on P(actual | observed), 0 < T1 < 1.
     #[arg(long, default_value_t = BuilderConfig::default().t1, value_parser = open_unit)]
     pub t1: f64,
@@ -418,10 +421,11 @@ impl BuilderArgs {
     }
 
     fn unchecked(&self) -> BuilderConfig {
+        let def = BuilderConfig::default();
         BuilderConfig {
-            theta_min: self.theta_min,
-            theta_p: self.theta_p,
-            n_min: self.n_min,
+            theta_min: self.theta_min.map_or(def.theta_min, Extent::Sites),
+            theta_p: self.theta_p.map_or(def.theta_p, Extent::Sites),
+            n_min: self.n_min.map_or(def.n_min, Extent::Sites),
             t1: self.t1,
             t2: self.t2,
             t3: self.t3,

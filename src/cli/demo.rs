@@ -4,8 +4,8 @@
 
 use std::path::{Path, PathBuf};
 
-use aag::aag::build_model_base;
 use aag::aag::document::documents;
+use aag::aag::{build_model_base, BuilderConfig};
 use aag::baseline::BaselineConfig;
 use aag::experiment::{baseline_rows, census_rows, run_simulated, table_rows, SimExperiment};
 use aag::io;
@@ -123,7 +123,10 @@ pub fn run(args: DemoArgs, global: &GlobalArgs) -> anyhow::Result<()> {
         objects: args.objects,
         sites: args.sites,
         seed: args.seed,
-        theta_min: args.params.theta_min,
+        theta_min: args
+            .params
+            .theta_min
+            .unwrap_or_else(|| BuilderConfig::default().theta_min.at(args.sites, 1)),
         rates: ErrorRates {
             missing: args.missing,
             ..ErrorRates::level(args.level)

@@ -56,13 +56,16 @@ pub struct SphereArgs {
     /// Output folder.
     #[arg(long, short, value_name = "DIR")]
     pub out: PathBuf,
-    /// Ω_min: minimum extent (sites) of a valid aspect-candidate; 1..=10^6.
+    /// Ω_min: minimum extent (sites) of a valid aspect-candidate; 1..=10^6
+    /// [default: 2 at every Q].
     #[arg(long, value_parser = super::args::count::<1, { super::args::MAX_SITES }>)]
     pub omega_min: Option<usize>,
-    /// Ω_p: minimum extent of a prominent aspect-candidate; 1..=10^6.
+    /// Ω_p: minimum extent of a prominent aspect-candidate; 1..=10^6
+    /// [default: 6 at every Q].
     #[arg(long, value_parser = super::args::count::<1, { super::args::MAX_SITES }>)]
     pub omega_p: Option<usize>,
-    /// N_min: minimum total extent of a valid class-candidate; 0..=10^6.
+    /// N_min: minimum total extent of a valid class-candidate; 0..=10^6
+    /// [default: 6 at every Q].
     #[arg(long, value_parser = super::args::count::<0, { super::args::MAX_SITES }>)]
     pub n_min: Option<usize>,
     /// Treat every candidate smaller than Ω_min as an error, even when its
@@ -218,25 +221,31 @@ fn load_object(mesh: &str) -> anyhow::Result<(String, Polyhedron)> {
 fn builder_config(args: &SphereArgs) -> anyhow::Result<BuilderConfig> {
     let mut cfg = sphere_defaults();
     if let Some(v) = args.omega_min {
-        cfg.theta_min = v;
+        cfg.theta_min = v.into();
     }
     if let Some(v) = args.omega_p {
-        cfg.theta_p = v;
+        cfg.theta_p = v.into();
     }
     if let Some(v) = args.n_min {
-        cfg.n_min = v;
+        cfg.n_min = v.into();
     }
     cfg.anchor_valid_classes = !args.strict_extent;
-    cfg.validate().map_err(|e| {
-        super::args::flag_error(
-            e,
-            &[
-                ("theta_min", "--omega-min"),
-                ("theta_p", "--omega-p"),
-                ("n_min", "--n-min"),
-            ],
-        )
-    })?;
+    // Resolved at this Q (a fraction set through the library would be a
+    // share of the sites), so the table prints the counts in force.
+    let sites = 10 * args.frequency * args.frequency + 2;
+    let cfg = cfg
+        .validate()
+        .and_then(|()| cfg.at_sites(sites))
+        .map_err(|e| {
+            super::args::flag_error(
+                e,
+                &[
+                    ("theta_min", "--omega-min"),
+                    ("theta_p", "--omega-p"),
+                    ("n_min", "--n-min"),
+                ],
+            )
+        })?;
     Ok(cfg)
 }
 

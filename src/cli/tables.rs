@@ -843,7 +843,8 @@ fn run_table3(args: &TablesArgs) -> anyhow::Result<(String, Files)> {
     let mut exp = SphereExperiment {
         noise: paper::TABLE_III_NOISE.to_vec(),
         seed: args.seed,
-        builder: sphere_defaults(),
+        // Resolved at this Q, so the tables print the counts in force.
+        builder: sphere_defaults().at_sites(sphere.len())?,
         demerit: DemeritConfig::default(),
         potts_lambda: DEFAULT_SPHERE_POTTS_LAMBDA,
         expansion_lambda: DEFAULT_SPHERE_POTTS_LAMBDA,

@@ -14,7 +14,7 @@ pub mod sphere;
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
-use crate::aag::{build_model_base, BuildOutput, BuilderConfig, ErrorType};
+use crate::aag::{build_model_base, BuildOutput, BuilderConfig, ErrorType, Extent};
 use crate::baseline::{mode_filter, potts_circle, BaselineConfig};
 use crate::error::Result;
 use crate::labels::{ClassCandidate, ModelBase};
@@ -352,6 +352,10 @@ pub const TUNING_LAMBDAS: [f64; 13] = [
     1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0, 12.0, 16.0, 24.0,
 ];
 
+/// Θmin fractions of the turn the builder is tuned over (2, 3, 4, 6, 8 and
+/// 12 sites at 200 steps); Θp = N_min = 2Θmin.
+pub const BUILDER_THETA_GRID: [f64; 6] = [0.01, 0.015, 0.02, 0.03, 0.04, 0.06];
+
 /// One builder configuration tried on the tuning data sets.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BuilderPoint {
@@ -374,11 +378,11 @@ pub fn builder_grid(prior: Option<&crate::aag::AssocPrior>) -> Vec<BuilderConfig
     use crate::aag::DecisionRule as R;
     let base = BuilderConfig::default();
     let mut out = Vec::new();
-    for theta in [2usize, 3, 4, 6, 8, 12] {
+    for theta in BUILDER_THETA_GRID {
         let at = BuilderConfig {
-            theta_min: theta,
-            theta_p: 2 * theta,
-            n_min: 2 * theta,
+            theta_min: Extent::fraction(theta),
+            theta_p: Extent::fraction(2.0 * theta),
+            n_min: Extent::fraction(2.0 * theta),
             ..base.clone()
         };
         for rule in [R::Mismatch, R::AssocMismatch, R::SquareError] {

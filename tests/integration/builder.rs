@@ -83,7 +83,7 @@ proptest! {
                 prop_assert_eq!(o.labels[(a.start + s) % g], a.class_index);
             }
             if !o.stats.fallback_anchor && o.aspects.len() > 1 {
-                prop_assert!(a.extent >= cfg.theta_min, "aspect {} has extent {}", a.id, a.extent);
+                prop_assert!(a.extent >= out.config.theta_min(), "aspect {} has extent {}", a.id, a.extent);
             }
         }
     }

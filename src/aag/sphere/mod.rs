@@ -25,10 +25,21 @@ pub(crate) use phase1::{aspects_of, components};
 
 use super::builder::{build_with, Candidate, Histogram, Pass, Region, Strategy};
 use super::output::{Aspect, BuildOutput, PhaseStats};
-use super::{BuilderConfig, MISSING};
+use super::{BuilderConfig, Extent, MISSING};
 use crate::error::{Error, Result};
 use crate::labels::{ClassCandidate, ModelBase, RawAspectData, Topology};
 use crate::viewspace::GeodesicSphere;
+
+/// The sphere's Ω_min default: 2 sites at every Q. Absolute, unlike the
+/// circle's: Table III's noise redraws single sites, so error regions do
+/// not shrink with Q, and 0.1 % of the 10Q² + 2 sites (2 at Q = 14) left
+/// the AAG equal to the raw data at Q = 7 and 10 (docs/algorithm.md,
+/// "Defaults that scale with the sampling").
+pub const SPHERE_OMEGA_MIN: Extent = Extent::Sites(2);
+/// The sphere's Ω_p default: 6 sites at every Q.
+pub const SPHERE_OMEGA_P: Extent = Extent::Sites(6);
+/// The sphere's N_min default: 6 sites at every Q.
+pub const SPHERE_N_MIN: Extent = Extent::Sites(6);
 
 /// Default parameters for the sphere at Q = 14 (1962 sites, about 60
 /// aspects): Ω_min 2, Ω_p 6, N_min 6, T1–T4 as in 1-DOF, small candidates
@@ -37,9 +48,9 @@ use crate::viewspace::GeodesicSphere;
 /// five seeds, above the raw data's everywhere.
 pub fn sphere_defaults() -> BuilderConfig {
     BuilderConfig {
-        theta_min: 2,
-        theta_p: 6,
-        n_min: 6,
+        theta_min: SPHERE_OMEGA_MIN,
+        theta_p: SPHERE_OMEGA_P,
+        n_min: SPHERE_N_MIN,
         anchor_valid_classes: true,
         ..BuilderConfig::default()
     }

@@ -77,7 +77,7 @@ pub(crate) fn rule3(
             |k| reg.sites[k],
             pos,
         ) {
-            if piece.len() >= cfg.theta_min {
+            if piece.len() >= cfg.theta_min() {
                 for &k in &piece {
                     labels[reg.sites[k]] = c;
                 }
