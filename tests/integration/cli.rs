@@ -131,7 +131,7 @@ fn bad_labels_give_one_line_exit_2_and_no_output() {
         aag()
             .arg("build")
             .arg(&good)
-            .args(["--theta-p", "2"])
+            .args(["--theta-min", "3", "--theta-p", "2"])
             .arg("--out")
             .arg(dir.path().join("o")),
         &["--theta-p", "Θp"],
