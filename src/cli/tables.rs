@@ -382,6 +382,11 @@ fn table_csv(runs: &[&BaseRun], pick: fn(&BaseRun) -> &Vec<TableRow>) -> String 
     )
 }
 
+/// Format tag of `aag tables`' `table3.json` (its run, tuning and
+/// columns). Version 2 (issue #13): the columns' metrics are
+/// `ObjectMetrics` (version 1 had no tag and `SphereMetrics`' order).
+const TABLES_TABLE3_FORMAT: &str = "aag-tables-table3/2";
+
 type SphereMeasure = fn(&SphereColumn) -> f64;
 
 fn table3_rows() -> Vec<(&'static str, SphereMeasure, Option<usize>)> {
@@ -393,8 +398,16 @@ fn table3_rows() -> Vec<(&'static str, SphereMeasure, Option<usize>)> {
         ("η(I)", |c| c.metrics.eta_in.eta, Some(4)),
         ("η(O)", |c| c.metrics.eta_out.eta, Some(5)),
         ("O.D.B. %", |c| c.metrics.odb, Some(6)),
-        ("Correctness %", |c| c.metrics.correctness, Some(7)),
-        ("Err. redn. %", |c| c.metrics.err_redn, Some(8)),
+        (
+            "Correctness %",
+            |c| c.metrics.correctness.unwrap_or(f64::NAN),
+            Some(7),
+        ),
+        (
+            "Err. redn. %",
+            |c| c.metrics.err_redn.unwrap_or(f64::NAN),
+            Some(8),
+        ),
         (
             "Site accuracy, raw %",
             |c| c.metrics.accuracy_raw.unwrap_or(f64::NAN),
@@ -874,10 +887,19 @@ fn run_with(
         }
         let t = Instant::now();
         let sets = given.as_mut().and_then(|g| g[k].take());
+        let merged = sets.is_some();
         let r = run_base(
             &args, global, label, base, scale, n, &builder, &demerit, paper, pc, sets,
         )?;
-        timings.push_str(&format!(
+        if merged {
+            timings.push_str(&format!(
+                "{label}: {} views merged from the shards, built and scored in {:.2} s; with tuning {:.1} s\n",
+                r.exp.views(),
+                r.seconds_build,
+                t.elapsed().as_secs_f64()
+            ));
+        } else {
+            timings.push_str(&format!(
             "{label}: {} views rendered and extracted in {:.1} s ({:.2} ms/view wall), built and scored in {:.2} s; with tuning {:.1} s\n",
             r.exp.views(),
             r.seconds_views,
@@ -885,6 +907,7 @@ fn run_with(
             r.seconds_build,
             t.elapsed().as_secs_f64()
         ));
+        }
         runs.push(r);
     }
     for r in &runs {
@@ -995,7 +1018,8 @@ fn run_table3(args: &TablesArgs) -> anyhow::Result<(String, Files)> {
     let mut exp = SphereExperiment {
         noise: paper::TABLE_III_NOISE.to_vec(),
         seed: args.seed,
-        builder: sphere_defaults(),
+        // Resolved at this Q, so the tables print the counts in force.
+        builder: sphere_defaults().at_sites(sphere.len())?,
         demerit: DemeritConfig::default(),
         potts_lambda: DEFAULT_SPHERE_POTTS_LAMBDA,
         expansion_lambda: DEFAULT_SPHERE_POTTS_LAMBDA,
@@ -1051,6 +1075,7 @@ fn run_table3(args: &TablesArgs) -> anyhow::Result<(String, Files)> {
         (
             args.out.join("table3.json"),
             serde_json::to_vec_pretty(&json!({
+                "format": TABLES_TABLE3_FORMAT,
                 "object": name,
                 "frequency": args.frequency,
                 "sites": sphere.len(),
