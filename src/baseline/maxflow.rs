@@ -5,11 +5,16 @@
 //! where they meet, and adoption of the orphans an augmentation creates.
 //!
 //! Hand-written: no maintained Rust crate offers Boykov–Kolmogorov max-flow
-//! (issue #15). This version keeps the algorithm's three stages but not
-//! its distance/timestamp heuristics (an orphan's candidate parent is
-//! checked by walking to its root), which is ample for the sphere's graphs
-//! of a few thousand nodes. Terminal capacities are stored as one net
-//! value per node, as in the authors' implementation.
+//! (issue #15). An orphan's candidate parent is checked by walking to its
+//! root, with BK's timestamp heuristic: a node whose path to the terminal
+//! was verified during the current adoption stage is marked, and a later
+//! walk stops there (a verified path stays valid for the whole stage, as
+//! only orphans lose their parents). BK's distance preference among
+//! candidate parents is not kept; it changes which tree a node hangs on,
+//! not the flow nor the cut (the source side is the set reachable from the
+//! source in the residual graph, the same for every maximum flow).
+//! Terminal capacities are stored as one net value per node, as in the
+//! authors' implementation.
 
 use std::collections::VecDeque;
 
@@ -45,6 +50,13 @@ pub struct Graph {
     flow: f64,
     tree: Vec<Tree>,
     parent: Vec<Parent>,
+    /// The adoption stage at which a node's path to its terminal was last
+    /// verified (BK's timestamp).
+    verified: Vec<u64>,
+    /// The current adoption stage.
+    stage: u64,
+    /// Scratch for [`Graph::rooted`]'s walk.
+    path: Vec<usize>,
 }
 
 impl Graph {
@@ -59,6 +71,9 @@ impl Graph {
             flow: 0.0,
             tree: vec![Tree::Free; n],
             parent: vec![Parent::None; n],
+            verified: vec![0; n],
+            stage: 0,
+            path: Vec::new(),
         }
     }
 
@@ -219,23 +234,39 @@ impl Graph {
         self.flow += f;
     }
 
-    /// True when `q`'s chain of parents reaches a terminal.
-    fn rooted(&self, mut q: usize) -> bool {
-        let mut steps = 0;
-        loop {
-            match self.parent[q] {
-                Parent::Terminal => return true,
-                Parent::None => return false,
-                Parent::Arc(b) => q = self.head[b],
+    /// True when `q`'s chain of parents reaches a terminal; the nodes of a
+    /// chain found rooted are marked verified for this adoption stage, and
+    /// a walk that meets a verified node stops there.
+    fn rooted(&mut self, q: usize) -> bool {
+        let mut path = std::mem::take(&mut self.path);
+        path.clear();
+        let mut x = q;
+        let ok = loop {
+            if self.verified[x] == self.stage {
+                break true;
             }
-            steps += 1;
-            if steps > self.len() {
-                return false;
+            path.push(x);
+            match self.parent[x] {
+                Parent::Terminal => break true,
+                Parent::None => break false,
+                Parent::Arc(b) => x = self.head[b],
+            }
+            if path.len() > self.len() {
+                break false;
+            }
+        };
+        if ok {
+            for &y in &path {
+                self.verified[y] = self.stage;
             }
         }
+        self.path = path;
+        ok
     }
 
     fn adopt(&mut self, orphans: &mut Vec<usize>, active: &mut VecDeque<usize>) {
+        // A new stage: marks of earlier stages no longer hold.
+        self.stage += 1;
         while let Some(p) = orphans.pop() {
             let t = self.tree[p];
             if t == Tree::Free || self.parent[p] != Parent::None {
