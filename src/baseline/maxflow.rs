@@ -77,6 +77,27 @@ impl Graph {
         }
     }
 
+    /// Empties the graph to `n` nodes and no edges, keeping its buffers
+    /// (alpha-expansion builds one graph per label on the same sites).
+    pub fn reset(&mut self, n: usize) {
+        for v in [&mut self.head, &mut self.next] {
+            v.clear();
+        }
+        self.rcap.clear();
+        self.first.clear();
+        self.first.resize(n, NONE);
+        self.tr_cap.clear();
+        self.tr_cap.resize(n, 0.0);
+        self.flow = 0.0;
+        self.tree.clear();
+        self.tree.resize(n, Tree::Free);
+        self.parent.clear();
+        self.parent.resize(n, Parent::None);
+        self.verified.clear();
+        self.verified.resize(n, 0);
+        self.stage = 0;
+    }
+
     /// Number of nodes.
     pub fn len(&self) -> usize {
         self.first.len()
@@ -107,12 +128,6 @@ impl Graph {
         }
     }
 
-    fn arcs(&self, p: usize) -> impl Iterator<Item = usize> + '_ {
-        std::iter::successors(Some(self.first[p]).filter(|&a| a != NONE), move |&a| {
-            Some(self.next[a]).filter(|&b| b != NONE)
-        })
-    }
-
     /// Computes the maximum flow (the minimum cut's capacity).
     pub fn maxflow(&mut self) -> f64 {
         let n = self.len();
@@ -135,8 +150,10 @@ impl Graph {
             }
             // Growth: the first arc to the other tree is a path.
             let mut bridge = None;
-            let arcs: Vec<usize> = self.arcs(p).collect();
-            for a in arcs {
+            let mut next_arc = self.first[p];
+            while next_arc != NONE {
+                let a = next_arc;
+                next_arc = self.next[a];
                 let q = self.head[a];
                 let (open, other) = match self.tree[p] {
                     Tree::Source => (self.rcap[a] > FLOW_EPS, Tree::Sink),
@@ -272,31 +289,38 @@ impl Graph {
             if t == Tree::Free || self.parent[p] != Parent::None {
                 continue;
             }
-            let arcs: Vec<usize> = self.arcs(p).collect();
             let open = |g: &Graph, a: usize| match t {
                 Tree::Source => g.rcap[a ^ 1] > FLOW_EPS,
                 _ => g.rcap[a] > FLOW_EPS,
             };
-            let found = arcs.iter().copied().find(|&a| {
+            // The arc lists never change during max-flow: walked by index.
+            let mut found = None;
+            let mut a = self.first[p];
+            while a != NONE {
                 let q = self.head[a];
-                self.tree[q] == t && open(self, a) && self.rooted(q)
-            });
+                if self.tree[q] == t && open(self, a) && self.rooted(q) {
+                    found = Some(a);
+                    break;
+                }
+                a = self.next[a];
+            }
             if let Some(a) = found {
                 self.parent[p] = Parent::Arc(a);
                 continue;
             }
-            for a in arcs {
+            let mut a = self.first[p];
+            while a != NONE {
                 let q = self.head[a];
-                if self.tree[q] != t {
-                    continue;
+                if self.tree[q] == t {
+                    if open(self, a) {
+                        active.push_back(q);
+                    }
+                    if self.parent[q] == Parent::Arc(a ^ 1) {
+                        self.parent[q] = Parent::None;
+                        orphans.push(q);
+                    }
                 }
-                if open(self, a) {
-                    active.push_back(q);
-                }
-                if self.parent[q] == Parent::Arc(a ^ 1) {
-                    self.parent[q] = Parent::None;
-                    orphans.push(q);
-                }
+                a = self.next[a];
             }
             self.tree[p] = Tree::Free;
         }

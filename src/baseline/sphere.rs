@@ -150,11 +150,14 @@ fn potts_graph_expansion_dense(labels: &[u32], neighbours: &[&[u32]], lambda: f6
     };
     let potts = |a: u32, b: u32| if a == b { 0.0 } else { lambda };
     let mut energy = potts_energy_dense(&cur, labels, neighbours, lambda);
+    // One graph, emptied for each label: its buffers are allocated once.
+    let mut graph = super::maxflow::Graph::new(g);
+    let mut next: Vec<u32> = Vec::with_capacity(g);
     for _ in 0..MAX_EXPANSION_CYCLES {
         let mut improved = false;
         for &alpha in &cands {
             // x_s = 0 (source side): keep cur[s]; x_s = 1 (sink side): α.
-            let mut graph = super::maxflow::Graph::new(g);
+            graph.reset(g);
             for (s, &c) in cur.iter().enumerate() {
                 // E(0) = unary(keep), E(1) = unary(α): source capacity is
                 // paid when s is on the sink side.
@@ -177,19 +180,18 @@ fn potts_graph_expansion_dense(labels: &[u32], neighbours: &[&[u32]], lambda: f6
                 }
             }
             graph.maxflow();
-            let next: Vec<u32> = (0..g)
-                .map(|s| {
-                    if graph.in_source_segment(s) {
-                        cur[s]
-                    } else {
-                        alpha
-                    }
-                })
-                .collect();
+            next.clear();
+            next.extend((0..g).map(|s| {
+                if graph.in_source_segment(s) {
+                    cur[s]
+                } else {
+                    alpha
+                }
+            }));
             let e = potts_energy_dense(&next, labels, neighbours, lambda);
             if e < energy - 1e-9 {
                 energy = e;
-                cur = next;
+                std::mem::swap(&mut cur, &mut next);
                 improved = true;
             }
         }
