@@ -5,11 +5,16 @@
 //! where they meet, and adoption of the orphans an augmentation creates.
 //!
 //! Hand-written: no maintained Rust crate offers Boykov–Kolmogorov max-flow
-//! (issue #15). This version keeps the algorithm's three stages but not
-//! its distance/timestamp heuristics (an orphan's candidate parent is
-//! checked by walking to its root), which is ample for the sphere's graphs
-//! of a few thousand nodes. Terminal capacities are stored as one net
-//! value per node, as in the authors' implementation.
+//! (issue #15). An orphan's candidate parent is checked by walking to its
+//! root, with BK's timestamp heuristic: a node whose path to the terminal
+//! was verified during the current adoption stage is marked, and a later
+//! walk stops there (a verified path stays valid for the whole stage, as
+//! only orphans lose their parents). BK's distance preference among
+//! candidate parents is not kept; it changes which tree a node hangs on,
+//! not the flow nor the cut (the source side is the set reachable from the
+//! source in the residual graph, the same for every maximum flow).
+//! Terminal capacities are stored as one net value per node, as in the
+//! authors' implementation.
 
 use std::collections::VecDeque;
 
@@ -45,6 +50,13 @@ pub struct Graph {
     flow: f64,
     tree: Vec<Tree>,
     parent: Vec<Parent>,
+    /// The adoption stage at which a node's path to its terminal was last
+    /// verified (BK's timestamp).
+    verified: Vec<u64>,
+    /// The current adoption stage.
+    stage: u64,
+    /// Scratch for [`Graph::rooted`]'s walk.
+    path: Vec<usize>,
 }
 
 impl Graph {
@@ -59,7 +71,31 @@ impl Graph {
             flow: 0.0,
             tree: vec![Tree::Free; n],
             parent: vec![Parent::None; n],
+            verified: vec![0; n],
+            stage: 0,
+            path: Vec::new(),
         }
+    }
+
+    /// Empties the graph to `n` nodes and no edges, keeping its buffers
+    /// (alpha-expansion builds one graph per label on the same sites).
+    pub fn reset(&mut self, n: usize) {
+        for v in [&mut self.head, &mut self.next] {
+            v.clear();
+        }
+        self.rcap.clear();
+        self.first.clear();
+        self.first.resize(n, NONE);
+        self.tr_cap.clear();
+        self.tr_cap.resize(n, 0.0);
+        self.flow = 0.0;
+        self.tree.clear();
+        self.tree.resize(n, Tree::Free);
+        self.parent.clear();
+        self.parent.resize(n, Parent::None);
+        self.verified.clear();
+        self.verified.resize(n, 0);
+        self.stage = 0;
     }
 
     /// Number of nodes.
@@ -92,12 +128,6 @@ impl Graph {
         }
     }
 
-    fn arcs(&self, p: usize) -> impl Iterator<Item = usize> + '_ {
-        std::iter::successors(Some(self.first[p]).filter(|&a| a != NONE), move |&a| {
-            Some(self.next[a]).filter(|&b| b != NONE)
-        })
-    }
-
     /// Computes the maximum flow (the minimum cut's capacity).
     pub fn maxflow(&mut self) -> f64 {
         let n = self.len();
@@ -120,8 +150,10 @@ impl Graph {
             }
             // Growth: the first arc to the other tree is a path.
             let mut bridge = None;
-            let arcs: Vec<usize> = self.arcs(p).collect();
-            for a in arcs {
+            let mut next_arc = self.first[p];
+            while next_arc != NONE {
+                let a = next_arc;
+                next_arc = self.next[a];
                 let q = self.head[a];
                 let (open, other) = match self.tree[p] {
                     Tree::Source => (self.rcap[a] > FLOW_EPS, Tree::Sink),
@@ -219,53 +251,76 @@ impl Graph {
         self.flow += f;
     }
 
-    /// True when `q`'s chain of parents reaches a terminal.
-    fn rooted(&self, mut q: usize) -> bool {
-        let mut steps = 0;
-        loop {
-            match self.parent[q] {
-                Parent::Terminal => return true,
-                Parent::None => return false,
-                Parent::Arc(b) => q = self.head[b],
+    /// True when `q`'s chain of parents reaches a terminal; the nodes of a
+    /// chain found rooted are marked verified for this adoption stage, and
+    /// a walk that meets a verified node stops there.
+    fn rooted(&mut self, q: usize) -> bool {
+        let mut path = std::mem::take(&mut self.path);
+        path.clear();
+        let mut x = q;
+        let ok = loop {
+            if self.verified[x] == self.stage {
+                break true;
             }
-            steps += 1;
-            if steps > self.len() {
-                return false;
+            path.push(x);
+            match self.parent[x] {
+                Parent::Terminal => break true,
+                Parent::None => break false,
+                Parent::Arc(b) => x = self.head[b],
+            }
+            if path.len() > self.len() {
+                break false;
+            }
+        };
+        if ok {
+            for &y in &path {
+                self.verified[y] = self.stage;
             }
         }
+        self.path = path;
+        ok
     }
 
     fn adopt(&mut self, orphans: &mut Vec<usize>, active: &mut VecDeque<usize>) {
+        // A new stage: marks of earlier stages no longer hold.
+        self.stage += 1;
         while let Some(p) = orphans.pop() {
             let t = self.tree[p];
             if t == Tree::Free || self.parent[p] != Parent::None {
                 continue;
             }
-            let arcs: Vec<usize> = self.arcs(p).collect();
             let open = |g: &Graph, a: usize| match t {
                 Tree::Source => g.rcap[a ^ 1] > FLOW_EPS,
                 _ => g.rcap[a] > FLOW_EPS,
             };
-            let found = arcs.iter().copied().find(|&a| {
+            // The arc lists never change during max-flow: walked by index.
+            let mut found = None;
+            let mut a = self.first[p];
+            while a != NONE {
                 let q = self.head[a];
-                self.tree[q] == t && open(self, a) && self.rooted(q)
-            });
+                if self.tree[q] == t && open(self, a) && self.rooted(q) {
+                    found = Some(a);
+                    break;
+                }
+                a = self.next[a];
+            }
             if let Some(a) = found {
                 self.parent[p] = Parent::Arc(a);
                 continue;
             }
-            for a in arcs {
+            let mut a = self.first[p];
+            while a != NONE {
                 let q = self.head[a];
-                if self.tree[q] != t {
-                    continue;
+                if self.tree[q] == t {
+                    if open(self, a) {
+                        active.push_back(q);
+                    }
+                    if self.parent[q] == Parent::Arc(a ^ 1) {
+                        self.parent[q] = Parent::None;
+                        orphans.push(q);
+                    }
                 }
-                if open(self, a) {
-                    active.push_back(q);
-                }
-                if self.parent[q] == Parent::Arc(a ^ 1) {
-                    self.parent[q] = Parent::None;
-                    orphans.push(q);
-                }
+                a = self.next[a];
             }
             self.tree[p] = Tree::Free;
         }
