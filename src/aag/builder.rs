@@ -231,23 +231,7 @@ pub(crate) fn build_with<S: Strategy>(
         &mut counted,
     );
 
-    // Phase II.
-    let mut stats: Vec<PhaseStats> = Vec::with_capacity(raw.len());
-    let mut after2: Vec<Vec<ClassId>> = Vec::with_capacity(raw.len());
-    let mut resolved: Vec<Vec<bool>> = Vec::with_capacity(raw.len());
-    for (i, p) in phase1.iter().enumerate() {
-        let mut st = PhaseStats {
-            candidates: p.cands.len(),
-            valid_candidates: p.valid.iter().filter(|&&v| v).count(),
-            regions: p.regions.len(),
-            fallback_anchor: p.fallback,
-            ..PhaseStats::default()
-        };
-        let (labels, done) = phase2(&raw[i], p, cfg, &mut assoc, &mut counted[i], &mut st);
-        after2.push(labels);
-        resolved.push(done);
-        stats.push(st);
-    }
+    let (stats, after2, resolved) = phase2_all(&raw, &phase1, cfg, &mut assoc, &mut counted);
     let assoc_phase2 = assoc.clone();
 
     // Phase III, logical pass: decisions with the Phase II table; every
@@ -259,53 +243,8 @@ pub(crate) fn build_with<S: Strategy>(
         t1: cfg.t1,
         min_support: cfg.assoc_min_support() as u64,
     };
-    // The decode rules' states: the model base's valid class-candidates.
-    // With a prior, also the classes the prior has seen as actual at ≥
-    // N_min sites (true aspects the raw data rarely shows as themselves).
-    let prior_actual = cfg
-        .assoc_prior
-        .as_ref()
-        .map(|p| p.actual_support(&classes))
-        .unwrap_or_default();
-    let states: Vec<ClassId> = class_range(classes.len())
-        .filter(|&c| {
-            class_stats.is_valid(c, cfg)
-                || prior_actual
-                    .get(c.index())
-                    .is_some_and(|&n| n >= cfg.n_min as u64)
-        })
-        .collect();
-    let with_prior = |table: &AssocTable| match &cfg.assoc_prior {
-        Some(p) => p.added_to(table, &classes),
-        None => table.clone(),
-    };
-    let decoder = |table: &AssocTable, rule: super::DecisionRule| match rule {
-        super::DecisionRule::AssocDecode if cfg.decode_factorised => {
-            Some(Decoder::from_assoc_factorised(
-                &with_prior(table),
-                &classes,
-                &states,
-                ASSOC_SMOOTHING,
-                cfg.decode_penalty,
-                cfg.theta_min,
-            ))
-        }
-        super::DecisionRule::AssocDecode => Some(Decoder::from_assoc(
-            &with_prior(table),
-            &states,
-            ASSOC_SMOOTHING,
-            cfg.decode_penalty,
-            cfg.theta_min,
-        )),
-        super::DecisionRule::Decode => Some(Decoder::plain(
-            table,
-            &states,
-            cfg.decode_penalty,
-            cfg.theta_min,
-        )),
-        _ => None,
-    };
-    let logical_decoder = decoder(&assoc_phase2, cfg.decision_rule);
+    let decoders = Decoders::new(&classes, &class_stats, cfg);
+    let logical_decoder = decoders.of(&assoc_phase2, cfg.decision_rule);
     for (i, p) in phase1.iter().enumerate() {
         let m = model(&assoc_phase2, cfg.decision_rule);
         let (logical, _) = phase3(
@@ -330,32 +269,13 @@ pub(crate) fn build_with<S: Strategy>(
     // ASSOC estimates, for Err. redn.
     let actual = model(&assoc, cfg.decision_rule);
     let plain = model(&assoc, cfg.decision_rule.without_assoc());
-    let actual_decoder = decoder(&assoc, cfg.decision_rule);
-    let plain_decoder = decoder(&assoc, cfg.decision_rule.without_assoc());
+    let actual_decoder = decoders.of(&assoc, cfg.decision_rule);
+    let plain_decoder = decoders.of(&assoc, cfg.decision_rule.without_assoc());
     let mut objects = Vec::with_capacity(raw.len());
     for (i, p) in phase1.iter().enumerate() {
-        let (r, a2, done) = (&raw[i], &after2[i], &resolved[i]);
-        let (labels, s3) = phase3(
-            strategy,
-            r,
-            a2,
-            p,
-            done,
-            cfg,
-            &actual,
-            actual_decoder.as_ref(),
-        );
-        let (labels_without_assoc, _) = phase3(
-            strategy,
-            r,
-            a2,
-            p,
-            done,
-            cfg,
-            &plain,
-            plain_decoder.as_ref(),
-        );
-        let st = &stats[i];
+        let pass = |m, d| phase3(strategy, &raw[i], &after2[i], p, &resolved[i], cfg, m, d);
+        let (labels, s3) = pass(&actual, actual_decoder.as_ref());
+        let (labels_without_assoc, _) = pass(&plain, plain_decoder.as_ref());
         let o = &mb.objects[i];
         objects.push(ObjectAag {
             object: o.object.clone(),
@@ -380,7 +300,7 @@ pub(crate) fn build_with<S: Strategy>(
                 boundaries: s3.boundaries,
                 assoc_boundaries: s3.assoc_boundaries,
                 odb_sites: s3.odb_sites,
-                ..st.clone()
+                ..stats[i].clone()
             },
         });
     }
@@ -392,6 +312,80 @@ pub(crate) fn build_with<S: Strategy>(
         assoc,
         config: cfg.clone(),
     })
+}
+
+/// What the decode rules ([`super::decode`]) build their decoder from:
+/// the classes, the states and the parameters.
+struct Decoders<'a> {
+    classes: &'a [ClassCandidate],
+    states: Vec<ClassId>,
+    cfg: &'a BuilderConfig,
+}
+
+impl<'a> Decoders<'a> {
+    /// The decode rules' states: the model base's valid class-candidates;
+    /// with a prior, also the classes the prior has seen as actual at ≥
+    /// N_min sites (true aspects the raw data rarely shows as themselves).
+    fn new(
+        classes: &'a [ClassCandidate],
+        class_stats: &ClassStats,
+        cfg: &'a BuilderConfig,
+    ) -> Self {
+        let prior_actual = cfg
+            .assoc_prior
+            .as_ref()
+            .map(|p| p.actual_support(classes))
+            .unwrap_or_default();
+        let states = class_range(classes.len())
+            .filter(|&c| {
+                class_stats.is_valid(c, cfg)
+                    || prior_actual
+                        .get(c.index())
+                        .is_some_and(|&n| n >= cfg.n_min as u64)
+            })
+            .collect();
+        Decoders {
+            classes,
+            states,
+            cfg,
+        }
+    }
+
+    /// The decoder of `rule` over `table` (with the prior added), or `None`
+    /// for a rule that does not decode.
+    fn of(&self, table: &AssocTable, rule: super::DecisionRule) -> Option<Decoder> {
+        let cfg = self.cfg;
+        let with_prior = |table: &AssocTable| match &cfg.assoc_prior {
+            Some(p) => p.added_to(table, self.classes),
+            None => table.clone(),
+        };
+        match rule {
+            super::DecisionRule::AssocDecode if cfg.decode_factorised => {
+                Some(Decoder::from_assoc_factorised(
+                    &with_prior(table),
+                    self.classes,
+                    &self.states,
+                    ASSOC_SMOOTHING,
+                    cfg.decode_penalty,
+                    cfg.theta_min,
+                ))
+            }
+            super::DecisionRule::AssocDecode => Some(Decoder::from_assoc(
+                &with_prior(table),
+                &self.states,
+                ASSOC_SMOOTHING,
+                cfg.decode_penalty,
+                cfg.theta_min,
+            )),
+            super::DecisionRule::Decode => Some(Decoder::plain(
+                table,
+                &self.states,
+                cfg.decode_penalty,
+                cfg.theta_min,
+            )),
+            _ => None,
+        }
+    }
 }
 
 /// The configuration and every object checked before any work: the
@@ -527,6 +521,35 @@ fn valid_candidates(
         *v = c.class != MISSING && c.len() == longest;
     }
     (valid, true)
+}
+
+/// Phase II over every object: each object's phase statistics so far,
+/// labels after Phase II, and which of its regions Phase II resolved.
+#[allow(clippy::type_complexity)]
+fn phase2_all(
+    raw: &[Vec<ClassId>],
+    phase1: &[Phase1],
+    cfg: &BuilderConfig,
+    assoc: &mut AssocTable,
+    counted: &mut [Vec<bool>],
+) -> (Vec<PhaseStats>, Vec<Vec<ClassId>>, Vec<Vec<bool>>) {
+    let mut stats: Vec<PhaseStats> = Vec::with_capacity(raw.len());
+    let mut after2: Vec<Vec<ClassId>> = Vec::with_capacity(raw.len());
+    let mut resolved: Vec<Vec<bool>> = Vec::with_capacity(raw.len());
+    for (i, p) in phase1.iter().enumerate() {
+        let mut st = PhaseStats {
+            candidates: p.cands.len(),
+            valid_candidates: p.valid.iter().filter(|&&v| v).count(),
+            regions: p.regions.len(),
+            fallback_anchor: p.fallback,
+            ..PhaseStats::default()
+        };
+        let (labels, done) = phase2(&raw[i], p, cfg, assoc, &mut counted[i], &mut st);
+        after2.push(labels);
+        resolved.push(done);
+        stats.push(st);
+    }
+    (stats, after2, resolved)
 }
 
 /// Phase II on one object: returns its labels and which regions it
