@@ -267,38 +267,7 @@ fn inject(
     let mut touched = vec![false; g];
     let free = |touched: &[bool], s: usize, n: usize| (s..s + n).all(|j| j < g && !touched[j]);
     let rs = runs(truth);
-    // Type I: transition zones at true boundaries (interior ones).
-    for w in rs.windows(2) {
-        if !rng.random_bool(cfg.rates.type_i.clamp(0.0, 1.0)) {
-            continue;
-        }
-        let b = w[1].0; // first site of the right aspect
-        let width = rng.random_range(1..tm);
-        let left_part = rng.random_range(0..=width);
-        if b < left_part {
-            continue;
-        }
-        let s = b - left_part;
-        if !free(&touched, s.saturating_sub(tm), width + 2 * tm)
-            || w[0].1 < left_part + tm
-            || w[1].1 < width - left_part + tm
-        {
-            continue;
-        }
-        let (x, y) = (&pool[w[0].2], &pool[w[1].2]);
-        let mut mid = FeatureVector(x.0.iter().zip(&y.0).map(|(&a, &b)| a.max(b)).collect());
-        if &mid == x || &mid == y {
-            mid = nudge(rng, &mid, fmax);
-            if &mid == x || &mid == y {
-                continue;
-            }
-        }
-        for j in s..s + width {
-            raw[j] = Some(mid.clone());
-            kind[j] = Some(ErrorType::TypeI);
-            touched[j] = true;
-        }
-    }
+    inject_type_i(rng, cfg, fmax, pool, &rs, raw, kind, &mut touched);
     // Isolated blips (Types II and III) and fragmented regions (IV, V):
     // placed inside a true aspect, at least Θmin sites from its ends.
     let place = |rng: &mut ChaCha8Rng, touched: &[bool], n: usize| -> Option<(usize, usize)> {
@@ -362,48 +331,7 @@ fn inject(
     for _ in 0..per100(cfg.rates.fragmented, rng) {
         let n = rng.random_range(tm + 1..=3 * tm);
         if let Some((at, c)) = place(rng, &touched, n) {
-            // Alternate true fragments (< Θmin) with noise (1–2 sites);
-            // start and end with noise so the enclosing pieces stay valid.
-            let mut j = at;
-            let mut noisy = true;
-            while j < at + n {
-                let len = if noisy {
-                    rng.random_range(1..=2)
-                } else {
-                    rng.random_range(1..tm)
-                };
-                let len = len.min(at + n - j);
-                let v = if noisy {
-                    let v = random_other(rng, fmax, &pool[c]);
-                    Some(v)
-                } else {
-                    None
-                };
-                for s in j..j + len {
-                    touched[s] = true;
-                    if let Some(v) = &v {
-                        raw[s] = Some(v.clone());
-                        kind[s] = Some(ErrorType::TypeV);
-                    } else {
-                        kind[s] = Some(ErrorType::TypeIV);
-                    }
-                }
-                j += len;
-                noisy = !noisy;
-            }
-            // The region must end with noise (else its last fragment would
-            // join the enclosing aspect): a trailing fragment becomes noise.
-            let mut s = at + n;
-            while s > at && kind[s - 1] == Some(ErrorType::TypeIV) {
-                s -= 1;
-            }
-            if s < at + n {
-                let v = random_other(rng, fmax, &pool[c]);
-                for j in s..at + n {
-                    raw[j] = Some(v.clone());
-                    kind[j] = Some(ErrorType::TypeV);
-                }
-            }
+            fragment(rng, fmax, &pool[c], at, n, tm, raw, kind, &mut touched);
         }
     }
     // Missing views.
@@ -411,6 +339,114 @@ fn inject(
         if cfg.rates.missing > 0.0 && rng.random_bool(cfg.rates.missing.clamp(0.0, 1.0)) {
             raw[j] = None;
             kind[j] = None;
+        }
+    }
+}
+
+/// Type I: transition zones at true boundaries (interior ones), each a
+/// feature vector between the two aspects' over 1..Θmin sites.
+#[allow(clippy::too_many_arguments)]
+fn inject_type_i(
+    rng: &mut ChaCha8Rng,
+    cfg: &SimConfig,
+    fmax: &[Feature],
+    pool: &[FeatureVector],
+    rs: &[(usize, usize, usize)],
+    raw: &mut [Option<FeatureVector>],
+    kind: &mut [Option<ErrorType>],
+    touched: &mut [bool],
+) {
+    let g = touched.len();
+    let tm = cfg.theta_min.max(2);
+    let free = |touched: &[bool], s: usize, n: usize| (s..s + n).all(|j| j < g && !touched[j]);
+    for w in rs.windows(2) {
+        if !rng.random_bool(cfg.rates.type_i.clamp(0.0, 1.0)) {
+            continue;
+        }
+        let b = w[1].0; // first site of the right aspect
+        let width = rng.random_range(1..tm);
+        let left_part = rng.random_range(0..=width);
+        if b < left_part {
+            continue;
+        }
+        let s = b - left_part;
+        if !free(touched, s.saturating_sub(tm), width + 2 * tm)
+            || w[0].1 < left_part + tm
+            || w[1].1 < width - left_part + tm
+        {
+            continue;
+        }
+        let (x, y) = (&pool[w[0].2], &pool[w[1].2]);
+        let mut mid = FeatureVector(x.0.iter().zip(&y.0).map(|(&a, &b)| a.max(b)).collect());
+        if &mid == x || &mid == y {
+            mid = nudge(rng, &mid, fmax);
+            if &mid == x || &mid == y {
+                continue;
+            }
+        }
+        for j in s..s + width {
+            raw[j] = Some(mid.clone());
+            kind[j] = Some(ErrorType::TypeI);
+            touched[j] = true;
+        }
+    }
+}
+
+/// A fragmented region (Types IV and V) of `n` sites from `at` inside an
+/// aspect of true vector `truth`: true fragments (< Θmin) alternating with
+/// noise (1–2 sites), starting and ending with noise.
+#[allow(clippy::too_many_arguments)]
+fn fragment(
+    rng: &mut ChaCha8Rng,
+    fmax: &[Feature],
+    truth: &FeatureVector,
+    at: usize,
+    n: usize,
+    tm: usize,
+    raw: &mut [Option<FeatureVector>],
+    kind: &mut [Option<ErrorType>],
+    touched: &mut [bool],
+) {
+    // Alternate true fragments (< Θmin) with noise (1–2 sites);
+    // start and end with noise so the enclosing pieces stay valid.
+    let mut j = at;
+    let mut noisy = true;
+    while j < at + n {
+        let len = if noisy {
+            rng.random_range(1..=2)
+        } else {
+            rng.random_range(1..tm)
+        };
+        let len = len.min(at + n - j);
+        let v = if noisy {
+            let v = random_other(rng, fmax, truth);
+            Some(v)
+        } else {
+            None
+        };
+        for s in j..j + len {
+            touched[s] = true;
+            if let Some(v) = &v {
+                raw[s] = Some(v.clone());
+                kind[s] = Some(ErrorType::TypeV);
+            } else {
+                kind[s] = Some(ErrorType::TypeIV);
+            }
+        }
+        j += len;
+        noisy = !noisy;
+    }
+    // The region must end with noise (else its last fragment would
+    // join the enclosing aspect): a trailing fragment becomes noise.
+    let mut s = at + n;
+    while s > at && kind[s - 1] == Some(ErrorType::TypeIV) {
+        s -= 1;
+    }
+    if s < at + n {
+        let v = random_other(rng, fmax, truth);
+        for j in s..at + n {
+            raw[j] = Some(v.clone());
+            kind[j] = Some(ErrorType::TypeV);
         }
     }
 }
