@@ -320,6 +320,24 @@ impl ObjectView {
                 ));
             }
         }
+        self.validate_views(&err, g)?;
+        self.validate_aspects(&err, g, nc)?;
+        for (field, list) in [("metrics", &self.metrics), ("census", &self.census)] {
+            for (i, (_, v)) in list.iter().enumerate() {
+                if !v.is_finite() {
+                    return Err(err(&format!("{field}[{i}]"), "not a finite number".into()));
+                }
+            }
+        }
+        self.validate_sphere(&err, g)
+    }
+
+    /// The thumbnails: one per site, base64 text.
+    fn validate_views(
+        &self,
+        err: &dyn Fn(&str, String) -> LabelsError,
+        g: usize,
+    ) -> Result<(), LabelsError> {
         if let Some(v) = &self.views {
             if v.png_base64.len() != g {
                 return Err(err(
@@ -342,6 +360,16 @@ impl ObjectView {
                 ));
             }
         }
+        Ok(())
+    }
+
+    /// Every aspect's class, sites and links within range.
+    fn validate_aspects(
+        &self,
+        err: &dyn Fn(&str, String) -> LabelsError,
+        g: usize,
+        nc: usize,
+    ) -> Result<(), LabelsError> {
         let na = self.aspects.len();
         for (k, a) in self.aspects.iter().enumerate() {
             let f = format!("aspects[{k}]");
@@ -366,13 +394,15 @@ impl ObjectView {
                 }
             }
         }
-        for (field, list) in [("metrics", &self.metrics), ("census", &self.census)] {
-            for (i, (_, v)) in list.iter().enumerate() {
-                if !v.is_finite() {
-                    return Err(err(&format!("{field}[{i}]"), "not a finite number".into()));
-                }
-            }
-        }
+        Ok(())
+    }
+
+    /// The spherical array: one class index and position per site.
+    fn validate_sphere(
+        &self,
+        err: &dyn Fn(&str, String) -> LabelsError,
+        g: usize,
+    ) -> Result<(), LabelsError> {
         if let Some(s) = &self.sphere {
             let sc = s.classes.len();
             for (f, len) in [
