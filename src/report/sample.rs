@@ -31,13 +31,14 @@ fn circular_runs(labels: &[usize]) -> Vec<(usize, usize, usize)> {
         .collect()
 }
 
-/// One synthetic object with `sites` sites (1-DOF).
-pub fn sample_object(name: &str, sites: usize, rng: &mut ChaCha8Rng) -> ObjectView {
-    let g = sites.max(1);
-    let n_aspects = (g / 16).clamp(1, 14);
-    let pool: Vec<FeatureVector> = (0..(n_aspects / 2 + 2))
-        .map(|_| random_vector(rng))
-        .collect();
+/// The truth of a sample object: `n_aspects` runs of random lengths over
+/// `g` sites from `pool`, and the run starts (`cuts`).
+fn sample_truth(
+    g: usize,
+    n_aspects: usize,
+    pool: &[FeatureVector],
+    rng: &mut ChaCha8Rng,
+) -> (Vec<FeatureVector>, Vec<usize>) {
     // Truth: n_aspects runs of random lengths.
     let mut cuts: Vec<usize> = (0..n_aspects - 1)
         .map(|_| rng.random_range(1..g.max(2)))
@@ -58,6 +59,13 @@ pub fn sample_object(name: &str, sites: usize, rng: &mut ChaCha8Rng) -> ObjectVi
         }
         truth.push(pool[cls].clone());
     }
+    (truth, cuts)
+}
+
+/// Raw data of a sample object: label noise (a neighbouring vector, runs
+/// of 1–3 sites) and missing views on `truth`.
+fn sample_raw(truth: &[FeatureVector], rng: &mut ChaCha8Rng) -> Vec<Option<FeatureVector>> {
+    let g = truth.len();
     // Raw: label noise (a neighbouring vector, runs of 1–3 sites), missing views.
     let mut raw: Vec<Option<FeatureVector>> = truth.iter().cloned().map(Some).collect();
     let mut j = 0;
@@ -83,9 +91,20 @@ pub fn sample_object(name: &str, sites: usize, rng: &mut ChaCha8Rng) -> ObjectVi
             j += 1;
         }
     }
+    raw
+}
+
+/// The "AAG output" of a sample object: the truth with every boundary
+/// shifted by −2..=2 sites.
+fn shifted_boundaries(
+    truth: &[FeatureVector],
+    cuts: &[usize],
+    rng: &mut ChaCha8Rng,
+) -> Vec<FeatureVector> {
+    let g = truth.len();
     // "AAG output": the truth with every boundary shifted by −2..=2 sites.
-    let mut cleaned = truth.clone();
-    for &c in &cuts {
+    let mut cleaned = truth.to_vec();
+    for &c in cuts {
         let shift: i64 = rng.random_range(-2..=2);
         let (from, to) = if shift < 0 {
             (c.saturating_sub(shift.unsigned_abs() as usize), c)
@@ -101,6 +120,19 @@ pub fn sample_object(name: &str, sites: usize, rng: &mut ChaCha8Rng) -> ObjectVi
             *s = fill.clone();
         }
     }
+    cleaned
+}
+
+/// One synthetic object with `sites` sites (1-DOF).
+pub fn sample_object(name: &str, sites: usize, rng: &mut ChaCha8Rng) -> ObjectView {
+    let g = sites.max(1);
+    let n_aspects = (g / 16).clamp(1, 14);
+    let pool: Vec<FeatureVector> = (0..(n_aspects / 2 + 2))
+        .map(|_| random_vector(rng))
+        .collect();
+    let (truth, cuts) = sample_truth(g, n_aspects, &pool, rng);
+    let raw = sample_raw(&truth, rng);
+    let cleaned = shifted_boundaries(&truth, &cuts, rng);
     // Class list of the ASSOC_TABLE: every vector seen.
     let mut classes: Vec<FeatureVector> = raw.iter().flatten().chain(&cleaned).cloned().collect();
     classes.sort();
