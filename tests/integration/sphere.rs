@@ -375,3 +375,64 @@ proptest! {
         }
     }
 }
+
+/// `table3.json` is versioned (issue #13): version 1 (written before
+/// `SphereMetrics` was folded into `ObjectMetrics`, no `format` field;
+/// `fixtures/table3/table3-v1.json` is `aag sphere builtin`'s file at
+/// b2fa8e4) is still read with every value, a version-2 document written
+/// now round-trips, and an unknown format is refused naming the field.
+#[test]
+fn table3_documents_of_both_versions_are_read() {
+    use aag::experiment::sphere::{Table3Document, TABLE3_FORMAT};
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let v1 = std::fs::read_to_string(root.join("fixtures/table3/table3-v1.json")).unwrap();
+    let doc = Table3Document::from_json(&v1).unwrap();
+    assert_eq!(doc.format, "aag-table3/1");
+    assert_eq!(
+        (doc.object.as_str(), doc.frequency, doc.sites),
+        ("lblock", 14, 1962)
+    );
+    assert_eq!(doc.columns.len(), 8);
+    let c = &doc.columns[3];
+    assert_eq!(c.noise, 10.0);
+    assert_eq!(c.metrics.correctness, Some(100.0));
+    assert!(c.metrics.accuracy_out.unwrap() > c.metrics.accuracy_raw.unwrap());
+    // Written now: version 2, the same values.
+    let mut v2 = doc.clone();
+    v2.format = TABLE3_FORMAT.to_string();
+    let text = serde_json::to_string_pretty(&v2).unwrap();
+    assert!(
+        text.starts_with("{\n  \"format\": \"aag-table3/2\""),
+        "{text}"
+    );
+    assert_eq!(Table3Document::from_json(&text).unwrap(), v2);
+    let bad = text.replace("aag-table3/2", "aag-table3/9");
+    let e = Table3Document::from_json(&bad).unwrap_err();
+    assert!(e.to_string().contains("format"), "{e}");
+}
+
+/// `aag sphere` writes the version-2 document the library reads.
+#[test]
+fn aag_sphere_writes_a_version_2_table3() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("s");
+    aag()
+        .args([
+            "sphere",
+            "builtin",
+            "--frequency",
+            "3",
+            "--noise",
+            "0,10",
+            "-q",
+            "--out",
+        ])
+        .arg(&out)
+        .assert()
+        .success();
+    let text = std::fs::read_to_string(out.join("table3.json")).unwrap();
+    let doc = aag::experiment::sphere::Table3Document::from_json(&text).unwrap();
+    assert_eq!(doc.format, aag::experiment::sphere::TABLE3_FORMAT);
+    assert_eq!(doc.columns.len(), 2);
+    assert!(doc.columns.iter().all(|c| c.metrics.err_redn.is_some()));
+}
