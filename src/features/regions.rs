@@ -19,7 +19,7 @@ use imageproc::region_labelling::{connected_components, Connectivity};
 
 use super::config::DetectorConfig;
 use super::edges::Gradient;
-use super::tuning::{DetectorTuning, RegionSegmentation};
+use super::tuning::{BoundaryStep, DetectorTuning, RegionSegmentation};
 
 /// The interior mask: 255 where the gradient magnitude is below the
 /// threshold, 0 on boundaries.
@@ -146,6 +146,8 @@ struct Component {
     background: bool,
     /// Sum of each plane's values over the component.
     sums: [u64; 3],
+    /// The sums of the least-squares affine colour fit.
+    moments: Moments,
 }
 
 impl Component {
@@ -154,6 +156,103 @@ impl Component {
         let a = self.area.max(1) as f32;
         let m = |c: usize| self.sums[c.min(planes.saturating_sub(1))] as f32 / a;
         [m(0), m(1), m(2)]
+    }
+
+    /// Joins `g` into this component (area, background flag, sums and
+    /// moments add up).
+    fn absorb(&mut self, g: Component) {
+        self.area += g.area;
+        self.background |= g.background;
+        for (s, x) in self.sums.iter_mut().zip(g.sums) {
+            *s += x;
+        }
+        self.moments.add(&g.moments);
+    }
+}
+
+/// Smallest determinant (px⁴) of a region's pixel-position covariance for
+/// an affine fit (a region at least about 2 px across in both principal
+/// directions); a thinner region is fitted by its mean.
+pub const FIT_MIN_SPREAD_PX4: f64 = 4.0;
+
+/// The sums of a least-squares fit of each colour plane as an affine
+/// function v = a + b·x + c·y over a region's pixels (additive: the fit
+/// of two joined regions is that of the summed moments). A planar face
+/// under an area light shades smoothly, so the fit averages the grain of
+/// the paint away and follows the fall-off; written here, as the normal
+/// equations of a 3-parameter fit are a few lines.
+#[derive(Debug, Clone, Copy, Default)]
+struct Moments {
+    n: f64,
+    x: f64,
+    y: f64,
+    xx: f64,
+    xy: f64,
+    yy: f64,
+    v: [f64; 3],
+    xv: [f64; 3],
+    yv: [f64; 3],
+}
+
+impl Moments {
+    fn add_pixel(&mut self, x: f64, y: f64, v: [f64; 3]) {
+        self.n += 1.0;
+        self.x += x;
+        self.y += y;
+        self.xx += x * x;
+        self.xy += x * y;
+        self.yy += y * y;
+        for c in 0..3 {
+            self.v[c] += v[c];
+            self.xv[c] += x * v[c];
+            self.yv[c] += y * v[c];
+        }
+    }
+
+    fn add(&mut self, o: &Moments) {
+        self.n += o.n;
+        self.x += o.x;
+        self.y += o.y;
+        self.xx += o.xx;
+        self.xy += o.xy;
+        self.yy += o.yy;
+        for c in 0..3 {
+            self.v[c] += o.v[c];
+            self.xv[c] += o.xv[c];
+            self.yv[c] += o.yv[c];
+        }
+    }
+
+    /// The fitted colour at (px, py), clamped to 0–255: the mean when the
+    /// region has fewer than `min_px` pixels (`region_fit_min_px`) or is
+    /// thinner than [`FIT_MIN_SPREAD_PX4`].
+    fn fit_at(&self, px: f64, py: f64, min_px: f64) -> [f32; 3] {
+        if self.n <= 0.0 {
+            return [0.0; 3];
+        }
+        let n = self.n;
+        let (mx, my) = (self.x / n, self.y / n);
+        let (cxx, cxy, cyy) = (
+            self.xx / n - mx * mx,
+            self.xy / n - mx * my,
+            self.yy / n - my * my,
+        );
+        let det = cxx * cyy - cxy * cxy;
+        let affine = n >= min_px && det >= FIT_MIN_SPREAD_PX4;
+        let mut out = [0f32; 3];
+        for (c, o) in out.iter_mut().enumerate() {
+            let mv = self.v[c] / n;
+            let mut v = mv;
+            if affine {
+                let cxv = self.xv[c] / n - mx * mv;
+                let cyv = self.yv[c] / n - my * mv;
+                let gx = (cyy * cxv - cxy * cyv) / det;
+                let gy = (cxx * cyv - cxy * cxv) / det;
+                v += gx * (px - mx) + gy * (py - my);
+            }
+            *o = v.clamp(0.0, 255.0) as f32;
+        }
+        out
     }
 }
 
@@ -190,6 +289,10 @@ fn component_stats(
             }
             for (s, p) in k.sums.iter_mut().zip(&planes) {
                 *s += p[i] as u64;
+            }
+            if !planes.is_empty() {
+                let v = |c: usize| planes[c.min(planes.len() - 1)][i] as f64;
+                k.moments.add_pixel(x as f64, y as f64, [v(0), v(1), v(2)]);
             }
         }
     }
@@ -406,17 +509,169 @@ fn merge_boundary_contrast(
         }
         let (keep, gone) = (ra.min(rb), ra.max(rb));
         let g = std::mem::take(&mut comps[gone]);
-        let k = &mut comps[keep];
-        k.area += g.area;
-        k.background |= g.background;
-        for (s, x) in k.sums.iter_mut().zip(g.sums) {
-            *s += x;
-        }
+        comps[keep].absorb(g);
         parent[gone] = keep;
     }
     for r in root.iter_mut() {
         *r = find(&mut parent, *r);
     }
+}
+
+/// The crossings of one boundary ([`boundary_crossings`]): their number
+/// and the sums of their midpoints' coordinates.
+#[derive(Debug, Clone, Copy, Default)]
+struct Crossings {
+    n: u32,
+    x: f64,
+    y: f64,
+}
+
+impl Crossings {
+    fn add(&mut self, o: Crossings) {
+        self.n += o.n;
+        self.x += o.x;
+        self.y += o.y;
+    }
+}
+
+/// The crossings of the boundary between each pair of neighbouring
+/// components (a < b, as [`adjacent_pairs`]): every row and column run
+/// from a pixel of one to a pixel of the other across at most
+/// [`REGION_ADJACENCY_PX`] boundary pixels, with its midpoint.
+fn boundary_crossings(labels: &[u32], w: usize, h: usize) -> HashMap<(u32, u32), Crossings> {
+    let mut out: HashMap<(u32, u32), Crossings> = HashMap::new();
+    let mut scan = |idx: &mut dyn Iterator<Item = usize>| {
+        let (mut last, mut last_i, mut gap) = (0u32, 0usize, usize::MAX);
+        for i in idx {
+            let l = labels[i];
+            if l == 0 {
+                gap = gap.saturating_add(1);
+                continue;
+            }
+            if last != 0 && l != last && gap <= REGION_ADJACENCY_PX {
+                let e = out.entry((last.min(l), last.max(l))).or_default();
+                e.n += 1;
+                e.x += ((last_i % w) + (i % w)) as f64 / 2.0;
+                e.y += ((last_i / w) + (i / w)) as f64 / 2.0;
+            }
+            last = l;
+            last_i = i;
+            gap = 0;
+        }
+    };
+    for y in 0..h {
+        scan(&mut (y * w..(y + 1) * w));
+    }
+    for x in 0..w {
+        scan(&mut (0..h).map(|y| y * w + x));
+    }
+    out
+}
+
+/// Joins, after [`merge_low_contrast`], the neighbouring regions whose
+/// affine colour fits ([`Moments::fit_at`], over all their pixels)
+/// evaluated on their shared boundary (the mean of the fits' difference
+/// over its crossings, [`boundary_crossings`]) differ by less than
+/// `region_merge_contrast` in grey and at most `region_merge_chroma` in
+/// chromaticity, over at least `region_boundary_min_px` crossings. The
+/// pair of smallest step first; the fits and boundaries of joined regions
+/// are those of their union, so each later step is read on the joined
+/// regions. `root` is updated.
+fn merge_boundary_fit(
+    comps: &mut [Component],
+    root: &mut [usize],
+    labels: &[u32],
+    (w, h): (usize, usize),
+    colour_view: bool,
+    t: &DetectorTuning,
+) {
+    use std::cmp::Reverse;
+    use std::collections::BinaryHeap;
+    if t.region_merge_contrast <= 0.0 || t.region_boundary_min_px == 0 {
+        return;
+    }
+    let n = comps.len();
+    let mut adj: Vec<HashMap<usize, Crossings>> = vec![HashMap::new(); n];
+    for ((a, b), c) in boundary_crossings(labels, w, h) {
+        let (ra, rb) = (root[a as usize], root[b as usize]);
+        if ra != rb {
+            adj[ra].entry(rb).or_default().add(c);
+            adj[rb].entry(ra).or_default().add(c);
+        }
+    }
+    let step = |comps: &[Component], a: usize, b: usize, c: &Crossings| -> Option<f32> {
+        if c.n < t.region_boundary_min_px {
+            return None;
+        }
+        let (px, py) = (c.x / c.n as f64, c.y / c.n as f64);
+        let (ca, cb) = (
+            comps[a].moments.fit_at(px, py, t.region_fit_min_px as f64),
+            comps[b].moments.fit_at(px, py, t.region_fit_min_px as f64),
+        );
+        let grey = |c: [f32; 3]| if colour_view { luma(c) } else { c[0] };
+        let d = (grey(ca) - grey(cb)).abs();
+        let grey_only = !colour_view
+            || (t.region_background_grey_only && (comps[a].background || comps[b].background));
+        (d < t.region_merge_contrast && (grey_only || chroma_close(ca, cb, t))).then_some(d)
+    };
+    // (step, a < b, a's and b's join counts when it was read)
+    let mut heap: BinaryHeap<Reverse<(u32, usize, usize, u32, u32)>> = BinaryHeap::new();
+    for (a, m) in adj.iter().enumerate() {
+        for (&b, c) in m {
+            if a < b {
+                if let Some(d) = step(comps, a, b, c) {
+                    heap.push(Reverse((d.to_bits(), a, b, 0, 0)));
+                }
+            }
+        }
+    }
+    let mut stamp = vec![0u32; n];
+    let mut parent: Vec<usize> = (0..n).collect();
+    while let Some(Reverse((_, a, b, sa, sb))) = heap.pop() {
+        if parent[a] != a || parent[b] != b || stamp[a] != sa || stamp[b] != sb {
+            continue;
+        }
+        let (keep, gone) = (a, b);
+        let g = std::mem::take(&mut comps[gone]);
+        comps[keep].absorb(g);
+        parent[gone] = keep;
+        stamp[keep] += 1;
+        stamp[gone] += 1;
+        for (o, c) in std::mem::take(&mut adj[gone]) {
+            adj[o].remove(&gone);
+            if o != keep {
+                adj[o].entry(keep).or_default().add(c);
+                adj[keep].entry(o).or_default().add(c);
+            }
+        }
+        for (&o, c) in &adj[keep] {
+            if let Some(d) = step(comps, keep, o, c) {
+                let (x, y) = (keep.min(o), keep.max(o));
+                heap.push(Reverse((d.to_bits(), x, y, stamp[x], stamp[y])));
+            }
+        }
+    }
+    fn find(p: &mut [usize], mut x: usize) -> usize {
+        while p[x] != x {
+            p[x] = p[p[x]];
+            x = p[x];
+        }
+        x
+    }
+    for r in root.iter_mut() {
+        *r = find(&mut parent, *r);
+    }
+}
+
+/// True when two colours' chromaticities (r, g of r+g+b) differ by at
+/// most `region_merge_chroma`, or either is too dark (below ~8 grey
+/// levels a channel ratio is noise: grey decides).
+fn chroma_close(a: [f32; 3], b: [f32; 3], t: &DetectorTuning) -> bool {
+    let (sa, sb) = (a.iter().sum::<f32>(), b.iter().sum::<f32>());
+    if sa < 24.0 || sb < 24.0 {
+        return true;
+    }
+    (0..2).all(|k| (a[k] / sa - b[k] / sb).abs() <= t.region_merge_chroma)
 }
 
 /// Rec. 709 luma of a mean colour (the grey `to_luma8` gives).
@@ -483,17 +738,15 @@ fn merge_low_contrast(
             continue;
         }
         let (ca, cb) = (&comps[ra], &comps[rb]);
-        if (grey(ca) - grey(cb)).abs() >= t.region_merge_contrast || !close_chroma(ca, cb) {
+        let grey_only = t.region_background_grey_only && (ca.background || cb.background);
+        if (grey(ca) - grey(cb)).abs() >= t.region_merge_contrast
+            || !(grey_only || close_chroma(ca, cb))
+        {
             continue;
         }
         let (keep, gone) = (ra.min(rb), ra.max(rb));
         let g = std::mem::take(&mut comps[gone]);
-        let k = &mut comps[keep];
-        k.area += g.area;
-        k.background |= g.background;
-        for (s, x) in k.sums.iter_mut().zip(g.sums) {
-            *s += x;
-        }
+        comps[keep].absorb(g);
         parent[gone] = keep;
     }
     (0..comps.len()).map(|i| find(&mut parent, i)).collect()
@@ -649,14 +902,24 @@ fn classify(
     let pairs = adjacent_pairs(labels, w as usize, h as usize);
     let np = if planes.len() == 3 { 3 } else { 1 };
     let mut root = merge_low_contrast(&mut comps, &pairs, np, t);
-    merge_boundary_contrast(
-        &mut comps,
-        &mut root,
-        labels,
-        (w as usize, h as usize),
-        planes,
-        t,
-    );
+    match t.region_boundary_step {
+        BoundaryStep::Fit => merge_boundary_fit(
+            &mut comps,
+            &mut root,
+            labels,
+            (w as usize, h as usize),
+            np == 3,
+            t,
+        ),
+        BoundaryStep::Samples => merge_boundary_contrast(
+            &mut comps,
+            &mut root,
+            labels,
+            (w as usize, h as usize),
+            planes,
+            t,
+        ),
+    }
     // The pairs between the joined regions.
     let mut pairs: Vec<(u32, u32)> = pairs
         .iter()

@@ -152,6 +152,35 @@ pub struct DetectorTuning {
     /// boundary has at least this many row and column crossings (a face
     /// whose shade changes smoothly across it). 0 turns it off.
     pub region_boundary_min_px: u32,
+    /// How the step across a shared boundary is estimated: `fit` (each
+    /// region's colour fitted by least squares as an affine function of
+    /// (x, y) over all its pixels, the two fits compared on the boundary:
+    /// robust to the grain of the paint and to an area light's fall-off)
+    /// or `samples` (the colours sampled
+    /// `regions::BOUNDARY_SAMPLE_DEPTH_PX` into each side).
+    pub region_boundary_step: BoundaryStep,
+    /// Fewest pixels of a region whose colour the `fit` boundary step fits
+    /// as an affine function of (x, y); a smaller region is fitted by its
+    /// mean (an affine fit of a few grainy pixels extrapolates badly).
+    pub region_fit_min_px: u32,
+    /// Joining a region to the background (by `region_merge_contrast`)
+    /// compares grey only, as the truth does (a patch within
+    /// `min_contrast_grey` of the turntable top is background, whatever its
+    /// hue); between two object regions chromaticity still separates.
+    pub region_background_grey_only: bool,
+}
+
+/// How the boundary-step merge reads the step between two neighbouring
+/// regions (`DetectorTuning::region_boundary_step`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "lowercase")]
+pub enum BoundaryStep {
+    /// The difference of the two regions' affine colour fits on their
+    /// shared boundary.
+    #[default]
+    Fit,
+    /// The colours sampled a few pixels into each side of every crossing.
+    Samples,
 }
 
 /// How the region count cuts a view into components
@@ -203,6 +232,9 @@ impl Default for DetectorTuning {
             graph_min_size: 20,
             graph_strip_px: 2,
             region_boundary_min_px: 10,
+            region_boundary_step: BoundaryStep::Fit,
+            region_fit_min_px: 30,
+            region_background_grey_only: false,
         }
     }
 }
