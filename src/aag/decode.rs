@@ -210,14 +210,7 @@ impl Decoder {
         if d == 0 {
             return Vec::new();
         }
-        let mut states = self.states.clone();
-        for c in [left, right] {
-            if c != MISSING {
-                if let Err(pos) = states.binary_search(&c) {
-                    states.insert(pos, c);
-                }
-            }
-        }
+        let states = self.with_anchors(left, right);
         // Index into self.states, or None for an extra anchor class
         // (emission: mismatch under the worst known cost).
         let base: Vec<Option<usize>> = states
@@ -232,12 +225,61 @@ impl Decoder {
                 None => worst,
             }
         };
-        let k = states.len();
-        let m = self.min_extent;
         let li = states.iter().position(|&c| c == left);
         let ri = states.iter().position(|&c| c == right);
-        // State s = class * m + (age − 1), age capped at m. The left
-        // anchor's run counts as full (age m): it may continue or change.
+        let lattice = Lattice {
+            k: states.len(),
+            m: self.min_extent,
+            penalty: self.penalty,
+        };
+        let (cost, back) = lattice.forward(obs, &emit, li);
+        match lattice.best_end(&cost, ri) {
+            Some(end) => lattice.trace_back(&back, end, d, &states),
+            // No labelling satisfies the minimum extent (a region shorter
+            // than Θmin between different anchors): the best single change
+            // point between L and R.
+            None => split_lr(obs, left, right, &emit, li, ri),
+        }
+    }
+
+    /// The states with the anchor classes `left` and `right` added (in
+    /// order) when they are not states already.
+    fn with_anchors(&self, left: ClassId, right: ClassId) -> Vec<ClassId> {
+        let mut states = self.states.clone();
+        for c in [left, right] {
+            if c != MISSING {
+                if let Err(pos) = states.binary_search(&c) {
+                    states.insert(pos, c);
+                }
+            }
+        }
+        states
+    }
+}
+
+/// The decoder's dynamic programme over one region: state s = class · m +
+/// (age − 1), the age capped at m = Θmin. The left anchor's run counts as
+/// full (age m): it may continue or change.
+struct Lattice {
+    /// K: the number of classes (the states with the anchors).
+    k: usize,
+    /// m = Θmin.
+    m: usize,
+    /// λ_d.
+    penalty: f64,
+}
+
+impl Lattice {
+    /// The Viterbi forward pass over `obs`: the cost of the best path into
+    /// each state after the last site, and the back pointers (`back[t · n
+    /// + s]`, the state at site t − 1 of the best path into s at t).
+    fn forward(
+        &self,
+        obs: &[ClassId],
+        emit: &impl Fn(ClassId, usize) -> f64,
+        li: Option<usize>,
+    ) -> (Vec<f64>, Vec<u32>) {
+        let (k, m, d) = (self.k, self.m, obs.len());
         let n = k * m;
         let inf = f64::INFINITY;
         let mut cost = vec![inf; n];
@@ -253,59 +295,76 @@ impl Decoder {
         }
         let mut next = vec![inf; n];
         for t in 1..d {
-            // Best and second-best full-age states, for changes.
-            let (mut b1, mut b1c, mut b2) = (inf, usize::MAX, inf);
-            for c in 0..k {
-                let v = cost[c * m + m - 1];
-                if v < b1 {
-                    b2 = b1;
-                    b1 = v;
-                    b1c = c;
-                } else if v < b2 {
-                    b2 = v;
-                }
-            }
             next.fill(inf);
             let row = &mut back[t * n..(t + 1) * n];
-            for c in 0..k {
-                let e = emit(obs[t], c);
-                // Stay: age a → a + 1 (capped).
-                for a in 0..m {
-                    let from = c * m + a;
-                    if cost[from] == inf {
-                        continue;
-                    }
-                    let to = c * m + (a + 1).min(m - 1);
-                    let v = cost[from] + e;
-                    if v < next[to] {
-                        next[to] = v;
-                        row[to] = from as u32;
-                    }
-                }
-                // Change into c from the best other full-age class.
-                let (prev, pc) = if b1c != c {
-                    (b1, b1c)
-                } else {
-                    // second best; find its class
-                    let pc = (0..k)
-                        .filter(|&x| x != c && cost[x * m + m - 1] == b2)
-                        .min()
-                        .unwrap_or(usize::MAX);
-                    (b2, pc)
-                };
-                if pc != usize::MAX && prev < inf {
-                    let v = prev + self.penalty + e;
-                    let to = c * m;
-                    // Strictly better only: ties prefer staying.
-                    if v < next[to] - 1e-12 {
-                        next[to] = v;
-                        row[to] = (pc * m + m - 1) as u32;
-                    }
-                }
-            }
+            self.step(&cost, &mut next, row, |c| emit(obs[t], c));
             std::mem::swap(&mut cost, &mut next);
         }
-        // End: run into R (any age) or change into R from a full-age run.
+        (cost, back)
+    }
+
+    /// One site of the forward pass: `next` (all ∞ on entry) and the back
+    /// pointers `row` from `cost`, with `emit(c)` the emission of class c
+    /// at this site.
+    fn step(&self, cost: &[f64], next: &mut [f64], row: &mut [u32], emit: impl Fn(usize) -> f64) {
+        let (k, m) = (self.k, self.m);
+        let inf = f64::INFINITY;
+        // Best and second-best full-age states, for changes.
+        let (mut b1, mut b1c, mut b2) = (inf, usize::MAX, inf);
+        for c in 0..k {
+            let v = cost[c * m + m - 1];
+            if v < b1 {
+                b2 = b1;
+                b1 = v;
+                b1c = c;
+            } else if v < b2 {
+                b2 = v;
+            }
+        }
+        for c in 0..k {
+            let e = emit(c);
+            // Stay: age a → a + 1 (capped).
+            for a in 0..m {
+                let from = c * m + a;
+                if cost[from] == inf {
+                    continue;
+                }
+                let to = c * m + (a + 1).min(m - 1);
+                let v = cost[from] + e;
+                if v < next[to] {
+                    next[to] = v;
+                    row[to] = from as u32;
+                }
+            }
+            // Change into c from the best other full-age class.
+            let (prev, pc) = if b1c != c {
+                (b1, b1c)
+            } else {
+                // second best; find its class
+                let pc = (0..k)
+                    .filter(|&x| x != c && cost[x * m + m - 1] == b2)
+                    .min()
+                    .unwrap_or(usize::MAX);
+                (b2, pc)
+            };
+            if pc != usize::MAX && prev < inf {
+                let v = prev + self.penalty + e;
+                let to = c * m;
+                // Strictly better only: ties prefer staying.
+                if v < next[to] - 1e-12 {
+                    next[to] = v;
+                    row[to] = (pc * m + m - 1) as u32;
+                }
+            }
+        }
+    }
+
+    /// End: run into R (class index `ri`, any age) or change into R from
+    /// a full-age run. The best final state, `None` when no path reaches
+    /// R.
+    fn best_end(&self, cost: &[f64], ri: Option<usize>) -> Option<usize> {
+        let m = self.m;
+        let inf = f64::INFINITY;
         let mut best = (inf, usize::MAX);
         for (s, &v) in cost.iter().enumerate() {
             let c = s / m;
@@ -321,14 +380,14 @@ impl Decoder {
                 best = (total, s);
             }
         }
-        if best.1 == usize::MAX {
-            // No labelling satisfies the minimum extent (a region shorter
-            // than Θmin between different anchors): the best single change
-            // point between L and R.
-            return split_lr(obs, left, right, &emit, li, ri);
-        }
+        (best.1 != usize::MAX).then_some(best.1)
+    }
+
+    /// The classes along the best path of `d` sites ending in state `end`.
+    fn trace_back(&self, back: &[u32], end: usize, d: usize, states: &[ClassId]) -> Vec<ClassId> {
+        let (m, n) = (self.m, self.k * self.m);
         let mut out = vec![ClassId::default(); d];
-        let mut s = best.1;
+        let mut s = end;
         for t in (0..d).rev() {
             out[t] = states[s / m];
             if t > 0 {
