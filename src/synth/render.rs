@@ -182,27 +182,41 @@ impl ShadowMap {
         // Shifted by a positive offset so that truncation is floor (no libm
         // call in the hot loop).
         const OFF: f32 = 4096.0;
+        const N: i32 = SHADOW_MAP_SIZE as i32;
         let (fx, fy) = (x - 0.5 + OFF, y - 0.5 + OFF);
-        if !(fx > 0.0 && fy > 0.0) {
+        // Every texel outside the map is lit, and the blend of four lit
+        // texels is exactly 1 ((1 − t) + t = 1 in f32 for every t in
+        // [0, 1]: checked exhaustively), so a sample whose 2×2 block lies
+        // wholly off the map (or a NaN) is lit without the blend.
+        if !(fx >= OFF - 1.0 && fy >= OFF - 1.0 && fx < OFF + N as f32 && fy < OFF + N as f32) {
             return 1.0;
         }
-        let (ix, iy) = (fx as i64, fy as i64);
+        let (ix, iy) = (fx as i32, fy as i32);
         let (tx, ty) = (fx - ix as f32, fy - iy as f32);
-        let (ix, iy) = (ix - OFF as i64, iy - OFF as i64);
-        let n = SHADOW_MAP_SIZE as i64;
-        let lit = |i: i64, j: i64| -> f32 {
-            if i < 0 || j < 0 || i >= n || j >= n {
+        let (ix, iy) = (ix - OFF as i32, iy - OFF as i32);
+        let db = d - bias;
+        let lit = |i: i32, j: i32| -> f32 {
+            if i < 0 || j < 0 || i >= N || j >= N {
                 return 1.0;
             }
-            let z = self.buf.depth[(j * n + i) as usize];
-            if d - bias <= z {
+            let z = self.buf.depth[(j * N + i) as usize];
+            if db <= z {
                 1.0
             } else {
                 0.0
             }
         };
-        let top = lit(ix, iy) * (1.0 - tx) + lit(ix + 1, iy) * tx;
-        let bot = lit(ix, iy + 1) * (1.0 - tx) + lit(ix + 1, iy + 1) * tx;
+        let (l00, l10, l01, l11) = (
+            lit(ix, iy),
+            lit(ix + 1, iy),
+            lit(ix, iy + 1),
+            lit(ix + 1, iy + 1),
+        );
+        if l00 + l10 + l01 + l11 == 4.0 {
+            return 1.0;
+        }
+        let top = l00 * (1.0 - tx) + l10 * tx;
+        let bot = l01 * (1.0 - tx) + l11 * tx;
         1.0 - SHADOW_OPACITY * (1.0 - (top * (1.0 - ty) + bot * ty))
     }
 }
@@ -225,7 +239,10 @@ impl Gamma {
         Gamma(t)
     }
     fn apply(&self, x: f32) -> u8 {
-        self.0[(x.clamp(0.0, 1.0) * 4096.0) as usize]
+        // In [0, 4096] (or NaN, which casts to 0 either way): an i32
+        // conversion truncates as the saturating usize one does, in fewer
+        // instructions.
+        self.0[(x.clamp(0.0, 1.0) * 4096.0) as i32 as usize]
     }
 }
 
@@ -274,156 +291,301 @@ fn luma_of_linear(c: [f32; 3]) -> f32 {
 
 /// Renders one noise-free view at turntable angle `theta` (radians).
 pub fn shade_view(model: &Model, cam: &TurntableCamera, theta: f64, light: &Lighting) -> RgbImage {
-    let ss = cam.supersample.max(1);
-    let proj = Projector::new(cam, theta, model.centre, model.radius, ss);
-    let (w, h) = ((cam.width * ss) as usize, (cam.height * ss) as usize);
-    let mesh = &model.mesh;
-    let turned: Vec<Vec3> = mesh.vertices.iter().map(|v| proj.turn(v)).collect();
-    let screen: Vec<[f32; 3]> = turned
-        .iter()
-        .map(|q| proj.project(q).map(|x| x as f32))
-        .collect();
-    let shadow = ShadowMap::build(model, &turned, light.key_dir);
+    let scene = Scene::new(model, cam, theta, light);
+    let buf = scene.rasterize();
+    scene.resolve(&buf, cam.width, cam.height)
+}
 
-    let mut buf = Buffers::new(w, h);
-    // The ground plane (the turntable top, z = lowest point) is not
-    // rasterized: where no triangle is drawn, its depth follows from the
-    // plane equation, and it never hides the object standing on it.
-    let zg = model.min_z - model.centre.z;
-    let g = GROUND_EXTENT * model.radius;
-    let ground_depth = |x: f64, y: f64| -> Option<f32> {
-        let d = proj.ground_depth(x, y, zg)?;
-        let q = proj.unproject(x, y, d);
-        (q.x.abs() <= g && q.y.abs() <= g).then_some(d as f32)
-    };
-    let view = proj.toward_camera();
-    for (t, tri) in mesh.triangles.iter().enumerate() {
-        let at = proj.view_from(&turned[tri.v[0] as usize]);
-        if proj.turn_vector(&model.face_normals[t]).dot(&at) <= 0.0 {
-            continue;
+/// One triangle's screen-space setup of its barycentric weights: the
+/// corner differences [`Scene::shade_object`] needs, computed once per
+/// triangle instead of once per sample (the same `f32` values).
+#[derive(Debug, Clone, Copy)]
+struct TriSetup {
+    /// Corner a (x, y).
+    a: [f32; 2],
+    /// b − a.
+    ba: [f32; 2],
+    /// c − a.
+    ca: [f32; 2],
+    /// Twice the signed area.
+    area: f32,
+}
+
+/// Everything the shading of one view reads, computed once per view.
+struct Scene<'a> {
+    model: &'a Model,
+    light: &'a Lighting,
+    proj: Projector,
+    /// Supersampling factor and the sample grid's size.
+    ss: usize,
+    w: usize,
+    h: usize,
+    turned: Vec<Vec3>,
+    screen: Vec<[f32; 3]>,
+    tris: Vec<TriSetup>,
+    shadow: ShadowMap,
+    key_dir: Vec3,
+    fill_dir: Vec3,
+    half_vec: Vec3,
+    ground_key: f32,
+    ground_fill: f32,
+    /// The shadow bias of the ground and of each triangle (from its
+    /// geometric normal: a shading normal may lean towards the light on a
+    /// face that is lit at a grazing angle).
+    ground_bias: f32,
+    tri_bias: Vec<f32>,
+    /// Backdrop colour per sample row.
+    backdrop: Vec<[f32; 3]>,
+    /// Height of the ground plane (turntable frame) and its half-side.
+    zg: f64,
+    g: f64,
+}
+
+/// The ground seen by the pixel centres of an orthographic view: its depth
+/// per pixel row (`None` where the row misses the ground) and whether each
+/// pixel column lies on it. The orthographic ground depth depends on y
+/// only and the ground's extent test splits into an x and a y part, so the
+/// per-pixel values are exactly [`Scene::ground_depth`]'s.
+struct GroundRows {
+    depth: Vec<Option<f32>>,
+    column: Vec<bool>,
+}
+
+impl<'a> Scene<'a> {
+    fn new(model: &'a Model, cam: &TurntableCamera, theta: f64, light: &'a Lighting) -> Self {
+        let ss = cam.supersample.max(1);
+        let proj = Projector::new(cam, theta, model.centre, model.radius, ss);
+        let (w, h) = ((cam.width * ss) as usize, (cam.height * ss) as usize);
+        let mesh = &model.mesh;
+        let turned: Vec<Vec3> = mesh.vertices.iter().map(|v| proj.turn(v)).collect();
+        let screen: Vec<[f32; 3]> = turned
+            .iter()
+            .map(|q| proj.project(q).map(|x| x as f32))
+            .collect();
+        let tris = mesh
+            .triangles
+            .iter()
+            .map(|tri| {
+                let [a, b, c] = tri.v.map(|i| screen[i as usize]);
+                TriSetup {
+                    a: [a[0], a[1]],
+                    ba: [b[0] - a[0], b[1] - a[1]],
+                    ca: [c[0] - a[0], c[1] - a[1]],
+                    area: (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]),
+                }
+            })
+            .collect();
+        let shadow = ShadowMap::build(model, &turned, light.key_dir);
+        let key_dir = light.key_dir.normalize();
+        let fill_dir = light.fill_dir.normalize();
+        let backdrop = (0..h)
+            .map(|y| {
+                let t = y as f32 / h as f32;
+                [0, 1, 2].map(|k| BACKDROP_TOP[k] * (1.0 - t) + BACKDROP_BOTTOM[k] * t)
+            })
+            .collect();
+        let tri_bias = model
+            .face_normals
+            .iter()
+            .map(|n| shadow.bias(proj.turn_vector(n).normalize().dot(&key_dir) as f32))
+            .collect();
+        Scene {
+            model,
+            light,
+            ss: ss as usize,
+            w,
+            h,
+            turned,
+            screen,
+            tris,
+            key_dir,
+            fill_dir,
+            half_vec: (key_dir + proj.toward_camera()).normalize(),
+            ground_key: key_dir.z.max(0.0) as f32 * light.key,
+            ground_fill: fill_dir.z.max(0.0) as f32 * light.fill,
+            ground_bias: shadow.bias(key_dir.z as f32),
+            tri_bias,
+            backdrop,
+            shadow,
+            zg: model.min_z - model.centre.z,
+            g: GROUND_EXTENT * model.radius,
+            proj,
         }
-        buf.draw(tri.v.map(|i| screen[i as usize]), t as u32);
     }
 
-    let key_dir = light.key_dir.normalize();
-    let fill_dir = light.fill_dir.normalize();
-    let half_vec = (key_dir + view).normalize();
-    let ground_key = key_dir.z.max(0.0) as f32 * light.key;
-    let ground_fill = fill_dir.z.max(0.0) as f32 * light.fill;
-    let gamma = Gamma::get();
-    let to_shadow = shadow.map_from(&proj);
-    let backdrop: Vec<[f32; 3]> = (0..h)
-        .map(|y| {
-            let t = y as f32 / h as f32;
-            [0, 1, 2].map(|k| BACKDROP_TOP[k] * (1.0 - t) + BACKDROP_BOTTOM[k] * t)
-        })
-        .collect();
-    let inv = 1.0 / (ss * ss) as f32;
-    // The shadow bias per front-facing triangle (from its geometric normal:
-    // a shading normal may lean towards the light on a face that is lit
-    // at a grazing angle) and of the ground, computed once.
-    let ground_bias = shadow.bias(key_dir.z as f32);
-    let tri_bias: Vec<f32> = model
-        .face_normals
-        .iter()
-        .map(|n| shadow.bias(proj.turn_vector(n).normalize().dot(&key_dir) as f32))
-        .collect();
-    let background = |x: f32, y: f32| -> [f32; 3] {
-        match ground_depth(x as f64, y as f64) {
-            Some(d) => {
-                let lit = shadow.light(&to_shadow, x, y, d, ground_bias);
-                let e = AMBIENT + lit * ground_key + ground_fill;
-                let g = GROUND_ALBEDO;
-                [g[0] * e, g[1] * e, g[2] * e]
+    /// The z-buffer of the front-facing triangles. The ground plane (the
+    /// turntable top, z = lowest point) is not rasterized: where no
+    /// triangle is drawn, its depth follows from the plane equation, and it
+    /// never hides the object standing on it.
+    fn rasterize(&self) -> Buffers {
+        let mut buf = Buffers::new(self.w, self.h);
+        let proj = &self.proj;
+        for (t, tri) in self.model.mesh.triangles.iter().enumerate() {
+            let at = proj.view_from(&self.turned[tri.v[0] as usize]);
+            if proj.turn_vector(&self.model.face_normals[t]).dot(&at) <= 0.0 {
+                continue;
             }
-            None => backdrop[(y.max(0.0) as usize).min(h - 1)],
+            buf.draw(tri.v.map(|i| self.screen[i as usize]), t as u32);
         }
-    };
-    let shade_object = |t: usize, sxp: f32, syp: f32, depth: f32| -> [f32; 3] {
-        let tri = &mesh.triangles[t];
-        let (a, b, c) = (
-            screen[tri.v[0] as usize],
-            screen[tri.v[1] as usize],
-            screen[tri.v[2] as usize],
-        );
-        let area = (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0]);
-        let b1 = ((sxp - a[0]) * (c[1] - a[1]) - (syp - a[1]) * (c[0] - a[0])) / area;
-        let b2 = ((b[0] - a[0]) * (syp - a[1]) - (b[1] - a[1]) * (sxp - a[0])) / area;
+        buf
+    }
+
+    /// Depth of the ground plane at sample (x, y), or `None` off it.
+    fn ground_depth(&self, x: f64, y: f64) -> Option<f32> {
+        let d = self.proj.ground_depth(x, y, self.zg)?;
+        let q = self.proj.unproject(x, y, d);
+        (q.x.abs() <= self.g && q.y.abs() <= self.g).then_some(d as f32)
+    }
+
+    /// [`GroundRows`] of the pixel centres, for the orthographic camera.
+    fn ground_rows(&self, width: u32, height: u32) -> Option<GroundRows> {
+        if self.proj.is_perspective() {
+            return None;
+        }
+        let ss = self.ss as f32;
+        let depth = (0..height)
+            .map(|py| {
+                let cy = ((py as f32 + 0.5) * ss) as f64;
+                let d = self.proj.ground_depth(0.0, cy, self.zg)?;
+                let q = self.proj.unproject(0.0, cy, d);
+                (q.y.abs() <= self.g).then_some(d as f32)
+            })
+            .collect();
+        let column = (0..width)
+            .map(|px| {
+                let cx = ((px as f32 + 0.5) * ss) as f64;
+                self.proj.unproject(cx, 0.0, 0.0).x.abs() <= self.g
+            })
+            .collect();
+        Some(GroundRows { depth, column })
+    }
+
+    fn backdrop_at(&self, y: f32) -> [f32; 3] {
+        self.backdrop[(y.max(0.0) as usize).min(self.h - 1)]
+    }
+
+    /// The lit ground at sample (x, y) of depth `d`.
+    #[inline(always)]
+    fn ground_colour(&self, m: &ToMap, x: f32, y: f32, d: f32) -> [f32; 3] {
+        let lit = self.shadow.light(m, x, y, d, self.ground_bias);
+        let e = AMBIENT + lit * self.ground_key + self.ground_fill;
+        let g = GROUND_ALBEDO;
+        [g[0] * e, g[1] * e, g[2] * e]
+    }
+
+    /// Ground or backdrop at a sample that sees no triangle.
+    fn background(&self, m: &ToMap, x: f32, y: f32) -> [f32; 3] {
+        match self.ground_depth(x as f64, y as f64) {
+            Some(d) => self.ground_colour(m, x, y, d),
+            None => self.backdrop_at(y),
+        }
+    }
+
+    /// Triangle `t` at sample (x, y) of depth `depth`: Lambert and
+    /// Blinn–Phong with the shading normal interpolated.
+    fn shade_object(&self, m: &ToMap, t: usize, sxp: f32, syp: f32, depth: f32) -> [f32; 3] {
+        let tri = &self.model.mesh.triangles[t];
+        let s = &self.tris[t];
+        let (dx, dy) = (sxp - s.a[0], syp - s.a[1]);
+        let b1 = (dx * s.ca[1] - dy * s.ca[0]) / s.area;
+        let b2 = (s.ba[0] * dy - s.ba[1] * dx) / s.area;
         let b0 = 1.0 - b1 - b2;
         let n = tri.n[0] * b0 as f64 + tri.n[1] * b1 as f64 + tri.n[2] * b2 as f64;
-        let n = proj.turn_vector(&n).normalize();
-        let lit = shadow.light(&to_shadow, sxp, syp, depth, tri_bias[t]);
-        let m = &mesh.materials[model.tri_material[t]];
+        let n = self.proj.turn_vector(&n).normalize();
+        let lit = self.shadow.light(m, sxp, syp, depth, self.tri_bias[t]);
+        let mat = &self.model.mesh.materials[self.model.tri_material[t]];
+        let light = self.light;
         let diff = AMBIENT * (0.6 + 0.4 * n.z.max(0.0) as f32)
-            + lit * light.key * n.dot(&key_dir).max(0.0) as f32
-            + light.fill * n.dot(&fill_dir).max(0.0) as f32;
-        let spec = if n.dot(&key_dir) > 0.0 && m.specular > 0.0 {
+            + lit * light.key * n.dot(&self.key_dir).max(0.0) as f32
+            + light.fill * n.dot(&self.fill_dir).max(0.0) as f32;
+        let spec = if n.dot(&self.key_dir) > 0.0 && mat.specular > 0.0 {
             lit * light.key
                 * SPECULAR_SCALE
-                * m.specular
-                * (n.dot(&half_vec).max(0.0) as f32).powf(m.shininess)
+                * mat.specular
+                * (n.dot(&self.half_vec).max(0.0) as f32).powf(mat.shininess)
         } else {
             0.0
         };
-        let al = m.albedo;
+        let al = mat.albedo;
         [
             al[0] * diff + spec,
             al[1] * diff + spec,
             al[2] * diff + spec,
         ]
-    };
-    let ssu = ss as usize;
-    let mut img = RgbImage::new(cam.width, cam.height);
-    for (py, row) in img.rows_mut().enumerate() {
-        for (px, pixel) in row.enumerate() {
-            // A pixel whose samples all see the background, or all the same
-            // triangle, is shaded once at its centre (shading varies
-            // smoothly inside a triangle); edge pixels per sample.
-            let first = buf.id[py * ssu * w + px * ssu];
-            let mut uniform = true;
-            let mut depth_sum = 0.0f32;
-            for sy in 0..ssu {
-                let i = (py * ssu + sy) * w + px * ssu;
-                uniform &= buf.id[i..i + ssu].iter().all(|&id| id == first);
-                depth_sum += buf.depth[i..i + ssu].iter().sum::<f32>();
-            }
-            if uniform {
-                let (cx, cy) = (
-                    ((px as f32) + 0.5) * ss as f32,
-                    ((py as f32) + 0.5) * ss as f32,
-                );
-                let c = if first == NONE {
-                    background(cx, cy)
+    }
+
+    /// The output image: a pixel whose samples all see the background, or
+    /// all the same triangle, is shaded once at its centre (shading varies
+    /// smoothly inside a triangle); edge pixels per sample.
+    fn resolve(&self, buf: &Buffers, width: u32, height: u32) -> RgbImage {
+        let gamma = Gamma::get();
+        let m = self.shadow.map_from(&self.proj);
+        let rows = self.ground_rows(width, height);
+        let (ss, w) = (self.ss, self.w);
+        let inv = 1.0 / (ss * ss) as f32;
+        let mut img = RgbImage::new(width, height);
+        for (py, row) in img.rows_mut().enumerate() {
+            for (px, pixel) in row.enumerate() {
+                let i0 = py * ss * w + px * ss;
+                let first = buf.id[i0];
+                let uniform = if ss == 2 {
+                    let row = &buf.id[i0..i0 + w + 2];
+                    row[1] == first && row[w] == first && row[w + 1] == first
                 } else {
-                    shade_object(first as usize, cx, cy, depth_sum * inv)
+                    (0..ss).all(|sy| {
+                        let i = (py * ss + sy) * w + px * ss;
+                        buf.id[i..i + ss].iter().all(|&id| id == first)
+                    })
                 };
-                *pixel = image::Rgb([gamma.apply(c[0]), gamma.apply(c[1]), gamma.apply(c[2])]);
-                continue;
-            }
-            let mut acc = [0.0f32; 3];
-            for sy in 0..ssu {
-                let y = py * ssu + sy;
-                for sx in 0..ssu {
-                    let x = px * ssu + sx;
-                    let i = y * w + x;
-                    let id = buf.id[i];
-                    let (sxp, syp) = (x as f32 + 0.5, y as f32 + 0.5);
-                    let c = if id == NONE {
-                        background(sxp, syp)
+                let c = if !uniform {
+                    self.edge_pixel(&m, buf, px, py)
+                } else {
+                    let cx = ((px as f32) + 0.5) * ss as f32;
+                    let cy = ((py as f32) + 0.5) * ss as f32;
+                    if first != NONE {
+                        let mut depth_sum = 0.0f32;
+                        for sy in 0..ss {
+                            let i = (py * ss + sy) * w + px * ss;
+                            depth_sum += buf.depth[i..i + ss].iter().sum::<f32>();
+                        }
+                        self.shade_object(&m, first as usize, cx, cy, depth_sum * inv)
+                    } else if let Some(r) = &rows {
+                        match r.depth[py] {
+                            Some(d) if r.column[px] => self.ground_colour(&m, cx, cy, d),
+                            _ => self.backdrop_at(cy),
+                        }
                     } else {
-                        shade_object(id as usize, sxp, syp, buf.depth[i])
-                    };
-                    for k in 0..3 {
-                        acc[k] += c[k];
+                        self.background(&m, cx, cy)
                     }
+                };
+                *pixel = image::Rgb(c.map(|v| gamma.apply(v)));
+            }
+        }
+        img
+    }
+
+    /// The mean linear colour of a pixel's samples.
+    fn edge_pixel(&self, m: &ToMap, buf: &Buffers, px: usize, py: usize) -> [f32; 3] {
+        let ss = self.ss;
+        let mut acc = [0.0f32; 3];
+        for sy in 0..ss {
+            let y = py * ss + sy;
+            for sx in 0..ss {
+                let x = px * ss + sx;
+                let i = y * self.w + x;
+                let id = buf.id[i];
+                let (sxp, syp) = (x as f32 + 0.5, y as f32 + 0.5);
+                let c = if id == NONE {
+                    self.background(m, sxp, syp)
+                } else {
+                    self.shade_object(m, id as usize, sxp, syp, buf.depth[i])
+                };
+                for k in 0..3 {
+                    acc[k] += c[k];
                 }
             }
-            *pixel = image::Rgb([
-                gamma.apply(acc[0] * inv),
-                gamma.apply(acc[1] * inv),
-                gamma.apply(acc[2] * inv),
-            ]);
         }
+        let inv = 1.0 / (ss * ss) as f32;
+        acc.map(|v| v * inv)
     }
-    img
 }
