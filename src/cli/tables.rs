@@ -24,7 +24,7 @@ use aag::experiment::images::{
 use aag::experiment::shard::Shard;
 use aag::experiment::sphere::{
     run_sphere, sphere_potts_expansion, tune_sphere_lambda, tune_sphere_lambda_with, SphereColumn,
-    SphereExperiment,
+    SphereExperiment, SphereRun,
 };
 use aag::experiment::{
     baseline_rows, builder_grid, census_rows, describe_builder, run_model_bases, table_rows,
@@ -833,15 +833,10 @@ pub fn merge(
     run_with(args, global, Some(given))
 }
 
-/// Runs `aag tables`, or with `given` (a merge's data sets per model base)
-/// the unsharded run on those.
-fn run_with(
-    args: TablesArgs,
-    global: &GlobalArgs,
-    mut given: Option<[Option<Vec<ModelBase>>; 2]>,
-) -> anyhow::Result<()> {
-    let start = Instant::now();
-    io::check_output_folder(&args.out, &[])?;
+/// Refuses settings `aag tables` cannot run with, before any work: no
+/// tuning or calibration data set, or either model base's experiment
+/// settings.
+fn check_args(args: &TablesArgs) -> anyhow::Result<()> {
     if args.tuning_datasets == 0 || args.calibration_datasets == 0 {
         return Err(Error::Config {
             name: "--tuning-datasets/--calibration-datasets",
@@ -849,38 +844,38 @@ fn run_with(
         }
         .into());
     }
-    let builder = BuilderConfig::default();
-    let demerit = DemeritConfig::default();
     // Validate both model bases' settings before any work.
     experiment(
-        &args,
+        args,
         ModelBaseKind::Aircraft,
         args.noise_i,
         args.seed,
         args.datasets_i.max(1),
     )?;
     experiment(
-        &args,
+        args,
         ModelBaseKind::Polyhedra,
         args.noise_ii,
         args.seed,
         args.datasets_ii.max(1),
     )?;
-    if let Some(shard) = args.shard {
-        return run_shard(&args, global, shard);
-    }
-    if args.calibrate {
-        run_calibration(&args, global, &builder, &demerit)?;
-        println!("wall time {:.1} s", start.elapsed().as_secs_f64());
-        return Ok(());
-    }
+    Ok(())
+}
+
+/// The model-base runs not skipped (Model Base I, then II), on `given`'s
+/// data sets where a merge gives them; their timings appended to
+/// `timings`.
+fn run_bases(
+    args: &TablesArgs,
+    global: &GlobalArgs,
+    mut given: Option<[Option<Vec<ModelBase>>; 2]>,
+    builder: &BuilderConfig,
+    demerit: &DemeritConfig,
+    timings: &mut String,
+) -> anyhow::Result<Vec<BaseRun>> {
     let skip = |p: Part| args.skip.contains(&p);
-    let mut text = String::new();
-    let mut timings = String::new();
-    let mut files: Vec<(PathBuf, Vec<u8>)> = Vec::new();
     let mut runs: Vec<BaseRun> = Vec::new();
-    for (k, (part, label, _, base, scale, n, paper, pc)) in
-        base_specs(&args).into_iter().enumerate()
+    for (k, (part, label, _, base, scale, n, paper, pc)) in base_specs(args).into_iter().enumerate()
     {
         if skip(part) || n == 0 {
             continue;
@@ -889,7 +884,7 @@ fn run_with(
         let sets = given.as_mut().and_then(|g| g[k].take());
         let merged = sets.is_some();
         let r = run_base(
-            &args, global, label, base, scale, n, &builder, &demerit, paper, pc, sets,
+            args, global, label, base, scale, n, builder, demerit, paper, pc, sets,
         )?;
         if merged {
             timings.push_str(&format!(
@@ -910,7 +905,19 @@ fn run_with(
         }
         runs.push(r);
     }
-    for r in &runs {
+    Ok(runs)
+}
+
+/// Tables I and II of the model-base runs: the text of `tables.md` so far
+/// and the files (CSV, JSON, each model base's folder).
+fn tables_1_2(
+    args: &TablesArgs,
+    runs: &[BaseRun],
+    demerit: &DemeritConfig,
+) -> anyhow::Result<(String, Files)> {
+    let mut text = String::new();
+    let mut files: Files = Vec::new();
+    for r in runs {
         text.push_str(&describe(r, args.tuning_seed, args.tuning_datasets));
     }
     let mb1 = runs.iter().find(|r| r.exp.base == ModelBaseKind::Aircraft);
@@ -928,7 +935,7 @@ fn run_with(
                 ("MB I", "MB II")
             )
         ));
-        for r in &runs {
+        for r in runs {
             text.push('\n');
             text.push_str(&tuning_md(
                 r,
@@ -975,14 +982,41 @@ fn run_with(
             args.out.join("tuning.json"),
             serde_json::to_vec_pretty(&jt)?,
         ));
-        for r in &runs {
+        for r in runs {
             let dir = args.out.join(match r.exp.base {
                 ModelBaseKind::Aircraft => "mb1",
                 ModelBaseKind::Polyhedra => "mb2",
             });
-            files.extend(base_files(r, &dir, &r.builder, &demerit, !args.no_report)?);
+            files.extend(base_files(r, &dir, &r.builder, demerit, !args.no_report)?);
         }
     }
+    Ok((text, files))
+}
+
+/// Runs `aag tables`, or with `given` (a merge's data sets per model base)
+/// the unsharded run on those.
+fn run_with(
+    args: TablesArgs,
+    global: &GlobalArgs,
+    given: Option<[Option<Vec<ModelBase>>; 2]>,
+) -> anyhow::Result<()> {
+    let start = Instant::now();
+    io::check_output_folder(&args.out, &[])?;
+    check_args(&args)?;
+    let builder = BuilderConfig::default();
+    let demerit = DemeritConfig::default();
+    if let Some(shard) = args.shard {
+        return run_shard(&args, global, shard);
+    }
+    if args.calibrate {
+        run_calibration(&args, global, &builder, &demerit)?;
+        println!("wall time {:.1} s", start.elapsed().as_secs_f64());
+        return Ok(());
+    }
+    let skip = |p: Part| args.skip.contains(&p);
+    let mut timings = String::new();
+    let runs = run_bases(&args, global, given, &builder, &demerit, &mut timings)?;
+    let (mut text, mut files) = tables_1_2(&args, &runs, &demerit)?;
     if !skip(Part::Iii) {
         let t = Instant::now();
         let (col_text, col_files) = run_table3(&args)?;
@@ -1087,56 +1121,67 @@ fn run_table3(args: &TablesArgs) -> anyhow::Result<(String, Files)> {
         ),
     ];
     if !args.no_report {
-        let views = cols
-            .iter()
-            .map(|run| {
-                let (c, aag) = (&run.column, &run.aag);
-                let m = &c.metrics;
-                let shown = vec![
-                    ("noise (%)".to_string(), c.noise),
-                    ("S(I)".into(), m.s_in),
-                    ("S(O)".into(), m.s_out),
-                    ("η(I)".into(), m.eta_in.eta),
-                    ("η(O)".into(), m.eta_out.eta),
-                    (
-                        "site accuracy raw (%)".into(),
-                        m.accuracy_raw.unwrap_or(f64::NAN),
-                    ),
-                    (
-                        "site accuracy AAG (%)".into(),
-                        m.accuracy_out.unwrap_or(f64::NAN),
-                    ),
-                    ("site accuracy sphere Potts (%)".into(), c.potts_accuracy),
-                ];
-                sphere_object_view(
-                    &format!("{name}_{}", c.noise),
-                    &clean.features,
-                    aag,
-                    &sphere,
-                    shown,
-                    m.census,
-                )
-            })
-            .collect();
-        let view = ModelBaseView {
-            title: format!("aag tables: Table III, {name}, Q = {}", args.frequency),
-            objects: views,
-            summary_rows: Vec::new(),
-            census_rows: Vec::new(),
-            datasets: Vec::new(),
-            parameters: vec![
-                ("Ω_min".into(), exp.builder.theta_min.to_string()),
-                ("Ω_p".into(), exp.builder.theta_p.to_string()),
-                ("N_min".into(), exp.builder.n_min.to_string()),
-                ("seed".into(), args.seed.to_string()),
-                ("sphere Potts λ".into(), lambda.to_string()),
-            ],
-        };
-        files.extend(super::report::run_report_files(
-            &view,
-            &args.out.join("sphere"),
-            &ReportConfig::default(),
+        files.extend(table3_report(
+            args, name, &clean, &sphere, &cols, &exp, lambda,
         )?);
     }
     Ok((text, files))
+}
+
+/// The HTML report of Table III's run: one object page per noise level.
+fn table3_report(
+    args: &TablesArgs,
+    name: &str,
+    clean: &RawAspectData,
+    sphere: &GeodesicSphere,
+    cols: &[SphereRun],
+    exp: &SphereExperiment,
+    lambda: f64,
+) -> anyhow::Result<Files> {
+    let views = cols
+        .iter()
+        .map(|run| {
+            let (c, aag) = (&run.column, &run.aag);
+            let m = &c.metrics;
+            let shown = vec![
+                ("noise (%)".to_string(), c.noise),
+                ("S(I)".into(), m.s_in),
+                ("S(O)".into(), m.s_out),
+                ("η(I)".into(), m.eta_in.eta),
+                ("η(O)".into(), m.eta_out.eta),
+                (
+                    "site accuracy raw (%)".into(),
+                    m.accuracy_raw.unwrap_or(f64::NAN),
+                ),
+                (
+                    "site accuracy AAG (%)".into(),
+                    m.accuracy_out.unwrap_or(f64::NAN),
+                ),
+                ("site accuracy sphere Potts (%)".into(), c.potts_accuracy),
+            ];
+            sphere_object_view(
+                &format!("{name}_{}", c.noise),
+                &clean.features,
+                aag,
+                sphere,
+                shown,
+                m.census,
+            )
+        })
+        .collect();
+    let view = ModelBaseView {
+        title: format!("aag tables: Table III, {name}, Q = {}", args.frequency),
+        objects: views,
+        summary_rows: Vec::new(),
+        census_rows: Vec::new(),
+        datasets: Vec::new(),
+        parameters: vec![
+            ("Ω_min".into(), exp.builder.theta_min.to_string()),
+            ("Ω_p".into(), exp.builder.theta_p.to_string()),
+            ("N_min".into(), exp.builder.n_min.to_string()),
+            ("seed".into(), args.seed.to_string()),
+            ("sphere Potts λ".into(), lambda.to_string()),
+        ],
+    };
+    super::report::run_report_files(&view, &args.out.join("sphere"), &ReportConfig::default())
 }
