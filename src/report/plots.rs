@@ -472,6 +472,26 @@ impl Figure for AssocHeatMap<'_> {
         let m = self.label_margin() as i32;
         let gx = m + 30;
         let gy = 50 + m;
+        let at = (gx, gy, cell);
+        self.draw_labels(root, at)?;
+        self.draw_cells(root, at)?;
+        self.draw_grid(root, at)?;
+        self.draw_colour_bar(root, at)
+    }
+}
+
+/// The parts of the heat map, drawn in this order; `(gx, gy, cell)` is
+/// the grid's top-left corner and the side of a cell.
+impl AssocHeatMap<'_> {
+    /// Class labels of the rows and columns and the axis names.
+    fn draw_labels<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        (gx, gy, cell): (i32, i32, i32),
+    ) -> DrawResult<DB> {
+        let a = &self.obj.assoc;
+        let n = a.classes.len();
+        let m = self.label_margin() as i32;
         let lp = self.label_px();
         for (i, v) in a.classes.iter().enumerate() {
             if cell < MIN_LABELLED_CELL {
@@ -503,6 +523,17 @@ impl Figure for AssocHeatMap<'_> {
             &font(13.0).pos(Pos::new(HPos::Center, VPos::Top)),
             (gx + (n as i32 * cell) / 2, (gy - m - 18).max(28)),
         )?;
+        Ok(())
+    }
+
+    /// One cell per (observed, actual) pair with a count, shaded by
+    /// P(actual | observed), with its count when cells are large.
+    fn draw_cells<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        (gx, gy, cell): (i32, i32, i32),
+    ) -> DrawResult<DB> {
+        let a = &self.obj.assoc;
         for (r, row) in a.counts.iter().enumerate() {
             let total: f64 = row.iter().sum();
             for (c, &x) in row.iter().enumerate() {
@@ -529,6 +560,16 @@ impl Figure for AssocHeatMap<'_> {
                 }
             }
         }
+        Ok(())
+    }
+
+    /// The grid lines.
+    fn draw_grid<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        (gx, gy, cell): (i32, i32, i32),
+    ) -> DrawResult<DB> {
+        let n = self.obj.assoc.classes.len();
         // Grid lines (n + 1 each way, not one outline per cell).
         let side = n as i32 * cell;
         for k in 0..=n as i32 {
@@ -542,7 +583,16 @@ impl Figure for AssocHeatMap<'_> {
                 g,
             ))?;
         }
-        // Colour bar.
+        Ok(())
+    }
+
+    /// The colour bar of P(actual | observed) right of the grid.
+    fn draw_colour_bar<DB: DrawingBackend>(
+        &self,
+        root: &DrawingArea<DB, Shift>,
+        (gx, gy, cell): (i32, i32, i32),
+    ) -> DrawResult<DB> {
+        let n = self.obj.assoc.classes.len();
         let bx = gx + n as i32 * cell + 24;
         let bh = (n as i32 * cell).max(100);
         for k in 0..COLOUR_BAR_STEPS {
