@@ -242,122 +242,264 @@ pub fn truth_detail_with(
     shades: Option<&ViewShades>,
 ) -> TruthDetail {
     let proj = Projector::new(cam, cam.angle(step), model.centre, model.radius, 1);
-    let mesh = &model.mesh;
-    let turned: Vec<Vec3> = mesh.vertices.iter().map(|v| proj.turn(v)).collect();
-    let screen: Vec<[f64; 3]> = turned.iter().map(|q| proj.project(q)).collect();
-    // Direction to the camera at each triangle (one vertex suffices: the
-    // sign of n·(camera − p) is the same everywhere on the plane).
-    let tri_view: Vec<Vec3> = mesh
-        .triangles
-        .iter()
-        .map(|t| proj.view_from(&turned[t.v[0] as usize]))
-        .collect();
-    let front: Vec<bool> = model
-        .face_normals
-        .iter()
-        .zip(&tri_view)
-        .map(|(n, view)| proj.turn_vector(n).dot(view) > 1e-9)
-        .collect();
-    let mut buf = Buffers::new(cam.width as usize, cam.height as usize);
-    for (t, tri) in mesh.triangles.iter().enumerate() {
-        if front[t] {
-            buf.draw(
-                tri.v.map(|i| screen[i as usize].map(|x| x as f32)),
-                t as u32,
-            );
-        }
-    }
+    let view = RasterView::new(model, cam, &proj, shades);
     let vis = Visibility {
-        buf: &buf,
+        buf: &view.buf,
         eps: proj.depth_tolerance(VISIBILITY_DEPTH_TOLERANCE_PX),
     };
-    // Contrast: the renderer's unshadowed shading of each front triangle
-    // under the nominal studio lights, the background the turntable top;
-    // or the measured shades (NaN: unknown, always in contrast).
-    let light = Lighting::studio(0.0, 0.0, 1.0);
-    let ground = shades.map_or_else(|| ground_grey(&light), |s| s.background);
-    let tri_grey: Vec<f32> = (0..mesh.triangles.len())
-        .map(|t| {
-            if !front[t] {
-                ground
-            } else if let Some(s) = shades {
-                let patch = mesh.triangles[t].patch;
-                s.patches.get(&patch).copied().unwrap_or(f32::NAN)
-            } else {
-                let n = proj.turn_vector(&model.face_normals[t]).normalize();
-                let m = &mesh.materials[model.tri_material[t]];
-                surface_grey(m, &n, &light, &tri_view[t])
+    let lines = merge_collinear(&view.line_pieces(model, &vis, cfg), cfg);
+    let (horizontal, vertical) = count_hv(&lines, &proj, cfg);
+    let circles = count_circles(model, &proj, &vis, cfg);
+    let region_areas = view.region_areas(model, cam, cfg);
+    let regions = region_areas
+        .iter()
+        .filter(|&&a| a >= cfg.min_region_area_px)
+        .count() as u32;
+    TruthDetail {
+        lines,
+        horizontal,
+        vertical,
+        circles,
+        regions,
+        region_areas,
+    }
+}
+
+/// One view of a model rasterised for the truth: the projected vertices,
+/// which triangles face the camera, the depth and face-id buffer, and the
+/// grey level of each triangle for the contrast rule.
+struct RasterView {
+    /// Screen position and depth of each vertex.
+    screen: Vec<[f64; 3]>,
+    /// Whether each triangle faces the camera.
+    front: Vec<bool>,
+    /// Depth and triangle id per pixel.
+    buf: Buffers,
+    /// Grey level of each triangle (NaN: unknown, always in contrast).
+    tri_grey: Vec<f32>,
+    /// Grey level of the background.
+    ground: f32,
+}
+
+impl RasterView {
+    fn new(
+        model: &Model,
+        cam: &TurntableCamera,
+        proj: &Projector,
+        shades: Option<&ViewShades>,
+    ) -> Self {
+        let mesh = &model.mesh;
+        let turned: Vec<Vec3> = mesh.vertices.iter().map(|v| proj.turn(v)).collect();
+        let screen: Vec<[f64; 3]> = turned.iter().map(|q| proj.project(q)).collect();
+        // Direction to the camera at each triangle (one vertex suffices: the
+        // sign of n·(camera − p) is the same everywhere on the plane).
+        let tri_view: Vec<Vec3> = mesh
+            .triangles
+            .iter()
+            .map(|t| proj.view_from(&turned[t.v[0] as usize]))
+            .collect();
+        let front: Vec<bool> = model
+            .face_normals
+            .iter()
+            .zip(&tri_view)
+            .map(|(n, view)| proj.turn_vector(n).dot(view) > 1e-9)
+            .collect();
+        let mut buf = Buffers::new(cam.width as usize, cam.height as usize);
+        for (t, tri) in mesh.triangles.iter().enumerate() {
+            if front[t] {
+                buf.draw(
+                    tri.v.map(|i| screen[i as usize].map(|x| x as f32)),
+                    t as u32,
+                );
             }
-        })
-        .collect();
-    let grey_at = |x: f64, y: f64| -> f32 {
+        }
+        // Contrast: the renderer's unshadowed shading of each front triangle
+        // under the nominal studio lights, the background the turntable top;
+        // or the measured shades (NaN: unknown, always in contrast).
+        let light = Lighting::studio(0.0, 0.0, 1.0);
+        let ground = shades.map_or_else(|| ground_grey(&light), |s| s.background);
+        let tri_grey: Vec<f32> = (0..mesh.triangles.len())
+            .map(|t| {
+                if !front[t] {
+                    ground
+                } else if let Some(s) = shades {
+                    let patch = mesh.triangles[t].patch;
+                    s.patches.get(&patch).copied().unwrap_or(f32::NAN)
+                } else {
+                    let n = proj.turn_vector(&model.face_normals[t]).normalize();
+                    let m = &mesh.materials[model.tri_material[t]];
+                    surface_grey(m, &n, &light, &tri_view[t])
+                }
+            })
+            .collect();
+        RasterView {
+            screen,
+            front,
+            buf,
+            tri_grey,
+            ground,
+        }
+    }
+
+    /// The grey level at pixel (x, y); the background outside the image.
+    fn grey_at(&self, x: f64, y: f64) -> f32 {
+        let buf = &self.buf;
         if !(x >= 0.0 && y >= 0.0 && x < buf.w as f64 && y < buf.h as f64) {
-            return ground;
+            return self.ground;
         }
         match buf.id[y as usize * buf.w + x as usize] {
-            NONE => ground,
-            id => tri_grey[id as usize],
+            NONE => self.ground,
+            id => self.tri_grey[id as usize],
         }
-    };
-    let contrast = |p: [f64; 3], n: [f64; 2]| -> bool {
+    }
+
+    /// Whether the two sides of an edge through `p` with unit normal `n`
+    /// differ in grey by at least the contrast threshold.
+    fn contrast(&self, p: [f64; 3], n: [f64; 2], cfg: &DetectorConfig) -> bool {
         let d = CONTRAST_PROBE_PX;
-        let g1 = grey_at(p[0] + d * n[0], p[1] + d * n[1]);
-        let g2 = grey_at(p[0] - d * n[0], p[1] - d * n[1]);
+        let g1 = self.grey_at(p[0] + d * n[0], p[1] + d * n[1]);
+        let g2 = self.grey_at(p[0] - d * n[0], p[1] - d * n[1]);
         // An unknown (NaN) shade counts as contrast.
         let diff = (g1 - g2).abs() as f64;
         diff.is_nan() || diff >= cfg.min_contrast_grey
-    };
-
-    // Lines.
-    let mut pieces = Vec::new();
-    for e in &model.edges {
-        let f0 = front[e.t0 as usize];
-        let feature = match e.t1 {
-            None => true,
-            Some(t1) => {
-                let f1 = front[t1 as usize];
-                if e.crease {
-                    f0 || f1
-                } else {
-                    f0 != f1
-                }
-            }
-        };
-        if !feature {
-            continue;
-        }
-        let (a, b) = (screen[e.a as usize], screen[e.b as usize]);
-        let len = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
-        if len <= 0.0 {
-            continue;
-        }
-        let across = [-(b[1] - a[1]) / len, (b[0] - a[0]) / len];
-        let n = ((len / SAMPLE_SPACING_PX).ceil() as usize).max(1) + 1;
-        let at = |k: usize| {
-            let t = k as f64 / (n - 1) as f64;
-            [0, 1, 2].map(|i| a[i] + t * (b[i] - a[i]))
-        };
-        let mut run: Option<usize> = None;
-        for k in 0..=n {
-            let v = k < n && vis.visible(at(k)) && contrast(at(k), across);
-            match (v, run) {
-                (true, None) => run = Some(k),
-                (false, Some(s)) => {
-                    let (p, q) = (at(s), at(k - 1));
-                    let seg = Segment {
-                        a: [p[0], p[1]],
-                        b: [q[0], q[1]],
-                    };
-                    if seg.length() >= MIN_PIECE_PX {
-                        pieces.push(seg);
-                    }
-                    run = None;
-                }
-                _ => {}
-            }
-        }
     }
-    let lines = merge_collinear(&pieces, cfg);
+
+    /// The visible pieces with contrast of the model's feature edges
+    /// (creases facing the camera, silhouettes, borders), in edge order.
+    fn line_pieces(&self, model: &Model, vis: &Visibility, cfg: &DetectorConfig) -> Vec<Segment> {
+        let (front, screen) = (&self.front, &self.screen);
+        let mut pieces = Vec::new();
+        for e in &model.edges {
+            let f0 = front[e.t0 as usize];
+            let feature = match e.t1 {
+                None => true,
+                Some(t1) => {
+                    let f1 = front[t1 as usize];
+                    if e.crease {
+                        f0 || f1
+                    } else {
+                        f0 != f1
+                    }
+                }
+            };
+            if !feature {
+                continue;
+            }
+            let (a, b) = (screen[e.a as usize], screen[e.b as usize]);
+            let len = ((b[0] - a[0]).powi(2) + (b[1] - a[1]).powi(2)).sqrt();
+            if len <= 0.0 {
+                continue;
+            }
+            let across = [-(b[1] - a[1]) / len, (b[0] - a[0]) / len];
+            let n = ((len / SAMPLE_SPACING_PX).ceil() as usize).max(1) + 1;
+            let at = |k: usize| {
+                let t = k as f64 / (n - 1) as f64;
+                [0, 1, 2].map(|i| a[i] + t * (b[i] - a[i]))
+            };
+            let mut run: Option<usize> = None;
+            for k in 0..=n {
+                let v = k < n && vis.visible(at(k)) && self.contrast(at(k), across, cfg);
+                match (v, run) {
+                    (true, None) => run = Some(k),
+                    (false, Some(s)) => {
+                        let (p, q) = (at(s), at(k - 1));
+                        let seg = Segment {
+                            a: [p[0], p[1]],
+                            b: [q[0], q[1]],
+                        };
+                        if seg.length() >= MIN_PIECE_PX {
+                            pieces.push(seg);
+                        }
+                        run = None;
+                    }
+                    _ => {}
+                }
+            }
+        }
+        pieces
+    }
+
+    /// Areas (pixels) of the visible connected regions, largest first:
+    /// connected components of equal patch id, after joining adjacent
+    /// patches (and patches next to the turntable top) whose mean grey
+    /// levels differ by less than the contrast threshold.
+    fn region_areas(&self, model: &Model, cam: &TurntableCamera, cfg: &DetectorConfig) -> Vec<u32> {
+        let (mesh, buf, tri_grey, ground) = (&model.mesh, &self.buf, &self.tri_grey, self.ground);
+        let npatch = mesh.patches.len() + 1; // 0 = background
+        let patch_at = |i: usize| -> usize {
+            match buf.id[i] {
+                NONE => 0,
+                id => mesh.triangles[id as usize].patch as usize + 1,
+            }
+        };
+        let mut sum = vec![0.0f64; npatch];
+        let mut count = vec![0u32; npatch];
+        for i in 0..buf.id.len() {
+            let p = patch_at(i);
+            if p != 0 {
+                sum[p] += tri_grey[buf.id[i] as usize] as f64;
+                count[p] += 1;
+            }
+        }
+        let mean: Vec<f64> = (0..npatch)
+            .map(|p| {
+                if p == 0 || count[p] == 0 {
+                    ground as f64
+                } else {
+                    sum[p] / count[p] as f64
+                }
+            })
+            .collect();
+        let mut parent: Vec<usize> = (0..npatch).collect();
+        fn root(parent: &mut [usize], mut x: usize) -> usize {
+            while parent[x] != x {
+                parent[x] = parent[parent[x]];
+                x = parent[x];
+            }
+            x
+        }
+        for y in 0..buf.h {
+            for x in 0..buf.w {
+                let i = y * buf.w + x;
+                let p = patch_at(i);
+                for j in [
+                    (x + 1 < buf.w).then_some(i + 1),
+                    (y + 1 < buf.h).then_some(i + buf.w),
+                ]
+                .into_iter()
+                .flatten()
+                {
+                    let q = patch_at(j);
+                    if p != q && (mean[p] - mean[q]).abs() < cfg.min_contrast_grey {
+                        let (rp, rq) = (root(&mut parent, p), root(&mut parent, q));
+                        // The smaller root wins, so the background (0) stays 0.
+                        parent[rp.max(rq)] = rp.min(rq);
+                    }
+                }
+            }
+        }
+        let roots: Vec<u32> = (0..npatch).map(|p| root(&mut parent, p) as u32).collect();
+        let ids: ImageBuffer<Luma<u32>, Vec<u32>> =
+            ImageBuffer::from_fn(cam.width, cam.height, |x, y| {
+                Luma([roots[patch_at(y as usize * buf.w + x as usize)]])
+            });
+        let labels = connected_components(&ids, Connectivity::Four, Luma([0u32]));
+        let mut areas = std::collections::BTreeMap::<u32, u32>::new();
+        for p in labels.pixels() {
+            if p[0] != 0 {
+                *areas.entry(p[0]).or_default() += 1;
+            }
+        }
+        let mut region_areas: Vec<u32> = areas.into_values().collect();
+        region_areas.sort_unstable_by(|a, b| b.cmp(a));
+        region_areas
+    }
+}
+
+/// h and v: the lines at least the minimum length within the angle
+/// tolerance of horizontal, and of the image direction of a world-vertical
+/// edge.
+fn count_hv(lines: &[Segment], proj: &Projector, cfg: &DetectorConfig) -> (u32, u32) {
     let long: Vec<&Segment> = lines
         .iter()
         .filter(|l| l.length() >= cfg.min_line_length_px)
@@ -378,8 +520,12 @@ pub fn truth_detail_with(
             l.is_towards(proj.local_vertical_deg(m[0], m[1]), tol)
         })
         .count() as u32;
+    (horizontal, vertical)
+}
 
-    // Circles.
+/// c: the rims seen nearly face-on, large enough and mostly visible.
+fn count_circles(model: &Model, proj: &Projector, vis: &Visibility, cfg: &DetectorConfig) -> u32 {
+    let mesh = &model.mesh;
     let mut circles = 0;
     for rim in &mesh.rims {
         let n = proj.turn_vector(&rim.normal);
@@ -407,90 +553,7 @@ pub fn truth_detail_with(
             circles += 1;
         }
     }
-
-    // Regions: connected components of equal patch id, after joining
-    // adjacent patches (and patches next to the turntable top) whose mean
-    // grey levels differ by less than the contrast threshold.
-    let npatch = mesh.patches.len() + 1; // 0 = background
-    let patch_at = |i: usize| -> usize {
-        match buf.id[i] {
-            NONE => 0,
-            id => mesh.triangles[id as usize].patch as usize + 1,
-        }
-    };
-    let mut sum = vec![0.0f64; npatch];
-    let mut count = vec![0u32; npatch];
-    for i in 0..buf.id.len() {
-        let p = patch_at(i);
-        if p != 0 {
-            sum[p] += tri_grey[buf.id[i] as usize] as f64;
-            count[p] += 1;
-        }
-    }
-    let mean: Vec<f64> = (0..npatch)
-        .map(|p| {
-            if p == 0 || count[p] == 0 {
-                ground as f64
-            } else {
-                sum[p] / count[p] as f64
-            }
-        })
-        .collect();
-    let mut parent: Vec<usize> = (0..npatch).collect();
-    fn root(parent: &mut [usize], mut x: usize) -> usize {
-        while parent[x] != x {
-            parent[x] = parent[parent[x]];
-            x = parent[x];
-        }
-        x
-    }
-    for y in 0..buf.h {
-        for x in 0..buf.w {
-            let i = y * buf.w + x;
-            let p = patch_at(i);
-            for j in [
-                (x + 1 < buf.w).then_some(i + 1),
-                (y + 1 < buf.h).then_some(i + buf.w),
-            ]
-            .into_iter()
-            .flatten()
-            {
-                let q = patch_at(j);
-                if p != q && (mean[p] - mean[q]).abs() < cfg.min_contrast_grey {
-                    let (rp, rq) = (root(&mut parent, p), root(&mut parent, q));
-                    // The smaller root wins, so the background (0) stays 0.
-                    parent[rp.max(rq)] = rp.min(rq);
-                }
-            }
-        }
-    }
-    let roots: Vec<u32> = (0..npatch).map(|p| root(&mut parent, p) as u32).collect();
-    let ids: ImageBuffer<Luma<u32>, Vec<u32>> =
-        ImageBuffer::from_fn(cam.width, cam.height, |x, y| {
-            Luma([roots[patch_at(y as usize * buf.w + x as usize)]])
-        });
-    let labels = connected_components(&ids, Connectivity::Four, Luma([0u32]));
-    let mut areas = std::collections::BTreeMap::<u32, u32>::new();
-    for p in labels.pixels() {
-        if p[0] != 0 {
-            *areas.entry(p[0]).or_default() += 1;
-        }
-    }
-    let mut region_areas: Vec<u32> = areas.into_values().collect();
-    region_areas.sort_unstable_by(|a, b| b.cmp(a));
-    let regions = region_areas
-        .iter()
-        .filter(|&&a| a >= cfg.min_region_area_px)
-        .count() as u32;
-
-    TruthDetail {
-        lines,
-        horizontal,
-        vertical,
-        circles,
-        regions,
-        region_areas,
-    }
+    circles
 }
 
 #[cfg(test)]
