@@ -35,7 +35,7 @@ use foldhash::fast::FixedState;
 use super::assoc::AssocTable;
 use super::boundary::CostModel;
 use super::census::{census, ClassStats};
-use super::class_id::class_range;
+use super::class_id::{any_missing, class_range};
 use super::decode::{Decoder, ASSOC_SMOOTHING};
 use super::output::{Aspect, BuildOutput, ObjectAag, PhaseStats};
 use super::{BuilderConfig, ClassId, MISSING};
@@ -425,7 +425,7 @@ fn check_inputs<S: Strategy>(mb: &ModelBase, cfg: &BuilderConfig, strategy: &S) 
 fn class_indices(mb: &ModelBase) -> (Vec<ClassCandidate>, Vec<Vec<ClassId>>) {
     // foldhash with a fixed seed: fast on short keys, and the ids do not
     // depend on the hash anyway (assigned in site order, then sorted).
-    let mut ids: HashMap<&ClassCandidate, u32, FixedState> = HashMap::default();
+    let mut ids: HashMap<&ClassCandidate, ClassId, FixedState> = HashMap::default();
     let mut distinct: Vec<&ClassCandidate> = Vec::new();
     let mut raw: Vec<Vec<ClassId>> = Vec::with_capacity(mb.objects.len());
     for o in &mb.objects {
@@ -440,10 +440,10 @@ fn class_indices(mb: &ModelBase) -> (Vec<ClassCandidate>, Vec<Vec<ClassId>>) {
                         return id;
                     }
                 }
-                let id = ClassId::new(*ids.entry(v).or_insert_with(|| {
+                let id = *ids.entry(v).or_insert_with(|| {
                     distinct.push(v);
-                    (distinct.len() - 1) as u32
-                }));
+                    ClassId::new((distinct.len() - 1) as u32)
+                });
                 prev = Some((v, id));
                 id
             })
@@ -452,13 +452,14 @@ fn class_indices(mb: &ModelBase) -> (Vec<ClassCandidate>, Vec<Vec<ClassId>>) {
     }
     let mut order: Vec<u32> = (0..distinct.len() as u32).collect();
     order.sort_unstable_by(|&a, &b| distinct[a as usize].cmp(distinct[b as usize]));
-    let mut rank = vec![0u32; distinct.len()];
+    // First-seen id → sorted id, as ids (no conversion per site).
+    let mut rank = vec![ClassId::default(); distinct.len()];
     for (r, &p) in order.iter().enumerate() {
-        rank[p as usize] = r as u32;
+        rank[p as usize] = ClassId::new(r as u32);
     }
     for ids_of_object in &mut raw {
         for id in ids_of_object.iter_mut().filter(|id| **id != MISSING) {
-            *id = ClassId::new(rank[id.index()]);
+            *id = rank[id.index()];
         }
     }
     let classes = order
@@ -480,10 +481,11 @@ fn phase1_all<S: Strategy>(
     counted: &mut [Vec<bool>],
 ) -> Vec<Phase1> {
     let mut phase1: Vec<Phase1> = Vec::with_capacity(raw.len());
+    let theta_p = cfg.theta_p();
     for (i, cands) in cands.into_iter().enumerate() {
         let (valid, fallback) = valid_candidates(&cands, cfg, class_stats);
         for c in &cands {
-            if c.class != MISSING && c.len() >= cfg.theta_p() {
+            if c.class != MISSING && c.len() >= theta_p {
                 assoc.add(c.class, c.class, c.len() as u64);
                 for &s in &c.sites {
                     counted[i][s] = true;
@@ -509,11 +511,12 @@ fn valid_candidates(
     cfg: &BuilderConfig,
     class_stats: &ClassStats,
 ) -> (Vec<bool>, bool) {
+    let theta_min = cfg.theta_min();
     let mut valid: Vec<bool> = cands
         .iter()
         .map(|c| {
             c.class != MISSING
-                && (c.len() >= cfg.theta_min()
+                && (c.len() >= theta_min
                     || (cfg.anchor_valid_classes && class_stats.is_valid(c.class, cfg)))
         })
         .collect();
@@ -623,7 +626,7 @@ fn phase3<S: Strategy>(
         }
         resolve(strategy, &pass, reg, &mut labels, &mut st);
     }
-    if labels.contains(&MISSING) {
+    if any_missing(&labels) {
         strategy.fill_unlabelled(&mut labels);
     }
     (labels, st)

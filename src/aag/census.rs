@@ -133,8 +133,9 @@ pub(crate) fn census<S: Strategy>(
     let g = raw.len();
     let mut per_site: Vec<Option<ErrorType>> = vec![None; g];
     let radius = cfg.census_neighbourhood();
+    let theta_min = cfg.theta_min();
     for reg in regions {
-        let large = reg.sites.len() >= cfg.theta_min();
+        let large = reg.sites.len() >= theta_min;
         for &m in &reg.members {
             let c = cands[m].class;
             if c == MISSING {
@@ -148,7 +149,7 @@ pub(crate) fn census<S: Strategy>(
                 } else {
                     ErrorType::TypeIII
                 }
-            } else if stats.max_extent[c.index()] >= cfg.theta_min()
+            } else if stats.max_extent[c.index()] >= theta_min
                 && strategy.near_same_class(reg, m, cands, radius)
             {
                 ErrorType::TypeIV

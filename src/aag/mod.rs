@@ -103,9 +103,9 @@ impl Extent {
     pub fn at(self, sites: usize, floor: usize) -> usize {
         match self {
             Extent::Sites(n) => n,
-            Extent::Fraction { fraction, at_least } => ((fraction * sites as f64).round() as usize)
-                .max(at_least)
-                .max(floor),
+            Extent::Fraction { fraction, at_least } => {
+                fraction_at(fraction, at_least, sites, floor)
+            }
         }
     }
 
@@ -115,6 +115,17 @@ impl Extent {
     pub fn sites(self) -> usize {
         self.at(REFERENCE_SITES, 1)
     }
+}
+
+/// [`Extent::at`] of a fraction. Out of line and cold: the builder reads
+/// resolved counts ([`Extent::Sites`]) in its loops, and inlined, the
+/// rounding was computed speculatively at every read.
+#[cold]
+#[inline(never)]
+fn fraction_at(fraction: f64, at_least: usize, sites: usize, floor: usize) -> usize {
+    ((fraction * sites as f64).round() as usize)
+        .max(at_least)
+        .max(floor)
 }
 
 impl From<usize> for Extent {
