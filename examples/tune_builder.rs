@@ -6,6 +6,7 @@
 //! cargo run --release --example tune_builder -- tune TUNING.json [REPORT.json]
 //! cargo run --release --example tune_builder -- loo TUNING.json REPORT.json
 //! cargo run --release --example tune_builder -- scale TUNING.json:REPORT.json|simG...
+//! cargo run --release --example tune_builder -- short TUNING.json:REPORT.json|simG|simlowG...
 //!
 //! `scale` chooses the defaults that scale with the sampling: Θmin, Θp and
 //! N_min as fractions of the sites, one choice for every (model base, step
@@ -138,6 +139,8 @@ fn main() {
             println!("mean: prior with the object {with:.2}, object left out {without:.2}");
         }
         Some("scale") => scale(&args[2..]),
+        Some("short") => short(&args[2..]),
+        Some("dump") => dump(&args[2], &args[3]),
         _ => eprintln!("usage: see the file's doc comment"),
     }
 }
@@ -237,6 +240,164 @@ fn scale(pairs: &[String]) {
                 "report {name} {what}: raw {:.2} AAG {:.2} F1 {:.2} aspects err {:.1} | mode (w {}) {:.2} | Potts (λ {}) {:.2}",
                 s.raw, s.aag, s.aag_f1, s.aag_aspect_error, bl.mode_window, s.mode, bl.potts_lambda, s.potts
             );
+        }
+    }
+}
+
+/// The label simulator at `g` sites (its aspects' least extent and error
+/// runs scaled from its 200-site defaults), error rates × `rate`, data sets
+/// `seed`.. (`n` of them).
+fn sim_sets(g: usize, rate: f64, seed: u64, n: usize) -> Vec<ModelBase> {
+    sim_sets_extent(g, (8 * g).div_ceil(200).max(2), rate, seed, n)
+}
+
+/// [`sim_sets`] with true aspects of at least `min_extent` sites.
+fn sim_sets_extent(g: usize, min_extent: usize, rate: f64, seed: u64, n: usize) -> Vec<ModelBase> {
+    let d = aag::sim::SimConfig::default();
+    (0..n as u64)
+        .map(|k| {
+            let c = aag::sim::SimConfig {
+                sites: g,
+                min_extent,
+                theta_min: (4 * g).div_ceil(200).max(2),
+                seed: seed + k,
+                rates: aag::sim::ErrorRates {
+                    type_i: d.rates.type_i * rate,
+                    type_ii: d.rates.type_ii * rate,
+                    type_iii: d.rates.type_iii * rate,
+                    fragmented: d.rates.fragmented * rate,
+                    ..d.rates.clone()
+                },
+                ..d.clone()
+            };
+            aag::sim::simulate(&c).model_base
+        })
+        .collect()
+}
+
+/// The `short` mode: every [`aag::aag::ShortAnchors`] rule (× the
+/// `mismatch` and `decode` rules) on each (tuning, report) pair; `simG` is
+/// the simulator at G sites, `simlowG` the same at a quarter of its error
+/// rates.
+fn short(pairs: &[String]) {
+    use aag::aag::{BuilderConfig, DecisionRule, Extent, ShortAnchors};
+    let def = BuilderConfig::default();
+    let mut grid = Vec::new();
+    for rule in [DecisionRule::Mismatch, DecisionRule::Decode] {
+        for theta in [0.02, 0.03, 0.04] {
+            for sa in [
+                ShortAnchors::Off,
+                ShortAnchors::EstablishedClass,
+                ShortAnchors::SameObject,
+                ShortAnchors::ObjectValidClass,
+                ShortAnchors::ValidClass,
+            ] {
+                grid.push((
+                    format!("{rule:?}/{sa:?}/Θmin {}%", theta * 100.0),
+                    BuilderConfig {
+                        decision_rule: rule,
+                        short_anchors: sa,
+                        theta_min: Extent::fraction_at_least(theta, 2),
+                        theta_p: Extent::fraction_at_least(2.0 * theta, 2),
+                        n_min: Extent::fraction_at_least(2.0 * theta, 2),
+                        ..def.clone()
+                    },
+                ));
+            }
+        }
+    }
+    let mut mean = vec![[0.0f64; 2]; grid.len()];
+    let mut worst = vec![[f64::INFINITY; 2]; grid.len()];
+    for p in pairs {
+        let (name, t, r) = if let Some(g) = p.strip_prefix("simone") {
+            // True aspects down to one site, a quarter of the error rates.
+            let g: usize = g.parse().expect("simoneG");
+            (
+                p.clone(),
+                sim_sets_extent(g, 1, 0.25, 1_000_001, 10),
+                sim_sets_extent(g, 1, 0.25, 1001, 20),
+            )
+        } else if let Some(g) = p.strip_prefix("simlow") {
+            let g: usize = g.parse().expect("simlowG");
+            (
+                p.clone(),
+                sim_sets(g, 0.25, 1_000_001, 10),
+                sim_sets(g, 0.25, 1001, 20),
+            )
+        } else if let Some(g) = p.strip_prefix("sim") {
+            let g: usize = g.parse().expect("simG");
+            (
+                p.clone(),
+                sim_sets(g, 1.0, 1_000_001, 10),
+                sim_sets(g, 1.0, 1001, 20),
+            )
+        } else {
+            let (t, r) = p.split_once(':').expect("TUNING:REPORT");
+            (r.to_string(), load(t), load(r))
+        };
+        let bl = tune_circle_baselines(&t, &def, &TUNING_WINDOWS, &TUNING_LAMBDAS)
+            .expect("baselines")
+            .0;
+        for (k, (label, cfg)) in grid.iter().enumerate() {
+            for (j, (what, sets)) in [("tuning", &t), ("report", &r)].into_iter().enumerate() {
+                let s = score_cleaners(sets, cfg, &bl).expect("score");
+                mean[k][j] += s.aag / pairs.len() as f64;
+                worst[k][j] = worst[k][j].min(s.aag - s.raw);
+                println!(
+                    "{what} {name} {label}: raw {:.2} AAG {:.2} ({:+.2}) F1 {:.2} aspects err {:.1} | mode (w {}) {:.2} | Potts (λ {}) {:.2}",
+                    s.raw, s.aag, s.aag - s.raw, s.aag_f1, s.aag_aspect_error, bl.mode_window, s.mode, bl.potts_lambda, s.potts
+                );
+            }
+        }
+    }
+    for (k, (label, _)) in grid.iter().enumerate() {
+        println!(
+            "summary {label:>28}: tuning mean {:6.2} worst AAG − raw {:+6.2} | report mean {:6.2} worst {:+6.2}",
+            mean[k][0], worst[k][0], mean[k][1], worst[k][1]
+        );
+    }
+}
+
+/// The `dump` mode: truth (T), raw (R) and AAG (A) of every object of one
+/// file with `short_anchors` = ANCHORS (kebab-case), where the AAG loses a
+/// site the raw data had right (`+`) or wins one (`-`).
+fn dump(path: &str, anchors: &str) {
+    use aag::aag::{BuilderConfig, ShortAnchors};
+    let sa: ShortAnchors = serde_json::from_str(&format!("\"{anchors}\"")).expect("anchors");
+    let cfg = BuilderConfig {
+        short_anchors: sa,
+        ..BuilderConfig::default()
+    };
+    for mb in load(path).iter().take(1) {
+        let out = aag::aag::build_model_base(mb, &cfg).expect("build");
+        for (r, o) in mb.objects.iter().zip(&out.objects) {
+            let truth = r.truth.as_ref().expect("truth");
+            let mut ids: Vec<aag::labels::ClassCandidate> = Vec::new();
+            let mut id = |v: Option<&aag::labels::ClassCandidate>| match v {
+                None => " ..".to_string(),
+                Some(v) => {
+                    let k = ids.iter().position(|x| x == v).unwrap_or_else(|| {
+                        ids.push(v.clone());
+                        ids.len() - 1
+                    });
+                    format!("{k:3}")
+                }
+            };
+            let t: String = truth.iter().map(|v| id(Some(v))).collect();
+            let raw: String = o.raw.iter().map(|c| id(c.map(|c| out.class(c)))).collect();
+            let a: String = o.labels.iter().map(|&c| id(Some(out.class(c)))).collect();
+            let x: String = (0..truth.len())
+                .map(|s| {
+                    let rr = o.raw[s].map(|c| out.class(c)) == Some(&truth[s]);
+                    let aa = out.class(o.labels[s]) == &truth[s];
+                    match (rr, aa) {
+                        (true, false) => "  +",
+                        (false, true) => "  -",
+                        _ => "   ",
+                    }
+                })
+                .collect();
+            println!("{}\nT {t}\nR {raw}\nA {a}\nx {x}", o.object);
         }
     }
 }

@@ -509,12 +509,39 @@ fn valid_candidates(
     cfg: &BuilderConfig,
     class_stats: &ClassStats,
 ) -> (Vec<bool>, bool) {
+    use super::ShortAnchors;
+    // The longest candidate and the sites of each class in this object.
+    let mut own: HashMap<ClassId, (usize, usize), FixedState> = HashMap::default();
+    if matches!(
+        cfg.short_anchors,
+        ShortAnchors::SameObject | ShortAnchors::ObjectValidClass
+    ) {
+        for c in cands {
+            let m = own.entry(c.class).or_insert((0, 0));
+            m.0 = m.0.max(c.len());
+            m.1 += c.len();
+        }
+    }
+    let short_anchor = |c: &Candidate| {
+        let k = c.class.index();
+        match cfg.short_anchors {
+            ShortAnchors::Off => false,
+            ShortAnchors::EstablishedClass => class_stats.max_extent[k] >= cfg.theta_min(),
+            ShortAnchors::ProminentClass => class_stats.max_extent[k] >= cfg.theta_p(),
+            ShortAnchors::SameObject => own.get(&c.class).is_some_and(|m| m.0 >= cfg.theta_min()),
+            ShortAnchors::ObjectValidClass => own
+                .get(&c.class)
+                .is_some_and(|m| m.0 >= cfg.theta_min() || m.1 >= cfg.n_min()),
+            ShortAnchors::ValidClass => class_stats.is_valid(c.class, cfg),
+        }
+    };
     let mut valid: Vec<bool> = cands
         .iter()
         .map(|c| {
             c.class != MISSING
                 && (c.len() >= cfg.theta_min()
-                    || (cfg.anchor_valid_classes && class_stats.is_valid(c.class, cfg)))
+                    || (cfg.anchor_valid_classes && class_stats.is_valid(c.class, cfg))
+                    || short_anchor(c))
         })
         .collect();
     if valid.iter().any(|&v| v) {

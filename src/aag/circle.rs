@@ -576,6 +576,31 @@ mod tests {
     }
 
     #[test]
+    fn a_short_run_of_a_class_established_in_its_object_is_kept() {
+        // 50 sites: Θmin's floor (2) binds. One view of ⟨2⟩ between ⟨1⟩
+        // and ⟨3⟩, where ⟨2⟩ also has a run of 5 in the same object; one
+        // view of ⟨9⟩, seen nowhere else, between ⟨3⟩ and ⟨1⟩.
+        let mut sites = seq(&[(1, 10), (2, 1), (3, 10), (2, 5), (3, 10), (9, 1)]);
+        sites.extend(seq(&[(1, 13)]));
+        let mb = object(&sites);
+        let def = BuilderConfig::default();
+        let (kept, _) = clean(&mb, &def);
+        assert_eq!(kept[10], 2, "the short true aspect stays");
+        assert_eq!(sites.len(), 50);
+        assert!(
+            kept[36] == 3 || kept[36] == 1,
+            "an unestablished single view is still merged: {}",
+            kept[36]
+        );
+        let paper = BuilderConfig {
+            short_anchors: crate::aag::ShortAnchors::Off,
+            ..def
+        };
+        let (merged, _) = clean(&mb, &paper);
+        assert_ne!(merged[10], 2, "the paper's rule merges it away");
+    }
+
+    #[test]
     fn rejects_bad_parameters_and_sphere_data() {
         let mb = object(&seq(&[(0, 10)]));
         let bad = BuilderConfig {

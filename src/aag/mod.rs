@@ -109,6 +109,17 @@ impl Extent {
         }
     }
 
+    /// Whether the floor `at_least` binds at `sites` sites: a fraction whose
+    /// rounded count is below it (never for an absolute value).
+    pub fn floored(self, sites: usize) -> bool {
+        match self {
+            Extent::Sites(_) => false,
+            Extent::Fraction { fraction, at_least } => {
+                ((fraction * sites as f64).round() as usize) < at_least
+            }
+        }
+    }
+
     /// The count in force: an absolute value as it is; a fraction not yet
     /// resolved against a model base is read at [`REFERENCE_SITES`] (the
     /// builder itself only sees resolved values).
@@ -206,6 +217,61 @@ pub struct BuilderConfig {
     /// off on the circle.
     #[serde(skip_serializing_if = "is_false")]
     pub anchor_valid_classes: bool,
+    /// Which small candidates (extent < Θmin) are anchors on evidence
+    /// other than their own extent ([`ShortAnchors`]; an extension beyond
+    /// the paper, issue #15: true aspects shorter than Θmin). In force only
+    /// where a fractional Θmin's floor binds (the sampling is so coarse
+    /// that the fraction is below `at_least` sites, [`Extent::floored`]):
+    /// [`BuilderConfig::at_sites`] turns it off elsewhere; with an
+    /// absolute Θmin it applies as set (`aag build/run --theta-min` set it
+    /// off). Default [`DEFAULT_SHORT_ANCHORS`].
+    #[serde(skip_serializing_if = "ShortAnchors::is_off")]
+    pub short_anchors: ShortAnchors,
+}
+
+/// The default [`ShortAnchors`] rule (in force where Θmin's floor binds):
+/// chosen on the tuning seeds at 36 and 50 steps (docs/algorithm.md,
+/// "Short true aspects").
+pub const DEFAULT_SHORT_ANCHORS: ShortAnchors = ShortAnchors::ObjectValidClass;
+
+/// Which candidates shorter than Θmin are anchors (valid) anyway: the
+/// evidence that a short run is a true aspect rather than a detector error.
+/// At coarse sampling (36–50 views) a fifth of the true aspects are a
+/// single view, shorter than the floor of Θmin, and the paper's rule (only
+/// extent counts) merges every one of them away: on clean labels the AAG
+/// was then below the raw data (docs/algorithm.md, "Short true aspects").
+/// The classes are the paper's validity tests (extent ≥ Θmin, ≥ N_min
+/// sites) applied over the model base or over one object.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ShortAnchors {
+    /// The paper: a candidate anchors only when its extent is ≥ Θmin.
+    #[default]
+    Off,
+    /// A short candidate whose class-candidate has a valid candidate
+    /// (extent ≥ Θmin) somewhere in the model base.
+    EstablishedClass,
+    /// A short candidate whose class-candidate has a prominent candidate
+    /// (extent ≥ Θp) somewhere in the model base.
+    ProminentClass,
+    /// A short candidate whose class-candidate has a valid candidate
+    /// (extent ≥ Θmin) in the same object.
+    SameObject,
+    /// A short candidate whose class-candidate is valid within its own
+    /// object: a candidate of extent ≥ Θmin there, or ≥ N_min sites of the
+    /// object observed as it (a symmetric object shows a short aspect once
+    /// per period).
+    ObjectValidClass,
+    /// A short candidate whose class-candidate is valid
+    /// ([`BuilderConfig::anchor_valid_classes`]: observed at ≥ N_min sites
+    /// of the model base, or with a valid candidate).
+    ValidClass,
+}
+
+impl ShortAnchors {
+    fn is_off(&self) -> bool {
+        *self == ShortAnchors::Off
+    }
 }
 
 fn is_false(b: &bool) -> bool {
@@ -230,6 +296,7 @@ impl Default for BuilderConfig {
             decode_factorised: false,
             assoc_prior: None,
             anchor_valid_classes: false,
+            short_anchors: DEFAULT_SHORT_ANCHORS,
         }
     }
 }
@@ -322,6 +389,10 @@ impl BuilderConfig {
             theta_min: Extent::Sites(theta_min),
             theta_p: Extent::Sites(theta_p),
             n_min: Extent::Sites(self.n_min.at(sites, 1)),
+            short_anchors: match self.theta_min {
+                Extent::Fraction { .. } if !self.theta_min.floored(sites) => ShortAnchors::Off,
+                _ => self.short_anchors,
+            },
             ..self.clone()
         };
         out.validate()?;
@@ -377,6 +448,38 @@ mod tests {
         assert_eq!(at(50), (2, 2, 2));
         assert_eq!(at(36), (2, 2, 2));
         assert_eq!(at(400), (8, 16, 16));
+    }
+
+    #[test]
+    fn short_anchors_hold_only_where_the_floor_of_theta_min_binds() {
+        let d = BuilderConfig::default();
+        assert_eq!(d.short_anchors, DEFAULT_SHORT_ANCHORS);
+        // 2 % of 36 or 50 sites rounds below the floor of 2: in force.
+        for g in [36, 50, 74] {
+            let r = d.at_sites(g).unwrap();
+            assert_eq!(r.short_anchors, DEFAULT_SHORT_ANCHORS, "{g} sites");
+            // Resolving again changes nothing.
+            assert_eq!(r.at_sites(g).unwrap(), r);
+        }
+        // From 100 sites the fraction reaches the floor: the paper's rule.
+        for g in [75, 100, 200, 400] {
+            let r = d.at_sites(g).unwrap();
+            assert_eq!(r.short_anchors, ShortAnchors::Off, "{g} sites");
+            assert_eq!(r.at_sites(g).unwrap(), r);
+        }
+        // An absolute Θmin keeps what was set, at any sampling.
+        let abs = BuilderConfig {
+            theta_min: Extent::Sites(4),
+            theta_p: Extent::Sites(8),
+            ..d.clone()
+        };
+        assert_eq!(
+            abs.at_sites(200).unwrap().short_anchors,
+            DEFAULT_SHORT_ANCHORS
+        );
+        assert!(!Extent::Sites(1).floored(10));
+        assert!(Extent::fraction_at_least(0.02, 2).floored(50));
+        assert!(!Extent::fraction_at_least(0.02, 2).floored(100));
     }
 
     #[test]

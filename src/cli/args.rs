@@ -442,6 +442,11 @@ impl BuilderArgs {
             decode_factorised: self.decode_factorised,
             assoc_prior: None,
             anchor_valid_classes: false,
+            // An absolute Θmin is the paper's rule: only extent anchors.
+            short_anchors: match self.theta_min {
+                Some(_) => aag::aag::ShortAnchors::Off,
+                None => def.short_anchors,
+            },
         }
     }
 

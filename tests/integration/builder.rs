@@ -178,3 +178,69 @@ fn an_object_with_every_view_missing_is_a_clear_error() {
     );
     assert!(!d.exists());
 }
+
+/// Issue #15: on clean labels the AAG must not be worse than the raw data.
+/// The renderer's exact truth of both model bases at 36 and 50 steps, used
+/// as raw data (an ideal detector): a fifth of its aspects are one view,
+/// shorter than Θmin's floor of 2. Every site whose class is seen at two or
+/// more sites of its object keeps its label (`ShortAnchors`); the paper's
+/// rule (only extent anchors) merged such views away.
+#[test]
+fn clean_labels_at_coarse_sampling_keep_their_short_aspects() {
+    use aag::aag::ShortAnchors;
+    use aag::features::config::DetectorConfig;
+    use aag::labels::ModelBase;
+    use aag::synth::{truth_labels, truth_sequence, ModelBaseKind, TurntableCamera};
+    let cfg = DetectorConfig::default();
+    for kind in [ModelBaseKind::Aircraft, ModelBaseKind::Polyhedra] {
+        for steps in [36, 50] {
+            let cam = TurntableCamera {
+                steps,
+                ..TurntableCamera::default()
+            };
+            let objects = kind
+                .models()
+                .iter()
+                .map(|m| {
+                    truth_labels(
+                        m,
+                        &cam,
+                        truth_sequence(m, &cam, &cfg),
+                        serde_json::json!({}),
+                    )
+                })
+                .collect();
+            let mb = ModelBase::new(objects).unwrap();
+            let accuracy = |cfg: &BuilderConfig| {
+                let out = build_model_base(&mb, cfg).unwrap();
+                let (mut kept, mut repeated, mut right, mut sites) = (0, 0, 0, 0);
+                for (o, a) in mb.objects.iter().zip(&out.objects) {
+                    let truth = o.truth.as_ref().unwrap();
+                    for (s, t) in truth.iter().enumerate() {
+                        let ok = out.class(a.labels[s]) == t;
+                        sites += 1;
+                        right += usize::from(ok);
+                        if truth.iter().filter(|x| *x == t).count() >= 2 {
+                            repeated += 1;
+                            kept += usize::from(ok);
+                        }
+                    }
+                }
+                (kept, repeated, 100.0 * right as f64 / sites as f64)
+            };
+            let (kept, repeated, acc) = accuracy(&BuilderConfig::default());
+            assert_eq!(kept, repeated, "{kind:?} at {steps} steps");
+            let (kept_paper, _, acc_paper) = accuracy(&BuilderConfig {
+                short_anchors: ShortAnchors::Off,
+                ..BuilderConfig::default()
+            });
+            assert!(
+                kept_paper < repeated && acc > acc_paper,
+                "{kind:?} at {steps} steps: {acc} vs the paper's rule {acc_paper}"
+            );
+            // The raw data is right everywhere; the AAG loses only views
+            // whose class its object shows once.
+            assert!(acc >= 97.0, "{kind:?} at {steps} steps: {acc}");
+        }
+    }
+}

@@ -52,6 +52,7 @@ pub fn sphere_defaults() -> BuilderConfig {
         theta_p: SPHERE_OMEGA_P,
         n_min: SPHERE_N_MIN,
         anchor_valid_classes: true,
+        short_anchors: super::ShortAnchors::Off,
         ..BuilderConfig::default()
     }
 }
