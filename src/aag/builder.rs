@@ -88,6 +88,28 @@ pub(crate) struct Pass<'a> {
     pub decoder: Option<&'a Decoder>,
 }
 
+/// Calls `f(item, n)` once per run of `n` equal consecutive items: the
+/// builder's counts are sums over sites, and neighbouring sites mostly
+/// carry the same label, so one map update per run gives the same counts
+/// with far fewer updates (the per-site map update was 40 % of the 1-DOF
+/// builder at 10⁶ sites, issue #16).
+fn for_each_run<T: PartialEq + Copy>(items: impl Iterator<Item = T>, mut f: impl FnMut(T, u64)) {
+    let mut run: Option<(T, u64)> = None;
+    for x in items {
+        match &mut run {
+            Some((r, n)) if *r == x => *n += 1,
+            _ => {
+                if let Some((r, n)) = run.replace((x, 1)) {
+                    f(r, n);
+                }
+            }
+        }
+    }
+    if let Some((r, n)) = run {
+        f(r, n);
+    }
+}
+
 /// The normalised frequency histogram of the observed classes of a region.
 pub(crate) struct Histogram {
     /// Sites per observed class.
@@ -101,12 +123,11 @@ impl Histogram {
     pub fn of(raw: &[ClassId], sites: &[usize]) -> Self {
         let mut counts = BTreeMap::new();
         let mut observed = 0;
-        for &s in sites {
-            if raw[s] != MISSING {
-                *counts.entry(raw[s]).or_insert(0) += 1;
-                observed += 1;
-            }
-        }
+        let present = sites.iter().map(|&s| raw[s]).filter(|&c| c != MISSING);
+        for_each_run(present, |c, n| {
+            *counts.entry(c).or_insert(0) += n as usize;
+            observed += n as usize;
+        });
         Histogram { counts, observed }
     }
 
@@ -262,12 +283,14 @@ pub(crate) fn build_with<S: Strategy>(
             &m,
             logical_decoder.as_ref(),
         );
-        for (s, (&o, &a)) in raw[i].iter().zip(&logical).enumerate() {
-            if !counted[i][s] && o != MISSING {
-                assoc.add(o, a, 1);
-                counted[i][s] = true;
-            }
-        }
+        let fresh = raw[i].iter().zip(&logical).zip(counted[i].iter_mut());
+        let pairs = fresh.filter_map(|((&o, &a), done)| {
+            (!*done && o != MISSING).then(|| {
+                *done = true;
+                (o, a)
+            })
+        });
+        for_each_run(pairs, |(o, a), n| assoc.add(o, a, n));
     }
 
     // Phase III, actual pass with the table frozen; and the same without
@@ -672,4 +695,30 @@ fn resolve<S: Strategy>(
         return;
     }
     strategy.rule3(pass, reg, &hist, labels, st);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn each_run_is_reported_once_with_its_length() {
+        let mut got = Vec::new();
+        for_each_run([1, 1, 2, 2, 2, 1, 3].into_iter(), |x, n| got.push((x, n)));
+        assert_eq!(got, [(1, 2), (2, 3), (1, 1), (3, 1)]);
+        let mut none: Vec<(u8, u64)> = Vec::new();
+        for_each_run(std::iter::empty::<u8>(), |x, n| none.push((x, n)));
+        assert!(none.is_empty());
+    }
+
+    #[test]
+    fn histogram_counts_every_observed_site_of_the_region() {
+        let c = ClassId::new;
+        let raw = [c(0), c(0), MISSING, c(2), c(0), c(2), c(2), MISSING, c(1)];
+        let sites = [8, 0, 1, 2, 3, 4, 5, 6];
+        let h = Histogram::of(&raw, &sites);
+        assert_eq!(h.observed, 7);
+        let counts: Vec<(ClassId, usize)> = h.counts.into_iter().collect();
+        assert_eq!(counts, [(c(0), 3), (c(1), 1), (c(2), 3)]);
+    }
 }
