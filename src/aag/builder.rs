@@ -204,6 +204,10 @@ struct Phase1 {
 }
 
 /// Builds the AAG of every object of `mb` with `strategy`'s viewing space.
+///
+/// Never inlined: one frame whose instructions
+/// `scripts/callgrind-builders.sh` counts (called once per model base).
+#[inline(never)]
 pub(crate) fn build_with<S: Strategy>(
     mb: &ModelBase,
     cfg: &BuilderConfig,
@@ -262,12 +266,7 @@ pub(crate) fn build_with<S: Strategy>(
             &m,
             logical_decoder.as_ref(),
         );
-        for (s, (&o, &a)) in raw[i].iter().zip(&logical).enumerate() {
-            if !counted[i][s] && o != MISSING {
-                assoc.add(o, a, 1);
-                counted[i][s] = true;
-            }
-        }
+        count_pairs(&raw[i], &logical, &mut counted[i], &mut assoc);
     }
 
     // Phase III, actual pass with the table frozen; and the same without
@@ -317,6 +316,32 @@ pub(crate) fn build_with<S: Strategy>(
         assoc,
         config: cfg.clone(),
     })
+}
+
+/// Counts every site not yet `counted` and not missing as (observed `raw`,
+/// assigned `labels`) in `assoc`, and marks it counted. Runs of one pair
+/// are added at once (labels are piecewise constant), the same table as
+/// site by site.
+fn count_pairs(raw: &[ClassId], labels: &[ClassId], counted: &mut [bool], assoc: &mut AssocTable) {
+    let mut run: Option<(ClassId, ClassId, u64)> = None;
+    for (s, (&o, &a)) in raw.iter().zip(labels).enumerate() {
+        if counted[s] || o == MISSING {
+            continue;
+        }
+        counted[s] = true;
+        match &mut run {
+            Some((ro, ra, n)) if *ro == o && *ra == a => *n += 1,
+            _ => {
+                if let Some((ro, ra, n)) = run {
+                    assoc.add(ro, ra, n);
+                }
+                run = Some((o, a, 1));
+            }
+        }
+    }
+    if let Some((ro, ra, n)) = run {
+        assoc.add(ro, ra, n);
+    }
 }
 
 /// What the decode rules ([`super::decode`]) build their decoder from:
@@ -584,14 +609,18 @@ fn phase2(
                 counted[s] = true;
             }
         }
+        // The anchors' sites not yet counted, as (c, c): one entry update
+        // for all of them.
+        let mut anchor_sites = 0;
         for &a in &reg.anchors {
             for &s in &p.cands[a].sites {
                 if !counted[s] {
-                    assoc.add(c, c, 1);
+                    anchor_sites += 1;
                     counted[s] = true;
                 }
             }
         }
+        assoc.add(c, c, anchor_sites);
         resolved[r] = true;
         st.phase2_merges += 1;
         st.phase2_sites += reg.sites.len();
@@ -675,4 +704,35 @@ fn resolve<S: Strategy>(
         return;
     }
     strategy.rule3(pass, reg, &hist, labels, st);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::aag::class_id::ids;
+
+    #[test]
+    fn pairs_counted_by_runs_equal_site_by_site() {
+        let m = MISSING.get();
+        let raw = ids(&[0, 0, 1, m, 1, 2, 2, 0, 0, 0]);
+        let labels = ids(&[0, 0, 0, 0, 2, 2, 2, 2, 0, 0]);
+        let mut counted = vec![false; raw.len()];
+        counted[1] = true;
+        counted[6] = true;
+        let mut by_runs = AssocTable::new(3);
+        let mut marks = counted.clone();
+        count_pairs(&raw, &labels, &mut marks, &mut by_runs);
+        let mut by_sites = AssocTable::new(3);
+        for s in 0..raw.len() {
+            if !counted[s] && raw[s] != MISSING {
+                by_sites.add(raw[s], labels[s], 1);
+            }
+        }
+        assert_eq!(by_runs, by_sites);
+        assert_eq!(by_runs.count(raw[0], labels[0]), 3);
+        assert_eq!(
+            marks,
+            [true, true, true, false, true, true, true, true, true, true]
+        );
+    }
 }
