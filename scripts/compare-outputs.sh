@@ -7,8 +7,16 @@
 #   scripts/compare-outputs.sh COMMIT [WORKDIR]
 #
 # WORKDIR (default: a fresh temporary directory) keeps the old worktree,
-# its target dir and both output trees, so a second run rebuilds only what
-# changed. The commands are the list of issue #13:
+# the two binaries and both output trees. Both binaries are built in this
+# tree's target directory, one after the other (only the aag crate is
+# compiled twice; no copy of target/): the two trees have the same
+# relative paths, so cargo gives their artifacts the same names and
+# judges freshness by modification times alone; each tree's crate roots
+# are touched before its build so that cargo never takes one tree's
+# artifacts for the other's, and the binaries are copied out at once.
+# The script refuses to compare if the two binaries are the same file
+# while the sources differ.
+# The commands are the list of issue #13:
 #   aag demo --datasets 5, aag build fixtures/labels/*.json, aag sphere
 #   builtin, aag synth polyhedra --steps 20 then aag run --features hvr,
 #   and a reduced aag tables run (the one tests/integration/tables.rs uses).
@@ -22,18 +30,23 @@ mkdir -p "$work"
 old_tree="$work/old-tree"
 if [[ ! -d "$old_tree" ]]; then
   git -C "$root" worktree add --detach "$old_tree" "$commit" >/dev/null
-  # Reuse the compiled dependencies of the current tree.
-  if [[ -d "$root/target/release" && ! -d "$old_tree/target" ]]; then
-    mkdir -p "$old_tree/target"
-    cp -r "$root/target/release" "$old_tree/target/" 2>/dev/null || true
-  fi
 else
   git -C "$old_tree" checkout --quiet --detach "$commit"
 fi
+build_bin() { # TREE OUT
+  touch "$1/src/lib.rs" "$1/src/main.rs"
+  (cd "$1" && CARGO_TARGET_DIR="$root/target" cargo build --release --quiet --bin aag)
+  cp "$root/target/release/aag" "$2"
+}
 echo "building $commit in $old_tree" >&2
-(cd "$old_tree" && cargo build --release --quiet --bin aag)
+build_bin "$old_tree" "$work/old-aag"
 echo "building the working tree" >&2
-(cd "$root" && cargo build --release --quiet --bin aag)
+build_bin "$root" "$work/new-aag"
+if cmp -s "$work/old-aag" "$work/new-aag" &&
+  ! git -C "$root" diff --quiet "$commit" -- src Cargo.toml Cargo.lock; then
+  echo "the two builds are the same binary although the sources differ: not compared" >&2
+  exit 2
+fi
 
 run_all() { # BIN OUT
   local aag=$1 out=$2
@@ -53,8 +66,8 @@ run_all() { # BIN OUT
       >/dev/null
   )
 }
-run_all "$old_tree/target/release/aag" "$work/old"
-run_all "$root/target/release/aag" "$work/new"
+run_all "$work/old-aag" "$work/old"
+run_all "$work/new-aag" "$work/new"
 # `aag demo` states its wall time in demo-tables.md: not compared.
 if diff -r -I '^aag demo: .*, built in [0-9.]* s$' "$work/old" "$work/new" >"$work/diff.txt"; then
   echo "identical: all outputs of $commit and the working tree agree ($work)"

@@ -6,7 +6,6 @@ use aag::aag::document::{documents, file_stem, AagDocument, SummaryDocument};
 use aag::aag::{build_model_base, ErrorType};
 use aag::io;
 use aag::report::adapter::model_base_view;
-use aag::report::ReportConfig;
 use aag::ModelBase;
 use anyhow::Context;
 
@@ -101,9 +100,9 @@ pub fn build_and_write(
     let cfg = args.params.builder()?;
     let out = build_model_base(mb, &cfg)?;
     let (docs, summary) = documents(mb, &out, &args.params.demerit());
-    let mut files = run_folder_files(&args.out, with_labels.then_some(mb), &docs, &summary)?;
+    let files = run_folder_files(&args.out, with_labels.then_some(mb), &docs, &summary)?;
     let md = summary_markdown(&summary);
-    if !args.no_report {
+    let view = (!args.no_report).then(|| {
         let mut view = model_base_view("Model base", &summary, &docs, None);
         for o in &mut view.objects {
             o.views = args
@@ -112,13 +111,9 @@ pub fn build_and_write(
                 .find(|(name, _)| *name == o.name)
                 .map(|(_, v)| v.clone());
         }
-        files.extend(super::report::run_report_files(
-            &view,
-            &args.out,
-            &ReportConfig::default(),
-        )?);
-    }
-    io::write_folder_atomic(&args.out, &files)?;
+        view
+    });
+    super::report::write_run(&args.out, files, view.as_ref())?;
     if !global.quiet {
         print!("{md}");
         println!(

@@ -11,7 +11,6 @@ use aag::experiment::{baseline_rows, census_rows, run_simulated, table_rows, Sim
 use aag::io;
 use aag::paper;
 use aag::report::adapter::model_base_view;
-use aag::report::ReportConfig;
 use aag::sim::{simulate, ErrorRates, SimConfig};
 use aag::synth::ModelBaseKind;
 
@@ -268,12 +267,7 @@ fn write_first_data_set(
         &docs,
         Some((&tables.sets, &tables.rows, &tables.census)),
     );
-    files.extend(super::report::run_report_files(
-        &view,
-        dir,
-        &ReportConfig::default(),
-    )?);
-    io::write_folder_atomic(dir, &files)?;
+    super::report::write_run(dir, files, Some(&view))?;
     if !global.quiet {
         eprintln!(
             "Wrote the first data set and the tables to {}",

@@ -85,6 +85,21 @@ pub fn write_report(view: &ModelBaseView, out: &Path, cfg: &ReportConfig) -> any
     Ok(files.len())
 }
 
+/// Writes the run folder `out` (all files or none): `files`, and with
+/// `view` its report ([`run_report_files`]). Returns the number of files
+/// written. The one tail of `aag build`, `aag sphere` and `aag demo`.
+pub fn write_run(
+    out: &Path,
+    mut files: Vec<(PathBuf, Vec<u8>)>,
+    view: Option<&ModelBaseView>,
+) -> anyhow::Result<usize> {
+    if let Some(view) = view {
+        files.extend(run_report_files(view, out, &ReportConfig::default())?);
+    }
+    aag::io::write_folder_atomic(out, &files)?;
+    Ok(files.len())
+}
+
 /// The files of a run folder's report: `RUN_DIR/report-input.json` and the
 /// drawn report under `RUN_DIR/report/`, for the caller to write together
 /// with its other outputs.

@@ -17,7 +17,7 @@ use aag::metrics::DemeritConfig;
 use aag::progress::Progress;
 use aag::report::adapter::sphere_object_view;
 use aag::report::model::ObjectView;
-use aag::report::{dot, ModelBaseView, ReportConfig};
+use aag::report::{dot, ModelBaseView};
 use aag::viewspace::GeodesicSphere;
 use aag::{io, Error};
 use anyhow::Context;
@@ -155,17 +155,12 @@ pub fn run(args: SphereArgs, global: &GlobalArgs) -> anyhow::Result<()> {
             ("seed".into(), args.seed.to_string()),
         ],
     };
-    files.extend(super::report::run_report_files(
-        &view,
-        &args.out,
-        &ReportConfig::default(),
-    )?);
-    io::write_folder_atomic(&args.out, &files)?;
+    let written = super::report::write_run(&args.out, files, Some(&view))?;
     if !global.quiet {
         print!("{md}");
         println!(
             "\nWrote {} file(s) to {}; report: {}",
-            files.len(),
+            written,
             args.out.display(),
             args.out.join("report").join("index.html").display()
         );
