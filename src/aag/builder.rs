@@ -225,6 +225,10 @@ struct Phase1 {
 }
 
 /// Builds the AAG of every object of `mb` with `strategy`'s viewing space.
+///
+/// Never inlined: one frame whose instructions
+/// `scripts/callgrind-builders.sh` counts (called once per model base).
+#[inline(never)]
 pub(crate) fn build_with<S: Strategy>(
     mb: &ModelBase,
     cfg: &BuilderConfig,
@@ -283,14 +287,7 @@ pub(crate) fn build_with<S: Strategy>(
             &m,
             logical_decoder.as_ref(),
         );
-        let fresh = raw[i].iter().zip(&logical).zip(counted[i].iter_mut());
-        let pairs = fresh.filter_map(|((&o, &a), done)| {
-            (!*done && o != MISSING).then(|| {
-                *done = true;
-                (o, a)
-            })
-        });
-        for_each_run(pairs, |(o, a), n| assoc.add(o, a, n));
+        count_pairs(&raw[i], &logical, &mut counted[i], &mut assoc);
     }
 
     // Phase III, actual pass with the table frozen; and the same without
@@ -340,6 +337,21 @@ pub(crate) fn build_with<S: Strategy>(
         assoc,
         config: cfg.clone(),
     })
+}
+
+/// Counts every site not yet `counted` and not missing as (observed `raw`,
+/// assigned `labels`) in `assoc`, and marks it counted. Runs of one pair
+/// are added at once (labels are piecewise constant), the same table as
+/// site by site.
+fn count_pairs(raw: &[ClassId], labels: &[ClassId], counted: &mut [bool], assoc: &mut AssocTable) {
+    let fresh = raw.iter().zip(labels).zip(counted.iter_mut());
+    let pairs = fresh.filter_map(|((&o, &a), done)| {
+        (!*done && o != MISSING).then(|| {
+            *done = true;
+            (o, a)
+        })
+    });
+    for_each_run(pairs, |(o, a), n| assoc.add(o, a, n));
 }
 
 /// What the decode rules ([`super::decode`]) build their decoder from:
@@ -634,14 +646,18 @@ fn phase2(
                 counted[s] = true;
             }
         }
+        // The anchors' sites not yet counted, as (c, c): one entry update
+        // for all of them.
+        let mut anchor_sites = 0;
         for &a in &reg.anchors {
             for &s in &p.cands[a].sites {
                 if !counted[s] {
-                    assoc.add(c, c, 1);
+                    anchor_sites += 1;
                     counted[s] = true;
                 }
             }
         }
+        assoc.add(c, c, anchor_sites);
         resolved[r] = true;
         st.phase2_merges += 1;
         st.phase2_sites += reg.sites.len();
@@ -730,6 +746,7 @@ fn resolve<S: Strategy>(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::aag::class_id::ids;
 
     #[test]
     fn each_run_is_reported_once_with_its_length() {
@@ -750,5 +767,30 @@ mod tests {
         assert_eq!(h.observed, 7);
         let counts: Vec<(ClassId, usize)> = h.counts.into_iter().collect();
         assert_eq!(counts, [(c(0), 3), (c(1), 1), (c(2), 3)]);
+    }
+
+    #[test]
+    fn pairs_counted_by_runs_equal_site_by_site() {
+        let m = MISSING.get();
+        let raw = ids(&[0, 0, 1, m, 1, 2, 2, 0, 0, 0]);
+        let labels = ids(&[0, 0, 0, 0, 2, 2, 2, 2, 0, 0]);
+        let mut counted = vec![false; raw.len()];
+        counted[1] = true;
+        counted[6] = true;
+        let mut by_runs = AssocTable::new(3);
+        let mut marks = counted.clone();
+        count_pairs(&raw, &labels, &mut marks, &mut by_runs);
+        let mut by_sites = AssocTable::new(3);
+        for s in 0..raw.len() {
+            if !counted[s] && raw[s] != MISSING {
+                by_sites.add(raw[s], labels[s], 1);
+            }
+        }
+        assert_eq!(by_runs, by_sites);
+        assert_eq!(by_runs.count(raw[0], labels[0]), 3);
+        assert_eq!(
+            marks,
+            [true, true, true, false, true, true, true, true, true, true]
+        );
     }
 }
