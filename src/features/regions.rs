@@ -202,10 +202,10 @@ impl Moments {
         self.xx += x * x;
         self.xy += x * y;
         self.yy += y * y;
-        for c in 0..3 {
-            self.v[c] += v[c];
-            self.xv[c] += x * v[c];
-            self.yv[c] += y * v[c];
+        for (c, &vc) in v.iter().enumerate() {
+            self.v[c] += vc;
+            self.xv[c] += x * vc;
+            self.yv[c] += y * vc;
         }
     }
 
@@ -587,7 +587,7 @@ fn merge_boundary_fit(
 ) {
     use std::cmp::Reverse;
     use std::collections::BinaryHeap;
-    if t.region_merge_contrast <= 0.0 || t.region_boundary_min_px == 0 {
+    if t.region_step_contrast <= 0.0 || t.region_boundary_min_px == 0 {
         return;
     }
     let n = comps.len();
@@ -609,13 +609,26 @@ fn merge_boundary_fit(
             comps[b].moments.fit_at(px, py, t.region_fit_min_px as f64),
         );
         let grey = |c: [f32; 3]| if colour_view { luma(c) } else { c[0] };
-        let d = (grey(ca) - grey(cb)).abs();
-        let grey_only = !colour_view
-            || (t.region_background_grey_only && (comps[a].background || comps[b].background));
-        (d < t.region_merge_contrast && (grey_only || chroma_close(ca, cb, t))).then_some(d)
+        let against_floor =
+            t.region_background_grey_only && (comps[a].background != comps[b].background);
+        let d = if against_floor {
+            // The truth's rule against the turntable top: the region's
+            // mean grey against the floor's (fitted) grey beside it.
+            let np = if colour_view { 3 } else { 1 };
+            if comps[a].background {
+                (grey(ca) - grey(comps[b].mean(np))).abs()
+            } else {
+                (grey(comps[a].mean(np)) - grey(cb)).abs()
+            }
+        } else {
+            (grey(ca) - grey(cb)).abs()
+        };
+        let grey_only = !colour_view || against_floor;
+        (d < t.region_step_contrast && (grey_only || chroma_close(ca, cb, t))).then_some(d)
     };
-    // (step, a < b, a's and b's join counts when it was read)
-    let mut heap: BinaryHeap<Reverse<(u32, usize, usize, u32, u32)>> = BinaryHeap::new();
+    // (step's bits, a < b, a's and b's join counts when it was read)
+    type Entry = (u32, usize, usize, u32, u32);
+    let mut heap: BinaryHeap<Reverse<Entry>> = BinaryHeap::new();
     for (a, m) in adj.iter().enumerate() {
         for (&b, c) in m {
             if a < b {
@@ -901,6 +914,34 @@ fn classify(
     let mut comps = component_stats(labels, n, w, h, planes, known_background);
     let pairs = adjacent_pairs(labels, w as usize, h as usize);
     let np = if planes.len() == 3 { 3 } else { 1 };
+    if t.region_fit_first && t.region_boundary_step == BoundaryStep::Fit {
+        // Pieces of one face first (by the step on their boundary), then
+        // the truth's rule on the joined faces (by their mean greys).
+        let mut root: Vec<usize> = (0..comps.len()).collect();
+        merge_boundary_fit(
+            &mut comps,
+            &mut root,
+            labels,
+            (w as usize, h as usize),
+            np == 3,
+            t,
+        );
+        let mut joined: Vec<(u32, u32)> = pairs
+            .iter()
+            .map(|&(a, b)| {
+                let (a, b) = (root[a as usize] as u32, root[b as usize] as u32);
+                (a.min(b), a.max(b))
+            })
+            .filter(|(a, b)| a != b)
+            .collect();
+        joined.sort_unstable();
+        joined.dedup();
+        let second = merge_low_contrast(&mut comps, &joined, np, t);
+        for r in root.iter_mut() {
+            *r = second[*r];
+        }
+        return classify_background(comps, root, &pairs, labels, (w, h), planes, t);
+    }
     let mut root = merge_low_contrast(&mut comps, &pairs, np, t);
     match t.region_boundary_step {
         BoundaryStep::Fit => merge_boundary_fit(
@@ -920,6 +961,21 @@ fn classify(
             t,
         ),
     }
+    classify_background(comps, root, &pairs, labels, (w, h), planes, t)
+}
+
+/// The floor model and the cast shadows of [`classify`] on joined
+/// components (`root`: the root of every component; `pairs`: the
+/// neighbouring components before joining).
+fn classify_background(
+    mut comps: Vec<Component>,
+    root: Vec<usize>,
+    pairs: &[(u32, u32)],
+    labels: &[u32],
+    (w, h): (u32, u32),
+    planes: &[GrayImage],
+    t: &DetectorTuning,
+) -> (Vec<Component>, Vec<usize>) {
     // The pairs between the joined regions.
     let mut pairs: Vec<(u32, u32)> = pairs
         .iter()
@@ -1299,6 +1355,95 @@ mod tests {
         });
         assert_eq!(
             count_labelled(&labels, 3, (w, h), &[crease], None, &cfg, &t),
+            2
+        );
+    }
+
+    #[test]
+    fn an_affine_fit_recovers_a_plane_and_a_thin_region_its_mean() {
+        let mut m = Moments::default();
+        for y in 0..10 {
+            for x in 0..12 {
+                let v = 20.0 + 3.0 * x as f64 - 2.0 * y as f64;
+                m.add_pixel(x as f64, y as f64, [v, v + 1.0, v + 2.0]);
+            }
+        }
+        // Extrapolated 5 px past the region: exact for a plane.
+        let at = m.fit_at(16.0, 4.0, 30.0);
+        assert!((at[0] - (20.0 + 48.0 - 8.0)).abs() < 1e-3, "{at:?}");
+        assert!((at[2] - at[0] - 2.0).abs() < 1e-3);
+        // Below the pixel floor it is the mean (20 + 3·5.5 − 2·4.5 = 27.5).
+        let mean = m.fit_at(16.0, 4.0, 1000.0);
+        assert!((mean[0] - 27.5).abs() < 1e-3, "{mean:?}");
+        // One row: no spread across it, the mean.
+        let mut row = Moments::default();
+        for x in 0..50 {
+            row.add_pixel(x as f64, 3.0, [x as f64; 3]);
+        }
+        assert!((row.fit_at(60.0, 3.0, 30.0)[0] - 24.5).abs() < 1e-3);
+    }
+
+    #[test]
+    fn the_fitted_step_ignores_grain_that_fools_the_samples() {
+        // The two halves of the fall-off test, a ramp of 2 levels a
+        // column, with a grain of ±12 levels in a fixed pattern that is
+        // dark just left of the boundary and light just right of it: the
+        // 2-px samples read a step of 28, the fits about 2.
+        let (w, h) = (44u32, 20u32);
+        let labels: Vec<u32> = (0..w * h)
+            .map(|i| {
+                let (x, y) = (i % w, i / w);
+                match (x, y) {
+                    (2..=21, 2..=17) => 2,
+                    (23..=41, 2..=17) => 3,
+                    (0 | 43, _) | (_, 0 | 19) => 1,
+                    _ => 0,
+                }
+            })
+            .collect();
+        let grain = |x: u32, y: u32| -> i32 {
+            match x {
+                19 | 20 => -12,
+                23 | 24 => 12,
+                _ => [7, -5, 11, -9, 3, -11, 5, -3][((x * 5 + y * 3) % 8) as usize],
+            }
+        };
+        let img = GrayImage::from_fn(w, h, |x, y| {
+            Luma([if (2..=41).contains(&x) && (2..=17).contains(&y) {
+                (60 + 2 * x as i32 + grain(x, y)) as u8
+            } else {
+                255
+            }])
+        });
+        let cfg = DetectorConfig {
+            min_region_area_px: 1,
+            ..Default::default()
+        };
+        let fit = DetectorTuning::default();
+        assert_eq!(fit.region_boundary_step, BoundaryStep::Fit);
+        let planes = std::slice::from_ref(&img);
+        assert_eq!(
+            count_labelled(&labels, 3, (w, h), planes, None, &cfg, &fit),
+            1
+        );
+        let samples = DetectorTuning {
+            region_boundary_step: BoundaryStep::Samples,
+            ..fit.clone()
+        };
+        assert_eq!(
+            count_labelled(&labels, 3, (w, h), planes, None, &cfg, &samples),
+            2
+        );
+        // A real crease under the same grain keeps its step of 40.
+        let crease = GrayImage::from_fn(w, h, |x, y| {
+            Luma([match (x, y) {
+                (2..=21, 2..=17) => (80 + grain(x, y)) as u8,
+                (22..=41, 2..=17) => (120 + grain(x, y)) as u8,
+                _ => 255,
+            }])
+        });
+        assert_eq!(
+            count_labelled(&labels, 3, (w, h), &[crease], None, &cfg, &fit),
             2
         );
     }

@@ -168,6 +168,15 @@ pub struct DetectorTuning {
     /// `min_contrast_grey` of the turntable top is background, whatever its
     /// hue); between two object regions chromaticity still separates.
     pub region_background_grey_only: bool,
+    /// The `fit` boundary step below which two neighbouring regions are
+    /// pieces of one face (grey levels; the truth's `min_contrast_grey`
+    /// is 14 between faces).
+    pub region_step_contrast: f32,
+    /// With the `fit` step: join the pieces of a face by their boundary
+    /// step first, then the faces by their mean greys
+    /// (`region_merge_contrast`, the truth's rule on whole faces), instead
+    /// of the means first.
+    pub region_fit_first: bool,
 }
 
 /// How the boundary-step merge reads the step between two neighbouring
@@ -235,6 +244,8 @@ impl Default for DetectorTuning {
             region_boundary_step: BoundaryStep::Fit,
             region_fit_min_px: 30,
             region_background_grey_only: false,
+            region_step_contrast: 14.0,
+            region_fit_first: false,
         }
     }
 }
@@ -335,6 +346,12 @@ impl DetectorTuning {
         check(
             "region_merge_contrast",
             self.region_merge_contrast as f64,
+            0.0,
+            255.0,
+        )?;
+        check(
+            "region_step_contrast",
+            self.region_step_contrast as f64,
             0.0,
             255.0,
         )?;
