@@ -1419,8 +1419,10 @@ mod tests {
             min_region_area_px: 1,
             ..Default::default()
         };
-        let fit = DetectorTuning::default();
-        assert_eq!(fit.region_boundary_step, BoundaryStep::Fit);
+        let fit = DetectorTuning {
+            region_boundary_step: BoundaryStep::Fit,
+            ..Default::default()
+        };
         let planes = std::slice::from_ref(&img);
         assert_eq!(
             count_labelled(&labels, 3, (w, h), planes, None, &cfg, &fit),

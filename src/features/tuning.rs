@@ -152,12 +152,13 @@ pub struct DetectorTuning {
     /// boundary has at least this many row and column crossings (a face
     /// whose shade changes smoothly across it). 0 turns it off.
     pub region_boundary_min_px: u32,
-    /// How the step across a shared boundary is estimated: `fit` (each
-    /// region's colour fitted by least squares as an affine function of
-    /// (x, y) over all its pixels, the two fits compared on the boundary:
-    /// robust to the grain of the paint and to an area light's fall-off)
-    /// or `samples` (the colours sampled
-    /// `regions::BOUNDARY_SAMPLE_DEPTH_PX` into each side).
+    /// How the step across a shared boundary is estimated: `samples` (the
+    /// default: the colours sampled `regions::BOUNDARY_SAMPLE_DEPTH_PX`
+    /// into each side) or `fit` (each region's colour fitted by least
+    /// squares as an affine function of (x, y) over all its pixels, the
+    /// two fits compared on the boundary: robust to the grain of the
+    /// paint; measured in docs/features.md, session 7, and not chosen by
+    /// the seed-1 tuning).
     pub region_boundary_step: BoundaryStep,
     /// Fewest pixels of a region whose colour the `fit` boundary step fits
     /// as an affine function of (x, y); a smaller region is fitted by its
@@ -186,9 +187,9 @@ pub struct DetectorTuning {
 pub enum BoundaryStep {
     /// The difference of the two regions' affine colour fits on their
     /// shared boundary.
-    #[default]
     Fit,
     /// The colours sampled a few pixels into each side of every crossing.
+    #[default]
     Samples,
 }
 
@@ -241,7 +242,7 @@ impl Default for DetectorTuning {
             graph_min_size: 20,
             graph_strip_px: 2,
             region_boundary_min_px: 10,
-            region_boundary_step: BoundaryStep::Fit,
+            region_boundary_step: BoundaryStep::Samples,
             region_fit_min_px: 30,
             region_background_grey_only: false,
             region_step_contrast: 14.0,
