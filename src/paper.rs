@@ -72,6 +72,14 @@ pub const TABLE_II_MB2: [(f64, f64); 5] = [
     (2.09, 0.02),
 ];
 
+/// Table II's total error census of a model base: the sum of its Types
+/// I–V means (% of sites in error regions; 35.07 for Model Base I, 7.21
+/// for Model Base II), the target of `aag tables --calibrate
+/// --calibration-target census`.
+pub fn census_total(table: &[(f64, f64); 5]) -> f64 {
+    table.iter().map(|(mean, _)| mean).sum()
+}
+
 /// Table III's noise levels k (% of sites redrawn), one column each.
 pub const TABLE_III_NOISE: [f64; 8] = [0.0, 1.0, 5.0, 10.0, 15.0, 20.0, 25.0, 30.0];
 

@@ -17,9 +17,10 @@ use aag::cad::builtin::builtin;
 use aag::cad::polyhedron::GENERIC_POSE;
 use aag::cad::{sphere_labels, FeatureConfig};
 use aag::experiment::images::{
-    calibrate, raw_model_bases, raw_model_bases_range, scaled_detector, scaled_noise,
-    CalibrationPoint, ImageExperiment, DEFAULT_SHADING_VARIANTS, DEFAULT_TABLE_HEIGHT,
-    DEFAULT_TABLE_WIDTH, DETECTOR_REFERENCE_WIDTH, NOISE_SCALE_I, NOISE_SCALE_II,
+    calibrate, calibrate_census, raw_model_bases, raw_model_bases_range, scaled_detector,
+    scaled_noise, CalibrationPoint, CensusPoint, ImageExperiment, DEFAULT_SHADING_VARIANTS,
+    DEFAULT_TABLE_HEIGHT, DEFAULT_TABLE_WIDTH, DETECTOR_REFERENCE_WIDTH, NOISE_SCALE_I,
+    NOISE_SCALE_II,
 };
 use aag::experiment::shard::Shard;
 use aag::experiment::sphere::{
@@ -174,6 +175,33 @@ pub struct TablesArgs {
     /// Bisection steps after the grid; 0..=20.
     #[arg(long, default_value_t = 3, value_parser = super::args::count::<0, 20>)]
     pub calibration_refine: usize,
+    /// What --calibrate matches to the paper: the raw data's S(I), or its
+    /// total error census (% of sites in Types I–V, Table II: 35.07 for
+    /// Model Base I, 7.21 for II).
+    #[arg(long, value_enum, default_value_t = CalibrationTarget::SIn)]
+    #[serde(skip)]
+    pub calibration_target: CalibrationTarget,
+}
+
+/// The quantity `aag tables --calibrate` matches to the paper's.
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    Default,
+    PartialEq,
+    Eq,
+    clap::ValueEnum,
+    serde::Serialize,
+    serde::Deserialize,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum CalibrationTarget {
+    /// The raw data's S(I) (Table I).
+    #[default]
+    SIn,
+    /// The raw data's total error census (Table II, Types I–V summed).
+    Census,
 }
 
 /// The image experiment of one model base from the flags.
@@ -632,6 +660,9 @@ fn run_calibration(
     builder: &BuilderConfig,
     demerit: &DemeritConfig,
 ) -> anyhow::Result<()> {
+    if args.calibration_target == CalibrationTarget::Census {
+        return run_census_calibration(args, global, builder, demerit);
+    }
     let mut text = String::from("Calibration: raw S(I) per noise scale (× medium)\n");
     let mut record = Vec::new();
     for (part, label, base, target) in [
@@ -699,6 +730,103 @@ fn run_calibration(
             }
         ));
         record.push(json!({"model_base": label, "target": target, "points": pts, "chosen": best, "s_in": reached}));
+    }
+    let files = vec![
+        (args.out.join("calibration.md"), text.clone().into_bytes()),
+        (
+            args.out.join("calibration.json"),
+            serde_json::to_vec_pretty(&record).context("serialising the calibration")?,
+        ),
+    ];
+    io::write_folder_atomic(&args.out, &files)?;
+    print!("{text}");
+    Ok(())
+}
+
+/// `--calibrate --calibration-target census`: the noise scale of each model
+/// base whose raw data's total error census is nearest the paper's
+/// (Table II), with S(I) beside it; writes `calibration.md` and
+/// `calibration.json` as the S(I) calibration does.
+fn run_census_calibration(
+    args: &TablesArgs,
+    global: &GlobalArgs,
+    builder: &BuilderConfig,
+    demerit: &DemeritConfig,
+) -> anyhow::Result<()> {
+    let mut text = String::from(
+        "Calibration: raw error census (% of sites in Types I–V) per noise scale (× medium)\n",
+    );
+    let mut record = Vec::new();
+    for (part, label, base, table, s_paper) in [
+        (
+            Part::I,
+            "Model Base I",
+            ModelBaseKind::Aircraft,
+            &paper::TABLE_II_MB1,
+            paper::S_IN_I,
+        ),
+        (
+            Part::Ii,
+            "Model Base II",
+            ModelBaseKind::Polyhedra,
+            &paper::TABLE_II_MB2,
+            paper::S_IN_II,
+        ),
+    ] {
+        if args.skip.contains(&part) {
+            continue;
+        }
+        let target = paper::census_total(table);
+        let exp = experiment(
+            args,
+            base,
+            0.0,
+            args.calibration_seed,
+            args.calibration_datasets,
+        )?;
+        let quiet = global.quiet;
+        let (pts, best) = calibrate_census(
+            &exp,
+            builder,
+            demerit,
+            &args.calibration_grid,
+            args.calibration_refine,
+            target,
+            &|p: CensusPoint| {
+                if !quiet {
+                    eprintln!(
+                        "  {label}: scale {:.4} → census {:.2} %, S(I) {:.2}",
+                        p.scale, p.census, p.s_in
+                    );
+                }
+            },
+        )?;
+        let (a, b) = run_seed_range(args.calibration_seed, args.calibration_datasets);
+        text.push_str(&format!(
+            "\n{label} ({}; target census = {target:.2} % (paper's S(I) {s_paper}), calibration seeds {a}..{b}, {} steps, {}):\n\n",
+            base.name(),
+            args.steps,
+            args.size
+        ));
+        let mut sorted = pts.clone();
+        sorted.sort_by(|x, y| x.scale.total_cmp(&y.scale));
+        let rows: Vec<Vec<String>> = sorted
+            .iter()
+            .map(|p| vec![format!("{:.4}", p.scale), num(p.census), num(p.s_in)])
+            .collect();
+        text.push_str(&markdown(&["noise scale", "census %", "S(I)"], &rows));
+        let reached = pts.iter().find(|p| p.scale == best);
+        text.push_str(&format!(
+            "chosen scale {best:.4} (census {:.2} %, S(I) {:.2}){}\n",
+            reached.map_or(f64::NAN, |p| p.census),
+            reached.map_or(f64::NAN, |p| p.s_in),
+            if sorted.first().is_some_and(|p| p.census > target) {
+                " — even the least noise gives a census above the paper's: the detectors alone err more"
+            } else {
+                ""
+            }
+        ));
+        record.push(json!({"model_base": label, "target": "census", "census_target": target, "points": pts, "chosen": best}));
     }
     let files = vec![
         (args.out.join("calibration.md"), text.clone().into_bytes()),

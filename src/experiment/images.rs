@@ -389,6 +389,77 @@ pub fn calibrate(
     })
 }
 
+/// One point of the census calibration ([`calibrate_census`]): a noise
+/// scale, the mean total error census of its raw data (% of the sites in
+/// Types I–V, Table II's column sum) and its mean S(I).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CensusPoint {
+    /// Noise scale over `medium`.
+    pub scale: f64,
+    /// Mean % of the sites in error regions of Types I–V.
+    pub census: f64,
+    /// Mean S(I) at the same scale.
+    pub s_in: f64,
+}
+
+/// Mean raw S(I) and total error census (% of the sites in Types I–V) of
+/// `exp`, over its data sets, with the builder's Θmin and feature scale.
+pub fn mean_raw_census(
+    exp: &ImageExperiment,
+    builder: &crate::aag::BuilderConfig,
+    demerit: &crate::metrics::DemeritConfig,
+    progress: &dyn crate::progress::Progress,
+) -> Result<(f64, f64)> {
+    let sets = raw_model_bases(exp, progress)?;
+    let res = super::run_model_bases(
+        &sets,
+        builder,
+        demerit,
+        &crate::baseline::BaselineConfig::default(),
+    )?;
+    let n = res.len().max(1) as f64;
+    let s_in = res.iter().map(|r| r.metrics.s_in).sum::<f64>() / n;
+    let census = res
+        .iter()
+        .map(|r| r.metrics.census.iter().sum::<f64>())
+        .sum::<f64>()
+        / n;
+    Ok((s_in, census))
+}
+
+/// Calibration to the paper's error census (issue #15, item 4): the total
+/// census of the raw data at each of `grid`, then `refine` bisection steps
+/// in the bracket of `target` (the paper's Table II column sum: 35.07 % for
+/// Model Base I, 7.21 % for II), as [`calibrate_with`] does for S(I).
+/// Returns every point measured and the scale nearest the target.
+pub fn calibrate_census(
+    exp: &ImageExperiment,
+    builder: &crate::aag::BuilderConfig,
+    demerit: &crate::metrics::DemeritConfig,
+    grid: &[f64],
+    refine: usize,
+    target: f64,
+    progress: &(dyn Fn(CensusPoint) + Sync),
+) -> Result<(Vec<CensusPoint>, f64)> {
+    let seen = std::sync::Mutex::new(Vec::new());
+    let (_, best) = calibrate_with(grid, refine, target, &|scale| {
+        let e = ImageExperiment {
+            noise_scale: scale,
+            ..exp.clone()
+        };
+        let (s_in, census) = mean_raw_census(&e, builder, demerit, &|| {})?;
+        let p = CensusPoint {
+            scale,
+            census,
+            s_in,
+        };
+        progress(p);
+        seen.lock().unwrap_or_else(|e| e.into_inner()).push(p);
+        Ok(census)
+    })?;
+    Ok((seen.into_inner().unwrap_or_else(|e| e.into_inner()), best))
+}
+
 /// The search of [`calibrate`] over any measurement `s_in(scale)`.
 pub fn calibrate_with(
     grid: &[f64],
