@@ -137,4 +137,10 @@ mod tests {
         assert_eq!(table_iii_column(10.0), Some(3));
         assert_eq!(table_iii_column(2.0), None);
     }
+
+    #[test]
+    fn census_totals_are_table_ii_column_sums() {
+        assert!((census_total(&TABLE_II_MB1) - 35.07).abs() < 1e-9);
+        assert!((census_total(&TABLE_II_MB2) - 7.21).abs() < 1e-9);
+    }
 }

@@ -259,3 +259,51 @@ fn bad_tables_flags_exit_2_and_write_nothing() {
         assert!(!out.exists(), "{bad:?} wrote output");
     }
 }
+
+/// `--calibrate --calibration-target census` (issue #15, item 4): the
+/// census per noise scale beside S(I), the chosen scale one of the points,
+/// the target the paper's Table II column sum.
+#[test]
+fn census_calibration_records_every_point_and_picks_one() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("cal");
+    aag()
+        .arg("tables")
+        .arg("--out")
+        .arg(&out)
+        .args([
+            "--calibrate",
+            "--calibration-target",
+            "census",
+            "--calibration-datasets",
+            "1",
+            "--calibration-grid",
+            "0,2",
+            "--calibration-refine",
+            "1",
+            "--skip",
+            "i",
+            "--steps",
+            "12",
+            "--size",
+            "64x48",
+            "-q",
+        ])
+        .assert()
+        .success();
+    let md = std::fs::read_to_string(out.join("calibration.md")).unwrap();
+    assert!(md.contains("census %") && md.contains("target census = 7.21"), "{md}");
+    let rec: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(out.join("calibration.json")).unwrap()).unwrap();
+    let mb = &rec[0];
+    assert_eq!(mb["model_base"], "Model Base II");
+    let pts = mb["points"].as_array().unwrap();
+    // Two grid points and, when they bracket the target, one bisection.
+    assert!(pts.len() == 2 || pts.len() == 3, "{pts:?}");
+    for p in pts {
+        let c = p["census"].as_f64().unwrap();
+        assert!((0.0..=100.0).contains(&c), "{p}");
+    }
+    let chosen = mb["chosen"].as_f64().unwrap();
+    assert!(pts.iter().any(|p| p["scale"].as_f64() == Some(chosen)));
+}
