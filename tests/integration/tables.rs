@@ -292,7 +292,10 @@ fn census_calibration_records_every_point_and_picks_one() {
         .assert()
         .success();
     let md = std::fs::read_to_string(out.join("calibration.md")).unwrap();
-    assert!(md.contains("census %") && md.contains("target census = 7.21"), "{md}");
+    assert!(
+        md.contains("census %") && md.contains("target census = 7.21"),
+        "{md}"
+    );
     let rec: serde_json::Value =
         serde_json::from_slice(&std::fs::read(out.join("calibration.json")).unwrap()).unwrap();
     let mb = &rec[0];
