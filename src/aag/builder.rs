@@ -121,28 +121,13 @@ pub(crate) struct Histogram {
 impl Histogram {
     /// The histogram of `raw` over `sites`.
     pub fn of(raw: &[ClassId], sites: &[usize]) -> Self {
-        // A region holds few classes: count into a short list (a linear
-        // search beats a map update), spilling into the map past
-        // `SHORT` classes.
-        const SHORT: usize = 16;
-        let mut short: Vec<(ClassId, usize)> = Vec::with_capacity(SHORT);
         let mut counts = BTreeMap::new();
         let mut observed = 0;
         let present = sites.iter().map(|&s| raw[s]).filter(|&c| c != MISSING);
         for_each_run(present, |c, n| {
-            let n = n as usize;
-            observed += n;
-            if let Some(e) = short.iter_mut().find(|e| e.0 == c) {
-                e.1 += n;
-            } else if short.len() < SHORT {
-                short.push((c, n));
-            } else {
-                *counts.entry(c).or_insert(0) += n;
-            }
+            *counts.entry(c).or_insert(0) += n as usize;
+            observed += n as usize;
         });
-        for (c, n) in short {
-            *counts.entry(c).or_insert(0) += n;
-        }
         Histogram { counts, observed }
     }
 

@@ -10,8 +10,6 @@
 //! depend on the order in which regions or objects are visited, so rotating
 //! an object's data rotates its AAG.
 
-use std::collections::BTreeMap;
-
 use super::boundary::{decision_boundary, CostModel};
 use super::builder::{Candidate, Histogram, Pass, Region, Strategy};
 use super::candidates::{circular_runs, linear_runs};
@@ -225,12 +223,6 @@ fn grow_and_split(
     entries.sort_by(|x, y| y.1.total_cmp(&x.1).then(x.0.cmp(&y.0)));
     let mut claim: Vec<Option<ClassId>> = vec![None; d];
     let local = linear_runs(obs);
-    // Each class's runs in order, found once (scanning every run for every
-    // grown class made rule 3 quadratic in a region's classes, issue #16).
-    let mut runs_of: BTreeMap<ClassId, Vec<usize>> = BTreeMap::new();
-    for (i, r) in local.iter().enumerate() {
-        runs_of.entry(r.class).or_default().push(i);
-    }
     let bridge = cfg.rule3_gap();
     for &(c, _) in entries.iter().filter(|&&(_, h)| h >= cfg.t4) {
         let mut seg: Option<(usize, usize)> = None; // [start, end)
@@ -245,7 +237,7 @@ fn grow_and_split(
                     }
                 }
             };
-        for r in runs_of.get(&c).into_iter().flatten().map(|&i| &local[i]) {
+        for r in local.iter().filter(|r| r.class == c) {
             if claim[r.start].is_some() {
                 close(seg.take(), &mut claim, st);
                 continue;
