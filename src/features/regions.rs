@@ -778,9 +778,11 @@ pub const FLOOR_BAND_PX: usize = 16;
 /// the floor's and whose mean grey lies in the range of the band of its
 /// centre row is a piece of floor texture (grain and blotches cut off by
 /// their own edges) and joins the background.
+#[allow(clippy::too_many_arguments)]
 fn floor_model(
     comps: &mut [Component],
     root: &[usize],
+    border: &[bool],
     labels: &[u32],
     (w, h): (u32, u32),
     planes: &[GrayImage],
@@ -807,7 +809,12 @@ fn floor_model(
                 continue;
             }
             let r = root[l];
-            if comps[r].background {
+            let floor = if t.floor_from_border {
+                border[l]
+            } else {
+                comps[r].background
+            };
+            if floor {
                 let c = [p[0][i], p[1][i], p[2][i]];
                 let g = luma(c.map(|v| v as f32)).round().clamp(0.0, 255.0) as usize;
                 hist[y / FLOOR_BAND_PX][g] += 1;
@@ -912,6 +919,8 @@ fn classify(
     t: &DetectorTuning,
 ) -> (Vec<Component>, Vec<usize>) {
     let mut comps = component_stats(labels, n, w, h, planes, known_background);
+    // Background before any joining: border-connected or known.
+    let border: Vec<bool> = comps.iter().map(|c| c.background).collect();
     let pairs = adjacent_pairs(labels, w as usize, h as usize);
     let np = if planes.len() == 3 { 3 } else { 1 };
     if t.region_fit_first && t.region_boundary_step == BoundaryStep::Fit {
@@ -940,7 +949,7 @@ fn classify(
         for r in root.iter_mut() {
             *r = second[*r];
         }
-        return classify_background(comps, root, &pairs, labels, (w, h), planes, t);
+        return classify_background(comps, root, &pairs, &border, labels, (w, h), planes, t);
     }
     let mut root = merge_low_contrast(&mut comps, &pairs, np, t);
     match t.region_boundary_step {
@@ -961,16 +970,19 @@ fn classify(
             t,
         ),
     }
-    classify_background(comps, root, &pairs, labels, (w, h), planes, t)
+    classify_background(comps, root, &pairs, &border, labels, (w, h), planes, t)
 }
 
 /// The floor model and the cast shadows of [`classify`] on joined
 /// components (`root`: the root of every component; `pairs`: the
-/// neighbouring components before joining).
+/// neighbouring components before joining; `border`: the components that
+/// were background before joining).
+#[allow(clippy::too_many_arguments)]
 fn classify_background(
     mut comps: Vec<Component>,
     root: Vec<usize>,
     pairs: &[(u32, u32)],
+    border: &[bool],
     labels: &[u32],
     (w, h): (u32, u32),
     planes: &[GrayImage],
@@ -988,7 +1000,7 @@ fn classify_background(
     pairs.sort_unstable();
     pairs.dedup();
     if planes.len() == 3 && t.floor_model {
-        floor_model(&mut comps, &root, labels, (w, h), planes, t);
+        floor_model(&mut comps, &root, border, labels, (w, h), planes, t);
     }
     if planes.len() == 3 && t.shadow_min_ratio < 1.0 {
         loop {

@@ -178,6 +178,12 @@ pub struct DetectorTuning {
     /// (`region_merge_contrast`, the truth's rule on whole faces), instead
     /// of the means first.
     pub region_fit_first: bool,
+    /// The floor model (`floor_model`) reads the floor's chromaticity and
+    /// grey range from the components that touch the border or known
+    /// background before any joining, not from all that the merges joined
+    /// to them (a face wrongly joined to the background then shifts the
+    /// floor's colour no more).
+    pub floor_from_border: bool,
 }
 
 /// How the boundary-step merge reads the step between two neighbouring
@@ -247,6 +253,7 @@ impl Default for DetectorTuning {
             region_background_grey_only: false,
             region_step_contrast: 14.0,
             region_fit_first: false,
+            floor_from_border: false,
         }
     }
 }
