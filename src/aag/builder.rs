@@ -88,6 +88,28 @@ pub(crate) struct Pass<'a> {
     pub decoder: Option<&'a Decoder>,
 }
 
+/// Calls `f(item, n)` once per run of `n` equal consecutive items: the
+/// builder's counts are sums over sites, and neighbouring sites mostly
+/// carry the same label, so one map update per run gives the same counts
+/// with far fewer updates (the per-site map update was 40 % of the 1-DOF
+/// builder at 10⁶ sites, issue #16).
+fn for_each_run<T: PartialEq + Copy>(items: impl Iterator<Item = T>, mut f: impl FnMut(T, u64)) {
+    let mut run: Option<(T, u64)> = None;
+    for x in items {
+        match &mut run {
+            Some((r, n)) if *r == x => *n += 1,
+            _ => {
+                if let Some((r, n)) = run.replace((x, 1)) {
+                    f(r, n);
+                }
+            }
+        }
+    }
+    if let Some((r, n)) = run {
+        f(r, n);
+    }
+}
+
 /// The normalised frequency histogram of the observed classes of a region.
 pub(crate) struct Histogram {
     /// Sites per observed class.
@@ -101,12 +123,11 @@ impl Histogram {
     pub fn of(raw: &[ClassId], sites: &[usize]) -> Self {
         let mut counts = BTreeMap::new();
         let mut observed = 0;
-        for &s in sites {
-            if raw[s] != MISSING {
-                *counts.entry(raw[s]).or_insert(0) += 1;
-                observed += 1;
-            }
-        }
+        let present = sites.iter().map(|&s| raw[s]).filter(|&c| c != MISSING);
+        for_each_run(present, |c, n| {
+            *counts.entry(c).or_insert(0) += n as usize;
+            observed += n as usize;
+        });
         Histogram { counts, observed }
     }
 
@@ -204,6 +225,10 @@ struct Phase1 {
 }
 
 /// Builds the AAG of every object of `mb` with `strategy`'s viewing space.
+///
+/// Never inlined: one frame whose instructions
+/// `scripts/callgrind-builders.sh` counts (called once per model base).
+#[inline(never)]
 pub(crate) fn build_with<S: Strategy>(
     mb: &ModelBase,
     cfg: &BuilderConfig,
@@ -262,12 +287,7 @@ pub(crate) fn build_with<S: Strategy>(
             &m,
             logical_decoder.as_ref(),
         );
-        for (s, (&o, &a)) in raw[i].iter().zip(&logical).enumerate() {
-            if !counted[i][s] && o != MISSING {
-                assoc.add(o, a, 1);
-                counted[i][s] = true;
-            }
-        }
+        count_pairs(&raw[i], &logical, &mut counted[i], &mut assoc);
     }
 
     // Phase III, actual pass with the table frozen; and the same without
@@ -317,6 +337,21 @@ pub(crate) fn build_with<S: Strategy>(
         assoc,
         config: cfg.clone(),
     })
+}
+
+/// Counts every site not yet `counted` and not missing as (observed `raw`,
+/// assigned `labels`) in `assoc`, and marks it counted. Runs of one pair
+/// are added at once (labels are piecewise constant), the same table as
+/// site by site.
+fn count_pairs(raw: &[ClassId], labels: &[ClassId], counted: &mut [bool], assoc: &mut AssocTable) {
+    let fresh = raw.iter().zip(labels).zip(counted.iter_mut());
+    let pairs = fresh.filter_map(|((&o, &a), done)| {
+        (!*done && o != MISSING).then(|| {
+            *done = true;
+            (o, a)
+        })
+    });
+    for_each_run(pairs, |(o, a), n| assoc.add(o, a, n));
 }
 
 /// What the decode rules ([`super::decode`]) build their decoder from:
@@ -511,13 +546,40 @@ fn valid_candidates(
     cfg: &BuilderConfig,
     class_stats: &ClassStats,
 ) -> (Vec<bool>, bool) {
+    use super::ShortAnchors;
     let theta_min = cfg.theta_min();
+    // The longest candidate and the sites of each class in this object.
+    let mut own: HashMap<ClassId, (usize, usize), FixedState> = HashMap::default();
+    if matches!(
+        cfg.short_anchors,
+        ShortAnchors::SameObject | ShortAnchors::ObjectValidClass
+    ) {
+        for c in cands {
+            let m = own.entry(c.class).or_insert((0, 0));
+            m.0 = m.0.max(c.len());
+            m.1 += c.len();
+        }
+    }
+    let short_anchor = |c: &Candidate| {
+        let k = c.class.index();
+        match cfg.short_anchors {
+            ShortAnchors::Off => false,
+            ShortAnchors::EstablishedClass => class_stats.max_extent[k] >= theta_min,
+            ShortAnchors::ProminentClass => class_stats.max_extent[k] >= cfg.theta_p(),
+            ShortAnchors::SameObject => own.get(&c.class).is_some_and(|m| m.0 >= theta_min),
+            ShortAnchors::ObjectValidClass => own
+                .get(&c.class)
+                .is_some_and(|m| m.0 >= theta_min || m.1 >= cfg.n_min()),
+            ShortAnchors::ValidClass => class_stats.is_valid(c.class, cfg),
+        }
+    };
     let mut valid: Vec<bool> = cands
         .iter()
         .map(|c| {
             c.class != MISSING
                 && (c.len() >= theta_min
-                    || (cfg.anchor_valid_classes && class_stats.is_valid(c.class, cfg)))
+                    || (cfg.anchor_valid_classes && class_stats.is_valid(c.class, cfg))
+                    || short_anchor(c))
         })
         .collect();
     if valid.iter().any(|&v| v) {
@@ -584,14 +646,18 @@ fn phase2(
                 counted[s] = true;
             }
         }
+        // The anchors' sites not yet counted, as (c, c): one entry update
+        // for all of them.
+        let mut anchor_sites = 0;
         for &a in &reg.anchors {
             for &s in &p.cands[a].sites {
                 if !counted[s] {
-                    assoc.add(c, c, 1);
+                    anchor_sites += 1;
                     counted[s] = true;
                 }
             }
         }
+        assoc.add(c, c, anchor_sites);
         resolved[r] = true;
         st.phase2_merges += 1;
         st.phase2_sites += reg.sites.len();
@@ -675,4 +741,56 @@ fn resolve<S: Strategy>(
         return;
     }
     strategy.rule3(pass, reg, &hist, labels, st);
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::aag::class_id::ids;
+
+    #[test]
+    fn each_run_is_reported_once_with_its_length() {
+        let mut got = Vec::new();
+        for_each_run([1, 1, 2, 2, 2, 1, 3].into_iter(), |x, n| got.push((x, n)));
+        assert_eq!(got, [(1, 2), (2, 3), (1, 1), (3, 1)]);
+        let mut none: Vec<(u8, u64)> = Vec::new();
+        for_each_run(std::iter::empty::<u8>(), |x, n| none.push((x, n)));
+        assert!(none.is_empty());
+    }
+
+    #[test]
+    fn histogram_counts_every_observed_site_of_the_region() {
+        let c = ClassId::new;
+        let raw = [c(0), c(0), MISSING, c(2), c(0), c(2), c(2), MISSING, c(1)];
+        let sites = [8, 0, 1, 2, 3, 4, 5, 6];
+        let h = Histogram::of(&raw, &sites);
+        assert_eq!(h.observed, 7);
+        let counts: Vec<(ClassId, usize)> = h.counts.into_iter().collect();
+        assert_eq!(counts, [(c(0), 3), (c(1), 1), (c(2), 3)]);
+    }
+
+    #[test]
+    fn pairs_counted_by_runs_equal_site_by_site() {
+        let m = MISSING.get();
+        let raw = ids(&[0, 0, 1, m, 1, 2, 2, 0, 0, 0]);
+        let labels = ids(&[0, 0, 0, 0, 2, 2, 2, 2, 0, 0]);
+        let mut counted = vec![false; raw.len()];
+        counted[1] = true;
+        counted[6] = true;
+        let mut by_runs = AssocTable::new(3);
+        let mut marks = counted.clone();
+        count_pairs(&raw, &labels, &mut marks, &mut by_runs);
+        let mut by_sites = AssocTable::new(3);
+        for s in 0..raw.len() {
+            if !counted[s] && raw[s] != MISSING {
+                by_sites.add(raw[s], labels[s], 1);
+            }
+        }
+        assert_eq!(by_runs, by_sites);
+        assert_eq!(by_runs.count(raw[0], labels[0]), 3);
+        assert_eq!(
+            marks,
+            [true, true, true, false, true, true, true, true, true, true]
+        );
+    }
 }
