@@ -235,8 +235,14 @@ pub struct BuilderConfig {
     /// that the fraction is below `at_least` sites, [`Extent::floored`]):
     /// [`BuilderConfig::at_sites`] turns it off elsewhere; with an
     /// absolute Θmin it applies as set (`aag build/run --theta-min` set it
-    /// off). Default [`DEFAULT_SHORT_ANCHORS`].
-    #[serde(skip_serializing_if = "ShortAnchors::is_off")]
+    /// off). Default [`DEFAULT_SHORT_ANCHORS`]. Written only when on, so
+    /// a document or config without the field reads as `off` (what wrote
+    /// it: a document round-trips exactly, and a parameter set without it
+    /// is the paper's rule, as `--theta-min` is).
+    #[serde(
+        default = "ShortAnchors::off",
+        skip_serializing_if = "ShortAnchors::is_off"
+    )]
     pub short_anchors: ShortAnchors,
 }
 
@@ -280,6 +286,10 @@ pub enum ShortAnchors {
 }
 
 impl ShortAnchors {
+    fn off() -> Self {
+        ShortAnchors::Off
+    }
+
     fn is_off(&self) -> bool {
         *self == ShortAnchors::Off
     }
