@@ -352,14 +352,7 @@ pub fn mean_s_in(
     demerit: &crate::metrics::DemeritConfig,
     progress: &dyn crate::progress::Progress,
 ) -> Result<f64> {
-    let sets = raw_model_bases(exp, progress)?;
-    let res = super::run_model_bases(
-        &sets,
-        builder,
-        demerit,
-        &crate::baseline::BaselineConfig::default(),
-    )?;
-    Ok(res.iter().map(|r| r.metrics.s_in).sum::<f64>() / res.len().max(1) as f64)
+    Ok(mean_raw_census(exp, builder, demerit, progress)?.0)
 }
 
 /// Calibration: S(I) at each of `grid` (ascending noise scales), then
