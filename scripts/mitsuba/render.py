@@ -14,9 +14,13 @@ The ground truth is aag's (`aag synth --face-shades`): our geometry with the
 same camera, and the contrast rule read from this renderer: for every view
 a shape-index pass says which patch each pixel sees, and the grey level of a
 patch is the median over its interior (2 px in from its outline) in the
-noise-free render; the floor's is the median of a ring 3-10 px around the
-silhouette. An edge counts when its two sides differ by at least
-`min_contrast_grey`, as for our renderer.
+noise-free render, and so is each of its display-encoded channels (its
+colour); the floor's are the medians of a ring 3-10 px around the
+silhouette. An edge counts, and two adjacent faces (or a face and the
+floor) are two regions, when their colours differ by at least
+`min_contrast_grey` in some channel (the largest channel difference, which
+is never below the grey difference: equal-grey faces of different hue are
+apart), as for our renderer.
 
 Output (the layout of `aag synth`):
   OUT/<level>/<object>/img_000.png ...   (JPEG with --jpeg-fixture)
@@ -251,10 +255,12 @@ def dilate(mask, k):
 
 
 def measure(clean, ids, patch_of_index, floor_index):
-    """Face shades of one view: median grey of each patch's interior, and of
-    the floor ring around the silhouette."""
-    grey = clean.astype(np.float64) @ LUMA
-    patches = {}
+    """Face shades of one view: the median grey and the median of each
+    display-encoded channel (sRGB 0-255) of each patch's interior, and of the
+    floor ring around the silhouette."""
+    rgb = clean.astype(np.float64)
+    grey = rgb @ LUMA
+    patches, colours = {}, {}
     obj = np.zeros(ids.shape, bool)
     for idx, patch in patch_of_index.items():
         m = ids == idx
@@ -264,11 +270,15 @@ def measure(clean, ids, patch_of_index, floor_index):
         inner = shift_and(m, INTERIOR_ERODE_PX)
         use = inner if inner.sum() >= 5 else m
         patches[str(patch)] = round(float(np.median(grey[use])), 2)
+        colours[str(patch)] = [round(float(c), 2) for c in np.median(rgb[use], axis=0)]
     ring = dilate(obj, RING_PX[1]) & ~dilate(obj, RING_PX[0]) & (ids == floor_index)
     if not ring.any():
         ring = ids == floor_index
-    background = float(np.median(grey[ring])) if ring.any() else float(np.median(grey))
-    return patches, round(background, 2), obj
+    if not ring.any():
+        ring = np.ones(ids.shape, bool)
+    background = round(float(np.median(grey[ring])), 2)
+    background_colour = [round(float(c), 2) for c in np.median(rgb[ring], axis=0)]
+    return patches, background, obj, colours, background_colour
 
 
 def main():
@@ -340,7 +350,8 @@ def main():
                 patch_of_index = {i + 1: int(k.split("_")[1]) for i, k in enumerate(order)
                                   if k.startswith("patch_")}
                 floor_index = order.index("floor") + 1
-                patches, background, obj = measure(clean, ids, patch_of_index, floor_index)
+                patches, background, obj, colours, background_colour = measure(
+                    clean, ids, patch_of_index, floor_index)
                 # Self-check: Mitsuba's silhouette lies where our camera
                 # projects the mesh (bounding boxes within SILHOUETTE_CHECK_PX;
                 # a thin tip can fall between the shape-index pass's samples).
@@ -353,7 +364,8 @@ def main():
                     if off > SILHOUETTE_CHECK_PX:
                         sys.exit(f"error: {name} step {step}: Mitsuba's silhouette is {off:.1f} px "
                                  "from aag's projection (camera mismatch)")
-                views.append({"step": step, "background": background, "patches": patches})
+                views.append({"step": step, "background": background, "patches": patches,
+                              "background_colour": background_colour, "colours": colours})
                 for lv in levels:
                     sigma, bl, jpeg = LEVELS[lv]
                     img = sensor(clean, sigma, bl, jpeg, view_rng(a.seed, name, step, lv))

@@ -178,6 +178,25 @@ impl FaceShades {
                     ));
                 }
             }
+            if let Some(c) = v.background_colour {
+                if !c.iter().all(|&g| grey_ok(g)) {
+                    return Err(format!(
+                        "views[{k}].background_colour: {c:?} is not a colour in [0, 255]"
+                    ));
+                }
+            }
+            for (&p, c) in &v.colours {
+                if !v.patches.contains_key(&p) {
+                    return Err(format!(
+                        "views[{k}].colours: patch {p} has a colour but no grey level"
+                    ));
+                }
+                if !c.iter().all(|&g| grey_ok(g)) {
+                    return Err(format!(
+                        "views[{k}].colours[{p}]: {c:?} is not a colour in [0, 255]"
+                    ));
+                }
+            }
         }
         Ok(doc)
     }
@@ -216,6 +235,18 @@ mod tests {
             (ok.replace("\"step\":1", "\"step\":5"), "views[1].step"),
             (ok.replace("\"0\":80.5", "\"99\":80.5"), "patch 99"),
             (ok.replace("80.5", "300"), "grey level"),
+            (
+                ok.replace("{\"0\":80.5}", "{\"0\":80.5},\"colours\":{\"0\":[90,80,400]}"),
+                "views[0].colours[0]",
+            ),
+            (
+                ok.replace("{\"0\":80.5}", "{\"0\":80.5},\"colours\":{\"3\":[90,80,70]}"),
+                "no grey level",
+            ),
+            (
+                ok.replace("{\"0\":80.5}", "{\"0\":80.5},\"background_colour\":[1,2,-3]"),
+                "background_colour",
+            ),
             ("[]".to_string(), "not a face-shades"),
         ] {
             let e = FaceShades::parse(&bad, &m, 2).unwrap_err();

@@ -257,6 +257,12 @@ const LUMA: [f32; 3] = [0.2126, 0.7152, 0.0722];
 /// model evaluated at one normal. The ground truth uses it to decide which
 /// edges and regions have contrast (geometry and lighting, never pixels).
 pub fn surface_grey(m: &Material, n: &Vec3, light: &Lighting, view: &Vec3) -> f32 {
+    luma_of_linear(surface_linear(m, n, light, view))
+}
+
+/// The linear RGB of an unshadowed surface ([`surface_grey`] before the
+/// display gamma and the grey conversion).
+fn surface_linear(m: &Material, n: &Vec3, light: &Lighting, view: &Vec3) -> [f32; 3] {
     let key_dir = light.key_dir.normalize();
     let fill_dir = light.fill_dir.normalize();
     let half_vec = (key_dir + *view).normalize();
@@ -271,7 +277,26 @@ pub fn surface_grey(m: &Material, n: &Vec3, light: &Lighting, view: &Vec3) -> f3
     } else {
         0.0
     };
-    luma_of_linear(m.albedo.map(|a| a * diff + spec))
+    m.albedo.map(|a| a * diff + spec)
+}
+
+/// The display-encoded colour (0–255 per channel, after the display
+/// gamma) of an unshadowed surface, as [`surface_grey`] takes it: the
+/// ground truth's colour contrast rule compares these channel by channel.
+pub fn surface_colour(m: &Material, n: &Vec3, light: &Lighting, view: &Vec3) -> [f32; 3] {
+    encode_linear(surface_linear(m, n, light, view))
+}
+
+/// The display-encoded colour of the unshadowed turntable top under `light`.
+pub fn ground_colour(light: &Lighting) -> [f32; 3] {
+    let e = AMBIENT
+        + light.key_dir.normalize().z.max(0.0) as f32 * light.key
+        + light.fill_dir.normalize().z.max(0.0) as f32 * light.fill;
+    encode_linear(GROUND_ALBEDO.map(|a| a * e))
+}
+
+fn encode_linear(c: [f32; 3]) -> [f32; 3] {
+    c.map(|v| v.clamp(0.0, 1.0).powf(1.0 / 2.2) * 255.0)
 }
 
 /// The grey level of the unshadowed turntable top under `light` (what

@@ -23,7 +23,7 @@ use serde::{Deserialize, Serialize};
 use super::camera::{Projector, TurntableCamera};
 use super::mesh::Vec3;
 use super::raster::{Buffers, NONE};
-use super::render::{ground_grey, surface_grey, Lighting};
+use super::render::{ground_colour, surface_colour, Lighting};
 use super::Model;
 use crate::features::config::DetectorConfig;
 
@@ -34,8 +34,8 @@ const SAMPLE_SPACING_PX: f64 = 0.75;
 const VISIBILITY_DEPTH_TOLERANCE_PX: f64 = 2.0;
 /// Visible edge pieces shorter than this are dropped before merging.
 const MIN_PIECE_PX: f64 = 0.5;
-/// Distance (pixels) across an edge at which the grey levels of its two
-/// sides are compared for the contrast criterion.
+/// Distance (pixels) across an edge at which the colours of its two sides
+/// are compared for the contrast criterion.
 const CONTRAST_PROBE_PX: f64 = 1.5;
 /// Samples taken on a rim to measure its visible fraction.
 const RIM_SAMPLES: usize = 48;
@@ -207,9 +207,11 @@ impl Visibility<'_> {
 /// Measured shades of one view, for a truth whose contrast rule reads
 /// another renderer's image instead of our shading model (the Mitsuba
 /// development source, `scripts/mitsuba/`): the grey level (0–255, the
-/// detectors' Rec. 709 grey of the display-encoded image) of each visible
-/// surface patch's interior and of the floor around the object, measured
-/// on a noise-free render.
+/// detectors' Rec. 709 grey of the display-encoded image) and the colour
+/// (the median of each display-encoded channel) of each visible surface
+/// patch's interior and of the floor around the object, measured on a
+/// noise-free render. A document without colours (written before the
+/// colour rule) is read as grey: each colour is its grey in all channels.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ViewShades {
     /// Turntable step.
@@ -220,6 +222,49 @@ pub struct ViewShades {
     /// render; a patch missing here has unknown shade, and its edges count
     /// as having contrast (the geometric truth).
     pub patches: std::collections::BTreeMap<u32, f32>,
+    /// Colour (sRGB 0–255 per channel) of the floor around the silhouette;
+    /// absent: the grey `background` in every channel.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub background_colour: Option<[f32; 3]>,
+    /// Colour of each patch in `patches`; a patch missing here has its grey
+    /// in every channel.
+    #[serde(default, skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub colours: std::collections::BTreeMap<u32, [f32; 3]>,
+}
+
+impl ViewShades {
+    /// The floor's colour.
+    fn ground(&self) -> Colour {
+        self.background_colour.unwrap_or([self.background; 3])
+    }
+
+    /// A patch's colour (NaN: not measured).
+    fn patch(&self, patch: u32) -> Colour {
+        match (self.colours.get(&patch), self.patches.get(&patch)) {
+            (Some(&c), _) => c,
+            (None, Some(&g)) => [g; 3],
+            (None, None) => [f32::NAN; 3],
+        }
+    }
+}
+
+/// A display-encoded colour, 0–255 per channel (NaN: unknown).
+type Colour = [f32; 3];
+
+/// The contrast rule's colour distance: the largest difference of one
+/// channel (sRGB 0–255). It is never below the grey (Rec. 709 luma)
+/// difference, since the luma weights are positive and sum to 1, so two
+/// faces of equal grey and different hue are apart, and a face is joined
+/// to the floor only when every channel is within the threshold
+/// (`min_contrast_grey`, the paper's contrast on the thresholded gradient
+/// image). NaN when either colour is unknown.
+pub fn colour_distance(a: [f32; 3], b: [f32; 3]) -> f32 {
+    let d = (0..3).map(|k| (a[k] - b[k]).abs());
+    if a.iter().chain(&b).any(|x| x.is_nan()) {
+        f32::NAN
+    } else {
+        d.fold(0.0, f32::max)
+    }
 }
 
 /// Computes the ground truth of `model` at turntable step `step`.
@@ -267,7 +312,7 @@ pub fn truth_detail_with(
 
 /// One view of a model rasterised for the truth: the projected vertices,
 /// which triangles face the camera, the depth and face-id buffer, and the
-/// grey level of each triangle for the contrast rule.
+/// colour of each triangle for the contrast rule.
 struct RasterView {
     /// Screen position and depth of each vertex.
     screen: Vec<[f64; 3]>,
@@ -275,10 +320,10 @@ struct RasterView {
     front: Vec<bool>,
     /// Depth and triangle id per pixel.
     buf: Buffers,
-    /// Grey level of each triangle (NaN: unknown, always in contrast).
-    tri_grey: Vec<f32>,
-    /// Grey level of the background.
-    ground: f32,
+    /// Colour of each triangle (NaN: unknown, always in contrast).
+    tri_colour: Vec<Colour>,
+    /// Colour of the background.
+    ground: Colour,
 }
 
 impl RasterView {
@@ -317,18 +362,17 @@ impl RasterView {
         // under the nominal studio lights, the background the turntable top;
         // or the measured shades (NaN: unknown, always in contrast).
         let light = Lighting::studio(0.0, 0.0, 1.0);
-        let ground = shades.map_or_else(|| ground_grey(&light), |s| s.background);
-        let tri_grey: Vec<f32> = (0..mesh.triangles.len())
+        let ground = shades.map_or_else(|| ground_colour(&light), ViewShades::ground);
+        let tri_colour: Vec<Colour> = (0..mesh.triangles.len())
             .map(|t| {
                 if !front[t] {
                     ground
                 } else if let Some(s) = shades {
-                    let patch = mesh.triangles[t].patch;
-                    s.patches.get(&patch).copied().unwrap_or(f32::NAN)
+                    s.patch(mesh.triangles[t].patch)
                 } else {
                     let n = proj.turn_vector(&model.face_normals[t]).normalize();
                     let m = &mesh.materials[model.tri_material[t]];
-                    surface_grey(m, &n, &light, &tri_view[t])
+                    surface_colour(m, &n, &light, &tri_view[t])
                 }
             })
             .collect();
@@ -336,31 +380,32 @@ impl RasterView {
             screen,
             front,
             buf,
-            tri_grey,
+            tri_colour,
             ground,
         }
     }
 
-    /// The grey level at pixel (x, y); the background outside the image.
-    fn grey_at(&self, x: f64, y: f64) -> f32 {
+    /// The colour at pixel (x, y); the background outside the image.
+    fn colour_at(&self, x: f64, y: f64) -> Colour {
         let buf = &self.buf;
         if !(x >= 0.0 && y >= 0.0 && x < buf.w as f64 && y < buf.h as f64) {
             return self.ground;
         }
         match buf.id[y as usize * buf.w + x as usize] {
             NONE => self.ground,
-            id => self.tri_grey[id as usize],
+            id => self.tri_colour[id as usize],
         }
     }
 
     /// Whether the two sides of an edge through `p` with unit normal `n`
-    /// differ in grey by at least the contrast threshold.
+    /// differ in colour ([`colour_distance`]) by at least the contrast
+    /// threshold.
     fn contrast(&self, p: [f64; 3], n: [f64; 2], cfg: &DetectorConfig) -> bool {
         let d = CONTRAST_PROBE_PX;
-        let g1 = self.grey_at(p[0] + d * n[0], p[1] + d * n[1]);
-        let g2 = self.grey_at(p[0] - d * n[0], p[1] - d * n[1]);
+        let c1 = self.colour_at(p[0] + d * n[0], p[1] + d * n[1]);
+        let c2 = self.colour_at(p[0] - d * n[0], p[1] - d * n[1]);
         // An unknown (NaN) shade counts as contrast.
-        let diff = (g1 - g2).abs() as f64;
+        let diff = colour_distance(c1, c2) as f64;
         diff.is_nan() || diff >= cfg.min_contrast_grey
     }
 
@@ -421,10 +466,12 @@ impl RasterView {
 
     /// Areas (pixels) of the visible connected regions, largest first:
     /// connected components of equal patch id, after joining adjacent
-    /// patches (and patches next to the turntable top) whose mean grey
-    /// levels differ by less than the contrast threshold.
+    /// patches (and patches next to the turntable top) whose mean colours
+    /// differ by less than the contrast threshold ([`colour_distance`]:
+    /// every channel within it).
     fn region_areas(&self, model: &Model, cam: &TurntableCamera, cfg: &DetectorConfig) -> Vec<u32> {
-        let (mesh, buf, tri_grey, ground) = (&model.mesh, &self.buf, &self.tri_grey, self.ground);
+        let (mesh, buf, tri_colour, ground) =
+            (&model.mesh, &self.buf, &self.tri_colour, self.ground);
         let npatch = mesh.patches.len() + 1; // 0 = background
         let patch_at = |i: usize| -> usize {
             match buf.id[i] {
@@ -432,21 +479,24 @@ impl RasterView {
                 id => mesh.triangles[id as usize].patch as usize + 1,
             }
         };
-        let mut sum = vec![0.0f64; npatch];
+        let mut sum = vec![[0.0f64; 3]; npatch];
         let mut count = vec![0u32; npatch];
         for i in 0..buf.id.len() {
             let p = patch_at(i);
             if p != 0 {
-                sum[p] += tri_grey[buf.id[i] as usize] as f64;
+                let c = tri_colour[buf.id[i] as usize];
+                for k in 0..3 {
+                    sum[p][k] += c[k] as f64;
+                }
                 count[p] += 1;
             }
         }
-        let mean: Vec<f64> = (0..npatch)
+        let mean: Vec<Colour> = (0..npatch)
             .map(|p| {
                 if p == 0 || count[p] == 0 {
-                    ground as f64
+                    ground
                 } else {
-                    sum[p] / count[p] as f64
+                    sum[p].map(|v| (v / count[p] as f64) as f32)
                 }
             })
             .collect();
@@ -470,7 +520,7 @@ impl RasterView {
                 .flatten()
                 {
                     let q = patch_at(j);
-                    if p != q && (mean[p] - mean[q]).abs() < cfg.min_contrast_grey {
+                    if p != q && (colour_distance(mean[p], mean[q]) as f64) < cfg.min_contrast_grey {
                         let (rp, rq) = (root(&mut parent, p), root(&mut parent, q));
                         // The smaller root wins, so the background (0) stays 0.
                         parent[rp.max(rq)] = rp.min(rq);
@@ -562,6 +612,52 @@ mod tests {
 
     fn seg(a: [f64; 2], b: [f64; 2]) -> Segment {
         Segment { a, b }
+    }
+
+    /// Shades of one view in which every patch has grey `grey(patch)` and,
+    /// when `colour` is given, the colour `colour(patch)`; the floor grey
+    /// 100 (colour 100, 100, 100).
+    fn shades_of(
+        model: &Model,
+        grey: impl Fn(u32) -> f32,
+        colour: Option<&dyn Fn(u32) -> [f32; 3]>,
+    ) -> ViewShades {
+        let n = model.mesh.patches.len() as u32;
+        ViewShades {
+            step: 0,
+            background: 100.0,
+            patches: (0..n).map(|p| (p, grey(p))).collect(),
+            background_colour: colour.map(|_| [100.0; 3]),
+            colours: colour.map_or_else(Default::default, |c| (0..n).map(|p| (p, c(p))).collect()),
+        }
+    }
+
+    #[test]
+    fn faces_of_the_floor_grey_and_another_hue_are_regions() {
+        let model = crate::synth::model_by_name("O2").unwrap();
+        let cam = TurntableCamera {
+            steps: 8,
+            ..TurntableCamera::default()
+        };
+        let cfg = DetectorConfig::default();
+        let regions = |s: &ViewShades| truth_detail_with(&model, &cam, 1, &cfg, Some(s)).regions;
+        // Far-apart greys: every visible face is a region.
+        let faces = regions(&shades_of(&model, |p| 130.0 + 15.0 * (p % 8) as f32, None));
+        assert!(faces >= 2, "{faces}");
+        // All faces the floor's grey, grey only: all joined to the floor.
+        assert_eq!(regions(&shades_of(&model, |_| 100.0, None)), 0);
+        // The same greys, each face another hue (a channel 20+ levels from
+        // the floor's, red 25+ levels from every other face's): every face
+        // counts again.
+        let hue = |p: u32| [(40 + 25 * p) as f32, 70.0, 180.0];
+        let shades = shades_of(&model, |_| 100.0, Some(&hue));
+        assert_eq!(regions(&shades), faces);
+        // A colour within the threshold of the floor in every channel is
+        // still background.
+        let near = |_| [110.0, 95.0, 105.0];
+        assert_eq!(regions(&shades_of(&model, |_| 100.0, Some(&near))), 0);
+        assert_eq!(colour_distance([1.0, 2.0, 3.0], [4.0, 2.0, 1.0]), 3.0);
+        assert!(colour_distance([f32::NAN, 0.0, 0.0], [0.0; 3]).is_nan());
     }
 
     #[test]
