@@ -106,10 +106,10 @@ fn median(mut v: Vec<f64>) -> f64 {
     }
 }
 
-/// Both backends on the same 200 views: median ms per image and ratio.
+/// Both backends on the same 200 views: median ms per image and ratio,
+/// at 320×240 and at 640×480 (the detector's pixel lengths ×2, as `aag
+/// tables --size` and `aag extract --work-size` scale them).
 fn side_by_side() {
-    let cfg = ExtractorConfig::default();
-    let cam = TurntableCamera::default();
     let noise = SensorNoise::level(NoiseLevel::Medium);
     let mut backends = vec![Backend::Rust];
     if Backend::OpenCv.available() {
@@ -117,12 +117,25 @@ fn side_by_side() {
     } else {
         eprintln!("(built without --features opencv: Rust backend only)");
     }
-    println!("| view set | backend | median ms / image | rust / opencv | per-feature accuracy % | whole % |");
-    println!("|---|---|---|---|---|---|");
-    for (name, feats) in [
-        ("plane_2", vec![Feature::H, Feature::V, Feature::C]),
-        ("O6", vec![Feature::H, Feature::V, Feature::R]),
-    ] {
+    println!("| view set | size | backend | median ms / image | rust / opencv | per-feature accuracy % | whole % |");
+    println!("|---|---|---|---|---|---|---|");
+    for (size, (name, feats)) in [(320u32, 240u32), (640, 480)]
+        .into_iter()
+        .flat_map(|s| {
+            [
+                ("plane_2", vec![Feature::H, Feature::V, Feature::C]),
+                ("O6", vec![Feature::H, Feature::V, Feature::R]),
+            ]
+            .map(|f| (s, f))
+        })
+    {
+        let cam = TurntableCamera {
+            width: size.0,
+            height: size.1,
+            ..TurntableCamera::default()
+        };
+        let mut cfg = ExtractorConfig::default();
+        cfg.detector = aag::experiment::images::scaled_detector(&cfg.detector, size.0 as f64 / 320.0);
         let m = synth::model_by_name(name).expect("built-in model");
         let imgs: Vec<RgbImage> = (0..cam.steps)
             .map(|s| synth::render_view(&m, &cam, s, &noise, 1).expect("render"))
@@ -165,8 +178,10 @@ fn side_by_side() {
                 .map(|(&k, f)| format!("{} {:.1}", f.name(), 100.0 * k as f64 / n))
                 .collect();
             println!(
-                "| {name} ({} views) | {} | {med:.2} | {ratio} | {} | {:.1} |",
+                "| {name} ({} views) | {}×{} | {} | {med:.2} | {ratio} | {} | {:.1} |",
                 imgs.len(),
+                size.0,
+                size.1,
                 b.name(),
                 acc.join(", "),
                 100.0 * whole as f64 / n

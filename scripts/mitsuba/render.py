@@ -18,9 +18,8 @@ noise-free render, and so is each of its display-encoded channels (its
 colour); the floor's are the medians of a ring 3-10 px around the
 silhouette. An edge counts, and two adjacent faces (or a face and the
 floor) are two regions, when their colours differ by at least
-`min_contrast_grey` in some channel (the largest channel difference, which
-is never below the grey difference: equal-grey faces of different hue are
-apart), as for our renderer.
+`min_contrast_grey` in grey or in hue (aag's `synth::colour_distance`:
+equal-grey faces of different hue are apart), as for our renderer.
 
 Output (the layout of `aag synth`):
   OUT/<level>/<object>/img_000.png ...   (JPEG with --jpeg-fixture)

@@ -47,110 +47,150 @@ pub fn segment(planes: &[GrayImage], t: &DetectorTuning) -> (Vec<u32>, u32) {
         return (Vec::new(), 0);
     }
     let px: Vec<&[u8]> = smoothed.iter().map(|p| p.as_raw().as_slice()).collect();
-    let dist = |a: usize, b: usize| -> f32 {
-        px.iter()
-            .map(|p| {
-                let d = p[a] as f32 - p[b] as f32;
-                d * d
-            })
-            .sum::<f32>()
-            .sqrt()
-    };
-    // Edges e = 2·i (right neighbour) and 2·i + 1 (lower neighbour).
-    let max_bin = (255.0 * (px.len() as f32).sqrt() * WEIGHT_STEPS_PER_LEVEL) as usize + 1;
-    let mut bin_of = vec![u32::MAX; 2 * n];
-    let mut count = vec![0u32; max_bin + 1];
-    for y in 0..h {
-        for x in 0..w {
-            let i = y * w + x;
-            if x + 1 < w {
-                let b = ((dist(i, i + 1) * WEIGHT_STEPS_PER_LEVEL) as usize).min(max_bin);
-                bin_of[2 * i] = b as u32;
-                count[b] += 1;
-            }
-            if y + 1 < h {
-                let b = ((dist(i, i + w) * WEIGHT_STEPS_PER_LEVEL) as usize).min(max_bin);
-                bin_of[2 * i + 1] = b as u32;
-                count[b] += 1;
+    let graph = Grid::sorted(&px, w, h);
+    let roots = graph.join(t);
+    let core = strip_cores(&roots, w, h, t.graph_strip_px as usize);
+    compact_labels(&roots, &core)
+}
+
+/// The 4-connected grid graph of a view, its edges sorted by weight: edge
+/// e = 2·i joins pixel i to its right neighbour, 2·i + 1 to the one below.
+struct Grid {
+    /// Image width.
+    w: usize,
+    /// Weight bin of each edge (`u32::MAX`: no such edge, at the border).
+    bin_of: Vec<u32>,
+    /// The edges in increasing weight (raster order within a bin).
+    order: Vec<u32>,
+}
+
+impl Grid {
+    /// The graph of the smoothed planes `px` (w × h), edge weights the
+    /// Euclidean colour distance, counting-sorted.
+    fn sorted(px: &[&[u8]], w: usize, h: usize) -> Self {
+        let n = w * h;
+        let dist = |a: usize, b: usize| -> f32 {
+            px.iter()
+                .map(|p| {
+                    let d = p[a] as f32 - p[b] as f32;
+                    d * d
+                })
+                .sum::<f32>()
+                .sqrt()
+        };
+        let max_bin = (255.0 * (px.len() as f32).sqrt() * WEIGHT_STEPS_PER_LEVEL) as usize + 1;
+        let mut bin_of = vec![u32::MAX; 2 * n];
+        let mut count = vec![0u32; max_bin + 1];
+        for y in 0..h {
+            for x in 0..w {
+                let i = y * w + x;
+                if x + 1 < w {
+                    let b = ((dist(i, i + 1) * WEIGHT_STEPS_PER_LEVEL) as usize).min(max_bin);
+                    bin_of[2 * i] = b as u32;
+                    count[b] += 1;
+                }
+                if y + 1 < h {
+                    let b = ((dist(i, i + w) * WEIGHT_STEPS_PER_LEVEL) as usize).min(max_bin);
+                    bin_of[2 * i + 1] = b as u32;
+                    count[b] += 1;
+                }
             }
         }
-    }
-    let mut start = vec![0u32; max_bin + 2];
-    for b in 0..=max_bin {
-        start[b + 1] = start[b] + count[b];
-    }
-    let mut order = vec![0u32; start[max_bin + 1] as usize];
-    for (e, &b) in bin_of.iter().enumerate() {
-        if b != u32::MAX {
-            let s = &mut start[b as usize];
-            order[*s as usize] = e as u32;
-            *s += 1;
+        let mut start = vec![0u32; max_bin + 2];
+        for b in 0..=max_bin {
+            start[b + 1] = start[b] + count[b];
         }
+        let mut order = vec![0u32; start[max_bin + 1] as usize];
+        for (e, &b) in bin_of.iter().enumerate() {
+            if b != u32::MAX {
+                let s = &mut start[b as usize];
+                order[*s as usize] = e as u32;
+                *s += 1;
+            }
+        }
+        Grid { w, bin_of, order }
     }
-    let ends = |e: u32| -> (usize, usize) {
+
+    /// The two pixels of edge `e`.
+    fn ends(&self, e: u32) -> (usize, usize) {
         let i = e as usize / 2;
         if e.is_multiple_of(2) {
             (i, i + 1)
         } else {
-            (i, i + w)
+            (i, i + self.w)
         }
-    };
-    let weight = |e: u32| bin_of[e as usize] as f32 / WEIGHT_STEPS_PER_LEVEL;
+    }
 
-    let mut parent: Vec<u32> = (0..n as u32).collect();
-    let mut size = vec![1u32; n];
-    let mut internal = vec![0f32; n];
-    fn find(p: &mut [u32], mut x: u32) -> u32 {
-        while p[x as usize] != x {
-            let g = p[p[x as usize] as usize];
-            p[x as usize] = g;
-            x = g;
-        }
-        x
+    /// The weight of edge `e` (its bin's lower bound).
+    fn weight(&self, e: u32) -> f32 {
+        self.bin_of[e as usize] as f32 / WEIGHT_STEPS_PER_LEVEL
     }
-    let k = t.graph_k.max(0.0);
-    for &e in &order {
-        let (a, b) = ends(e);
-        let (ra, rb) = (find(&mut parent, a as u32), find(&mut parent, b as u32));
-        if ra == rb {
-            continue;
+
+    /// The component root of every pixel: Felzenszwalb–Huttenlocher's
+    /// joins in edge order (`graph_k`), then components below
+    /// `graph_min_size` joined to their lightest neighbour.
+    fn join(&self, t: &DetectorTuning) -> Vec<u32> {
+        let n = self.bin_of.len() / 2;
+        let mut parent: Vec<u32> = (0..n as u32).collect();
+        let mut size = vec![1u32; n];
+        let mut internal = vec![0f32; n];
+        fn find(p: &mut [u32], mut x: u32) -> u32 {
+            while p[x as usize] != x {
+                let g = p[p[x as usize] as usize];
+                p[x as usize] = g;
+                x = g;
+            }
+            x
         }
-        let wt = weight(e);
-        let (ia, ib) = (ra as usize, rb as usize);
-        let ta = internal[ia] + k / size[ia] as f32;
-        let tb = internal[ib] + k / size[ib] as f32;
-        if wt <= ta.min(tb) {
-            let (keep, gone) = if size[ia] >= size[ib] {
-                (ia, ib)
-            } else {
-                (ib, ia)
-            };
-            parent[gone] = keep as u32;
-            size[keep] += size[gone];
-            internal[keep] = wt.max(internal[keep]).max(internal[gone]);
-        }
-    }
-    let min_size = t.graph_min_size;
-    if min_size > 1 {
-        for &e in &order {
-            let (a, b) = ends(e);
+        let k = t.graph_k.max(0.0);
+        for &e in &self.order {
+            let (a, b) = self.ends(e);
             let (ra, rb) = (find(&mut parent, a as u32), find(&mut parent, b as u32));
-            if ra != rb && (size[ra as usize] < min_size || size[rb as usize] < min_size) {
-                let (keep, gone) = if size[ra as usize] >= size[rb as usize] {
-                    (ra, rb)
+            if ra == rb {
+                continue;
+            }
+            let wt = self.weight(e);
+            let (ia, ib) = (ra as usize, rb as usize);
+            let ta = internal[ia] + k / size[ia] as f32;
+            let tb = internal[ib] + k / size[ib] as f32;
+            if wt <= ta.min(tb) {
+                let (keep, gone) = if size[ia] >= size[ib] {
+                    (ia, ib)
                 } else {
-                    (rb, ra)
+                    (ib, ia)
                 };
-                parent[gone as usize] = keep;
-                size[keep as usize] += size[gone as usize];
+                parent[gone] = keep as u32;
+                size[keep] += size[gone];
+                internal[keep] = wt.max(internal[keep]).max(internal[gone]);
             }
         }
+        let min_size = t.graph_min_size;
+        if min_size > 1 {
+            for &e in &self.order {
+                let (a, b) = self.ends(e);
+                let (ra, rb) = (find(&mut parent, a as u32), find(&mut parent, b as u32));
+                if ra != rb && (size[ra as usize] < min_size || size[rb as usize] < min_size) {
+                    let (keep, gone) = if size[ra as usize] >= size[rb as usize] {
+                        (ra, rb)
+                    } else {
+                        (rb, ra)
+                    };
+                    parent[gone as usize] = keep;
+                    size[keep as usize] += size[gone as usize];
+                }
+            }
+        }
+        (0..n as u32).map(|i| find(&mut parent, i)).collect()
     }
-    let roots: Vec<u32> = (0..n as u32).map(|i| find(&mut parent, i)).collect();
-    // Strips: a component none of whose pixels lies farther than
-    // `graph_strip_px` from another component (the blended pixels along a
-    // silhouette or crease, a penumbra) is boundary, not a region.
-    let r = t.graph_strip_px as usize;
+}
+
+/// Which component roots are regions rather than strips: a component none
+/// of whose pixels lies farther than `r` px (`graph_strip_px`) from
+/// another component (the blended pixels along a silhouette or crease, a
+/// penumbra) is boundary, not a region. Indexed by root; `r` = 0 keeps
+/// every component.
+fn strip_cores(roots: &[u32], w: usize, h: usize, r: usize) -> Vec<bool> {
+    let n = w * h;
     let mut core = vec![r == 0; n];
     if r > 0 {
         // Distance (Chebyshev, capped at r + 1) to the nearest pixel of
@@ -187,6 +227,13 @@ pub fn segment(planes: &[GrayImage], t: &DetectorTuning) -> (Vec<u32>, u32) {
             }
         }
     }
+    core
+}
+
+/// Labels 1..=m in raster order of each kept component's first pixel, 0
+/// on the pixels of components not in `core`.
+fn compact_labels(roots: &[u32], core: &[bool]) -> (Vec<u32>, u32) {
+    let n = roots.len();
     let mut compact = vec![0u32; n];
     let mut labels = vec![0u32; n];
     let mut m = 0u32;

@@ -22,6 +22,8 @@ use opencv::prelude::*;
 
 use super::edges::{self, Gradient};
 use super::lines::HoughLine;
+use super::config::DetectorConfig;
+use super::tuning::DetectorTuning;
 use super::{
     circles, lines, regions, scene, ExtractorConfig, Feature, FeatureCounts, MIN_IMAGE_SIDE,
 };
@@ -153,147 +155,195 @@ pub fn detect_planes(
     let region_edges = want(Feature::R) && t.region_edges;
     let mut edges = Mat::default();
     if want(Feature::H) || want(Feature::V) || want(Feature::C) || region_edges {
-        if gp.len() == 1 {
-            imgproc::canny(
-                &blur(&gp[0].0, edges::CANNY_SIGMA as f64)?,
-                &mut edges,
-                t.canny_low as f64,
-                t.canny_high as f64,
-                3,
-                true,
-            )
-            .map_err(cv)?;
-        } else {
-            // Colour: OpenCV's Canny on the weighted strongest derivative
-            // (rounded to its 16-bit input).
-            let (dx, dy) = planes_gradient(&gp, edges::CANNY_SIGMA as f64, CV_16S)?;
-            let to16 = |v: &[f32]| -> Result<Mat> {
-                let v: Vec<i16> = v.iter().map(|&x| x.round() as i16).collect();
-                let m = Mat::new_rows_cols_with_data(img.height() as i32, img.width() as i32, &v)
-                    .map_err(cv)?;
-                m.try_clone().map_err(cv)
-            };
-            imgproc::canny_derivative(
-                &to16(&dx)?,
-                &to16(&dy)?,
-                &mut edges,
-                t.canny_low as f64,
-                t.canny_high as f64,
-                true,
-            )
-            .map_err(cv)?;
-        }
-        if let Some(k) = known_background {
-            let mut e = to_grey(&edges)?;
-            scene::clear_background_edges(&mut e, k);
-            edges = to_mat(&e)?;
-        }
+        edges = canny_edges(&gp, img.dimensions(), known_background, t)?;
     }
     if want(Feature::H) || want(Feature::V) || want(Feature::C) {
         let edge = to_grey(&edges)?;
         if want(Feature::H) || want(Feature::V) {
-            let votes = (d.min_line_length_px * t.line_vote_fraction)
-                .ceil()
-                .max(2.0) as i32;
-            let mut found: Vector<Vec2f> = Vector::new();
-            imgproc::hough_lines(
-                &edges,
-                &mut found,
-                1.0,
-                std::f64::consts::PI / 180.0,
-                votes,
-                0.0,
-                0.0,
-                0.0,
-                std::f64::consts::PI,
-            )
-            .map_err(cv)?;
-            let cands: Vec<HoughLine> = found
-                .iter()
-                .map(|l| HoughLine {
-                    angle_deg: (l[1] as f64).to_degrees().round(),
-                    r: l[0] as f64,
-                    votes: 0,
-                })
-                .collect();
-            // OpenCV returns lines strongest first; keep that order.
-            let n = cands.len() as u32;
-            let cands: Vec<HoughLine> = cands
-                .into_iter()
-                .enumerate()
-                .map(|(i, l)| HoughLine {
-                    votes: n - i as u32,
-                    ..l
-                })
-                .collect();
-            let cands = lines::cluster(cands, img.dimensions(), vertical, d);
-            let segs = lines::detect_segments_from(&edge, &grad, &cands, vertical, d, t);
-            let (h, v) = lines::count_segments(&segs, vertical, d);
-            out.h = h;
-            out.v = v;
+            (out.h, out.v) = count_lines(&edges, &edge, &grad, vertical, d, t)?;
         }
         if want(Feature::C) {
-            let (rmin, rmax) = circles::radius_range(img.width(), img.height(), d, t);
-            let mut found: Vector<Vec3f> = Vector::new();
-            if rmax >= rmin {
-                let acc = (t.circle_centre_votes_per_px * std::f64::consts::TAU * rmin).max(1.0);
-                let grey_smooth = blur(&gp[0].0, t.smoothing_sigma as f64)?;
-                imgproc::hough_circles(
-                    &grey_smooth,
-                    &mut found,
-                    imgproc::HOUGH_GRADIENT,
-                    1.0,
-                    circles::centre_min_distance(rmin),
-                    t.canny_high as f64,
-                    acc,
-                    rmin.floor() as i32,
-                    rmax.ceil() as i32,
-                )
-                .map_err(cv)?;
-            }
-            let centres: Vec<(f64, f64)> =
-                found.iter().map(|c| (c[0] as f64, c[1] as f64)).collect();
-            let pts = circles::edge_points(&edge, &grad);
-            out.c = circles::verify(&pts, &centres, rmin, rmax, t).len() as u32;
+            out.c = count_circles(&gp[0].0, &edge, &grad, d, t)?;
         }
     }
-    if want(Feature::R) && t.region_segmentation == super::tuning::RegionSegmentation::Graph {
+    if want(Feature::R) {
+        out.r = count_regions(planes, &edges, &grad, region_edges, known_background, d, t)?;
+    }
+    Ok(out)
+}
+
+/// The Canny edge map of a view's gradient planes: OpenCV's Canny on the
+/// blurred grey, or (colour) on the weighted strongest derivative; the
+/// known background's edges cleared.
+fn canny_edges(
+    gp: &[(Mat, f32)],
+    (w, h): (u32, u32),
+    known_background: Option<&[bool]>,
+    t: &DetectorTuning,
+) -> Result<Mat> {
+    let mut edges = Mat::default();
+    if gp.len() == 1 {
+        imgproc::canny(
+            &blur(&gp[0].0, edges::CANNY_SIGMA as f64)?,
+            &mut edges,
+            t.canny_low as f64,
+            t.canny_high as f64,
+            3,
+            true,
+        )
+        .map_err(cv)?;
+    } else {
+        // Colour: OpenCV's Canny on the weighted strongest derivative
+        // (rounded to its 16-bit input).
+        let (dx, dy) = planes_gradient(gp, edges::CANNY_SIGMA as f64, CV_16S)?;
+        let to16 = |v: &[f32]| -> Result<Mat> {
+            let v: Vec<i16> = v.iter().map(|&x| x.round() as i16).collect();
+            let m = Mat::new_rows_cols_with_data(h as i32, w as i32, &v).map_err(cv)?;
+            m.try_clone().map_err(cv)
+        };
+        imgproc::canny_derivative(
+            &to16(&dx)?,
+            &to16(&dy)?,
+            &mut edges,
+            t.canny_low as f64,
+            t.canny_high as f64,
+            true,
+        )
+        .map_err(cv)?;
+    }
+    if let Some(k) = known_background {
+        let mut e = to_grey(&edges)?;
+        scene::clear_background_edges(&mut e, k);
+        edges = to_mat(&e)?;
+    }
+    Ok(edges)
+}
+
+/// h and v: OpenCV's HoughLines on the edge map proposes lines (strongest
+/// first), the shared clustering, segment walk and count decide.
+fn count_lines(
+    edges: &Mat,
+    edge: &GrayImage,
+    grad: &Gradient,
+    vertical: &lines::Vertical,
+    d: &DetectorConfig,
+    t: &DetectorTuning,
+) -> Result<(u32, u32)> {
+    let votes = (d.min_line_length_px * t.line_vote_fraction)
+        .ceil()
+        .max(2.0) as i32;
+    let mut found: Vector<Vec2f> = Vector::new();
+    imgproc::hough_lines(
+        edges,
+        &mut found,
+        1.0,
+        std::f64::consts::PI / 180.0,
+        votes,
+        0.0,
+        0.0,
+        0.0,
+        std::f64::consts::PI,
+    )
+    .map_err(cv)?;
+    // OpenCV returns lines strongest first; keep that order.
+    let n = found.len() as u32;
+    let cands: Vec<HoughLine> = found
+        .iter()
+        .enumerate()
+        .map(|(i, l)| HoughLine {
+            angle_deg: (l[1] as f64).to_degrees().round(),
+            r: l[0] as f64,
+            votes: n - i as u32,
+        })
+        .collect();
+    let cands = lines::cluster(cands, edge.dimensions(), vertical, d);
+    let segs = lines::detect_segments_from(edge, grad, &cands, vertical, d, t);
+    Ok(lines::count_segments(&segs, vertical, d))
+}
+
+/// c: OpenCV's HoughCircles on the smoothed grey proposes centres, the
+/// shared coverage check and suppression decide.
+fn count_circles(
+    grey: &Mat,
+    edge: &GrayImage,
+    grad: &Gradient,
+    d: &DetectorConfig,
+    t: &DetectorTuning,
+) -> Result<u32> {
+    let (rmin, rmax) = circles::radius_range(edge.width(), edge.height(), d, t);
+    let mut found: Vector<Vec3f> = Vector::new();
+    if rmax >= rmin {
+        let acc = (t.circle_centre_votes_per_px * std::f64::consts::TAU * rmin).max(1.0);
+        let grey_smooth = blur(grey, t.smoothing_sigma as f64)?;
+        imgproc::hough_circles(
+            &grey_smooth,
+            &mut found,
+            imgproc::HOUGH_GRADIENT,
+            1.0,
+            circles::centre_min_distance(rmin),
+            t.canny_high as f64,
+            acc,
+            rmin.floor() as i32,
+            rmax.ceil() as i32,
+        )
+        .map_err(cv)?;
+    }
+    let centres: Vec<(f64, f64)> = found.iter().map(|c| (c[0] as f64, c[1] as f64)).collect();
+    let pts = circles::edge_points(edge, grad);
+    Ok(circles::verify(&pts, &centres, rmin, rmax, t).len() as u32)
+}
+
+/// r: the shared graph segmentation, or the interior mask from the shared
+/// colour gradient (minus the Canny edges), OpenCV's labelling, and the
+/// shared classification (border, known background, shadows).
+fn count_regions(
+    planes: &[GrayImage],
+    edges: &Mat,
+    grad: &Gradient,
+    region_edges: bool,
+    known_background: Option<&[bool]>,
+    d: &DetectorConfig,
+    t: &DetectorTuning,
+) -> Result<u32> {
+    let dims = (grad.width, grad.height);
+    if t.region_segmentation == super::tuning::RegionSegmentation::Graph {
         // The graph segmentation is the shared (pure-Rust) one.
         let (labels, n) = super::graph::segment(planes, t);
-        out.r =
-            regions::count_labelled(&labels, n, img.dimensions(), planes, known_background, d, t);
-    } else if want(Feature::R) {
-        // The interior mask from the shared colour gradient, OpenCV's
-        // labelling, the shared classification (border, known background,
-        // shadows).
-        let mut mask = regions::interior_mask(&grad, t);
-        if region_edges {
-            let e = to_grey(&edges)?;
-            for (p, &q) in mask.iter_mut().zip(e.iter()) {
-                if q != 0 {
-                    *p = 0;
-                }
-            }
-        }
-        regions::open_known_background(&mut mask, known_background);
-        let mut labels = Mat::default();
-        let n =
-            imgproc::connected_components(&to_mat(&mask)?, &mut labels, 4, CV_32S).map_err(cv)?;
-        let labels: Vec<u32> = labels
-            .data_typed::<i32>()
-            .map_err(cv)?
-            .iter()
-            .map(|&l| l.max(0) as u32)
-            .collect();
-        out.r = regions::count_labelled(
+        return Ok(regions::count_labelled(
             &labels,
-            (n - 1).max(0) as u32,
-            img.dimensions(),
+            n,
+            dims,
             planes,
             known_background,
             d,
             t,
-        );
+        ));
     }
-    Ok(out)
+    let mut mask = regions::interior_mask(grad, t);
+    if region_edges {
+        let e = to_grey(edges)?;
+        for (p, &q) in mask.iter_mut().zip(e.iter()) {
+            if q != 0 {
+                *p = 0;
+            }
+        }
+    }
+    regions::open_known_background(&mut mask, known_background);
+    let mut labels = Mat::default();
+    let n = imgproc::connected_components(&to_mat(&mask)?, &mut labels, 4, CV_32S).map_err(cv)?;
+    let labels: Vec<u32> = labels
+        .data_typed::<i32>()
+        .map_err(cv)?
+        .iter()
+        .map(|&l| l.max(0) as u32)
+        .collect();
+    Ok(regions::count_labelled(
+        &labels,
+        (n - 1).max(0) as u32,
+        dims,
+        planes,
+        known_background,
+        d,
+        t,
+    ))
 }

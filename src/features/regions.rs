@@ -489,6 +489,11 @@ fn merge_boundary_contrast(
         .filter_map(|(&(a, b), &(sa, sb, n))| {
             let ma = sa.map(|x| (x / n as f64) as f32);
             let mb = sb.map(|x| (x / n as f64) as f32);
+            if colour_view && t.region_merge_colour_rule {
+                // The truth's colour rule on the boundary samples.
+                let d = crate::synth::colour_distance(ma, mb);
+                return (d < t.region_merge_contrast).then_some((d, a, b));
+            }
             let d = (grey(ma) - grey(mb)).abs();
             (d < t.region_merge_contrast && chroma_close(ma, mb)).then_some((d, a, b))
         })
@@ -623,6 +628,11 @@ fn merge_boundary_fit(
         } else {
             (grey(ca) - grey(cb)).abs()
         };
+        if colour_view && t.region_merge_colour_rule && !against_floor {
+            // The truth's colour rule on the fits.
+            let d = crate::synth::colour_distance(ca, cb);
+            return (d < t.region_step_contrast).then_some(d);
+        }
         let grey_only = !colour_view || against_floor;
         (d < t.region_step_contrast && (grey_only || chroma_close(ca, cb, t))).then_some(d)
     };
@@ -736,11 +746,21 @@ fn merge_low_contrast(
         }
         (0..2).all(|k| (ma[k] / sa - mb[k] / sb).abs() <= t.region_merge_chroma)
     };
+    // The truth's colour rule (`region_merge_colour_rule`): grey and hue
+    // difference of the mean colours, which no chromaticity test needs.
+    let max_channel = planes == 3 && t.region_merge_colour_rule;
+    let dist = |a: &Component, b: &Component| {
+        if max_channel {
+            crate::synth::colour_distance(a.mean(3), b.mean(3))
+        } else {
+            (grey(a) - grey(b)).abs()
+        }
+    };
     let mut order: Vec<(f32, usize, usize)> = pairs
         .iter()
         .map(|&(a, b)| {
             let (a, b) = (a as usize, b as usize);
-            ((grey(&comps[a]) - grey(&comps[b])).abs(), a, b)
+            (dist(&comps[a], &comps[b]), a, b)
         })
         .filter(|&(d, _, _)| d < t.region_merge_contrast)
         .collect();
@@ -751,9 +771,9 @@ fn merge_low_contrast(
             continue;
         }
         let (ca, cb) = (&comps[ra], &comps[rb]);
-        let grey_only = t.region_background_grey_only && (ca.background || cb.background);
-        if (grey(ca) - grey(cb)).abs() >= t.region_merge_contrast
-            || !(grey_only || close_chroma(ca, cb))
+        let grey_only =
+            max_channel || (t.region_background_grey_only && (ca.background || cb.background));
+        if dist(ca, cb) >= t.region_merge_contrast || !(grey_only || close_chroma(ca, cb))
         {
             continue;
         }
@@ -1303,6 +1323,48 @@ mod tests {
         assert_eq!(
             count_labelled(&labels, 3, (w, h), &planes, Some(&known), &cfg, &t),
             0
+        );
+    }
+
+    #[test]
+    fn a_muted_face_of_the_floors_grey_is_a_region_by_the_colour_rule() {
+        // 12×8: the border floor (label 1) around a muted yellow face (2,
+        // cols 3..8, rows 2..5) inside a boundary ring: its grey 10 levels
+        // above the floor's and its chromaticity 0.035 from it (within
+        // `region_merge_chroma`), its blue 31 levels below the floor's.
+        let (w, h) = (12u32, 8u32);
+        let mut labels = vec![1u32; 96];
+        let mut planes = vec![GrayImage::from_pixel(w, h, Luma([0])); 3];
+        for y in 0..8usize {
+            for x in 0..12usize {
+                let i = y * 12 + x;
+                let (l, c) = match (x, y) {
+                    (3..=8, 2..=5) => (2, [150u8, 150, 100]),
+                    (2..=9, 1..=6) => (0, [0, 0, 0]),
+                    _ => (1, [138, 136, 131]),
+                };
+                labels[i] = l;
+                for (p, v) in planes.iter_mut().zip(c) {
+                    p.as_mut()[i] = v;
+                }
+            }
+        }
+        let cfg = DetectorConfig {
+            min_region_area_px: 1,
+            ..Default::default()
+        };
+        let grey_and_chroma = DetectorTuning::default();
+        assert_eq!(
+            count_labelled(&labels, 2, (w, h), &planes, None, &cfg, &grey_and_chroma),
+            0
+        );
+        let colour_rule = DetectorTuning {
+            region_merge_colour_rule: true,
+            ..DetectorTuning::default()
+        };
+        assert_eq!(
+            count_labelled(&labels, 2, (w, h), &planes, None, &cfg, &colour_rule),
+            1
         );
     }
 

@@ -169,6 +169,12 @@ pub struct DetectorTuning {
     /// `min_contrast_grey` of the turntable top is background, whatever its
     /// hue); between two object regions chromaticity still separates.
     pub region_background_grey_only: bool,
+    /// Colour views: the joining by mean colour (`region_merge_contrast`)
+    /// reads the truth's colour rule — grey and hue difference of the mean
+    /// colours below the contrast (the truth's `min_contrast_grey`,
+    /// `synth::colour_distance`) — instead of the grey difference and
+    /// `region_merge_chroma`.
+    pub region_merge_colour_rule: bool,
     /// The `fit` boundary step below which two neighbouring regions are
     /// pieces of one face (grey levels; the truth's `min_contrast_grey`
     /// is 14 between faces).
@@ -251,6 +257,7 @@ impl Default for DetectorTuning {
             region_boundary_step: BoundaryStep::Samples,
             region_fit_min_px: 30,
             region_background_grey_only: false,
+            region_merge_colour_rule: false,
             region_step_contrast: 14.0,
             region_fit_first: false,
             floor_from_border: false,

@@ -251,20 +251,41 @@ impl ViewShades {
 /// A display-encoded colour, 0–255 per channel (NaN: unknown).
 type Colour = [f32; 3];
 
-/// The contrast rule's colour distance: the largest difference of one
-/// channel (sRGB 0–255). It is never below the grey (Rec. 709 luma)
-/// difference, since the luma weights are positive and sum to 1, so two
-/// faces of equal grey and different hue are apart, and a face is joined
-/// to the floor only when every channel is within the threshold
-/// (`min_contrast_grey`, the paper's contrast on the thresholded gradient
-/// image). NaN when either colour is unknown.
+/// Rec. 709 luma weights (the `image` crate's `to_luma8`, the detectors'
+/// grey).
+const LUMA: [f32; 3] = [0.2126, 0.7152, 0.0722];
+
+/// Below this grey level (of the pair's mean) a colour's hue is noise and
+/// [`colour_distance`] reads grey alone (the detectors' chromaticity tests
+/// stop at the same level, `regions`).
+pub const HUE_MIN_GREY: f32 = 8.0;
+
+/// The contrast rule's colour distance (sRGB 0–255): the larger of the
+/// grey (Rec. 709 luma) difference and the **hue difference** — the
+/// largest channel difference once both colours are scaled to the pair's
+/// mean grey. Shading scales a paint's display-encoded channels together
+/// (the gamma is a power law), so two faces of one paint differ by their
+/// grey alone, as before; two faces of equal grey and different hue, or a
+/// face and the floor of different hue, are as far apart as their
+/// channels. Compared with `min_contrast_grey` (the paper's contrast on
+/// the thresholded gradient image): a face is joined to the floor (is
+/// background) only when both its grey and its hue are within it. NaN
+/// when either colour is unknown.
 pub fn colour_distance(a: [f32; 3], b: [f32; 3]) -> f32 {
-    let d = (0..3).map(|k| (a[k] - b[k]).abs());
     if a.iter().chain(&b).any(|x| x.is_nan()) {
-        f32::NAN
-    } else {
-        d.fold(0.0, f32::max)
+        return f32::NAN;
     }
+    let grey = |c: [f32; 3]| (0..3).map(|k| LUMA[k] * c[k]).sum::<f32>();
+    let (ga, gb) = (grey(a), grey(b));
+    let dg = (ga - gb).abs();
+    let mean = 0.5 * (ga + gb);
+    if ga < HUE_MIN_GREY || gb < HUE_MIN_GREY {
+        return dg;
+    }
+    let hue = (0..3)
+        .map(|k| (a[k] * mean / ga - b[k] * mean / gb).abs())
+        .fold(0.0, f32::max);
+    dg.max(hue)
 }
 
 /// Computes the ground truth of `model` at turntable step `step`.
@@ -468,7 +489,7 @@ impl RasterView {
     /// connected components of equal patch id, after joining adjacent
     /// patches (and patches next to the turntable top) whose mean colours
     /// differ by less than the contrast threshold ([`colour_distance`]:
-    /// every channel within it).
+    /// grey and hue within it).
     fn region_areas(&self, model: &Model, cam: &TurntableCamera, cfg: &DetectorConfig) -> Vec<u32> {
         let (mesh, buf, tri_colour, ground) =
             (&model.mesh, &self.buf, &self.tri_colour, self.ground);
@@ -647,16 +668,26 @@ mod tests {
         // All faces the floor's grey, grey only: all joined to the floor.
         assert_eq!(regions(&shades_of(&model, |_| 100.0, None)), 0);
         // The same greys, each face another hue (a channel 20+ levels from
-        // the floor's, red 25+ levels from every other face's): every face
-        // counts again.
-        let hue = |p: u32| [(40 + 25 * p) as f32, 70.0, 180.0];
+        // the floor's, red 25+ levels from every other face's; green sets
+        // the grey to the floor's): every face counts again.
+        let hue = |p: u32| {
+            let (r, b) = ((40 + 25 * (p % 8)) as f32, 180.0);
+            [r, (100.0 - 0.2126 * r - 0.0722 * b) / 0.7152, b]
+        };
         let shades = shades_of(&model, |_| 100.0, Some(&hue));
         assert_eq!(regions(&shades), faces);
-        // A colour within the threshold of the floor in every channel is
+        // A colour within the threshold of the floor in grey and hue is
         // still background.
         let near = |_| [110.0, 95.0, 105.0];
         assert_eq!(regions(&shades_of(&model, |_| 100.0, Some(&near))), 0);
-        assert_eq!(colour_distance([1.0, 2.0, 3.0], [4.0, 2.0, 1.0]), 3.0);
+        // Grey of a grey pair; a paint in two shades differs by its grey
+        // alone; equal greys of different hue by their channels.
+        assert!((colour_distance([100.0; 3], [120.0; 3]) - 20.0).abs() < 1e-3);
+        let paint = [200.0, 80.0, 70.0];
+        let darker = paint.map(|c| c * 0.9);
+        let dg = 0.1 * (0.2126 * 200.0 + 0.7152 * 80.0 + 0.0722 * 70.0);
+        assert!((colour_distance(paint, darker) - dg).abs() < 1e-3, "{dg}");
+        assert!(colour_distance([130.0, 90.0, 100.0], [90.0, 106.0, 100.0]) > 39.0);
         assert!(colour_distance([f32::NAN, 0.0, 0.0], [0.0; 3]).is_nan());
     }
 
