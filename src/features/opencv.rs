@@ -20,9 +20,9 @@ use opencv::core::{Mat, Size, Vec2f, Vec3f, Vector, BORDER_REPLICATE, CV_16S, CV
 use opencv::imgproc;
 use opencv::prelude::*;
 
+use super::config::DetectorConfig;
 use super::edges::{self, Gradient};
 use super::lines::HoughLine;
-use super::config::DetectorConfig;
 use super::tuning::DetectorTuning;
 use super::{
     circles, lines, regions, scene, ExtractorConfig, Feature, FeatureCounts, MIN_IMAGE_SIDE,

@@ -773,8 +773,7 @@ fn merge_low_contrast(
         let (ca, cb) = (&comps[ra], &comps[rb]);
         let grey_only =
             max_channel || (t.region_background_grey_only && (ca.background || cb.background));
-        if dist(ca, cb) >= t.region_merge_contrast || !(grey_only || close_chroma(ca, cb))
-        {
+        if dist(ca, cb) >= t.region_merge_contrast || !(grey_only || close_chroma(ca, cb)) {
             continue;
         }
         let (keep, gone) = (ra.min(rb), ra.max(rb));
@@ -1353,15 +1352,16 @@ mod tests {
             min_region_area_px: 1,
             ..Default::default()
         };
-        let grey_and_chroma = DetectorTuning::default();
+        let grey_and_chroma = DetectorTuning {
+            region_merge_colour_rule: false,
+            ..DetectorTuning::default()
+        };
         assert_eq!(
             count_labelled(&labels, 2, (w, h), &planes, None, &cfg, &grey_and_chroma),
             0
         );
-        let colour_rule = DetectorTuning {
-            region_merge_colour_rule: true,
-            ..DetectorTuning::default()
-        };
+        let colour_rule = DetectorTuning::default();
+        assert!(colour_rule.region_merge_colour_rule);
         assert_eq!(
             count_labelled(&labels, 2, (w, h), &planes, None, &cfg, &colour_rule),
             1

@@ -79,7 +79,11 @@ pub struct DetectorTuning {
     /// grey's and its two chromaticity planes' × this weight
     /// ([`super::edges::gradient_planes`]), so two faces of equal grey and
     /// different hue are two regions. 0: grey gradients only (colour still
-    /// feeds the shadow rule).
+    /// feeds the shadow rule); at most 4. 1 since issue #14 session 8 (0.5
+    /// before): under the truth's colour rule a face of the floor's grey
+    /// and another hue is a region, and its boundary a line, which the
+    /// half-weighted chromaticity steps of muted paint did not reach
+    /// (docs/features.md).
     pub colour_gradient_weight: f32,
     /// Cast shadows (colour views): a region whose mean brightness is at
     /// least this fraction of a neighbouring background region's (and at
@@ -173,7 +177,7 @@ pub struct DetectorTuning {
     /// reads the truth's colour rule — grey and hue difference of the mean
     /// colours below the contrast (the truth's `min_contrast_grey`,
     /// `synth::colour_distance`) — instead of the grey difference and
-    /// `region_merge_chroma`.
+    /// `region_merge_chroma`. On since issue #14 session 8.
     pub region_merge_colour_rule: bool,
     /// The `fit` boundary step below which two neighbouring regions are
     /// pieces of one face (grey levels; the truth's `min_contrast_grey`
@@ -238,7 +242,7 @@ impl Default for DetectorTuning {
             region_gradient_threshold: 24.0,
             region_edges: true,
             colour: true,
-            colour_gradient_weight: 0.5,
+            colour_gradient_weight: 1.0,
             shadow_min_ratio: 0.4,
             shadow_chroma_tolerance: 0.03,
             background_tolerance: 24.0,
@@ -257,7 +261,7 @@ impl Default for DetectorTuning {
             region_boundary_step: BoundaryStep::Samples,
             region_fit_min_px: 30,
             region_background_grey_only: false,
-            region_merge_colour_rule: false,
+            region_merge_colour_rule: true,
             region_step_contrast: 14.0,
             region_fit_first: false,
             floor_from_border: false,
@@ -343,7 +347,7 @@ impl DetectorTuning {
             "colour_gradient_weight",
             self.colour_gradient_weight as f64,
             0.0,
-            1.0,
+            4.0,
         )?;
         check("shadow_min_ratio", self.shadow_min_ratio as f64, 0.0, 1.0)?;
         check(

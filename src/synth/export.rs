@@ -236,15 +236,24 @@ mod tests {
             (ok.replace("\"0\":80.5", "\"99\":80.5"), "patch 99"),
             (ok.replace("80.5", "300"), "grey level"),
             (
-                ok.replace("{\"0\":80.5}", "{\"0\":80.5},\"colours\":{\"0\":[90,80,400]}"),
+                ok.replace(
+                    "{\"0\":80.5}",
+                    "{\"0\":80.5},\"colours\":{\"0\":[90,80,400]}",
+                ),
                 "views[0].colours[0]",
             ),
             (
-                ok.replace("{\"0\":80.5}", "{\"0\":80.5},\"colours\":{\"3\":[90,80,70]}"),
+                ok.replace(
+                    "{\"0\":80.5}",
+                    "{\"0\":80.5},\"colours\":{\"3\":[90,80,70]}",
+                ),
                 "no grey level",
             ),
             (
-                ok.replace("{\"0\":80.5}", "{\"0\":80.5},\"background_colour\":[1,2,-3]"),
+                ok.replace(
+                    "{\"0\":80.5}",
+                    "{\"0\":80.5},\"background_colour\":[1,2,-3]",
+                ),
                 "background_colour",
             ),
             ("[]".to_string(), "not a face-shades"),

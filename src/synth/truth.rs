@@ -541,7 +541,8 @@ impl RasterView {
                 .flatten()
                 {
                     let q = patch_at(j);
-                    if p != q && (colour_distance(mean[p], mean[q]) as f64) < cfg.min_contrast_grey {
+                    if p != q && (colour_distance(mean[p], mean[q]) as f64) < cfg.min_contrast_grey
+                    {
                         let (rp, rq) = (root(&mut parent, p), root(&mut parent, q));
                         // The smaller root wins, so the background (0) stays 0.
                         parent[rp.max(rq)] = rp.min(rq);
