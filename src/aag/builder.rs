@@ -38,21 +38,25 @@ use super::census::{census, ClassStats};
 use super::class_id::{any_missing, class_range};
 use super::decode::{Decoder, ASSOC_SMOOTHING};
 use super::output::{Aspect, BuildOutput, ObjectAag, PhaseStats};
+use super::sites::SiteSet;
 use super::{BuilderConfig, ClassId, MISSING};
 use crate::error::{Error, LabelsError, Result};
 use crate::labels::{ClassCandidate, FeatureScale, ModelBase, RawAspectData};
 
 /// An aspect-candidate: a maximal connected set of sites with one label.
+/// `T` is the viewing space's site set ([`Strategy::Sites`]).
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub(crate) struct Candidate {
+pub(crate) struct Candidate<T = Vec<usize>> {
     /// Class-candidate index, or [`MISSING`] for missing views.
     pub class: ClassId,
-    /// Its sites, in the space's order (on the circle from its first site,
-    /// wrapping; on the sphere ascending).
-    pub sites: Vec<usize>,
+    /// Its sites, in the space's order (on the circle an [`Arc`] from its
+    /// first site, wrapping; on the sphere listed ascending).
+    ///
+    /// [`Arc`]: super::sites::Arc
+    pub sites: T,
 }
 
-impl Candidate {
+impl<T: SiteSet> Candidate<T> {
     /// The extent θ (ω on the sphere) in sites.
     pub fn len(&self) -> usize {
         self.sites.len()
@@ -60,14 +64,15 @@ impl Candidate {
 }
 
 /// An error region: a maximal connected group of non-valid candidates.
+/// `T` is the viewing space's site set ([`Strategy::Sites`]).
 #[derive(Debug, Clone, PartialEq, Eq)]
-pub(crate) struct Region {
+pub(crate) struct Region<T = Vec<usize>> {
     /// Its candidates (indices into the object's candidate list), in the
     /// space's order.
     pub members: Vec<usize>,
     /// Its sites, in the space's order (on the circle from the left anchor
     /// to the right one; on the sphere ascending).
-    pub sites: Vec<usize>,
+    pub sites: T,
     /// The valid candidates around it (on the circle `[left, right]`, equal
     /// when the object has one valid candidate).
     pub anchors: Vec<usize>,
@@ -120,14 +125,26 @@ pub(crate) struct Histogram {
 
 impl Histogram {
     /// The histogram of `raw` over `sites`.
-    pub fn of(raw: &[ClassId], sites: &[usize]) -> Self {
+    pub fn of(raw: &[ClassId], sites: &impl SiteSet) -> Self {
         let mut counts = BTreeMap::new();
         let mut observed = 0;
-        let present = sites.iter().map(|&s| raw[s]).filter(|&c| c != MISSING);
-        for_each_run(present, |c, n| {
-            *counts.entry(c).or_insert(0) += n as usize;
-            observed += n as usize;
+        let mut run: Option<(ClassId, usize)> = None;
+        let mut flush = |run: Option<(ClassId, usize)>| {
+            if let Some((c, n)) = run {
+                *counts.entry(c).or_insert(0) += n;
+                observed += n;
+            }
+        };
+        // One count update per run of equal observed classes.
+        sites.for_each(|s| {
+            let c = raw[s];
+            match &mut run {
+                _ if c == MISSING => {}
+                Some((r, n)) if *r == c => *n += 1,
+                _ => flush(run.replace((c, 1))),
+            }
         });
+        flush(run);
         Histogram { counts, observed }
     }
 
@@ -152,15 +169,23 @@ impl Histogram {
 /// The steps where the 1-DOF and 3-DOF builders differ. Every method works
 /// on one object; `labels.len()` is its number of sites.
 pub(crate) trait Strategy: Sync {
+    /// How a candidate's or region's sites are held ([`super::sites`]).
+    type Sites: SiteSet;
+
     /// Rejects an object that does not lie on this viewing space.
     fn check(&self, o: &RawAspectData) -> Result<()>;
 
     /// Phase I's clustering: the aspect-candidates of `labels`.
-    fn candidates(&self, labels: &[ClassId]) -> Vec<Candidate>;
+    fn candidates(&self, labels: &[ClassId]) -> Vec<Candidate<Self::Sites>>;
 
     /// The error regions of an object of `g` sites whose candidates are
     /// `cands`, `valid` marking the anchors.
-    fn regions(&self, cands: &[Candidate], valid: &[bool], g: usize) -> Vec<Region>;
+    fn regions(
+        &self,
+        cands: &[Candidate<Self::Sites>],
+        valid: &[bool],
+        g: usize,
+    ) -> Vec<Region<Self::Sites>>;
 
     /// The aspects of cleaned labels, with their links.
     fn aspects(&self, labels: &[ClassId], classes: &[ClassCandidate]) -> Vec<Aspect>;
@@ -168,19 +193,31 @@ pub(crate) trait Strategy: Sync {
     /// The census's 𝒢_α test: does member `m` (an index into `cands`) of
     /// the large region `reg` have a candidate of its own class nearby
     /// (within `radius` sites where the space measures it)?
-    fn near_same_class(&self, reg: &Region, m: usize, cands: &[Candidate], radius: usize) -> bool;
+    fn near_same_class(
+        &self,
+        reg: &Region<Self::Sites>,
+        m: usize,
+        cands: &[Candidate<Self::Sites>],
+        radius: usize,
+    ) -> bool;
 
     /// A decision boundary over the whole of `reg` (a small region).
     /// `labels` holds [`MISSING`] on the region's sites on entry; the
     /// strategy labels them.
-    fn boundary(&self, pass: &Pass, reg: &Region, labels: &mut [ClassId], st: &mut PhaseStats);
+    fn boundary(
+        &self,
+        pass: &Pass,
+        reg: &Region<Self::Sites>,
+        labels: &mut [ClassId],
+        st: &mut PhaseStats,
+    );
 
     /// Rule 2: the anchors whose classes are in `grow` (each with histogram
     /// entry ≥ T3) take the region.
     fn rule2(
         &self,
         pass: &Pass,
-        reg: &Region,
+        reg: &Region<Self::Sites>,
         grow: &[ClassId],
         labels: &mut [ClassId],
         st: &mut PhaseStats,
@@ -191,7 +228,7 @@ pub(crate) trait Strategy: Sync {
     fn rule3(
         &self,
         pass: &Pass,
-        reg: &Region,
+        reg: &Region<Self::Sites>,
         hist: &Histogram,
         labels: &mut [ClassId],
         st: &mut PhaseStats,
@@ -204,7 +241,7 @@ pub(crate) trait Strategy: Sync {
         &self,
         _pass: &Pass,
         _dec: &Decoder,
-        _reg: &Region,
+        _reg: &Region<Self::Sites>,
         _labels: &mut [ClassId],
         _st: &mut PhaseStats,
     ) -> bool {
@@ -217,10 +254,10 @@ pub(crate) trait Strategy: Sync {
 }
 
 /// Phase I of one object.
-struct Phase1 {
-    cands: Vec<Candidate>,
+struct Phase1<T> {
+    cands: Vec<Candidate<T>>,
     valid: Vec<bool>,
-    regions: Vec<Region>,
+    regions: Vec<Region<T>>,
     fallback: bool,
 }
 
@@ -247,7 +284,7 @@ pub(crate) fn build_with<S: Strategy>(
         |i: ClassId, j: ClassId| scale.distance_sq(&classes[i.index()], &classes[j.index()]);
 
     // Phase I over every object, then the model-base facts about classes.
-    let cands: Vec<Vec<Candidate>> = raw.iter().map(|r| strategy.candidates(r)).collect();
+    let cands: Vec<Vec<Candidate<S::Sites>>> = raw.iter().map(|r| strategy.candidates(r)).collect();
     let class_stats = ClassStats::new(&cands, classes.len());
     let mut assoc = AssocTable::new(classes.len());
     let mut counted: Vec<Vec<bool>> = raw.iter().map(|r| vec![false; r.len()]).collect();
@@ -471,7 +508,10 @@ fn class_indices(mb: &ModelBase) -> (Vec<ClassCandidate>, Vec<Vec<ClassId>>) {
             .map(|s| {
                 let Some(v) = s else { return MISSING };
                 if let Some((p, id)) = prev {
-                    if p == v {
+                    // Element by element: a feature vector is a few
+                    // numbers, and `==` on the vectors calls memcmp (8 %
+                    // of the build at 10⁶ sites).
+                    if p.0.len() == v.0.len() && p.0.iter().zip(&v.0).all(|(a, b)| a == b) {
                         return id;
                     }
                 }
@@ -509,22 +549,20 @@ fn class_indices(mb: &ModelBase) -> (Vec<ClassCandidate>, Vec<Vec<ClassId>>) {
 fn phase1_all<S: Strategy>(
     strategy: &S,
     raw: &[Vec<ClassId>],
-    cands: Vec<Vec<Candidate>>,
+    cands: Vec<Vec<Candidate<S::Sites>>>,
     cfg: &BuilderConfig,
     class_stats: &ClassStats,
     assoc: &mut AssocTable,
     counted: &mut [Vec<bool>],
-) -> Vec<Phase1> {
-    let mut phase1: Vec<Phase1> = Vec::with_capacity(raw.len());
+) -> Vec<Phase1<S::Sites>> {
+    let mut phase1: Vec<Phase1<S::Sites>> = Vec::with_capacity(raw.len());
     let theta_p = cfg.theta_p();
     for (i, cands) in cands.into_iter().enumerate() {
         let (valid, fallback) = valid_candidates(&cands, cfg, class_stats);
         for c in &cands {
             if c.class != MISSING && c.len() >= theta_p {
                 assoc.add(c.class, c.class, c.len() as u64);
-                for &s in &c.sites {
-                    counted[i][s] = true;
-                }
+                c.sites.fill(&mut counted[i], true);
             }
         }
         let regions = strategy.regions(&cands, &valid, raw[i].len());
@@ -541,8 +579,8 @@ fn phase1_all<S: Strategy>(
 /// The anchors of Phase I: candidates of extent ≥ Θmin (or, with
 /// `anchor_valid_classes`, of a valid class-candidate); when none, every
 /// largest observed candidate, and `true`.
-fn valid_candidates(
-    cands: &[Candidate],
+fn valid_candidates<T: SiteSet>(
+    cands: &[Candidate<T>],
     cfg: &BuilderConfig,
     class_stats: &ClassStats,
 ) -> (Vec<bool>, bool) {
@@ -560,7 +598,7 @@ fn valid_candidates(
             m.1 += c.len();
         }
     }
-    let short_anchor = |c: &Candidate| {
+    let short_anchor = |c: &Candidate<T>| {
         let k = c.class.index();
         match cfg.short_anchors {
             ShortAnchors::Off => false,
@@ -596,9 +634,9 @@ fn valid_candidates(
 /// Phase II over every object: each object's phase statistics so far,
 /// labels after Phase II, and which of its regions Phase II resolved.
 #[allow(clippy::type_complexity)]
-fn phase2_all(
+fn phase2_all<T: SiteSet>(
     raw: &[Vec<ClassId>],
-    phase1: &[Phase1],
+    phase1: &[Phase1<T>],
     cfg: &BuilderConfig,
     assoc: &mut AssocTable,
     counted: &mut [Vec<bool>],
@@ -624,9 +662,9 @@ fn phase2_all(
 
 /// Phase II on one object: returns its labels and which regions it
 /// resolved.
-fn phase2(
+fn phase2<T: SiteSet>(
     raw: &[ClassId],
-    p: &Phase1,
+    p: &Phase1<T>,
     cfg: &BuilderConfig,
     assoc: &mut AssocTable,
     counted: &mut [bool],
@@ -639,23 +677,23 @@ fn phase2(
             continue;
         }
         let c = reg.classes[0];
-        for &s in &reg.sites {
-            labels[s] = c;
+        reg.sites.fill(&mut labels, c);
+        reg.sites.for_each(|s| {
             if raw[s] != MISSING && !counted[s] {
                 assoc.add(raw[s], c, 1);
                 counted[s] = true;
             }
-        }
+        });
         // The anchors' sites not yet counted, as (c, c): one entry update
         // for all of them.
         let mut anchor_sites = 0;
         for &a in &reg.anchors {
-            for &s in &p.cands[a].sites {
+            p.cands[a].sites.for_each(|s| {
                 if !counted[s] {
                     anchor_sites += 1;
                     counted[s] = true;
                 }
-            }
+            });
         }
         assoc.add(c, c, anchor_sites);
         resolved[r] = true;
@@ -672,7 +710,7 @@ fn phase3<S: Strategy>(
     strategy: &S,
     raw: &[ClassId],
     after2: &[ClassId],
-    p: &Phase1,
+    p: &Phase1<S::Sites>,
     resolved: &[bool],
     cfg: &BuilderConfig,
     model: &CostModel,
@@ -687,9 +725,7 @@ fn phase3<S: Strategy>(
     let mut labels = after2.to_vec();
     let mut st = PhaseStats::default();
     for (reg, _) in p.regions.iter().zip(resolved).filter(|(_, &done)| !done) {
-        for &s in &reg.sites {
-            labels[s] = MISSING;
-        }
+        reg.sites.fill(&mut labels, MISSING);
         resolve(strategy, &pass, reg, &mut labels, &mut st);
     }
     if any_missing(&labels) {
@@ -703,7 +739,7 @@ fn phase3<S: Strategy>(
 fn resolve<S: Strategy>(
     strategy: &S,
     pass: &Pass,
-    reg: &Region,
+    reg: &Region<S::Sites>,
     labels: &mut [ClassId],
     st: &mut PhaseStats,
 ) {
@@ -721,9 +757,7 @@ fn resolve<S: Strategy>(
     // Rule 1: the region is mostly the class of all its anchors.
     if let Some(top) = hist.top() {
         if hist.h(top) >= cfg.t2 && reg.classes[..] == [top] {
-            for &s in &reg.sites {
-                labels[s] = top;
-            }
+            reg.sites.fill(labels, top);
             st.rule1 += 1;
             return;
         }
@@ -762,7 +796,7 @@ mod tests {
     fn histogram_counts_every_observed_site_of_the_region() {
         let c = ClassId::new;
         let raw = [c(0), c(0), MISSING, c(2), c(0), c(2), c(2), MISSING, c(1)];
-        let sites = [8, 0, 1, 2, 3, 4, 5, 6];
+        let sites = vec![8, 0, 1, 2, 3, 4, 5, 6];
         let h = Histogram::of(&raw, &sites);
         assert_eq!(h.observed, 7);
         let counts: Vec<(ClassId, usize)> = h.counts.into_iter().collect();

@@ -35,6 +35,15 @@ impl<T> Run<T> {
 /// the list starts with the first run that begins at or after site 0 (a run
 /// wrapping past the end is last), so rotating the input rotates the runs.
 pub fn circular_runs<T: PartialEq + Copy>(labels: &[T]) -> Vec<Run<T>> {
+    circular_runs_map(labels, |r| r)
+}
+
+/// [`circular_runs`] with each run mapped by `f` as it is found: the
+/// builder's candidates are made without an intermediate list of runs.
+pub(crate) fn circular_runs_map<T: PartialEq + Copy, U>(
+    labels: &[T],
+    mut f: impl FnMut(Run<T>) -> U,
+) -> Vec<U> {
     let g = labels.len();
     if g == 0 {
         return Vec::new();
@@ -48,13 +57,18 @@ pub fn circular_runs<T: PartialEq + Copy>(labels: &[T]) -> Vec<Run<T>> {
         (1..g).find(|&j| labels[j] != labels[j - 1])
     };
     let Some(b) = first_break else {
-        return vec![Run {
+        return vec![f(Run {
             start: 0,
             len: g,
             class: labels[0],
-        }];
+        })];
     };
-    let mut runs = Vec::new();
+    // One run per break: counted first (a pass the compiler vectorises),
+    // so the list is allocated once at its size rather than grown by
+    // doubling (at 10⁶ sites the doublings copied as much as the list).
+    let breaks = usize::from(labels[0] != labels[g - 1])
+        + labels.windows(2).filter(|w| w[0] != w[1]).count();
+    let mut runs = Vec::with_capacity(breaks);
     let mut start = b;
     let mut len = 1;
     let mut prev = labels[b];
@@ -63,21 +77,21 @@ pub fn circular_runs<T: PartialEq + Copy>(labels: &[T]) -> Vec<Run<T>> {
         if l == prev {
             len += 1;
         } else {
-            runs.push(Run {
+            runs.push(f(Run {
                 start,
                 len,
                 class: prev,
-            });
+            }));
             start = j;
             len = 1;
             prev = l;
         }
     }
-    runs.push(Run {
+    runs.push(f(Run {
         start,
         len,
         class: prev,
-    });
+    }));
     // `b` is the first break at or after 0, so runs are already in order of
     // their start, except that the one containing site 0 (if it wraps)
     // starts before `b` only when b == 0. Nothing to rotate.

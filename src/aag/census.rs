@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 
 use super::assoc::AssocTable;
 use super::builder::{Candidate, Region, Strategy};
+use super::sites::SiteSet;
 use super::{BuilderConfig, ClassId, MISSING};
 
 /// The five error types of Section II-A.
@@ -94,7 +95,7 @@ pub(crate) struct ClassStats {
 
 impl ClassStats {
     /// Over the raw aspect-candidates of every object.
-    pub fn new(cands: &[Vec<Candidate>], n_classes: usize) -> Self {
+    pub fn new<T: SiteSet>(cands: &[Vec<Candidate<T>>], n_classes: usize) -> Self {
         let mut total = vec![0; n_classes];
         let mut max_extent = vec![0; n_classes];
         for c in cands.iter().flatten().filter(|c| c.class != MISSING) {
@@ -124,8 +125,8 @@ impl ClassStats {
 pub(crate) fn census<S: Strategy>(
     strategy: &S,
     raw: &[ClassId],
-    cands: &[Candidate],
-    regions: &[Region],
+    cands: &[Candidate<S::Sites>],
+    regions: &[Region<S::Sites>],
     cfg: &BuilderConfig,
     stats: &ClassStats,
     assoc: &AssocTable,
@@ -156,9 +157,7 @@ pub(crate) fn census<S: Strategy>(
             } else {
                 ErrorType::TypeV
             };
-            for &s in &cands[m].sites {
-                per_site[s] = Some(t);
-            }
+            cands[m].sites.fill(&mut per_site, Some(t));
         }
     }
     let mut counts = [0; 5];

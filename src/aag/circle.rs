@@ -12,9 +12,10 @@
 
 use super::boundary::{decision_boundary, CostModel};
 use super::builder::{Candidate, Histogram, Pass, Region, Strategy};
-use super::candidates::{circular_runs, linear_runs};
+use super::candidates::{circular_runs, circular_runs_map, linear_runs};
 use super::decode::Decoder;
 use super::output::{Aspect, Link, PhaseStats};
+use super::sites::{Arc, SiteSet, MAX_CIRCLE_SITES};
 use super::{ClassId, MISSING};
 use crate::error::{Error, Result};
 use crate::labels::{ClassCandidate, RawAspectData, Topology};
@@ -24,7 +25,19 @@ use crate::labels::{ClassCandidate, RawAspectData, Topology};
 pub(crate) struct CircleStrategy;
 
 impl Strategy for CircleStrategy {
+    type Sites = Arc;
+
     fn check(&self, o: &RawAspectData) -> Result<()> {
+        if o.sites.len() > MAX_CIRCLE_SITES {
+            return Err(Error::Config {
+                name: "topology",
+                reason: format!(
+                    "object `{}` has {} sites: the 1-DOF builder takes at most {MAX_CIRCLE_SITES}",
+                    o.object,
+                    o.sites.len()
+                ),
+            });
+        }
         if matches!(o.topology, Topology::Circle { .. }) {
             return Ok(());
         }
@@ -37,20 +50,17 @@ impl Strategy for CircleStrategy {
         })
     }
 
-    fn candidates(&self, labels: &[ClassId]) -> Vec<Candidate> {
+    fn candidates(&self, labels: &[ClassId]) -> Vec<Candidate<Arc>> {
         let g = labels.len();
-        circular_runs(labels)
-            .into_iter()
-            .map(|r| Candidate {
-                class: r.class,
-                sites: r.sites(g).collect(),
-            })
-            .collect()
+        circular_runs_map(labels, |r| Candidate {
+            class: r.class,
+            sites: Arc::new(r.start, r.len, g),
+        })
     }
 
     /// The gap between each pair of consecutive valid candidates (the rest
     /// of the circle when there is one), left anchor first.
-    fn regions(&self, cands: &[Candidate], valid: &[bool], _g: usize) -> Vec<Region> {
+    fn regions(&self, cands: &[Candidate<Arc>], valid: &[bool], g: usize) -> Vec<Region<Arc>> {
         let v: Vec<usize> = (0..cands.len()).filter(|&k| valid[k]).collect();
         let n = cands.len();
         let mut out = Vec::new();
@@ -65,10 +75,12 @@ impl Strategy for CircleStrategy {
             if members.is_empty() {
                 continue;
             }
-            let mut sites = Vec::with_capacity(members.iter().map(|&m| cands[m].len()).sum());
-            for &m in &members {
-                sites.extend_from_slice(&cands[m].sites);
-            }
+            // Consecutive candidates: one arc from the first one's start.
+            let sites = Arc::new(
+                cands[members[0]].sites.first(),
+                members.iter().map(|&m| cands[m].len()).sum(),
+                g,
+            );
             let mut classes = vec![cands[a].class, cands[b].class];
             classes.sort_unstable();
             classes.dedup();
@@ -88,7 +100,13 @@ impl Strategy for CircleStrategy {
 
     /// 𝒢_α: the candidates of the region and its two anchors within
     /// `radius` sites of α.
-    fn near_same_class(&self, reg: &Region, m: usize, cands: &[Candidate], radius: usize) -> bool {
+    fn near_same_class(
+        &self,
+        reg: &Region<Arc>,
+        m: usize,
+        cands: &[Candidate<Arc>],
+        radius: usize,
+    ) -> bool {
         let mut offsets = Vec::with_capacity(reg.members.len());
         let mut off = 0usize;
         for &k in &reg.members {
@@ -109,13 +127,18 @@ impl Strategy for CircleStrategy {
         near_inner || (left == c && lo < 0) || (right == c && hi > reg.sites.len() as isize)
     }
 
-    fn boundary(&self, pass: &Pass, reg: &Region, labels: &mut [ClassId], st: &mut PhaseStats) {
+    fn boundary(
+        &self,
+        pass: &Pass,
+        reg: &Region<Arc>,
+        labels: &mut [ClassId],
+        st: &mut PhaseStats,
+    ) {
         let (left, right) = ends_of(pass, reg, labels);
-        let obs: Vec<ClassId> = reg.sites.iter().map(|&s| pass.raw[s]).collect();
+        let obs = reg.sites.gather(pass.raw);
         let b = split(&obs, left, right, pass.model, st);
-        for (k, &s) in reg.sites.iter().enumerate() {
-            labels[s] = if k < b { left } else { right };
-        }
+        reg.sites.head(b).fill(labels, left);
+        reg.sites.tail(b).fill(labels, right);
     }
 
     /// On the circle the region goes to its two neighbours, split by one
@@ -123,7 +146,7 @@ impl Strategy for CircleStrategy {
     fn rule2(
         &self,
         pass: &Pass,
-        reg: &Region,
+        reg: &Region<Arc>,
         _grow: &[ClassId],
         labels: &mut [ClassId],
         st: &mut PhaseStats,
@@ -134,15 +157,15 @@ impl Strategy for CircleStrategy {
     fn rule3(
         &self,
         pass: &Pass,
-        reg: &Region,
+        reg: &Region<Arc>,
         hist: &Histogram,
         labels: &mut [ClassId],
         st: &mut PhaseStats,
     ) {
         let (left, right) = ends_of(pass, reg, labels);
-        let obs: Vec<ClassId> = reg.sites.iter().map(|&s| pass.raw[s]).collect();
+        let obs = reg.sites.gather(pass.raw);
         let part = grow_and_split(&obs, left, right, hist, pass, st);
-        write(labels, &reg.sites, &part);
+        reg.sites.scatter(labels, &part);
     }
 
     /// The region's sites decoded between its two anchors.
@@ -150,19 +173,19 @@ impl Strategy for CircleStrategy {
         &self,
         pass: &Pass,
         dec: &Decoder,
-        reg: &Region,
+        reg: &Region<Arc>,
         labels: &mut [ClassId],
         st: &mut PhaseStats,
     ) -> bool {
         let (left, right) = ends_of(pass, reg, labels);
-        let obs: Vec<ClassId> = reg.sites.iter().map(|&s| pass.raw[s]).collect();
+        let obs = reg.sites.gather(pass.raw);
         let part = dec.decode(&obs, left, right);
         st.boundaries += 1;
         st.odb_sites += obs.len();
         if pass.model.rule.uses_assoc() {
             st.assoc_boundaries += 1;
         }
-        write(labels, &reg.sites, &part);
+        reg.sites.scatter(labels, &part);
         true
     }
 
@@ -184,7 +207,7 @@ impl Strategy for CircleStrategy {
 }
 
 /// The classes of a circle region's left and right anchors.
-fn ends(reg: &Region, cands: &[Candidate]) -> (ClassId, ClassId) {
+fn ends(reg: &Region<Arc>, cands: &[Candidate<Arc>]) -> (ClassId, ClassId) {
     let a = reg.anchors[0];
     let b = reg.anchors.last().copied().unwrap_or(a);
     (cands[a].class, cands[b].class)
@@ -192,17 +215,10 @@ fn ends(reg: &Region, cands: &[Candidate]) -> (ClassId, ClassId) {
 
 /// The classes around a region during a pass: the labels of the sites just
 /// before and after it (its anchors, which no pass relabels).
-fn ends_of(pass: &Pass, reg: &Region, labels: &[ClassId]) -> (ClassId, ClassId) {
+fn ends_of(pass: &Pass, reg: &Region<Arc>, labels: &[ClassId]) -> (ClassId, ClassId) {
     let g = pass.raw.len();
-    let first = reg.sites[0];
-    let last = reg.sites[reg.sites.len() - 1];
+    let (first, last) = (reg.sites.first(), reg.sites.last());
     (labels[(first + g - 1) % g], labels[(last + 1) % g])
-}
-
-fn write(labels: &mut [ClassId], sites: &[usize], part: &[ClassId]) {
-    for (&s, &c) in sites.iter().zip(part) {
-        labels[s] = c;
-    }
 }
 
 /// Rule 3 on a region observed as `obs` between `left` and `right`: region
@@ -562,14 +578,15 @@ mod tests {
         let regions = s.regions(&cands, &valid, labels.len());
         assert_eq!(regions.len(), 1);
         // The rest of the circle, in order from the anchor's end.
-        assert_eq!(regions[0].sites, vec![9, 10, 11, 0, 1, 2, 3]);
+        let listed = |r: &Region<Arc>| r.sites.iter().collect::<Vec<usize>>();
+        assert_eq!(listed(&regions[0]), vec![9, 10, 11, 0, 1, 2, 3]);
         assert_eq!(regions[0].classes, ids(&[2]));
         // Two anchors: two gaps, each left anchor first.
         let labels = ids(&[5, 5, 5, 5, 1, 6, 6, 6, 6, 2, 3]);
         let cands = s.candidates(&labels);
         let valid: Vec<bool> = cands.iter().map(|c| c.len() >= 4).collect();
         let regions = s.regions(&cands, &valid, labels.len());
-        let sites: Vec<Vec<usize>> = regions.iter().map(|r| r.sites.clone()).collect();
+        let sites: Vec<Vec<usize>> = regions.iter().map(listed).collect();
         assert_eq!(sites, vec![vec![4], vec![9, 10]]);
         assert_eq!(regions[1].classes, ids(&[5, 6]));
         assert_eq!(regions[1].anchors, vec![2, 0]);

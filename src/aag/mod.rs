@@ -20,6 +20,7 @@ pub mod class_id;
 pub mod decode;
 pub mod document;
 pub mod output;
+pub(crate) mod sites;
 pub mod sphere;
 
 use serde::{Deserialize, Serialize};

@@ -108,6 +108,8 @@ impl Strategy for SphereStrategy<'_> {
         }
     }
 
+    type Sites = Vec<usize>;
+
     fn candidates(&self, labels: &[ClassId]) -> Vec<Candidate> {
         components(labels, self.sphere).1
     }
