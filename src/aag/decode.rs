@@ -257,6 +257,161 @@ impl Decoder {
     }
 }
 
+/// Upper bound on the passes of the graph decoder's minimum-extent step
+/// (each pass only merges pieces, so a few passes settle it).
+const MAX_EXTENT_PASSES: usize = 8;
+
+impl Decoder {
+    /// Decodes a region of a site graph (the sphere's, issue #15 item 3):
+    /// the labelling of its sites over the states and the classes around
+    /// it minimising
+    ///
+    /// Σ_s −ln P(o_s | x_s) + λ_d · (number of region edges and border
+    /// edges whose two ends differ)
+    ///
+    /// by alpha-expansion ([`crate::baseline::sphere::expansion`]), the
+    /// border edges' fixed ends entering as unary terms. `obs[i]` is the
+    /// raw class of the region's i-th site, `inner[i]` its neighbours
+    /// inside the region (positions into `obs`) and `outer[i]` the classes
+    /// of its neighbours outside (the anchors; [`MISSING`] ignored). The
+    /// minimum extent Θmin then holds as on the circle where a labelling
+    /// allows it: a piece of a class that touches no anchor of that class
+    /// and has fewer than Θmin sites takes the adjacent class that costs
+    /// least (its emissions plus the edges it then cuts).
+    pub(crate) fn decode_graph(
+        &self,
+        obs: &[ClassId],
+        inner: &[Vec<u32>],
+        outer: &[Vec<ClassId>],
+    ) -> Vec<ClassId> {
+        let n = obs.len();
+        if n == 0 {
+            return Vec::new();
+        }
+        let mut labels = self.states.clone();
+        for &c in outer.iter().flatten() {
+            if c != MISSING {
+                if let Err(pos) = labels.binary_search(&c) {
+                    labels.insert(pos, c);
+                }
+            }
+        }
+        let k = labels.len();
+        let base: Vec<Option<usize>> = labels
+            .iter()
+            .map(|c| self.states.binary_search(c).ok())
+            .collect();
+        let worst = self.cost.iter().copied().fold(0.0f64, f64::max);
+        let mut unary = vec![0.0; n * k];
+        for i in 0..n {
+            for (l, &c) in labels.iter().enumerate() {
+                let e = match base[l] {
+                    Some(j) => self.emit(obs[i], j),
+                    None if obs[i] == MISSING || obs[i] == c => 0.0,
+                    None => worst,
+                };
+                let cut = outer[i].iter().filter(|&&b| b != MISSING && b != c).count();
+                unary[i * k + l] = e + self.penalty * cut as f64;
+            }
+        }
+        // Start: each site's cheapest label alone (ties: the smaller).
+        let start: Vec<usize> = (0..n)
+            .map(|i| {
+                (0..k).fold(0, |b, l| {
+                    if unary[i * k + l] < unary[i * k + b] - 1e-12 {
+                        l
+                    } else {
+                        b
+                    }
+                })
+            })
+            .collect();
+        let nb: Vec<&[u32]> = inner.iter().map(Vec::as_slice).collect();
+        let mut x = crate::baseline::sphere::expansion(&unary, k, &nb, self.penalty, start);
+        let anchor_of = |i: usize, l: usize| outer[i].contains(&labels[l]);
+        for _ in 0..MAX_EXTENT_PASSES {
+            let mut changed = false;
+            for piece in graph_pieces(&x, &nb) {
+                let l = x[piece[0]];
+                if piece.len() >= self.min_extent || piece.iter().any(|&i| anchor_of(i, l)) {
+                    continue;
+                }
+                // The adjacent classes (inside the region or anchors).
+                let mut adj: Vec<usize> = Vec::new();
+                for &i in &piece {
+                    adj.extend(nb[i].iter().map(|&t| x[t as usize]).filter(|&m| m != l));
+                    adj.extend(
+                        outer[i]
+                            .iter()
+                            .filter_map(|c| labels.binary_search(c).ok())
+                            .filter(|&m| m != l),
+                    );
+                }
+                adj.sort_unstable();
+                adj.dedup();
+                let cost = |m: usize| -> f64 {
+                    piece
+                        .iter()
+                        .map(|&i| {
+                            let cut = nb[i]
+                                .iter()
+                                .filter(|&&t| x[t as usize] != l && x[t as usize] != m)
+                                .count();
+                            unary[i * k + m] + self.penalty * cut as f64
+                        })
+                        .sum()
+                };
+                let best = adj.iter().copied().fold(None::<(usize, f64)>, |b, m| {
+                    let c = cost(m);
+                    match b {
+                        Some((_, bc)) if bc <= c + 1e-12 => b,
+                        _ => Some((m, c)),
+                    }
+                });
+                if let Some((m, _)) = best {
+                    for &i in &piece {
+                        x[i] = m;
+                    }
+                    changed = true;
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
+        x.into_iter().map(|l| labels[l]).collect()
+    }
+}
+
+/// The connected pieces of equal label of `x` over the graph `nb`
+/// (positions, each piece in discovery order, pieces by first position).
+fn graph_pieces(x: &[usize], nb: &[&[u32]]) -> Vec<Vec<usize>> {
+    let n = x.len();
+    let mut seen = vec![false; n];
+    let mut out = Vec::new();
+    for s in 0..n {
+        if seen[s] {
+            continue;
+        }
+        seen[s] = true;
+        let mut piece = vec![s];
+        let mut head = 0;
+        while head < piece.len() {
+            let i = piece[head];
+            head += 1;
+            for &t in nb[i] {
+                let t = t as usize;
+                if t < n && !seen[t] && x[t] == x[s] {
+                    seen[t] = true;
+                    piece.push(t);
+                }
+            }
+        }
+        out.push(piece);
+    }
+    out
+}
+
 /// The decoder's dynamic programme over one region: state s = class · m +
 /// (age − 1), the age capped at m = Θmin. The left anchor's run counts as
 /// full (age m): it may continue or change.
@@ -509,6 +664,69 @@ mod tests {
         assert_eq!(out, vec![2, 2, 2]);
     }
 
+    /// A path of `n` region sites (each joined to the next), the two ends
+    /// touching anchors of classes `left` and `right`.
+    fn path(n: usize, left: u32, right: u32) -> (Vec<Vec<u32>>, Vec<Vec<ClassId>>) {
+        let inner = (0..n)
+            .map(|i| {
+                let mut v = Vec::new();
+                if i > 0 {
+                    v.push(i as u32 - 1);
+                }
+                if i + 1 < n {
+                    v.push(i as u32 + 1);
+                }
+                v
+            })
+            .collect();
+        let mut outer = vec![Vec::new(); n];
+        outer[0].push(c(left));
+        outer[n - 1].push(c(right));
+        (inner, outer)
+    }
+
+    fn decode_graph_n(dec: &Decoder, obs: &[u32], left: u32, right: u32) -> Vec<u32> {
+        let (inner, outer) = path(obs.len(), left, right);
+        dec.decode_graph(&ids(obs), &inner, &outer)
+            .iter()
+            .map(|x| x.get())
+            .collect()
+    }
+
+    #[test]
+    fn on_a_graph_a_systematic_error_is_explained_away() {
+        // As on the circle: 0 is read as 1 four times in ten; the ASSOC
+        // emissions keep the region 0, the plain ones make it 1.
+        let t = table(60, 40);
+        let states = ids(&[0, 1, 2]);
+        let obs = [1, 1, 1, 1, 1, 1, 0, 1];
+        let dec = Decoder::from_assoc(&t, &states, ASSOC_SMOOTHING, 3.0, 2);
+        assert_eq!(decode_graph_n(&dec, &obs, 0, 0), vec![0; 8]);
+        let plain = Decoder::plain(&t, &states, 3.0, 2);
+        assert_ne!(decode_graph_n(&plain, &obs, 0, 0), vec![0; 8]);
+    }
+
+    #[test]
+    fn on_a_graph_the_minimum_extent_is_respected() {
+        let t = table(60, 0);
+        let obs = [0, 0, 2, 0, 0];
+        let dec = Decoder::from_assoc(&t, &ids(&[0, 1, 2]), ASSOC_SMOOTHING, 0.01, 3);
+        assert_eq!(decode_graph_n(&dec, &obs, 0, 0), vec![0; 5]);
+        let dec = Decoder::from_assoc(&t, &ids(&[0, 1, 2]), ASSOC_SMOOTHING, 0.01, 1);
+        assert_eq!(decode_graph_n(&dec, &obs, 0, 0), vec![0, 0, 2, 0, 0]);
+        // A piece touching an anchor of its class may be short: it joins
+        // that anchor's aspect.
+        let dec = Decoder::from_assoc(&t, &ids(&[0, 1, 2]), ASSOC_SMOOTHING, 0.01, 3);
+        assert_eq!(decode_graph_n(&dec, &[0, 0, 0, 2], 0, 2), vec![0, 0, 0, 2]);
+    }
+
+    #[test]
+    fn on_a_graph_anchors_outside_the_states_are_allowed() {
+        let t = table(100, 0);
+        let dec = Decoder::from_assoc(&t, &ids(&[0, 1]), ASSOC_SMOOTHING, 2.0, 2);
+        assert_eq!(decode_graph_n(&dec, &[2, 2, 2], 0, 2), vec![2, 2, 2]);
+    }
+
     proptest! {
         /// Noise-free data (runs of ≥ Θmin sites of valid classes between
         /// anchors of the first and last run's class) decodes to itself.
@@ -527,6 +745,9 @@ mod tests {
                 .collect();
             let dec = Decoder::from_assoc(&t, &ids(&[0, 1, 2, 3]), ASSOC_SMOOTHING, penalty, 3);
             let out = dec.decode_n(&obs, obs[0], obs[obs.len() - 1]);
+            prop_assert_eq!(&out, &obs);
+            // The graph decoder on the same region as a path.
+            let out = decode_graph_n(&dec, &obs, obs[0], obs[obs.len() - 1]);
             prop_assert_eq!(out, obs);
         }
     }

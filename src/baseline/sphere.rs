@@ -129,39 +129,90 @@ fn potts_graph_expansion_dense(labels: &[u32], neighbours: &[&[u32]], lambda: f6
     let mut cands: Vec<u32> = labels.iter().copied().filter(|&c| c != MISSING).collect();
     cands.sort_unstable();
     cands.dedup();
-    let Some(&first) = cands.first() else {
+    if cands.is_empty() {
         return labels.to_vec();
-    };
-    let mut cur: Vec<u32> = labels.to_vec();
-    for (s, c) in cur.iter_mut().enumerate() {
-        if *c == MISSING {
-            *c = nb(s)
-                .iter()
-                .find(|&&t| (t as usize) < g && labels[t as usize] != MISSING)
-                .map_or(first, |&t| labels[t as usize]);
+    }
+    let k = cands.len();
+    let index = |c: u32| cands.binary_search(&c).ok();
+    let start: Vec<usize> = (0..g)
+        .map(|s| {
+            let c = if labels[s] == MISSING {
+                nb(s)
+                    .iter()
+                    .find(|&&t| (t as usize) < g && labels[t as usize] != MISSING)
+                    .map_or(cands[0], |&t| labels[t as usize])
+            } else {
+                labels[s]
+            };
+            index(c).unwrap_or(0)
+        })
+        .collect();
+    let mut unary = vec![0.0; g * k];
+    for (s, &d) in labels.iter().enumerate() {
+        if d != MISSING {
+            for (l, &c) in cands.iter().enumerate() {
+                unary[s * k + l] = if c == d { 0.0 } else { 1.0 };
+            }
         }
     }
-    let unary = |s: usize, c: u32| -> f64 {
-        if labels[s] == MISSING || labels[s] == c {
-            0.0
-        } else {
-            1.0
+    expansion(&unary, k, neighbours, lambda, start)
+        .into_iter()
+        .map(|l| cands[l])
+        .collect()
+}
+
+/// Alpha-expansion (Boykov, Veksler & Zabih 2001) for any unary costs
+/// with a Potts pairwise term: minimises
+/// Σ_s unary[s·k + x_s] + λ·Σ_{(s,t) ∈ edges} [x_s ≠ x_t] over labels
+/// x_s ∈ 0..k, from `start` (one label per site). For each label α in
+/// ascending order, the best move in which every site keeps its label or
+/// takes α is one minimum cut ([`super::maxflow::Graph`]; exact, the Potts
+/// term being a metric); repeated until a cycle over the labels lowers
+/// nothing (at most [`MAX_EXPANSION_CYCLES`]). A move is kept only when it
+/// lowers the energy, so the result is never above the start's. Shared by
+/// the Potts baseline ([`potts_graph_expansion`]) and the builder's
+/// decoder on the sphere (`aag::decode`, issue #15).
+pub fn expansion(
+    unary: &[f64],
+    k: usize,
+    neighbours: &[&[u32]],
+    lambda: f64,
+    start: Vec<usize>,
+) -> Vec<usize> {
+    let g = start.len();
+    if k == 0 || g == 0 || unary.len() < g * k {
+        return start;
+    }
+    let nb = |s: usize| -> &[u32] { neighbours.get(s).copied().unwrap_or(&[]) };
+    let energy_of = |x: &[usize]| -> f64 {
+        let mut e: f64 = x.iter().enumerate().map(|(s, &l)| unary[s * k + l]).sum();
+        let mut pairs = 0usize;
+        for s in 0..g {
+            for &t in nb(s) {
+                let t = t as usize;
+                if t > s && t < g && x[s] != x[t] {
+                    pairs += 1;
+                }
+            }
         }
+        e += lambda * pairs as f64;
+        e
     };
-    let potts = |a: u32, b: u32| if a == b { 0.0 } else { lambda };
-    let mut energy = potts_energy_dense(&cur, labels, neighbours, lambda);
+    let mut cur = start;
+    let potts = |a: usize, b: usize| if a == b { 0.0 } else { lambda };
+    let mut energy = energy_of(&cur);
     // One graph, emptied for each label: its buffers are allocated once.
     let mut graph = super::maxflow::Graph::new(g);
-    let mut next: Vec<u32> = Vec::with_capacity(g);
+    let mut next: Vec<usize> = Vec::with_capacity(g);
     for _ in 0..MAX_EXPANSION_CYCLES {
         let mut improved = false;
-        for &alpha in &cands {
+        for alpha in 0..k {
             // x_s = 0 (source side): keep cur[s]; x_s = 1 (sink side): α.
             graph.reset(g);
             for (s, &c) in cur.iter().enumerate() {
                 // E(0) = unary(keep), E(1) = unary(α): source capacity is
                 // paid when s is on the sink side.
-                graph.add_tweights(s, unary(s, alpha), unary(s, c));
+                graph.add_tweights(s, unary[s * k + alpha], unary[s * k + c]);
             }
             for s in 0..g {
                 for &t in nb(s) {
@@ -188,7 +239,7 @@ fn potts_graph_expansion_dense(labels: &[u32], neighbours: &[&[u32]], lambda: f6
                     alpha
                 }
             }));
-            let e = potts_energy_dense(&next, labels, neighbours, lambda);
+            let e = energy_of(&next);
             if e < energy - 1e-9 {
                 energy = e;
                 std::mem::swap(&mut cur, &mut next);

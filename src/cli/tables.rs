@@ -24,8 +24,8 @@ use aag::experiment::images::{
 };
 use aag::experiment::shard::Shard;
 use aag::experiment::sphere::{
-    run_sphere, sphere_potts_expansion, tune_sphere_lambda, tune_sphere_lambda_with, SphereColumn,
-    SphereExperiment, SphereRun,
+    run_sphere, run_sphere_aag, sphere_builder_grid, sphere_potts_expansion, tune_sphere_builder,
+    tune_sphere_lambda, tune_sphere_lambda_with, SphereColumn, SphereExperiment, SphereRun,
 };
 use aag::experiment::{
     baseline_rows, builder_grid, census_rows, describe_builder, run_model_bases, table_rows,
@@ -72,6 +72,9 @@ pub use aag::experiment::{TUNING_LAMBDAS, TUNING_WINDOWS};
 pub const BUILDER_TUNING_SHOWN: usize = 12;
 /// Sphere Potts λ values tried on the tuning seeds.
 pub const TUNING_SPHERE_LAMBDAS: [f64; 9] = [0.1, 0.2, 0.3, 0.5, 0.75, 1.0, 1.5, 2.0, 3.0];
+/// The sphere decoders' λ_d values tried on the tuning seeds (issue #15
+/// item 3; −ln units per cut edge).
+pub const TUNING_SPHERE_PENALTIES: [f64; 8] = [0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0];
 /// Noise scales of the calibration grid (× medium).
 pub const CALIBRATION_GRID: [f64; 6] = [0.0, 0.5, 1.0, 2.0, 4.0, 8.0];
 
@@ -446,6 +449,11 @@ fn table3_rows() -> Vec<(&'static str, SphereMeasure, Option<usize>)> {
             |c| c.metrics.accuracy_out.unwrap_or(f64::NAN),
             None,
         ),
+        (
+            "Site accuracy, AAG untuned defaults %",
+            |c| c.untuned.map_or(f64::NAN, |u| u.accuracy),
+            None,
+        ),
         ("Site accuracy, sphere Potts %", |c| c.potts_accuracy, None),
         (
             "Site accuracy, Potts α-expansion %",
@@ -460,6 +468,11 @@ fn table3_rows() -> Vec<(&'static str, SphereMeasure, Option<usize>)> {
         (
             "Aspect-count error, AAG",
             |c| c.aspect_error_aag as f64,
+            None,
+        ),
+        (
+            "Aspect-count error, AAG untuned defaults",
+            |c| c.untuned.map_or(f64::NAN, |u| u.aspect_error as f64),
             None,
         ),
         (
@@ -480,6 +493,16 @@ fn table3_rows() -> Vec<(&'static str, SphereMeasure, Option<usize>)> {
     ]
 }
 
+/// Table III's rows for `cols`: the untuned-defaults rows only where a
+/// column has them (`aag tables`; `aag sphere` builds one AAG).
+fn table3_rows_for(cols: &[SphereColumn]) -> Vec<(&'static str, SphereMeasure, Option<usize>)> {
+    let untuned = cols.iter().any(|c| c.untuned.is_some());
+    table3_rows()
+        .into_iter()
+        .filter(|(name, _, _)| untuned || !name.contains("untuned"))
+        .collect()
+}
+
 fn paper_col(k: f64) -> Option<usize> {
     paper::table_iii_column(k)
 }
@@ -494,7 +517,7 @@ pub(super) fn table3_markdown(cols: &[SphereColumn]) -> String {
             header.push("paper".into());
         }
     }
-    let body: Vec<Vec<String>> = table3_rows()
+    let body: Vec<Vec<String>> = table3_rows_for(cols)
         .into_iter()
         .map(|(name, f, pi)| {
             let mut r = vec![name.to_string()];
@@ -513,7 +536,7 @@ pub(super) fn table3_markdown(cols: &[SphereColumn]) -> String {
 
 fn table3_csv(cols: &[SphereColumn]) -> String {
     let mut rows = Vec::new();
-    for (name, f, pi) in table3_rows() {
+    for (name, f, pi) in table3_rows_for(cols) {
         for c in cols {
             let paper = match (pi, paper_col(c.noise)) {
                 (Some(i), Some(p)) => format!("{}", paper::TABLE_III[i][p]),
@@ -1203,15 +1226,44 @@ fn run_table3(args: &TablesArgs) -> anyhow::Result<(String, Files)> {
     )?;
     exp.potts_lambda = lambda;
     exp.expansion_lambda = exp_lambda;
+    // The builder on the same tuning seeds, by the same criterion: Fig. 7
+    // (the defaults) or a decoder on the site graph (issue #15 item 3).
+    let untuned = exp.builder.clone();
+    let grid = sphere_builder_grid(&untuned, &TUNING_SPHERE_PENALTIES);
+    let (chosen, builder_accs) =
+        tune_sphere_builder(&clean, &sphere, &exp, args.tuning_seed, &grid)?;
+    exp.builder = grid[chosen].clone();
     let cols = run_sphere(&clean, &sphere, &exp, &|| {})?;
-    let columns: Vec<SphereColumn> = cols.iter().map(|r| r.column.clone()).collect();
+    let defaults = run_sphere_aag(&clean, &sphere, &exp, &untuned)?;
+    let columns: Vec<SphereColumn> = cols
+        .iter()
+        .zip(&defaults)
+        .map(|(r, d)| SphereColumn {
+            untuned: Some(*d),
+            ..r.column.clone()
+        })
+        .collect();
+    let builder_tuning: Vec<Vec<String>> = grid
+        .iter()
+        .zip(&builder_accs)
+        .enumerate()
+        .map(|(i, (c, a))| {
+            let rule = if c.decision_rule.decodes() {
+                format!("{:?}, λ_d {}", c.decision_rule, c.decode_penalty)
+            } else {
+                format!("{:?} (untuned defaults)", c.decision_rule)
+            };
+            let mark = if i == chosen { " ← chosen" } else { "" };
+            vec![format!("{rule}{mark}"), num(*a)]
+        })
+        .collect();
     let tuning: Vec<Vec<String>> = pts
         .iter()
         .zip(&exp_pts)
         .map(|((l, a), (_, e))| vec![format!("{l}"), num(*a), num(*e)])
         .collect();
     let text = format!(
-        "\nTable III (3-DOF) — built-in L-block (generic pose), Q = {} ({} sites), noise seeds {}..{}, Ω_min {}, Ω_p {}, N_min {}; truth = the 0% (CAD) data; sphere Potts (ICM) λ = {} and Potts by α-expansion λ = {} chosen on noise seeds {}..{}\n\n{}\nSphere Potts tuning (mean site accuracy over the eight levels, tuning seeds):\n\n{}",
+        "\nTable III (3-DOF) — built-in L-block (generic pose), Q = {} ({} sites), noise seeds {}..{}, Ω_min {}, Ω_p {}, N_min {}, builder {}; truth = the 0% (CAD) data; sphere Potts (ICM) λ = {}, Potts by α-expansion λ = {} and the builder chosen on noise seeds {}..{}\n\n{}\nSphere Potts tuning (mean site accuracy over the eight levels, tuning seeds):\n\n{}\nSphere builder tuning (mean AAG site accuracy over the eight levels, tuning seeds):\n\n{}",
         args.frequency,
         sphere.len(),
         args.seed,
@@ -1219,6 +1271,7 @@ fn run_table3(args: &TablesArgs) -> anyhow::Result<(String, Files)> {
         exp.builder.theta_min,
         exp.builder.theta_p,
         exp.builder.n_min,
+        builder_tuning[chosen][0].trim_end_matches(" ← chosen"),
         lambda,
         exp_lambda,
         args.tuning_seed,
@@ -1228,6 +1281,7 @@ fn run_table3(args: &TablesArgs) -> anyhow::Result<(String, Files)> {
             &["λ", "site acc. sphere Potts (ICM) %", "site acc. Potts α-expansion %"],
             &tuning
         ),
+        markdown(&["builder", "site acc. AAG %"], &builder_tuning),
     );
     let mut files = vec![
         (
@@ -1244,6 +1298,8 @@ fn run_table3(args: &TablesArgs) -> anyhow::Result<(String, Files)> {
                 "experiment": exp,
                 "tuning": pts,
                 "tuning_expansion": exp_pts,
+                "tuning_builder": grid.iter().zip(&builder_accs).collect::<Vec<_>>(),
+                "untuned_builder": untuned,
                 "columns": columns,
             }))?,
         ),

@@ -68,6 +68,19 @@ pub struct SphereColumn {
     pub aspect_error_aag: usize,
     /// |regions(Potts) − aspects(truth)|.
     pub aspect_error_potts: usize,
+    /// The AAG with the untuned defaults beside the tuned one (`aag
+    /// tables`, issue #15); absent where the run has one builder.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub untuned: Option<UntunedAag>,
+}
+
+/// The AAG of a Table III column built with the untuned defaults.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct UntunedAag {
+    /// Site accuracy against the clean data (%).
+    pub accuracy: f64,
+    /// |aspects(AAG) − aspects(truth)|.
+    pub aspect_error: usize,
 }
 
 /// Indices of feature vectors (first seen first).
@@ -171,6 +184,7 @@ pub fn run_sphere(
                 aspect_error_raw: metrics.aspects_in.abs_diff(aspects_truth),
                 aspect_error_aag: o.aspects.len().abs_diff(aspects_truth),
                 aspect_error_potts: regions(&potts, sphere).abs_diff(aspects_truth),
+                untuned: None,
                 metrics,
             };
             progress.tick();
@@ -245,6 +259,95 @@ pub fn tune_sphere_lambda_with(
         })
         .map_or(exp.potts_lambda, |p| p.0);
     Ok((best, pts))
+}
+
+/// The AAG alone at every noise level of `exp` (its seeds) built with
+/// `cfg`: site accuracy against `clean` and aspect-count error, in the
+/// order of `exp.noise` (the untuned defaults beside a tuned builder).
+pub fn run_sphere_aag(
+    clean: &RawAspectData,
+    sphere: &GeodesicSphere,
+    exp: &SphereExperiment,
+    cfg: &BuilderConfig,
+) -> Result<Vec<UntunedAag>> {
+    let truth: Vec<FeatureVector> = clean.sites.iter().flatten().cloned().collect();
+    let mut tclasses = BTreeMap::new();
+    let aspects_truth = regions(&index_labels(&clean.sites, &mut tclasses), sphere);
+    exp.noise
+        .par_iter()
+        .enumerate()
+        .map(|(i, &k)| {
+            let noisy = inject_noise(clean, k, exp.seed.wrapping_add(i as u64))?;
+            let aag = build_sphere(&noisy.data, sphere, cfg)?;
+            let o = &aag.objects[0];
+            let out: Vec<Option<ClassId>> = o.labels.iter().map(|&c| Some(c)).collect();
+            Ok(UntunedAag {
+                accuracy: accuracy(&out, &aag.classes, &truth),
+                aspect_error: o.aspects.len().abs_diff(aspects_truth),
+            })
+        })
+        .collect()
+}
+
+/// The 3-DOF builder's tuning grid (issue #15 item 3): `base` (the
+/// paper's Fig. 7 rules) first, then the decoders on the site graph
+/// ([`crate::aag::DecisionRule::Decode`] and
+/// [`crate::aag::DecisionRule::AssocDecode`]) at each λ_d of `penalties`.
+pub fn sphere_builder_grid(base: &BuilderConfig, penalties: &[f64]) -> Vec<BuilderConfig> {
+    let mut grid = vec![base.clone()];
+    for rule in [
+        crate::aag::DecisionRule::Decode,
+        crate::aag::DecisionRule::AssocDecode,
+    ] {
+        for &p in penalties {
+            grid.push(BuilderConfig {
+                decision_rule: rule,
+                decode_penalty: p,
+                ..base.clone()
+            });
+        }
+    }
+    grid
+}
+
+/// The 3-DOF builder chosen on the tuning seeds: the point of `grid` with
+/// the highest AAG site accuracy against the clean data averaged over the
+/// noise levels of `exp` injected with `tuning_seed` (ties: the earlier
+/// point, so the defaults win a tie). Returns its index and each point's
+/// mean accuracy, in `grid`'s order.
+pub fn tune_sphere_builder(
+    clean: &RawAspectData,
+    sphere: &GeodesicSphere,
+    exp: &SphereExperiment,
+    tuning_seed: u64,
+    grid: &[BuilderConfig],
+) -> Result<(usize, Vec<f64>)> {
+    let truth: Vec<FeatureVector> = clean.sites.iter().flatten().cloned().collect();
+    let noisy: Vec<RawAspectData> = exp
+        .noise
+        .iter()
+        .enumerate()
+        .map(|(i, &k)| Ok(inject_noise(clean, k, tuning_seed.wrapping_add(i as u64))?.data))
+        .collect::<Result<_>>()?;
+    let n = noisy.len().max(1) as f64;
+    let accs: Vec<f64> = grid
+        .par_iter()
+        .map(|cfg| {
+            let mut sum = 0.0;
+            for d in &noisy {
+                let aag = build_sphere(d, sphere, cfg)?;
+                let o = &aag.objects[0];
+                let out: Vec<Option<ClassId>> = o.labels.iter().map(|&c| Some(c)).collect();
+                sum += accuracy(&out, &aag.classes, &truth);
+            }
+            Ok(sum / n)
+        })
+        .collect::<Result<_>>()?;
+    let best = accs
+        .iter()
+        .enumerate()
+        .fold(0, |b, (i, &a)| if a > accs[b] { i } else { b });
+    Ok((best, accs))
 }
 
 /// How the object is turned before its features are computed (`aag

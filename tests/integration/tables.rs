@@ -208,6 +208,9 @@ fn reduced_tables_run_is_byte_identical_for_the_same_seed() {
         "Site accuracy, sphere Potts %",
         "Site accuracy, Potts α-expansion %",
         "Site accuracy, AAG (%) [untuned defaults]",
+        "Site accuracy, AAG untuned defaults %",
+        "Aspect-count error, AAG untuned defaults",
+        "Sphere builder tuning",
     ] {
         assert!(md.contains(row), "missing row {row}");
     }

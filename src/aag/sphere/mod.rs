@@ -12,7 +12,9 @@
 //! - **Phase III** ([`phase3`]): rule 1 is shared; rule 2 grows the
 //!   frequent adjacent classes into the region from its border; rule 3
 //!   closes each frequent class within it; small regions and what remains
-//!   take the paper's compromise.
+//!   take the paper's compromise. With a decode rule each region is
+//!   instead decoded on the site graph
+//!   (`Decoder::decode_graph` in `aag::decode`, issue #15).
 //!
 //! Every step touches a site a bounded number of times (the site graph has
 //! degree ≤ 6), so the algorithm is linear in the number of sites (plus a
@@ -24,6 +26,7 @@ mod phase3;
 pub(crate) use phase1::{aspects_of, components};
 
 use super::builder::{build_with, Candidate, Histogram, Pass, Region, Strategy};
+use super::decode::Decoder;
 use super::output::{Aspect, BuildOutput, PhaseStats};
 use super::{BuilderConfig, ClassId, Extent, MISSING};
 use crate::error::{Error, Result};
@@ -154,6 +157,45 @@ impl Strategy for SphereStrategy<'_> {
         phase3::rule3(self.sphere, pass, reg, hist, labels, st);
     }
 
+    /// Phase III as decoding on the site graph
+    /// ([`super::decode::Decoder::decode_graph`], issue #15 item 3): the
+    /// region's sites by alpha-expansion over the valid classes and the
+    /// anchors' classes, with the decoder's emissions and λ_d per cut edge.
+    fn decode(
+        &self,
+        pass: &Pass,
+        dec: &Decoder,
+        reg: &Region,
+        labels: &mut [ClassId],
+        st: &mut PhaseStats,
+    ) -> bool {
+        let pos = |s: usize| reg.sites.binary_search(&s).ok();
+        let obs: Vec<ClassId> = reg.sites.iter().map(|&s| pass.raw[s]).collect();
+        let mut inner = Vec::with_capacity(reg.sites.len());
+        let mut outer = Vec::with_capacity(reg.sites.len());
+        for &s in &reg.sites {
+            let (mut i, mut o) = (Vec::new(), Vec::new());
+            for &b in self.sphere.neighbours(s) {
+                match pos(b as usize) {
+                    Some(p) => i.push(p as u32),
+                    None => o.push(labels[b as usize]),
+                }
+            }
+            inner.push(i);
+            outer.push(o);
+        }
+        let part = dec.decode_graph(&obs, &inner, &outer);
+        st.boundaries += 1;
+        st.odb_sites += obs.len();
+        if pass.model.rule.uses_assoc() {
+            st.assoc_boundaries += 1;
+        }
+        for (&s, &c) in reg.sites.iter().zip(&part) {
+            labels[s] = c;
+        }
+        true
+    }
+
     /// The class of the nearest labelled site; with none at all, class 0.
     fn fill_unlabelled(&self, labels: &mut [ClassId]) {
         let rest: Vec<usize> = (0..labels.len())
@@ -247,6 +289,46 @@ mod tests {
             .map(|&c| aag.class(c).0[0])
             .collect();
         assert_eq!(out, clean);
+    }
+
+    #[test]
+    fn the_decoder_resolves_a_region_between_two_aspects() {
+        // Junk labels (each its own class, so none is valid) at every
+        // other site of a belt along the equator: error regions touching
+        // both hemispheres. The graph decoder gives each junk site the
+        // class most of its neighbours have and recovers most of the clean
+        // labelling (a belt wholly of junk would carry no information on
+        // where the boundary lies).
+        let g = GeodesicSphere::new(8).unwrap();
+        let clean = hemispheres(&g);
+        let mut lab = clean.clone();
+        let mut belt = 0;
+        for (s, d) in g.directions().iter().enumerate() {
+            if d[2].abs() < 0.15 && s % 2 == 0 {
+                lab[s] = 100 + s as u32;
+                belt += 1;
+            }
+        }
+        assert!(belt > 20);
+        let fig7 = build_sphere(&data(8, &lab), &g, &sphere_defaults()).unwrap();
+        let cfg = BuilderConfig {
+            decision_rule: crate::aag::DecisionRule::Decode,
+            ..sphere_defaults()
+        };
+        let aag = build_sphere(&data(8, &lab), &g, &cfg).unwrap();
+        let o = &aag.objects[0];
+        assert!(o.stats.boundaries > 0, "the decoder ran");
+        let out: Vec<u32> = o.labels.iter().map(|&c| aag.class(c).0[0]).collect();
+        assert!(out.iter().all(|&c| c == 0 || c == 4), "only valid classes");
+        let wrong = out.iter().zip(&clean).filter(|(a, b)| a != b).count();
+        assert!(wrong * 4 < belt, "{wrong} of {belt} belt sites wrong");
+        let fig7: Vec<u32> = fig7.objects[0]
+            .labels
+            .iter()
+            .map(|&c| fig7.class(c).0[0])
+            .collect();
+        let wrong7 = fig7.iter().zip(&clean).filter(|(a, b)| a != b).count();
+        assert!(wrong <= wrong7, "decoder {wrong} wrong, Fig. 7 {wrong7}");
     }
 
     #[test]
