@@ -215,17 +215,30 @@ fn gaussian_kernel(sigma: f32) -> Vec<f32> {
     k
 }
 
-/// Clamp to [0, 255] and truncate, as imageproc's `Clamp<f32> for u8`.
+/// Clamp to [0, 255] and truncate, as imageproc's `Clamp<f32> for u8`
+/// (255 for NaN, as there: `min` returns the number), without branches so
+/// that the loops calling it vectorise.
+#[inline]
 fn to_u8(x: f32) -> u8 {
-    if x < 255.0 {
-        if x > 0.0 {
-            x as u8
-        } else {
-            0
-        }
-    } else {
-        255
-    }
+    clamp_truncate(x) as u8
+}
+
+/// [`to_u8`] as an f32 (the intermediate image of [`separable_blur_u8`]).
+#[inline]
+fn to_u8_f32(x: f32) -> f32 {
+    clamp_truncate(x) as f32
+}
+
+/// `x` clamped to [0, 255] (255 for NaN) and truncated towards zero.
+#[inline]
+fn clamp_truncate(x: f32) -> i32 {
+    let c = x.min(255.0).max(0.0);
+    // SAFETY: `c` is a number in [0, 255] (`min` and `max` return the
+    // number when one side is NaN), so it is finite and its truncation
+    // fits an i32. A checked `as` cast is a saturating conversion that
+    // the compiler does not vectorise (four scalar conversions per four
+    // lanes); this one is one `cvttps2dq` per four lanes.
+    unsafe { c.to_int_unchecked::<i32>() }
 }
 
 /// Separable Gaussian blur (σ > 0), clamp-to-edge borders, each pass
@@ -261,6 +274,8 @@ pub fn separable_blur_u8(src: &[u8], w: usize, h: usize, ch: usize, kernel: &[f3
     let mut pad = vec![0.0f32; (w + 2 * r) * ch];
     let mut acc = vec![0.0f32; n];
     let mut tmp = vec![0.0f32; n * h];
+    // Where each tap's source row starts, reused across rows.
+    let mut starts: Vec<usize> = Vec::with_capacity(kernel.len());
     for (row, t) in src.chunks_exact(n).zip(tmp.chunks_exact_mut(n)) {
         let (left, rest) = pad.split_at_mut(r * ch);
         let (mid, right) = rest.split_at_mut(n);
@@ -273,21 +288,18 @@ pub fn separable_blur_u8(src: &[u8], w: usize, h: usize, ch: usize, kernel: &[f3
         for px in right.chunks_exact_mut(ch) {
             px.copy_from_slice(&mid[n - ch..]);
         }
-        acc.iter_mut().for_each(|a| *a = 0.0);
-        for (i, &kv) in kernel.iter().enumerate() {
-            mul_add_row(&mut acc, &pad[i * ch..i * ch + n], kv);
-        }
-        for (t, &a) in t.iter_mut().zip(&acc) {
-            *t = to_u8(a) as f32;
+        starts.clear();
+        starts.extend((0..kernel.len()).map(|i| i * ch));
+        weighted_sum(t, &pad, &starts, kernel);
+        for t in t.iter_mut() {
+            *t = to_u8_f32(*t);
         }
     }
     let mut out = vec![0u8; n * h];
     for (y, o) in out.chunks_exact_mut(n).enumerate() {
-        acc.iter_mut().for_each(|a| *a = 0.0);
-        for (i, &kv) in kernel.iter().enumerate() {
-            let yy = (y + i).saturating_sub(r).min(h - 1);
-            mul_add_row(&mut acc, &tmp[yy * n..(yy + 1) * n], kv);
-        }
+        starts.clear();
+        starts.extend((0..kernel.len()).map(|i| (y + i).saturating_sub(r).min(h - 1) * n));
+        weighted_sum(&mut acc, &tmp, &starts, kernel);
         for (o, &a) in o.iter_mut().zip(&acc) {
             *o = to_u8(a);
         }
@@ -295,21 +307,56 @@ pub fn separable_blur_u8(src: &[u8], w: usize, h: usize, ch: usize, kernel: &[f3
     out
 }
 
-/// `acc[j] += src[j] · k` (separate multiply and add, as written), eight
-/// lanes at a time so that it vectorises.
-#[inline]
-fn mul_add_row(acc: &mut [f32], src: &[f32], k: f32) {
-    let mut a8 = acc.chunks_exact_mut(8);
-    let mut s8 = src.chunks_exact(8);
-    for (a, s) in (&mut a8).zip(&mut s8) {
-        let a: &mut [f32; 8] = a.try_into().expect("chunk of 8");
-        let s: &[f32; 8] = s.try_into().expect("chunk of 8");
-        for j in 0..8 {
-            a[j] += s[j] * k;
+/// Lanes of one block of [`weighted_sum`]: its accumulators stay in
+/// registers across the taps.
+const BLOCK_LANES: usize = 16;
+
+/// The most taps [`weighted_sum`] blocks (radius 16, σ ≤ 8 px; wider
+/// kernels are summed tap by tap, the same sums).
+const MAX_TAPS: usize = 33;
+
+/// `out[j] = Σ_i src[starts[i] + j] · kernel[i]`, summed from 0 in the kernel's
+/// order with a separate multiply and add (the same sums as one
+/// `acc[j] += src[starts[i] + j] · kernel[i]` pass per tap, so the same bits), a
+/// block of [`BLOCK_LANES`] outputs at a time with the block's sums kept
+/// in registers over all taps, so that it vectorises without storing and
+/// reloading the accumulators once per tap.
+fn weighted_sum(out: &mut [f32], src: &[f32], starts: &[usize], kernel: &[f32]) {
+    let n = out.len();
+    let mut taps = [&src[..0]; MAX_TAPS];
+    if kernel.len() > MAX_TAPS {
+        // A wide kernel (σ > 8 px): tap by tap.
+        out.iter_mut().for_each(|a| *a = 0.0);
+        for (&s0, &kv) in starts.iter().zip(kernel) {
+            for (a, &s) in out.iter_mut().zip(&src[s0..s0 + n]) {
+                *a += s * kv;
+            }
         }
+        return;
     }
-    for (a, &s) in a8.into_remainder().iter_mut().zip(s8.remainder()) {
-        *a += s * k;
+    for (t, &s0) in taps.iter_mut().zip(starts) {
+        *t = &src[s0..s0 + n];
+    }
+    let taps = &taps[..kernel.len()];
+    let blocks = n / BLOCK_LANES;
+    for (b, o) in out.chunks_exact_mut(BLOCK_LANES).enumerate() {
+        let mut a = [0.0f32; BLOCK_LANES];
+        for (t, &kv) in taps.iter().zip(kernel) {
+            let s: &[f32; BLOCK_LANES] = t[b * BLOCK_LANES..][..BLOCK_LANES]
+                .try_into()
+                .expect("block of BLOCK_LANES");
+            for j in 0..BLOCK_LANES {
+                a[j] += s[j] * kv;
+            }
+        }
+        o.copy_from_slice(&a);
+    }
+    for j in blocks * BLOCK_LANES..n {
+        let mut a = 0.0f32;
+        for (t, &kv) in taps.iter().zip(kernel) {
+            a += t[j] * kv;
+        }
+        out[j] = a;
     }
 }
 
