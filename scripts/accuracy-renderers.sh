@@ -20,6 +20,8 @@
 # (default "O4 O8 plane_3 biplane"), RUN=1 also builds the AAGs of each
 # polyhedra set from the Rust backend's labels (what `aag run` does after
 # extracting) and prints raw and AAG site accuracy against the truth.
+# CONFIG=FILE passes `--config FILE` (an ExtractorConfig JSON) to every
+# extraction (a candidate default measured before it is built in).
 # Prints Markdown tables on standard output.
 set -euo pipefail
 SEED=${1:-2}
@@ -93,7 +95,7 @@ for r in ${RENDERERS:-aag-ortho aag-persp mitsuba}; do
           o=$(basename "$obj")
           [ -f "$obj/truth.json" ] || continue
           "$AAG" -q extract "$obj" --features "$feats" --backend "$be" \
-            --truth "$obj/truth.json" --out "$out/$o.json"
+            ${CONFIG:+--config "$CONFIG"} --truth "$obj/truth.json" --out "$out/$o.json"
         done
         score "$out" "$r" "$mb" "$noise" "$be"
       done

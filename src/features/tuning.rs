@@ -79,9 +79,9 @@ pub struct DetectorTuning {
     /// grey's and its two chromaticity planes' × this weight
     /// ([`super::edges::gradient_planes`]), so two faces of equal grey and
     /// different hue are two regions. 0: grey gradients only (colour still
-    /// feeds the shadow rule); at most 4. 1 since issue #14 session 8 (0.5
-    /// before): under the truth's colour rule a face of the floor's grey
-    /// and another hue is a region, and its boundary a line, which the
+    /// feeds the shadow rule); at most 4. 2.5 since issue #14 session 8
+    /// (0.5 before): under the truth's colour rule a face of the floor's
+    /// grey and another hue is a region, and its boundary a line, which the
     /// half-weighted chromaticity steps of muted paint did not reach
     /// (docs/features.md).
     pub colour_gradient_weight: f32,
@@ -242,7 +242,7 @@ impl Default for DetectorTuning {
             region_gradient_threshold: 24.0,
             region_edges: true,
             colour: true,
-            colour_gradient_weight: 1.0,
+            colour_gradient_weight: 2.5,
             shadow_min_ratio: 0.4,
             shadow_chroma_tolerance: 0.03,
             background_tolerance: 24.0,
