@@ -68,8 +68,8 @@ impl<T: SiteSet> Candidate<T> {
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub(crate) struct Region<T = Vec<usize>> {
     /// Its candidates (indices into the object's candidate list), in the
-    /// space's order.
-    pub members: Vec<usize>,
+    /// space's order (on the circle an arc of consecutive candidates).
+    pub members: T,
     /// Its sites, in the space's order (on the circle from the left anchor
     /// to the right one; on the sphere ascending).
     pub sites: T,
@@ -333,25 +333,31 @@ pub(crate) fn build_with<S: Strategy>(
     let plain = model(&assoc, cfg.decision_rule.without_assoc());
     let actual_decoder = decoders.of(&assoc, cfg.decision_rule);
     let plain_decoder = decoders.of(&assoc, cfg.decision_rule.without_assoc());
+    drop(counted);
     let mut objects = Vec::with_capacity(raw.len());
-    for (i, p) in phase1.iter().enumerate() {
-        let pass = |m, d| phase3(strategy, &raw[i], &after2[i], p, &resolved[i], cfg, m, d);
+    for (i, p) in phase1.into_iter().enumerate() {
+        let pass = |m, d| phase3(strategy, &raw[i], &after2[i], &p, &resolved[i], cfg, m, d);
         let (labels, s3) = pass(&actual, actual_decoder.as_ref());
         let (labels_without_assoc, _) = pass(&plain, plain_decoder.as_ref());
+        let census = census(
+            strategy,
+            &raw[i],
+            &p.cands,
+            &p.regions,
+            cfg,
+            &class_stats,
+            &assoc,
+        );
+        // Phase I's candidates and regions are done with: freed before the
+        // aspects are made, so that the build's peak memory holds the
+        // output and not both (issue #16: page faults at 10⁶ sites).
+        drop(p);
         let o = &mb.objects[i];
         objects.push(ObjectAag {
             object: o.object.clone(),
             topology: o.topology,
             aspects: strategy.aspects(&labels, &classes),
-            census: census(
-                strategy,
-                &raw[i],
-                &p.cands,
-                &p.regions,
-                cfg,
-                &class_stats,
-                &assoc,
-            ),
+            census,
             raw: raw[i].iter().map(|c| c.observed()).collect(),
             labels,
             labels_without_assoc,

@@ -137,10 +137,10 @@ pub(crate) fn census<S: Strategy>(
     let theta_min = cfg.theta_min();
     for reg in regions {
         let large = reg.sites.len() >= theta_min;
-        for &m in &reg.members {
+        reg.members.for_each(|m| {
             let c = cands[m].class;
             if c == MISSING {
-                continue;
+                return;
             }
             let t = if !large {
                 if reg.classes.len() > 1 {
@@ -158,7 +158,7 @@ pub(crate) fn census<S: Strategy>(
                 ErrorType::TypeV
             };
             cands[m].sites.fill(&mut per_site, Some(t));
-        }
+        });
     }
     let mut counts = [0; 5];
     for t in per_site.iter().flatten() {

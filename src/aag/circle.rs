@@ -66,21 +66,15 @@ impl Strategy for CircleStrategy {
         let mut out = Vec::new();
         for (k, &a) in v.iter().enumerate() {
             let b = v[(k + 1) % v.len()];
-            let mut members = Vec::new();
-            let mut i = (a + 1) % n;
-            while i != b {
-                members.push(i);
-                i = (i + 1) % n;
-            }
+            // The candidates strictly between a and b round the circle (all
+            // but a when a = b), and their sites: one arc of each.
+            let members = Arc::new((a + 1) % n, (b + n - a - 1) % n, n);
             if members.is_empty() {
                 continue;
             }
-            // Consecutive candidates: one arc from the first one's start.
-            let sites = Arc::new(
-                cands[members[0]].sites.first(),
-                members.iter().map(|&m| cands[m].len()).sum(),
-                g,
-            );
+            let mut len = 0;
+            members.for_each(|m| len += cands[m].len());
+            let sites = Arc::new(cands[members.first()].sites.first(), len, g);
             let mut classes = vec![cands[a].class, cands[b].class];
             classes.sort_unstable();
             classes.dedup();
@@ -107,17 +101,21 @@ impl Strategy for CircleStrategy {
         cands: &[Candidate<Arc>],
         radius: usize,
     ) -> bool {
+        // Each member with its offset from the region's first site.
         let mut offsets = Vec::with_capacity(reg.members.len());
         let mut off = 0usize;
-        for &k in &reg.members {
-            offsets.push(off);
+        let mut at = None;
+        reg.members.for_each(|k| {
+            if k == m && at.is_none() {
+                at = Some(offsets.len());
+            }
+            offsets.push((k, off));
             off += cands[k].len();
-        }
-        let at = reg.members.iter().position(|&k| k == m).unwrap_or(0);
-        let (o, len, c) = (offsets[at], cands[m].len(), cands[m].class);
+        });
+        let (o, len, c) = (offsets[at.unwrap_or(0)].1, cands[m].len(), cands[m].class);
         let lo = o as isize - radius as isize;
         let hi = (o + len + radius) as isize;
-        let near_inner = reg.members.iter().zip(&offsets).any(|(&k, &o2)| {
+        let near_inner = offsets.iter().any(|&(k, o2)| {
             o2 != o
                 && cands[k].class == c
                 && (o2 as isize) < hi

@@ -1,5 +1,6 @@
-//! The site sets of aspect-candidates and error regions, one
-//! representation per viewing space ([`super::builder::Strategy::Sites`]).
+//! The site sets of aspect-candidates and error regions (and a circle
+//! region's members), one representation per viewing space
+//! ([`super::builder::Strategy::Sites`]).
 //!
 //! On the circle a candidate or region is a run of consecutive sites, so
 //! it is held as an [`Arc`] (first site and extent): no list of site
@@ -16,6 +17,11 @@ use std::ops::Range;
 pub(crate) trait SiteSet: Clone + std::fmt::Debug + PartialEq + Sync {
     /// Number of sites (the extent θ, or ω on the sphere).
     fn len(&self) -> usize;
+
+    /// True for a set without sites.
+    fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
 
     /// Calls `f` on every site, in order.
     fn for_each(&self, f: impl FnMut(usize));
