@@ -47,6 +47,13 @@ def test_builder_parameters_are_the_cli_flags(cli, root, tmp_path):
     assert default["sim_1"].to_json() != result["sim_1"].to_json()
 
 
+def test_short_anchors_key_is_the_cli_flag(cli, root, tmp_path):
+    out = cli_build(cli, root, tmp_path, "--theta-min", "2", "--short-anchors", "object-valid-class")
+    objects = aag.read_model_base([root / f for f in FIXTURES])
+    result = aag.build(objects, config={"theta_min": 2, "short_anchors": "object-valid-class"})
+    assert result["sim_1"].to_json() == (out / "sim_1.aag.json").read_text()
+
+
 def test_results_are_numpy_arrays_in_the_library_terms(root):
     objects = aag.read_model_base([root / f for f in FIXTURES])
     result = aag.build(objects)

@@ -278,6 +278,48 @@ impl DecisionRuleArg {
     }
 }
 
+/// Which short aspect-candidates anchor in Phase I (`--short-anchors`), the
+/// CLI mirror of the library's [`aag::aag::ShortAnchors`]
+/// (docs/algorithm.md, "Short true aspects").
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum ShortAnchorsArg {
+    /// The paper: a candidate anchors only when its extent is ≥ Θmin.
+    Off,
+    /// A short candidate whose class has a valid candidate somewhere in
+    /// the model base.
+    EstablishedClass,
+    /// A short candidate whose class has a prominent candidate (≥ Θp)
+    /// somewhere in the model base.
+    ProminentClass,
+    /// A short candidate whose class has a valid candidate in the same
+    /// object.
+    SameObject,
+    /// A short candidate whose class is valid within its own object (a
+    /// candidate ≥ Θmin there, or ≥ N_min of its sites); the default where
+    /// Θmin's floor binds.
+    ObjectValidClass,
+    /// A short candidate whose class is valid over the model base.
+    ValidClass,
+}
+
+impl ShortAnchorsArg {
+    /// The library's rule.
+    pub fn rule(self) -> aag::aag::ShortAnchors {
+        use aag::aag::ShortAnchors as S;
+        match self {
+            ShortAnchorsArg::Off => S::Off,
+            ShortAnchorsArg::EstablishedClass => S::EstablishedClass,
+            ShortAnchorsArg::ProminentClass => S::ProminentClass,
+            ShortAnchorsArg::SameObject => S::SameObject,
+            ShortAnchorsArg::ObjectValidClass => S::ObjectValidClass,
+            ShortAnchorsArg::ValidClass => S::ValidClass,
+        }
+    }
+}
+
 /// The AAG builder's parameters (Section II-A, III-B); the site-count
 /// defaults are fractions of the sites, so they follow the sampling.
 #[derive(Debug, Clone, clap::Args)]
@@ -329,6 +371,14 @@ pub struct BuilderArgs {
     /// feature: P(o | x) = Π_f P_f(o_f | x_f).
     #[arg(long)]
     pub decode_factorised: bool,
+    /// Which short aspect-candidates anchor in Phase I (docs/algorithm.md,
+    /// "Short true aspects") [default: `object-valid-class` where Θmin's
+    /// floor of 2 binds (below 75 sites with the scaled defaults), else
+    /// `off`; `off` with an explicit --theta-min]. With the scaled Θmin a
+    /// rule holds only where the floor binds; with --theta-min it holds
+    /// at every sampling.
+    #[arg(long, value_enum, value_name = "RULE")]
+    pub short_anchors: Option<ShortAnchorsArg>,
     /// τ: steps with d > τ are prominent discontinuities (η's ρ); 0 ≤ value ≤ 10^6.
     #[arg(long, default_value_t = DemeritConfig::default().tau, value_parser = weight, help_heading = "Demerit Coefficient η")]
     pub tau: f64,
@@ -442,10 +492,12 @@ impl BuilderArgs {
             decode_factorised: self.decode_factorised,
             assoc_prior: None,
             anchor_valid_classes: false,
-            // An absolute Θmin is the paper's rule: only extent anchors.
-            short_anchors: match self.theta_min {
-                Some(_) => aag::aag::ShortAnchors::Off,
-                None => def.short_anchors,
+            // An absolute Θmin is the paper's rule: only extent anchors,
+            // unless the rule is given.
+            short_anchors: match (self.short_anchors, self.theta_min) {
+                (Some(a), _) => a.rule(),
+                (None, Some(_)) => aag::aag::ShortAnchors::Off,
+                (None, None) => def.short_anchors,
             },
         }
     }

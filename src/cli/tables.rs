@@ -184,6 +184,24 @@ pub struct TablesArgs {
     #[arg(long, value_enum, default_value_t = CalibrationTarget::SIn)]
     #[serde(skip)]
     pub calibration_target: CalibrationTarget,
+    /// Which short aspect-candidates anchor in the 1-DOF builder, its
+    /// untuned defaults and every tuning point (as `aag build
+    /// --short-anchors`; the sphere keeps `sphere_defaults`) [default: the
+    /// library's, `object-valid-class` where Θmin's floor binds].
+    #[arg(long, value_enum, value_name = "RULE")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub short_anchors: Option<super::args::ShortAnchorsArg>,
+}
+
+/// `cfg` with `aag tables --short-anchors` applied (unchanged without it).
+fn with_short_anchors(cfg: BuilderConfig, args: &TablesArgs) -> BuilderConfig {
+    match args.short_anchors {
+        Some(a) => BuilderConfig {
+            short_anchors: a.rule(),
+            ..cfg
+        },
+        None => cfg,
+    }
 }
 
 /// The quantity `aag tables --calibrate` matches to the paper's.
@@ -307,7 +325,11 @@ fn run_base(
     // The builder, by the same criterion on the same seeds; the prior
     // ASSOC is learned from the tuning seeds' truth only.
     let prior = AssocPrior::learn(tsets.iter().flat_map(|m| &m.objects));
-    let (tuned, builder_points) = tune_builder(&tsets, &builder_grid(Some(&prior)))?;
+    let grid: Vec<BuilderConfig> = builder_grid(Some(&prior))
+        .into_iter()
+        .map(|c| with_short_anchors(c, args))
+        .collect();
+    let (tuned, builder_points) = tune_builder(&tsets, &grid)?;
     // Reported seeds.
     let exp = experiment(args, base, scale, args.seed, datasets)?;
     let (sets, seconds_views) = match given {
@@ -1154,7 +1176,7 @@ fn run_with(
     let start = Instant::now();
     io::check_output_folder(&args.out, &[])?;
     check_args(&args)?;
-    let builder = BuilderConfig::default();
+    let builder = with_short_anchors(BuilderConfig::default(), &args);
     let demerit = DemeritConfig::default();
     if let Some(shard) = args.shard {
         return run_shard(&args, global, shard);

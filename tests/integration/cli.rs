@@ -346,6 +346,64 @@ fn unknown_closed_set_values_are_refused_with_the_valid_ones() {
         aag().args(["demo", "--decision-rule", "foo"]),
         &["--decision-rule", "foo", "square-error", "assoc-mismatch"],
     );
+    for cmd in [
+        &["build", "x.json", "--out", o][..],
+        &["run", o, "--out", o],
+        &["tables", "--out", o],
+    ] {
+        fails_with(
+            aag().args(cmd).args(["--short-anchors", "foo"]),
+            &["--short-anchors", "foo", "off, established-class"],
+        );
+        assert!(!out.exists(), "{cmd:?} wrote output");
+    }
+}
+
+/// `--short-anchors`: the default is the library's (object-valid-class
+/// where Θmin's floor binds, as at 30 sites), `off` is the paper's rule.
+#[test]
+fn short_anchors_flag_selects_the_phase_i_rule() {
+    let dir = tempfile::tempdir().unwrap();
+    // A one-site view of class 5, whose class has a 3-site aspect in the
+    // same object: it anchors under object-valid-class, and is merged
+    // away (shorter than Θmin = 2) under the paper's rule.
+    let a = write_labels(
+        dir.path(),
+        "o",
+        &seq(&[(0, 10), (5, 1), (0, 4), (5, 3), (0, 12)]),
+    );
+    let aspects = |extra: &[&str], name: &str| -> usize {
+        let out = dir.path().join(name);
+        aag()
+            .arg("build")
+            .arg(&a)
+            .arg("--out")
+            .arg(&out)
+            .args(extra)
+            .arg("-q")
+            .assert()
+            .success();
+        let doc: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(out.join("o.aag.json")).unwrap())
+                .unwrap();
+        doc["aspects"].as_array().unwrap().len()
+    };
+    let default = aspects(&[], "default");
+    assert_eq!(
+        default,
+        aspects(&["--short-anchors", "object-valid-class"], "ovc")
+    );
+    assert_eq!(default, 4, "0 5 0 5 (the ends joined)");
+    assert_eq!(aspects(&["--short-anchors", "off"], "off"), 2);
+    // An explicit --theta-min is the paper's rule unless the rule is given.
+    assert_eq!(aspects(&["--theta-min", "2"], "t2"), 2);
+    assert_eq!(
+        aspects(
+            &["--theta-min", "2", "--short-anchors", "object-valid-class"],
+            "t2ovc"
+        ),
+        4
+    );
 }
 
 /// `--help` still lists the values of the closed-set options.
