@@ -319,7 +319,26 @@ pub fn config_from<T: DeserializeOwned + Serialize + Default>(
         .call_method1("dumps", (dict,))
         .map_err(|e| bad(py, field, format!("not JSON data: {e}")))?
         .extract()?;
-    serde_json::from_str(&text).map_err(|e| bad(py, field, e))
+    serde_json::from_str(&text).map_err(|e| {
+        // Name the key whose value is refused: the first one that alone,
+        // over the defaults, does not parse.
+        let given: serde_json::Value = serde_json::from_str(&text).unwrap_or_default();
+        let culprit = given.as_object().and_then(|m| {
+            m.iter()
+                .find(|(k, v)| {
+                    let mut one = known.clone();
+                    if let Some(o) = one.as_object_mut() {
+                        o.insert((*k).clone(), (*v).clone());
+                    }
+                    serde_json::from_value::<T>(one).is_err()
+                })
+                .map(|(k, _)| k.clone())
+        });
+        match culprit {
+            Some(k) => bad(py, &format!("{field}.{k}"), e),
+            None => bad(py, field, e),
+        }
+    })
 }
 
 /// A Python dict as a JSON object (through `json.dumps`).

@@ -70,7 +70,7 @@ def test_builder_parameters_name_the_key_and_symbol():
     raises(lambda: aag.build([a], config={"thetamin": 3}), "config.thetamin", "unknown parameter", "theta_min")
     raises(lambda: aag.build([a], config={"theta_min": "four"}), "config")
     raises(lambda: aag.build([a], demerit={"mu": -1}), "demerit.mu")
-    raises(lambda: aag.build([a], config={"short_anchors": "sometimes"}), "short_anchors", "sometimes")
+    raises(lambda: aag.build([a], config={"short_anchors": "sometimes"}), "config.short_anchors", "sometimes", "object-valid-class")
 
 
 def test_bad_files_name_the_file(tmp_path):
