@@ -13,8 +13,10 @@
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicUsize, Ordering::Relaxed};
 
-use aag::aag::{build_model_base, BuilderConfig, Extent};
-use aag::sim::{simulate, ErrorRates, SimConfig};
+use aag::aag::build_model_base;
+
+#[path = "../benches/common/builder_input.rs"]
+mod input;
 
 struct Counting;
 
@@ -70,22 +72,8 @@ fn main() {
         .unwrap_or(1_000_000);
     let calls: usize = args.get(2).and_then(|s| s.parse().ok()).unwrap_or(3);
     // The input and parameters of benches/builder.rs.
-    let mb = simulate(&SimConfig {
-        objects: 1,
-        sites,
-        min_aspects: (sites / 20).max(8),
-        max_aspects: (sites / 12).max(14),
-        rates: ErrorRates::level(1.0),
-        seed: 7,
-        ..SimConfig::default()
-    })
-    .model_base;
-    let cfg = BuilderConfig {
-        theta_min: Extent::Sites(4),
-        theta_p: Extent::Sites(8),
-        n_min: Extent::Sites(8),
-        ..BuilderConfig::default()
-    };
+    let mb = input::data(sites);
+    let cfg = input::config();
     let mut kept = build_model_base(&mb, &cfg).expect("builds");
     for _ in 0..calls {
         drop(kept);
