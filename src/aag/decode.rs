@@ -297,6 +297,11 @@ impl Decoder {
             }
         }
         let k = labels.len();
+        if k == 0 {
+            // No state and no anchor (a region with no valid class around
+            // it): nothing to decode into; the raw classes stay.
+            return obs.to_vec();
+        }
         let base: Vec<Option<usize>> = labels
             .iter()
             .map(|c| self.states.binary_search(c).ok())
@@ -718,6 +723,18 @@ mod tests {
         // that anchor's aspect.
         let dec = Decoder::from_assoc(&t, &ids(&[0, 1, 2]), ASSOC_SMOOTHING, 0.01, 3);
         assert_eq!(decode_graph_n(&dec, &[0, 0, 0, 2], 0, 2), vec![0, 0, 0, 2]);
+    }
+
+    #[test]
+    fn on_a_graph_without_states_or_anchors_the_raw_classes_stay() {
+        let t = table(100, 0);
+        let dec = Decoder::from_assoc(&t, &[], ASSOC_SMOOTHING, 2.0, 2);
+        let inner = vec![vec![1], vec![0]];
+        let outer = vec![Vec::new(), vec![MISSING]];
+        assert_eq!(
+            dec.decode_graph(&ids(&[2, 1]), &inner, &outer),
+            ids(&[2, 1])
+        );
     }
 
     #[test]
