@@ -111,6 +111,8 @@ impl Strategy for SphereStrategy<'_> {
         }
     }
 
+    type Sites = Vec<usize>;
+
     fn candidates(&self, labels: &[ClassId]) -> Vec<Candidate> {
         components(labels, self.sphere).1
     }
