@@ -214,34 +214,21 @@ pub fn add_noise(img: &mut RgbImage, sigma: f64, rng: &mut ChaCha8Rng) {
     }
 }
 
-/// The encoder: the image written as a baseline JPEG of quality `q`
-/// (the IJG tables scaled by quality, 4:4:4, no chroma subsampling) and
-/// read back.
-///
-/// Encoded by the `jpeg-encoder` crate (scalar code, so the same bytes on
-/// every machine): `image`'s own encoder took 21.5 of the round trip's
-/// 25.5 M instructions per 320×240 view (a libm `roundf` per coefficient,
-/// a bounds-checked `get_pixel` per sample). The two quantise with
-/// different rounding, so a few coefficients differ by one step; the
-/// accuracy tables before and after are in docs/results.md (issue #16).
+/// The encoder: the image written as a JPEG of quality `q` and read back.
 pub fn jpeg_round_trip(img: &RgbImage, q: u8) -> Result<RgbImage> {
-    let fail = |what: &str, e: &dyn std::fmt::Display| Error::Config {
-        name: "jpeg_quality",
-        reason: format!("JPEG {what} at quality {q} failed: {e}"),
-    };
-    let (w, h) = img.dimensions();
-    let (Ok(w16), Ok(h16)) = (u16::try_from(w), u16::try_from(h)) else {
-        return Err(fail("encoding", &format!("{w}×{h} exceeds 65535 pixels")));
-    };
     let mut bytes = Vec::new();
-    let mut enc = jpeg_encoder::Encoder::new(&mut bytes, q);
-    enc.set_sampling_factor(jpeg_encoder::SamplingFactor::F_1_1);
-    enc.encode(img.as_raw(), w16, h16, jpeg_encoder::ColorType::Rgb)
-        .map_err(|e| fail("encoding", &e))?;
+    let enc = image::codecs::jpeg::JpegEncoder::new_with_quality(&mut bytes, q);
+    img.write_with_encoder(enc).map_err(|e| Error::Config {
+        name: "jpeg_quality",
+        reason: format!("JPEG encoding at quality {q} failed: {e}"),
+    })?;
     Ok(
         image::load_from_memory_with_format(&bytes, image::ImageFormat::Jpeg)
-            .map_err(|e| fail("decoding", &e))?
-            .into_rgb8(),
+            .map_err(|e| Error::Config {
+                name: "jpeg_quality",
+                reason: format!("JPEG decoding at quality {q} failed: {e}"),
+            })?
+            .to_rgb8(),
     )
 }
 
