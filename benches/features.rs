@@ -119,23 +119,21 @@ fn side_by_side() {
     }
     println!("| view set | size | backend | median ms / image | rust / opencv | per-feature accuracy % | whole % |");
     println!("|---|---|---|---|---|---|---|");
-    for (size, (name, feats)) in [(320u32, 240u32), (640, 480)]
-        .into_iter()
-        .flat_map(|s| {
-            [
-                ("plane_2", vec![Feature::H, Feature::V, Feature::C]),
-                ("O6", vec![Feature::H, Feature::V, Feature::R]),
-            ]
-            .map(|f| (s, f))
-        })
-    {
+    for (size, (name, feats)) in [(320u32, 240u32), (640, 480)].into_iter().flat_map(|s| {
+        [
+            ("plane_2", vec![Feature::H, Feature::V, Feature::C]),
+            ("O6", vec![Feature::H, Feature::V, Feature::R]),
+        ]
+        .map(|f| (s, f))
+    }) {
         let cam = TurntableCamera {
             width: size.0,
             height: size.1,
             ..TurntableCamera::default()
         };
         let mut cfg = ExtractorConfig::default();
-        cfg.detector = aag::experiment::images::scaled_detector(&cfg.detector, size.0 as f64 / 320.0);
+        cfg.detector =
+            aag::experiment::images::scaled_detector(&cfg.detector, size.0 as f64 / 320.0);
         let m = synth::model_by_name(name).expect("built-in model");
         let imgs: Vec<RgbImage> = (0..cam.steps)
             .map(|s| synth::render_view(&m, &cam, s, &noise, 1).expect("render"))

@@ -33,15 +33,26 @@ pub fn grey_of_rgb(img: &RgbImage) -> GrayImage {
 /// results (the Rec. 709 luma of (g, g, g) is g).
 pub fn planes_of_rgb(img: &RgbImage) -> Vec<GrayImage> {
     let (w, h) = img.dimensions();
-    if img.pixels().all(|p| p[0] == p[1] && p[1] == p[2]) {
-        let raw = img.pixels().map(|p| p[0]).collect();
-        return vec![GrayImage::from_raw(w, h, raw).unwrap_or_else(|| GrayImage::new(w, h))];
+    let raw = img.as_raw();
+    if raw.chunks_exact(3).all(|p| p[0] == p[1] && p[1] == p[2]) {
+        let grey = raw.chunks_exact(3).map(|p| p[0]).collect();
+        return vec![GrayImage::from_raw(w, h, grey).unwrap_or_else(|| GrayImage::new(w, h))];
     }
-    (0..3)
-        .map(|c| {
-            let raw = img.pixels().map(|p| p[c]).collect();
-            GrayImage::from_raw(w, h, raw).unwrap_or_else(|| GrayImage::new(w, h))
-        })
+    // One pass over the interleaved pixels into three planes.
+    let n = raw.len() / 3;
+    let (mut r, mut g, mut b) = (
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+        Vec::with_capacity(n),
+    );
+    for p in raw.chunks_exact(3) {
+        r.push(p[0]);
+        g.push(p[1]);
+        b.push(p[2]);
+    }
+    [r, g, b]
+        .into_iter()
+        .map(|c| GrayImage::from_raw(w, h, c).unwrap_or_else(|| GrayImage::new(w, h)))
         .collect()
 }
 
@@ -635,6 +646,20 @@ pub fn smoothed_gradient_of(gp: &[(GrayImage, f32)], sigma: f32) -> Gradient {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_planes_of_a_colour_image_are_its_channels() {
+        let img = RgbImage::from_fn(5, 3, |x, y| image::Rgb([x as u8, y as u8, (x * y) as u8]));
+        let p = planes_of_rgb(&img);
+        assert_eq!(p.len(), 3);
+        for (c, plane) in p.iter().enumerate() {
+            for (x, y, px) in img.enumerate_pixels() {
+                assert_eq!(plane.get_pixel(x, y)[0], px[c]);
+            }
+        }
+        let grey = RgbImage::from_fn(4, 2, |x, y| image::Rgb([(x + y) as u8; 3]));
+        assert_eq!(planes_of_rgb(&grey).len(), 1);
+    }
     use image::Luma;
 
     #[test]

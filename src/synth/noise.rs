@@ -228,7 +228,7 @@ pub fn jpeg_round_trip(img: &RgbImage, q: u8) -> Result<RgbImage> {
                 name: "jpeg_quality",
                 reason: format!("JPEG decoding at quality {q} failed: {e}"),
             })?
-            .to_rgb8(),
+            .into_rgb8(),
     )
 }
 
