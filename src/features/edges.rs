@@ -242,6 +242,9 @@ fn to_u8_f32(x: f32) -> f32 {
 
 /// `x` clamped to [0, 255] (255 for NaN) and truncated towards zero.
 #[inline]
+// Not `f32::clamp`: it returns NaN for NaN, and the unchecked conversion
+// below needs a number.
+#[allow(clippy::manual_clamp)]
 fn clamp_truncate(x: f32) -> i32 {
     let c = x.min(255.0).max(0.0);
     // SAFETY: `c` is a number in [0, 255] (`min` and `max` return the
