@@ -215,6 +215,21 @@ pub fn tune_sphere_lambda(
 /// raw labels, the sphere and λ to a labelling.
 pub type PottsSolver = fn(&[Option<ClassId>], &GeodesicSphere, f64) -> Vec<Option<ClassId>>;
 
+/// The tuning data of a sphere experiment: `clean` with each noise level
+/// of `exp` injected, level i with seed `tuning_seed + i` (the same sets
+/// for the Potts λ and the builder grid).
+fn tuning_sets(
+    clean: &RawAspectData,
+    exp: &SphereExperiment,
+    tuning_seed: u64,
+) -> Result<Vec<RawAspectData>> {
+    exp.noise
+        .iter()
+        .enumerate()
+        .map(|(i, &k)| Ok(inject_noise(clean, k, tuning_seed.wrapping_add(i as u64))?.data))
+        .collect()
+}
+
 /// [`tune_sphere_lambda`] for any Potts solver (ICM or alpha-expansion).
 pub fn tune_sphere_lambda_with(
     clean: &RawAspectData,
@@ -225,12 +240,7 @@ pub fn tune_sphere_lambda_with(
     solver: PottsSolver,
 ) -> Result<(f64, Vec<(f64, f64)>)> {
     let truth: Vec<FeatureVector> = clean.sites.iter().flatten().cloned().collect();
-    let noisy: Vec<RawAspectData> = exp
-        .noise
-        .iter()
-        .enumerate()
-        .map(|(i, &k)| Ok(inject_noise(clean, k, tuning_seed.wrapping_add(i as u64))?.data))
-        .collect::<Result<_>>()?;
+    let noisy = tuning_sets(clean, exp, tuning_seed)?;
     let n = noisy.len().max(1) as f64;
     let pts: Vec<(f64, f64)> = lambdas
         .par_iter()
@@ -323,12 +333,7 @@ pub fn tune_sphere_builder(
     grid: &[BuilderConfig],
 ) -> Result<(usize, Vec<f64>)> {
     let truth: Vec<FeatureVector> = clean.sites.iter().flatten().cloned().collect();
-    let noisy: Vec<RawAspectData> = exp
-        .noise
-        .iter()
-        .enumerate()
-        .map(|(i, &k)| Ok(inject_noise(clean, k, tuning_seed.wrapping_add(i as u64))?.data))
-        .collect::<Result<_>>()?;
+    let noisy = tuning_sets(clean, exp, tuning_seed)?;
     let n = noisy.len().max(1) as f64;
     let accs: Vec<f64> = grid
         .par_iter()
