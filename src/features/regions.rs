@@ -1270,30 +1270,41 @@ mod tests {
         assert!(!is_shadow_of([150.0, 60.0, 60.0], floor, &t));
     }
 
-    #[test]
-    fn a_shadow_next_to_the_background_joins_it() {
-        // 12×6, three planes: the border floor (label 1) around a shadow
-        // (2, cols 2..5) and an object (3, cols 7..10), each 4×4 inside a
-        // boundary ring; labels by hand.
-        let (w, h) = (12u32, 6u32);
-        let mut labels = vec![1u32; 72];
+    /// A w×h labelling and its three colour planes, both from `at(x, y)`
+    /// = (label, RGB) per pixel.
+    fn labelled_rgb(
+        w: u32,
+        h: u32,
+        at: impl Fn(usize, usize) -> (u32, [u8; 3]),
+    ) -> (Vec<u32>, Vec<GrayImage>) {
+        let mut labels = vec![0u32; (w * h) as usize];
         let mut planes = vec![GrayImage::from_pixel(w, h, Luma([0])); 3];
-        let floor = [170u8, 150, 120];
-        for y in 0..6usize {
-            for x in 0..12usize {
-                let i = y * 12 + x;
-                let (l, c) = match (x, y) {
-                    (2..=4, 2..=3) => (2, floor.map(|c| (c as f32 * 0.6) as u8)),
-                    (7..=9, 2..=3) => (3, [60, 150, 70]),
-                    (1..=5, 1..=4) | (6..=10, 1..=4) => (0, [0, 0, 0]),
-                    _ => (1, floor),
-                };
+        for y in 0..h as usize {
+            for x in 0..w as usize {
+                let i = y * w as usize + x;
+                let (l, c) = at(x, y);
                 labels[i] = l;
                 for (p, v) in planes.iter_mut().zip(c) {
                     p.as_mut()[i] = v;
                 }
             }
         }
+        (labels, planes)
+    }
+
+    #[test]
+    fn a_shadow_next_to_the_background_joins_it() {
+        // 12×6, three planes: the border floor (label 1) around a shadow
+        // (2, cols 2..5) and an object (3, cols 7..10), each 4×4 inside a
+        // boundary ring; labels by hand.
+        let (w, h) = (12u32, 6u32);
+        let floor = [170u8, 150, 120];
+        let (labels, planes) = labelled_rgb(w, h, |x, y| match (x, y) {
+            (2..=4, 2..=3) => (2, floor.map(|c| (c as f32 * 0.6) as u8)),
+            (7..=9, 2..=3) => (3, [60, 150, 70]),
+            (1..=5, 1..=4) | (6..=10, 1..=4) => (0, [0, 0, 0]),
+            _ => (1, floor),
+        });
         let cfg = DetectorConfig {
             min_region_area_px: 1,
             ..Default::default()
@@ -1332,22 +1343,11 @@ mod tests {
         // above the floor's and its chromaticity 0.035 from it (within
         // `region_merge_chroma`), its blue 31 levels below the floor's.
         let (w, h) = (12u32, 8u32);
-        let mut labels = vec![1u32; 96];
-        let mut planes = vec![GrayImage::from_pixel(w, h, Luma([0])); 3];
-        for y in 0..8usize {
-            for x in 0..12usize {
-                let i = y * 12 + x;
-                let (l, c) = match (x, y) {
-                    (3..=8, 2..=5) => (2, [150u8, 150, 100]),
-                    (2..=9, 1..=6) => (0, [0, 0, 0]),
-                    _ => (1, [138, 136, 131]),
-                };
-                labels[i] = l;
-                for (p, v) in planes.iter_mut().zip(c) {
-                    p.as_mut()[i] = v;
-                }
-            }
-        }
+        let (labels, planes) = labelled_rgb(w, h, |x, y| match (x, y) {
+            (3..=8, 2..=5) => (2, [150u8, 150, 100]),
+            (2..=9, 1..=6) => (0, [0, 0, 0]),
+            _ => (1, [138, 136, 131]),
+        });
         let cfg = DetectorConfig {
             min_region_area_px: 1,
             ..Default::default()
