@@ -185,18 +185,8 @@ pub fn expansion(
     }
     let nb = |s: usize| -> &[u32] { neighbours.get(s).copied().unwrap_or(&[]) };
     let energy_of = |x: &[usize]| -> f64 {
-        let mut e: f64 = x.iter().enumerate().map(|(s, &l)| unary[s * k + l]).sum();
-        let mut pairs = 0usize;
-        for s in 0..g {
-            for &t in nb(s) {
-                let t = t as usize;
-                if t > s && t < g && x[s] != x[t] {
-                    pairs += 1;
-                }
-            }
-        }
-        e += lambda * pairs as f64;
-        e
+        let e: f64 = x.iter().enumerate().map(|(s, &l)| unary[s * k + l]).sum();
+        e + lambda * cut_edges(x, neighbours) as f64
     };
     let mut cur = start;
     let potts = |a: usize, b: usize| if a == b { 0.0 } else { lambda };
@@ -282,16 +272,22 @@ fn potts_energy_dense(out: &[u32], labels: &[u32], neighbours: &[&[u32]], lambda
         .zip(labels)
         .filter(|&(&c, &d)| d != MISSING && c != d)
         .count() as f64;
+    unary + lambda * cut_edges(out, neighbours) as f64
+}
+
+/// The number of graph edges (s, t), s < t < x.len(), whose two ends
+/// differ in `x`: the Potts term's count.
+fn cut_edges<T: PartialEq>(x: &[T], neighbours: &[&[u32]]) -> usize {
     let mut pairs = 0usize;
     for (s, list) in neighbours.iter().enumerate() {
         for &t in list.iter() {
             let t = t as usize;
-            if t > s && t < out.len() && out[s] != out[t] {
+            if t > s && t < x.len() && x[s] != x[t] {
                 pairs += 1;
             }
         }
     }
-    unary + lambda * pairs as f64
+    pairs
 }
 
 #[cfg(test)]
