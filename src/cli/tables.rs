@@ -1256,7 +1256,7 @@ fn run_table3(args: &TablesArgs) -> anyhow::Result<(String, Files)> {
         tune_sphere_builder(&clean, &sphere, &exp, args.tuning_seed, &grid)?;
     exp.builder = grid[chosen].clone();
     let cols = run_sphere(&clean, &sphere, &exp, &|| {})?;
-    let defaults = run_sphere_aag(&clean, &sphere, &exp, &untuned)?;
+    let defaults = run_sphere_aag(&cols, &clean, &sphere, &untuned)?;
     let columns: Vec<SphereColumn> = cols
         .iter()
         .zip(&defaults)

@@ -158,10 +158,7 @@ pub fn run_sphere(
     progress: &dyn crate::progress::Progress,
 ) -> Result<Vec<SphereRun>> {
     exp.builder.validate()?;
-    let truth: Vec<FeatureVector> = clean.sites.iter().flatten().cloned().collect();
-    let mut tclasses = BTreeMap::new();
-    let tl = index_labels(&clean.sites, &mut tclasses);
-    let aspects_truth = regions(&tl, sphere);
+    let (truth, aspects_truth) = sphere_truth(clean, sphere);
     exp.noise
         .par_iter()
         .enumerate()
@@ -271,29 +268,38 @@ pub fn tune_sphere_lambda_with(
     Ok((best, pts))
 }
 
-/// The AAG alone at every noise level of `exp` (its seeds) built with
-/// `cfg`: site accuracy against `clean` and aspect-count error, in the
-/// order of `exp.noise` (the untuned defaults beside a tuned builder).
-pub fn run_sphere_aag(
-    clean: &RawAspectData,
-    sphere: &GeodesicSphere,
-    exp: &SphereExperiment,
-    cfg: &BuilderConfig,
-) -> Result<Vec<UntunedAag>> {
+/// The truth of a sphere experiment: `clean`'s feature vectors site by
+/// site and its number of aspects (connected regions of one class).
+fn sphere_truth(clean: &RawAspectData, sphere: &GeodesicSphere) -> (Vec<FeatureVector>, usize) {
     let truth: Vec<FeatureVector> = clean.sites.iter().flatten().cloned().collect();
     let mut tclasses = BTreeMap::new();
     let aspects_truth = regions(&index_labels(&clean.sites, &mut tclasses), sphere);
-    exp.noise
-        .par_iter()
-        .enumerate()
-        .map(|(i, &k)| {
-            let noisy = inject_noise(clean, k, exp.seed.wrapping_add(i as u64))?;
-            let aag = build_sphere(&noisy.data, sphere, cfg)?;
-            let o = &aag.objects[0];
-            let out: Vec<Option<ClassId>> = o.labels.iter().map(|&c| Some(c)).collect();
+    (truth, aspects_truth)
+}
+
+/// Site accuracy of a one-object 3-DOF AAG's labels against `truth` (%).
+fn aag_accuracy(aag: &BuildOutput, truth: &[FeatureVector]) -> f64 {
+    let out: Vec<Option<ClassId>> = aag.objects[0].labels.iter().map(|&c| Some(c)).collect();
+    accuracy(&out, &aag.classes, truth)
+}
+
+/// The AAG alone built with `cfg` on the noisy data of each run of
+/// [`run_sphere`] (the same data the runs' AAGs were built from): site
+/// accuracy against `clean` and aspect-count error, in the runs' order
+/// (the untuned defaults beside a tuned builder).
+pub fn run_sphere_aag(
+    runs: &[SphereRun],
+    clean: &RawAspectData,
+    sphere: &GeodesicSphere,
+    cfg: &BuilderConfig,
+) -> Result<Vec<UntunedAag>> {
+    let (truth, aspects_truth) = sphere_truth(clean, sphere);
+    runs.par_iter()
+        .map(|run| {
+            let aag = build_sphere(&run.data, sphere, cfg)?;
             Ok(UntunedAag {
-                accuracy: accuracy(&out, &aag.classes, &truth),
-                aspect_error: o.aspects.len().abs_diff(aspects_truth),
+                accuracy: aag_accuracy(&aag, &truth),
+                aspect_error: aag.objects[0].aspects.len().abs_diff(aspects_truth),
             })
         })
         .collect()
@@ -340,10 +346,7 @@ pub fn tune_sphere_builder(
         .map(|cfg| {
             let mut sum = 0.0;
             for d in &noisy {
-                let aag = build_sphere(d, sphere, cfg)?;
-                let o = &aag.objects[0];
-                let out: Vec<Option<ClassId>> = o.labels.iter().map(|&c| Some(c)).collect();
-                sum += accuracy(&out, &aag.classes, &truth);
+                sum += aag_accuracy(&build_sphere(d, sphere, cfg)?, &truth);
             }
             Ok(sum / n)
         })
