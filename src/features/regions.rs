@@ -699,7 +699,8 @@ fn chroma_close(a: [f32; 3], b: [f32; 3], t: &DetectorTuning) -> bool {
 
 /// Rec. 709 luma of a mean colour (the grey `to_luma8` gives).
 fn luma(c: [f32; 3]) -> f32 {
-    0.2126 * c[0] + 0.7152 * c[1] + 0.0722 * c[2]
+    use crate::synth::render::LUMA;
+    LUMA[0] * c[0] + LUMA[1] * c[1] + LUMA[2] * c[2]
 }
 
 /// Joins neighbouring components of low contrast (`region_merge_contrast`,

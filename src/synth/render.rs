@@ -248,7 +248,7 @@ impl Gamma {
 
 /// Rec. 709 luma weights of the `image` crate's grey conversion
 /// (`to_luma8`), which the detectors see.
-const LUMA: [f32; 3] = [0.2126, 0.7152, 0.0722];
+pub(crate) const LUMA: [f32; 3] = [0.2126, 0.7152, 0.0722];
 
 /// The grey level (0–255, after the display gamma and the detectors'
 /// grey conversion) of an unshadowed surface of material `m` with unit

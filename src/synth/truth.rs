@@ -23,7 +23,7 @@ use serde::{Deserialize, Serialize};
 use super::camera::{Projector, TurntableCamera};
 use super::mesh::Vec3;
 use super::raster::{Buffers, NONE};
-use super::render::{ground_colour, surface_colour, Lighting};
+use super::render::{ground_colour, surface_colour, Lighting, LUMA};
 use super::Model;
 use crate::features::config::DetectorConfig;
 
@@ -250,10 +250,6 @@ impl ViewShades {
 
 /// A display-encoded colour, 0–255 per channel (NaN: unknown).
 type Colour = [f32; 3];
-
-/// Rec. 709 luma weights (the `image` crate's `to_luma8`, the detectors'
-/// grey).
-const LUMA: [f32; 3] = [0.2126, 0.7152, 0.0722];
 
 /// Below this grey level (of the pair's mean) a colour's hue is noise and
 /// [`colour_distance`] reads grey alone (the detectors' chromaticity tests
