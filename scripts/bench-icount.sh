@@ -11,6 +11,9 @@
 # benchmark id) with `--profile-time 1` under callgrind collecting only
 # inside FUNCTION (a demangled name, as callgrind_annotate prints it), and
 # prints the calls made and the instructions per call. Needs valgrind.
+# With ICOUNT_STAGES=N set, also prints the N costliest `aag::` functions
+# inside FUNCTION, inclusive, in instructions per call of FUNCTION (the
+# per-stage tables of docs/results.md).
 set -euo pipefail
 bench=${1:?usage: scripts/bench-icount.sh BENCH FUNCTION FILTER...}
 fn=${2:?usage: scripts/bench-icount.sh BENCH FUNCTION FILTER...}
@@ -23,7 +26,11 @@ for f in "$@"; do
   out=$(mktemp)
   (cd "$root" && valgrind --tool=callgrind --callgrind-out-file="$out" \
     --toggle-collect="$fn" "$root/$exe" --bench --profile-time 1 "^$f\$" >/dev/null 2>&1)
-  id=$(grep -m1 -F " $fn" "$out" | grep -o '^c\?fn=([0-9]*)' | grep -o '([0-9]*)' || true)
+  # The function's id: the first `fn=(id) NAME` or `cfn=(id) NAME` line
+  # naming exactly FUNCTION (not a longer name it is a prefix of, such as
+  # aag::features::detect_planes_rust for aag::features::detect).
+  id=$(awk -v fn="$fn" '/^c?fn=\([0-9]+\) / { sp = index($0, " ");
+    if (substr($0, sp + 1) == fn) { print substr($0, index($0, "("), sp - index($0, "(")); exit } }' "$out")
   awk -v id="$id" -v f="$f" '
     index($0, "cfn=" id) == 1 && (length($0) == length("cfn=" id) || substr($0, length("cfn=" id) + 1, 1) == " ") {
       getline; split($0, a, "="); split(a[2], c, " "); calls += c[1]
@@ -31,5 +38,14 @@ for f in "$@"; do
     }
     END { if (calls) printf "%s: %d calls, %.0f instructions per call\n", f, calls, ir / calls
           else printf "%s: no call of the function found\n", f }' "$out"
+  if [[ -n "${ICOUNT_STAGES:-}" ]]; then
+    calls=$(awk -v id="$id" '
+      index($0, "cfn=" id) == 1 && (length($0) == length("cfn=" id) || substr($0, length("cfn=" id) + 1, 1) == " ") {
+        getline; split($0, a, "="); split(a[2], c, " "); calls += c[1] }
+      END { print calls + 0 }' "$out")
+    callgrind_annotate --inclusive=yes "$out" 2>/dev/null |
+      sed -n 's/^ *\([0-9,]*\) ([^)]*) *???:\(aag::[^ ]*\).*/\1 \2/p' | head -n "$ICOUNT_STAGES" |
+      awk -v calls="$calls" '{ gsub(",", "", $1); if (calls > 0) printf "  %8.2f M  %s\n", $1 / calls / 1e6, $2 }'
+  fi
   rm -f "$out"
 done

@@ -36,6 +36,11 @@ const RADIUS_STEP_PX: f64 = 1.0;
 const MAX_PEAKS: usize = 64;
 /// Half-size of the window in which a centre peak must be the maximum.
 const PEAK_WINDOW: i64 = 3;
+/// Relative margin of the squared-distance pre-test in [`best_radius`]:
+/// far above the rounding error of `hypot` and of a sum of two squares
+/// (a few 10⁻¹⁶), so the pre-test rejects only pixels that the `hypot`
+/// test rejects too.
+const HYPOT_MARGIN: f64 = 1e-9;
 
 /// A detected circle.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -84,31 +89,36 @@ pub fn detect(
         return Vec::new();
     }
 
-    // 1. Centre voting.
-    let mut acc = vec![0u32; w * h];
+    // 1. Centre voting: per edge pixel, the cells of all its votes first
+    // (branch-free, `vote_cell`), then the increments; a vote outside the
+    // image goes to one spare cell past the end.
+    let mut acc = vec![0u32; w * h + 1];
     let n_r = ((rmax - rmin) / RADIUS_STEP_PX).floor() as usize + 1;
     let radii: Vec<f64> = (0..n_r).map(|k| rmin + k as f64 * RADIUS_STEP_PX).collect();
-    let (wi, hi) = (w as i64, h as i64);
-    let mut vote = |cx: f64, cy: f64| {
-        let (cx, cy) = (round_i64(cx), round_i64(cy));
-        if cx >= 0 && cy >= 0 && cx < wi && cy < hi {
-            acc[cy as usize * w + cx as usize] += 1;
-        }
-    };
+    let mut cells = vec![0usize; 2 * n_r];
     for &(x, y, ux, uy) in &pts {
-        for &r in &radii {
+        for (c, &r) in cells.chunks_exact_mut(2).zip(&radii) {
             // x ± r·ux: the same value as x + (±1 · r) · ux.
             let (du, dv) = (r * ux, r * uy);
-            vote(x - du, y - dv);
-            vote(x + du, y + dv);
+            c[0] = vote_cell(x - du, y - dv, w, h);
+            c[1] = vote_cell(x + du, y + dv, w, h);
+        }
+        for &c in &cells {
+            acc[c] += 1;
         }
     }
+    acc.truncate(w * h);
     // 3×3 box smoothing (votes of a real centre scatter by rounding),
     // clamped at the border: separable integer sums, the same totals.
     let mut rows = vec![0u32; w * h];
     for (src, dst) in acc.chunks_exact(w).zip(rows.chunks_exact_mut(w)) {
-        for (x, d) in dst.iter_mut().enumerate() {
-            *d = src[x.saturating_sub(1)..=(x + 1).min(w - 1)].iter().sum();
+        // The pixel and its neighbours inside the row: shifted adds.
+        dst.copy_from_slice(src);
+        for (d, &v) in dst[1..].iter_mut().zip(src) {
+            *d += v;
+        }
+        for (d, &v) in dst.iter_mut().zip(&src[1..]) {
+            *d += v;
         }
     }
     let mut sm = vec![0u32; w * h];
@@ -170,9 +180,36 @@ pub fn detect(
     verify(&pts, &centres, rmin, rmax, t)
 }
 
+/// The accumulator cell of a vote at (vx, vy), `w`×`h` row-major, or
+/// `w · h` when it falls outside: the cell of (`round_i64(vx)`,
+/// `round_i64(vy)`) when both are in the image. Rounding half away from
+/// zero puts v in [0, n) exactly when −½ < v < n − ½ (both bounds exact
+/// in f64); there v.max(0) truncated is t ≥ 0 and the rounding is t plus
+/// one when the fraction reaches ½ (for −½ < v < 0 both give 0). No
+/// branch, so that the vote loop does not mispredict on the border.
+#[inline]
+fn vote_cell(vx: f64, vy: f64, w: usize, h: usize) -> usize {
+    let inside = vx > -0.5 && vy > -0.5 && vx < w as f64 - 0.5 && vy < h as f64 - 0.5;
+    let round = |v: f64, n: usize| {
+        // Clamped into [0, n) first so that the conversion is exact and
+        // in range also for the votes outside (their cell is discarded).
+        let c = v.max(0.0).min(n as f64 - 1.0);
+        let t = c as usize;
+        (t + usize::from(c - t as f64 >= 0.5)).min(n - 1)
+    };
+    let cell = round(vy, h) * w + round(vx, w);
+    if inside {
+        cell
+    } else {
+        w * h
+    }
+}
+
 /// `v.round() as i64` (half away from zero) for |v| < 2⁵², without the
 /// libm call `f64::round` is on the baseline x86-64 target: the
 /// truncation t moved by one when the fraction v − t (exact) reaches ½.
+/// (The reference of [`vote_cell`]'s rounding; the vote loop used it.)
+#[cfg(test)]
 fn round_i64(v: f64) -> i64 {
     let t = v as i64;
     let f = v - t as f64;
@@ -258,11 +295,24 @@ fn best_radius(
     // Supporting pixels: distance and sector.
     let lo = rmin * (1.0 - t.circle_radius_tolerance);
     let hi = rmax * (1.0 + t.circle_radius_tolerance);
+    let lo1 = lo.max(1.0);
+    // Squared distances surely outside [lo1, hi] (a margin of 10⁻⁹ over
+    // the few ulps by which `hypot` and the squared sum can differ), so
+    // that most pixels are rejected without `hypot` (a libm call): the
+    // pixels kept, and their distances, are those of the `hypot` test.
+    let (lo2, hi2) = (
+        (lo1 * (1.0 - HYPOT_MARGIN)).powi(2),
+        (hi * (1.0 + HYPOT_MARGIN)).powi(2),
+    );
     let mut sup: Vec<(f64, f64)> = Vec::new();
     for &(x, y, ux, uy) in pts {
         let (dx, dy) = (x - cx, y - cy);
+        let d2 = dx * dx + dy * dy;
+        if d2 < lo2 || d2 > hi2 {
+            continue;
+        }
         let d = dx.hypot(dy);
-        if d < lo.max(1.0) || d > hi {
+        if d < lo1 || d > hi {
             continue;
         }
         let cos = ((dx * ux + dy * uy) / d).abs();
@@ -275,6 +325,9 @@ fn best_radius(
     if sup.is_empty() {
         return None;
     }
+    // By distance, so that each radius's band is one run of `sup` (d − r
+    // grows with d; the sectors marked do not depend on the order).
+    sup.sort_by(|a, b| a.0.total_cmp(&b.0));
     let n_r = ((rmax - rmin) / RADIUS_STEP_PX).floor() as usize + 1;
     let mut best: Option<Circle> = None;
     let mut sectors = [false; SECTORS];
@@ -284,10 +337,11 @@ fn best_radius(
         let n_sec =
             ((std::f64::consts::TAU * r / SECTOR_ARC_PX) as usize).clamp(MIN_SECTORS, SECTORS);
         sectors.iter_mut().for_each(|s| *s = false);
-        for &(d, frac) in &sup {
-            if (d - r).abs() <= band {
-                sectors[(frac * n_sec as f64) as usize % n_sec] = true;
-            }
+        // The run with |d − r| ≤ band: −band ≤ d − r ≤ band.
+        let start = sup.partition_point(|&(d, _)| d - r < -band);
+        let end = start + sup[start..].partition_point(|&(d, _)| d - r <= band);
+        for &(_, frac) in &sup[start..end] {
+            sectors[(frac * n_sec as f64) as usize % n_sec] = true;
         }
         let cov = sectors[..n_sec].iter().filter(|&&s| s).count() as f64 / n_sec as f64;
         // Prefer the larger coverage; on ties the smaller radius.
@@ -320,6 +374,34 @@ mod tests {
     }
 
     #[test]
+    fn vote_cell_is_the_rounded_vote_when_inside() {
+        let (w, h) = (7usize, 5usize);
+        let mut vals: Vec<f64> = vec![-0.5, 0.5, 6.5, 4.5, -0.49999999999999994, 0.0, 6.0];
+        for k in -4..=10 {
+            let c = k as f64 - 0.5;
+            vals.extend([c.next_down(), c, c.next_up()]);
+        }
+        let mut s = 11u64;
+        for _ in 0..2_000 {
+            s = s
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            vals.push(((s >> 11) as f64 / (1u64 << 53) as f64) * 12.0 - 3.0);
+        }
+        for &vx in &vals {
+            for &vy in vals.iter().step_by(7) {
+                let (cx, cy) = (round_i64(vx), round_i64(vy));
+                let want = if cx >= 0 && cy >= 0 && cx < w as i64 && cy < h as i64 {
+                    cy as usize * w + cx as usize
+                } else {
+                    w * h
+                };
+                assert_eq!(vote_cell(vx, vy, w, h), want, "{vx} {vy}");
+            }
+        }
+    }
+
+    #[test]
     fn round_i64_is_f64_round() {
         let mut s = 7u64;
         let mut vals = vec![
@@ -341,6 +423,99 @@ mod tests {
         }
         for v in vals {
             assert_eq!(round_i64(v), v.round() as i64, "{v}");
+        }
+    }
+    /// [`best_radius`] as it was before its squared-distance pre-test and
+    /// its sorted radius scan (the reference of the test below).
+    #[allow(clippy::too_many_arguments)]
+    fn best_radius_reference(
+        cx: f64,
+        cy: f64,
+        pts: &[(f64, f64, f64, f64)],
+        rmin: f64,
+        rmax: f64,
+        cos_tol: f64,
+        t: &DetectorTuning,
+    ) -> Option<Circle> {
+        // Supporting pixels: distance and sector.
+        let lo = rmin * (1.0 - t.circle_radius_tolerance);
+        let hi = rmax * (1.0 + t.circle_radius_tolerance);
+        let mut sup: Vec<(f64, f64)> = Vec::new();
+        for &(x, y, ux, uy) in pts {
+            let (dx, dy) = (x - cx, y - cy);
+            let d = dx.hypot(dy);
+            if d < lo.max(1.0) || d > hi {
+                continue;
+            }
+            let cos = ((dx * ux + dy * uy) / d).abs();
+            if cos < cos_tol {
+                continue;
+            }
+            let a = dy.atan2(dx).rem_euclid(std::f64::consts::TAU);
+            sup.push((d, a / std::f64::consts::TAU));
+        }
+        if sup.is_empty() {
+            return None;
+        }
+        let n_r = ((rmax - rmin) / RADIUS_STEP_PX).floor() as usize + 1;
+        let mut best: Option<Circle> = None;
+        let mut sectors = [false; SECTORS];
+        for k in 0..n_r {
+            let r = rmin + k as f64 * RADIUS_STEP_PX;
+            let band = (t.circle_radius_tolerance * r).max(1.0);
+            let n_sec =
+                ((std::f64::consts::TAU * r / SECTOR_ARC_PX) as usize).clamp(MIN_SECTORS, SECTORS);
+            sectors.iter_mut().for_each(|s| *s = false);
+            for &(d, frac) in &sup {
+                if (d - r).abs() <= band {
+                    sectors[(frac * n_sec as f64) as usize % n_sec] = true;
+                }
+            }
+            let cov = sectors[..n_sec].iter().filter(|&&s| s).count() as f64 / n_sec as f64;
+            // Prefer the larger coverage; on ties the smaller radius.
+            if best.is_none_or(|b| cov > b.coverage) {
+                best = Some(Circle {
+                    x: cx,
+                    y: cy,
+                    r,
+                    coverage: cov,
+                });
+            }
+        }
+        best
+    }
+
+    proptest::proptest! {
+        /// The pre-tested, sorted radius search finds the circle the
+        /// plain one does, bit for bit: random edge pixels (on a ring and
+        /// scattered), integer and fractional centres.
+        #[test]
+        fn best_radius_is_the_plain_search(seed in 0u64..5_000, n in 1usize..300, frac in proptest::bool::ANY) {
+            let mut s = seed;
+            let mut u = || {
+                s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                (s >> 11) as f64 / (1u64 << 53) as f64
+            };
+            let (cx, cy) = (40.0 + (u() * 40.0).floor(), 30.0 + (u() * 30.0).floor());
+            let (cx, cy) = if frac { (cx + u(), cy + u()) } else { (cx, cy) };
+            let r0 = 6.0 + u() * 30.0;
+            let pts: Vec<(f64, f64, f64, f64)> = (0..n)
+                .map(|i| {
+                    let a = u() * std::f64::consts::TAU;
+                    let (x, y) = if i % 3 == 0 {
+                        ((u() * 160.0).floor(), (u() * 120.0).floor())
+                    } else {
+                        ((cx + r0 * a.cos()).round(), (cy + r0 * a.sin()).round())
+                    };
+                    let g = a + (u() - 0.5) * 0.6;
+                    (x, y, g.cos(), g.sin())
+                })
+                .collect();
+            let t = DetectorTuning::default();
+            let cos_tol = t.circle_gradient_tolerance_deg.to_radians().cos();
+            let a = best_radius(cx, cy, &pts, 6.0, 60.0, cos_tol, &t);
+            let b = best_radius_reference(cx, cy, &pts, 6.0, 60.0, cos_tol, &t);
+            proptest::prop_assert_eq!(a, b);
         }
     }
 }

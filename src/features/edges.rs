@@ -378,42 +378,109 @@ fn weighted_sum(out: &mut [f32], src: &[f32], starts: &[usize], kernel: &[f32]) 
 /// converted by `f` as it is written.
 fn sobel_as<T: Copy + Default>(img: &GrayImage, f: impl Fn(i32) -> T) -> (Vec<T>, Vec<T>) {
     let (w, h) = (img.width() as usize, img.height() as usize);
-    let p = img.as_raw();
     let mut gx = vec![T::default(); w * h];
     let mut gy = vec![T::default(); w * h];
     if w == 0 || h == 0 {
         return (gx, gy);
     }
-    for y in 0..h {
-        let (ym, yp) = (y.saturating_sub(1), (y + 1).min(h - 1));
-        let (a, b, c) = (&p[ym * w..][..w], &p[y * w..][..w], &p[yp * w..][..w]);
-        let (ox, oy) = (&mut gx[y * w..][..w], &mut gy[y * w..][..w]);
-        let v = |r: &[u8], i: usize| r[i] as i32;
-        let mut at = |x: usize, xm: usize, xp: usize| {
-            ox[x] = f((v(a, xp) - v(a, xm)) + 2 * (v(b, xp) - v(b, xm)) + (v(c, xp) - v(c, xm)));
-            oy[x] = f((v(c, xm) - v(a, xm)) + 2 * (v(c, x) - v(a, x)) + (v(c, xp) - v(a, xp)));
-        };
-        // Borders clamp; the interior needs no clamping and is written as
-        // zipped slices so that it vectorises.
-        at(0, 0, 1.min(w - 1));
-        if w > 1 {
-            at(w - 1, w - 2, w - 1);
+    for (y, (ox, oy)) in gx
+        .chunks_exact_mut(w)
+        .zip(gy.chunks_exact_mut(w))
+        .enumerate()
+    {
+        sobel_row(img, y, ox, oy, &f);
+    }
+    (gx, gy)
+}
+
+/// Row `y` of [`sobel_as`] (`ox`, `oy`: that row, `w` long).
+fn sobel_row<T>(img: &GrayImage, y: usize, ox: &mut [T], oy: &mut [T], f: &impl Fn(i32) -> T) {
+    let (w, h) = (img.width() as usize, img.height() as usize);
+    let p = img.as_raw();
+    let (ym, yp) = (y.saturating_sub(1), (y + 1).min(h - 1));
+    let (a, b, c) = (&p[ym * w..][..w], &p[y * w..][..w], &p[yp * w..][..w]);
+    let v = |r: &[u8], i: usize| r[i] as i32;
+    let mut at = |x: usize, xm: usize, xp: usize| {
+        ox[x] = f((v(a, xp) - v(a, xm)) + 2 * (v(b, xp) - v(b, xm)) + (v(c, xp) - v(c, xm)));
+        oy[x] = f((v(c, xm) - v(a, xm)) + 2 * (v(c, x) - v(a, x)) + (v(c, xp) - v(a, xp)));
+    };
+    // Borders clamp; the interior needs no clamping and is written as
+    // zipped slices so that it vectorises.
+    at(0, 0, 1.min(w - 1));
+    if w > 1 {
+        at(w - 1, w - 2, w - 1);
+    }
+    if w > 2 {
+        let n = w - 2;
+        let (a0, a1, a2) = (&a[..n], &a[1..n + 1], &a[2..]);
+        let (b0, b2) = (&b[..n], &b[2..]);
+        let (c0, c1, c2) = (&c[..n], &c[1..n + 1], &c[2..]);
+        let i = |x: u8| x as i32;
+        for (k, o) in ox[1..w - 1].iter_mut().enumerate() {
+            *o = f((i(a2[k]) - i(a0[k])) + 2 * (i(b2[k]) - i(b0[k])) + (i(c2[k]) - i(c0[k])));
         }
-        if w > 2 {
-            let n = w - 2;
-            let (a0, a1, a2) = (&a[..n], &a[1..n + 1], &a[2..]);
-            let (b0, b2) = (&b[..n], &b[2..]);
-            let (c0, c1, c2) = (&c[..n], &c[1..n + 1], &c[2..]);
-            let i = |x: u8| x as i32;
-            for (k, o) in ox[1..w - 1].iter_mut().enumerate() {
-                *o = f((i(a2[k]) - i(a0[k])) + 2 * (i(b2[k]) - i(b0[k])) + (i(c2[k]) - i(c0[k])));
+        for (k, o) in oy[1..w - 1].iter_mut().enumerate() {
+            *o = f((i(c0[k]) - i(a0[k])) + 2 * (i(c1[k]) - i(a1[k])) + (i(c2[k]) - i(a2[k])));
+        }
+    }
+}
+
+/// [`strongest_weighted`] of the [`sobel`] gradients of `planes` (equal
+/// sizes), one row at a time: the same values (each response converted
+/// to f32, scaled by its weight when that is not 1, the first plane of
+/// largest squared magnitude), without a full-size gradient per plane.
+fn strongest_sobel(planes: &[GrayImage], weights: &[f32]) -> Gradient {
+    let (w, h) = planes.first().map(|p| p.dimensions()).unwrap_or((0, 0));
+    let (wu, hu) = (w as usize, h as usize);
+    let mut gx = vec![0.0f32; wu * hu];
+    let mut gy = vec![0.0f32; wu * hu];
+    if wu > 0 && hu > 0 {
+        let (mut rx, mut ry, mut best) = (vec![0.0f32; wu], vec![0.0f32; wu], vec![0.0f32; wu]);
+        let scale = |rx: &mut [f32], ry: &mut [f32], wt: f32| {
+            if wt != 1.0 {
+                rx.iter_mut().for_each(|v| *v *= wt);
+                ry.iter_mut().for_each(|v| *v *= wt);
             }
-            for (k, o) in oy[1..w - 1].iter_mut().enumerate() {
-                *o = f((i(c0[k]) - i(a0[k])) + 2 * (i(c1[k]) - i(a1[k])) + (i(c2[k]) - i(a2[k])));
+        };
+        for (y, (ox, oy)) in gx
+            .chunks_exact_mut(wu)
+            .zip(gy.chunks_exact_mut(wu))
+            .enumerate()
+        {
+            let mut pw = planes.iter().zip(weights);
+            let Some((p0, &w0)) = pw.next() else {
+                break;
+            };
+            sobel_row(p0, y, ox, oy, &|v| v as f32);
+            scale(ox, oy, w0);
+            for ((m, &a), &b) in best.iter_mut().zip(ox.iter()).zip(oy.iter()) {
+                *m = a * a + b * b;
+            }
+            for (p, &wt) in pw {
+                sobel_row(p, y, &mut rx, &mut ry, &|v| v as f32);
+                scale(&mut rx, &mut ry, wt);
+                for (((m, (gx, gy)), &a), &b) in best
+                    .iter_mut()
+                    .zip(ox.iter_mut().zip(oy.iter_mut()))
+                    .zip(rx.iter())
+                    .zip(ry.iter())
+                {
+                    let q = a * a + b * b;
+                    if q > *m {
+                        *m = q;
+                        *gx = a;
+                        *gy = b;
+                    }
+                }
             }
         }
     }
-    (gx, gy)
+    Gradient {
+        width: w,
+        height: h,
+        gx,
+        gy,
+    }
 }
 
 /// Canny edges (Gaussian σ = [`CANNY_SIGMA`], Sobel, non-maximum
@@ -459,12 +526,9 @@ pub fn canny_of_gradient_planes(gp: &[(GrayImage, f32)], t: &DetectorTuning) -> 
         return GrayImage::from_raw(w as u32, h as u32, vec![0u8; w * h]).unwrap_or_default();
     }
     let weights: Vec<f32> = gp.iter().map(|(_, w)| *w).collect();
-    let per: Vec<(Vec<f32>, Vec<f32>)> = gp
-        .iter()
-        .map(|(p, _)| sobel_as(&gaussian(p, CANNY_SIGMA), |v| v as f32))
-        .collect();
-    let (gx, gy) = strongest_weighted(per, &weights);
-    canny_from_gradient(&gx, &gy, w, h, t)
+    let blurred: Vec<GrayImage> = gp.iter().map(|(p, _)| gaussian(p, CANNY_SIGMA)).collect();
+    let g = strongest_sobel(&blurred, &weights);
+    canny_from_gradient(&g.gx, &g.gy, w, h, t)
 }
 
 /// [`canny_of_gradient_planes`] for a view whose [`smoothed_gradient_of`]
@@ -630,20 +694,8 @@ pub fn smoothed_gradient_of(gp: &[(GrayImage, f32)], sigma: f32) -> Gradient {
         return sobel(&GrayImage::new(w, h));
     }
     let weights: Vec<f32> = gp.iter().map(|(_, w)| *w).collect();
-    let per: Vec<(Vec<f32>, Vec<f32>)> = gp
-        .iter()
-        .map(|(p, _)| {
-            let g = sobel(&smooth(p, sigma));
-            (g.gx, g.gy)
-        })
-        .collect();
-    let (gx, gy) = strongest_weighted(per, &weights);
-    Gradient {
-        width: w,
-        height: h,
-        gx,
-        gy,
-    }
+    let blurred: Vec<GrayImage> = gp.iter().map(|(p, _)| smooth(p, sigma)).collect();
+    strongest_sobel(&blurred, &weights)
 }
 
 #[cfg(test)]
@@ -749,6 +801,32 @@ mod tests {
     }
 
     proptest::proptest! {
+        /// The row-at-a-time strongest gradient is the per-plane Sobel
+        /// gradients' [`strongest_weighted`], bit for bit (random planes
+        /// and weights, one to three planes, weight 1 included).
+        #[test]
+        fn strongest_sobel_is_strongest_weighted_of_the_planes(
+            w in 1u32..24, h in 1u32..24, seed in 0u64..1000, n in 1usize..4,
+            wt in proptest::sample::select(vec![1.0f32, 0.5, 2.5]),
+        ) {
+            let mut s = seed;
+            let planes: Vec<GrayImage> = (0..n)
+                .map(|_| GrayImage::from_fn(w, h, |_, _| {
+                    s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                    Luma([(s >> 56) as u8])
+                }))
+                .collect();
+            let weights: Vec<f32> = (0..n).map(|k| if k == 0 { 1.0 } else { wt }).collect();
+            let per: Vec<(Vec<f32>, Vec<f32>)> = planes
+                .iter()
+                .map(|p| sobel_as(p, |v| v as f32))
+                .collect();
+            let (gx, gy) = strongest_weighted(per, &weights);
+            let g = strongest_sobel(&planes, &weights);
+            proptest::prop_assert_eq!(g.gx, gx);
+            proptest::prop_assert_eq!(g.gy, gy);
+        }
+
         /// The hand-written blur gives imageproc's output within two grey
         /// levels (the kernels' f32 rounding differs in the last bit, which
         /// can flip the truncation of each of the two passes: a 1×1 image

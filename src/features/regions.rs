@@ -11,6 +11,12 @@
 
 use std::collections::HashMap;
 
+// foldhash with a fixed seed for the boundary maps: a few thousand short
+// keys per view, where SipHash cost more than the scan; the sums in them
+// are of integers (exact in f64) and every order taken from them is
+// sorted, so the hasher changes no result.
+use foldhash::fast::FixedState;
+
 use image::GrayImage;
 #[cfg(test)]
 use image::Luma;
@@ -94,6 +100,10 @@ pub fn label_components(mask: &GrayImage) -> (Vec<u32>, u32) {
                 }
                 (l, NO) => l,
                 (NO, u) => u,
+                // Inside a run under the same provisional label: nothing
+                // to join (the roots, and so the final labels, are those
+                // the join below would give).
+                (l, u) if l == u => l,
                 (l, u) => {
                     let (rl, ru) = (find(&mut parent, l), find(&mut parent, u));
                     if rl != ru {
@@ -107,17 +117,25 @@ pub fn label_components(mask: &GrayImage) -> (Vec<u32>, u32) {
     // Roots are numbered 1.. in the order they first appear.
     let mut compact = vec![0u32; parent.len()];
     let mut n = 0u32;
+    // The last provisional label and its number (runs repeat it).
+    let (mut last, mut last_n) = (NO, 0u32);
     for l in label.iter_mut() {
         if *l == NO {
             *l = 0;
             continue;
         }
+        if *l == last {
+            *l = last_n;
+            continue;
+        }
+        last = *l;
         let r = find(&mut parent, *l) as usize;
         if compact[r] == 0 {
             n += 1;
             compact[r] = n;
         }
         *l = compact[r];
+        last_n = *l;
     }
     (label, n)
 }
@@ -127,7 +145,7 @@ pub fn label_components(mask: &GrayImage) -> (Vec<u32>, u32) {
 /// are background.
 pub fn component_areas(mask: &GrayImage) -> Vec<u32> {
     let (labels, n) = label_components(mask);
-    let stats = component_stats(&labels, n, mask.width(), mask.height(), &[], None);
+    let stats = component_stats(&labels, n, mask.width(), mask.height(), &[], None, false);
     let mut out: Vec<u32> = stats
         .iter()
         .skip(1)
@@ -256,6 +274,10 @@ impl Moments {
     }
 }
 
+/// Area, background flag and colour sums of every component (index =
+/// label), and the affine-fit moments when `moments` (only the
+/// [`BoundaryStep::Fit`] merge reads them; they are most of this pass's
+/// arithmetic).
 fn component_stats(
     labels: &[u32],
     n: u32,
@@ -263,6 +285,7 @@ fn component_stats(
     h: u32,
     planes: &[GrayImage],
     known_background: Option<&[bool]>,
+    moments: bool,
 ) -> Vec<Component> {
     let (w, h) = (w as usize, h as usize);
     let mut c = vec![Component::default(); n as usize + 1];
@@ -290,7 +313,7 @@ fn component_stats(
             for (s, p) in k.sums.iter_mut().zip(&planes) {
                 *s += p[i] as u64;
             }
-            if !planes.is_empty() {
+            if moments && !planes.is_empty() {
                 let v = |c: usize| planes[c.min(planes.len() - 1)][i] as f64;
                 k.moments.add_pixel(x as f64, y as f64, [v(0), v(1), v(2)]);
             }
@@ -309,26 +332,31 @@ pub const REGION_ADJACENCY_PX: usize = 8;
 /// [`REGION_ADJACENCY_PX`] boundary pixels along a row or a column.
 fn adjacent_pairs(labels: &[u32], w: usize, h: usize) -> Vec<(u32, u32)> {
     let mut pairs = Vec::new();
-    let mut scan = |idx: &mut dyn Iterator<Item = usize>| {
+    // One row (stride 1) or column (stride w) of `len` pixels from `start`.
+    let mut scan = |start: usize, stride: usize, len: usize| {
         let (mut last, mut gap) = (0u32, usize::MAX);
-        for i in idx {
-            let l = labels[i];
+        for &l in labels[start..].iter().step_by(stride).take(len) {
             if l == 0 {
                 gap = gap.saturating_add(1);
                 continue;
             }
             if last != 0 && l != last && gap <= REGION_ADJACENCY_PX {
-                pairs.push((last.min(l), last.max(l)));
+                let p = (last.min(l), last.max(l));
+                // Sorted and deduplicated below; a repeat of the last
+                // pair (one boundary crossed row after row) is not kept.
+                if pairs.last() != Some(&p) {
+                    pairs.push(p);
+                }
             }
             last = l;
             gap = 0;
         }
     };
     for y in 0..h {
-        scan(&mut (y * w..(y + 1) * w));
+        scan(y * w, 1, w);
     }
     for x in 0..w {
-        scan(&mut (0..h).map(|y| y * w + x));
+        scan(x, w, h);
     }
     pairs.sort_unstable();
     pairs.dedup();
@@ -356,8 +384,8 @@ fn boundary_sides(
     w: usize,
     h: usize,
     planes: &[&[u8]],
-) -> HashMap<(u32, u32), Sides> {
-    let mut out: HashMap<(u32, u32), Sides> = HashMap::new();
+) -> HashMap<(u32, u32), Sides, FixedState> {
+    let mut out: HashMap<(u32, u32), Sides, FixedState> = HashMap::default();
     let d = BOUNDARY_SAMPLE_DEPTH_PX;
     let colour = |i: usize| -> [f64; 3] {
         let m = |c: usize| planes[c.min(planes.len() - 1)][i] as f64;
@@ -454,7 +482,7 @@ fn merge_boundary_contrast(
         return;
     }
     let colour_view = p.len() == 3;
-    let mut sides: HashMap<(usize, usize), Sides> = HashMap::new();
+    let mut sides: HashMap<(usize, usize), Sides, FixedState> = HashMap::default();
     for ((a, b), (sa, sb, n)) in boundary_sides(labels, w, h, &p) {
         let (ra, rb) = (root[a as usize], root[b as usize]);
         if ra == rb {
@@ -697,6 +725,16 @@ fn chroma_close(a: [f32; 3], b: [f32; 3], t: &DetectorTuning) -> bool {
     (0..2).all(|k| (a[k] / sa - b[k] / sb).abs() <= t.region_merge_chroma)
 }
 
+/// `x.round().clamp(0.0, 255.0) as usize` for a luma x ≥ 0 (0–255 up to
+/// rounding), without the libm call `f32::round` is on the baseline
+/// x86-64 target: the truncation t plus one when the fraction x − t
+/// (exact below 2²³) is at least ½, which is round-half-away-from-zero
+/// for x ≥ 0.
+fn round_grey(x: f32) -> usize {
+    let t = x.clamp(0.0, 255.0) as u32;
+    (t + u32::from(x - t as f32 >= 0.5)).min(255) as usize
+}
+
 /// Rec. 709 luma of a mean colour (the grey `to_luma8` gives).
 fn luma(c: [f32; 3]) -> f32 {
     use crate::synth::render::LUMA;
@@ -836,7 +874,7 @@ fn floor_model(
             };
             if floor {
                 let c = [p[0][i], p[1][i], p[2][i]];
-                let g = luma(c.map(|v| v as f32)).round().clamp(0.0, 255.0) as usize;
+                let g = round_grey(luma(c.map(|v| v as f32)));
                 hist[y / FLOOR_BAND_PX][g] += 1;
                 for k in 0..3 {
                     sums[k] += c[k] as f64;
@@ -938,7 +976,8 @@ fn classify(
     known_background: Option<&[bool]>,
     t: &DetectorTuning,
 ) -> (Vec<Component>, Vec<usize>) {
-    let mut comps = component_stats(labels, n, w, h, planes, known_background);
+    let fit = t.region_boundary_step == BoundaryStep::Fit;
+    let mut comps = component_stats(labels, n, w, h, planes, known_background, fit);
     // Background before any joining: border-connected or known.
     let border: Vec<bool> = comps.iter().map(|c| c.background).collect();
     let pairs = adjacent_pairs(labels, w as usize, h as usize);
@@ -1069,32 +1108,60 @@ pub fn background_pixels(
     }
     let (comps, root) = classify(&labels, n, (w, h), planes, known_background, t);
     let (w, h) = (w as usize, h as usize);
-    let state = |i: usize| -> Option<bool> {
-        match labels[i] {
-            0 => None,
-            l => Some(comps[root[l as usize]].background),
-        }
-    };
-    let k = BACKGROUND_EDGE_RADIUS_PX;
-    (0..w * h)
-        .map(|i| match state(i) {
-            Some(b) => b,
-            None => {
-                let (x, y) = (i % w, i / w);
-                let mut any = false;
-                for yy in y.saturating_sub(k)..(y + k + 1).min(h) {
-                    for xx in x.saturating_sub(k)..(x + k + 1).min(w) {
-                        match state(yy * w + xx) {
-                            Some(false) => return false,
-                            Some(true) => any = true,
-                            None => {}
-                        }
-                    }
-                }
-                any
-            }
+    // Per pixel: 0 boundary, 1 background, 2 other (a region's label).
+    let kind: Vec<u8> = (0..comps.len())
+        .map(|l| match l {
+            0 => 0,
+            l if comps[root[l]].background => 1,
+            _ => 2,
+        })
+        .collect();
+    let state: Vec<u8> = labels.iter().map(|&l| kind[l as usize]).collect();
+    // A boundary pixel is background when the OR of the states within the
+    // (2k + 1)² window (clamped at the border) is 1: some labelled pixel
+    // is background and none is not. The window's OR is separable: one
+    // pass along the rows, one down the columns.
+    let win = window_or(&state, w, h, BACKGROUND_EDGE_RADIUS_PX);
+    state
+        .iter()
+        .zip(&win)
+        .map(|(&s, &o)| match s {
+            0 => o == 1,
+            s => s == 1,
         })
         .collect()
+}
+
+/// The OR of `v` (`w`×`h`, row-major) over the window of radius `k`
+/// about each pixel, clamped at the image border: a row pass, then a
+/// column pass.
+fn window_or(v: &[u8], w: usize, h: usize, k: usize) -> Vec<u8> {
+    if w == 0 || h == 0 || v.len() != w * h {
+        return v.to_vec();
+    }
+    let mut rows = vec![0u8; w * h];
+    for (src, dst) in v.chunks_exact(w).zip(rows.chunks_exact_mut(w)) {
+        // The clamped window is the pixel and its neighbours at offsets
+        // ±1..=k that are inside the row: one shifted OR per offset.
+        dst.copy_from_slice(src);
+        for d in 1..=k.min(w - 1) {
+            for (o, &s) in dst[d..].iter_mut().zip(&src[..w - d]) {
+                *o |= s;
+            }
+            for (o, &s) in dst[..w - d].iter_mut().zip(&src[d..]) {
+                *o |= s;
+            }
+        }
+    }
+    let mut out = vec![0u8; w * h];
+    for (y, dst) in out.chunks_exact_mut(w).enumerate() {
+        for yy in y.saturating_sub(k)..(y + k + 1).min(h) {
+            for (d, &s) in dst.iter_mut().zip(&rows[yy * w..(yy + 1) * w]) {
+                *d |= s;
+            }
+        }
+    }
+    out
 }
 
 /// One region [`count_labelled`] counts.
@@ -1538,6 +1605,50 @@ mod tests {
                 Luma([if (s >> 61) < density { 255 } else { 0 }])
             });
             proptest::prop_assert_eq!(component_areas(&m), component_areas_imageproc(&m));
+        }
+
+        /// The separable window OR of `background_pixels` is the OR over
+        /// each pixel's clamped (2k + 1)² window, as the per-pixel loop it
+        /// replaced took it (random states 0–2, radii 0–3).
+        #[test]
+        fn window_or_is_the_or_over_each_window(w in 1usize..20, h in 1usize..20, seed in 0u64..10_000, k in 0usize..4) {
+            let mut s = seed;
+            let v: Vec<u8> = (0..w * h)
+                .map(|_| {
+                    s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                    [0u8, 0, 0, 1, 2][(s >> 61) as usize % 5]
+                })
+                .collect();
+            let mut want = vec![0u8; w * h];
+            for y in 0..h {
+                for x in 0..w {
+                    for yy in y.saturating_sub(k)..(y + k + 1).min(h) {
+                        for xx in x.saturating_sub(k)..(x + k + 1).min(w) {
+                            want[y * w + x] |= v[yy * w + xx];
+                        }
+                    }
+                }
+            }
+            proptest::prop_assert_eq!(window_or(&v, w, h, k), want);
+        }
+    }
+
+    #[test]
+    fn round_grey_is_round_and_clamp() {
+        let mut xs: Vec<f32> = (0..=600).map(|i| i as f32 / 2.0 - 10.0).collect();
+        // Every 997th f32 from 0 to 300, and both neighbours of each half.
+        let mut b = 0u32;
+        while f32::from_bits(b) < 300.0 {
+            xs.push(f32::from_bits(b));
+            b += 997;
+        }
+        for i in 0..600 {
+            let half = i as f32 + 0.5;
+            xs.extend([half.next_down(), half, half.next_up()]);
+        }
+        xs.extend([f32::NAN, -1.0e9, 1.0e9]);
+        for x in xs {
+            assert_eq!(round_grey(x), x.round().clamp(0.0, 255.0) as usize, "{x}");
         }
     }
 }
