@@ -450,13 +450,21 @@ fn point_segment_distance(p: [f64; 2], s: &Segment) -> f64 {
     (p[0] - s.a[0] - k * d[0]).hypot(p[1] - s.a[1] - k * d[1])
 }
 
-fn angle_gap(a: &Segment, b: &Segment) -> f64 {
-    let d = (a.angle_deg() - b.angle_deg()).rem_euclid(180.0);
+/// The gap between two image angles in [0, 180] degrees (directions
+/// modulo 180).
+fn angle_gap_deg(a: f64, b: f64) -> f64 {
+    let d = crate::synth::rem_180(a - b);
     d.min(180.0 - d)
 }
 
 /// Drops segments that mostly lie on a longer kept one (the same edge
 /// found by two neighbouring Hough lines).
+///
+/// Speed (the same decisions as testing every sample of every pair): each
+/// kept segment's angle and bounding box are computed once, a kept
+/// segment whose box lies farther than `near` from the candidate's (plus
+/// [`BOX_SLACK_PX`] for rounding) can hold none of its samples, and the
+/// count of close samples stops once the overlap is decided either way.
 pub fn drop_duplicates(
     mut segs: Vec<Segment>,
     cfg: &DetectorConfig,
@@ -464,30 +472,73 @@ pub fn drop_duplicates(
 ) -> Vec<Segment> {
     segs.sort_by(|x, y| y.length().total_cmp(&x.length()));
     let near = cfg.line_merge_distance_px + t.line_band_px;
-    let mut kept: Vec<Segment> = Vec::new();
+    let mut kept: Vec<(Segment, f64, SegmentBox)> = Vec::new();
     for s in segs {
         let n = (s.length() / 2.0).ceil().max(1.0) as usize;
-        let dup = kept.iter().any(|k| {
-            if angle_gap(k, &s) > cfg.line_angle_tolerance_deg {
+        let angle = s.angle_deg();
+        let bbox = SegmentBox::of(&s);
+        let needed = DUPLICATE_OVERLAP * (n + 1) as f64;
+        let dup = kept.iter().any(|(k, k_angle, k_box)| {
+            if angle_gap_deg(*k_angle, angle) > cfg.line_angle_tolerance_deg {
                 return false;
             }
-            let close = (0..=n)
-                .filter(|&i| {
-                    let f = i as f64 / n as f64;
-                    let p = [
-                        s.a[0] + f * (s.b[0] - s.a[0]),
-                        s.a[1] + f * (s.b[1] - s.a[1]),
-                    ];
-                    point_segment_distance(p, k) <= near
-                })
-                .count();
-            close as f64 > DUPLICATE_OVERLAP * (n + 1) as f64
+            if bbox.gap(k_box) > near + BOX_SLACK_PX {
+                return false;
+            }
+            let mut close = 0usize;
+            for i in 0..=n {
+                let f = i as f64 / n as f64;
+                let p = [
+                    s.a[0] + f * (s.b[0] - s.a[0]),
+                    s.a[1] + f * (s.b[1] - s.a[1]),
+                ];
+                if point_segment_distance(p, k) <= near {
+                    close += 1;
+                    if close as f64 > needed {
+                        return true;
+                    }
+                } else if (close + (n - i)) as f64 <= needed {
+                    return false;
+                }
+            }
+            close as f64 > needed
         });
         if !dup {
-            kept.push(s);
+            kept.push((s, angle, bbox));
         }
     }
-    kept
+    kept.into_iter().map(|(s, _, _)| s).collect()
+}
+
+/// Slack, pixels, added to [`drop_duplicates`]'s distance before its
+/// bounding-box test rejects a pair: far above the rounding of a sample
+/// point or a projection (≈ 1e-13 px at image sizes), so the test never
+/// rejects a pair the exact sample count would keep.
+const BOX_SLACK_PX: f64 = 1.0;
+
+/// A segment's axis-aligned bounding box.
+#[derive(Clone, Copy, Debug)]
+struct SegmentBox {
+    min: [f64; 2],
+    max: [f64; 2],
+}
+
+impl SegmentBox {
+    fn of(s: &Segment) -> Self {
+        SegmentBox {
+            min: [s.a[0].min(s.b[0]), s.a[1].min(s.b[1])],
+            max: [s.a[0].max(s.b[0]), s.a[1].max(s.b[1])],
+        }
+    }
+
+    /// The largest per-axis gap between the two boxes (0 when they
+    /// overlap): a lower bound on the distance of any point of one to
+    /// any point of the other.
+    fn gap(&self, o: &SegmentBox) -> f64 {
+        let gx = (o.min[0] - self.max[0]).max(self.min[0] - o.max[0]);
+        let gy = (o.min[1] - self.max[1]).max(self.min[1] - o.max[1]);
+        gx.max(gy).max(0.0)
+    }
 }
 
 /// The horizontal and vertical image lines of an edge map, merged and
@@ -698,5 +749,76 @@ mod tests {
         };
         assert_eq!(count_hv(&e, &g, &leaning, &cfg, &t), (0, 1));
         assert_eq!(count_hv(&e, &g, &Vertical::image(), &cfg, &t), (0, 0));
+    }
+
+    /// [`drop_duplicates`] as first written: every sample of every pair,
+    /// the angles recomputed per pair. The reference the fast one must
+    /// equal.
+    fn drop_duplicates_reference(
+        mut segs: Vec<Segment>,
+        cfg: &DetectorConfig,
+        t: &DetectorTuning,
+    ) -> Vec<Segment> {
+        segs.sort_by(|x, y| y.length().total_cmp(&x.length()));
+        let near = cfg.line_merge_distance_px + t.line_band_px;
+        let mut kept: Vec<Segment> = Vec::new();
+        for s in segs {
+            let n = (s.length() / 2.0).ceil().max(1.0) as usize;
+            let dup = kept.iter().any(|k| {
+                let d = (k.angle_deg() - s.angle_deg()).rem_euclid(180.0);
+                if d.min(180.0 - d) > cfg.line_angle_tolerance_deg {
+                    return false;
+                }
+                let close = (0..=n)
+                    .filter(|&i| {
+                        let f = i as f64 / n as f64;
+                        let p = [
+                            s.a[0] + f * (s.b[0] - s.a[0]),
+                            s.a[1] + f * (s.b[1] - s.a[1]),
+                        ];
+                        point_segment_distance(p, k) <= near
+                    })
+                    .count();
+                close as f64 > DUPLICATE_OVERLAP * (n + 1) as f64
+            });
+            if !dup {
+                kept.push(s);
+            }
+        }
+        kept
+    }
+
+    proptest::proptest! {
+        /// The bounding-box test and the early stops change no decision:
+        /// near-parallel, overlapping, touching and far segments alike.
+        #[test]
+        fn drop_duplicates_equals_the_exhaustive_test(
+            raw in proptest::collection::vec(
+                (0.0f64..60.0, 0.0f64..60.0, -30.0f64..30.0, -3.0f64..3.0, 0u8..3),
+                0..40,
+            ),
+        ) {
+            // Mostly horizontal and vertical pieces near each other (the
+            // duplicates the function exists for), some at any angle.
+            let segs: Vec<Segment> = raw
+                .iter()
+                .map(|&(x, y, len, skew, kind)| {
+                    let b = match kind {
+                        0 => [x + len, y + skew],
+                        1 => [x + skew, y + len],
+                        _ => [x + len, y + len * skew],
+                    };
+                    Segment { a: [x, y], b }
+                })
+                .collect();
+            let cfg = DetectorConfig::default();
+            let t = DetectorTuning::default();
+            let fast = drop_duplicates(segs.clone(), &cfg, &t);
+            let slow = drop_duplicates_reference(segs, &cfg, &t);
+            proptest::prop_assert_eq!(
+                fast.iter().map(|s| (s.a, s.b)).collect::<Vec<_>>(),
+                slow.iter().map(|s| (s.a, s.b)).collect::<Vec<_>>()
+            );
+        }
     }
 }

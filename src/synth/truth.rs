@@ -60,7 +60,7 @@ impl Segment {
         let a = (self.b[1] - self.a[1])
             .atan2(self.b[0] - self.a[0])
             .to_degrees();
-        a.rem_euclid(180.0)
+        rem_180(a)
     }
 
     /// Within `tol` degrees of horizontal.
@@ -77,8 +77,26 @@ impl Segment {
     /// Within `tol` degrees of the image direction `angle_deg` (degrees,
     /// modulo 180).
     pub fn is_towards(&self, angle_deg: f64, tol: f64) -> bool {
-        let d = (self.angle_deg() - angle_deg).rem_euclid(180.0);
+        let d = rem_180(self.angle_deg() - angle_deg);
         d.min(180.0 - d) <= tol
+    }
+}
+
+/// `x.rem_euclid(180.0)`, bit for bit, without the `fmod` call on the
+/// common case |x| < 180 (an angle or a difference of two angles in
+/// [0, 180)): there `x % 180.0` is `x` itself, exactly, so the result is
+/// `x`, or `x + 180.0` when `x` is negative — the same two operations
+/// `rem_euclid` performs. Other values take `rem_euclid` itself.
+#[inline]
+pub fn rem_180(x: f64) -> f64 {
+    if x.abs() < 180.0 {
+        if x < 0.0 {
+            x + 180.0
+        } else {
+            x
+        }
+    } else {
+        x.rem_euclid(180.0)
     }
 }
 
@@ -123,7 +141,7 @@ fn try_merge(
     s: &(Segment, f64, f64),
     cfg: &DetectorConfig,
 ) -> Option<Segment> {
-    let d = (l.2 - s.2).rem_euclid(180.0);
+    let d = rem_180(l.2 - s.2);
     if d.min(180.0 - d) > cfg.line_merge_angle_deg {
         return None;
     }
@@ -711,6 +729,22 @@ mod tests {
             &cfg,
         );
         assert_eq!(apart.len(), 2);
+    }
+
+    proptest::proptest! {
+        /// `rem_180` is `rem_euclid(180.0)` bit for bit, in and out of
+        /// its fast range (negative zero, ±180 and beyond).
+        #[test]
+        fn rem_180_is_rem_euclid(x in -1000.0f64..1000.0, pick in 0u8..6) {
+            let x = match pick {
+                0 => -0.0,
+                1 => 180.0,
+                2 => -180.0,
+                3 => -1e-300,
+                _ => x,
+            };
+            proptest::prop_assert_eq!(rem_180(x).to_bits(), x.rem_euclid(180.0).to_bits());
+        }
     }
 
     proptest::proptest! {
