@@ -4,8 +4,9 @@
 #  1. both backends on the same 200 rendered views of plane_2 (hvc) and O6
 #     (hvr), medium noise, seed 1, at 320x240 and at 640x480 (detector
 #     lengths x2): median time per image (best of 3 runs per image, one
-#     thread, decoded colour images), the rust/opencv ratio, and each
-#     backend's accuracy against the exact truth on those views;
+#     thread for both backends, decoded colour images), the rust/opencv
+#     ratio, and each backend's accuracy against the exact truth on those
+#     views;
 #  2. the wall time of `aag extract` (PNG decoding included) on the same
 #     200 views at both sizes with each backend, one thread (at 640x480
 #     with the configuration as given: `aag extract` scales it only above
@@ -17,6 +18,9 @@
 # Usage: scripts/bench-features.sh [--criterion]
 set -euo pipefail
 TARGET=${CARGO_TARGET_DIR:-target}
+# One thread for OpenCV too (its parallel_for would otherwise use every
+# core, and the Rust backend runs on one): OpenCV reads this at start-up.
+export OPENCV_FOR_THREADS_NUM=${OPENCV_FOR_THREADS_NUM:-1}
 cargo bench --bench features --features opencv -- --side-by-side
 if [ "${1:-}" = "--criterion" ]; then
   cargo bench --bench features --features opencv -- --noplot --warm-up-time 1 --measurement-time 3

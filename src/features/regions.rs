@@ -852,39 +852,47 @@ fn floor_model(
         .take(3)
         .map(|p| p.as_raw().as_slice())
         .collect();
-    if p.len() != 3 || p.iter().any(|q| q.len() != w * h) {
+    if w == 0 || h == 0 || p.len() != 3 || p.iter().any(|q| q.len() != w * h) {
         return;
     }
     let bands = h.div_ceil(FLOOR_BAND_PX);
     let mut hist = vec![[0u32; 256]; bands];
-    let mut sums = [0f64; 3];
     let mut rows = vec![(0u64, 0u32); comps.len()];
-    for y in 0..h {
-        for x in 0..w {
-            let i = y * w + x;
-            let l = labels[i] as usize;
+    // Whether each label's pixels are floor, looked up once per label.
+    let floor: Vec<bool> = (0..comps.len())
+        .map(|l| {
+            l != 0
+                && if t.floor_from_border {
+                    border[l]
+                } else {
+                    comps[root[l]].background
+                }
+        })
+        .collect();
+    // Integer sums (the f64 sums they replace were of integers, exact).
+    let mut isums = [0u64; 3];
+    for (y, row) in labels.chunks_exact(w).enumerate().take(h) {
+        let hb = &mut hist[y / FLOOR_BAND_PX];
+        for (x, &l) in row.iter().enumerate() {
+            let l = l as usize;
             if l == 0 {
                 continue;
             }
-            let r = root[l];
-            let floor = if t.floor_from_border {
-                border[l]
-            } else {
-                comps[r].background
-            };
-            if floor {
+            let i = y * w + x;
+            if floor[l] {
                 let c = [p[0][i], p[1][i], p[2][i]];
-                let g = round_grey(luma(c.map(|v| v as f32)));
-                hist[y / FLOOR_BAND_PX][g] += 1;
+                hb[round_grey(luma(c.map(|v| v as f32)))] += 1;
                 for k in 0..3 {
-                    sums[k] += c[k] as f64;
+                    isums[k] += c[k] as u64;
                 }
             } else {
+                let r = root[l];
                 rows[r].0 += y as u64;
                 rows[r].1 += 1;
             }
         }
     }
+    let sums = isums.map(|v| v as f64);
     let total: f64 = sums.iter().sum();
     if total <= 0.0 {
         return;
