@@ -216,14 +216,23 @@ pub fn hough_hv(
         })
         .collect();
     let mut acc = vec![0u32; angles.len() * nr];
-    for (x, y, p) in edge.enumerate_pixels() {
-        if p[0] == 0 {
-            continue;
+    // y·sin per angle, once per row: the same f32 product the vote's sum
+    // x·cos + y·sin adds, so the same r.
+    let mut y_sin = vec![0f32; trig.len()];
+    for (y, row) in edge.rows().enumerate() {
+        let yf = y as f32;
+        for (ys, &(_, s)) in y_sin.iter_mut().zip(&trig) {
+            *ys = yf * s;
         }
-        let (xf, yf) = (x as f32, y as f32);
-        for (k, &(c, s)) in trig.iter().enumerate() {
-            let r = (xf * c + yf * s).round() as i64 + rmax;
-            acc[k * nr + r as usize] += 1;
+        for (x, p) in row.enumerate() {
+            if p[0] == 0 {
+                continue;
+            }
+            let xf = x as f32;
+            for (k, (&(c, _), &ys)) in trig.iter().zip(&y_sin).enumerate() {
+                let r = round_half_away(xf * c + ys) + rmax;
+                acc[k * nr + r as usize] += 1;
+            }
         }
     }
     let rad = HOUGH_SUPPRESSION_RADIUS as i64;
@@ -331,8 +340,8 @@ fn walk(
             continue;
         }
         let hit = offsets.iter().find_map(|&o| {
-            let x = (p[0] + o * n[0]).round();
-            let y = (p[1] + o * n[1]).round();
+            let x = round_f64(p[0] + o * n[0]);
+            let y = round_f64(p[1] + o * n[1]);
             if !(x >= 0.0
                 && y >= 0.0
                 && x < w
@@ -538,6 +547,46 @@ impl SegmentBox {
         let gx = (o.min[0] - self.max[0]).max(self.min[0] - o.max[0]);
         let gy = (o.min[1] - self.max[1]).max(self.min[1] - o.max[1]);
         gx.max(gy).max(0.0)
+    }
+}
+
+/// `x.round() as i64` (halves away from zero) for |x| < 2³¹, without the
+/// `roundf` call `f32::round` compiles to on baseline x86-64: truncation
+/// is one conversion, and `x - trunc(x)` is exact in f32, so comparing it
+/// with ±0.5 decides the rounding exactly as `round` does.
+#[inline]
+fn round_half_away(x: f32) -> i64 {
+    let t = x as i32;
+    let frac = x - t as f32;
+    let r = if frac >= 0.5 {
+        t + 1
+    } else if frac <= -0.5 {
+        t - 1
+    } else {
+        t
+    };
+    r as i64
+}
+
+/// `x.round()` (halves away from zero, the sign of zero kept) without the
+/// libm `round` call it compiles to on baseline x86-64, for |x| < 2³¹ (a
+/// pixel coordinate); other values take `round` itself. Exact: truncation
+/// is one conversion and `x - trunc(x)` is exact in f64.
+#[inline]
+fn round_f64(x: f64) -> f64 {
+    if x.abs() < 2_147_483_648.0 {
+        let t = x as i64;
+        let frac = x - t as f64;
+        let r = if frac >= 0.5 {
+            t + 1
+        } else if frac <= -0.5 {
+            t - 1
+        } else {
+            t
+        };
+        (r as f64).copysign(x)
+    } else {
+        x.round()
     }
 }
 
@@ -786,6 +835,35 @@ mod tests {
             }
         }
         kept
+    }
+
+    proptest::proptest! {
+        /// `round_half_away` is `f32::round` on the Hough votes' range,
+        /// halves and negative values included.
+        #[test]
+        fn round_half_away_is_round(x in -20000.0f32..20000.0, half in -20000i32..20000) {
+            proptest::prop_assert_eq!(round_half_away(x), x.round() as i64);
+            let h = half as f32 + 0.5;
+            proptest::prop_assert_eq!(round_half_away(h), h.round() as i64);
+            proptest::prop_assert_eq!(round_half_away(-h), (-h).round() as i64);
+        }
+
+        /// `round_f64` is `f64::round` bit for bit (the sign of zero too),
+        /// in and beyond its fast range.
+        #[test]
+        fn round_f64_is_round(x in -5000.0f64..5000.0, half in -5000i32..5000, pick in 0u8..8) {
+            let x = match pick {
+                0 => -0.0,
+                1 => -0.3,
+                2 => 3.0e9,
+                3 => f64::NAN,
+                _ => x,
+            };
+            proptest::prop_assert_eq!(round_f64(x).to_bits(), x.round().to_bits());
+            let h = half as f64 + 0.5;
+            proptest::prop_assert_eq!(round_f64(h).to_bits(), h.round().to_bits());
+            proptest::prop_assert_eq!(round_f64(-h).to_bits(), (-h).round().to_bits());
+        }
     }
 
     proptest::proptest! {
