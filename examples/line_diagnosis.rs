@@ -4,6 +4,16 @@
 //! (truth green, detections red) for the first views.
 //!
 //! cargo run --release --example line_diagnosis -- [aircraft|polyhedra] [STEPS] [SEED] [NOISE] [OUTDIR]
+//!
+//! `DIAG_CAMERA=perspective` renders our views with the perspective camera
+//! (the default camera's field of view and distance). `DIAG_MITS=DIR`
+//! reads another renderer's views instead of rendering: DIR is one noise
+//! level of a set of scripts/mitsuba/render.sh (DIR/manifest.json gives
+//! the camera, DIR/<object>/img_NNN.png the views, DIR/../shades/<object>/
+//! shades.json the measured face shades the truth's contrast rule reads);
+//! STEPS, SEED and NOISE are then ignored. `DIAG_OBJECTS=a,b` keeps
+//! those objects only; `DIAG_VERBOSE=N` lists every line of the first N
+//! views of each object (2 when set to anything else).
 use aag::features::{self, edges, lines, ExtractorConfig};
 use aag::synth::{self, ModelBaseKind, NoiseLevel, Segment, SensorNoise, TurntableCamera};
 use image::{DynamicImage, Rgb};
@@ -38,10 +48,26 @@ fn main() {
         .and_then(|s| s.parse().ok())
         .unwrap_or(NoiseLevel::Medium);
     let out = args.get(5).cloned();
-    let cam = TurntableCamera {
-        steps,
-        ..Default::default()
+    let mits = std::env::var("DIAG_MITS")
+        .ok()
+        .map(std::path::PathBuf::from);
+    let cam = match &mits {
+        Some(dir) => {
+            let text =
+                std::fs::read_to_string(dir.join("manifest.json")).expect("DIR/manifest.json");
+            let m: serde_json::Value = serde_json::from_str(&text).expect("manifest JSON");
+            serde_json::from_value(m["camera"].clone()).expect("manifest camera")
+        }
+        None => TurntableCamera {
+            steps,
+            projection: match std::env::var("DIAG_CAMERA").as_deref() {
+                Ok("perspective") => synth::Projection::Perspective,
+                _ => synth::Projection::Orthographic,
+            },
+            ..Default::default()
+        },
     };
+    let steps = cam.steps;
     let cfg: ExtractorConfig = match std::env::var("DIAG_CONFIG") {
         Ok(j) => serde_json::from_str(&j).expect("DIAG_CONFIG: JSON of ExtractorConfig"),
         Err(_) => ExtractorConfig::default(),
@@ -55,11 +81,37 @@ fn main() {
     let mut spur_cat = [[0u32; 3]; 2];
     let (mut sum_ideal, mut sum_det) = ([0u32; 2], [0u32; 2]);
     let (mut hv_ok, mut n) = ([0; 2], 0);
+    let only: Option<Vec<String>> = std::env::var("DIAG_OBJECTS")
+        .ok()
+        .map(|v| v.split(',').map(str::to_string).collect());
+    let verbose: Option<u32> = std::env::var("DIAG_VERBOSE")
+        .ok()
+        .map(|v| v.parse().unwrap_or(2));
     for model in base.models() {
+        if only.as_ref().is_some_and(|o| !o.contains(&model.name)) {
+            continue;
+        }
+        let shades = match &mits {
+            Some(dir) => {
+                if !dir.join(&model.name).is_dir() {
+                    continue;
+                }
+                let p = dir.join("../shades").join(&model.name).join("shades.json");
+                let text = std::fs::read_to_string(&p).expect("shades.json");
+                Some(synth::FaceShades::parse(&text, &model, steps).expect("shades"))
+            }
+            None => None,
+        };
         let (mut mt, mut md) = ([0; 2], [0; 2]);
         for s in 0..steps {
-            let img = synth::render_view(&model, &cam, s, &noise, seed).unwrap();
-            let truth = synth::truth_detail(&model, &cam, s, &cfg.detector);
+            let img = match &mits {
+                Some(dir) => image::open(dir.join(&model.name).join(format!("img_{s:03}.png")))
+                    .expect("view image")
+                    .to_rgb8(),
+                None => synth::render_view(&model, &cam, s, &noise, seed).unwrap(),
+            };
+            let view_shades = shades.as_ref().map(|f| &f.views[s as usize]);
+            let truth = synth::truth_detail_with(&model, &cam, s, &cfg.detector, view_shades);
             let tl: Vec<(usize, Segment)> = truth
                 .lines
                 .iter()
@@ -78,11 +130,20 @@ fn main() {
             // says otherwise), as `aag extract` reads the PNG.
             let planes = features::scene::view_planes(&img, cfg.tuning.colour);
             let t = &cfg.tuning;
-            let edge = edges::canny_planes(&planes, t);
+            let mut edge = edges::canny_planes(&planes, t);
             let grad =
                 edges::smoothed_gradient(&planes, t.smoothing_sigma, t.colour_gradient_weight);
+            if planes.len() == 3 && t.line_ignore_floor_edges {
+                // What `aag extract` reads: the floor's edges dropped.
+                edge = features::floor_free_edges(&edge, &grad, &planes, None, t);
+            }
             let vertical = lines::Vertical::from_camera(&cam, img.width(), img.height());
-            let det = lines::segments(&edge, &grad, &vertical, &cfg.detector, &cfg.tuning);
+            let det = lines::keep_contrasted(
+                lines::segments(&edge, &grad, &vertical, &cfg.detector, &cfg.tuning),
+                &planes,
+                &cfg.detector,
+                &cfg.tuning,
+            );
             let dl: Vec<(usize, Segment)> = det
                 .iter()
                 .map(|l| (if l.is_horizontal(tol) { 0 } else { 1 }, *l))
@@ -130,7 +191,7 @@ fn main() {
                     spur_len.push((k, d.length().round() as i64, !near.is_empty()));
                 }
             }
-            if std::env::var("DIAG_VERBOSE").is_ok() && s < 2 {
+            if verbose.is_some_and(|n| s < n) {
                 println!(
                     "== {} step {s}: truth h {th} v {tv}, detected h {dh} v {dv}",
                     model.name
@@ -176,7 +237,7 @@ fn main() {
                 }
             }
             if let Some(dir) = &out {
-                if s < 4 {
+                if s < verbose.unwrap_or(0).max(4) {
                     let mut o = img.clone();
                     let draw = |o: &mut image::RgbImage, l: &Segment, c: Rgb<u8>, off: f32| {
                         imageproc::drawing::draw_line_segment_mut(

@@ -27,6 +27,14 @@ const WALK_STEP_PX: f64 = 1.0;
 /// A segment is a duplicate of a kept one when more than this fraction of
 /// its samples lie near the kept one.
 const DUPLICATE_OVERLAP: f64 = 0.5;
+/// The contrast test of a line ([`keep_contrasted`]) reads the colours
+/// this far (pixels) from the line on either side: clear of the edge's
+/// blur (anti-aliasing and the σ 1.4 smoothing), as the truth reads the
+/// faces 1.5 px from an exact edge.
+pub const LINE_CONTRAST_OFFSET_PX: f64 = 3.0;
+/// A line's two sides need this many samples inside the image to be
+/// judged by [`keep_contrasted`]; a line with fewer is kept.
+const LINE_CONTRAST_MIN_SAMPLES: usize = 8;
 
 /// What "vertical" means at each pixel of a view. The paper's ⟨v⟩ counts
 /// the object's vertical edges; under an orthographic camera (or a level
@@ -516,6 +524,88 @@ pub fn detect_segments_from(
         .collect()
 }
 
+/// The mean colour of a view's planes (one plane: grey, three: r, g, b)
+/// at the samples `p + off·n` along a segment, every pixel, its first and
+/// last `LINE_CONTRAST_OFFSET_PX` skipped (a corner's other face); `None`
+/// when fewer than `LINE_CONTRAST_MIN_SAMPLES` fall inside the image.
+fn side_mean(planes: &[GrayImage], s: &Segment, off: f64) -> Option<[f32; 3]> {
+    let first = planes.first()?;
+    let (w, h) = first.dimensions();
+    let len = s.length();
+    if len <= 0.0 {
+        return None;
+    }
+    let u = [(s.b[0] - s.a[0]) / len, (s.b[1] - s.a[1]) / len];
+    let n = [-u[1], u[0]];
+    let mut sum = [0f64; 3];
+    let mut count = 0usize;
+    let mut t = LINE_CONTRAST_OFFSET_PX;
+    while t <= len - LINE_CONTRAST_OFFSET_PX {
+        let x = (s.a[0] + t * u[0] + off * n[0]).round();
+        let y = (s.a[1] + t * u[1] + off * n[1]).round();
+        t += WALK_STEP_PX;
+        if x < 0.0 || y < 0.0 || x >= w as f64 || y >= h as f64 {
+            continue;
+        }
+        let (x, y) = (x as u32, y as u32);
+        for (k, acc) in sum.iter_mut().enumerate() {
+            let p = planes
+                .get(k)
+                .filter(|p| p.dimensions() == (w, h))
+                .unwrap_or(first);
+            *acc += p.get_pixel(x, y)[0] as f64;
+        }
+        count += 1;
+    }
+    (count >= LINE_CONTRAST_MIN_SAMPLES).then(|| sum.map(|v| (v / count as f64) as f32))
+}
+
+/// The lines whose two sides differ in colour (the truth's
+/// [`crate::synth::colour_distance`]: grey or hue) by at least
+/// `line_min_contrast` (a fraction of the truth's `min_contrast_grey`),
+/// the mean colours read `LINE_CONTRAST_OFFSET_PX` either side of the
+/// line on the view's planes. The truth counts an edge only where the two
+/// faces' shades differ by `min_contrast_grey`; a chain of floor grain
+/// or noise edges that lines up, or a faint shading band, has the same
+/// colour on both sides and is no line. A line too close to the border
+/// to read both sides is kept. `line_min_contrast` 0 keeps every line.
+pub fn keep_contrasted(
+    segs: Vec<Segment>,
+    planes: &[GrayImage],
+    cfg: &DetectorConfig,
+    t: &DetectorTuning,
+) -> Vec<Segment> {
+    let min = t.line_min_contrast * cfg.min_contrast_grey;
+    if min <= 0.0 || planes.is_empty() {
+        return segs;
+    }
+    segs.into_iter()
+        .filter(|s| {
+            match (
+                side_mean(planes, s, LINE_CONTRAST_OFFSET_PX),
+                side_mean(planes, s, -LINE_CONTRAST_OFFSET_PX),
+            ) {
+                (Some(a), Some(b)) => crate::synth::colour_distance(a, b) as f64 >= min,
+                _ => true,
+            }
+        })
+        .collect()
+}
+
+/// ⟨h⟩ and ⟨v⟩ of a view with the pure-Rust Hough transform: the lines of
+/// [`segments`] that pass [`keep_contrasted`] on the view's planes.
+pub fn count_hv_in(
+    edge: &GrayImage,
+    grad: &Gradient,
+    planes: &[GrayImage],
+    vertical: &Vertical,
+    cfg: &DetectorConfig,
+    t: &DetectorTuning,
+) -> (u32, u32) {
+    let segs = keep_contrasted(segments(edge, grad, vertical, cfg, t), planes, cfg, t);
+    count_segments(&segs, vertical, cfg)
+}
+
 /// Counts (h, v) from a list of segments: horizontal within the tolerance
 /// of the image horizontal, vertical within it of the local vertical
 /// (as the ground truth counts them).
@@ -698,5 +788,45 @@ mod tests {
         };
         assert_eq!(count_hv(&e, &g, &leaning, &cfg, &t), (0, 1));
         assert_eq!(count_hv(&e, &g, &Vertical::image(), &cfg, &t), (0, 0));
+    }
+
+    #[test]
+    fn a_line_counts_only_where_its_two_sides_differ_by_the_contrast() {
+        // Left half 100, right half 100 + step: a vertical line at x = 40.
+        let plane =
+            |step: u8| GrayImage::from_fn(80, 60, |x, _| Luma([100 + step * (x >= 40) as u8]));
+        let line = Segment {
+            a: [39.5, 5.0],
+            b: [39.5, 55.0],
+        };
+        let cfg = DetectorConfig::default();
+        let mut t = DetectorTuning {
+            line_min_contrast: 1.0,
+            ..Default::default()
+        };
+        let kept = |step: u8, t: &DetectorTuning| {
+            keep_contrasted(vec![line], &[plane(step)], &cfg, t).len()
+        };
+        assert_eq!(kept(40, &t), 1, "a step of 40 is a line");
+        assert_eq!(kept(0, &t), 0, "no step, no line");
+        assert_eq!(kept(10, &t), 0, "a step below the truth's 14 is no line");
+        t.line_min_contrast = 0.5;
+        assert_eq!(
+            kept(10, &t),
+            1,
+            "half the truth's contrast admits a step of 10"
+        );
+        t.line_min_contrast = 0.0;
+        assert_eq!(kept(0, &t), 1, "0: every line counts");
+        // Too near the border to read a side: kept.
+        let edge_line = Segment {
+            a: [0.5, 5.0],
+            b: [0.5, 55.0],
+        };
+        t.line_min_contrast = 1.0;
+        assert_eq!(
+            keep_contrasted(vec![edge_line], &[plane(0)], &cfg, &t).len(),
+            1
+        );
     }
 }

@@ -237,6 +237,30 @@ pub fn detect_rust<'a>(
     detect_planes_rust(&planes, None, &lines::Vertical::image(), features, cfg)
 }
 
+/// `edge` without the edges that the region classification puts wholly in
+/// the background (`regions::background_pixels`: the floor's grain, the
+/// edges of cast shadows on it; a silhouette keeps its edges). What the
+/// lines and circles read when `line_ignore_floor_edges` /
+/// `circle_ignore_floor_edges` are on (colour views), in both backends.
+pub fn floor_free_edges(
+    edge: &GrayImage,
+    grad: &edges::Gradient,
+    planes: &[GrayImage],
+    known_background: Option<&[bool]>,
+    t: &DetectorTuning,
+) -> GrayImage {
+    let bg = regions::background_pixels(
+        grad,
+        Some(edge).filter(|_| t.region_edges),
+        planes,
+        known_background,
+        t,
+    );
+    let mut e = edge.clone();
+    scene::clear_background_edges(&mut e, &bg);
+    e
+}
+
 /// The pure-Rust detectors on the planes of a view (one: grey; three:
 /// colour), with the pixels known to be background (row-major, or none)
 /// and what is vertical at each pixel (v is counted about it).
@@ -272,29 +296,26 @@ pub fn detect_planes_rust(
         if let Some(k) = known_background {
             scene::clear_background_edges(edge, k);
         }
-        if want(Feature::H) || want(Feature::V) {
-            let (h, v) = lines::count_hv(edge, &grad, vertical, &cfg.detector, &cfg.tuning);
+        let lines_wanted = want(Feature::H) || want(Feature::V);
+        // The edges the region classification puts wholly in the
+        // background (the floor's grain, shadow edges), made once for the
+        // lines and the circles that ignore them.
+        let floor_free = (planes.len() == 3
+            && ((lines_wanted && t.line_ignore_floor_edges)
+                || (want(Feature::C) && t.circle_ignore_floor_edges)))
+            .then(|| floor_free_edges(edge, &grad, planes, known_background, t));
+        let pick = |ignore: bool| match &floor_free {
+            Some(e) if ignore => e,
+            _ => &*edge,
+        };
+        if lines_wanted {
+            let line_edges = pick(t.line_ignore_floor_edges);
+            let (h, v) = lines::count_hv_in(line_edges, &grad, planes, vertical, &cfg.detector, t);
             out.h = h;
             out.v = v;
         }
         if want(Feature::C) {
-            let floor_free;
-            let circle_edges = if t.circle_ignore_floor_edges && planes.len() == 3 {
-                // The floor's grain and shadow edges vote for no circle.
-                let bg = regions::background_pixels(
-                    &grad,
-                    Some(&*edge).filter(|_| t.region_edges),
-                    planes,
-                    known_background,
-                    t,
-                );
-                let mut e = edge.clone();
-                scene::clear_background_edges(&mut e, &bg);
-                floor_free = e;
-                &floor_free
-            } else {
-                &*edge
-            };
+            let circle_edges = pick(t.circle_ignore_floor_edges);
             out.c = circles::detect(circle_edges, &grad, &cfg.detector, &cfg.tuning).len() as u32;
         }
     }
@@ -411,5 +432,37 @@ mod tests {
             &Default::default(),
         );
         assert_eq!(c, FeatureCounts::default());
+    }
+
+    /// A floor (grey, with a faint scratch along a row) and a red box on
+    /// it, as a colour view.
+    fn box_on_a_scratched_floor() -> RgbImage {
+        RgbImage::from_fn(160, 120, |x, y| {
+            if (50..110).contains(&x) && (40..80).contains(&y) {
+                image::Rgb([200, 60, 50])
+            } else if y == 100 && (20..140).contains(&x) {
+                // Of the floor's chromaticity, darker: a seam or a crack.
+                image::Rgb([90, 90, 90])
+            } else {
+                image::Rgb([150, 150, 150])
+            }
+        })
+    }
+
+    #[test]
+    fn a_scratch_on_the_floor_is_no_line_and_the_object_keeps_its_lines() {
+        let img = box_on_a_scratched_floor();
+        let hv = [Feature::H, Feature::V];
+        let mut cfg = ExtractorConfig::default();
+        cfg.tuning.line_ignore_floor_edges = true;
+        let on = detect_rust(&img, &hv, &cfg);
+        assert_eq!((on.h, on.v), (2, 2), "the box's four sides only");
+        cfg.tuning.line_ignore_floor_edges = false;
+        let off = detect_rust(&img, &hv, &cfg);
+        assert_eq!(
+            (off.h, off.v),
+            (3, 2),
+            "the scratch counts without the rule"
+        );
     }
 }

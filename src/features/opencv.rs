@@ -159,11 +159,30 @@ pub fn detect_planes(
     }
     if want(Feature::H) || want(Feature::V) || want(Feature::C) {
         let edge = to_grey(&edges)?;
-        if want(Feature::H) || want(Feature::V) {
-            (out.h, out.v) = count_lines(&edges, &edge, &grad, vertical, d, t)?;
+        let lines_wanted = want(Feature::H) || want(Feature::V);
+        // The floor's edges (the shared classification), for the lines
+        // and circles that ignore them, as the Rust backend.
+        let floor_free = if planes.len() == 3
+            && ((lines_wanted && t.line_ignore_floor_edges)
+                || (want(Feature::C) && t.circle_ignore_floor_edges))
+        {
+            let e = super::floor_free_edges(&edge, &grad, planes, known_background, t);
+            let m = to_mat(&e)?;
+            Some((e, m))
+        } else {
+            None
+        };
+        let pick = |ignore: bool| match &floor_free {
+            Some((e, m)) if ignore => (e, m),
+            _ => (&edge, &edges),
+        };
+        if lines_wanted {
+            let (e, m) = pick(t.line_ignore_floor_edges);
+            (out.h, out.v) = count_lines(m, e, &grad, planes, vertical, d, t)?;
         }
         if want(Feature::C) {
-            out.c = count_circles(&gp[0].0, &edge, &grad, d, t)?;
+            let (e, _) = pick(t.circle_ignore_floor_edges);
+            out.c = count_circles(&gp[0].0, e, &grad, d, t)?;
         }
     }
     if want(Feature::R) {
@@ -225,6 +244,7 @@ fn count_lines(
     edges: &Mat,
     edge: &GrayImage,
     grad: &Gradient,
+    planes: &[GrayImage],
     vertical: &lines::Vertical,
     d: &DetectorConfig,
     t: &DetectorTuning,
@@ -258,6 +278,7 @@ fn count_lines(
         .collect();
     let cands = lines::cluster(cands, edge.dimensions(), vertical, d);
     let segs = lines::detect_segments_from(edge, grad, &cands, vertical, d, t);
+    let segs = lines::keep_contrasted(segs, planes, d, t);
     Ok(lines::count_segments(&segs, vertical, d))
 }
 

@@ -127,6 +127,18 @@ pub struct DetectorTuning {
     /// classification puts wholly in the background (the floor's grain,
     /// cast shadows: `regions::background_pixels`) vote for no circle.
     pub circle_ignore_floor_edges: bool,
+    /// Lines (colour views): the Canny edges that the region
+    /// classification puts wholly in the background (the floor's grain,
+    /// the edges of cast shadows on it) support no line, as a person
+    /// counts the object's lines and not the floor's (the truth's h and v
+    /// are the object's edges only).
+    pub line_ignore_floor_edges: bool,
+    /// A line counts only when the mean colours either side of it differ
+    /// (the truth's `colour_distance`) by at least this fraction of the
+    /// truth's `min_contrast_grey` (the paper names no such threshold; it
+    /// is the detector's counterpart of the truth's contrast rule,
+    /// `lines::keep_contrasted`). 0: every line counts.
+    pub line_min_contrast: f64,
     /// How the region count cuts a view into components: `edges`, the
     /// edge-closed interior mask (`region_gradient_threshold`,
     /// `region_edges`), or `graph`, the graph-based segmentation of
@@ -252,6 +264,8 @@ impl Default for DetectorTuning {
             floor_grey_quantile: 0.01,
             floor_chroma_tolerance: 0.02,
             circle_ignore_floor_edges: true,
+            line_ignore_floor_edges: true,
+            line_min_contrast: 0.0,
             region_segmentation: RegionSegmentation::Edges,
             graph_k: 300.0,
             graph_sigma: 1.0,
@@ -294,6 +308,7 @@ impl DetectorTuning {
         }
         check("line_vote_fraction", self.line_vote_fraction, 0.05, 10.0)?;
         check("line_band_px", self.line_band_px, 0.0, 20.0)?;
+        check("line_min_contrast", self.line_min_contrast, 0.0, 10.0)?;
         check(
             "line_end_extension_px",
             self.line_end_extension_px,
