@@ -7,6 +7,15 @@
 //! cargo run --release --example tune_builder -- loo TUNING.json REPORT.json
 //! cargo run --release --example tune_builder -- scale TUNING.json:REPORT.json|simG...
 //! cargo run --release --example tune_builder -- short TUNING.json:REPORT.json|simG|simlowG...
+//! cargo run --release --example tune_builder -- aspects FILE.json W LAMBDA [CONFIG.json]
+//! cargo run --release --example tune_builder -- hmm TUNING.json REPORT.json
+//!
+//! `hmm` bounds what an observation model can do (issue #15): a circular
+//! HMM over the classes seen in the tuning files' truth, its emissions
+//! P(observed | true) and class frequencies counted from the tuning files'
+//! truth (the object's own views included, or left out), its change rate
+//! the truth's, decoded per site by the posterior marginal (the maximiser
+//! of expected site accuracy under the model), scored on the report file.
 //!
 //! `scale` chooses the defaults that scale with the sampling: Θmin, Θp and
 //! N_min as fractions of the sites, one choice for every (model base, step
@@ -141,6 +150,8 @@ fn main() {
         Some("scale") => scale(&args[2..]),
         Some("short") => short(&args[2..]),
         Some("dump") => dump(&args[2], &args[3]),
+        Some("aspects") => aspects(&args[2..]),
+        Some("hmm") => hmm(&args[2], &args[3]),
         _ => eprintln!("usage: see the file's doc comment"),
     }
 }
@@ -398,6 +409,277 @@ fn dump(path: &str, anchors: &str) {
                 })
                 .collect();
             println!("{}\nT {t}\nR {raw}\nA {a}\nx {x}", o.object);
+        }
+    }
+}
+
+/// Runs (circular) of a labelling, at least 1.
+fn runs_of<T: PartialEq>(x: &[T]) -> usize {
+    let g = x.len();
+    (0..g).filter(|&j| x[j] != x[(j + 1) % g]).count().max(1)
+}
+
+/// Boundary precision and recall (±2 sites, each true boundary used once,
+/// nearest first as `metrics::boundary_f1`).
+fn boundary_pr<T: PartialEq>(pred: &[T], truth: &[T]) -> (f64, f64) {
+    let g = truth.len();
+    let b = |x: &[T]| -> Vec<usize> { (0..g).filter(|&j| x[j] != x[(j + 1) % g]).collect() };
+    let (p, t) = (b(pred), b(truth));
+    let mut used = vec![false; g];
+    let mut is_t = vec![false; g];
+    for &j in &t {
+        is_t[j] = true;
+    }
+    let mut pu = vec![false; p.len()];
+    let mut m = 0;
+    for off in [0isize, -1, 1, -2, 2] {
+        for (i, &j) in p.iter().enumerate() {
+            let q = (j as isize + off).rem_euclid(g as isize) as usize;
+            if !pu[i] && is_t[q] && !used[q] {
+                used[q] = true;
+                pu[i] = true;
+                m += 1;
+            }
+        }
+    }
+    (
+        m as f64 / p.len().max(1) as f64,
+        m as f64 / t.len().max(1) as f64,
+    )
+}
+
+/// The `aspects` mode: per object of every data set of FILE, the truth's
+/// aspect count and run lengths, and for the raw data, the AAG (builder
+/// defaults, or CONFIG.json), the mode filter (w = W) and Potts (λ):
+/// runs, site accuracy, boundary precision / recall / F1.
+fn aspects(args: &[String]) {
+    use aag::aag::{BuilderConfig, ClassId};
+    use aag::labels::ClassCandidate;
+    let sets = load(&args[0]);
+    let w: usize = args[1].parse().expect("W");
+    let lambda: f64 = args[2].parse().expect("LAMBDA");
+    let cfg: BuilderConfig = args.get(3).map_or_else(BuilderConfig::default, |p| {
+        serde_json::from_str(&std::fs::read_to_string(p).expect("config")).expect("config json")
+    });
+    let mut tot = std::collections::BTreeMap::<&str, [f64; 5]>::new();
+    for mb in &sets {
+        let out = aag::aag::build_model_base(mb, &cfg).expect("build");
+        for (r, o) in mb.objects.iter().zip(&out.objects) {
+            let truth = r.truth.as_ref().expect("truth");
+            let t: Vec<Option<&ClassCandidate>> = truth.iter().map(Some).collect();
+            let v = |l: &[Option<ClassId>]| -> Vec<Option<&ClassCandidate>> {
+                l.iter().map(|c| c.map(|c| out.class(c))).collect()
+            };
+            let aag_l: Vec<Option<ClassId>> = o.labels.iter().map(|&c| Some(c)).collect();
+            let rows = [
+                ("raw", v(&o.raw)),
+                ("aag", v(&aag_l)),
+                ("mode", v(&aag::baseline::mode_filter(&o.raw, w))),
+                ("potts", v(&aag::baseline::potts_circle(&o.raw, lambda))),
+            ];
+            let mut lens = std::collections::BTreeMap::<usize, usize>::new();
+            for run in runs_lengths(&t) {
+                *lens.entry(run.min(10)).or_default() += 1;
+            }
+            print!("{:8} truth {:3} runs {lens:?}", o.object, runs_of(&t));
+            let e = tot.entry("truth").or_default();
+            e[0] += runs_of(&t) as f64;
+            for (name, l) in &rows {
+                if std::env::var("OFFSETS").is_ok() {
+                    let g = t.len() as isize;
+                    let tb: Vec<isize> = (0..g)
+                        .filter(|&j| t[j as usize] != t[((j + 1) % g) as usize])
+                        .collect();
+                    for j in (0..g).filter(|&j| l[j as usize] != l[((j + 1) % g) as usize]) {
+                        let off = tb
+                            .iter()
+                            .map(|&b| {
+                                let d = (j - b).rem_euclid(g);
+                                if d > g / 2 {
+                                    d - g
+                                } else {
+                                    d
+                                }
+                            })
+                            .min_by_key(|d| d.abs())
+                            .unwrap_or(99);
+                        eprintln!("offset {name} {}", off.clamp(-9, 9));
+                    }
+                }
+                let (p, rc) = boundary_pr(l, &t);
+                let f1 = aag::metrics::boundary_f1(l, &t, 2);
+                let acc = aag::metrics::site_accuracy(l, &t);
+                print!(
+                    " | {name} {:3} acc {acc:5.1} P {p:.2} R {rc:.2} F1 {f1:.2}",
+                    runs_of(l)
+                );
+                let e = tot.entry(name).or_default();
+                e[0] += runs_of(l) as f64;
+                e[1] += acc;
+                e[2] += p;
+                e[3] += rc;
+                e[4] += f1;
+            }
+            println!();
+        }
+    }
+    let n = sets.iter().map(|m| m.objects.len()).sum::<usize>() as f64;
+    for (name, e) in &tot {
+        println!(
+            "mean {name:6}: runs {:6.2} acc {:6.2} P {:.3} R {:.3} F1 {:.3}",
+            e[0] / n,
+            e[1] / n,
+            e[2] / n,
+            e[3] / n,
+            e[4] / n
+        );
+    }
+}
+
+/// The lengths of the circular runs of `x` (the run through site 0 joined
+/// with the last one).
+fn runs_lengths<T: PartialEq>(x: &[T]) -> Vec<usize> {
+    let g = x.len();
+    let Some(start) = (0..g).find(|&j| x[j] != x[(j + g - 1) % g]) else {
+        return vec![g];
+    };
+    let mut out = Vec::new();
+    let mut len = 0;
+    for k in 0..g {
+        let j = (start + k) % g;
+        if k > 0 && x[j] != x[(j + g - 1) % g] {
+            out.push(len);
+            len = 0;
+        }
+        len += 1;
+    }
+    out.push(len);
+    out
+}
+
+/// The `hmm` mode (see the file's doc comment).
+fn hmm(tuning: &str, report: &str) {
+    use aag::labels::ClassCandidate;
+    use std::collections::BTreeMap;
+    type Key = Option<ClassCandidate>;
+    let (tsets, rsets) = (load(tuning), load(report));
+    // Emission counts [true][observed], true-class counts, change rate,
+    // from the tuning truth without object `skip`.
+    let learn = |skip: Option<&str>| {
+        let mut conf: BTreeMap<ClassCandidate, BTreeMap<Key, f64>> = BTreeMap::new();
+        let mut prior: BTreeMap<ClassCandidate, f64> = BTreeMap::new();
+        let (mut changes, mut sites) = (0usize, 0usize);
+        for o in tsets.iter().flat_map(|m| &m.objects) {
+            if Some(o.object.as_str()) == skip {
+                continue;
+            }
+            let t = o.truth.as_ref().expect("truth");
+            for (a, b) in t.iter().zip(&o.sites) {
+                *conf
+                    .entry(a.clone())
+                    .or_default()
+                    .entry(b.clone())
+                    .or_default() += 1.0;
+                *prior.entry(a.clone()).or_default() += 1.0;
+            }
+            changes += runs_of(t);
+            sites += t.len();
+        }
+        (conf, prior, changes as f64 / sites.max(1) as f64)
+    };
+    for loo in [false, true] {
+        for scale in [1.0, 0.5, 0.25] {
+            let (mut acc, mut f1, mut runs, mut truth_runs, mut n) = (0.0, 0.0, 0.0, 0.0, 0.0);
+            for o in rsets.iter().flat_map(|m| &m.objects) {
+                let (conf, prior, rate) = learn(loo.then_some(o.object.as_str()));
+                let states: Vec<&ClassCandidate> = prior.keys().collect();
+                let k = states.len();
+                let n_obs = conf
+                    .values()
+                    .flat_map(|r| r.keys())
+                    .collect::<std::collections::BTreeSet<_>>()
+                    .len()
+                    + 1;
+                let total: f64 = prior.values().sum();
+                let pi: Vec<f64> = states.iter().map(|s| prior[*s] / total).collect();
+                let emit = |obs: &Key, j: usize| -> f64 {
+                    if obs.is_none() {
+                        return 1.0;
+                    }
+                    let row = &conf[states[j]];
+                    let tot: f64 = row.values().sum();
+                    (row.get(obs).copied().unwrap_or(0.0) + 0.5) / (tot + 0.5 * n_obs as f64)
+                };
+                let pc = rate * scale;
+                // Transition: stay 1 − pc, else a class drawn by frequency.
+                let step = |v: &[f64], fwd: bool| -> Vec<f64> {
+                    let _ = fwd;
+                    let mass: f64 = v.iter().zip(&pi).map(|(a, p)| a * p).sum::<f64>();
+                    (0..k)
+                        .map(|i| {
+                            let others = (mass - v[i] * pi[i]) / (1.0 - pi[i]).max(1e-12);
+                            (1.0 - pc) * v[i] + pc * others
+                        })
+                        .collect()
+                };
+                // Forward: α_j ∝ (α_{j−1} A) ∘ e_j; A symmetric in the
+                // sense used here (changes by frequency), so the same step
+                // serves backward with π-weighting swapped: exact for the
+                // forward pass; the backward uses β_j = A (e_{j+1} ∘ β_{j+1}).
+                let g = o.sites.len();
+                let obs: Vec<&Key> = (0..3 * g).map(|j| &o.sites[j % g]).collect();
+                let e: Vec<Vec<f64>> = obs
+                    .iter()
+                    .map(|ob| (0..k).map(|j| emit(ob, j)).collect())
+                    .collect();
+                let norm = |v: Vec<f64>| -> Vec<f64> {
+                    let s: f64 = v.iter().sum();
+                    v.into_iter().map(|x| x / s.max(1e-300)).collect()
+                };
+                let mut alpha = vec![norm((0..k).map(|j| pi[j] * e[0][j]).collect())];
+                for j in 1..3 * g {
+                    // (α A)_i = Σ_h α_h A[h][i]: A[h][i] = pc π_i/(1−π_h) for h ≠ i.
+                    let a = &alpha[j - 1];
+                    let w: f64 = (0..k).map(|h| a[h] / (1.0 - pi[h]).max(1e-12)).sum();
+                    let next: Vec<f64> = (0..k)
+                        .map(|i| {
+                            let off = pc * pi[i] * (w - a[i] / (1.0 - pi[i]).max(1e-12));
+                            ((1.0 - pc) * a[i] + off) * e[j][i]
+                        })
+                        .collect();
+                    alpha.push(norm(next));
+                }
+                let mut beta = vec![vec![1.0; k]; 3 * g];
+                for j in (0..3 * g - 1).rev() {
+                    let v: Vec<f64> = (0..k).map(|i| e[j + 1][i] * beta[j + 1][i]).collect();
+                    beta[j] = norm(step(&v, false));
+                }
+                let t = o.truth.as_ref().expect("truth");
+                let x: Vec<Option<&ClassCandidate>> = (g..2 * g)
+                    .map(|j| {
+                        let best = (0..k)
+                            .max_by(|&a, &b| {
+                                (alpha[j][a] * beta[j][a]).total_cmp(&(alpha[j][b] * beta[j][b]))
+                            })
+                            .expect("a state");
+                        Some(states[best])
+                    })
+                    .collect();
+                let tt: Vec<Option<&ClassCandidate>> = t.iter().map(Some).collect();
+                acc += aag::metrics::site_accuracy(&x, &tt);
+                f1 += aag::metrics::boundary_f1(&x, &tt, 2);
+                runs += runs_of(&x) as f64;
+                truth_runs += runs_of(&tt) as f64;
+                n += 1.0;
+            }
+            println!(
+                "own views {}, change rate × {scale}: site accuracy {:.2} F1 {:.3} aspects/object {:.1} (truth {:.1})",
+                if loo { "left out" } else { "included" },
+                acc / n,
+                f1 / n,
+                runs / n,
+                truth_runs / n
+            );
         }
     }
 }

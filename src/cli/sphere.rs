@@ -22,6 +22,7 @@ use aag::viewspace::GeodesicSphere;
 use aag::{io, Error};
 use anyhow::Context;
 
+use super::args::DecisionRuleArg;
 use super::progress::Bar;
 
 use super::GlobalArgs;
@@ -75,6 +76,17 @@ pub struct SphereArgs {
     /// Object pose.
     #[arg(long, value_enum, default_value_t = Pose::Generic)]
     pub pose: Pose,
+    /// Phase III's rule on the sphere: Fig. 7's histogram rules with
+    /// single decision boundaries (`mismatch`, the default,
+    /// `sphere_defaults`), or the decoder on the site graph (`decode`, the
+    /// rule `aag tables` chooses on its tuning seeds; `assoc-decode` with
+    /// the ASSOC_TABLE's emissions); docs/sphere.md.
+    #[arg(long, value_enum, default_value_t = DecisionRuleArg::of(sphere_defaults().decision_rule))]
+    pub decision_rule: DecisionRuleArg,
+    /// λ_d: the decoder's penalty per cut edge (decode rules only; −ln
+    /// units; `aag tables` chooses 0.25 on its tuning seeds); 0 ≤ value ≤ 10^6.
+    #[arg(long, default_value_t = sphere_defaults().decode_penalty, value_parser = super::args::weight)]
+    pub decode_penalty: f64,
 }
 
 /// The pose of the object on the sphere (`--pose`).
@@ -181,6 +193,8 @@ fn builder_config(args: &SphereArgs) -> anyhow::Result<BuilderConfig> {
         cfg.n_min = v.into();
     }
     cfg.anchor_valid_classes = !args.strict_extent;
+    cfg.decision_rule = args.decision_rule.rule();
+    cfg.decode_penalty = args.decode_penalty;
     // Resolved at this Q (a fraction set through the library would be a
     // share of the sites), so the table prints the counts in force.
     let sites = 10 * args.frequency * args.frequency + 2;
@@ -263,8 +277,13 @@ fn table3_markdown(
     cols: &[SphereColumn],
     cfg: &aag::aag::BuilderConfig,
 ) -> String {
+    let rule = if cfg.decision_rule.decodes() {
+        format!("{:?}, λ_d {}", cfg.decision_rule, cfg.decode_penalty)
+    } else {
+        format!("{:?}", cfg.decision_rule)
+    };
     format!(
-        "Table III (3-DOF) — object `{name}`, Q = {} ({} sites), seed {}, Ω_min {}, Ω_p {}, N_min {}\n\n{}",
+        "Table III (3-DOF) — object `{name}`, Q = {} ({} sites), seed {}, Ω_min {}, Ω_p {}, N_min {}, builder {rule}\n\n{}",
         args.frequency,
         10 * args.frequency * args.frequency + 2,
         args.seed,

@@ -304,6 +304,64 @@ fn cli_writes_everything_deterministically_and_rejects_bad_meshes() {
     }
 }
 
+/// `aag sphere --decision-rule decode --decode-penalty L` builds with the
+/// decoder on the site graph (the rule `aag tables` tunes to), says so in
+/// Table III's title and its JSON, and labels the noisy sphere otherwise
+/// than the default Fig. 7 rules; a bad rule or penalty exits 2, nothing
+/// written.
+#[test]
+fn cli_sphere_takes_the_decision_rule() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |out: &Path, extra: &[&str]| {
+        Command::cargo_bin("aag")
+            .unwrap()
+            .args(["-q", "sphere", "builtin", "--frequency", "4"])
+            .args(["--noise", "30", "--seed", "3"])
+            .args(extra)
+            .arg("--out")
+            .arg(out)
+            .assert()
+            .success();
+    };
+    let (a, b) = (dir.path().join("a"), dir.path().join("b"));
+    run(&a, &[]);
+    run(
+        &b,
+        &["--decision-rule", "decode", "--decode-penalty", "0.25"],
+    );
+    let md = std::fs::read_to_string(b.join("table3.md")).unwrap();
+    assert!(md.contains("builder Decode, λ_d 0.25"), "{md}");
+    let md_default = std::fs::read_to_string(a.join("table3.md")).unwrap();
+    assert!(md_default.contains("builder Mismatch"), "{md_default}");
+    let doc: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(b.join("table3.json")).unwrap()).unwrap();
+    assert_eq!(
+        doc.pointer("/parameters/decision_rule"),
+        Some(&serde_json::json!("decode")),
+        "{doc}"
+    );
+    assert_ne!(
+        std::fs::read(a.join("aag_30.json")).unwrap(),
+        std::fs::read(b.join("aag_30.json")).unwrap(),
+        "the decoder labels 30 % noise as Fig. 7 does"
+    );
+    let out = dir.path().join("c");
+    for (args, named) in [
+        (["--decision-rule", "vote"], ["--decision-rule", "decode"]),
+        (["--decode-penalty", "-1"], ["--decode-penalty", "-1"]),
+    ] {
+        fails_with(
+            aag()
+                .args(["-q", "sphere", "builtin", "--frequency", "2"])
+                .args(args)
+                .arg("--out")
+                .arg(&out),
+            &named,
+        );
+        assert!(!out.exists());
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(24))]
 
