@@ -480,6 +480,11 @@ fn aspects(args: &[String]) {
             let mut lens = std::collections::BTreeMap::<usize, usize>::new();
             for run in runs_lengths(&t) {
                 *lens.entry(run.min(10)).or_default() += 1;
+                let e = tot.entry("truth").or_default();
+                // [_, 1-site aspects, shorter than 4 sites, at least 4]
+                e[1] += f64::from(u8::from(run == 1));
+                e[2] += f64::from(u8::from(run < 4));
+                e[3] += f64::from(u8::from(run >= 4));
             }
             print!("{:8} truth {:3} runs {lens:?}", o.object, runs_of(&t));
             let e = tot.entry("truth").or_default();
@@ -524,6 +529,15 @@ fn aspects(args: &[String]) {
         }
     }
     let n = sets.iter().map(|m| m.objects.len()).sum::<usize>() as f64;
+    if let Some(e) = tot.remove("truth") {
+        println!(
+            "truth: {:.2} aspects/object, {:.1} % of them 1 site, {:.1} % shorter than 4 sites; {:.2}/object of ≥ 4 sites",
+            e[0] / n,
+            100.0 * e[1] / e[0],
+            100.0 * e[2] / e[0],
+            e[3] / n
+        );
+    }
     for (name, e) in &tot {
         println!(
             "mean {name:6}: runs {:6.2} acc {:6.2} P {:.3} R {:.3} F1 {:.3}",
