@@ -277,7 +277,7 @@ pub(crate) fn build_with<S: Strategy>(
     let sites = mb.objects.iter().map(|o| o.sites.len()).max().unwrap_or(0);
     let cfg = &cfg.at_sites(sites)?;
     check_inputs(mb, cfg, strategy)?;
-    let (classes, raw) = class_indices(mb);
+    let (classes, mut raw) = class_indices(mb);
     // The ranges over the distinct classes are the ranges over every site.
     let scale = FeatureScale::from_data(mb.features.len(), &classes);
     let dist_sq =
@@ -298,7 +298,7 @@ pub(crate) fn build_with<S: Strategy>(
         &mut counted,
     );
 
-    let (stats, after2, resolved) = phase2_all(&raw, &phase1, cfg, &mut assoc, &mut counted);
+    let (stats, mut after2, resolved) = phase2_all(&raw, &phase1, cfg, &mut assoc, &mut counted);
     let assoc_phase2 = assoc.clone();
 
     // Phase III, logical pass: decisions with the Phase II table; every
@@ -312,12 +312,16 @@ pub(crate) fn build_with<S: Strategy>(
     };
     let decoders = Decoders::new(&classes, &class_stats, cfg);
     let logical_decoder = decoders.of(&assoc_phase2, cfg.decision_rule);
+    // The logical pass's labels are only counted: one buffer for every
+    // object, then the first object's actual labels (issue #16: fewer
+    // fresh pages per build).
+    let mut scratch = Vec::new();
     for (i, p) in phase1.iter().enumerate() {
         let m = model(&assoc_phase2, cfg.decision_rule);
         let (logical, _) = phase3(
             strategy,
             &raw[i],
-            &after2[i],
+            copied(scratch, &after2[i]),
             p,
             &resolved[i],
             cfg,
@@ -325,7 +329,9 @@ pub(crate) fn build_with<S: Strategy>(
             logical_decoder.as_ref(),
         );
         count_pairs(&raw[i], &logical, &mut counted[i], &mut assoc);
+        scratch = logical;
     }
+    let mut scratch = Some(scratch);
 
     // Phase III, actual pass with the table frozen; and the same without
     // ASSOC estimates, for Err. redn.
@@ -336,9 +342,12 @@ pub(crate) fn build_with<S: Strategy>(
     drop(counted);
     let mut objects = Vec::with_capacity(raw.len());
     for (i, p) in phase1.into_iter().enumerate() {
-        let pass = |m, d| phase3(strategy, &raw[i], &after2[i], &p, &resolved[i], cfg, m, d);
-        let (labels, s3) = pass(&actual, actual_decoder.as_ref());
-        let (labels_without_assoc, _) = pass(&plain, plain_decoder.as_ref());
+        let pass = |from, m, d| phase3(strategy, &raw[i], from, &p, &resolved[i], cfg, m, d);
+        let from = copied(scratch.take().unwrap_or_default(), &after2[i]);
+        let (labels, s3) = pass(from, &actual, actual_decoder.as_ref());
+        // The object's last pass works in Phase II's labels themselves.
+        let from = std::mem::take(&mut after2[i]);
+        let (labels_without_assoc, _) = pass(from, &plain, plain_decoder.as_ref());
         let census = census(
             strategy,
             &raw[i],
@@ -358,7 +367,12 @@ pub(crate) fn build_with<S: Strategy>(
             topology: o.topology,
             aspects: strategy.aspects(&labels, &classes),
             census,
-            raw: raw[i].iter().map(|c| c.observed()).collect(),
+            // In place: the ids become the public labels in their own
+            // allocation (the same size and alignment), not a copy.
+            raw: std::mem::take(&mut raw[i])
+                .into_iter()
+                .map(ClassId::observed)
+                .collect(),
             labels,
             labels_without_assoc,
             stats: PhaseStats {
@@ -380,6 +394,14 @@ pub(crate) fn build_with<S: Strategy>(
         assoc,
         config: cfg.clone(),
     })
+}
+
+/// `buf` holding a copy of `from` (its allocation reused when large
+/// enough).
+fn copied(mut buf: Vec<ClassId>, from: &[ClassId]) -> Vec<ClassId> {
+    buf.clear();
+    buf.extend_from_slice(from);
+    buf
 }
 
 /// Counts every site not yet `counted` and not missing as (observed `raw`,
@@ -710,12 +732,15 @@ fn phase2<T: SiteSet>(
 }
 
 /// One Phase III pass over the regions Phase II left, decisions taken with
-/// `model` (and `decoder`, for the decode rules).
+/// `model` (and `decoder`, for the decode rules): `labels` holds the
+/// labels after Phase II on entry and the pass's labels on return (the
+/// caller picks the buffer: a reused one, or Phase II's own for the
+/// object's last pass).
 #[allow(clippy::too_many_arguments)]
 fn phase3<S: Strategy>(
     strategy: &S,
     raw: &[ClassId],
-    after2: &[ClassId],
+    mut labels: Vec<ClassId>,
     p: &Phase1<S::Sites>,
     resolved: &[bool],
     cfg: &BuilderConfig,
@@ -728,7 +753,6 @@ fn phase3<S: Strategy>(
         model,
         decoder,
     };
-    let mut labels = after2.to_vec();
     let mut st = PhaseStats::default();
     for (reg, _) in p.regions.iter().zip(resolved).filter(|(_, &done)| !done) {
         reg.sites.fill(&mut labels, MISSING);

@@ -38,6 +38,18 @@ pub fn circular_runs<T: PartialEq + Copy>(labels: &[T]) -> Vec<Run<T>> {
     circular_runs_map(labels, |r| r)
 }
 
+/// The number of runs [`circular_runs`] finds in `labels`, without
+/// listing them: one pass comparing each site with its predecessor.
+pub(crate) fn circular_run_count<T: PartialEq>(labels: &[T]) -> usize {
+    match labels {
+        [] => 0,
+        [first, .., last] if first != last => {
+            1 + labels.windows(2).filter(|w| w[0] != w[1]).count()
+        }
+        _ => labels.windows(2).filter(|w| w[0] != w[1]).count().max(1),
+    }
+}
+
 /// [`circular_runs`] with each run mapped by `f` as it is found: the
 /// builder's candidates are made without an intermediate list of runs.
 pub(crate) fn circular_runs_map<T: PartialEq + Copy, U>(
@@ -66,9 +78,7 @@ pub(crate) fn circular_runs_map<T: PartialEq + Copy, U>(
     // One run per break: counted first (a pass the compiler vectorises),
     // so the list is allocated once at its size rather than grown by
     // doubling (at 10⁶ sites the doublings copied as much as the list).
-    let breaks = usize::from(labels[0] != labels[g - 1])
-        + labels.windows(2).filter(|w| w[0] != w[1]).count();
-    let mut runs = Vec::with_capacity(breaks);
+    let mut runs = Vec::with_capacity(circular_run_count(labels));
     let mut start = b;
     let mut len = 1;
     let mut prev = labels[b];
@@ -146,6 +156,21 @@ mod tests {
             [(0, 1, 1), (1, 2, 2), (3, 1, 3)]
         );
         assert!(circular_runs_from_zero::<u8>(&[]).is_empty());
+    }
+
+    #[test]
+    fn run_count_is_the_number_of_runs() {
+        // Every sequence of up to 7 sites over 3 labels.
+        for len in 0..=7u32 {
+            for code in 0..3u32.pow(len) {
+                let labels: Vec<u32> = (0..len).map(|k| code / 3u32.pow(k) % 3).collect();
+                assert_eq!(
+                    circular_run_count(&labels),
+                    circular_runs(&labels).len(),
+                    "{labels:?}"
+                );
+            }
+        }
     }
 
     #[test]

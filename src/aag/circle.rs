@@ -12,7 +12,7 @@
 
 use super::boundary::{decision_boundary, CostModel};
 use super::builder::{Candidate, Histogram, Pass, Region, Strategy};
-use super::candidates::{circular_runs, circular_runs_map, linear_runs};
+use super::candidates::{circular_run_count, circular_runs_map, linear_runs};
 use super::decode::Decoder;
 use super::output::{Aspect, Link, PhaseStats};
 use super::sites::{Arc, SiteSet, MAX_CIRCLE_SITES};
@@ -61,14 +61,23 @@ impl Strategy for CircleStrategy {
     /// The gap between each pair of consecutive valid candidates (the rest
     /// of the circle when there is one), left anchor first.
     fn regions(&self, cands: &[Candidate<Arc>], valid: &[bool], g: usize) -> Vec<Region<Arc>> {
-        let v: Vec<usize> = (0..cands.len()).filter(|&k| valid[k]).collect();
         let n = cands.len();
-        let mut out = Vec::new();
-        for (k, &a) in v.iter().enumerate() {
-            let b = v[(k + 1) % v.len()];
-            // The candidates strictly between a and b round the circle (all
-            // but a when a = b), and their sites: one arc of each.
-            let members = Arc::new((a + 1) % n, (b + n - a - 1) % n, n);
+        // Each valid candidate with the next one round the circle (itself
+        // when it is the only one), without a list of the valid ones.
+        let valid_at = || (0..n).filter(|&k| valid[k]);
+        let Some(first) = valid_at().next() else {
+            return Vec::new();
+        };
+        let pairs = || valid_at().zip(valid_at().skip(1).chain([first]));
+        // The candidates strictly between a and b round the circle (all
+        // but a when a = b).
+        let between = |a: usize, b: usize| (b + n - a - 1) % n;
+        // Counted first, so the list is allocated once at its size.
+        let count = pairs().filter(|&(a, b)| between(a, b) != 0).count();
+        let mut out = Vec::with_capacity(count);
+        for (a, b) in pairs() {
+            // The members and their sites: one arc of each.
+            let members = Arc::new((a + 1) % n, between(a, b), n);
             if members.is_empty() {
                 continue;
             }
@@ -323,39 +332,40 @@ fn split(
 
 /// The aspects of a cleaned circular label sequence, with neighbours.
 pub(crate) fn aspects_of(labels: &[ClassId], classes: &[ClassCandidate]) -> Vec<Aspect> {
-    let runs = circular_runs(labels);
-    let n = runs.len();
-    runs.iter()
-        .enumerate()
-        .map(|(id, r)| {
-            let neighbours = match n {
-                1 => Vec::new(),
-                2 => vec![Link {
-                    aspect: 1 - id,
-                    weight: 2.0,
-                }],
-                _ => vec![
-                    Link {
-                        aspect: (id + n - 1) % n,
-                        weight: 1.0,
-                    },
-                    Link {
-                        aspect: (id + 1) % n,
-                        weight: 1.0,
-                    },
-                ],
-            };
-            Aspect {
-                id,
-                class: classes.get(r.class.index()).cloned().unwrap_or_default(),
-                class_index: r.class,
-                start: r.start,
-                extent: r.len,
-                sites: None,
-                neighbours,
-            }
-        })
-        .collect()
+    // Each run becomes its aspect as it is found (no list of runs first:
+    // 16 bytes per aspect of fresh memory at every build, issue #16).
+    let n = circular_run_count(labels);
+    let mut next_id = 0;
+    circular_runs_map(labels, |r| {
+        let id = next_id;
+        next_id += 1;
+        let neighbours = match n {
+            1 => Vec::new(),
+            2 => vec![Link {
+                aspect: 1 - id,
+                weight: 2.0,
+            }],
+            _ => vec![
+                Link {
+                    aspect: (id + n - 1) % n,
+                    weight: 1.0,
+                },
+                Link {
+                    aspect: (id + 1) % n,
+                    weight: 1.0,
+                },
+            ],
+        };
+        Aspect {
+            id,
+            class: classes.get(r.class.index()).cloned().unwrap_or_default(),
+            class_index: r.class,
+            start: r.start,
+            extent: r.len,
+            sites: None,
+            neighbours,
+        }
+    })
 }
 
 #[cfg(test)]

@@ -2,6 +2,8 @@
 //! photograph from a real rig, all drawn from a seeded generator. None of it
 //! touches the ground truth.
 
+mod jpeg;
+
 use image::RgbImage;
 use rand::Rng;
 use rand_chacha::ChaCha8Rng;
@@ -214,22 +216,22 @@ pub fn add_noise(img: &mut RgbImage, sigma: f64, rng: &mut ChaCha8Rng) {
     }
 }
 
-/// The encoder: the image written as a JPEG of quality `q` and read back.
+/// The encoder: the image written as a JPEG of quality `q` and read back,
+/// as `image`'s JPEG encoder and decoder would, byte for byte, without
+/// the entropy coding ([`jpeg`]). The codec rejects an empty image or a
+/// side above 65 535 pixels, and so does this.
 pub fn jpeg_round_trip(img: &RgbImage, q: u8) -> Result<RgbImage> {
-    let mut bytes = Vec::new();
-    let enc = image::codecs::jpeg::JpegEncoder::new_with_quality(&mut bytes, q);
-    img.write_with_encoder(enc).map_err(|e| Error::Config {
-        name: "jpeg_quality",
-        reason: format!("JPEG encoding at quality {q} failed: {e}"),
-    })?;
-    Ok(
-        image::load_from_memory_with_format(&bytes, image::ImageFormat::Jpeg)
-            .map_err(|e| Error::Config {
-                name: "jpeg_quality",
-                reason: format!("JPEG decoding at quality {q} failed: {e}"),
-            })?
-            .into_rgb8(),
-    )
+    let (w, h) = img.dimensions();
+    if w == 0 || h == 0 || w > u32::from(u16::MAX) || h > u32::from(u16::MAX) {
+        return Err(Error::Config {
+            name: "jpeg_quality",
+            reason: format!(
+                "JPEG encoding at quality {q} failed: a {w}×{h} image has no JPEG form \
+                 (each side 1 to 65535 pixels)"
+            ),
+        });
+    }
+    Ok(jpeg::round_trip(img, q))
 }
 
 #[cfg(test)]
