@@ -82,6 +82,11 @@ fn scaled_table(base: &[u8; 64], q: u8) -> [i32; 64] {
     base.map(|v| ((u32::from(v) * scale + 50) / 100).clamp(1, 255) as i32)
 }
 
+/// A bound above every |quantised coefficient| + 0.5 (they are at most
+/// 1 024), so that the conversion to an integer is in range whatever the
+/// input.
+const QUANT_MAX: f32 = 16_777_216.0;
+
 /// One colour channel's quantiser: the table and its values as `f32`.
 struct Quantiser {
     q: [i32; 64],
@@ -107,17 +112,27 @@ impl Quantiser {
     /// exactly (then both round away from zero) or at least 1 / (2Q)
     /// from one, far more than the f32 rounding of x and of |x| + 0.5.
     fn round_trip(&self, block: &mut [i32; 64]) -> usize {
-        let mut last = 0u8;
-        for i in 0..64 {
-            let x = (block[i] / 8) as f32 / self.qf[i];
-            let k = (x.abs() + 0.5) as i32;
+        // One branch-free pass the compiler vectorises; the zig-zag
+        // position of each non-zero AC coefficient (0 elsewhere) is kept
+        // and its maximum taken after.
+        let mut zz = [0i32; 64];
+        let lanes = block.iter_mut().zip(&self.qf).zip(&self.q);
+        for (((c, &qf), &q), (z, &pos)) in lanes.zip(zz.iter_mut().zip(&ZIGZAG_POS)) {
+            let x = (*c / 8) as f32 / qf;
+            // |x| ≤ 1 024 (an 8-bit block's coefficients, Q ≥ 1), so
+            // |x| + 0.5 is finite and inside i32: the unchecked
+            // conversion is the checked one's value, and, unlike it, the
+            // compiler vectorises it (the checked `as` compiles to four
+            // scalar conversions with range tests per four lanes).
+            let m = (x.abs() + 0.5).min(QUANT_MAX);
+            // SAFETY: `m` is finite and in [0.5, 2^24]: representable in i32.
+            let k = unsafe { m.to_int_unchecked::<i32>() };
             let k = if x < 0.0 { -k } else { k };
-            block[i] = k * self.q[i];
-            if k != 0 && i != 0 {
-                last = last.max(ZIGZAG_POS[i]);
-            }
+            *c = k * q;
+            *z = if k != 0 { i32::from(pos) } else { 0 };
         }
-        usize::from(last) + 1
+        // Position 0 (the DC coefficient) is 0 in `zz` either way.
+        zz.into_iter().max().unwrap_or(0) as usize + 1
     }
 }
 
@@ -144,10 +159,13 @@ pub(crate) fn round_trip(img: &RgbImage, quality: u8) -> RgbImage {
             }
             let (bw, bh) = ((w - bx).min(8), (h - by).min(8));
             for y in 0..bh {
+                let lane = |c: usize| -> &[i16; 8] {
+                    decoded[c][y * 8..y * 8 + 8].try_into().expect("8 samples")
+                };
+                let rgb = ycbcr_to_rgb8(lane(0), lane(1), lane(2));
                 let row = &mut out[((by + y) * w + bx) * 3..][..bw * 3];
                 for (x, px) in row.chunks_exact_mut(3).enumerate() {
-                    let i = y * 8 + x;
-                    px.copy_from_slice(&ycbcr_to_rgb(decoded[0][i], decoded[1][i], decoded[2][i]));
+                    px.copy_from_slice(&[rgb[0][x], rgb[1][x], rgb[2][x]]);
                 }
             }
         }
@@ -159,22 +177,51 @@ pub(crate) fn round_trip(img: &RgbImage, quality: u8) -> RgbImage {
 /// image taking the nearest pixel inside it (`image`'s
 /// `pixel_at_or_near`).
 fn gather_ycbcr(src: &[u8], w: usize, h: usize, bx: usize, by: usize, planes: &mut [[u8; 64]; 3]) {
+    // Eight pixels of one block row at a time, as arrays the compiler
+    // vectorises (the arithmetic is `rgb_to_ycbcr`'s, lane by lane).
+    let inside = bx + 8 <= w;
     for y in 0..8 {
         let row = &src[(by + y).min(h - 1) * w * 3..][..w * 3];
-        for x in 0..8 {
-            let p = &row[(bx + x).min(w - 1) * 3..][..3];
-            let (yc, cb, cr) = rgb_to_ycbcr(p[0], p[1], p[2]);
-            planes[0][y * 8 + x] = yc;
-            planes[1][y * 8 + x] = cb;
-            planes[2][y * 8 + x] = cr;
+        let mut rgb = [[0i32; 8]; 3];
+        if inside {
+            for (x, p) in row[bx * 3..][..24].chunks_exact(3).enumerate() {
+                for c in 0..3 {
+                    rgb[c][x] = i32::from(p[c]);
+                }
+            }
+        } else {
+            for x in 0..8 {
+                let p = &row[(bx + x).min(w - 1) * 3..][..3];
+                for c in 0..3 {
+                    rgb[c][x] = i32::from(p[c]);
+                }
+            }
         }
+        let [yc, cb, cr] = rgb_to_ycbcr8(&rgb);
+        planes[0][y * 8..y * 8 + 8].copy_from_slice(&yc);
+        planes[1][y * 8..y * 8 + 8].copy_from_slice(&cb);
+        planes[2][y * 8..y * 8 + 8].copy_from_slice(&cr);
     }
 }
 
 /// `image`'s encoder colour conversion (BT.601 full range, 16-bit fixed
-/// point with rounding).
+/// point with rounding) of eight pixels, R, G and B planes in.
 #[inline]
-fn rgb_to_ycbcr(r: u8, g: u8, b: u8) -> (u8, u8, u8) {
+fn rgb_to_ycbcr8(rgb: &[[i32; 8]; 3]) -> [[u8; 8]; 3] {
+    let mut out = [[0u8; 8]; 3];
+    for x in 0..8 {
+        let (y, cb, cr) = rgb_to_ycbcr(rgb[0][x], rgb[1][x], rgb[2][x]);
+        out[0][x] = y;
+        out[1][x] = cb;
+        out[2][x] = cr;
+    }
+    out
+}
+
+/// `image`'s encoder colour conversion of one pixel (`image`'s
+/// `rgb_to_ycbcr`).
+#[inline]
+fn rgb_to_ycbcr(r: i32, g: i32, b: i32) -> (u8, u8, u8) {
     const C_YR: i32 = 19595;
     const C_YG: i32 = 38469;
     const C_YB: i32 = 7471;
@@ -186,11 +233,24 @@ fn rgb_to_ycbcr(r: u8, g: u8, b: u8) -> (u8, u8, u8) {
     const C_VR: i32 = C_UB;
     const C_VG: i32 = 27439;
     const C_VB: i32 = 5329;
-    let (r, g, b) = (i32::from(r), i32::from(g), i32::from(b));
     let y = (C_YR * r + C_YG * g + C_YB * b + Y_ROUNDING) >> 16;
     let cb = (-C_UR * r - C_UG * g + C_UB * b + UV_BIAS_ROUNDING) >> 16;
     let cr = (C_VR * r - C_VG * g - C_VB * b + UV_BIAS_ROUNDING) >> 16;
     (y as u8, cb as u8, cr as u8)
+}
+
+/// zune-jpeg's colour conversion (14-bit fixed point) of eight pixels,
+/// R, G and B planes out (lane by lane, so the compiler vectorises it).
+#[inline]
+fn ycbcr_to_rgb8(y: &[i16; 8], cb: &[i16; 8], cr: &[i16; 8]) -> [[u8; 8]; 3] {
+    let mut out = [[0u8; 8]; 3];
+    for x in 0..8 {
+        let [r, g, b] = ycbcr_to_rgb(y[x], cb[x], cr[x]);
+        out[0][x] = r;
+        out[1][x] = g;
+        out[2][x] = b;
+    }
+    out
 }
 
 /// zune-jpeg's colour conversion (14-bit fixed point), one pixel.
