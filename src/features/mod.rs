@@ -454,6 +454,9 @@ mod tests {
         let img = box_on_a_scratched_floor();
         let hv = [Feature::H, Feature::V];
         let mut cfg = ExtractorConfig::default();
+        // The floor rule alone (the contrast rule would drop the scratch
+        // too: both its sides are floor).
+        cfg.tuning.line_min_contrast = 0.0;
         cfg.tuning.line_ignore_floor_edges = true;
         let on = detect_rust(&img, &hv, &cfg);
         assert_eq!((on.h, on.v), (2, 2), "the box's four sides only");

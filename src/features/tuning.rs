@@ -265,7 +265,7 @@ impl Default for DetectorTuning {
             floor_chroma_tolerance: 0.02,
             circle_ignore_floor_edges: true,
             line_ignore_floor_edges: true,
-            line_min_contrast: 0.0,
+            line_min_contrast: 1.0,
             region_segmentation: RegionSegmentation::Edges,
             graph_k: 300.0,
             graph_sigma: 1.0,
