@@ -4,6 +4,7 @@
 //!
 //! [STEPS=200] cargo run --release --example tune_builder -- render aircraft|polyhedra NOISE SEED N OUT.json [WxH]
 //! cargo run --release --example tune_builder -- tune TUNING.json [REPORT.json]
+//!   (a file argument may also be a folder of labels files, `aag run`'s OUT/labels)
 //! cargo run --release --example tune_builder -- loo TUNING.json REPORT.json
 //! cargo run --release --example tune_builder -- scale TUNING.json:REPORT.json|simG...
 //! cargo run --release --example tune_builder -- short TUNING.json:REPORT.json|simG|simlowG...
@@ -30,7 +31,26 @@ use aag::experiment::{TUNING_LAMBDAS, TUNING_WINDOWS};
 use aag::labels::{ModelBase, RawAspectData};
 use aag::synth::ModelBaseKind;
 
+/// A cache file (a JSON list of model bases, each a list of objects), or
+/// a folder of labels files (`aag run`'s `OUT/labels/`: one object a file)
+/// read as one model base.
 fn load(path: &str) -> Vec<ModelBase> {
+    if std::path::Path::new(path).is_dir() {
+        let mut files: Vec<_> = std::fs::read_dir(path)
+            .expect("read folder")
+            .map(|e| e.expect("entry").path())
+            .filter(|p| p.extension().is_some_and(|x| x == "json"))
+            .collect();
+        files.sort();
+        let objects: Vec<RawAspectData> = files
+            .iter()
+            .map(|f| {
+                serde_json::from_str(&std::fs::read_to_string(f).expect("read labels"))
+                    .expect("labels json")
+            })
+            .collect();
+        return vec![ModelBase::new(objects).expect("valid model base")];
+    }
     let text = std::fs::read_to_string(path).expect("read cache");
     let sets: Vec<Vec<RawAspectData>> = serde_json::from_str(&text).expect("parse cache");
     sets.into_iter()

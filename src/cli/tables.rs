@@ -28,8 +28,9 @@ use aag::experiment::sphere::{
     tune_sphere_lambda, tune_sphere_lambda_with, SphereColumn, SphereExperiment, SphereRun,
 };
 use aag::experiment::{
-    baseline_rows, builder_grid, census_rows, describe_builder, run_model_bases, table_rows,
-    tune_builder, tune_circle_baselines, BuilderPoint, DataSetResult, TableRow, TuningPoint,
+    baseline_rows, builder_grid, census_rows, describe_builder, left_out_prior_scores,
+    run_model_bases, table_rows, tune_builder, tune_circle_baselines, BuilderPoint, DataSetResult,
+    TableRow, TuningPoint,
 };
 use aag::features::config::DetectorConfig;
 use aag::labels::{ModelBase, RawAspectData};
@@ -339,9 +340,28 @@ fn run_base(
     let t1 = Instant::now();
     let results = run_model_bases(&sets, &tuned, demerit, &baselines)?;
     let untuned = run_model_bases(&sets, builder, demerit, &baselines)?;
+    let left_out = left_out_prior_scores(&tsets, &sets, &tuned)?;
     let seconds_build = t1.elapsed().as_secs_f64();
     let metrics: Vec<ModelBaseMetrics> = results.iter().map(|r| r.metrics.clone()).collect();
     let mut rows = table_rows(&metrics, paper);
+    if let Some(lo) = left_out {
+        for (k, name) in [
+            "Site accuracy, AAG, prior without the object (%)",
+            "Boundary F1 ±2, AAG, prior without the object",
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let xs: Vec<f64> = lo.iter().map(|s| s[k]).collect();
+            let (mean, var) = aag::metrics::mean_var(&xs);
+            rows.push(TableRow {
+                name: name.to_string(),
+                mean,
+                var,
+                paper: None,
+            });
+        }
+    }
     rows.extend(untuned_rows(&untuned));
     rows.extend(baseline_rows(&results));
     let census = census_rows(&metrics, Some(paper_census));

@@ -508,6 +508,71 @@ pub fn tune_builder(
     Ok((best, pts))
 }
 
+/// The AAG of `cfg` on each of `sets` with its prior ASSOC learned again,
+/// for each object, from the `tuning` data sets' objects of *other* names
+/// only (leave one object out, issue #15): the tuned builder's mean site
+/// accuracy (%) and boundary F1 ±2 on objects whose own views never
+/// entered the prior, one `[accuracy, F1]` per data set. `None` when `cfg`
+/// has no prior; an object without truth scores nothing.
+pub fn left_out_prior_scores(
+    tuning: &[ModelBase],
+    sets: &[ModelBase],
+    cfg: &BuilderConfig,
+) -> Result<Option<Vec<[f64; 2]>>> {
+    if cfg.assoc_prior.is_none() {
+        return Ok(None);
+    }
+    cfg.validate()?;
+    let mut names: Vec<&str> = sets
+        .iter()
+        .flat_map(|m| m.objects.iter().map(|o| o.object.as_str()))
+        .collect();
+    names.sort_unstable();
+    names.dedup();
+    let priors: Vec<(&str, BuilderConfig)> = names
+        .iter()
+        .map(|&name| {
+            let p = crate::aag::AssocPrior::learn(
+                tuning
+                    .iter()
+                    .flat_map(|m| m.objects.iter().filter(|o| o.object != name)),
+            );
+            (
+                name,
+                BuilderConfig {
+                    assoc_prior: Some(p),
+                    ..cfg.clone()
+                },
+            )
+        })
+        .collect();
+    sets.par_iter()
+        .map(|mb| {
+            let m = mb.objects.len().max(1) as f64;
+            let mut s = [0.0; 2];
+            for (i, raw) in mb.objects.iter().enumerate() {
+                let Some(truth) = raw.truth.as_deref() else {
+                    continue;
+                };
+                let Some((_, c)) = priors.iter().find(|(n, _)| *n == raw.object) else {
+                    continue;
+                };
+                let out = build_model_base(mb, c)?;
+                let t: Vec<Option<&ClassCandidate>> = truth.iter().map(Some).collect();
+                let l: Vec<Option<&ClassCandidate>> = out.objects[i]
+                    .labels
+                    .iter()
+                    .map(|&c| Some(out.class(c)))
+                    .collect();
+                s[0] += site_accuracy(&l, &t) / m;
+                s[1] += boundary_f1(&l, &t, BOUNDARY_TOLERANCE) / m;
+            }
+            Ok(s)
+        })
+        .collect::<Result<Vec<_>>>()
+        .map(Some)
+}
+
 /// Every cleaner's mean scores over data sets (site accuracy %, boundary
 /// F1, aspect-count error summed over objects).
 #[derive(Debug, Clone, Default, PartialEq, Serialize, Deserialize)]
@@ -571,6 +636,62 @@ pub fn score_cleaners(
 mod tests {
     use super::*;
     use crate::sim::{simulate, SimConfig};
+
+    #[test]
+    fn left_out_prior_excludes_the_objects_own_views() {
+        let sim = |seed| {
+            simulate(&SimConfig {
+                seed,
+                ..SimConfig::default()
+            })
+            .model_base
+        };
+        let tuning = vec![sim(700), sim(701)];
+        let report = vec![sim(9)];
+        let prior = crate::aag::AssocPrior::learn(tuning.iter().flat_map(|m| &m.objects));
+        let cfg = BuilderConfig {
+            decision_rule: crate::aag::DecisionRule::AssocDecode,
+            assoc_prior: Some(prior),
+            ..BuilderConfig::default()
+        };
+        assert_eq!(
+            left_out_prior_scores(&tuning, &report, &BuilderConfig::default()).unwrap(),
+            None
+        );
+        let got = left_out_prior_scores(&tuning, &report, &cfg)
+            .unwrap()
+            .expect("a prior");
+        assert_eq!(got.len(), 1);
+        // By hand: each object built with the prior of the others only.
+        let mb = &report[0];
+        let m = mb.objects.len() as f64;
+        let mut acc = 0.0;
+        for (i, o) in mb.objects.iter().enumerate() {
+            let p = crate::aag::AssocPrior::learn(
+                tuning
+                    .iter()
+                    .flat_map(|t| t.objects.iter().filter(|x| x.object != o.object)),
+            );
+            let out = build_model_base(
+                mb,
+                &BuilderConfig {
+                    assoc_prior: Some(p),
+                    ..cfg.clone()
+                },
+            )
+            .unwrap();
+            let truth = o.truth.as_ref().unwrap();
+            let hit = out.objects[i]
+                .labels
+                .iter()
+                .zip(truth)
+                .filter(|(&c, t)| out.class(c) == *t)
+                .count();
+            acc += 100.0 * hit as f64 / truth.len() as f64 / m;
+        }
+        assert!((got[0][0] - acc).abs() < 1e-9, "{} vs {acc}", got[0][0]);
+        assert!(got[0][0] > 0.0 && got[0][1] >= 0.0);
+    }
 
     #[test]
     fn builder_tuning_takes_the_most_accurate_point_and_beats_the_defaults() {
