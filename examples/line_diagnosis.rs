@@ -135,7 +135,8 @@ fn main() {
                 edges::smoothed_gradient(&planes, t.smoothing_sigma, t.colour_gradient_weight);
             if planes.len() == 3 && t.line_ignore_floor_edges {
                 // What `aag extract` reads: the floor's edges dropped.
-                edge = features::floor_free_edges(&edge, &grad, &planes, None, t);
+                let lt = features::line_floor_tuning(t);
+                edge = features::floor_free_edges(&edge, &grad, &planes, None, &lt);
             }
             let vertical = lines::Vertical::from_camera(&cam, img.width(), img.height());
             let det = lines::keep_contrasted(

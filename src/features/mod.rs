@@ -261,6 +261,17 @@ pub fn floor_free_edges(
     e
 }
 
+/// The tuning whose region classification gives the floor the lines
+/// ignore: `t` itself with `line_floor_shadows`, else `t` without the
+/// cast-shadow rule (`shadow_min_ratio` 1).
+pub fn line_floor_tuning(t: &DetectorTuning) -> DetectorTuning {
+    let mut lt = t.clone();
+    if !t.line_floor_shadows {
+        lt.shadow_min_ratio = 1.0;
+    }
+    lt
+}
+
 /// The pure-Rust detectors on the planes of a view (one: grey; three:
 /// colour), with the pixels known to be background (row-major, or none)
 /// and what is vertical at each pixel (v is counted about it).
@@ -297,25 +308,28 @@ pub fn detect_planes_rust(
             scene::clear_background_edges(edge, k);
         }
         let lines_wanted = want(Feature::H) || want(Feature::V);
+        let colour = planes.len() == 3;
         // The edges the region classification puts wholly in the
-        // background (the floor's grain, shadow edges), made once for the
-        // lines and the circles that ignore them.
-        let floor_free = (planes.len() == 3
-            && ((lines_wanted && t.line_ignore_floor_edges)
-                || (want(Feature::C) && t.circle_ignore_floor_edges)))
-            .then(|| floor_free_edges(edge, &grad, planes, known_background, t));
-        let pick = |ignore: bool| match &floor_free {
-            Some(e) if ignore => e,
-            _ => &*edge,
-        };
+        // background (the floor's grain, shadow edges), for the circles
+        // and (with or without the shadows) the lines that ignore them.
+        let floor = |t: &DetectorTuning| floor_free_edges(edge, &grad, planes, known_background, t);
+        let circle_floor =
+            (colour && want(Feature::C) && t.circle_ignore_floor_edges).then(|| floor(t));
         if lines_wanted {
-            let line_edges = pick(t.line_ignore_floor_edges);
+            let line_floor = if !(colour && t.line_ignore_floor_edges) {
+                None
+            } else if t.line_floor_shadows && circle_floor.is_some() {
+                circle_floor.clone()
+            } else {
+                Some(floor(&line_floor_tuning(t)))
+            };
+            let line_edges = line_floor.as_ref().unwrap_or(edge);
             let (h, v) = lines::count_hv_in(line_edges, &grad, planes, vertical, &cfg.detector, t);
             out.h = h;
             out.v = v;
         }
         if want(Feature::C) {
-            let circle_edges = pick(t.circle_ignore_floor_edges);
+            let circle_edges = circle_floor.as_ref().unwrap_or(edge);
             out.c = circles::detect(circle_edges, &grad, &cfg.detector, &cfg.tuning).len() as u32;
         }
     }
@@ -434,15 +448,14 @@ mod tests {
         assert_eq!(c, FeatureCounts::default());
     }
 
-    /// A floor (grey, with a faint scratch along a row) and a red box on
-    /// it, as a colour view.
-    fn box_on_a_scratched_floor() -> RgbImage {
+    /// A floor of two grey mats (a seam along a row: a step of 30 grey
+    /// levels) and a red box on it, as a colour view.
+    fn box_on_a_seamed_floor() -> RgbImage {
         RgbImage::from_fn(160, 120, |x, y| {
             if (50..110).contains(&x) && (40..80).contains(&y) {
                 image::Rgb([200, 60, 50])
-            } else if y == 100 && (20..140).contains(&x) {
-                // Of the floor's chromaticity, darker: a seam or a crack.
-                image::Rgb([90, 90, 90])
+            } else if y >= 100 {
+                image::Rgb([180, 180, 180])
             } else {
                 image::Rgb([150, 150, 150])
             }
@@ -450,12 +463,11 @@ mod tests {
     }
 
     #[test]
-    fn a_scratch_on_the_floor_is_no_line_and_the_object_keeps_its_lines() {
-        let img = box_on_a_scratched_floor();
+    fn a_seam_in_the_floor_is_no_line_and_the_object_keeps_its_lines() {
+        let img = box_on_a_seamed_floor();
         let hv = [Feature::H, Feature::V];
         let mut cfg = ExtractorConfig::default();
-        // The floor rule alone (the contrast rule would drop the scratch
-        // too: both its sides are floor).
+        // The floor rule alone.
         cfg.tuning.line_min_contrast = 0.0;
         cfg.tuning.line_ignore_floor_edges = true;
         let on = detect_rust(&img, &hv, &cfg);
@@ -465,7 +477,7 @@ mod tests {
         assert_eq!(
             (off.h, off.v),
             (3, 2),
-            "the scratch counts without the rule"
+            "the seam counts without the floor rule"
         );
     }
 }

@@ -160,28 +160,30 @@ pub fn detect_planes(
     if want(Feature::H) || want(Feature::V) || want(Feature::C) {
         let edge = to_grey(&edges)?;
         let lines_wanted = want(Feature::H) || want(Feature::V);
-        // The floor's edges (the shared classification), for the lines
-        // and circles that ignore them, as the Rust backend.
-        let floor_free = if planes.len() == 3
-            && ((lines_wanted && t.line_ignore_floor_edges)
-                || (want(Feature::C) && t.circle_ignore_floor_edges))
-        {
+        let colour = planes.len() == 3;
+        // The floor's edges (the shared classification), for the circles
+        // and the lines that ignore them, as the Rust backend.
+        let floor = |t: &DetectorTuning| -> Result<(GrayImage, Mat)> {
             let e = super::floor_free_edges(&edge, &grad, planes, known_background, t);
             let m = to_mat(&e)?;
-            Some((e, m))
+            Ok((e, m))
+        };
+        let circle_floor = if colour && want(Feature::C) && t.circle_ignore_floor_edges {
+            Some(floor(t)?)
         } else {
             None
         };
-        let pick = |ignore: bool| match &floor_free {
-            Some((e, m)) if ignore => (e, m),
-            _ => (&edge, &edges),
-        };
         if lines_wanted {
-            let (e, m) = pick(t.line_ignore_floor_edges);
+            let line_floor = if colour && t.line_ignore_floor_edges {
+                Some(floor(&super::line_floor_tuning(t))?)
+            } else {
+                None
+            };
+            let (e, m) = line_floor.as_ref().map_or((&edge, &edges), |(e, m)| (e, m));
             (out.h, out.v) = count_lines(m, e, &grad, planes, vertical, d, t)?;
         }
         if want(Feature::C) {
-            let (e, _) = pick(t.circle_ignore_floor_edges);
+            let e = circle_floor.as_ref().map_or(&edge, |(e, _)| e);
             out.c = count_circles(&gp[0].0, e, &grad, d, t)?;
         }
     }

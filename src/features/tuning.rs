@@ -133,6 +133,12 @@ pub struct DetectorTuning {
     /// counts the object's lines and not the floor's (the truth's h and v
     /// are the object's edges only).
     pub line_ignore_floor_edges: bool,
+    /// ... and that floor includes the components the cast-shadow rule
+    /// joins to it (`shadow_min_ratio`). Off by default: a part of the
+    /// object of the floor's hue and darker than it looks exactly like a
+    /// shadow (a grey aircraft on a grey mat), and its silhouette is a
+    /// line; a shadow's soft edge is left to `line_min_contrast`.
+    pub line_floor_shadows: bool,
     /// A line counts only when the mean colours either side of it differ
     /// (the truth's `colour_distance`) by at least this fraction of the
     /// truth's `min_contrast_grey` (the paper names no such threshold; it
@@ -265,6 +271,7 @@ impl Default for DetectorTuning {
             floor_chroma_tolerance: 0.02,
             circle_ignore_floor_edges: true,
             line_ignore_floor_edges: true,
+            line_floor_shadows: false,
             line_min_contrast: 1.0,
             region_segmentation: RegionSegmentation::Edges,
             graph_k: 300.0,
