@@ -56,6 +56,15 @@ pub(crate) fn circular_runs_map<T: PartialEq + Copy, U>(
     labels: &[T],
     mut f: impl FnMut(Run<T>) -> U,
 ) -> Vec<U> {
+    circular_runs_map_n(labels, |r, _| f(r))
+}
+
+/// [`circular_runs_map`] with the number of runs passed to `f` with each
+/// run (the circle's aspects link to their neighbours by it).
+pub(crate) fn circular_runs_map_n<T: PartialEq + Copy, U>(
+    labels: &[T],
+    mut f: impl FnMut(Run<T>, usize) -> U,
+) -> Vec<U> {
     let g = labels.len();
     if g == 0 {
         return Vec::new();
@@ -69,16 +78,20 @@ pub(crate) fn circular_runs_map<T: PartialEq + Copy, U>(
         (1..g).find(|&j| labels[j] != labels[j - 1])
     };
     let Some(b) = first_break else {
-        return vec![f(Run {
-            start: 0,
-            len: g,
-            class: labels[0],
-        })];
+        return vec![f(
+            Run {
+                start: 0,
+                len: g,
+                class: labels[0],
+            },
+            1,
+        )];
     };
     // One run per break: counted first (a pass the compiler vectorises),
     // so the list is allocated once at its size rather than grown by
     // doubling (at 10⁶ sites the doublings copied as much as the list).
-    let mut runs = Vec::with_capacity(circular_run_count(labels));
+    let n = circular_run_count(labels);
+    let mut runs = Vec::with_capacity(n);
     let mut start = b;
     let mut len = 1;
     let mut prev = labels[b];
@@ -87,21 +100,27 @@ pub(crate) fn circular_runs_map<T: PartialEq + Copy, U>(
         if l == prev {
             len += 1;
         } else {
-            runs.push(f(Run {
-                start,
-                len,
-                class: prev,
-            }));
+            runs.push(f(
+                Run {
+                    start,
+                    len,
+                    class: prev,
+                },
+                n,
+            ));
             start = j;
             len = 1;
             prev = l;
         }
     }
-    runs.push(f(Run {
-        start,
-        len,
-        class: prev,
-    }));
+    runs.push(f(
+        Run {
+            start,
+            len,
+            class: prev,
+        },
+        n,
+    ));
     // `b` is the first break at or after 0, so runs are already in order of
     // their start, except that the one containing site 0 (if it wraps)
     // starts before `b` only when b == 0. Nothing to rotate.

@@ -12,7 +12,7 @@
 
 use super::boundary::{decision_boundary, CostModel};
 use super::builder::{Candidate, Histogram, Pass, Region, Strategy};
-use super::candidates::{circular_run_count, circular_runs_map, linear_runs};
+use super::candidates::{circular_runs_map, circular_runs_map_n, linear_runs};
 use super::decode::Decoder;
 use super::output::{Aspect, Link, PhaseStats};
 use super::sites::{Arc, SiteSet, MAX_CIRCLE_SITES};
@@ -62,24 +62,28 @@ impl Strategy for CircleStrategy {
     /// of the circle when there is one), left anchor first.
     fn regions(&self, cands: &[Candidate<Arc>], valid: &[bool], g: usize) -> Vec<Region<Arc>> {
         let n = cands.len();
-        // Each valid candidate with the next one round the circle (itself
-        // when it is the only one), without a list of the valid ones.
-        let valid_at = || (0..n).filter(|&k| valid[k]);
-        let Some(first) = valid_at().next() else {
-            return Vec::new();
-        };
-        let pairs = || valid_at().zip(valid_at().skip(1).chain([first]));
         // The candidates strictly between a and b round the circle (all
         // but a when a = b).
         let between = |a: usize, b: usize| (b + n - a - 1) % n;
-        // Counted first, so the list is allocated once at its size.
-        let count = pairs().filter(|&(a, b)| between(a, b) != 0).count();
+        // Each valid candidate with the next one round the circle (itself
+        // when it is the only one), without a list of the valid ones:
+        // counted first, so the list is allocated once at its size.
+        let anchors = || valid.iter().enumerate().filter(|(_, &v)| v).map(|(k, _)| k);
+        let (Some(first), Some(last)) = (anchors().next(), anchors().last()) else {
+            return Vec::new();
+        };
+        let mut count = usize::from(between(last, first) != 0);
+        let mut prev = first;
+        for k in anchors().skip(1) {
+            count += usize::from(k - prev > 1);
+            prev = k;
+        }
         let mut out = Vec::with_capacity(count);
-        for (a, b) in pairs() {
+        let mut push = |a: usize, b: usize| {
             // The members and their sites: one arc of each.
             let members = Arc::new((a + 1) % n, between(a, b), n);
             if members.is_empty() {
-                continue;
+                return;
             }
             let mut len = 0;
             members.for_each(|m| len += cands[m].len());
@@ -93,7 +97,13 @@ impl Strategy for CircleStrategy {
                 anchors: vec![a, b],
                 classes,
             });
+        };
+        let mut prev = first;
+        for k in anchors().skip(1) {
+            push(prev, k);
+            prev = k;
         }
+        push(last, first);
         out
     }
 
@@ -334,9 +344,8 @@ fn split(
 pub(crate) fn aspects_of(labels: &[ClassId], classes: &[ClassCandidate]) -> Vec<Aspect> {
     // Each run becomes its aspect as it is found (no list of runs first:
     // 16 bytes per aspect of fresh memory at every build, issue #16).
-    let n = circular_run_count(labels);
     let mut next_id = 0;
-    circular_runs_map(labels, |r| {
+    circular_runs_map_n(labels, |r, n| {
         let id = next_id;
         next_id += 1;
         let neighbours = match n {
