@@ -69,7 +69,7 @@ impl Strategy for CircleStrategy {
         // when it is the only one), without a list of the valid ones:
         // counted first, so the list is allocated once at its size.
         let anchors = || valid.iter().enumerate().filter(|(_, &v)| v).map(|(k, _)| k);
-        let (Some(first), Some(last)) = (anchors().next(), anchors().last()) else {
+        let (Some(first), Some(last)) = (anchors().next(), anchors().next_back()) else {
             return Vec::new();
         };
         let mut count = usize::from(between(last, first) != 0);
