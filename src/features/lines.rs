@@ -559,21 +559,11 @@ impl SegmentBox {
 }
 
 /// `x.round() as i64` (halves away from zero) for |x| < 2³¹, without the
-/// `roundf` call `f32::round` compiles to on baseline x86-64: truncation
-/// is one conversion, and `x - trunc(x)` is exact in f32, so comparing it
-/// with ±0.5 decides the rounding exactly as `round` does.
+/// `roundf` call `f32::round` compiles to on baseline x86-64: the f32 is
+/// exact as an f64, so [`round_f64`] rounds the same number.
 #[inline]
 fn round_half_away(x: f32) -> i64 {
-    let t = x as i32;
-    let frac = x - t as f32;
-    let r = if frac >= 0.5 {
-        t + 1
-    } else if frac <= -0.5 {
-        t - 1
-    } else {
-        t
-    };
-    r as i64
+    round_f64(x as f64) as i64
 }
 
 /// `x.round()` (halves away from zero, the sign of zero kept) without the
