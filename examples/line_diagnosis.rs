@@ -35,6 +35,142 @@ fn matches(t: &Segment, d: &Segment) -> bool {
     dist(mid(t), d) < 4.0 || dist(mid(d), t) < 4.0
 }
 
+/// Why a truth line was missed, in the order tested.
+const CAUSES: [&str; 8] = [
+    "dropped by the contrast test",
+    "no Canny edge along it",
+    "its edges dropped as floor",
+    "no Hough candidate on it",
+    "a candidate, but no segment (walk, merge, length)",
+    "a segment, other direction or length",
+    "its Hough peak clustered into another's",
+    "its pieces dropped as duplicates",
+];
+
+/// The fraction of 1-px samples along `t` with an edge pixel of `e`
+/// within 2 px.
+fn coverage(t: &Segment, e: &image::GrayImage) -> f64 {
+    let n = t.length().ceil().max(1.0) as usize;
+    let hit = (0..=n)
+        .filter(|&i| {
+            let f = i as f64 / n as f64;
+            let p = [
+                t.a[0] + f * (t.b[0] - t.a[0]),
+                t.a[1] + f * (t.b[1] - t.a[1]),
+            ];
+            (-2i64..=2).any(|dy| {
+                (-2i64..=2).any(|dx| {
+                    let (x, y) = (p[0].round() as i64 + dx, p[1].round() as i64 + dy);
+                    x >= 0
+                        && y >= 0
+                        && x < e.width() as i64
+                        && y < e.height() as i64
+                        && e.get_pixel(x as u32, y as u32)[0] > 0
+                })
+            })
+        })
+        .count();
+    hit as f64 / (n + 1) as f64
+}
+
+/// Index into [`CAUSES`] for a missed truth line `t`.
+fn miss_cause(
+    t: &Segment,
+    raw: &[Segment],
+    canny: &image::GrayImage,
+    edge: &image::GrayImage,
+    cands: &[lines::HoughLine],
+    grad: &edges::Gradient,
+    cfg: &ExtractorConfig,
+) -> usize {
+    if raw.iter().any(|d| matches(t, d)) {
+        return 0;
+    }
+    if coverage(t, canny) < 0.5 {
+        return 1;
+    }
+    if coverage(t, edge) < 0.5 {
+        return 2;
+    }
+    // A candidate whose line passes within 2 px of both of t's ends.
+    let on = cands.iter().any(|c| {
+        let (s, co) = c.angle_deg.to_radians().sin_cos();
+        let d = |p: [f64; 2]| (p[0] * co + p[1] * s - c.r).abs();
+        d(t.a) <= 2.0 && d(t.b) <= 2.0
+    });
+    let on_t = |c: &lines::HoughLine| {
+        let (s, co) = c.angle_deg.to_radians().sin_cos();
+        let d = |p: [f64; 2]| (p[0] * co + p[1] * s - c.r).abs();
+        d(t.a) <= 2.0 && d(t.b) <= 2.0
+    };
+    if !on {
+        let (d, tu) = (&cfg.detector, &cfg.tuning);
+        let votes = (d.min_line_length_px * tu.line_vote_fraction)
+            .ceil()
+            .max(2.0) as u32;
+        let tol = d.line_angle_tolerance_deg + 1.0;
+        let peaks = lines::hough_hv(edge, votes, tol, tol + 12.0);
+        return if peaks.iter().any(on_t) { 6 } else { 3 };
+    }
+    // The pieces of its candidates, extended and merged without the
+    // duplicate test.
+    let pieces: Vec<Segment> = cands
+        .iter()
+        .filter(|c| on_t(c))
+        .flat_map(|c| lines::segments_on(edge, grad, c, &cfg.detector, &cfg.tuning))
+        .collect();
+    let merged = lines::detect_segments_from(
+        edge,
+        grad,
+        &cands
+            .iter()
+            .copied()
+            .filter(|c| on_t(c))
+            .collect::<Vec<_>>(),
+        &lines::Vertical::image(),
+        &cfg.detector,
+        &cfg.tuning,
+    );
+    if merged.iter().any(|d| matches(t, d)) && !pieces.is_empty() {
+        return 7;
+    }
+    if std::env::var("DIAG_PIECES").is_ok() {
+        for p in &pieces {
+            println!(
+                "    piece ({:.1},{:.1})-({:.1},{:.1}) len {:.1} ang {:.1}",
+                p.a[0],
+                p.a[1],
+                p.b[0],
+                p.b[1],
+                p.length(),
+                p.angle_deg()
+            );
+        }
+        for p in &merged {
+            println!(
+                "    merged ({:.1},{:.1})-({:.1},{:.1}) len {:.1} ang {:.1}",
+                p.a[0],
+                p.a[1],
+                p.b[0],
+                p.b[1],
+                p.length(),
+                p.angle_deg()
+            );
+        }
+    }
+    let near_any = raw.iter().any(|d| {
+        let m = mid(d);
+        let mt = mid(t);
+        (m[0] - mt[0]).hypot(m[1] - mt[1]) < t.length() / 2.0 + 4.0
+            && (d.angle_deg() - t.angle_deg()).abs() < 10.0
+    });
+    if near_any {
+        5
+    } else {
+        4
+    }
+}
+
 fn main() {
     let args: Vec<String> = std::env::args().collect();
     let base = match args.get(1).map(String::as_str).unwrap_or("aircraft") {
@@ -79,6 +215,7 @@ fn main() {
     let mut spur_len = Vec::new();
     let mut len_diff: Vec<f64> = Vec::new();
     let mut spur_cat = [[0u32; 3]; 2];
+    let mut causes = [[0u32; 8]; 2];
     let (mut sum_ideal, mut sum_det) = ([0u32; 2], [0u32; 2]);
     let (mut hv_ok, mut n) = ([0; 2], 0);
     let only: Option<Vec<String>> = std::env::var("DIAG_OBJECTS")
@@ -131,6 +268,7 @@ fn main() {
             let planes = features::scene::view_planes(&img, cfg.tuning.colour);
             let t = &cfg.tuning;
             let mut edge = edges::canny_planes(&planes, t);
+            let canny = edge.clone();
             let grad =
                 edges::smoothed_gradient(&planes, t.smoothing_sigma, t.colour_gradient_weight);
             if planes.len() == 3 && t.line_ignore_floor_edges {
@@ -139,12 +277,9 @@ fn main() {
                 edge = features::floor_free_edges(&edge, &grad, &planes, None, &lt);
             }
             let vertical = lines::Vertical::from_camera(&cam, img.width(), img.height());
-            let det = lines::keep_contrasted(
-                lines::segments(&edge, &grad, &vertical, &cfg.detector, &cfg.tuning),
-                &planes,
-                &cfg.detector,
-                &cfg.tuning,
-            );
+            let raw = lines::segments(&edge, &grad, &vertical, &cfg.detector, &cfg.tuning);
+            let cands = lines::hough_candidates(&edge, &vertical, &cfg.detector, &cfg.tuning);
+            let det = lines::keep_contrasted(raw.clone(), &planes, &cfg.detector, &cfg.tuning);
             let dl: Vec<(usize, Segment)> = det
                 .iter()
                 .map(|l| (if l.is_horizontal(tol) { 0 } else { 1 }, *l))
@@ -166,6 +301,11 @@ fn main() {
                 if !dl.iter().any(|&(kk, d)| kk == k && matches(&t, &d)) {
                     miss[k] += 1;
                     mt[k] += 1;
+                    let cause = miss_cause(&t, &raw, &canny, &edge, &cands, &grad, &cfg);
+                    causes[k][cause] += 1;
+                    if verbose.is_some_and(|n| s < n) {
+                        println!("  cause of miss: {}", CAUSES[cause]);
+                    }
                     miss_len.push((k, t.length().round() as i64));
                 }
             }
@@ -284,6 +424,18 @@ fn main() {
         "spurious [no edge, same-direction shorter/pieces, other direction]: h {:?} v {:?}",
         spur_cat[0], spur_cat[1]
     );
+    for k in 0..2 {
+        println!(
+            "{} missed by cause: {}",
+            ["h", "v"][k],
+            CAUSES
+                .iter()
+                .zip(causes[k])
+                .map(|(c, n)| format!("{c} {n}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
     len_diff.sort_by(f64::total_cmp);
     if !len_diff.is_empty() {
         let q = |f: f64| len_diff[((len_diff.len() - 1) as f64 * f) as usize];

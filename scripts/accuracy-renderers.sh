@@ -17,7 +17,7 @@
 # Environment: RENDERERS (default "aag-ortho aag-persp mitsuba"), BASES
 # (default "polyhedra aircraft"), POLY, AIR (objects measured, default the ones of the
 # Mitsuba set: O1 O2 O4 O5 O7 O8, heli_1 plane_2 plane_3 biplane), LEFT_OUT
-# (default "O4 O8 plane_3 biplane"), RUN=1 also builds the AAGs of each
+# (default "O4 O8 plane_3 biplane"), LEVELS (default "low medium high"), RUN=1 also builds the AAGs of each
 # polyhedra set from the Rust backend's labels (what `aag run` does after
 # extracting) and prints raw and AAG site accuracy against the truth.
 # CONFIG=FILE passes `--config FILE` (an ExtractorConfig JSON) to every
@@ -86,7 +86,7 @@ RUNS=()
 for r in ${RENDERERS:-aag-ortho aag-persp mitsuba}; do
   for mb in ${BASES:-polyhedra aircraft}; do
     feats=hvc; [ "$mb" = polyhedra ] && feats=hvr
-    for noise in low medium high; do
+    for noise in ${LEVELS:-low medium high}; do
       dir=$(folder_of "$r" "$mb" "$noise")
       [ -n "$dir" ] || continue
       for be in $BACKENDS; do

@@ -189,6 +189,7 @@ pub fn hough_candidates(
         edge.dimensions(),
         vertical,
         cfg,
+        t,
     )
 }
 
@@ -284,12 +285,14 @@ pub fn hough_hv(
 
 /// Keeps lines near horizontal or near the vertical (within the largest
 /// lean of the local vertical over a view of `size`) and clusters
-/// near-duplicates.
+/// near-duplicates: peaks within `line_merge_angle_deg` and
+/// `line_cluster_fraction` × `line_merge_distance_px` of a stronger one.
 pub fn cluster(
     mut lines: Vec<HoughLine>,
     size: (u32, u32),
     vertical: &Vertical,
     cfg: &DetectorConfig,
+    t: &DetectorTuning,
 ) -> Vec<HoughLine> {
     // One degree of slack: the accumulator's angle bins are 1° wide.
     let tol = cfg.line_angle_tolerance_deg + 1.0;
@@ -304,11 +307,12 @@ pub fn cluster(
             .then(a.angle_deg.total_cmp(&b.angle_deg))
             .then(a.r.total_cmp(&b.r))
     });
+    let max_r = cfg.line_merge_distance_px * t.line_cluster_fraction;
     let mut kept: Vec<HoughLine> = Vec::new();
     for l in lines {
         if !kept
             .iter()
-            .any(|k| same_line(k, &l, cfg.line_merge_angle_deg, cfg.line_merge_distance_px))
+            .any(|k| same_line(k, &l, cfg.line_merge_angle_deg, max_r))
         {
             kept.push(l);
         }
@@ -373,18 +377,27 @@ fn walk(
 }
 
 /// Cuts a Hough line into segments of edge pixels: runs of hits along the
-/// line whose holes are at most `line_walk_gap_px`, at least
-/// `line_min_piece_px` long. Longer gaps are bridged later, by the end
-/// extension and the merge with the truth's rule (`line_merge_gap_px`).
+/// line whose holes are at most `line_walk_gap_px` (and, with
+/// `line_walk_max_hop_px`, whose consecutive hits lie at most that far
+/// apart across the line), at least `line_min_piece_px` long; with gap bridging (`line_bridge_gap` > 0)
+/// consecutive runs whose gap is at most `line_bridge_gap` ×
+/// `line_merge_gap_px` become one piece when the joined span is
+/// supported on at least `line_bridge_min_support` of its length
+/// ([`bridge_runs`]). Longer gaps are bridged later, by the end extension
+/// and the merge with the truth's rule (`line_merge_gap_px`).
 pub fn segments_on(
     edge: &GrayImage,
     grad: &Gradient,
     l: &HoughLine,
+    cfg: &DetectorConfig,
     t: &DetectorTuning,
 ) -> Vec<Segment> {
     let min_cos = t.line_gradient_tolerance_deg.to_radians().cos();
-    let mut out = Vec::new();
+    let mut runs: Vec<Vec<(f64, [f64; 2])>> = Vec::new();
     let mut run: Vec<(f64, [f64; 2])> = Vec::new();
+    let (sin, cos) = l.angle_deg.to_radians().sin_cos();
+    let across = |p: &[f64; 2]| p[0] * cos + p[1] * sin;
+    let max_hop = t.line_walk_max_hop_px;
     walk(
         edge,
         Some((grad, min_cos)),
@@ -395,25 +408,126 @@ pub fn segments_on(
             let Some(p) = hit else {
                 return;
             };
-            if let Some(&(last, _)) = run.last() {
-                if tt - last > t.line_walk_gap_px + WALK_STEP_PX {
-                    out.extend(fit_segment(&run));
-                    run.clear();
+            if let Some(&(last, q)) = run.last() {
+                let hop = max_hop > 0.0 && (across(&p) - across(&q)).abs() > max_hop;
+                if tt - last > t.line_walk_gap_px + WALK_STEP_PX || hop {
+                    runs.push(std::mem::take(&mut run));
                 }
             }
             run.push((tt, p));
         },
     );
-    out.extend(fit_segment(&run));
+    if !run.is_empty() {
+        runs.push(run);
+    }
+    let orient = t.line_angle_from_gradient.then_some(grad);
+    let fit = |r: &[(f64, [f64; 2])]| fit_segment(r, orient);
+    if t.line_bridge_gap > 0.0 {
+        // The pieces too short on their own are dropped before bridging,
+        // as without it.
+        runs.retain(|r| fit(r).is_some_and(|s| s.length() >= t.line_min_piece_px));
+        runs = bridge_runs(
+            runs,
+            t.line_bridge_gap * cfg.line_merge_gap_px,
+            t.line_bridge_min_support,
+            |a, b| {
+                (max_hop <= 0.0 || (across(a) - across(b)).abs() <= max_hop)
+                    && gap_shows_edge(grad, a, b, [cos, sin], t)
+            },
+        );
+    }
+    let mut out: Vec<Segment> = runs.iter().filter_map(|r| fit(r)).collect();
     out.retain(|s| s.length() >= t.line_min_piece_px);
     out
 }
 
-/// The segment of a run of support pixels: their principal axis (total
-/// least squares), from the extreme projections. A chord of a slanted
-/// edge that happens to lie in the band of a near-horizontal Hough line
-/// thus keeps the slanted edge's own angle.
-fn fit_segment(run: &[(f64, [f64; 2])]) -> Option<Segment> {
+/// Joins consecutive runs of a walk (hits at positions `t` along the
+/// line, 1 px apart, in order) whose gap is at most `max_gap` pixels,
+/// when the joined span holds hits on at least `min_support` of its
+/// length: the silhouette of a part whose Canny support breaks where its
+/// contrast dips (a facet of a tessellated fuselage nearer the floor's
+/// shade, a crossing strut) stays one line, a chain of grain fragments
+/// (sparse hits) does not. Runs are joined only where `continues(last
+/// hit, next first hit)` (no hop across the line between them).
+fn bridge_runs(
+    runs: Vec<Vec<(f64, [f64; 2])>>,
+    max_gap: f64,
+    min_support: f64,
+    continues: impl Fn(&[f64; 2], &[f64; 2]) -> bool,
+) -> Vec<Vec<(f64, [f64; 2])>> {
+    let mut out: Vec<Vec<(f64, [f64; 2])>> = Vec::new();
+    for r in runs {
+        if let Some(cur) = out.last_mut() {
+            let (first, last) = (cur[0].0, cur[cur.len() - 1].0);
+            let next_first = r[0].0;
+            let next_last = r[r.len() - 1].0;
+            let gap = next_first - last - WALK_STEP_PX;
+            let span = next_last - first + WALK_STEP_PX;
+            let hits = (cur.len() + r.len()) as f64;
+            if gap <= max_gap
+                && hits >= min_support * span / WALK_STEP_PX
+                && continues(&cur[cur.len() - 1].1, &r[0].1)
+            {
+                cur.extend(r);
+                continue;
+            }
+        }
+        out.push(r);
+    }
+    out
+}
+
+/// Whether the gap from support pixel `a` to `b` still shows the edge
+/// (`line_bridge_min_gradient`; always, when it is 0): on at least
+/// `line_bridge_min_support` of the 1-px samples between them the
+/// smoothed gradient's component along the line's normal `n`, at some
+/// pixel within `line_band_px` across, reaches `line_bridge_min_gradient`
+/// × `canny_low`.
+fn gap_shows_edge(
+    grad: &Gradient,
+    a: &[f64; 2],
+    b: &[f64; 2],
+    n: [f64; 2],
+    t: &DetectorTuning,
+) -> bool {
+    if t.line_bridge_min_gradient <= 0.0 {
+        return true;
+    }
+    let min = t.line_bridge_min_gradient * t.canny_low as f64;
+    let d = [b[0] - a[0], b[1] - a[1]];
+    let samples = d[0].hypot(d[1]).ceil() as usize;
+    if samples < 2 {
+        return true;
+    }
+    let (w, h) = (grad.width as i64, grad.height as i64);
+    let k = t.line_band_px.floor() as i64;
+    let strong = (1..samples)
+        .filter(|&i| {
+            let f = i as f64 / samples as f64;
+            let p = [a[0] + f * d[0], a[1] + f * d[1]];
+            (-k..=k).any(|o| {
+                let x = round_f64(p[0] + o as f64 * n[0]) as i64;
+                let y = round_f64(p[1] + o as f64 * n[1]) as i64;
+                if x < 0 || y < 0 || x >= w || y >= h {
+                    return false;
+                }
+                let j = (y * w + x) as usize;
+                (grad.gx[j] as f64 * n[0] + grad.gy[j] as f64 * n[1]).abs() >= min
+            })
+        })
+        .count();
+    strong as f64 >= t.line_bridge_min_support * (samples - 1) as f64
+}
+
+/// The segment of a run of support pixels: through their centroid, from
+/// the extreme projections, along their principal axis (total least
+/// squares) — or, given the gradient (`line_angle_from_gradient`),
+/// along the dominant edge direction of the gradient at those pixels (a
+/// structure tensor), falling back to the principal axis where the
+/// gradient is zero. A chord of a slanted edge that happens to lie in
+/// the band of a near-horizontal Hough line thus keeps the slanted
+/// edge's own angle.
+fn fit_segment(run: &[(f64, [f64; 2])], orient: Option<&Gradient>) -> Option<Segment> {
     if run.len() < 2 {
         return None;
     }
@@ -428,7 +542,21 @@ fn fit_segment(run: &[(f64, [f64; 2])]) -> Option<Segment> {
         syy += dy * dy;
         sxy += dx * dy;
     }
-    let theta = 0.5 * (2.0 * sxy).atan2(sxx - syy);
+    let mut theta = 0.5 * (2.0 * sxy).atan2(sxx - syy);
+    if let Some(g) = orient {
+        let (mut jxx, mut jyy, mut jxy) = (0.0f64, 0.0f64, 0.0f64);
+        for (_, p) in run {
+            let i = p[1] as usize * g.width as usize + p[0] as usize;
+            let (gx, gy) = (g.gx[i] as f64, g.gy[i] as f64);
+            jxx += gx * gx;
+            jyy += gy * gy;
+            jxy += gx * gy;
+        }
+        if jxx + jyy > 0.0 {
+            // The gradient's dominant direction, turned 90° to the edge's.
+            theta = 0.5 * (2.0 * jxy).atan2(jxx - jyy) + std::f64::consts::FRAC_PI_2;
+        }
+    }
     let u = [theta.cos(), theta.sin()];
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
     for (_, p) in run {
@@ -488,7 +616,7 @@ pub fn drop_duplicates(
     t: &DetectorTuning,
 ) -> Vec<Segment> {
     segs.sort_by(|x, y| y.length().total_cmp(&x.length()));
-    let near = cfg.line_merge_distance_px + t.line_band_px;
+    let near = cfg.line_merge_distance_px * t.line_duplicate_fraction + t.line_band_px;
     let mut kept: Vec<(Segment, f64, SegmentBox)> = Vec::new();
     for s in segs {
         let n = (s.length() / 2.0).ceil().max(1.0) as usize;
@@ -600,7 +728,7 @@ pub fn detect_segments_from(
 ) -> Vec<Segment> {
     let pieces: Vec<Segment> = candidates
         .iter()
-        .flat_map(|l| segments_on(edge, grad, l, t))
+        .flat_map(|l| segments_on(edge, grad, l, cfg, t))
         .map(|s| extend(&s, t.line_end_extension_px))
         .collect();
     let merged = merge_collinear(&drop_duplicates(pieces, cfg, t), cfg);
@@ -755,6 +883,7 @@ mod tests {
             (100, 100),
             &Vertical::image(),
             &DetectorConfig::default(),
+            &DetectorTuning::default(),
         );
         assert_eq!(kept.len(), 2);
     }
@@ -781,7 +910,13 @@ mod tests {
         // Pixels of row y = 5 at x in 0..=29 and 40..=69: a 10 px gap (> 4)
         // cuts the Hough line (90°, r = 5) into two segments of ~29 px.
         let (e, g) = row_edges(80, (0..30).chain(40..70));
-        let segs = segments_on(&e, &g, &hl(90.0, 5.0), &DetectorTuning::default());
+        let segs = segments_on(
+            &e,
+            &g,
+            &hl(90.0, 5.0),
+            &DetectorConfig::default(),
+            &DetectorTuning::default(),
+        );
         assert_eq!(segs.len(), 2);
         for s in &segs {
             assert!((s.length() - 29.0).abs() <= 1.0, "{s:?}");
@@ -797,7 +932,7 @@ mod tests {
         let (e, g) = row_edges(100, (0..20).chain(21..40).chain(43..80));
         let t = DetectorTuning::default();
         let cfg = DetectorConfig::default();
-        let pieces = segments_on(&e, &g, &hl(90.0, 5.0), &t);
+        let pieces = segments_on(&e, &g, &hl(90.0, 5.0), &cfg, &t);
         assert_eq!(pieces.len(), 2, "{pieces:?}");
         let lines = detect_segments_from(&e, &g, &[hl(90.0, 5.0)], &Vertical::image(), &cfg, &t);
         assert_eq!(lines.len(), 1, "{lines:?}");
@@ -929,7 +1064,7 @@ mod tests {
         t: &DetectorTuning,
     ) -> Vec<Segment> {
         segs.sort_by(|x, y| y.length().total_cmp(&x.length()));
-        let near = cfg.line_merge_distance_px + t.line_band_px;
+        let near = cfg.line_merge_distance_px * t.line_duplicate_fraction + t.line_band_px;
         let mut kept: Vec<Segment> = Vec::new();
         for s in segs {
             let n = (s.length() / 2.0).ceil().max(1.0) as usize;

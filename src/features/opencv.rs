@@ -278,7 +278,7 @@ fn count_lines(
             votes: n - i as u32,
         })
         .collect();
-    let cands = lines::cluster(cands, edge.dimensions(), vertical, d);
+    let cands = lines::cluster(cands, edge.dimensions(), vertical, d, t);
     let segs = lines::detect_segments_from(edge, grad, &cands, vertical, d, t);
     let segs = lines::keep_contrasted(segs, planes, d, t);
     Ok(lines::count_segments(&segs, vertical, d))

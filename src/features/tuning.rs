@@ -145,6 +145,51 @@ pub struct DetectorTuning {
     /// is the detector's counterpart of the truth's contrast rule,
     /// `lines::keep_contrasted`). 0: every line counts.
     pub line_min_contrast: f64,
+    /// Two Hough peaks are one line (the weaker dropped before the walk)
+    /// when their angles differ by at most `line_merge_angle_deg` and
+    /// their distances by at most this fraction of the truth's
+    /// `line_merge_distance_px` (so it scales with the image). 1: the
+    /// truth's merge distance itself (until issue #14 session 10); below
+    /// 1, two parallel edges a little farther apart than the truth
+    /// merges (a thin strip's two sides) keep both their peaks.
+    pub line_cluster_fraction: f64,
+    /// A line piece is a duplicate of a longer kept one (the same edge
+    /// found from two neighbouring Hough lines) when more than half its
+    /// samples lie within `line_band_px` + this fraction of the truth's
+    /// `line_merge_distance_px` of it. 1: until issue #14 session 10 (the
+    /// test then dropped parallel edges the truth keeps apart).
+    pub line_duplicate_fraction: f64,
+    /// Each line piece takes the direction of its support's edges (the
+    /// dominant orientation of the smoothed gradient over its pixels, a
+    /// structure tensor) instead of the principal axis of the pixels'
+    /// positions: h and v are decided by the edge's own direction, as
+    /// the truth decides them by the projected edge's, so a run that
+    /// hops between two parallel edges 9° off horizontal (a tapered
+    /// tail's two outlines) is no horizontal chord.
+    pub line_angle_from_gradient: bool,
+    /// Gap bridging along a line: consecutive pieces of one Hough line's
+    /// walk whose gap is at most this multiple of the truth's
+    /// `line_merge_gap_px` (so it scales with the image) are one piece,
+    /// when the joined span is supported on at least
+    /// `line_bridge_min_support` of its length. 0 turns it off (until
+    /// issue #14 session 10).
+    pub line_bridge_gap: f64,
+    /// The walk along a Hough line also cuts its run where two
+    /// consecutive support pixels lie more than this many pixels apart
+    /// across the line: the run has hopped from one edge to a parallel
+    /// one (the two outlines of a wing's thin side face), and one run
+    /// over both would fit a chord at neither edge's angle. 0 turns it
+    /// off (until issue #14 session 10).
+    pub line_walk_max_hop_px: f64,
+    /// ... the fraction of the joined span with support pixels.
+    pub line_bridge_min_support: f64,
+    /// ... and, when above 0, the gap itself still shows the edge: on
+    /// at least `line_bridge_min_support` of the gap's samples the
+    /// smoothed gradient across the line (within `line_band_px`) reaches
+    /// this fraction of `canny_low` — Canny's hysteresis dropped those
+    /// pixels, the step is still there; a gap between two fragments of
+    /// floor grain has none.
+    pub line_bridge_min_gradient: f64,
     /// How the region count cuts a view into components: `edges`, the
     /// edge-closed interior mask (`region_gradient_threshold`,
     /// `region_edges`), or `graph`, the graph-based segmentation of
@@ -273,6 +318,13 @@ impl Default for DetectorTuning {
             line_ignore_floor_edges: true,
             line_floor_shadows: false,
             line_min_contrast: 1.0,
+            line_cluster_fraction: 1.0,
+            line_duplicate_fraction: 1.0,
+            line_angle_from_gradient: false,
+            line_bridge_gap: 0.0,
+            line_walk_max_hop_px: 0.0,
+            line_bridge_min_support: 0.6,
+            line_bridge_min_gradient: 0.0,
             region_segmentation: RegionSegmentation::Edges,
             graph_k: 300.0,
             graph_sigma: 1.0,
@@ -316,6 +368,31 @@ impl DetectorTuning {
         check("line_vote_fraction", self.line_vote_fraction, 0.05, 10.0)?;
         check("line_band_px", self.line_band_px, 0.0, 20.0)?;
         check("line_min_contrast", self.line_min_contrast, 0.0, 10.0)?;
+        check(
+            "line_cluster_fraction",
+            self.line_cluster_fraction,
+            0.0,
+            10.0,
+        )?;
+        check(
+            "line_duplicate_fraction",
+            self.line_duplicate_fraction,
+            0.0,
+            10.0,
+        )?;
+        check("line_bridge_gap", self.line_bridge_gap, 0.0, 100.0)?;
+        check(
+            "line_walk_max_hop_px",
+            self.line_walk_max_hop_px,
+            0.0,
+            100.0,
+        )?;
+        check(
+            "line_bridge_min_support",
+            self.line_bridge_min_support,
+            0.0,
+            1.0,
+        )?;
         check(
             "line_end_extension_px",
             self.line_end_extension_px,
