@@ -35,6 +35,53 @@ fn matches(t: &Segment, d: &Segment) -> bool {
     dist(mid(t), d) < 4.0 || dist(mid(d), t) < 4.0
 }
 
+/// How the truth's pieces along a detection of the same direction that
+/// matches no counted truth line lie.
+const SPLITS: [&str; 3] = [
+    "pieces within 2° of it, split by gaps (contrast dips, occlusion)",
+    "pieces at other angles (a curved or faceted outline)",
+    "its pieces cover under half of it (the detection joins other edges)",
+];
+
+/// Index into [`SPLITS`] for a detection `d` and the truth's lines.
+fn split_kind(d: &Segment, truth: &[Segment]) -> usize {
+    let len = d.length();
+    let u = [(d.b[0] - d.a[0]) / len, (d.b[1] - d.a[1]) / len];
+    let along = |p: [f64; 2]| (p[0] - d.a[0]) * u[0] + (p[1] - d.a[1]) * u[1];
+    let across = |p: [f64; 2]| ((p[0] - d.a[0]) * u[1] - (p[1] - d.a[1]) * u[0]).abs();
+    let pieces: Vec<&Segment> = truth
+        .iter()
+        .filter(|t| across(t.a) <= 4.0 && across(t.b) <= 4.0)
+        .filter(|t| {
+            let (p, q) = (along(t.a), along(t.b));
+            p.max(q) > 0.0 && p.min(q) < len
+        })
+        .collect();
+    let covered: f64 = pieces
+        .iter()
+        .map(|t| {
+            let (p, q) = (along(t.a), along(t.b));
+            p.max(q).min(len) - p.min(q).max(0.0)
+        })
+        .sum();
+    if covered < 0.5 * len {
+        return 2;
+    }
+    let spread = pieces
+        .iter()
+        .filter(|t| t.length() >= 3.0)
+        .map(|t| {
+            let g = (t.angle_deg() - d.angle_deg()).rem_euclid(180.0);
+            g.min(180.0 - g)
+        })
+        .fold(0.0, f64::max);
+    if spread <= 2.0 {
+        0
+    } else {
+        1
+    }
+}
+
 /// Why a truth line was missed, in the order tested.
 const CAUSES: [&str; 8] = [
     "dropped by the contrast test",
@@ -216,6 +263,7 @@ fn main() {
     let mut len_diff: Vec<f64> = Vec::new();
     let mut spur_cat = [[0u32; 3]; 2];
     let mut causes = [[0u32; 8]; 2];
+    let mut splits = [0u32; 3];
     let (mut sum_ideal, mut sum_det) = ([0u32; 2], [0u32; 2]);
     let (mut hv_ok, mut n) = ([0; 2], 0);
     let only: Option<Vec<String>> = std::env::var("DIAG_OBJECTS")
@@ -249,6 +297,9 @@ fn main() {
             };
             let view_shades = shades.as_ref().map(|f| &f.views[s as usize]);
             let truth = synth::truth_detail_with(&model, &cam, s, &cfg.detector, view_shades);
+            // Vertical as the truth counts it: about the local vertical
+            // under perspective.
+            let vertical = lines::Vertical::from_camera(&cam, img.width(), img.height());
             let tl: Vec<(usize, Segment)> = truth
                 .lines
                 .iter()
@@ -256,7 +307,7 @@ fn main() {
                 .filter_map(|l| {
                     if l.is_horizontal(tol) {
                         Some((0, *l))
-                    } else if l.is_vertical(tol) {
+                    } else if vertical.is_vertical(l, tol) {
                         Some((1, *l))
                     } else {
                         None
@@ -276,7 +327,6 @@ fn main() {
                 let lt = features::line_floor_tuning(t);
                 edge = features::floor_free_edges(&edge, &grad, &planes, None, &lt);
             }
-            let vertical = lines::Vertical::from_camera(&cam, img.width(), img.height());
             let raw = lines::segments(&edge, &grad, &vertical, &cfg.detector, &cfg.tuning);
             let cands = lines::hough_candidates(&edge, &vertical, &cfg.detector, &cfg.tuning);
             let det = lines::keep_contrasted(raw.clone(), &planes, &cfg.detector, &cfg.tuning);
@@ -329,6 +379,13 @@ fn main() {
                         2
                     };
                     spur_cat[k][cat] += 1;
+                    if cat == 1 {
+                        let why = split_kind(&d, &truth.lines);
+                        splits[why] += 1;
+                        if verbose.is_some_and(|n| s < n) {
+                            println!("  truth split: {}", SPLITS[why]);
+                        }
+                    }
                     spur_len.push((k, d.length().round() as i64, !near.is_empty()));
                 }
             }
@@ -436,6 +493,15 @@ fn main() {
                 .join(", ")
         );
     }
+    println!(
+        "spurious same-direction (truth pieces along it): {}",
+        SPLITS
+            .iter()
+            .zip(splits)
+            .map(|(c, n)| format!("{c} {n}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
     len_diff.sort_by(f64::total_cmp);
     if !len_diff.is_empty() {
         let q = |f: f64| len_diff[((len_diff.len() - 1) as f64 * f) as usize];

@@ -448,7 +448,10 @@ pub fn segments_on(
 /// contrast dips (a facet of a tessellated fuselage nearer the floor's
 /// shade, a crossing strut) stays one line, a chain of grain fragments
 /// (sparse hits) does not. Runs are joined only where `continues(last
-/// hit, next first hit)` (no hop across the line between them).
+/// hit, next first hit)` (no hop across the line between them) and the
+/// joined hits lie within [`BRIDGE_MAX_RESIDUAL_PX`] of their own
+/// principal axis: pieces of one straight edge, not consecutive facets of
+/// a curved outline, whose chord the truth does not have.
 fn bridge_runs(
     runs: Vec<Vec<(f64, [f64; 2])>>,
     max_gap: f64,
@@ -467,6 +470,7 @@ fn bridge_runs(
             if gap <= max_gap
                 && hits >= min_support * span / WALK_STEP_PX
                 && continues(&cur[cur.len() - 1].1, &r[0].1)
+                && straight(cur, &r)
             {
                 cur.extend(r);
                 continue;
@@ -475,6 +479,29 @@ fn bridge_runs(
         out.push(r);
     }
     out
+}
+
+/// Largest distance (pixels) of a bridged run's hits from their principal
+/// axis ([`bridge_runs`]): pixel rounding of one straight edge stays
+/// within about 0.7 px.
+const BRIDGE_MAX_RESIDUAL_PX: f64 = 1.0;
+
+/// Whether the hits of `a` and `b` together lie within
+/// [`BRIDGE_MAX_RESIDUAL_PX`] of their principal axis.
+fn straight(a: &[(f64, [f64; 2])], b: &[(f64, [f64; 2])]) -> bool {
+    let all = || a.iter().chain(b).map(|h| h.1);
+    let n = (a.len() + b.len()) as f64;
+    let (mx, my) = all().fold((0.0, 0.0), |(x, y), p| (x + p[0] / n, y + p[1] / n));
+    let (mut sxx, mut syy, mut sxy) = (0.0, 0.0, 0.0);
+    for p in all() {
+        let (dx, dy) = (p[0] - mx, p[1] - my);
+        sxx += dx * dx;
+        syy += dy * dy;
+        sxy += dx * dy;
+    }
+    let theta = 0.5 * (2.0 * sxy).atan2(sxx - syy);
+    let (s, c) = theta.sin_cos();
+    all().all(|p| ((p[0] - mx) * -s + (p[1] - my) * c).abs() <= BRIDGE_MAX_RESIDUAL_PX)
 }
 
 /// Whether the gap from support pixel `a` to `b` still shows the edge
