@@ -988,6 +988,16 @@ fn classify(
     let mut comps = component_stats(labels, n, w, h, planes, known_background, fit);
     // Background before any joining: border-connected or known.
     let border: Vec<bool> = comps.iter().map(|c| c.background).collect();
+    // The floor's colour: the mean of those components (for the shadow
+    // rule's `shadow_against_floor`).
+    let mut floor = Component::default();
+    for c in comps.iter().filter(|c| c.background) {
+        floor.area += c.area;
+        for (s, x) in floor.sums.iter_mut().zip(c.sums) {
+            *s += x;
+        }
+    }
+    let floor = (floor.area > 0).then(|| floor.mean(planes.len().min(3)));
     let pairs = adjacent_pairs(labels, w as usize, h as usize);
     let np = if planes.len() == 3 { 3 } else { 1 };
     if t.region_fit_first && t.region_boundary_step == BoundaryStep::Fit {
@@ -1016,7 +1026,17 @@ fn classify(
         for r in root.iter_mut() {
             *r = second[*r];
         }
-        return classify_background(comps, root, &pairs, &border, labels, (w, h), planes, t);
+        return classify_background(
+            comps,
+            root,
+            &pairs,
+            &border,
+            floor,
+            labels,
+            (w, h),
+            planes,
+            t,
+        );
     }
     let mut root = merge_low_contrast(&mut comps, &pairs, np, t);
     match t.region_boundary_step {
@@ -1037,19 +1057,30 @@ fn classify(
             t,
         ),
     }
-    classify_background(comps, root, &pairs, &border, labels, (w, h), planes, t)
+    classify_background(
+        comps,
+        root,
+        &pairs,
+        &border,
+        floor,
+        labels,
+        (w, h),
+        planes,
+        t,
+    )
 }
 
 /// The floor model and the cast shadows of [`classify`] on joined
 /// components (`root`: the root of every component; `pairs`: the
 /// neighbouring components before joining; `border`: the components that
-/// were background before joining).
+/// were background before joining; `floor`: their mean colour).
 #[allow(clippy::too_many_arguments)]
 fn classify_background(
     mut comps: Vec<Component>,
     root: Vec<usize>,
     pairs: &[(u32, u32)],
     border: &[bool],
+    floor: Option<[f32; 3]>,
     labels: &[u32],
     (w, h): (u32, u32),
     planes: &[GrayImage],
@@ -1075,9 +1106,17 @@ fn classify_background(
             for &(a, b) in &pairs {
                 let (a, b) = (a as usize, b as usize);
                 for (x, y) in [(a, b), (b, a)] {
+                    // The shadow's floor: the background neighbour's
+                    // colour, or with `shadow_against_floor` the floor's
+                    // (a face wrongly made background casts no "shadow"
+                    // onto the darker faces of its paint).
+                    let of = match floor {
+                        Some(f) if t.shadow_against_floor => f,
+                        _ => comps[y].mean(3),
+                    };
                     if !comps[x].background
                         && comps[y].background
-                        && is_shadow_of(comps[x].mean(3), comps[y].mean(3), t)
+                        && is_shadow_of(comps[x].mean(3), of, t)
                     {
                         comps[x].background = true;
                         changed = true;
@@ -1185,6 +1224,53 @@ pub struct CountedRegion {
     pub mean: [f32; 3],
 }
 
+/// The boundary pixels (label 0) each component is given for its area
+/// (`region_area_share_px`): `radius` passes of a 4-connected dilation of
+/// the labels into the boundary, each boundary pixel taking the label of
+/// the first already-labelled neighbour (left, up, right, down) of the
+/// previous pass — the nearest component in 4-connected steps, ties to
+/// that order. Per label (index = label, 0 unused), the number of boundary
+/// pixels given to it. Written here (a bounded multi-source breadth-first
+/// spread; imageproc's distance transform gives no nearest label).
+pub fn boundary_share(labels: &[u32], w: usize, h: usize, n: u32, radius: u32) -> Vec<u32> {
+    let mut share = vec![0u32; n as usize + 1];
+    if radius == 0 || w == 0 || h == 0 || labels.len() != w * h {
+        return share;
+    }
+    let mut cur = labels.to_vec();
+    let mut next = cur.clone();
+    for _ in 0..radius {
+        let mut grew = false;
+        for y in 0..h {
+            for x in 0..w {
+                let i = y * w + x;
+                if cur[i] != 0 {
+                    continue;
+                }
+                let l = [
+                    (x > 0).then(|| cur[i - 1]),
+                    (y > 0).then(|| cur[i - w]),
+                    (x + 1 < w).then(|| cur[i + 1]),
+                    (y + 1 < h).then(|| cur[i + w]),
+                ]
+                .into_iter()
+                .flatten()
+                .find(|&l| l != 0);
+                if let Some(l) = l {
+                    next[i] = l;
+                    share[l as usize] += 1;
+                    grew = true;
+                }
+            }
+        }
+        if !grew {
+            break;
+        }
+        cur.copy_from_slice(&next);
+    }
+    share
+}
+
 /// The regions [`count_labelled`] counts, by smallest label.
 pub fn counted_regions(
     labels: &[u32],
@@ -1200,11 +1286,49 @@ pub fn counted_regions(
     }
     let np = if planes.len() == 3 { 3 } else { 1 };
     let (comps, root) = classify(labels, n, (w, h), planes, known_background, t);
+    // The area the min-area test reads: the interior plus the boundary
+    // pixels given to the region's components.
+    let mut full: Vec<u32> = comps.iter().map(|c| c.area).collect();
+    if t.region_area_share_px > 0 {
+        let share = boundary_share(labels, w as usize, h as usize, n, t.region_area_share_px);
+        let mut with_share = full.clone();
+        for (l, &s) in share.iter().enumerate().skip(1) {
+            if let Some(f) = root.get(l).and_then(|&r| with_share.get_mut(r)) {
+                *f += s;
+            }
+        }
+        // A region below the min area by its interior that borders one
+        // region only is a spot on it (a grain of the floor, a highlight
+        // on a face), not a thin face between two others: its share does
+        // not count.
+        let mut first_neighbour = vec![usize::MAX; comps.len()];
+        let mut two = vec![false; comps.len()];
+        for (a, b) in adjacent_pairs(labels, w as usize, h as usize) {
+            // Every background region is one neighbour: the floor.
+            let id = |r: usize| if comps[r].background { 0 } else { r };
+            let (ra, rb) = (root[a as usize], root[b as usize]);
+            if ra == rb || id(ra) == id(rb) {
+                continue;
+            }
+            for (x, y) in [(ra, id(rb)), (rb, id(ra))] {
+                match first_neighbour[x] {
+                    usize::MAX => first_neighbour[x] = y,
+                    f if f != y => two[x] = true,
+                    _ => {}
+                }
+            }
+        }
+        for (i, f) in full.iter_mut().enumerate() {
+            if two[i] {
+                *f = with_share[i];
+            }
+        }
+    }
     let mut out: Vec<CountedRegion> = comps
         .iter()
         .enumerate()
         .skip(1)
-        .filter(|&(i, c)| root[i] == i && !c.background && c.area >= cfg.min_region_area_px)
+        .filter(|&(i, c)| root[i] == i && !c.background && full[i] >= cfg.min_region_area_px)
         .map(|(i, c)| CountedRegion {
             label: i as u32,
             labels: Vec::new(),

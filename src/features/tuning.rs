@@ -212,6 +212,28 @@ pub struct DetectorTuning {
     /// to them (a face wrongly joined to the background then shifts the
     /// floor's colour no more).
     pub floor_from_border: bool,
+    /// The min-area test of a region counted in r (the paper's ⟨r⟩; the
+    /// truth's `min_region_area_px`,
+    /// which counts every pixel of a face) reads its interior plus the
+    /// boundary pixels (gradient or Canny boundary, label 0) within this
+    /// many pixels (4-connected steps) of it, each given to the nearest
+    /// labelled pixel (`regions::boundary_share`): the detector's
+    /// interior of a face is its area less a band 2–4 px wide along its
+    /// edges, so a thin face the truth counts (a sliver of 150–600 px)
+    /// kept too few interior pixels. A region whose interior is below the
+    /// min area and that borders one region only (a grain of the floor, a
+    /// highlight on a face) gets no share. 2 since issue #14 session 10;
+    /// 0: the interior alone, as before.
+    pub region_area_share_px: u32,
+    /// The cast-shadow rule (`shadow_min_ratio`) compares a region with
+    /// the floor's colour (the mean of the components touching the border
+    /// or known background, before any joining) instead of the mean of
+    /// the background region beside it: a shadow is darker *floor*. On
+    /// since issue #14 session 10; off (as before): once one face of a
+    /// paint was made background, every darker face of that paint beside
+    /// it was its "shadow" (left-out Mitsuba O8, seed 2: whole objects
+    /// lost).
+    pub shadow_against_floor: bool,
 }
 
 /// How the boundary-step merge reads the step between two neighbouring
@@ -286,6 +308,8 @@ impl Default for DetectorTuning {
             region_step_contrast: 14.0,
             region_fit_first: false,
             floor_from_border: false,
+            region_area_share_px: 2,
+            shadow_against_floor: true,
         }
     }
 }
@@ -316,6 +340,12 @@ impl DetectorTuning {
         check("line_vote_fraction", self.line_vote_fraction, 0.05, 10.0)?;
         check("line_band_px", self.line_band_px, 0.0, 20.0)?;
         check("line_min_contrast", self.line_min_contrast, 0.0, 10.0)?;
+        check(
+            "region_area_share_px",
+            self.region_area_share_px as f64,
+            0.0,
+            32.0,
+        )?;
         check(
             "line_end_extension_px",
             self.line_end_extension_px,

@@ -38,8 +38,8 @@ pub use export::FaceShades;
 pub use mesh::{Mesh, Vec3};
 pub use noise::{NoiseLevel, SensorNoise};
 pub use truth::{
-    colour_distance, merge_collinear, rem_180, truth_detail, truth_detail_with, Segment,
-    TruthDetail, ViewShades,
+    colour_distance, merge_collinear, region_map, rem_180, truth_detail, truth_detail_with,
+    RegionMap, Segment, TruthDetail, ViewShades,
 };
 
 use crate::error::Result;

@@ -499,12 +499,23 @@ impl RasterView {
         pieces
     }
 
-    /// Areas (pixels) of the visible connected regions, largest first:
-    /// connected components of equal patch id, after joining adjacent
-    /// patches (and patches next to the turntable top) whose mean colours
-    /// differ by less than the contrast threshold ([`colour_distance`]:
-    /// grey and hue within it).
+    /// Areas (pixels) of the visible connected regions, largest first
+    /// (those of [`RasterView::region_map`]).
     fn region_areas(&self, model: &Model, cam: &TurntableCamera, cfg: &DetectorConfig) -> Vec<u32> {
+        let mut region_areas: Vec<u32> = self.region_map(model, cam, cfg).areas[1..]
+            .iter()
+            .copied()
+            .filter(|&a| a > 0)
+            .collect();
+        region_areas.sort_unstable_by(|a, b| b.cmp(a));
+        region_areas
+    }
+
+    /// The visible connected regions: connected components of equal patch
+    /// id, after joining adjacent patches (and patches next to the
+    /// turntable top) whose mean colours differ by less than the contrast
+    /// threshold ([`colour_distance`]: grey and hue within it).
+    fn region_map(&self, model: &Model, cam: &TurntableCamera, cfg: &DetectorConfig) -> RegionMap {
         let (mesh, buf, tri_colour, ground) =
             (&model.mesh, &self.buf, &self.tri_colour, self.ground);
         let npatch = mesh.patches.len() + 1; // 0 = background
@@ -570,16 +581,94 @@ impl RasterView {
                 Luma([roots[patch_at(y as usize * buf.w + x as usize)]])
             });
         let labels = connected_components(&ids, Connectivity::Four, Luma([0u32]));
-        let mut areas = std::collections::BTreeMap::<u32, u32>::new();
-        for p in labels.pixels() {
-            if p[0] != 0 {
-                *areas.entry(p[0]).or_default() += 1;
+        let n = labels.pixels().map(|p| p[0]).max().unwrap_or(0) as usize;
+        let mut areas = vec![0u32; n + 1];
+        let mut csum = vec![[0.0f64; 3]; n + 1];
+        let mut patches = vec![Vec::<u32>::new(); n + 1];
+        let (w, _) = (cam.width as usize, cam.height as usize);
+        for (i, p) in labels.pixels().enumerate() {
+            let l = p[0] as usize;
+            if l == 0 {
+                continue;
+            }
+            areas[l] += 1;
+            let patch = patch_at((i / w) * buf.w + i % w);
+            for k in 0..3 {
+                csum[l][k] += mean[patch][k] as f64;
+            }
+            if patch != 0 && !patches[l].contains(&(patch as u32 - 1)) {
+                patches[l].push(patch as u32 - 1);
             }
         }
-        let mut region_areas: Vec<u32> = areas.into_values().collect();
-        region_areas.sort_unstable_by(|a, b| b.cmp(a));
-        region_areas
+        let colours = (0..=n)
+            .map(|l| {
+                if l == 0 || areas[l] == 0 {
+                    ground
+                } else {
+                    csum[l].map(|v| (v / areas[l] as f64) as f32)
+                }
+            })
+            .collect();
+        let patch_of_pixel = (0..labels.len())
+            .map(|i| match patch_at((i / w) * buf.w + i % w) {
+                0 => u32::MAX,
+                p => p as u32 - 1,
+            })
+            .collect();
+        RegionMap {
+            width: cam.width,
+            height: cam.height,
+            labels: labels.into_raw(),
+            patch_of_pixel,
+            patch_colours: mean[1..].to_vec(),
+            areas,
+            colours,
+            patches,
+            ground,
+        }
     }
+}
+
+/// The truth's regions of one view, pixel by pixel (what
+/// [`TruthDetail::regions`] counts, for diagnosis: `examples/region_diagnosis.rs`).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RegionMap {
+    /// Image width.
+    pub width: u32,
+    /// Image height.
+    pub height: u32,
+    /// Row-major: 0 = background (the turntable top and the patches
+    /// joined to it), 1..=n the connected visible regions.
+    pub labels: Vec<u32>,
+    /// Row-major: the mesh patch seen at each pixel (`u32::MAX`: none).
+    pub patch_of_pixel: Vec<u32>,
+    /// Mean colour of each mesh patch over its visible pixels (the
+    /// floor's colour where it is not visible).
+    pub patch_colours: Vec<[f32; 3]>,
+    /// Area (pixels) of each label (index 0: unused, 0).
+    pub areas: Vec<u32>,
+    /// Mean colour of each label's patches, area-weighted (index 0: the
+    /// floor's colour).
+    pub colours: Vec<[f32; 3]>,
+    /// The mesh patches joined into each label.
+    pub patches: Vec<Vec<u32>>,
+    /// The floor's colour.
+    pub ground: [f32; 3],
+}
+
+/// The truth's region map of view `step` (see [`RegionMap`]); its labels
+/// of at least `min_region_area_px` pixels are what
+/// [`truth_detail_with`] counts as r.
+pub fn region_map(
+    model: &Model,
+    cam: &TurntableCamera,
+    step: u32,
+    cfg: &DetectorConfig,
+    shades: Option<&ViewShades>,
+) -> RegionMap {
+    let proj = Projector::new(cam, cam.angle(step), model.centre, model.radius, 1);
+    let view = RasterView::new(model, cam, &proj, shades);
+    view.region_map(model, cam, cfg)
 }
 
 /// h and v: the lines at least the minimum length within the angle
