@@ -37,7 +37,7 @@ use super::boundary::CostModel;
 use super::census::{census, ClassStats};
 use super::class_id::{any_missing, class_range};
 use super::decode::{Decoder, ASSOC_SMOOTHING};
-use super::output::{Aspect, BuildOutput, ObjectAag, PhaseStats};
+use super::output::{Aspect, AspectGraph, BuildOutput, ObjectAag, PhaseStats};
 use super::sites::SiteSet;
 use super::{BuilderConfig, ClassId, MISSING};
 use crate::error::{Error, LabelsError, Result};
@@ -187,8 +187,8 @@ pub(crate) trait Strategy: Sync {
         g: usize,
     ) -> Vec<Region<Self::Sites>>;
 
-    /// The aspects of cleaned labels, with their links.
-    fn aspects(&self, labels: &[ClassId], classes: &[ClassCandidate]) -> Vec<Aspect>;
+    /// The aspects of cleaned labels, and their links.
+    fn aspects(&self, labels: &[ClassId]) -> (Vec<Aspect>, AspectGraph);
 
     /// The census's 𝒢_α test: does member `m` (an index into `cands`) of
     /// the large region `reg` have a candidate of its own class nearby
@@ -362,10 +362,12 @@ pub(crate) fn build_with<S: Strategy>(
         // output and not both (issue #16: page faults at 10⁶ sites).
         drop(p);
         let o = &mb.objects[i];
+        let (aspects, graph) = strategy.aspects(&labels);
         objects.push(ObjectAag {
             object: o.object.clone(),
             topology: o.topology,
-            aspects: strategy.aspects(&labels, &classes),
+            aspects,
+            graph,
             census,
             // In place: the ids become the public labels in their own
             // allocation (the same size and alignment), not a copy.

@@ -14,11 +14,11 @@ use super::boundary::{decision_boundary, CostModel};
 use super::builder::{Candidate, Histogram, Pass, Region, Strategy};
 use super::candidates::{circular_runs_map, circular_runs_map_n, linear_runs};
 use super::decode::Decoder;
-use super::output::{Aspect, Link, PhaseStats};
+use super::output::{Aspect, AspectGraph, PhaseStats};
 use super::sites::{Arc, SiteSet, MAX_CIRCLE_SITES};
 use super::{ClassId, MISSING};
 use crate::error::{Error, Result};
-use crate::labels::{ClassCandidate, RawAspectData, Topology};
+use crate::labels::{RawAspectData, Topology};
 
 /// The builder's strategy on the turntable circle (1-DOF).
 #[derive(Debug, Clone, Copy, Default)]
@@ -107,8 +107,8 @@ impl Strategy for CircleStrategy {
         out
     }
 
-    fn aspects(&self, labels: &[ClassId], classes: &[ClassCandidate]) -> Vec<Aspect> {
-        aspects_of(labels, classes)
+    fn aspects(&self, labels: &[ClassId]) -> (Vec<Aspect>, AspectGraph) {
+        (aspects_of(labels), AspectGraph::circle())
     }
 
     /// 𝒢_α: the candidates of the region and its two anchors within
@@ -340,40 +340,15 @@ fn split(
     b
 }
 
-/// The aspects of a cleaned circular label sequence, with neighbours.
-pub(crate) fn aspects_of(labels: &[ClassId], classes: &[ClassCandidate]) -> Vec<Aspect> {
+/// The aspects of a cleaned circular label sequence (their links follow
+/// from their order: [`AspectGraph::circle`]).
+pub(crate) fn aspects_of(labels: &[ClassId]) -> Vec<Aspect> {
     // Each run becomes its aspect as it is found (no list of runs first:
     // 16 bytes per aspect of fresh memory at every build, issue #16).
-    let mut next_id = 0;
-    circular_runs_map_n(labels, |r, n| {
-        let id = next_id;
-        next_id += 1;
-        let neighbours = match n {
-            1 => Vec::new(),
-            2 => vec![Link {
-                aspect: 1 - id,
-                weight: 2.0,
-            }],
-            _ => vec![
-                Link {
-                    aspect: (id + n - 1) % n,
-                    weight: 1.0,
-                },
-                Link {
-                    aspect: (id + 1) % n,
-                    weight: 1.0,
-                },
-            ],
-        };
-        Aspect {
-            id,
-            class: classes.get(r.class.index()).cloned().unwrap_or_default(),
-            class_index: r.class,
-            start: r.start,
-            extent: r.len,
-            sites: None,
-            neighbours,
-        }
+    circular_runs_map_n(labels, |r, _| Aspect {
+        class_index: r.class,
+        start: r.start as u32,
+        extent: r.len as u32,
     })
 }
 
@@ -562,7 +537,11 @@ mod tests {
         assert_eq!(v[0], 0);
         assert_eq!(&v[1..], flat(&[(0, 10), (3, 10), (0, 10)]).as_slice());
         assert_eq!(out.objects[0].aspects.len(), 2);
-        let ext: usize = out.objects[0].aspects.iter().map(|a| a.extent).sum();
+        let ext: usize = out.objects[0]
+            .aspects
+            .iter()
+            .map(|a| a.extent as usize)
+            .sum();
         assert_eq!(ext, 31);
     }
 

@@ -5,8 +5,9 @@
 use serde::{Deserialize, Serialize};
 
 use super::assoc::AssocOutput;
-use super::output::{Aspect, BuildOutput, PhaseStats};
+use super::output::{BuildOutput, Link, ObjectAag, PhaseStats};
 use super::BuilderConfig;
+use super::ClassId;
 use crate::labels::{ClassCandidate, ModelBase, Topology};
 use crate::metrics::{evaluate, DemeritConfig, ModelBaseMetrics, ObjectMetrics};
 
@@ -49,6 +50,53 @@ pub struct CensusDocument {
     pub percent: [f64; 5],
 }
 
+/// An aspect as the AAG file holds it: a node of the graph (Section II)
+/// with its class's feature vector and its links.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct AspectDocument {
+    /// Node id: position in the circular list, or in site order on the
+    /// sphere.
+    pub id: usize,
+    /// Its class, as a feature vector.
+    pub class: ClassCandidate,
+    /// Index of the class in the model base's class-candidate list.
+    pub class_index: ClassId,
+    /// First site (on the sphere, the smallest site id).
+    #[serde(default)]
+    pub start: usize,
+    /// Extent θ (ω on the sphere) in sites.
+    pub extent: usize,
+    /// Its sites, ascending, where they are not `start..start + extent`
+    /// round the circle (on the sphere).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sites: Option<Vec<usize>>,
+    /// Neighbouring aspects.
+    pub neighbours: Vec<Link>,
+}
+
+/// The aspects of `o` as the file holds them, `classes` the model base's
+/// class-candidates.
+pub fn aspect_documents(o: &ObjectAag, classes: &[ClassCandidate]) -> Vec<AspectDocument> {
+    o.aspects
+        .iter()
+        .enumerate()
+        .map(|(id, a)| AspectDocument {
+            id,
+            class: classes
+                .get(a.class_index.index())
+                .cloned()
+                .unwrap_or_default(),
+            class_index: a.class_index,
+            start: a.start as usize,
+            extent: a.extent as usize,
+            sites: o
+                .aspect_sites(id)
+                .map(|s| s.iter().map(|&x| x as usize).collect()),
+            neighbours: o.neighbours(id).collect(),
+        })
+        .collect()
+}
+
 /// One object's AAG.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct AagDocument {
@@ -70,7 +118,7 @@ pub struct AagDocument {
     /// Sites that were missing and were filled by the builder.
     pub filled: Vec<usize>,
     /// The aspects in circular order, with neighbours and link weights.
-    pub aspects: Vec<Aspect>,
+    pub aspects: Vec<AspectDocument>,
     /// The model base's ASSOC_TABLE, `counts[observed][actual]`.
     pub assoc: AssocOutput,
     /// Error census of the raw data.
@@ -159,7 +207,7 @@ pub fn documents(
             raw: raw.sites.clone(),
             truth: raw.truth.clone(),
             filled: o.filled(),
-            aspects: o.aspects.clone(),
+            aspects: aspect_documents(o, &out.classes),
             assoc: assoc.clone(),
             census: CensusDocument {
                 sites: o.census.sites,

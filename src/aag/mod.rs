@@ -32,7 +32,7 @@ pub use census::{Census, ErrorType};
 pub(crate) use circle::CircleStrategy;
 pub(crate) use class_id::MISSING;
 pub use class_id::{ClassId, SiteLabel};
-pub use output::{Aspect, BuildOutput, Link, ObjectAag, PhaseStats};
+pub use output::{Aspect, AspectGraph, BuildOutput, Link, Neighbours, ObjectAag, PhaseStats};
 
 use crate::error::{Error, Result};
 use crate::labels::{ModelBase, Topology};

@@ -215,6 +215,7 @@ pub fn sphere_object_view(
         labels: Vec::new(),
         labels_without_assoc: Vec::new(),
         aspects: Vec::new(),
+        graph: Default::default(),
         census: Default::default(),
         stats: Default::default(),
     };
@@ -229,7 +230,17 @@ pub fn sphere_object_view(
         aspects: aag
             .aspects
             .iter()
-            .map(|a| aspect_view(a.id, a.class_index.get(), a.start, a.extent, &a.neighbours))
+            .enumerate()
+            .map(|(id, a)| {
+                let links: Vec<Link> = aag.neighbours(id).collect();
+                aspect_view(
+                    id,
+                    a.class_index.get(),
+                    a.start as usize,
+                    a.extent as usize,
+                    &links,
+                )
+            })
             .collect(),
         assoc: assoc_view(&out.assoc.to_output(&out.classes)),
         metrics,

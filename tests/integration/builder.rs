@@ -71,18 +71,30 @@ proptest! {
         }
         // Aspects tile the circle in order, adjacent aspects differ, and
         // each has extent ≥ Θmin unless no candidate was valid.
-        let total: usize = o.aspects.iter().map(|a| a.extent).sum();
+        let total: usize = o.aspects.iter().map(|a| a.extent as usize).sum();
         prop_assert_eq!(total, g);
+        let n = o.aspects.len();
         for (k, a) in o.aspects.iter().enumerate() {
-            let next = &o.aspects[(k + 1) % o.aspects.len()];
-            if o.aspects.len() > 1 {
-                prop_assert_eq!((a.start + a.extent) % g, next.start);
+            let (start, extent) = (a.start as usize, a.extent as usize);
+            let next = &o.aspects[(k + 1) % n];
+            if n > 1 {
+                prop_assert_eq!((start + extent) % g, next.start as usize);
                 prop_assert_ne!(a.class_index, next.class_index);
             }
-            for s in 0..a.extent {
-                prop_assert_eq!(o.labels[(a.start + s) % g], a.class_index);
+            for s in 0..extent {
+                prop_assert_eq!(o.labels[(start + s) % g], a.class_index);
             }
-            if !o.stats.fallback_anchor && o.aspects.len() > 1 && a.extent < out.config.theta_min() {
+            // Linked to the aspects before and after it (W = 1), or to the
+            // other one with W = 2; no sites listed on the circle.
+            let links: Vec<(usize, f64)> = o.neighbours(k).map(|l| (l.aspect, l.weight)).collect();
+            let expected = match n {
+                1 => vec![],
+                2 => vec![(1 - k, 2.0)],
+                _ => vec![((k + n - 1) % n, 1.0), ((k + 1) % n, 1.0)],
+            };
+            prop_assert_eq!(links, expected);
+            prop_assert!(o.aspect_sites(k).is_none());
+            if !o.stats.fallback_anchor && n > 1 && extent < out.config.theta_min() {
                 // Shorter than Θmin only as a short anchor: its class is
                 // valid in the object (a run ≥ Θmin, or ≥ N_min sites).
                 prop_assert_ne!(out.config.short_anchors, aag::aag::ShortAnchors::Off);
@@ -96,7 +108,7 @@ proptest! {
                 }
                 prop_assert!(
                     n >= out.config.n_min() || longest >= out.config.theta_min(),
-                    "aspect {} has extent {} and its class is not valid in the object", a.id, a.extent
+                    "aspect {} has extent {} and its class is not valid in the object", k, extent
                 );
             }
         }

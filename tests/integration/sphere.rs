@@ -383,11 +383,12 @@ proptest! {
         let aag = build_sphere(&noisy.data, &sphere, &sphere_defaults()).unwrap();
         prop_assert_eq!(aag.objects[0].labels.len(), sphere.len());
         prop_assert!(aag.objects[0].labels.iter().all(|&c| c.index() < aag.classes.len()));
-        let total: usize = aag.objects[0].aspects.iter().map(|a| a.extent).sum();
+        let o = &aag.objects[0];
+        let total: usize = o.aspects.iter().map(|a| a.extent as usize).sum();
         prop_assert_eq!(total, sphere.len());
-        for a in &aag.objects[0].aspects {
-            for l in &a.neighbours {
-                let back = aag.objects[0].aspects[l.aspect].neighbours.iter().find(|m| m.aspect == a.id);
+        for id in 0..o.aspects.len() {
+            for l in o.neighbours(id) {
+                let back = o.neighbours(l.aspect).find(|m| m.aspect == id);
                 prop_assert_eq!(back.map(|m| m.weight), Some(l.weight));
                 prop_assert!(l.weight >= 1.0);
             }

@@ -27,10 +27,10 @@ pub(crate) use phase1::{aspects_of, components};
 
 use super::builder::{build_with, Candidate, Histogram, Pass, Region, Strategy};
 use super::decode::Decoder;
-use super::output::{Aspect, BuildOutput, PhaseStats};
+use super::output::{Aspect, AspectGraph, BuildOutput, PhaseStats};
 use super::{BuilderConfig, ClassId, Extent, MISSING};
 use crate::error::{Error, Result};
-use crate::labels::{ClassCandidate, ModelBase, RawAspectData, Topology};
+use crate::labels::{ModelBase, RawAspectData, Topology};
 use crate::viewspace::GeodesicSphere;
 
 /// The sphere's Ω_min default: 2 sites at every Q. Absolute, unlike the
@@ -121,8 +121,8 @@ impl Strategy for SphereStrategy<'_> {
         phase1::regions(cands, valid, self.sphere)
     }
 
-    fn aspects(&self, labels: &[ClassId], classes: &[ClassCandidate]) -> Vec<Aspect> {
-        aspects_of(labels, classes, self.sphere)
+    fn aspects(&self, labels: &[ClassId]) -> (Vec<Aspect>, AspectGraph) {
+        aspects_of(labels, self.sphere)
     }
 
     /// 𝒢_α on the sphere: another candidate of the same class in the same
@@ -251,11 +251,22 @@ mod tests {
             .collect();
         assert_eq!(out, lab);
         // Links are symmetric and the two hemispheres share a boundary.
-        assert_eq!(aag.objects[0].aspects[0].neighbours.len(), 1);
-        assert_eq!(
-            aag.objects[0].aspects[0].neighbours[0].weight,
-            aag.objects[0].aspects[1].neighbours[0].weight
-        );
+        let o = &aag.objects[0];
+        let (l0, l1): (Vec<_>, Vec<_>) = (o.neighbours(0).collect(), o.neighbours(1).collect());
+        assert_eq!(l0.len(), 1);
+        assert_eq!((l0[0].aspect, l1[0].aspect), (1, 0));
+        assert!(l0[0].weight > 0.0);
+        assert_eq!(l0[0].weight, l1[0].weight);
+        // Each aspect lists its sites, ascending, and they are its labels'.
+        for (a, asp) in o.aspects.iter().enumerate() {
+            let sites = o.aspect_sites(a).expect("listed on the sphere");
+            assert_eq!(sites.len(), asp.extent as usize);
+            assert_eq!(sites[0], asp.start);
+            assert!(sites.windows(2).all(|w| w[0] < w[1]));
+            assert!(sites
+                .iter()
+                .all(|&s| o.labels[s as usize] == asp.class_index));
+        }
     }
 
     #[test]

@@ -8,9 +8,8 @@
 use std::collections::{BTreeSet, HashMap, VecDeque};
 
 use crate::aag::builder::{Candidate, Region};
-use crate::aag::output::{Aspect, Link};
+use crate::aag::output::{Aspect, AspectGraph};
 use crate::aag::ClassId;
-use crate::labels::ClassCandidate;
 use crate::viewspace::GeodesicSphere;
 
 /// Connected components of equal labels over the site graph: the
@@ -136,30 +135,21 @@ pub(crate) fn regions(cands: &[Candidate], valid: &[bool], sphere: &GeodesicSphe
 }
 
 /// The aspects (connected components) of cleaned labels, with links.
-pub fn aspects_of(
-    labels: &[ClassId],
-    classes: &[ClassCandidate],
-    sphere: &GeodesicSphere,
-) -> Vec<Aspect> {
+pub fn aspects_of(labels: &[ClassId], sphere: &GeodesicSphere) -> (Vec<Aspect>, AspectGraph) {
     let (comp, comps) = components(labels, sphere);
     let l = links(&comp, comps.len(), sphere);
-    comps
-        .into_iter()
-        .enumerate()
-        .map(|(id, c)| Aspect {
-            id,
-            class: classes.get(c.class.index()).cloned().unwrap_or_default(),
+    let aspects = comps
+        .iter()
+        .map(|c| Aspect {
             class_index: c.class,
-            start: c.sites.first().copied().unwrap_or(0),
-            extent: c.sites.len(),
-            sites: Some(c.sites),
-            neighbours: l[id]
-                .iter()
-                .map(|&(b, w)| Link {
-                    aspect: b as usize,
-                    weight: w as f64,
-                })
-                .collect(),
+            start: c.sites.first().copied().unwrap_or(0) as u32,
+            extent: c.sites.len() as u32,
         })
-        .collect()
+        .collect();
+    let graph = AspectGraph::listed(
+        l.iter()
+            .zip(&comps)
+            .map(|(l, c)| (l.iter().copied(), c.sites.iter().map(|&s| s as u32))),
+    );
+    (aspects, graph)
 }
