@@ -14,14 +14,23 @@ use numpy::PyArray1;
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
-use crate::convert::{config_from, matrix_f64, matrix_i64, matrix_u64, to_python};
+use crate::convert::{config_from, matrix, to_python};
 use crate::errors::{lift, Checked, Failure};
 use crate::raw::PyRaw;
 
-/// The builder parameters from a dict (None: `BuilderConfig::default()`,
-/// the CLI's defaults), validated; errors name the key.
+/// The builder parameters from a dict (None or `{}`: `BuilderConfig::default()`,
+/// the CLI's defaults; the keys given over them), validated; errors name
+/// the key. As on the CLI (`aag build --theta-min`), an absolute Θmin
+/// without `short_anchors` is the paper's rule: `short_anchors` off.
 pub fn builder_config(py: Python<'_>, x: Option<&Bound<'_, PyAny>>) -> PyResult<BuilderConfig> {
-    let cfg: BuilderConfig = config_from(py, x, "config", &["anchor_valid_classes"])?;
+    let mut cfg: BuilderConfig = config_from(py, x, "config", &["anchor_valid_classes"])?;
+    let has = |key: &str| {
+        x.and_then(|d| d.cast::<pyo3::types::PyDict>().ok())
+            .is_some_and(|d| d.contains(key).unwrap_or(false))
+    };
+    if has("theta_min") && !has("short_anchors") {
+        cfg.short_anchors = aag::aag::ShortAnchors::Off;
+    }
     lift(py, cfg.validate().map_err(Failure::from))?;
     Ok(cfg)
 }
@@ -177,12 +186,12 @@ fn vectors_matrix<'py, 'a>(
             None => vec![0; f],
         })
         .collect();
-    matrix_i64(py, rows, f, data)
+    matrix(py, rows, f, data)
 }
 
 fn assoc_matrix<'py>(py: Python<'py>, counts: &[Vec<u64>]) -> PyResult<Bound<'py, PyAny>> {
     let k = counts.len();
-    matrix_u64(py, k, k, counts.iter().flatten().copied().collect())
+    matrix(py, k, k, counts.iter().flatten().copied().collect())
 }
 
 fn classes_matrix<'py>(
@@ -194,7 +203,7 @@ fn classes_matrix<'py>(
         .iter()
         .flat_map(|v| v.0.iter().map(|&x| x as i64))
         .collect();
-    matrix_i64(py, classes.len(), f, data)
+    matrix(py, classes.len(), f, data)
 }
 
 #[pymethods]
@@ -311,7 +320,7 @@ impl PyAag {
             .iter()
             .flat_map(|a| [a.start as i64, a.extent as i64, a.class_index.get() as i64])
             .collect();
-        matrix_i64(py, self.doc.aspects.len(), 3, data)
+        matrix(py, self.doc.aspects.len(), 3, data)
     }
 
     /// The sites of each aspect, one int64 array per aspect (round the
@@ -348,7 +357,7 @@ impl PyAag {
             })
             .collect();
         let n = rows.len() / 3;
-        matrix_f64(py, n, 3, rows)
+        matrix(py, n, 3, rows)
     }
 
     /// The model base's ASSOC_TABLE after Phase III, `counts[observed][actual]`
@@ -543,7 +552,7 @@ impl PyBuild {
                     .map(move |&x| if s == 0 { 0.0 } else { x as f64 / s as f64 })
             })
             .collect();
-        matrix_f64(py, k, k, data)
+        matrix(py, k, k, data)
     }
 
     /// Table I's rows for this data set (S(I), S(O), E(A), aspects, η,

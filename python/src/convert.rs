@@ -233,36 +233,13 @@ pub fn image_array(py: Python<'_>, x: &Bound<'_, PyAny>, field: &str) -> PyResul
     })
 }
 
-/// A 2-D int64 array from row-major values.
-pub fn matrix_i64<'py>(
+/// A 2-D array (int64, uint64 or float64 in NumPy, after `T`) from
+/// row-major values.
+pub fn matrix<'py, T: numpy::Element>(
     py: Python<'py>,
     rows: usize,
     cols: usize,
-    data: Vec<i64>,
-) -> PyResult<Bound<'py, PyAny>> {
-    Ok(PyArray1::from_vec(py, data)
-        .reshape([rows, cols])?
-        .into_any())
-}
-
-/// A 2-D uint64 array from row-major values.
-pub fn matrix_u64<'py>(
-    py: Python<'py>,
-    rows: usize,
-    cols: usize,
-    data: Vec<u64>,
-) -> PyResult<Bound<'py, PyAny>> {
-    Ok(PyArray1::from_vec(py, data)
-        .reshape([rows, cols])?
-        .into_any())
-}
-
-/// A 2-D float64 array from row-major values.
-pub fn matrix_f64<'py>(
-    py: Python<'py>,
-    rows: usize,
-    cols: usize,
-    data: Vec<f64>,
+    data: Vec<T>,
 ) -> PyResult<Bound<'py, PyAny>> {
     Ok(PyArray1::from_vec(py, data)
         .reshape([rows, cols])?
@@ -319,26 +296,51 @@ pub fn config_from<T: DeserializeOwned + Serialize + Default>(
         .call_method1("dumps", (dict,))
         .map_err(|e| bad(py, field, format!("not JSON data: {e}")))?
         .extract()?;
-    serde_json::from_str(&text).map_err(|e| {
+    let given: serde_json::Value =
+        serde_json::from_str(&text).map_err(|e| bad(py, field, format!("not JSON data: {e}")))?;
+    // The given keys over the defaults' own values (not over serde's
+    // per-field defaults, which may differ from `T::default()`): `{}` and
+    // `None` give the same configuration.
+    let over_defaults = |pairs: &mut dyn Iterator<Item = (&String, &serde_json::Value)>| {
+        let mut one = known.clone();
+        for (k, v) in pairs {
+            overlay(&mut one, k, v);
+        }
+        serde_json::from_value::<T>(one)
+    };
+    let Some(pairs) = given.as_object() else {
+        return Err(bad(py, field, "must be a dict (or None for the defaults)"));
+    };
+    over_defaults(&mut pairs.iter()).map_err(|e| {
         // Name the key whose value is refused: the first one that alone,
         // over the defaults, does not parse.
-        let given: serde_json::Value = serde_json::from_str(&text).unwrap_or_default();
-        let culprit = given.as_object().and_then(|m| {
-            m.iter()
-                .find(|(k, v)| {
-                    let mut one = known.clone();
-                    if let Some(o) = one.as_object_mut() {
-                        o.insert((*k).clone(), (*v).clone());
-                    }
-                    serde_json::from_value::<T>(one).is_err()
-                })
-                .map(|(k, _)| k.clone())
-        });
+        let culprit = pairs
+            .iter()
+            .find(|&(k, v)| over_defaults(&mut std::iter::once((k, v))).is_err())
+            .map(|(k, _)| k.clone());
         match culprit {
             Some(k) => bad(py, &format!("{field}.{k}"), e),
             None => bad(py, field, e),
         }
     })
+}
+
+/// Sets `base[key]` to `value`, merging nested objects key by key, so a
+/// nested dict given in part keeps the defaults of the keys it leaves out.
+fn overlay(base: &mut serde_json::Value, key: &str, value: &serde_json::Value) {
+    let Some(o) = base.as_object_mut() else {
+        return;
+    };
+    match (o.get_mut(key), value.as_object()) {
+        (Some(inner @ serde_json::Value::Object(_)), Some(given)) => {
+            for (k, v) in given {
+                overlay(inner, k, v);
+            }
+        }
+        _ => {
+            o.insert(key.to_owned(), value.clone());
+        }
+    }
 }
 
 /// A Python dict as a JSON object (through `json.dumps`).

@@ -7,7 +7,7 @@ use aag::labels::{parse_labels, FeatureVector, RawAspectData, Topology};
 use numpy::PyArray1;
 use pyo3::prelude::*;
 
-use crate::convert::{bad, bool_array, float_array, int_array, matrix_f64, matrix_i64, to_python};
+use crate::convert::{bad, bool_array, float_array, int_array, matrix, to_python};
 use crate::errors::{lift, Failure};
 
 /// A feature value as the library holds it (a count), from int64.
@@ -211,7 +211,7 @@ impl PyRaw {
                 None => vec![0; f],
             })
             .collect();
-        matrix_i64(py, self.inner.len(), f, data)
+        matrix(py, self.inner.len(), f, data)
     }
 
     /// True where the view is missing (a `null` site), shape `(sites,)`.
@@ -231,7 +231,7 @@ impl PyRaw {
                     .iter()
                     .flat_map(|v| v.0.iter().map(|&x| x as i64))
                     .collect();
-                Ok(Some(matrix_i64(py, t.len(), f, data)?))
+                Ok(Some(matrix(py, t.len(), f, data)?))
             }
         }
     }
@@ -241,7 +241,7 @@ impl PyRaw {
     fn directions<'py>(&self, py: Python<'py>) -> PyResult<Option<Bound<'py, PyAny>>> {
         match &self.inner.directions {
             None => Ok(None),
-            Some(d) => Ok(Some(matrix_f64(
+            Some(d) => Ok(Some(matrix(
                 py,
                 d.len(),
                 3,

@@ -54,6 +54,26 @@ def test_short_anchors_key_is_the_cli_flag(cli, root, tmp_path):
     assert result["sim_1"].to_json() == (out / "sim_1.aag.json").read_text()
 
 
+def test_a_config_in_part_keeps_the_other_defaults(cli, root, tmp_path):
+    # `{}` is None (the CLI without flags: short anchors `object-valid-class`
+    # where Θmin's floor binds); an absolute Θmin without `short_anchors` is
+    # `--theta-min` alone (the paper's rule, short anchors off).
+    # 38 sites: Θmin's floor binds, so the short-anchor rule is in force.
+    short = {"a": np.array([1, 1, 2, 2, 2, 2, 2, 3, 3, 3, 3, 3, 0, 0, 0, 0, 0, 0, 0,
+                            3, 3, 0, 0, 0, 0, 0, 1, 1, 1, 1, 3, 3, 3, 3, 3, 1, 1, 1]).reshape(-1, 1)}
+    none = aag.build_arrays(short, ["x"])["a"].to_json()
+    assert aag.build_arrays(short, ["x"], config={})["a"].to_json() == none
+    assert aag.build_arrays(short, ["x"], config={"short_anchors": "off"})["a"].to_json() != none
+    objects = aag.read_model_base([root / f for f in FIXTURES])
+    default = aag.build(objects)
+    plain = cli_build(cli, root, tmp_path)
+    assert default["sim_1"].to_json() == (plain / "sim_1.aag.json").read_text()
+    with_anchors = aag.build(objects, config={"theta_min": 2, "short_anchors": "object-valid-class"})
+    paper = aag.build(objects, config={"theta_min": 2})
+    assert paper["sim_1"].to_json() != with_anchors["sim_1"].to_json()
+    assert paper["sim_1"].to_json() == aag.build(objects, config={"theta_min": 2, "short_anchors": "off"})["sim_1"].to_json()
+
+
 def test_results_are_numpy_arrays_in_the_library_terms(root):
     objects = aag.read_model_base([root / f for f in FIXTURES])
     result = aag.build(objects)

@@ -52,6 +52,10 @@ def test_extraction_of_arrays_equals_aag_extract(cli, synth_folder, rendered, tm
     assert sorted(calls) == [(k, STEPS) for k in range(1, STEPS + 1)]
     one = aag.extract_image(rendered.images["O1"][2], "hvr")
     assert one.tolist() == expected.labels[2].tolist()
+    # A config given in part (top level or nested) keeps the other defaults.
+    for config in ({}, {"tuning": {}}):
+        part = aag.extract_image(rendered.images["O1"][2], "hvr", config=config)
+        assert part.tolist() == one.tolist(), config
 
 
 def test_extract_folder_equals_aag_extract(cli, synth_folder, tmp_path):

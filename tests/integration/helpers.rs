@@ -28,6 +28,12 @@ pub fn aag() -> assert_cmd::Command {
     assert_cmd::Command::cargo_bin("aag").expect("the aag binary")
 }
 
+/// Runs `cmd`, asserts that it succeeds, and returns its standard output.
+pub fn stdout_of(cmd: &mut assert_cmd::Command) -> String {
+    let out = cmd.assert().success().get_output().stdout.clone();
+    String::from_utf8(out).expect("UTF-8 standard output")
+}
+
 /// A sequence from runs of (value, length).
 pub fn seq(parts: &[(u32, usize)]) -> Vec<u32> {
     parts

@@ -10,7 +10,7 @@ use aag::recognize::trials::{recognise, View};
 use aag::recognize::{KnowledgeBase, RecognizeConfig};
 use aag::synth::{self, TurntableCamera};
 
-use super::helpers::{aag, fails_with};
+use super::helpers::{aag, fails_with, stdout_of};
 
 fn raw(name: &str, features: &[&str], sites: Vec<FeatureVector>) -> RawAspectData {
     RawAspectData {
@@ -211,19 +211,18 @@ fn image_prints_hypotheses_and_the_next_move_and_interactive_reads_paths() {
     let dir = tempfile::tempdir().unwrap();
     let mb = literal_model_base(dir.path());
     let blank = dir.path().join("blank.png");
+    // `aag recognize --model-base MB --image blank.png`.
+    let on_blank = || {
+        let mut c = aag();
+        c.args(["recognize", "--model-base"])
+            .arg(&mb)
+            .arg("--image")
+            .arg(&blank);
+        c
+    };
     // One blank view: A's 20 hypotheses against B's 10 → P(A) = 2/3, no
     // decision; a move is proposed.
-    let out = aag()
-        .args(["recognize", "--model-base"])
-        .arg(&mb)
-        .arg("--image")
-        .arg(&blank)
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
-    let text = String::from_utf8(out).unwrap();
+    let text = stdout_of(&mut on_blank());
     assert!(text.contains("hypotheses"), "{text}");
     assert!(text.contains("objects: A 0.6"), "{text}");
     assert!(
@@ -233,29 +232,13 @@ fn image_prints_hypotheses_and_the_next_move_and_interactive_reads_paths() {
     // Interactive: blank again and again; every blank view keeps A's
     // hypotheses and removes B's consistent ones until A passes 0.9.
     let paths = format!("{0}\n{0}\n{0}\n{0}\n{0}\n", blank.display());
-    let out = aag()
-        .args(["recognize", "--model-base"])
-        .arg(&mb)
-        .arg("--image")
-        .arg(&blank)
-        .arg("--interactive")
-        .write_stdin(paths)
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
-    let text = String::from_utf8(out).unwrap();
+    let text = stdout_of(on_blank().arg("--interactive").write_stdin(paths));
     assert!(text.contains("decided: A"), "{text}");
     assert!(text.contains("view 2:"), "{text}");
     // An unreadable path on standard input is bad input, named.
     let bad = dir.path().join("nope.png");
     fails_with(
-        aag()
-            .args(["recognize", "--model-base"])
-            .arg(&mb)
-            .arg("--image")
-            .arg(&blank)
+        on_blank()
             .arg("--interactive")
             .write_stdin(format!("{}\n", bad.display())),
         &["nope.png"],

@@ -39,6 +39,22 @@ fn assert_same_tree(a: &Path, b: &Path) {
     }
 }
 
+/// `aag merge SHARDS --out TMP/merged` succeeds, prints `title`, and gives
+/// the files of the unsharded run `full`, byte for byte; returns the merge.
+fn merge_matches(shards: &[PathBuf], full: &Path, tmp: &Path, title: &str) -> PathBuf {
+    let merged = tmp.join("merged");
+    aag()
+        .arg("merge")
+        .args(shards)
+        .args(["-q", "--out"])
+        .arg(&merged)
+        .assert()
+        .success()
+        .stdout(predicates::str::contains(title));
+    assert_same_tree(full, &merged);
+    merged
+}
+
 /// Runs `aag ARGS --out DIR/s{I} --shard I/4` for I = 1..4 under GNU
 /// parallel (two jobs at once) and returns the shard folders.
 fn parallel_shards(dir: &Path, args: &[&str]) -> Vec<PathBuf> {
@@ -107,16 +123,7 @@ fn four_tables_shards_under_parallel_merge_to_the_unsharded_run() {
     assert!(!shards[0].join("table1.json").exists());
     // Any order of the folders.
     shards.reverse();
-    let merged = tmp.path().join("merged");
-    aag()
-        .arg("merge")
-        .args(&shards)
-        .args(["-q", "--out"])
-        .arg(&merged)
-        .assert()
-        .success()
-        .stdout(predicates::str::contains("Table III"));
-    assert_same_tree(&full, &merged);
+    let merged = merge_matches(&shards, &full, tmp.path(), "Table III");
     assert!(merged.join("table1.json").is_file() && merged.join("mb1").is_dir());
 
     // Bad merges: nothing written.
@@ -241,16 +248,7 @@ fn four_table_iv_shards_under_parallel_merge_to_the_unsharded_run() {
         .assert()
         .success();
     let shards = parallel_shards(tmp.path(), &args);
-    let merged = tmp.path().join("merged");
-    aag()
-        .arg("merge")
-        .args(&shards)
-        .args(["-q", "--out"])
-        .arg(&merged)
-        .assert()
-        .success()
-        .stdout(predicates::str::contains("Table IV"));
-    assert_same_tree(&full, &merged);
+    let merged = merge_matches(&shards, &full, tmp.path(), "Table IV");
     let lines = std::fs::read_to_string(merged.join("trials-polyhedra-aag.jsonl")).unwrap();
     assert_eq!(lines.lines().count(), 6);
     // A Table IV shard does not merge with a tables shard.

@@ -288,19 +288,28 @@ fn cli_writes_everything_deterministically_and_rejects_bad_meshes() {
     assert!(!out.exists());
     // A bad parameter is named by the flag typed (the library says
     // theta_p, Θp; the parser checks --omega-min's range itself).
-    for (args, named) in [
-        (["--omega-p", "1"], ["--omega-p", "Θp"]),
-        (["--omega-min", "0"], ["--omega-min", "0"]),
-    ] {
+    sphere_flags_fail(
+        &out,
+        &[
+            (["--omega-p", "1"], ["--omega-p", "Θp"]),
+            (["--omega-min", "0"], ["--omega-min", "0"]),
+        ],
+    );
+}
+
+/// Each `aag sphere builtin` run with one bad flag pair exits 2 with a
+/// message naming both `named` strings, and writes nothing to `out`.
+fn sphere_flags_fail(out: &Path, cases: &[([&str; 2], [&str; 2])]) {
+    for (args, named) in cases {
         fails_with(
             aag()
                 .args(["-q", "sphere", "builtin", "--frequency", "2"])
                 .args(args)
                 .arg("--out")
-                .arg(&out),
-            &named,
+                .arg(out),
+            named,
         );
-        assert!(!out.exists());
+        assert!(!out.exists(), "{args:?} wrote {}", out.display());
     }
 }
 
@@ -346,20 +355,13 @@ fn cli_sphere_takes_the_decision_rule() {
         "the decoder labels 30 % noise as Fig. 7 does"
     );
     let out = dir.path().join("c");
-    for (args, named) in [
-        (["--decision-rule", "vote"], ["--decision-rule", "decode"]),
-        (["--decode-penalty", "-1"], ["--decode-penalty", "-1"]),
-    ] {
-        fails_with(
-            aag()
-                .args(["-q", "sphere", "builtin", "--frequency", "2"])
-                .args(args)
-                .arg("--out")
-                .arg(&out),
-            &named,
-        );
-        assert!(!out.exists());
-    }
+    sphere_flags_fail(
+        &out,
+        &[
+            (["--decision-rule", "vote"], ["--decision-rule", "decode"]),
+            (["--decode-penalty", "-1"], ["--decode-penalty", "-1"]),
+        ],
+    );
 }
 
 proptest! {

@@ -12,7 +12,7 @@ use aag::labels::FeatureVector;
 use aag::synth::{truth_sequence, ModelBaseKind, TurntableCamera};
 use aag::viewspace::GeodesicSphere;
 
-use crate::helpers::{aag, fails_with, model_base, object, seq};
+use crate::helpers::{aag, fails_with, model_base, object, seq, stdout_of};
 
 /// A tiny image experiment: 8 steps of 64×48 views.
 fn tiny(base: ModelBaseKind, scale: f64, variants: usize, datasets: usize) -> ImageExperiment {
@@ -167,18 +167,14 @@ fn reduced_tables_run_is_byte_identical_for_the_same_seed() {
         "5",
         "-q",
     ];
-    let out = aag()
-        .arg("tables")
-        .arg("--out")
-        .arg(&a)
-        .args(common)
-        .args(["--threads", "1"])
-        .assert()
-        .success()
-        .get_output()
-        .stdout
-        .clone();
-    let text = String::from_utf8(out).unwrap();
+    let text = stdout_of(
+        aag()
+            .arg("tables")
+            .arg("--out")
+            .arg(&a)
+            .args(common)
+            .args(["--threads", "1"]),
+    );
     assert!(text.contains("Table I"), "{text}");
     assert!(text.contains("Table III"), "{text}");
     assert!(text.contains("wall time"), "{text}");
