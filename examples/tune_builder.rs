@@ -10,6 +10,16 @@
 //! cargo run --release --example tune_builder -- short TUNING.json:REPORT.json|simG|simlowG...
 //! cargo run --release --example tune_builder -- aspects FILE.json W LAMBDA [CONFIG.json]
 //! cargo run --release --example tune_builder -- hmm TUNING.json REPORT.json
+//! cargo run --release --example tune_builder -- criteria TUNING.json REPORT.json ETA_TARGET
+//!
+//! `criteria` asks what the builder's decisions can do for the targets
+//! that site accuracy does not measure (issue #15): every grid point's
+//! mean site accuracy, boundary F1 ±2, η(O)/η(I) (mean η(O) over the data
+//! sets over mean η(I)), aspect-count error and the three Err. redn.
+//! figures on the tuning file; the points that hold both η(O)/η(I) ≤
+//! ETA_TARGET and F1 ≥ the tuned baselines' best F1 there; the tuned point
+//! (site accuracy) and the most accurate such point scored on the report
+//! file beside the baselines. Nothing is chosen on the report file.
 //!
 //! `hmm` bounds what an observation model can do (issue #15): a circular
 //! HMM over the classes seen in the tuning files' truth, its emissions
@@ -172,6 +182,7 @@ fn main() {
         Some("dump") => dump(&args[2], &args[3]),
         Some("aspects") => aspects(&args[2..]),
         Some("hmm") => hmm(&args[2], &args[3]),
+        Some("criteria") => criteria(&args[2], &args[3], args[4].parse().expect("ETA_TARGET")),
         _ => eprintln!("usage: see the file's doc comment"),
     }
 }
@@ -716,4 +727,105 @@ fn hmm(tuning: &str, report: &str) {
             );
         }
     }
+}
+
+/// A builder point's scores on some model bases: site accuracy, boundary
+/// F1, η(O)/η(I), aspect-count error, Err. redn. (E, E with ASSOC, truth).
+fn point_scores(sets: &[ModelBase], cfg: &aag::aag::BuilderConfig) -> [f64; 7] {
+    let n = sets.len().max(1) as f64;
+    let (mut s, mut eta_in, mut eta_out) = ([0.0; 7], 0.0, 0.0);
+    for mb in sets {
+        let out = aag::aag::build_model_base(mb, cfg).expect("build");
+        let (_, m) = aag::metrics::evaluate(mb, &out, &aag::metrics::DemeritConfig::default());
+        let t = m.truth.as_ref().expect("truth");
+        s[0] += t.accuracy_out / n;
+        s[1] += t.boundary_f1_out / n;
+        s[3] += t.aspect_error_out as f64 / n;
+        s[4] += m.err_redn / n;
+        s[5] += m.err_redn_assoc / n;
+        s[6] += m.err_redn_truth.unwrap_or(0.0) / n;
+        eta_in += m.eta_in / n;
+        eta_out += m.eta_out / n;
+    }
+    s[2] = eta_out / eta_in.max(1e-12);
+    s
+}
+
+/// The `criteria` mode (see the file's doc comment).
+fn criteria(tuning: &str, report: &str, eta_target: f64) {
+    use rayon::prelude::*;
+    let (tsets, rsets) = (load(tuning), load(report));
+    let prior = aag::aag::AssocPrior::learn(tsets.iter().flat_map(|m| &m.objects));
+    let grid = builder_grid(Some(&prior));
+    let def = aag::aag::BuilderConfig::default();
+    let (bl, _, _) =
+        tune_circle_baselines(&tsets, &def, &TUNING_WINDOWS, &TUNING_LAMBDAS).expect("bl");
+    let base_t = score_cleaners(&tsets, &def, &bl).expect("score");
+    let base_r = score_cleaners(&rsets, &def, &bl).expect("score");
+    let f1_t = base_t.mode_f1.max(base_t.potts_f1);
+    let f1_r = base_r.mode_f1.max(base_r.potts_f1);
+    println!(
+        "baselines w {} λ {}: tuning mode {:.2} F1 {:.3}, Potts {:.2} F1 {:.3}; report mode {:.2} F1 {:.3}, Potts {:.2} F1 {:.3}",
+        bl.mode_window, bl.potts_lambda, base_t.mode, base_t.mode_f1, base_t.potts, base_t.potts_f1,
+        base_r.mode, base_r.mode_f1, base_r.potts, base_r.potts_f1
+    );
+    let pts: Vec<(String, [f64; 7], usize)> = grid
+        .par_iter()
+        .enumerate()
+        .map(|(i, c)| {
+            (
+                aag::experiment::describe_builder(c),
+                point_scores(&tsets, c),
+                i,
+            )
+        })
+        .collect();
+    let show = |what: &str, s: &[f64; 7], label: &str| {
+        println!(
+            "{what}: acc {:.2} F1 {:.3} η ratio {:.3} aspect err {:.1} Err.redn. E {:.2} E_A {:.2} truth {:.2} | {label}",
+            s[0], s[1], s[2], s[3], s[4], s[5], s[6]
+        );
+    };
+    let best = pts
+        .iter()
+        .fold(None::<&(String, [f64; 7], usize)>, |b, p| match b {
+            Some(q) if q.1[0] >= p.1[0] => Some(q),
+            _ => Some(p),
+        })
+        .expect("a point");
+    show("tuning, tuned (site accuracy)", &best.1, &best.0);
+    let mut ok: Vec<&(String, [f64; 7], usize)> = pts
+        .iter()
+        .filter(|p| p.1[2] <= eta_target && p.1[1] >= f1_t)
+        .collect();
+    ok.sort_by(|a, b| b.1[0].total_cmp(&a.1[0]));
+    println!(
+        "{} of {} points hold η ratio ≤ {eta_target} and F1 ≥ {f1_t:.3} on the tuning file",
+        ok.len(),
+        pts.len()
+    );
+    for p in ok.iter().take(8) {
+        show("  tuning", &p.1, &p.0);
+    }
+    let eta_only = pts.iter().filter(|p| p.1[2] <= eta_target).count();
+    let f1_only = pts.iter().filter(|p| p.1[1] >= f1_t).count();
+    println!("  (η alone: {eta_only} points; F1 alone: {f1_only})");
+    show(
+        "report, tuned",
+        &point_scores(&rsets, &grid[best.2]),
+        &best.0,
+    );
+    if let Some(p) = ok.first() {
+        show(
+            "report, most accurate point holding both on tuning",
+            &point_scores(&rsets, &grid[p.2]),
+            &p.0,
+        );
+    }
+    show(
+        "report, untuned defaults",
+        &point_scores(&rsets, &def),
+        "defaults",
+    );
+    println!("report best baseline F1 {f1_r:.3}");
 }

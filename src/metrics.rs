@@ -6,6 +6,13 @@
 //! η = μ Σ_j (1−ρ_ij) d(c_ij, c_i,j+1) + ν Σ_j d(c_ij, D_ij) + σ Σ_j ρ_ij
 //! with ρ_ij = 1 where d(c_ij, c_i,j+1) > τ. Missing raw sites contribute
 //! nothing to terms that need D.
+//!
+//! Err. redn. is reported three ways (docs/algorithm.md, "Err. redn.:
+//! three readings"): with DESIGN.md's E ([`error_to_raw`]), with E counted
+//! as the ASSOC_TABLE explains it ([`error_to_raw_assoc`]: a site whose
+//! raw class o is an association pair of its label x, P(x | o) ≥ T1, costs
+//! (1 − P(x | o))·d(x, o) instead of d), and, where the truth is known, as
+//! the reduction of the sites that disagree with the truth.
 
 use serde::{Deserialize, Serialize};
 
@@ -77,6 +84,11 @@ pub struct TruthScores {
     pub boundary_f1_raw: f64,
     /// Boundary F1 (±2 sites) of the AAG.
     pub boundary_f1_out: f64,
+    /// Percentage of sites whose label from the pass without ASSOC_TABLE
+    /// estimates (the plain build, `ObjectAag::labels_without_assoc`) is
+    /// the true one: the base of Err. redn. against the truth.
+    #[serde(default)]
+    pub accuracy_out_without_assoc: f64,
 }
 
 /// The measures of one object's AAG.
@@ -90,6 +102,12 @@ pub struct ObjectMetrics {
     pub e: f64,
     /// E when decision boundaries ignore the ASSOC_TABLE.
     pub e_without_assoc: f64,
+    /// E counted with the ASSOC_TABLE estimates ([`error_to_raw_assoc`]).
+    #[serde(default)]
+    pub e_assoc: f64,
+    /// The same for the pass without ASSOC_TABLE estimates.
+    #[serde(default)]
+    pub e_assoc_without_assoc: f64,
     /// Aspect-candidates in the raw data.
     pub aspects_in: usize,
     /// Aspects of the AAG.
@@ -114,6 +132,14 @@ pub struct ObjectMetrics {
     /// object is a model base of its own (Table III).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub err_redn: Option<f64>,
+    /// Err. redn. with E counted by the ASSOC_TABLE (%), likewise
+    /// ([`ModelBaseMetrics::err_redn_assoc`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub err_redn_assoc: Option<f64>,
+    /// Err. redn. against the truth (%), likewise
+    /// ([`ModelBaseMetrics::err_redn_truth`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub err_redn_truth: Option<f64>,
     /// Site accuracy of the raw data against the truth (%), where the
     /// truth is known and [`TruthScores`] (circular) does not apply: the
     /// sphere (Table III).
@@ -148,8 +174,21 @@ pub struct ModelBaseMetrics {
     /// Correctness of Phase II ASSOC_TABLE estimates (%).
     pub correctness: f64,
     /// Err. redn.: reduction of E(A) when decision boundaries use the
-    /// ASSOC_TABLE (%; negative when E grows).
+    /// ASSOC_TABLE (%; negative when E grows). DESIGN.md's reading: E is
+    /// the plain distance to the raw data.
     pub err_redn: f64,
+    /// Err. redn. with E counted as the ASSOC_TABLE explains it
+    /// ([`error_to_raw_assoc`], both passes with the same final table): the
+    /// reduction from the pass without ASSOC to the ASSOC pass (%; may be
+    /// negative).
+    #[serde(default)]
+    pub err_redn_assoc: f64,
+    /// Err. redn. against the truth, where every object has one: the
+    /// percentage reduction of the sites whose label is not the true one,
+    /// from the pass without ASSOC to the ASSOC pass (%; negative where the
+    /// table hurts).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub err_redn_truth: Option<f64>,
     /// Table II: percentage of all sites of Type I … V.
     pub census: [f64; 5],
     /// Mean over objects of the truth scores, when every object has truth.
@@ -181,6 +220,41 @@ pub fn error_to_raw<L: SiteLabel>(
         .zip(raw)
         .filter_map(|(&c, &o)| Some((c.class()?, o?)))
         .map(|(c, o)| d(c, o))
+        .sum()
+}
+
+/// E of labels against raw data counted with the ASSOC_TABLE estimates
+/// (the reading of "the error considering the ASSOC_TABLE estimates",
+/// Section III-B.4; docs/algorithm.md): a site of label x observed as o
+/// costs (1 − P(x | o))·d(x, o) when the association is established —
+/// P(x | o) ≥ `t1` (T1) in `assoc`, its row resting on at least
+/// `min_support` sites (`assoc_min_support`, as the decision boundaries
+/// use it) — and d(x, o) otherwise: the lower of the two errors, since
+/// (1 − P)·d ≤ d.
+pub fn error_to_raw_assoc<L: SiteLabel>(
+    labels: &[L],
+    raw: &[Option<ClassId>],
+    d: impl Fn(ClassId, ClassId) -> f64,
+    assoc: &assoc::AssocTable,
+    t1: f64,
+    min_support: u64,
+) -> f64 {
+    labels
+        .iter()
+        .zip(raw)
+        .filter_map(|(&c, &o)| Some((c.class()?, o?)))
+        .map(|(x, o)| {
+            let p = if x != o && o.index() < assoc.len() && assoc.support(o) >= min_support {
+                assoc.p(x, o)
+            } else {
+                0.0
+            };
+            if p >= t1 {
+                (1.0 - p) * d(x, o)
+            } else {
+                d(x, o)
+            }
+        })
         .sum()
 }
 
@@ -281,11 +355,24 @@ pub fn truth_scores(
     out: &[ClassCandidate],
     truth: &[ClassCandidate],
 ) -> TruthScores {
+    truth_scores_with_plain(raw, out, out, truth)
+}
+
+/// [`truth_scores`] with the labels of the pass without ASSOC_TABLE
+/// estimates (`plain`) scored beside.
+pub fn truth_scores_with_plain(
+    raw: &[Option<ClassCandidate>],
+    out: &[ClassCandidate],
+    plain: &[ClassCandidate],
+    truth: &[ClassCandidate],
+) -> TruthScores {
     let raw_opt: Vec<Option<&ClassCandidate>> = raw.iter().map(|x| x.as_ref()).collect();
     let truth_opt: Vec<Option<&ClassCandidate>> = truth.iter().map(Some).collect();
     let out_opt: Vec<Option<&ClassCandidate>> = out.iter().map(Some).collect();
+    let plain_opt: Vec<Option<&ClassCandidate>> = plain.iter().map(Some).collect();
     let aspects_truth = runs_of(&truth_opt);
     TruthScores {
+        accuracy_out_without_assoc: site_accuracy(&plain_opt, &truth_opt),
         accuracy_raw: site_accuracy(&raw_opt, &truth_opt),
         accuracy_out: site_accuracy(&out_opt, &truth_opt),
         aspects_truth,
@@ -320,11 +407,22 @@ pub fn object_metrics<V: ViewSpace>(
     let g = o.raw.len().max(1);
     let circle = matches!(o.topology, Topology::Circle { .. });
     let cleaned: Vec<ClassCandidate> = o.labels.iter().map(|&c| out.class(c).clone()).collect();
+    let plain: Vec<ClassCandidate> = o
+        .labels_without_assoc
+        .iter()
+        .map(|&c| out.class(c).clone())
+        .collect();
+    let support = out.config.assoc_min_support() as u64;
+    let e_assoc = |labels: &[ClassId]| {
+        error_to_raw_assoc(labels, &o.raw, d, &out.assoc, out.config.t1, support)
+    };
     ObjectMetrics {
         s_in: smoothness(space, &o.raw, d),
         s_out: smoothness(space, &o.labels, d),
         e: error_to_raw(&o.labels, &o.raw, d),
         e_without_assoc: error_to_raw(&o.labels_without_assoc, &o.raw, d),
+        e_assoc: e_assoc(&o.labels),
+        e_assoc_without_assoc: e_assoc(&o.labels_without_assoc),
         aspects_in: o.stats.candidates,
         aspects: o.aspects.len(),
         eta_in: demerit(space, &o.raw, &o.raw, cfg, d),
@@ -333,7 +431,7 @@ pub fn object_metrics<V: ViewSpace>(
         census: ErrorType::ALL.map(|t| o.census.percent(t)),
         truth: truth
             .filter(|_| circle)
-            .map(|t| truth_scores(raw, &cleaned, t)),
+            .map(|t| truth_scores_with_plain(raw, &cleaned, &plain, t)),
         ..ObjectMetrics::default()
     }
 }
@@ -376,6 +474,8 @@ pub fn evaluate(
     let odb_sites: usize = out.objects.iter().map(|o| o.stats.odb_sites).sum();
     let e = mean(&|x| x.e);
     let e0 = mean(&|x| x.e_without_assoc);
+    let ea = mean(&|x| x.e_assoc);
+    let ea0 = mean(&|x| x.e_assoc_without_assoc);
     let mut census = [0.0; 5];
     for t in ErrorType::ALL {
         let n: usize = out.objects.iter().map(|o| o.census.count(t)).sum();
@@ -387,6 +487,7 @@ pub fn evaluate(
         Some(TruthScores {
             accuracy_raw: mf(&|t| t.accuracy_raw),
             accuracy_out: mf(&|t| t.accuracy_out),
+            accuracy_out_without_assoc: mf(&|t| t.accuracy_out_without_assoc),
             aspects_truth: ts.iter().map(|t| t.aspects_truth).sum(),
             aspect_error_raw: ts.iter().map(|t| t.aspect_error_raw).sum(),
             aspect_error_out: ts.iter().map(|t| t.aspect_error_out).sum(),
@@ -408,6 +509,10 @@ pub fn evaluate(
         odb: 100.0 * odb_sites as f64 / total_sites.max(1) as f64,
         correctness: assoc::correctness(&out.assoc_phase2, &out.assoc, out.config.t1),
         err_redn: err_redn(e, e0),
+        err_redn_assoc: err_redn(ea, ea0),
+        err_redn_truth: truth
+            .as_ref()
+            .map(|t| err_redn(100.0 - t.accuracy_out, 100.0 - t.accuracy_out_without_assoc)),
         census,
         truth,
     };
@@ -443,13 +548,19 @@ pub fn sphere_metrics(
             out.config.t1,
         )),
         err_redn: Some(err_redn(m.e, m.e_without_assoc)),
+        err_redn_assoc: Some(err_redn(m.e_assoc, m.e_assoc_without_assoc)),
+        err_redn_truth: acc(o.labels.iter().copied().map(Some).collect()).and_then(|a| {
+            let plain = acc(o.labels_without_assoc.iter().copied().map(Some).collect())?;
+            Some(err_redn(100.0 - a, 100.0 - plain))
+        }),
         accuracy_raw: acc(o.raw.clone()),
         accuracy_out: acc(o.labels.iter().copied().map(Some).collect()),
         ..m
     }
 }
 
-/// Err. redn. (%): the reduction of E from `e_without_assoc` to `e`.
+/// Err. redn. (%): the reduction of E from `e_without_assoc` to `e` (any
+/// error measure: E, E counted with ASSOC, the sites against the truth).
 fn err_redn(e: f64, e_without_assoc: f64) -> f64 {
     if e_without_assoc > 0.0 {
         100.0 * (e_without_assoc - e) / e_without_assoc
@@ -533,6 +644,74 @@ mod tests {
         assert_eq!(boundary_f1(&near, &truth, 2), 1.0);
         let far = [0, 0, 0, 0, 0, 0, 0, 1, 1, 1]; // at 6 (3 away) and 9
         assert!((boundary_f1(&far, &truth, 2) - 0.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn assoc_counted_error_discounts_established_associations_only() {
+        // Site 1 is labelled 0 but observed as 1; the table says class 1
+        // is observed for an actual 0 three times in four.
+        let labels = ids(&[0, 0, 1]);
+        let observed = raw(&[0, 1, 1]);
+        let mut t = assoc::AssocTable::new(2);
+        t.add(ClassId::new(1), ClassId::new(0), 3);
+        t.add(ClassId::new(1), ClassId::new(1), 1);
+        let e = |t1, support| error_to_raw_assoc(&labels, &observed, unit, &t, t1, support);
+        assert!((e(0.5, 4) - 0.25).abs() < 1e-12);
+        // Below T1, or a row resting on too few sites: plain d.
+        assert_eq!(e(0.8, 4), 1.0);
+        assert_eq!(e(0.5, 5), 1.0);
+        assert_eq!(e(0.5, 5), error_to_raw(&labels, &observed, unit));
+        // A label equal to the raw class costs nothing either way.
+        assert_eq!(
+            error_to_raw_assoc(&observed, &observed, unit, &t, 0.5, 1),
+            0.0
+        );
+    }
+
+    #[test]
+    fn err_redn_against_the_truth_is_the_reduction_of_wrong_sites() {
+        use crate::aag::{build_model_base, BuilderConfig, DecisionRule};
+        use crate::sim::{simulate, SimConfig};
+        let mb = simulate(&SimConfig {
+            seed: 3,
+            ..SimConfig::default()
+        })
+        .model_base;
+        let cfg = BuilderConfig {
+            decision_rule: DecisionRule::AssocDecode,
+            ..BuilderConfig::default()
+        };
+        let out = build_model_base(&mb, &cfg).unwrap();
+        let (per, m) = evaluate(&mb, &out, &DemeritConfig::default());
+        // By hand: wrong sites of each pass over all objects (every object
+        // has the same number of sites).
+        let wrong = |f: fn(&ObjectAag) -> &Vec<ClassId>| -> f64 {
+            mb.objects
+                .iter()
+                .zip(&out.objects)
+                .map(|(r, o)| {
+                    let t = r.truth.as_ref().unwrap();
+                    f(o).iter()
+                        .zip(t)
+                        .filter(|(&c, t)| out.class(c) != *t)
+                        .count() as f64
+                })
+                .sum()
+        };
+        let (a, p) = (wrong(|o| &o.labels), wrong(|o| &o.labels_without_assoc));
+        assert!(p > 0.0);
+        let want = 100.0 * (p - a) / p;
+        let got = m.err_redn_truth.expect("truth known");
+        assert!((got - want).abs() < 1e-9, "{got} vs {want}");
+        // The ASSOC-counted reading compares the two passes under one
+        // measure, and never counts more than E.
+        for o in &per {
+            assert!(o.e_assoc <= o.e + 1e-12);
+            assert!(o.e_assoc_without_assoc <= o.e_without_assoc + 1e-12);
+        }
+        let ea: f64 = per.iter().map(|o| o.e_assoc).sum();
+        let ea0: f64 = per.iter().map(|o| o.e_assoc_without_assoc).sum();
+        assert!((m.err_redn_assoc - 100.0 * (ea0 - ea) / ea0).abs() < 1e-9);
     }
 
     #[test]

@@ -482,6 +482,16 @@ fn table3_rows() -> Vec<(&'static str, SphereMeasure, Option<usize>)> {
             Some(8),
         ),
         (
+            "Err. redn., E counted with ASSOC %",
+            |c| c.metrics.err_redn_assoc.unwrap_or(f64::NAN),
+            None,
+        ),
+        (
+            "Err. redn. against the truth %",
+            |c| c.metrics.err_redn_truth.unwrap_or(f64::NAN),
+            None,
+        ),
+        (
             "Site accuracy, raw %",
             |c| c.metrics.accuracy_raw.unwrap_or(f64::NAN),
             None,
@@ -1117,7 +1127,7 @@ fn tables_1_2(
     let mb2 = runs.iter().find(|r| r.exp.base == ModelBaseKind::Polyhedra);
     if !runs.is_empty() {
         text.push_str(&format!(
-            "\nTable I (1-DOF; mean and variance over data sets, beside the paper's; rows below Err. redn. are against the exact truth)\n\n{}",
+            "\nTable I (1-DOF; mean and variance over data sets, beside the paper's; rows from 'Err. redn. against the truth' on are against the exact truth)\n\n{}",
             side_by_side(mb1.map(|r| r.rows.as_slice()), mb2.map(|r| r.rows.as_slice()), ("MB I", "MB II"))
         ));
         text.push_str(&format!(

@@ -53,6 +53,10 @@ pub fn table_rows(sets: &[ModelBaseMetrics], paper: &[Option<(f64, f64)>]) -> Ve
         ("O. D. B. (%)", |m| Some(m.odb)),
         ("Correctness (%)", |m| Some(m.correctness)),
         ("Err. redn. (%)", |m| Some(m.err_redn)),
+        ("Err. redn., E counted with ASSOC (%)", |m| {
+            Some(m.err_redn_assoc)
+        }),
+        ("Err. redn. against the truth (%)", |m| m.err_redn_truth),
         ("Site accuracy, raw (%)", |m| {
             m.truth.as_ref().map(|t| t.accuracy_raw)
         }),
