@@ -731,11 +731,25 @@ fn hmm(tuning: &str, report: &str) {
 
 /// A builder point's scores on some model bases: site accuracy, boundary
 /// F1, η(O)/η(I), aspect-count error, Err. redn. (E, E with ASSOC, truth).
-fn point_scores(sets: &[ModelBase], cfg: &aag::aag::BuilderConfig) -> [f64; 7] {
+/// On the tuning file a point's prior is cross-fitted as `tune_builder`
+/// scores it (`priors`, one per set); on the report file it is the
+/// point's own (`priors` empty).
+fn point_scores(
+    sets: &[ModelBase],
+    cfg: &aag::aag::BuilderConfig,
+    priors: &[aag::aag::AssocPrior],
+) -> [f64; 7] {
     let n = sets.len().max(1) as f64;
     let (mut s, mut eta_in, mut eta_out) = ([0.0; 7], 0.0, 0.0);
-    for mb in sets {
-        let out = aag::aag::build_model_base(mb, cfg).expect("build");
+    for (k, mb) in sets.iter().enumerate() {
+        let cfg = match (&cfg.assoc_prior, priors.get(k)) {
+            (Some(_), Some(p)) => aag::aag::BuilderConfig {
+                assoc_prior: Some(p.clone()),
+                ..cfg.clone()
+            },
+            _ => cfg.clone(),
+        };
+        let out = aag::aag::build_model_base(mb, &cfg).expect("build");
         let (_, m) = aag::metrics::evaluate(mb, &out, &aag::metrics::DemeritConfig::default());
         let t = m.truth.as_ref().expect("truth");
         s[0] += t.accuracy_out / n;
@@ -757,6 +771,7 @@ fn criteria(tuning: &str, report: &str, eta_target: f64) {
     let (tsets, rsets) = (load(tuning), load(report));
     let prior = aag::aag::AssocPrior::learn(tsets.iter().flat_map(|m| &m.objects));
     let grid = builder_grid(Some(&prior));
+    let cross = aag::experiment::cross_fitted_priors(&tsets);
     let def = aag::aag::BuilderConfig::default();
     let (bl, _, _) =
         tune_circle_baselines(&tsets, &def, &TUNING_WINDOWS, &TUNING_LAMBDAS).expect("bl");
@@ -775,7 +790,7 @@ fn criteria(tuning: &str, report: &str, eta_target: f64) {
         .map(|(i, c)| {
             (
                 aag::experiment::describe_builder(c),
-                point_scores(&tsets, c),
+                point_scores(&tsets, c, &cross),
                 i,
             )
         })
@@ -807,24 +822,41 @@ fn criteria(tuning: &str, report: &str, eta_target: f64) {
     for p in ok.iter().take(8) {
         show("  tuning", &p.1, &p.0);
     }
-    let eta_only = pts.iter().filter(|p| p.1[2] <= eta_target).count();
-    let f1_only = pts.iter().filter(|p| p.1[1] >= f1_t).count();
-    println!("  (η alone: {eta_only} points; F1 alone: {f1_only})");
+    for (what, k, limit) in [("η", 2usize, eta_target), ("F1", 1, f1_t)] {
+        let mut one: Vec<&(String, [f64; 7], usize)> = pts
+            .iter()
+            .filter(|p| {
+                if k == 2 {
+                    p.1[2] <= limit
+                } else {
+                    p.1[1] >= limit
+                }
+            })
+            .collect();
+        one.sort_by(|a, b| b.1[0].total_cmp(&a.1[0]));
+        println!("  {what} alone: {} points; the most accurate:", one.len());
+        for p in one.iter().take(4) {
+            show("    tuning", &p.1, &p.0);
+        }
+        if let Some(p) = one.first() {
+            show("    report", &point_scores(&rsets, &grid[p.2], &[]), &p.0);
+        }
+    }
     show(
         "report, tuned",
-        &point_scores(&rsets, &grid[best.2]),
+        &point_scores(&rsets, &grid[best.2], &[]),
         &best.0,
     );
     if let Some(p) = ok.first() {
         show(
             "report, most accurate point holding both on tuning",
-            &point_scores(&rsets, &grid[p.2]),
+            &point_scores(&rsets, &grid[p.2], &[]),
             &p.0,
         );
     }
     show(
         "report, untuned defaults",
-        &point_scores(&rsets, &def),
+        &point_scores(&rsets, &def, &[]),
         "defaults",
     );
     println!("report best baseline F1 {f1_r:.3}");

@@ -475,6 +475,12 @@ fn aag_scores(mb: &ModelBase, out: &BuildOutput) -> Option<[f64; 4]> {
 /// the reported ones) by the baselines' criterion: the highest mean site
 /// accuracy against the truth (ties: the earlier grid point). Returns the
 /// choice and every point tried.
+///
+/// A point with a prior ASSOC (learned from these sets' truth) is scored
+/// on each set with the prior learned again from the *other* sets
+/// ([`cross_fitted_priors`]), so that its score, like the report seeds',
+/// is on noise the prior never saw; the choice keeps the prior of all the
+/// sets. With one set the prior is scored in-sample.
 pub fn tune_builder(
     sets: &[ModelBase],
     grid: &[BuilderConfig],
@@ -482,12 +488,24 @@ pub fn tune_builder(
     for c in grid {
         c.validate()?;
     }
+    let priors = cross_fitted_priors(sets);
     let pts: Vec<BuilderPoint> = grid
         .par_iter()
         .map(|cfg| {
             let n = sets.len().max(1) as f64;
             let (mut acc, mut f1) = (0.0, 0.0);
-            for mb in sets {
+            for (k, mb) in sets.iter().enumerate() {
+                let refit;
+                let cfg = match (&cfg.assoc_prior, priors.get(k)) {
+                    (Some(_), Some(p)) => {
+                        refit = BuilderConfig {
+                            assoc_prior: Some(p.clone()),
+                            ..cfg.clone()
+                        };
+                        &refit
+                    }
+                    _ => cfg,
+                };
                 let out = build_model_base(mb, cfg)?;
                 if let Some(s) = aag_scores(mb, &out) {
                     acc += s[0] / n;
@@ -510,6 +528,25 @@ pub fn tune_builder(
         })
         .map_or_else(BuilderConfig::default, |p| p.config.clone());
     Ok((best, pts))
+}
+
+/// For each of `sets`, the prior ASSOC learned from the truth of the
+/// others (cross-fitting, so no set is scored with a prior that saw its
+/// own noise); empty for fewer than two sets.
+pub fn cross_fitted_priors(sets: &[ModelBase]) -> Vec<crate::aag::AssocPrior> {
+    if sets.len() < 2 {
+        return Vec::new();
+    }
+    (0..sets.len())
+        .map(|k| {
+            crate::aag::AssocPrior::learn(
+                sets.iter()
+                    .enumerate()
+                    .filter(|(j, _)| *j != k)
+                    .flat_map(|(_, m)| &m.objects),
+            )
+        })
+        .collect()
 }
 
 /// The AAG of `cfg` on each of `sets` with its prior ASSOC learned again,
@@ -695,6 +732,47 @@ mod tests {
         }
         assert!((got[0][0] - acc).abs() < 1e-9, "{} vs {acc}", got[0][0]);
         assert!(got[0][0] > 0.0 && got[0][1] >= 0.0);
+    }
+
+    #[test]
+    fn a_prior_point_is_scored_with_the_prior_of_the_other_tuning_sets() {
+        let sets: Vec<ModelBase> = (0..2)
+            .map(|k| {
+                simulate(&SimConfig {
+                    seed: 600 + k,
+                    ..SimConfig::default()
+                })
+                .model_base
+            })
+            .collect();
+        let full = crate::aag::AssocPrior::learn(sets.iter().flat_map(|m| &m.objects));
+        let cfg = BuilderConfig {
+            decision_rule: crate::aag::DecisionRule::AssocDecode,
+            assoc_prior: Some(full.clone()),
+            ..BuilderConfig::default()
+        };
+        let (best, pts) = tune_builder(&sets, std::slice::from_ref(&cfg)).unwrap();
+        // The choice keeps the prior of every set ...
+        assert_eq!(best.assoc_prior.as_ref(), Some(&full));
+        // ... and its score is each set's with the other set's prior.
+        let mut acc = 0.0;
+        for k in 0..2 {
+            let other = crate::aag::AssocPrior::learn(&sets[1 - k].objects);
+            assert_ne!(other, full);
+            let c = BuilderConfig {
+                assoc_prior: Some(other),
+                ..cfg.clone()
+            };
+            let out = build_model_base(&sets[k], &c).unwrap();
+            acc += aag_scores(&sets[k], &out).unwrap()[0] / 2.0;
+        }
+        assert!(
+            (pts[0].accuracy - acc).abs() < 1e-9,
+            "{} vs {acc}",
+            pts[0].accuracy
+        );
+        // One set: nothing to cross-fit, the prior is scored in-sample.
+        assert!(cross_fitted_priors(&sets[..1]).is_empty());
     }
 
     #[test]
