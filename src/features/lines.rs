@@ -433,6 +433,7 @@ pub fn segments_on(
             |a, b| {
                 (max_hop <= 0.0 || (across(a) - across(b)).abs() <= max_hop)
                     && gap_shows_edge(grad, a, b, [cos, sin], t)
+                    && gap_has_no_junction(edge, grad, a, b, [cos, sin], t.line_band_px)
             },
         );
     }
@@ -448,7 +449,8 @@ pub fn segments_on(
 /// contrast dips (a facet of a tessellated fuselage nearer the floor's
 /// shade, a crossing strut) stays one line, a chain of grain fragments
 /// (sparse hits) does not. Runs are joined only where `continues(last
-/// hit, next first hit)` (no hop across the line between them) and the
+/// hit, next first hit)` (no hop across the line between them, no edges of
+/// another direction in the gap: [`gap_has_no_junction`]) and the
 /// joined hits lie within [`BRIDGE_MAX_RESIDUAL_PX`] of their own
 /// principal axis: pieces of one straight edge, not consecutive facets of
 /// a curved outline, whose chord the truth does not have.
@@ -479,6 +481,49 @@ fn bridge_runs(
         out.push(r);
     }
     out
+}
+
+/// An edge pixel in a gap whose gradient is at least this far (degrees)
+/// off the line's normal belongs to another edge crossing or meeting the
+/// line (a junction), not to the line's own faint, noisy edge
+/// ([`gap_has_no_junction`]).
+const JUNCTION_MIN_ANGLE_DEG: f64 = 45.0;
+
+/// Whether no edge pixel of another direction lies within `band` pixels
+/// across the line (unit normal `n`) strictly between support pixels `a`
+/// and `b`: the gap is where Canny lost or bent a faint edge (its pixels
+/// there, if any, still roughly along the line), not a junction where
+/// other edges ([`JUNCTION_MIN_ANGLE_DEG`] or more off: a wing root, a
+/// strut crossing the outline) take the band. Only such a gap is
+/// bridged: two outlines that meet at a junction and happen to be
+/// collinear are two lines.
+fn gap_has_no_junction(
+    edge: &GrayImage,
+    grad: &Gradient,
+    a: &[f64; 2],
+    b: &[f64; 2],
+    n: [f64; 2],
+    band: f64,
+) -> bool {
+    let d = [b[0] - a[0], b[1] - a[1]];
+    let samples = d[0].hypot(d[1]).ceil() as usize;
+    let (w, h) = (edge.width() as i64, edge.height() as i64);
+    let k = band.floor() as i64;
+    let min_cos = JUNCTION_MIN_ANGLE_DEG.to_radians().cos();
+    (1..samples).all(|i| {
+        let f = i as f64 / samples as f64;
+        let p = [a[0] + f * d[0], a[1] + f * d[1]];
+        (-k..=k).all(|o| {
+            let x = round_f64(p[0] + o as f64 * n[0]) as i64;
+            let y = round_f64(p[1] + o as f64 * n[1]) as i64;
+            if x < 0 || y < 0 || x >= w || y >= h || edge.get_pixel(x as u32, y as u32)[0] == 0 {
+                return true;
+            }
+            let j = (y * w + x) as usize;
+            let m = grad.magnitude(j) as f64;
+            m > 0.0 && ((grad.gx[j] as f64 * n[0] + grad.gy[j] as f64 * n[1]) / m).abs() > min_cos
+        })
+    })
 }
 
 /// Largest distance (pixels) of a bridged run's hits from their principal
@@ -978,6 +1023,95 @@ mod tests {
             detect_segments_from(&e, &g, &[hl(90.0, 5.0)], &Vertical::image(), &tight, &t0).len(),
             2
         );
+    }
+
+    #[test]
+    fn bridging_joins_a_faint_gap_but_not_a_junction_or_a_sparse_chain() {
+        // Row y = 5: x in 0..=39, a 10 px hole, 50..=89. Without bridging
+        // the hole (10 > 4 + 2 × 2) keeps two lines; with gaps up to
+        // 4 × line_merge_gap_px (16 px) bridged, one line of ~93 px
+        // (89 + 2 + 2).
+        let (e, g) = row_edges(100, (0..40).chain(50..90));
+        let cfg = DetectorConfig::default();
+        let off = DetectorTuning::default();
+        let on = DetectorTuning {
+            line_bridge_gap: 4.0,
+            line_bridge_min_support: 0.6,
+            ..off.clone()
+        };
+        let lines = |e: &GrayImage, g: &Gradient, t: &DetectorTuning| {
+            detect_segments_from(e, g, &[hl(90.0, 5.0)], &Vertical::image(), &cfg, t)
+        };
+        assert_eq!(lines(&e, &g, &off).len(), 2);
+        let one = lines(&e, &g, &on);
+        assert_eq!(one.len(), 1, "{one:?}");
+        assert!((one[0].length() - 93.0).abs() <= 1.0, "{one:?}");
+        // An edge pixel in the gap of the line's own direction (a noisy
+        // piece of it) still lets it bridge.
+        let mut noisy = e.clone();
+        noisy.put_pixel(45, 6, Luma([255]));
+        assert_eq!(lines(&noisy, &g, &on).len(), 1);
+        // An edge crossing the gap (a junction: a vertical edge at x = 45,
+        // its gradient horizontal) keeps the two apart.
+        let mut junction = e.clone();
+        let mut jg = g.clone();
+        for y in 0..12 {
+            junction.put_pixel(45, y, Luma([255]));
+            let i = (y * 100 + 45) as usize;
+            jg.gx[i] = 100.0;
+            jg.gy[i] = 0.0;
+        }
+        assert_eq!(lines(&junction, &jg, &on).len(), 2);
+        // Too little support over the joined span (under 0.6): pieces of
+        // 4 pixels with 9-px holes are no line, bridged or not.
+        let (sparse, _) = row_edges(100, (0..90).filter(|x| x % 13 < 4));
+        assert!(lines(&sparse, &g, &off).is_empty());
+        assert!(lines(&sparse, &g, &on).is_empty());
+    }
+
+    #[test]
+    fn a_run_that_hops_to_a_parallel_edge_is_cut() {
+        // Two horizontal edges 3 px apart (rows 4 and 7): x in 0..=29 on
+        // row 4, 30..=59 on row 7. The walk along y = 5.5 (band widened
+        // to ±2 px) takes both as one run and fits a chord between them; with line_walk_max_hop_px 1.5 the jump across
+        // cuts it into the two edges, each at 0°.
+        let mut e = GrayImage::new(80, 12);
+        for x in 0..30 {
+            e.put_pixel(x, 4, Luma([255]));
+        }
+        for x in 30..60 {
+            e.put_pixel(x, 7, Luma([255]));
+        }
+        let n = 80 * 12;
+        let g = Gradient {
+            width: 80,
+            height: 12,
+            gx: vec![0.0; n],
+            gy: vec![100.0; n],
+        };
+        let cfg = DetectorConfig::default();
+        let t = DetectorTuning {
+            line_band_px: 2.0,
+            ..Default::default()
+        };
+        let l = hl(90.0, 5.5);
+        let joined = segments_on(&e, &g, &l, &cfg, &t);
+        assert_eq!(joined.len(), 1, "{joined:?}");
+        assert!(joined[0].angle_deg().min(180.0 - joined[0].angle_deg()) > 2.0);
+        let cut = segments_on(
+            &e,
+            &g,
+            &l,
+            &cfg,
+            &DetectorTuning {
+                line_walk_max_hop_px: 1.5,
+                ..t
+            },
+        );
+        assert_eq!(cut.len(), 2, "{cut:?}");
+        for s in &cut {
+            assert!(s.angle_deg().min(180.0 - s.angle_deg()) < 0.5, "{s:?}");
+        }
     }
 
     #[test]
