@@ -1537,6 +1537,90 @@ mod tests {
     }
 
     #[test]
+    fn a_thin_face_counts_by_its_share_of_the_boundary_band_and_a_spot_does_not() {
+        // 40×20 by hand: the border floor (label 1, grey 150); a red face
+        // (2: rows 5–10, 18×6 = 108 px); below it, across a boundary band
+        // of 2 rows, a thin blue face (3: row 13, 18 px: a sliver whose
+        // band took the rest); boundary rows 14–16 down to the floor; and
+        // in the floor a bright spot (4: 4×4 = 16 px inside a 2-px ring).
+        let (labels, planes) = labelled_rgb(40, 20, |x, y| match (x, y) {
+            (6..=23, 5..=10) => (2, [200, 60, 60]),
+            (6..=23, 13) => (3, [60, 60, 200]),
+            (4..=25, 3..=16) => (0, [0, 0, 0]),
+            (31..=34, 7..=10) => (4, [230, 230, 230]),
+            (29..=36, 5..=12) => (0, [0, 0, 0]),
+            _ => (1, [150, 150, 150]),
+        });
+        let (w, h) = (40u32, 20u32);
+        let cfg = DetectorConfig {
+            min_region_area_px: 60,
+            ..Default::default()
+        };
+        let share = |px: u32| DetectorTuning {
+            region_area_share_px: px,
+            ..DetectorTuning::default()
+        };
+        let count = |cfg: &DetectorConfig, t: &DetectorTuning| {
+            count_labelled(&labels, 4, (w, h), &planes, None, cfg, t)
+        };
+        // The interior alone: the sliver's 18 px are below the min area.
+        assert_eq!(count(&cfg, &share(0)), 1);
+        // With its band (rows 12, 14 and 15, and the ends) it is a face.
+        assert_eq!(count(&cfg, &share(2)), 2);
+        let bands = boundary_share(&labels, w as usize, h as usize, 4, 2);
+        assert!(bands[3] + 18 >= 60 && bands[3] <= 3 * 22 + 4, "{bands:?}");
+        // The spot: 16 px inside, its inner ring (16 px more) given to it,
+        // but it borders the floor only: a grain of the floor, no face,
+        // whatever its share — with a min area of 20 it is not counted
+        // (the face and the sliver are), with one of 16 its interior alone
+        // counts it.
+        assert!(bands[4] >= 16, "{bands:?}");
+        let small = |a: u32| DetectorConfig {
+            min_region_area_px: a,
+            ..Default::default()
+        };
+        assert_eq!(count(&small(20), &share(2)), 2);
+        assert_eq!(count(&small(16), &share(2)), 3);
+    }
+
+    #[test]
+    fn a_shadow_is_darker_floor_not_a_darker_face_beside_a_background_face() {
+        // 40×12: the border floor (1, grey) takes most of the border; an
+        // olive face (2) touches the border (so it is background, like a
+        // face joined to the floor) and beside it a darker face of the
+        // same paint (3), which does not.
+        let (w, h) = (40u32, 12u32);
+        let olive = [150u8, 150, 80];
+        let (labels, planes) = labelled_rgb(w, h, |x, y| match (x, y) {
+            (0..=5, 3..=8) => (2, olive),
+            (9..=14, 3..=8) => (3, olive.map(|c| (c as f32 * 0.6) as u8)),
+            (6..=8, 2..=9) | (9..=15, 2) | (9..=15, 9) | (15, 2..=9) => (0, [0, 0, 0]),
+            (0..=5, 2) | (0..=5, 9) => (0, [0, 0, 0]),
+            _ => (1, [140, 140, 140]),
+        });
+        let cfg = DetectorConfig {
+            min_region_area_px: 1,
+            ..Default::default()
+        };
+        let t = DetectorTuning::default();
+        assert!(t.shadow_against_floor);
+        // Against the floor's colour: olive is no darker grey, a face.
+        assert_eq!(
+            count_labelled(&labels, 3, (w, h), &planes, None, &cfg, &t),
+            1
+        );
+        // Against the background face beside it: its "shadow".
+        let old = DetectorTuning {
+            shadow_against_floor: false,
+            ..t
+        };
+        assert_eq!(
+            count_labelled(&labels, 3, (w, h), &planes, None, &cfg, &old),
+            0
+        );
+    }
+
+    #[test]
     fn a_muted_face_of_the_floors_grey_is_a_region_by_the_colour_rule() {
         // 12×8: the border floor (label 1) around a muted yellow face (2,
         // cols 3..8, rows 2..5) inside a boundary ring: its grey 10 levels
@@ -1737,6 +1821,47 @@ mod tests {
                 Luma([if (s >> 61) < density { 255 } else { 0 }])
             });
             proptest::prop_assert_eq!(component_areas(&m), component_areas_imageproc(&m));
+        }
+
+        /// `boundary_share` gives each boundary pixel within `radius`
+        /// 4-connected steps (= Manhattan distance: a nearer labelled pixel
+        /// would be met first) of a labelled pixel to one of the nearest
+        /// labels, and no other pixel to any.
+        #[test]
+        fn boundary_share_gives_each_near_boundary_pixel_to_a_nearest_label(w in 1usize..16, h in 1usize..16, seed in 0u64..10_000, radius in 0u32..5) {
+            let mut s = seed;
+            let labels: Vec<u32> = (0..w * h)
+                .map(|_| {
+                    s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                    [0u32, 0, 0, 0, 1, 2, 3][(s >> 61) as usize % 7]
+                })
+                .collect();
+            let share = boundary_share(&labels, w, h, 3, radius);
+            // Per label: the boundary pixels it is a nearest label of.
+            let mut bound = [0u32; 4];
+            let mut total = 0u32;
+            for i in (0..w * h).filter(|&i| labels[i] == 0) {
+                let (x, y) = ((i % w) as i64, (i / w) as i64);
+                let d = |j: usize| (x - (j % w) as i64).abs() + (y - (j / w) as i64).abs();
+                let Some(best) = (0..w * h).filter(|&j| labels[j] != 0).map(d).min() else {
+                    continue;
+                };
+                if best > radius as i64 {
+                    continue;
+                }
+                total += 1;
+                let mut seen = [false; 4];
+                for j in (0..w * h).filter(|&j| labels[j] != 0 && d(j) == best) {
+                    seen[labels[j] as usize] = true;
+                }
+                for l in 1..4 {
+                    bound[l] += u32::from(seen[l]);
+                }
+            }
+            proptest::prop_assert_eq!(share.iter().sum::<u32>(), total);
+            for l in 1..4 {
+                proptest::prop_assert!(share[l] <= bound[l], "{:?} {:?}", share, bound);
+            }
         }
 
         /// The separable window OR of `background_pixels` is the OR over

@@ -758,6 +758,46 @@ mod tests {
     }
 
     #[test]
+    fn the_region_map_is_what_the_region_count_counts() {
+        // Every step of two models, both cameras: the map's labels have the
+        // truth's region areas, its counted labels are r, each label's
+        // patches are the patches seen on its pixels, and the background
+        // label covers every pixel no patch is seen on.
+        let cfg = DetectorConfig::default();
+        for (name, projection) in [
+            ("O3", crate::synth::Projection::Orthographic),
+            ("O6", crate::synth::Projection::Perspective),
+        ] {
+            let model = crate::synth::model_by_name(name).unwrap();
+            let cam = TurntableCamera {
+                steps: 6,
+                projection,
+                ..TurntableCamera::default()
+            };
+            for step in 0..cam.steps {
+                let d = truth_detail(&model, &cam, step, &cfg);
+                let m = region_map(&model, &cam, step, &cfg, None);
+                let mut areas: Vec<u32> = m.areas[1..].to_vec();
+                areas.sort_unstable_by(|a, b| b.cmp(a));
+                assert_eq!(areas, d.region_areas, "{name} {step}");
+                let counted = areas.iter().filter(|&&a| a >= cfg.min_region_area_px);
+                assert_eq!(counted.count() as u32, d.regions);
+                assert!(d.regions >= 1, "{name} {step}");
+                for (i, (&l, &p)) in m.labels.iter().zip(&m.patch_of_pixel).enumerate() {
+                    if p == u32::MAX {
+                        assert_eq!(l, 0, "{name} {step} pixel {i}");
+                    } else if l != 0 {
+                        assert!(
+                            m.patches[l as usize].contains(&p),
+                            "{name} {step} pixel {i}"
+                        );
+                    }
+                }
+            }
+        }
+    }
+
+    #[test]
     fn faces_of_the_floor_grey_and_another_hue_are_regions() {
         let model = crate::synth::model_by_name("O2").unwrap();
         let cam = TurntableCamera {
