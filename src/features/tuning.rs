@@ -267,7 +267,7 @@ pub struct DetectorTuning {
     /// edges, so a thin face the truth counts (a sliver of 150–600 px)
     /// kept too few interior pixels. A region whose interior is below the
     /// min area and that borders one region only (a grain of the floor, a
-    /// highlight on a face) gets no share. 2 since issue #14 session 10;
+    /// highlight on a face) gets no share. 1 since issue #14 session 10;
     /// 0: the interior alone, as before.
     pub region_area_share_px: u32,
     /// The cast-shadow rule (`shadow_min_ratio`) compares a region with
@@ -360,7 +360,7 @@ impl Default for DetectorTuning {
             region_step_contrast: 14.0,
             region_fit_first: false,
             floor_from_border: false,
-            region_area_share_px: 2,
+            region_area_share_px: 1,
             shadow_against_floor: true,
         }
     }
