@@ -152,12 +152,15 @@ fn check_floors(m: &Measured, floors: [f64; 3]) {
 /// v 0.25, r 0.15. Session 9 (lines ignore the floor's edges and need the
 /// truth's contrast across them): h 85.0 %, v 70.0 % (3 of 40 views
 /// fewer; not diagnosed), r 85.0 %, whole 57.5 %, mean |error| h 0.15,
-/// v 0.33, r 0.15.
+/// v 0.33, r 0.15. Session 10 (thin faces count by their share of the
+/// boundary band, shadows are darker floor): the same on these 40 views
+/// (r 85.0 %, mean |r error| 0.15); the r floor 77.5 → 80.0 (two views
+/// below today's).
 #[test]
 fn detectors_meet_the_floors_on_the_mitsuba_polyhedra() {
     let m = measure("polyhedra", &[Feature::H, Feature::V, Feature::R]);
     assert_eq!(m.views, 4 * 10);
-    check_floors(&m, [80.0, 65.0, 77.5]);
+    check_floors(&m, [80.0, 65.0, 80.0]);
     assert!(m.whole >= 50.0, "whole {:.1} %", m.whole);
     assert!(m.mean_abs_error[2] <= 0.4, "{:?}", m.mean_abs_error);
     assert!(m.mean_abs_error[1] <= 0.5, "{:?}", m.mean_abs_error);
