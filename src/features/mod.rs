@@ -249,16 +249,41 @@ pub fn floor_free_edges(
     known_background: Option<&[bool]>,
     t: &DetectorTuning,
 ) -> GrayImage {
-    let bg = regions::background_pixels(
-        grad,
-        Some(edge).filter(|_| t.region_edges),
-        planes,
-        known_background,
-        t,
-    );
-    let mut e = edge.clone();
-    scene::clear_background_edges(&mut e, &bg);
-    e
+    let mut e = floor_free_edges_each(edge, grad, planes, known_background, &[t]);
+    e.pop().unwrap_or_else(|| edge.clone())
+}
+
+/// [`floor_free_edges`] with each of `tunings`; the region classification
+/// is shared where they differ only in the cast-shadow rule
+/// (`regions::background_pixels_each`), so the circles' and the lines'
+/// floors of a colour view cost about one classification.
+pub fn floor_free_edges_each(
+    edge: &GrayImage,
+    grad: &edges::Gradient,
+    planes: &[GrayImage],
+    known_background: Option<&[bool]>,
+    tunings: &[&DetectorTuning],
+) -> Vec<GrayImage> {
+    let Some(first) = tunings.first() else {
+        return Vec::new();
+    };
+    let edges_of = |t: &DetectorTuning| Some(edge).filter(|_| t.region_edges);
+    let masks = if tunings.iter().all(|t| t.region_edges == first.region_edges) {
+        regions::background_pixels_each(grad, edges_of(first), planes, known_background, tunings)
+    } else {
+        tunings
+            .iter()
+            .map(|&t| regions::background_pixels(grad, edges_of(t), planes, known_background, t))
+            .collect()
+    };
+    masks
+        .iter()
+        .map(|bg| {
+            let mut e = edge.clone();
+            scene::clear_background_edges(&mut e, bg);
+            e
+        })
+        .collect()
 }
 
 /// The tuning whose region classification gives the floor the lines
@@ -312,16 +337,28 @@ pub fn detect_planes_rust(
         // The edges the region classification puts wholly in the
         // background (the floor's grain, shadow edges), for the circles
         // and (with or without the shadows) the lines that ignore them.
-        let floor = |t: &DetectorTuning| floor_free_edges(edge, &grad, planes, known_background, t);
-        let circle_floor =
-            (colour && want(Feature::C) && t.circle_ignore_floor_edges).then(|| floor(t));
+        // Both floors from one classification where both are wanted.
+        let circle_wants = colour && want(Feature::C) && t.circle_ignore_floor_edges;
+        let line_wants = lines_wanted
+            && colour
+            && t.line_ignore_floor_edges
+            && !(t.line_floor_shadows && circle_wants);
+        let lt = line_floor_tuning(t);
+        let wanted: Vec<&DetectorTuning> = [(circle_wants, t), (line_wants, &lt)]
+            .into_iter()
+            .filter_map(|(w, t)| w.then_some(t))
+            .collect();
+        let mut floors =
+            floor_free_edges_each(edge, &grad, planes, known_background, &wanted).into_iter();
+        let circle_floor = circle_wants.then(|| floors.next()).flatten();
+        let own_line_floor = line_wants.then(|| floors.next()).flatten();
         if lines_wanted {
             let line_floor = if !(colour && t.line_ignore_floor_edges) {
                 None
             } else if t.line_floor_shadows && circle_floor.is_some() {
                 circle_floor.clone()
             } else {
-                Some(floor(&line_floor_tuning(t)))
+                own_line_floor
             };
             let line_edges = line_floor.as_ref().unwrap_or(edge);
             let (h, v) = lines::count_hv_in(line_edges, &grad, planes, vertical, &cfg.detector, t);

@@ -979,11 +979,26 @@ pub fn count_labelled(
 fn classify(
     labels: &[u32],
     n: u32,
-    (w, h): (u32, u32),
+    size: (u32, u32),
     planes: &[GrayImage],
     known_background: Option<&[bool]>,
     t: &DetectorTuning,
 ) -> (Vec<Component>, Vec<usize>) {
+    let (mut comps, root, pairs) =
+        classify_unshadowed(labels, n, size, planes, known_background, t);
+    join_shadows(&mut comps, &pairs, planes.len(), t);
+    (comps, root)
+}
+
+/// [`classify`] up to the cast-shadow rule ([`Unshadowed`]).
+fn classify_unshadowed(
+    labels: &[u32],
+    n: u32,
+    (w, h): (u32, u32),
+    planes: &[GrayImage],
+    known_background: Option<&[bool]>,
+    t: &DetectorTuning,
+) -> Unshadowed {
     let fit = t.region_boundary_step == BoundaryStep::Fit;
     let mut comps = component_stats(labels, n, w, h, planes, known_background, fit);
     // Background before any joining: border-connected or known.
@@ -1054,7 +1069,7 @@ fn classify_background(
     (w, h): (u32, u32),
     planes: &[GrayImage],
     t: &DetectorTuning,
-) -> (Vec<Component>, Vec<usize>) {
+) -> Unshadowed {
     // The pairs between the joined regions.
     let mut pairs: Vec<(u32, u32)> = pairs
         .iter()
@@ -1069,10 +1084,24 @@ fn classify_background(
     if planes.len() == 3 && t.floor_model {
         floor_model(&mut comps, &root, border, labels, (w, h), planes, t);
     }
-    if planes.len() == 3 && t.shadow_min_ratio < 1.0 {
+    (comps, root, pairs)
+}
+
+/// What [`classify`] has before the cast-shadow rule: the joined
+/// components, the root of every component and the pairs of neighbouring
+/// joined components. The rule is the only step that reads
+/// `shadow_min_ratio` (issue #16: the views' two background masks share
+/// the rest, [`background_pixels_each`]).
+type Unshadowed = (Vec<Component>, Vec<usize>, Vec<(u32, u32)>);
+
+/// The cast-shadow rule of [`classify`] (colour views, three `planes`):
+/// every component that [`is_shadow_of`] a neighbouring background
+/// component (`pairs`) joins the background, until none does.
+fn join_shadows(comps: &mut [Component], pairs: &[(u32, u32)], planes: usize, t: &DetectorTuning) {
+    if planes == 3 && t.shadow_min_ratio < 1.0 {
         loop {
             let mut changed = false;
-            for &(a, b) in &pairs {
+            for &(a, b) in pairs {
                 let (a, b) = (a as usize, b as usize);
                 for (x, y) in [(a, b), (b, a)] {
                     if !comps[x].background
@@ -1089,7 +1118,6 @@ fn classify_background(
             }
         }
     }
-    (comps, root)
 }
 
 /// Distance (pixels) within which a boundary pixel looks for labelled
@@ -1109,13 +1137,63 @@ pub fn background_pixels(
     known_background: Option<&[bool]>,
     t: &DetectorTuning,
 ) -> Vec<bool> {
-    let (labels, n) = label_view(grad, edge, planes, known_background, t);
+    let mut masks = background_pixels_each(grad, edge, planes, known_background, &[t]);
+    masks.pop().unwrap_or_default()
+}
+
+/// [`background_pixels`] with each of `tunings`, one mask each. Tunings
+/// that differ from the first in `shadow_min_ratio` only (the lines' floor
+/// and the circles', [`super::line_floor_tuning`]) share the labelling
+/// and the classification up to the cast-shadow rule, the one step that
+/// reads it (issue #16: the two masks of a colour view were two whole
+/// classifications); any other is computed on its own. The same masks as
+/// one [`background_pixels`] call per tuning (a test).
+pub fn background_pixels_each(
+    grad: &Gradient,
+    edge: Option<&GrayImage>,
+    planes: &[GrayImage],
+    known_background: Option<&[bool]>,
+    tunings: &[&DetectorTuning],
+) -> Vec<Vec<bool>> {
+    let Some(&first) = tunings.first() else {
+        return Vec::new();
+    };
     let (w, h) = (grad.width, grad.height);
+    let (labels, n) = label_view(grad, edge, planes, known_background, first);
     if labels.len() != w as usize * h as usize {
-        return vec![false; w as usize * h as usize];
+        return vec![vec![false; w as usize * h as usize]; tunings.len()];
     }
-    let (comps, root) = classify(&labels, n, (w, h), planes, known_background, t);
-    let (w, h) = (w as usize, h as usize);
+    let shares = |t: &DetectorTuning| {
+        *t == DetectorTuning {
+            shadow_min_ratio: t.shadow_min_ratio,
+            ..first.clone()
+        }
+    };
+    let unshadowed = classify_unshadowed(&labels, n, (w, h), planes, known_background, first);
+    tunings
+        .iter()
+        .map(|&t| {
+            if !shares(t) {
+                return background_pixels_each(grad, edge, planes, known_background, &[t])
+                    .pop()
+                    .unwrap_or_default();
+            }
+            let (comps, root, pairs) = &unshadowed;
+            let mut comps = comps.clone();
+            join_shadows(&mut comps, pairs, planes.len(), t);
+            background_mask(&labels, &comps, root, w as usize, h as usize)
+        })
+        .collect()
+}
+
+/// The mask of [`background_pixels`] from a classified labelling.
+fn background_mask(
+    labels: &[u32],
+    comps: &[Component],
+    root: &[usize],
+    w: usize,
+    h: usize,
+) -> Vec<bool> {
     // Per pixel: 0 boundary, 1 background, 2 other (a region's label).
     let kind: Vec<u8> = (0..comps.len())
         .map(|l| match l {
@@ -1598,6 +1676,41 @@ mod tests {
             count_labelled(&labels, 3, (w, h), &[crease], None, &cfg, &fit),
             2
         );
+    }
+
+    #[test]
+    fn shared_background_masks_equal_one_classification_each() {
+        // Rendered colour views (an aircraft with its cast shadow, a
+        // polyhedron): the circles' tuning, the lines' (no shadow rule)
+        // and one differing elsewhere (not shared), against one
+        // `background_pixels` call each.
+        use crate::features::edges::{canny_reusing, gradient_planes, smoothed_gradient_of};
+        use crate::synth::{model_by_name, render_view, NoiseLevel, SensorNoise, TurntableCamera};
+        let cam = TurntableCamera::default();
+        let t = DetectorTuning::default();
+        let lines = super::super::line_floor_tuning(&t);
+        let other = DetectorTuning {
+            region_gradient_threshold: t.region_gradient_threshold * 1.5,
+            ..t.clone()
+        };
+        let noise = SensorNoise::level(NoiseLevel::Medium);
+        let mut differ = 0;
+        for (name, step) in [("plane_2", 37), ("plane_2", 150), ("O6", 11)] {
+            let model = model_by_name(name).expect("a built-in model");
+            let img = render_view(&model, &cam, step, &noise, 1).expect("renders");
+            let planes = crate::features::scene::view_planes(&img, true);
+            let gp = gradient_planes(&planes, t.colour_gradient_weight);
+            let grad = smoothed_gradient_of(&gp, t.smoothing_sigma);
+            let edge = canny_reusing(&gp, &grad, t.smoothing_sigma, &t);
+            for e in [None, Some(&edge)] {
+                let each = background_pixels_each(&grad, e, &planes, None, &[&t, &lines, &other]);
+                let one = |t| background_pixels(&grad, e, &planes, None, t);
+                assert_eq!(each, [one(&t), one(&lines), one(&other)]);
+                differ += usize::from(each[0] != each[1]);
+            }
+        }
+        // The shadow rule changes some mask: the sharing is exercised.
+        assert!(differ > 0, "the shadow rule changed no mask");
     }
 
     proptest::proptest! {
