@@ -31,7 +31,7 @@ use crate::features::config::DetectorConfig;
 use crate::features::tuning::DetectorTuning;
 use crate::features::{feature_vector, Backend, ExtractorConfig};
 use crate::labels::{FeatureVector, ModelBase, RawAspectData, Topology};
-use crate::synth::noise::{apply_sensor, standard_normal};
+use crate::synth::noise::{apply_sensor_to_blurred, blur, standard_normal};
 use crate::synth::render::{shade_view, Lighting};
 use crate::synth::{
     render_view, truth_sequence, view_seed, Model, ModelBaseKind, NoiseLevel, SensorNoise,
@@ -232,6 +232,7 @@ pub fn object_raw_data_range(
     // With fewer data sets than variants, only as many shadings as data
     // sets are drawn (each data set uses one shading per view anyway).
     let v = exp.shading_variants.min(exp.datasets);
+    // The shadings, each through the sensor's optics (blur).
     let shadings: Vec<RgbImage> = if v > 0 && !range.is_empty() {
         (0..steps * v)
             .into_par_iter()
@@ -240,7 +241,12 @@ pub fn object_raw_data_range(
                 let seed =
                     view_seed(exp.seed ^ SHADING_SALT, &model.name, s).wrapping_add(k as u64);
                 let mut rng = ChaCha8Rng::seed_from_u64(seed);
-                jittered_shading(model, cam, s, &noise, &mut rng)
+                // Blurred once here, not at each of the data sets' views
+                // that pick it (the optics are deterministic).
+                blur(
+                    jittered_shading(model, cam, s, &noise, &mut rng),
+                    noise.blur_sigma,
+                )
             })
             .collect()
     } else {
@@ -254,7 +260,7 @@ pub fn object_raw_data_range(
             let img = if v > 0 {
                 let mut rng = ChaCha8Rng::seed_from_u64(view_seed(seed, &model.name, s));
                 let pick = rng.random_range(0..v);
-                apply_sensor(shadings[s as usize * v + pick].clone(), &noise, &mut rng)?
+                apply_sensor_to_blurred(shadings[s as usize * v + pick].clone(), &noise, &mut rng)?
             } else {
                 render_view(model, cam, s, &noise, seed)?
             };

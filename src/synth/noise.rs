@@ -135,7 +135,19 @@ pub fn standard_normal(rng: &mut ChaCha8Rng) -> f64 {
 /// stage is its own function ([`blur`], [`add_noise`], [`jpeg_round_trip`])
 /// so that `benches/synth.rs` can time them one by one.
 pub fn apply_sensor(img: RgbImage, noise: &SensorNoise, rng: &mut ChaCha8Rng) -> Result<RgbImage> {
-    let mut img = blur(img, noise.blur_sigma);
+    apply_sensor_to_blurred(blur(img, noise.blur_sigma), noise, rng)
+}
+
+/// [`apply_sensor`] after the optics: `img` already [`blur`]red with
+/// `noise.blur_sigma`, then the additive noise and the JPEG round trip.
+/// The blur draws nothing from `rng`, so `apply_sensor(img, …)` is
+/// `apply_sensor_to_blurred(blur(img, σ), …)` byte for byte: a shading
+/// that many views share is blurred once (`experiment::images`, issue #16).
+pub fn apply_sensor_to_blurred(
+    mut img: RgbImage,
+    noise: &SensorNoise,
+    rng: &mut ChaCha8Rng,
+) -> Result<RgbImage> {
     add_noise(&mut img, noise.gaussian_sigma, rng);
     match noise.jpeg_quality {
         Some(q) => jpeg_round_trip(&img, q),
