@@ -1003,6 +1003,16 @@ fn classify_unshadowed(
     let mut comps = component_stats(labels, n, w, h, planes, known_background, fit);
     // Background before any joining: border-connected or known.
     let border: Vec<bool> = comps.iter().map(|c| c.background).collect();
+    // The floor's colour: the mean of those components (for the shadow
+    // rule's `shadow_against_floor`).
+    let mut floor = Component::default();
+    for c in comps.iter().filter(|c| c.background) {
+        floor.area += c.area;
+        for (s, x) in floor.sums.iter_mut().zip(c.sums) {
+            *s += x;
+        }
+    }
+    let floor = (floor.area > 0).then(|| floor.mean(planes.len().min(3)));
     let pairs = adjacent_pairs(labels, w as usize, h as usize);
     let np = if planes.len() == 3 { 3 } else { 1 };
     if t.region_fit_first && t.region_boundary_step == BoundaryStep::Fit {
@@ -1031,7 +1041,17 @@ fn classify_unshadowed(
         for r in root.iter_mut() {
             *r = second[*r];
         }
-        return classify_background(comps, root, &pairs, &border, labels, (w, h), planes, t);
+        return classify_background(
+            comps,
+            root,
+            &pairs,
+            &border,
+            floor,
+            labels,
+            (w, h),
+            planes,
+            t,
+        );
     }
     let mut root = merge_low_contrast(&mut comps, &pairs, np, t);
     match t.region_boundary_step {
@@ -1052,19 +1072,30 @@ fn classify_unshadowed(
             t,
         ),
     }
-    classify_background(comps, root, &pairs, &border, labels, (w, h), planes, t)
+    classify_background(
+        comps,
+        root,
+        &pairs,
+        &border,
+        floor,
+        labels,
+        (w, h),
+        planes,
+        t,
+    )
 }
 
 /// The floor model and the cast shadows of [`classify`] on joined
 /// components (`root`: the root of every component; `pairs`: the
 /// neighbouring components before joining; `border`: the components that
-/// were background before joining).
+/// were background before joining; `floor`: their mean colour).
 #[allow(clippy::too_many_arguments)]
 fn classify_background(
     mut comps: Vec<Component>,
     root: Vec<usize>,
     pairs: &[(u32, u32)],
     border: &[bool],
+    floor: Option<[f32; 3]>,
     labels: &[u32],
     (w, h): (u32, u32),
     planes: &[GrayImage],
@@ -1104,9 +1135,17 @@ fn join_shadows(comps: &mut [Component], pairs: &[(u32, u32)], planes: usize, t:
             for &(a, b) in pairs {
                 let (a, b) = (a as usize, b as usize);
                 for (x, y) in [(a, b), (b, a)] {
+                    // The shadow's floor: the background neighbour's
+                    // colour, or with `shadow_against_floor` the floor's
+                    // (a face wrongly made background casts no "shadow"
+                    // onto the darker faces of its paint).
+                    let of = match floor {
+                        Some(f) if t.shadow_against_floor => f,
+                        _ => comps[y].mean(3),
+                    };
                     if !comps[x].background
                         && comps[y].background
-                        && is_shadow_of(comps[x].mean(3), comps[y].mean(3), t)
+                        && is_shadow_of(comps[x].mean(3), of, t)
                     {
                         comps[x].background = true;
                         changed = true;
@@ -1263,6 +1302,53 @@ pub struct CountedRegion {
     pub mean: [f32; 3],
 }
 
+/// The boundary pixels (label 0) each component is given for its area
+/// (`region_area_share_px`): `radius` passes of a 4-connected dilation of
+/// the labels into the boundary, each boundary pixel taking the label of
+/// the first already-labelled neighbour (left, up, right, down) of the
+/// previous pass — the nearest component in 4-connected steps, ties to
+/// that order. Per label (index = label, 0 unused), the number of boundary
+/// pixels given to it. Written here (a bounded multi-source breadth-first
+/// spread; imageproc's distance transform gives no nearest label).
+pub fn boundary_share(labels: &[u32], w: usize, h: usize, n: u32, radius: u32) -> Vec<u32> {
+    let mut share = vec![0u32; n as usize + 1];
+    if radius == 0 || w == 0 || h == 0 || labels.len() != w * h {
+        return share;
+    }
+    let mut cur = labels.to_vec();
+    let mut next = cur.clone();
+    for _ in 0..radius {
+        let mut grew = false;
+        for y in 0..h {
+            for x in 0..w {
+                let i = y * w + x;
+                if cur[i] != 0 {
+                    continue;
+                }
+                let l = [
+                    (x > 0).then(|| cur[i - 1]),
+                    (y > 0).then(|| cur[i - w]),
+                    (x + 1 < w).then(|| cur[i + 1]),
+                    (y + 1 < h).then(|| cur[i + w]),
+                ]
+                .into_iter()
+                .flatten()
+                .find(|&l| l != 0);
+                if let Some(l) = l {
+                    next[i] = l;
+                    share[l as usize] += 1;
+                    grew = true;
+                }
+            }
+        }
+        if !grew {
+            break;
+        }
+        cur.copy_from_slice(&next);
+    }
+    share
+}
+
 /// The regions [`count_labelled`] counts, by smallest label.
 pub fn counted_regions(
     labels: &[u32],
@@ -1278,11 +1364,49 @@ pub fn counted_regions(
     }
     let np = if planes.len() == 3 { 3 } else { 1 };
     let (comps, root) = classify(labels, n, (w, h), planes, known_background, t);
+    // The area the min-area test reads: the interior plus the boundary
+    // pixels given to the region's components.
+    let mut full: Vec<u32> = comps.iter().map(|c| c.area).collect();
+    if t.region_area_share_px > 0 {
+        let share = boundary_share(labels, w as usize, h as usize, n, t.region_area_share_px);
+        let mut with_share = full.clone();
+        for (l, &s) in share.iter().enumerate().skip(1) {
+            if let Some(f) = root.get(l).and_then(|&r| with_share.get_mut(r)) {
+                *f += s;
+            }
+        }
+        // A region below the min area by its interior that borders one
+        // region only is a spot on it (a grain of the floor, a highlight
+        // on a face), not a thin face between two others: its share does
+        // not count.
+        let mut first_neighbour = vec![usize::MAX; comps.len()];
+        let mut two = vec![false; comps.len()];
+        for (a, b) in adjacent_pairs(labels, w as usize, h as usize) {
+            // Every background region is one neighbour: the floor.
+            let id = |r: usize| if comps[r].background { 0 } else { r };
+            let (ra, rb) = (root[a as usize], root[b as usize]);
+            if ra == rb || id(ra) == id(rb) {
+                continue;
+            }
+            for (x, y) in [(ra, id(rb)), (rb, id(ra))] {
+                match first_neighbour[x] {
+                    usize::MAX => first_neighbour[x] = y,
+                    f if f != y => two[x] = true,
+                    _ => {}
+                }
+            }
+        }
+        for (i, f) in full.iter_mut().enumerate() {
+            if two[i] {
+                *f = with_share[i];
+            }
+        }
+    }
     let mut out: Vec<CountedRegion> = comps
         .iter()
         .enumerate()
         .skip(1)
-        .filter(|&(i, c)| root[i] == i && !c.background && c.area >= cfg.min_region_area_px)
+        .filter(|&(i, c)| root[i] == i && !c.background && full[i] >= cfg.min_region_area_px)
         .map(|(i, c)| CountedRegion {
             label: i as u32,
             labels: Vec::new(),
@@ -1486,6 +1610,90 @@ mod tests {
         known[2 * 12 + 8] = true;
         assert_eq!(
             count_labelled(&labels, 3, (w, h), &planes, Some(&known), &cfg, &t),
+            0
+        );
+    }
+
+    #[test]
+    fn a_thin_face_counts_by_its_share_of_the_boundary_band_and_a_spot_does_not() {
+        // 40×20 by hand: the border floor (label 1, grey 150); a red face
+        // (2: rows 5–10, 18×6 = 108 px); below it, across a boundary band
+        // of 2 rows, a thin blue face (3: row 13, 18 px: a sliver whose
+        // band took the rest); boundary rows 14–16 down to the floor; and
+        // in the floor a bright spot (4: 4×4 = 16 px inside a 2-px ring).
+        let (labels, planes) = labelled_rgb(40, 20, |x, y| match (x, y) {
+            (6..=23, 5..=10) => (2, [200, 60, 60]),
+            (6..=23, 13) => (3, [60, 60, 200]),
+            (4..=25, 3..=16) => (0, [0, 0, 0]),
+            (31..=34, 7..=10) => (4, [230, 230, 230]),
+            (29..=36, 5..=12) => (0, [0, 0, 0]),
+            _ => (1, [150, 150, 150]),
+        });
+        let (w, h) = (40u32, 20u32);
+        let cfg = DetectorConfig {
+            min_region_area_px: 60,
+            ..Default::default()
+        };
+        let share = |px: u32| DetectorTuning {
+            region_area_share_px: px,
+            ..DetectorTuning::default()
+        };
+        let count = |cfg: &DetectorConfig, t: &DetectorTuning| {
+            count_labelled(&labels, 4, (w, h), &planes, None, cfg, t)
+        };
+        // The interior alone: the sliver's 18 px are below the min area.
+        assert_eq!(count(&cfg, &share(0)), 1);
+        // With its band (rows 12, 14 and 15, and the ends) it is a face.
+        assert_eq!(count(&cfg, &share(2)), 2);
+        let bands = boundary_share(&labels, w as usize, h as usize, 4, 2);
+        assert!(bands[3] + 18 >= 60 && bands[3] <= 3 * 22 + 4, "{bands:?}");
+        // The spot: 16 px inside, its inner ring (16 px more) given to it,
+        // but it borders the floor only: a grain of the floor, no face,
+        // whatever its share — with a min area of 20 it is not counted
+        // (the face and the sliver are), with one of 16 its interior alone
+        // counts it.
+        assert!(bands[4] >= 16, "{bands:?}");
+        let small = |a: u32| DetectorConfig {
+            min_region_area_px: a,
+            ..Default::default()
+        };
+        assert_eq!(count(&small(20), &share(2)), 2);
+        assert_eq!(count(&small(16), &share(2)), 3);
+    }
+
+    #[test]
+    fn a_shadow_is_darker_floor_not_a_darker_face_beside_a_background_face() {
+        // 40×12: the border floor (1, grey) takes most of the border; an
+        // olive face (2) touches the border (so it is background, like a
+        // face joined to the floor) and beside it a darker face of the
+        // same paint (3), which does not.
+        let (w, h) = (40u32, 12u32);
+        let olive = [150u8, 150, 80];
+        let (labels, planes) = labelled_rgb(w, h, |x, y| match (x, y) {
+            (0..=5, 3..=8) => (2, olive),
+            (9..=14, 3..=8) => (3, olive.map(|c| (c as f32 * 0.6) as u8)),
+            (6..=8, 2..=9) | (9..=15, 2) | (9..=15, 9) | (15, 2..=9) => (0, [0, 0, 0]),
+            (0..=5, 2) | (0..=5, 9) => (0, [0, 0, 0]),
+            _ => (1, [140, 140, 140]),
+        });
+        let cfg = DetectorConfig {
+            min_region_area_px: 1,
+            ..Default::default()
+        };
+        let t = DetectorTuning::default();
+        assert!(t.shadow_against_floor);
+        // Against the floor's colour: olive is no darker grey, a face.
+        assert_eq!(
+            count_labelled(&labels, 3, (w, h), &planes, None, &cfg, &t),
+            1
+        );
+        // Against the background face beside it: its "shadow".
+        let old = DetectorTuning {
+            shadow_against_floor: false,
+            ..t
+        };
+        assert_eq!(
+            count_labelled(&labels, 3, (w, h), &planes, None, &cfg, &old),
             0
         );
     }
@@ -1726,6 +1934,47 @@ mod tests {
                 Luma([if (s >> 61) < density { 255 } else { 0 }])
             });
             proptest::prop_assert_eq!(component_areas(&m), component_areas_imageproc(&m));
+        }
+
+        /// `boundary_share` gives each boundary pixel within `radius`
+        /// 4-connected steps (= Manhattan distance: a nearer labelled pixel
+        /// would be met first) of a labelled pixel to one of the nearest
+        /// labels, and no other pixel to any.
+        #[test]
+        fn boundary_share_gives_each_near_boundary_pixel_to_a_nearest_label(w in 1usize..16, h in 1usize..16, seed in 0u64..10_000, radius in 0u32..5) {
+            let mut s = seed;
+            let labels: Vec<u32> = (0..w * h)
+                .map(|_| {
+                    s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                    [0u32, 0, 0, 0, 1, 2, 3][(s >> 61) as usize % 7]
+                })
+                .collect();
+            let share = boundary_share(&labels, w, h, 3, radius);
+            // Per label: the boundary pixels it is a nearest label of.
+            let mut bound = [0u32; 4];
+            let mut total = 0u32;
+            for i in (0..w * h).filter(|&i| labels[i] == 0) {
+                let (x, y) = ((i % w) as i64, (i / w) as i64);
+                let d = |j: usize| (x - (j % w) as i64).abs() + (y - (j / w) as i64).abs();
+                let Some(best) = (0..w * h).filter(|&j| labels[j] != 0).map(d).min() else {
+                    continue;
+                };
+                if best > radius as i64 {
+                    continue;
+                }
+                total += 1;
+                let mut seen = [false; 4];
+                for j in (0..w * h).filter(|&j| labels[j] != 0 && d(j) == best) {
+                    seen[labels[j] as usize] = true;
+                }
+                for l in 1..4 {
+                    bound[l] += u32::from(seen[l]);
+                }
+            }
+            proptest::prop_assert_eq!(share.iter().sum::<u32>(), total);
+            for l in 1..4 {
+                proptest::prop_assert!(share[l] <= bound[l], "{:?} {:?}", share, bound);
+            }
         }
 
         /// The separable window OR of `background_pixels` is the OR over
