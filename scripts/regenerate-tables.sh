@@ -15,7 +15,8 @@
 # instead (the largest scale whose full run fits 10 minutes).
 # The baselines AND the builder (decision rule incl. the ASSOC decoder,
 # Θmin, T2–T4, λ_d, a prior ASSOC learned on the tuning seeds' truth) are
-# tuned on the tuning seeds by mean site accuracy (issue #15); the untuned
+# tuned on the tuning seeds by mean site accuracy (issue #15; a point with
+# the prior is scored on each tuning set with the prior of the others); the untuned
 # builder defaults are reported beside. Table III has Potts by ICM and by
 # alpha-expansion. docs/tables.md's first section quotes a reduced run
 # (--datasets-i 4 --datasets-ii 4 --no-report).
