@@ -979,11 +979,26 @@ pub fn count_labelled(
 fn classify(
     labels: &[u32],
     n: u32,
-    (w, h): (u32, u32),
+    size: (u32, u32),
     planes: &[GrayImage],
     known_background: Option<&[bool]>,
     t: &DetectorTuning,
 ) -> (Vec<Component>, Vec<usize>) {
+    let (mut comps, root, pairs, floor) =
+        classify_unshadowed(labels, n, size, planes, known_background, t);
+    join_shadows(&mut comps, &pairs, floor, planes.len(), t);
+    (comps, root)
+}
+
+/// [`classify`] up to the cast-shadow rule ([`Unshadowed`]).
+fn classify_unshadowed(
+    labels: &[u32],
+    n: u32,
+    (w, h): (u32, u32),
+    planes: &[GrayImage],
+    known_background: Option<&[bool]>,
+    t: &DetectorTuning,
+) -> Unshadowed {
     let fit = t.region_boundary_step == BoundaryStep::Fit;
     let mut comps = component_stats(labels, n, w, h, planes, known_background, fit);
     // Background before any joining: border-connected or known.
@@ -1085,7 +1100,7 @@ fn classify_background(
     (w, h): (u32, u32),
     planes: &[GrayImage],
     t: &DetectorTuning,
-) -> (Vec<Component>, Vec<usize>) {
+) -> Unshadowed {
     // The pairs between the joined regions.
     let mut pairs: Vec<(u32, u32)> = pairs
         .iter()
@@ -1100,10 +1115,36 @@ fn classify_background(
     if planes.len() == 3 && t.floor_model {
         floor_model(&mut comps, &root, border, labels, (w, h), planes, t);
     }
-    if planes.len() == 3 && t.shadow_min_ratio < 1.0 {
+    (comps, root, pairs, floor)
+}
+
+/// What [`classify`] has before the cast-shadow rule: the joined
+/// components, the root of every component, the pairs of neighbouring
+/// joined components and the floor's mean colour. The rule is the only
+/// step that reads `shadow_min_ratio` and `shadow_against_floor` (issue
+/// #16: the views' two background masks share the rest,
+/// [`background_pixels_each`]).
+type Unshadowed = (
+    Vec<Component>,
+    Vec<usize>,
+    Vec<(u32, u32)>,
+    Option<[f32; 3]>,
+);
+
+/// The cast-shadow rule of [`classify`] (colour views, three `planes`):
+/// every component that [`is_shadow_of`] a neighbouring background
+/// component (`pairs`) joins the background, until none does.
+fn join_shadows(
+    comps: &mut [Component],
+    pairs: &[(u32, u32)],
+    floor: Option<[f32; 3]>,
+    planes: usize,
+    t: &DetectorTuning,
+) {
+    if planes == 3 && t.shadow_min_ratio < 1.0 {
         loop {
             let mut changed = false;
-            for &(a, b) in &pairs {
+            for &(a, b) in pairs {
                 let (a, b) = (a as usize, b as usize);
                 for (x, y) in [(a, b), (b, a)] {
                     // The shadow's floor: the background neighbour's
@@ -1128,7 +1169,6 @@ fn classify_background(
             }
         }
     }
-    (comps, root)
 }
 
 /// Distance (pixels) within which a boundary pixel looks for labelled
@@ -1148,13 +1188,64 @@ pub fn background_pixels(
     known_background: Option<&[bool]>,
     t: &DetectorTuning,
 ) -> Vec<bool> {
-    let (labels, n) = label_view(grad, edge, planes, known_background, t);
+    let mut masks = background_pixels_each(grad, edge, planes, known_background, &[t]);
+    masks.pop().unwrap_or_default()
+}
+
+/// [`background_pixels`] with each of `tunings`, one mask each. Tunings
+/// that differ from the first in `shadow_min_ratio` only (the lines' floor
+/// and the circles', [`super::line_floor_tuning`]) share the labelling
+/// and the classification up to the cast-shadow rule, the one step that
+/// reads it (issue #16: the two masks of a colour view were two whole
+/// classifications); any other is computed on its own. The same masks as
+/// one [`background_pixels`] call per tuning (a test).
+pub fn background_pixels_each(
+    grad: &Gradient,
+    edge: Option<&GrayImage>,
+    planes: &[GrayImage],
+    known_background: Option<&[bool]>,
+    tunings: &[&DetectorTuning],
+) -> Vec<Vec<bool>> {
+    let Some(&first) = tunings.first() else {
+        return Vec::new();
+    };
     let (w, h) = (grad.width, grad.height);
+    let (labels, n) = label_view(grad, edge, planes, known_background, first);
     if labels.len() != w as usize * h as usize {
-        return vec![false; w as usize * h as usize];
+        return vec![vec![false; w as usize * h as usize]; tunings.len()];
     }
-    let (comps, root) = classify(&labels, n, (w, h), planes, known_background, t);
-    let (w, h) = (w as usize, h as usize);
+    let shares = |t: &DetectorTuning| {
+        *t == DetectorTuning {
+            shadow_min_ratio: t.shadow_min_ratio,
+            shadow_against_floor: t.shadow_against_floor,
+            ..first.clone()
+        }
+    };
+    let unshadowed = classify_unshadowed(&labels, n, (w, h), planes, known_background, first);
+    tunings
+        .iter()
+        .map(|&t| {
+            if !shares(t) {
+                return background_pixels_each(grad, edge, planes, known_background, &[t])
+                    .pop()
+                    .unwrap_or_default();
+            }
+            let (comps, root, pairs, floor) = &unshadowed;
+            let mut comps = comps.clone();
+            join_shadows(&mut comps, pairs, *floor, planes.len(), t);
+            background_mask(&labels, &comps, root, w as usize, h as usize)
+        })
+        .collect()
+}
+
+/// The mask of [`background_pixels`] from a classified labelling.
+fn background_mask(
+    labels: &[u32],
+    comps: &[Component],
+    root: &[usize],
+    w: usize,
+    h: usize,
+) -> Vec<bool> {
     // Per pixel: 0 boundary, 1 background, 2 other (a region's label).
     let kind: Vec<u8> = (0..comps.len())
         .map(|l| match l {
@@ -1485,7 +1576,8 @@ mod tests {
                 let (l, c) = at(x, y);
                 labels[i] = l;
                 for (p, v) in planes.iter_mut().zip(c) {
-                    p.as_mut()[i] = v;
+                    let px: &mut [u8] = p;
+                    px[i] = v;
                 }
             }
         }
@@ -1532,6 +1624,90 @@ mod tests {
         known[2 * 12 + 8] = true;
         assert_eq!(
             count_labelled(&labels, 3, (w, h), &planes, Some(&known), &cfg, &t),
+            0
+        );
+    }
+
+    #[test]
+    fn a_thin_face_counts_by_its_share_of_the_boundary_band_and_a_spot_does_not() {
+        // 40×20 by hand: the border floor (label 1, grey 150); a red face
+        // (2: rows 5–10, 18×6 = 108 px); below it, across a boundary band
+        // of 2 rows, a thin blue face (3: row 13, 18 px: a sliver whose
+        // band took the rest); boundary rows 14–16 down to the floor; and
+        // in the floor a bright spot (4: 4×4 = 16 px inside a 2-px ring).
+        let (labels, planes) = labelled_rgb(40, 20, |x, y| match (x, y) {
+            (6..=23, 5..=10) => (2, [200, 60, 60]),
+            (6..=23, 13) => (3, [60, 60, 200]),
+            (4..=25, 3..=16) => (0, [0, 0, 0]),
+            (31..=34, 7..=10) => (4, [230, 230, 230]),
+            (29..=36, 5..=12) => (0, [0, 0, 0]),
+            _ => (1, [150, 150, 150]),
+        });
+        let (w, h) = (40u32, 20u32);
+        let cfg = DetectorConfig {
+            min_region_area_px: 60,
+            ..Default::default()
+        };
+        let share = |px: u32| DetectorTuning {
+            region_area_share_px: px,
+            ..DetectorTuning::default()
+        };
+        let count = |cfg: &DetectorConfig, t: &DetectorTuning| {
+            count_labelled(&labels, 4, (w, h), &planes, None, cfg, t)
+        };
+        // The interior alone: the sliver's 18 px are below the min area.
+        assert_eq!(count(&cfg, &share(0)), 1);
+        // With its band (rows 12, 14 and 15, and the ends) it is a face.
+        assert_eq!(count(&cfg, &share(2)), 2);
+        let bands = boundary_share(&labels, w as usize, h as usize, 4, 2);
+        assert!(bands[3] + 18 >= 60 && bands[3] <= 3 * 22 + 4, "{bands:?}");
+        // The spot: 16 px inside, its inner ring (16 px more) given to it,
+        // but it borders the floor only: a grain of the floor, no face,
+        // whatever its share — with a min area of 20 it is not counted
+        // (the face and the sliver are), with one of 16 its interior alone
+        // counts it.
+        assert!(bands[4] >= 16, "{bands:?}");
+        let small = |a: u32| DetectorConfig {
+            min_region_area_px: a,
+            ..Default::default()
+        };
+        assert_eq!(count(&small(20), &share(2)), 2);
+        assert_eq!(count(&small(16), &share(2)), 3);
+    }
+
+    #[test]
+    fn a_shadow_is_darker_floor_not_a_darker_face_beside_a_background_face() {
+        // 40×12: the border floor (1, grey) takes most of the border; an
+        // olive face (2) touches the border (so it is background, like a
+        // face joined to the floor) and beside it a darker face of the
+        // same paint (3), which does not.
+        let (w, h) = (40u32, 12u32);
+        let olive = [150u8, 150, 80];
+        let (labels, planes) = labelled_rgb(w, h, |x, y| match (x, y) {
+            (0..=5, 3..=8) => (2, olive),
+            (9..=14, 3..=8) => (3, olive.map(|c| (c as f32 * 0.6) as u8)),
+            (6..=8, 2..=9) | (9..=15, 2) | (9..=15, 9) | (15, 2..=9) => (0, [0, 0, 0]),
+            (0..=5, 2) | (0..=5, 9) => (0, [0, 0, 0]),
+            _ => (1, [140, 140, 140]),
+        });
+        let cfg = DetectorConfig {
+            min_region_area_px: 1,
+            ..Default::default()
+        };
+        let t = DetectorTuning::default();
+        assert!(t.shadow_against_floor);
+        // Against the floor's colour: olive is no darker grey, a face.
+        assert_eq!(
+            count_labelled(&labels, 3, (w, h), &planes, None, &cfg, &t),
+            1
+        );
+        // Against the background face beside it: its "shadow".
+        let old = DetectorTuning {
+            shadow_against_floor: false,
+            ..t
+        };
+        assert_eq!(
+            count_labelled(&labels, 3, (w, h), &planes, None, &cfg, &old),
             0
         );
     }
@@ -1724,6 +1900,41 @@ mod tests {
         );
     }
 
+    #[test]
+    fn shared_background_masks_equal_one_classification_each() {
+        // Rendered colour views (an aircraft with its cast shadow, a
+        // polyhedron): the circles' tuning, the lines' (no shadow rule)
+        // and one differing elsewhere (not shared), against one
+        // `background_pixels` call each.
+        use crate::features::edges::{canny_reusing, gradient_planes, smoothed_gradient_of};
+        use crate::synth::{model_by_name, render_view, NoiseLevel, SensorNoise, TurntableCamera};
+        let cam = TurntableCamera::default();
+        let t = DetectorTuning::default();
+        let lines = super::super::line_floor_tuning(&t);
+        let other = DetectorTuning {
+            region_gradient_threshold: t.region_gradient_threshold * 1.5,
+            ..t.clone()
+        };
+        let noise = SensorNoise::level(NoiseLevel::Medium);
+        let mut differ = 0;
+        for (name, step) in [("plane_2", 37), ("plane_2", 150), ("O6", 11)] {
+            let model = model_by_name(name).expect("a built-in model");
+            let img = render_view(&model, &cam, step, &noise, 1).expect("renders");
+            let planes = crate::features::scene::view_planes(&img, true);
+            let gp = gradient_planes(&planes, t.colour_gradient_weight);
+            let grad = smoothed_gradient_of(&gp, t.smoothing_sigma);
+            let edge = canny_reusing(&gp, &grad, t.smoothing_sigma, &t);
+            for e in [None, Some(&edge)] {
+                let each = background_pixels_each(&grad, e, &planes, None, &[&t, &lines, &other]);
+                let one = |t| background_pixels(&grad, e, &planes, None, t);
+                assert_eq!(each, [one(&t), one(&lines), one(&other)]);
+                differ += usize::from(each[0] != each[1]);
+            }
+        }
+        // The shadow rule changes some mask: the sharing is exercised.
+        assert!(differ > 0, "the shadow rule changed no mask");
+    }
+
     proptest::proptest! {
         /// Our labelling gives imageproc's component areas on random
         /// masks (sparse to dense). Sides from 2: imageproc's labelling
@@ -1737,6 +1948,47 @@ mod tests {
                 Luma([if (s >> 61) < density { 255 } else { 0 }])
             });
             proptest::prop_assert_eq!(component_areas(&m), component_areas_imageproc(&m));
+        }
+
+        /// `boundary_share` gives each boundary pixel within `radius`
+        /// 4-connected steps (= Manhattan distance: a nearer labelled pixel
+        /// would be met first) of a labelled pixel to one of the nearest
+        /// labels, and no other pixel to any.
+        #[test]
+        fn boundary_share_gives_each_near_boundary_pixel_to_a_nearest_label(w in 1usize..16, h in 1usize..16, seed in 0u64..10_000, radius in 0u32..5) {
+            let mut s = seed;
+            let labels: Vec<u32> = (0..w * h)
+                .map(|_| {
+                    s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                    [0u32, 0, 0, 0, 1, 2, 3][(s >> 61) as usize % 7]
+                })
+                .collect();
+            let share = boundary_share(&labels, w, h, 3, radius);
+            // Per label: the boundary pixels it is a nearest label of.
+            let mut bound = [0u32; 4];
+            let mut total = 0u32;
+            for i in (0..w * h).filter(|&i| labels[i] == 0) {
+                let (x, y) = ((i % w) as i64, (i / w) as i64);
+                let d = |j: usize| (x - (j % w) as i64).abs() + (y - (j / w) as i64).abs();
+                let Some(best) = (0..w * h).filter(|&j| labels[j] != 0).map(d).min() else {
+                    continue;
+                };
+                if best > radius as i64 {
+                    continue;
+                }
+                total += 1;
+                let mut seen = [false; 4];
+                for j in (0..w * h).filter(|&j| labels[j] != 0 && d(j) == best) {
+                    seen[labels[j] as usize] = true;
+                }
+                for l in 1..4 {
+                    bound[l] += u32::from(seen[l]);
+                }
+            }
+            proptest::prop_assert_eq!(share.iter().sum::<u32>(), total);
+            for l in 1..4 {
+                proptest::prop_assert!(share[l] <= bound[l], "{:?} {:?}", share, bound);
+            }
         }
 
         /// The separable window OR of `background_pixels` is the OR over
