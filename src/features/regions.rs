@@ -984,9 +984,9 @@ fn classify(
     known_background: Option<&[bool]>,
     t: &DetectorTuning,
 ) -> (Vec<Component>, Vec<usize>) {
-    let (mut comps, root, pairs) =
+    let (mut comps, root, pairs, floor) =
         classify_unshadowed(labels, n, size, planes, known_background, t);
-    join_shadows(&mut comps, &pairs, planes.len(), t);
+    join_shadows(&mut comps, &pairs, floor, planes.len(), t);
     (comps, root)
 }
 
@@ -1115,20 +1115,33 @@ fn classify_background(
     if planes.len() == 3 && t.floor_model {
         floor_model(&mut comps, &root, border, labels, (w, h), planes, t);
     }
-    (comps, root, pairs)
+    (comps, root, pairs, floor)
 }
 
 /// What [`classify`] has before the cast-shadow rule: the joined
 /// components, the root of every component and the pairs of neighbouring
-/// joined components. The rule is the only step that reads
+/// joined components, and the floor's colour (the shadow rule's
+/// `shadow_against_floor`). The rule is the only step that reads
 /// `shadow_min_ratio` (issue #16: the views' two background masks share
 /// the rest, [`background_pixels_each`]).
-type Unshadowed = (Vec<Component>, Vec<usize>, Vec<(u32, u32)>);
+type Unshadowed = (
+    Vec<Component>,
+    Vec<usize>,
+    Vec<(u32, u32)>,
+    Option<[f32; 3]>,
+);
 
 /// The cast-shadow rule of [`classify`] (colour views, three `planes`):
 /// every component that [`is_shadow_of`] a neighbouring background
-/// component (`pairs`) joins the background, until none does.
-fn join_shadows(comps: &mut [Component], pairs: &[(u32, u32)], planes: usize, t: &DetectorTuning) {
+/// component (`pairs`) joins the background, until none does; `floor`
+/// the floor's colour.
+fn join_shadows(
+    comps: &mut [Component],
+    pairs: &[(u32, u32)],
+    floor: Option<[f32; 3]>,
+    planes: usize,
+    t: &DetectorTuning,
+) {
     if planes == 3 && t.shadow_min_ratio < 1.0 {
         loop {
             let mut changed = false;
@@ -1217,9 +1230,9 @@ pub fn background_pixels_each(
                     .pop()
                     .unwrap_or_default();
             }
-            let (comps, root, pairs) = &unshadowed;
+            let (comps, root, pairs, floor) = &unshadowed;
             let mut comps = comps.clone();
-            join_shadows(&mut comps, pairs, planes.len(), t);
+            join_shadows(&mut comps, pairs, *floor, planes.len(), t);
             background_mask(&labels, &comps, root, w as usize, h as usize)
         })
         .collect()
