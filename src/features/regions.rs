@@ -1015,7 +1015,7 @@ fn classify_unshadowed(
     let floor = (floor.area > 0).then(|| floor.mean(planes.len().min(3)));
     let pairs = adjacent_pairs(labels, w as usize, h as usize);
     let np = if planes.len() == 3 { 3 } else { 1 };
-    if t.region_fit_first && t.region_boundary_step == BoundaryStep::Fit {
+    let root = if t.region_fit_first && t.region_boundary_step == BoundaryStep::Fit {
         // Pieces of one face first (by the step on their boundary), then
         // the truth's rule on the joined faces (by their mean greys).
         let mut root: Vec<usize> = (0..comps.len()).collect();
@@ -1027,51 +1027,34 @@ fn classify_unshadowed(
             np == 3,
             t,
         );
-        let mut joined: Vec<(u32, u32)> = pairs
-            .iter()
-            .map(|&(a, b)| {
-                let (a, b) = (root[a as usize] as u32, root[b as usize] as u32);
-                (a.min(b), a.max(b))
-            })
-            .filter(|(a, b)| a != b)
-            .collect();
-        joined.sort_unstable();
-        joined.dedup();
+        let joined = joined_pairs(&pairs, &root);
         let second = merge_low_contrast(&mut comps, &joined, np, t);
         for r in root.iter_mut() {
             *r = second[*r];
         }
-        return classify_background(
-            comps,
-            root,
-            &pairs,
-            &border,
-            floor,
-            labels,
-            (w, h),
-            planes,
-            t,
-        );
-    }
-    let mut root = merge_low_contrast(&mut comps, &pairs, np, t);
-    match t.region_boundary_step {
-        BoundaryStep::Fit => merge_boundary_fit(
-            &mut comps,
-            &mut root,
-            labels,
-            (w as usize, h as usize),
-            np == 3,
-            t,
-        ),
-        BoundaryStep::Samples => merge_boundary_contrast(
-            &mut comps,
-            &mut root,
-            labels,
-            (w as usize, h as usize),
-            planes,
-            t,
-        ),
-    }
+        root
+    } else {
+        let mut root = merge_low_contrast(&mut comps, &pairs, np, t);
+        match t.region_boundary_step {
+            BoundaryStep::Fit => merge_boundary_fit(
+                &mut comps,
+                &mut root,
+                labels,
+                (w as usize, h as usize),
+                np == 3,
+                t,
+            ),
+            BoundaryStep::Samples => merge_boundary_contrast(
+                &mut comps,
+                &mut root,
+                labels,
+                (w as usize, h as usize),
+                planes,
+                t,
+            ),
+        }
+        root
+    };
     classify_background(
         comps,
         root,
@@ -1083,6 +1066,22 @@ fn classify_unshadowed(
         planes,
         t,
     )
+}
+
+/// The distinct pairs of neighbouring joined regions (`root`: the root of
+/// every component), each as (smaller, larger) root, sorted.
+fn joined_pairs(pairs: &[(u32, u32)], root: &[usize]) -> Vec<(u32, u32)> {
+    let mut joined: Vec<(u32, u32)> = pairs
+        .iter()
+        .map(|&(a, b)| {
+            let (a, b) = (root[a as usize] as u32, root[b as usize] as u32);
+            (a.min(b), a.max(b))
+        })
+        .filter(|(a, b)| a != b)
+        .collect();
+    joined.sort_unstable();
+    joined.dedup();
+    joined
 }
 
 /// The floor model and the cast shadows of [`classify`] on joined
@@ -1102,16 +1101,7 @@ fn classify_background(
     t: &DetectorTuning,
 ) -> Unshadowed {
     // The pairs between the joined regions.
-    let mut pairs: Vec<(u32, u32)> = pairs
-        .iter()
-        .map(|&(a, b)| {
-            let (a, b) = (root[a as usize] as u32, root[b as usize] as u32);
-            (a.min(b), a.max(b))
-        })
-        .filter(|(a, b)| a != b)
-        .collect();
-    pairs.sort_unstable();
-    pairs.dedup();
+    let pairs = joined_pairs(pairs, &root);
     if planes.len() == 3 && t.floor_model {
         floor_model(&mut comps, &root, border, labels, (w, h), planes, t);
     }
