@@ -182,20 +182,13 @@ fn miss_cause(
         return 7;
     }
     if std::env::var("DIAG_PIECES").is_ok() {
-        for p in &pieces {
+        for (what, p) in pieces
+            .iter()
+            .map(|p| ("piece", p))
+            .chain(merged.iter().map(|p| ("merged", p)))
+        {
             println!(
-                "    piece ({:.1},{:.1})-({:.1},{:.1}) len {:.1} ang {:.1}",
-                p.a[0],
-                p.a[1],
-                p.b[0],
-                p.b[1],
-                p.length(),
-                p.angle_deg()
-            );
-        }
-        for p in &merged {
-            println!(
-                "    merged ({:.1},{:.1})-({:.1},{:.1}) len {:.1} ang {:.1}",
+                "    {what} ({:.1},{:.1})-({:.1},{:.1}) len {:.1} ang {:.1}",
                 p.a[0],
                 p.a[1],
                 p.b[0],

@@ -68,7 +68,17 @@ struct Detected {
     at_means: Vec<u32>,
 }
 
-fn detect(img: &image::RgbImage, cfg: &ExtractorConfig) -> Detected {
+/// The view's colour planes, its labelling (labels, count) and the regions
+/// `count_labelled` counts, as the Rust detector makes them.
+fn labelled(
+    img: &image::RgbImage,
+    cfg: &ExtractorConfig,
+) -> (
+    Vec<image::GrayImage>,
+    Vec<u32>,
+    u32,
+    Vec<regions::CountedRegion>,
+) {
     let t = &cfg.tuning;
     let planes = scene::view_planes(img, t.colour);
     let grad = edges::smoothed_gradient(&planes, t.smoothing_sigma, t.colour_gradient_weight);
@@ -84,6 +94,12 @@ fn detect(img: &image::RgbImage, cfg: &ExtractorConfig) -> Detected {
         &cfg.detector,
         t,
     );
+    (planes, labels, n, counted)
+}
+
+fn detect(img: &image::RgbImage, cfg: &ExtractorConfig) -> Detected {
+    let t = &cfg.tuning;
+    let (planes, labels, n, counted) = labelled(img, cfg);
     // The same classification without the min area: what is not
     // background.
     let mut det0 = cfg.detector.clone();
@@ -415,23 +431,9 @@ fn explain(
 }
 
 fn one_image(path: &str, png: Option<&str>, cfg: &ExtractorConfig) {
-    let t = &cfg.tuning;
     let img = image::open(path).expect("an image").to_rgb8();
-    let planes = scene::view_planes(&img, t.colour);
-    let grad = edges::smoothed_gradient(&planes, t.smoothing_sigma, t.colour_gradient_weight);
-    let edge = edges::canny_planes(&planes, t);
-    let edge = Some(&edge).filter(|_| t.region_edges);
-    let (labels, n) = regions::label_view(&grad, edge, &planes, None, t);
     let r = aag::features::detect_rust(&img, &[Feature::R], cfg).r;
-    let counted = regions::counted_regions(
-        &labels,
-        n,
-        img.dimensions(),
-        &planes,
-        None,
-        &cfg.detector,
-        t,
-    );
+    let (_, labels, n, counted) = labelled(&img, cfg);
     println!("{path}: r = {r}, {n} components");
     for c in &counted {
         println!(
