@@ -11,6 +11,13 @@
 //! cargo run --release --example tune_builder -- aspects FILE.json W LAMBDA [CONFIG.json]
 //! cargo run --release --example tune_builder -- hmm TUNING.json REPORT.json
 //! cargo run --release --example tune_builder -- criteria TUNING.json REPORT.json ETA_TARGET
+//! cargo run --release --example tune_builder -- frontier TUNING.json REPORT.json
+//!
+//! `frontier` prints what `aag tables` chooses the builder by (issue #15):
+//! the tuned baselines' targets on the tuning file, the choice by the
+//! targets criterion and by site accuracy, and the frontier of site
+//! accuracy, F1 and aspect count on the tuning file with each point's
+//! report-file scores (not used for the choice).
 //!
 //! `criteria` asks what the builder's decisions can do for the targets
 //! that site accuracy does not measure (issue #15): every grid point's
@@ -182,6 +189,7 @@ fn main() {
         Some("dump") => dump(&args[2], &args[3]),
         Some("aspects") => aspects(&args[2..]),
         Some("hmm") => hmm(&args[2], &args[3]),
+        Some("frontier") => frontier(&args[2], &args[3]),
         Some("criteria") => criteria(&args[2], &args[3], args[4].parse().expect("ETA_TARGET")),
         _ => eprintln!("usage: see the file's doc comment"),
     }
@@ -860,4 +868,59 @@ fn criteria(tuning: &str, report: &str, eta_target: f64) {
         "defaults",
     );
     println!("report best baseline F1 {f1_r:.3}");
+}
+
+/// The `frontier` mode (see the file's doc comment).
+fn frontier(tuning: &str, report: &str) {
+    use aag::experiment::{choose_builder, BuilderCriterion, Targets};
+    let (tsets, rsets) = (load(tuning), load(report));
+    let prior = aag::aag::AssocPrior::learn(tsets.iter().flat_map(|m| &m.objects));
+    let grid = builder_grid(Some(&prior));
+    let def = aag::aag::BuilderConfig::default();
+    let (bl, w, l) =
+        tune_circle_baselines(&tsets, &def, &TUNING_WINDOWS, &TUNING_LAMBDAS).expect("bl");
+    let t = Targets::of_baselines(&bl, &w, &l).expect("targets");
+    let base_r = score_cleaners(&rsets, &def, &bl).expect("score");
+    println!(
+        "baselines w {} λ {}: tuning best acc {:.2} F1 {:.3}; report mode {:.2} F1 {:.3}, Potts {:.2} F1 {:.3}",
+        bl.mode_window, bl.potts_lambda, t.baseline_accuracy, t.baseline_f1,
+        base_r.mode, base_r.mode_f1, base_r.potts, base_r.potts_f1
+    );
+    let r = aag::experiment::tune_builder_with_frontier(
+        &tsets,
+        &rsets,
+        &grid,
+        BuilderCriterion::Targets(t),
+    )
+    .expect("tune");
+    let show = |what: &str, i: usize| {
+        let p = &r.points[i];
+        let rep = aag::experiment::builder_point(&rsets, &p.config, &[]).expect("score");
+        println!(
+            "{what}: tuning acc {:.2} F1 {:.3} aspects {:.1}/{:.1} met {} | report acc {:.2} F1 {:.3} aspects {:.1}/{:.1} | {}",
+            p.accuracy, p.f1, p.aspects, p.truth_aspects, t.count(p),
+            rep.accuracy, rep.f1, rep.aspects, rep.truth_aspects, p.label
+        );
+    };
+    for (what, c) in [
+        ("targets", BuilderCriterion::Targets(t)),
+        ("accuracy", BuilderCriterion::Accuracy),
+    ] {
+        show(what, choose_builder(&r.points, &c).expect("a point"));
+    }
+    println!("frontier ({} points):", r.frontier.len());
+    for (i, rep) in &r.frontier {
+        let p = &r.points[*i];
+        println!(
+            "  {:6.2} {:.3} {:6.1} met {} | report {:6.2} {:.3} {:6.1} | {}",
+            p.accuracy,
+            p.f1,
+            p.aspects,
+            t.count(p),
+            rep.accuracy,
+            rep.f1,
+            rep.aspects,
+            p.label
+        );
+    }
 }

@@ -474,7 +474,7 @@ impl<'a> Decoders<'a> {
                     &self.states,
                     ASSOC_SMOOTHING,
                     cfg.decode_penalty,
-                    cfg.theta_min(),
+                    cfg.decode_min_extent(),
                 ))
             }
             super::DecisionRule::AssocDecode => Some(Decoder::from_assoc(
@@ -482,13 +482,13 @@ impl<'a> Decoders<'a> {
                 &self.states,
                 ASSOC_SMOOTHING,
                 cfg.decode_penalty,
-                cfg.theta_min(),
+                cfg.decode_min_extent(),
             )),
             super::DecisionRule::Decode => Some(Decoder::plain(
                 table,
                 &self.states,
                 cfg.decode_penalty,
-                cfg.theta_min(),
+                cfg.decode_min_extent(),
             )),
             _ => None,
         }

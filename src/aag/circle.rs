@@ -614,6 +614,48 @@ mod tests {
     }
 
     #[test]
+    fn the_decoders_own_minimum_extent_keeps_a_short_aspect_between_long_anchors() {
+        // A ×10 | B B B | C ×10 | B ×10 at Θmin 4: the anchors are the three
+        // runs of 10, B is a valid class (its run of 10), and the 3-site
+        // region lies between A and C (Phase II leaves it). The decoder at
+        // Θmin may not create an aspect of 3 sites there, so the region
+        // goes to A and C; with its own minimum extent 3 (or 1) the three
+        // B views, which the nearly diagonal table explains only as B,
+        // are an aspect.
+        let sites = seq(&[(0, 10), (1, 3), (2, 10), (1, 10)]);
+        let mb = object(&sites);
+        let cfg = BuilderConfig {
+            decision_rule: DecisionRule::Decode,
+            ..at200()
+        };
+        let (v, _) = clean(&mb, &cfg);
+        assert!(
+            v[10..13].iter().all(|&x| x == 0 || x == 2),
+            "at Θmin the region is split between its anchors: {v:?}"
+        );
+        for m in [1, 3] {
+            let short = BuilderConfig {
+                decode_min_extent: Some(m),
+                ..cfg.clone()
+            };
+            let (v, _) = clean(&mb, &short);
+            assert_eq!(v, flat(&[(0, 10), (1, 3), (2, 10), (1, 10)]), "m = {m}");
+        }
+        // A minimum extent of 0 is refused.
+        let zero = BuilderConfig {
+            decode_min_extent: Some(0),
+            ..cfg
+        };
+        assert!(matches!(
+            build_model_base(&mb, &zero),
+            Err(Error::Config {
+                name: "decode_min_extent",
+                ..
+            })
+        ));
+    }
+
+    #[test]
     fn rejects_bad_parameters_and_sphere_data() {
         let mb = object(&seq(&[(0, 10)]));
         let bad = BuilderConfig {

@@ -216,6 +216,13 @@ pub struct BuilderConfig {
     /// otherwise one ASSOC_TABLE column per class.
     #[serde(skip_serializing_if = "is_false")]
     pub decode_factorised: bool,
+    /// The decode rules' minimum extent (sites) of an aspect created inside
+    /// a region — the decoder's Θmin, apart from the Θmin of Phase I's
+    /// valid candidates (the anchors); `None` means Θmin. An extension
+    /// beyond the paper (issue #15): long anchors with shorter decoded
+    /// aspects between them.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub decode_min_extent: Option<usize>,
     /// With [`DecisionRule::AssocDecode`], a prior ASSOC_TABLE learned
     /// where the truth is known, added to the model base's table before the
     /// decoder reads it (an extension beyond the paper).
@@ -316,6 +323,7 @@ impl Default for BuilderConfig {
             census_neighbourhood: None,
             decode_penalty: decode::DEFAULT_DECODE_PENALTY,
             decode_factorised: false,
+            decode_min_extent: None,
             assoc_prior: None,
             anchor_valid_classes: false,
             short_anchors: DEFAULT_SHORT_ANCHORS,
@@ -386,6 +394,12 @@ impl BuilderConfig {
                 return cfg(name, format!("{symbol} = {v} is outside {range}"));
             }
         }
+        if self.decode_min_extent == Some(0) {
+            return cfg(
+                "decode_min_extent",
+                "the decoder's Θmin must be at least 1".into(),
+            );
+        }
         if !(self.decode_penalty.is_finite() && self.decode_penalty >= 0.0) {
             return cfg(
                 "decode_penalty",
@@ -444,6 +458,11 @@ impl BuilderConfig {
     /// The ASSOC row support in force.
     pub fn assoc_min_support(&self) -> usize {
         self.assoc_min_support.unwrap_or(self.n_min())
+    }
+
+    /// The decoder's minimum extent in force.
+    pub fn decode_min_extent(&self) -> usize {
+        self.decode_min_extent.unwrap_or(self.theta_min())
     }
 
     /// The census neighbourhood radius in force.

@@ -371,6 +371,10 @@ pub struct BuilderArgs {
     /// feature: P(o | x) = Π_f P_f(o_f | x_f).
     #[arg(long)]
     pub decode_factorised: bool,
+    /// The decoder's minimum extent of an aspect it creates inside a
+    /// region (decode rules only), 1..=10^6 [default: Θmin].
+    #[arg(long, value_name = "SITES", value_parser = count::<1, MAX_SITES>)]
+    pub decode_min_extent: Option<usize>,
     /// Which short aspect-candidates anchor in Phase I (docs/algorithm.md,
     /// "Short true aspects") [default: `object-valid-class` where Θmin's
     /// floor of 2 binds (below 75 sites with the scaled defaults), else
@@ -490,6 +494,7 @@ impl BuilderArgs {
             census_neighbourhood: self.census_neighbourhood,
             decode_penalty: self.decode_penalty,
             decode_factorised: self.decode_factorised,
+            decode_min_extent: self.decode_min_extent,
             assoc_prior: None,
             anchor_valid_classes: false,
             // An absolute Θmin is the paper's rule: only extent anchors,

@@ -29,8 +29,8 @@ use aag::experiment::sphere::{
 };
 use aag::experiment::{
     baseline_rows, builder_grid, census_rows, describe_builder, left_out_prior_scores,
-    run_model_bases, table_rows, tune_builder, tune_circle_baselines, BuilderPoint, DataSetResult,
-    TableRow, TuningPoint,
+    run_model_bases, table_rows, tune_builder_with_frontier, tune_circle_baselines,
+    BuilderCriterion, BuilderPoint, BuilderTuning, DataSetResult, TableRow, Targets, TuningPoint,
 };
 use aag::features::config::DetectorConfig;
 use aag::labels::{ModelBase, RawAspectData};
@@ -192,6 +192,35 @@ pub struct TablesArgs {
     #[arg(long, value_enum, value_name = "RULE")]
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub short_anchors: Option<super::args::ShortAnchorsArg>,
+    /// How the 1-DOF builder is chosen on the tuning seeds: the most of
+    /// issue #15's three targets met there (site accuracy ≥ the best tuned
+    /// baseline + 2, boundary F1 ≥ the tuned baselines', aspect count
+    /// within ±25 % of the truth's), then site accuracy; or site accuracy
+    /// alone (the baselines' criterion).
+    #[arg(long, value_enum, default_value_t = CriterionArg::Targets)]
+    #[serde(default)]
+    pub builder_criterion: CriterionArg,
+}
+
+/// `aag tables --builder-criterion`.
+#[derive(
+    Debug,
+    Clone,
+    Copy,
+    Default,
+    PartialEq,
+    Eq,
+    clap::ValueEnum,
+    serde::Serialize,
+    serde::Deserialize,
+)]
+#[serde(rename_all = "kebab-case")]
+pub enum CriterionArg {
+    /// The most targets met on the tuning seeds, then site accuracy.
+    #[default]
+    Targets,
+    /// Site accuracy alone.
+    Accuracy,
 }
 
 /// `cfg` with `aag tables --short-anchors` applied (unchanged without it).
@@ -273,6 +302,11 @@ struct BaseRun {
     /// The builder tuned on the tuning seeds (issue #15) and every point.
     builder: BuilderConfig,
     builder_points: Vec<BuilderPoint>,
+    /// The criterion it was chosen by.
+    criterion: BuilderCriterion,
+    /// The frontier of the points (indices into `builder_points`) with
+    /// each one's scores on the reported seeds (not used for the choice).
+    frontier: Vec<(usize, BuilderPoint)>,
     first: aag::labels::ModelBase,
     seconds_views: f64,
     seconds_build: f64,
@@ -330,7 +364,13 @@ fn run_base(
         .into_iter()
         .map(|c| with_short_anchors(c, args))
         .collect();
-    let (tuned, builder_points) = tune_builder(&tsets, &grid)?;
+    let criterion = match (
+        args.builder_criterion,
+        Targets::of_baselines(&baselines, &windows, &lambdas),
+    ) {
+        (CriterionArg::Targets, Some(t)) => BuilderCriterion::Targets(t),
+        _ => BuilderCriterion::Accuracy,
+    };
     // Reported seeds.
     let exp = experiment(args, base, scale, args.seed, datasets)?;
     let (sets, seconds_views) = match given {
@@ -338,6 +378,12 @@ fn run_base(
         None => render_sets(global, label, &exp, 0..datasets)?,
     };
     let t1 = Instant::now();
+    let BuilderTuning {
+        chosen: tuned,
+        points: builder_points,
+        criterion,
+        frontier,
+    } = tune_builder_with_frontier(&tsets, &sets, &grid, criterion)?;
     let results = run_model_bases(&sets, &tuned, demerit, &baselines)?;
     let untuned = run_model_bases(&sets, builder, demerit, &baselines)?;
     let left_out = left_out_prior_scores(&tsets, &sets, &tuned)?;
@@ -377,6 +423,8 @@ fn run_base(
         lambdas,
         builder: tuned,
         builder_points,
+        criterion,
+        frontier,
         first,
         seconds_views,
         seconds_build,
@@ -641,24 +689,86 @@ fn untuned_rows(sets: &[DataSetResult]) -> Vec<TableRow> {
         .collect()
 }
 
-/// The builder's tuning: the best `BUILDER_TUNING_SHOWN` points.
+/// The builder's tuning: the criterion, the best `BUILDER_TUNING_SHOWN`
+/// points by site accuracy, and the frontier of site accuracy, boundary F1
+/// and aspect count with each frontier point's report-seed scores.
 fn builder_tuning_md(run: &BaseRun, seeds: (u64, u64)) -> String {
     let mut pts = run.builder_points.clone();
     pts.sort_by(|a, b| b.accuracy.total_cmp(&a.accuracy));
+    let targets = match run.criterion {
+        BuilderCriterion::Targets(t) => Some(t),
+        BuilderCriterion::Accuracy => None,
+    };
+    let met = |p: &BuilderPoint| targets.map_or("–".to_string(), |t| t.count(p).to_string());
     let rows: Vec<Vec<String>> = pts
         .iter()
         .take(BUILDER_TUNING_SHOWN)
-        .map(|p| vec![p.label.clone(), num(p.accuracy), num(p.f1)])
+        .map(|p| {
+            vec![
+                p.label.clone(),
+                num(p.accuracy),
+                num(p.f1),
+                num(p.aspects),
+                met(p),
+            ]
+        })
+        .collect();
+    let criterion = match targets {
+        Some(t) => format!(
+            "the most of issue #15's three targets met on the tuning seeds (site accuracy ≥ {} = best tuned baseline + 2, boundary F1 ≥ {}, aspects within ±25 % of the truth's {}), then site accuracy",
+            num(t.baseline_accuracy + aag::experiment::TARGET_ACCURACY_MARGIN),
+            num(t.baseline_f1),
+            num(pts.first().map_or(0.0, |p| p.truth_aspects)),
+        ),
+        None => "site accuracy".to_string(),
+    };
+    let front: Vec<Vec<String>> = run
+        .frontier
+        .iter()
+        .map(|(i, r)| {
+            let p = &run.builder_points[*i];
+            vec![
+                p.label.clone(),
+                num(p.accuracy),
+                num(p.f1),
+                num(p.aspects),
+                met(p),
+                num(r.accuracy),
+                num(r.f1),
+                num(r.aspects),
+                num(r.truth_aspects),
+            ]
+        })
         .collect();
     format!(
-        "{} builder, tuning seeds {}..{} ({} points; best {} shown; chosen: {}):\n\n{}",
+        "{} builder, tuning seeds {}..{} ({} points; best {} by site accuracy shown; criterion: {}; chosen: {}):\n\n{}\n{} builder frontier on the tuning seeds (no point has higher site accuracy, higher F1 and a smaller aspect-count error at once; {} points), with the report seeds' scores (not used for the choice):\n\n{}",
         run.label,
         seeds.0,
         seeds.1,
         pts.len(),
         BUILDER_TUNING_SHOWN,
+        criterion,
         describe_builder(&run.builder),
-        markdown(&["builder", "site acc. AAG %", "boundary F1"], &rows),
+        markdown(
+            &["builder", "site acc. AAG %", "boundary F1", "aspects", "targets met"],
+            &rows
+        ),
+        run.label,
+        front.len(),
+        markdown(
+            &[
+                "builder",
+                "tuning site acc. %",
+                "tuning F1",
+                "tuning aspects",
+                "targets met",
+                "report site acc. %",
+                "report F1",
+                "report aspects",
+                "report truth aspects",
+            ],
+            &front
+        ),
     )
 }
 
@@ -1179,7 +1289,9 @@ fn tables_1_2(
             .iter()
             .map(|r| json!({"model_base": r.label, "tuning_seed": args.tuning_seed, "tuning_datasets": args.tuning_datasets, "chosen": r.baselines, "windows": r.windows, "lambdas": r.lambdas,
                 "builder_chosen": describe_builder(&r.builder),
-                "builder": r.builder_points.iter().map(|p| json!({"builder": p.label, "accuracy": p.accuracy, "f1": p.f1})).collect::<Vec<_>>()}))
+                "builder_criterion": r.criterion,
+                "builder": r.builder_points.iter().map(|p| json!({"builder": p.label, "accuracy": p.accuracy, "f1": p.f1, "aspects": p.aspects, "truth_aspects": p.truth_aspects})).collect::<Vec<_>>(),
+                "builder_frontier": r.frontier.iter().map(|(i, rep)| json!({"builder": r.builder_points[*i].label, "report_accuracy": rep.accuracy, "report_f1": rep.f1, "report_aspects": rep.aspects, "report_truth_aspects": rep.truth_aspects})).collect::<Vec<_>>()}))
             .collect();
         files.push((
             args.out.join("tuning.json"),

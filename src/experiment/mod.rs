@@ -373,6 +373,113 @@ pub struct BuilderPoint {
     pub accuracy: f64,
     /// Mean boundary F1 ±2 of the AAG.
     pub f1: f64,
+    /// Mean number of aspects per data set (summed over its objects).
+    pub aspects: f64,
+    /// The truth's mean number of aspects per data set.
+    pub truth_aspects: f64,
+}
+
+impl BuilderPoint {
+    /// |aspects − the truth's| / the truth's: the relative aspect-count
+    /// error of issue #15's third target.
+    pub fn aspect_deviation(&self) -> f64 {
+        (self.aspects - self.truth_aspects).abs() / self.truth_aspects.max(1.0)
+    }
+}
+
+/// Site-accuracy margin (points) over the best tuned baseline that issue
+/// #15's first 1-DOF target asks of the AAG ("at least 2 points above";
+/// not a paper symbol).
+pub const TARGET_ACCURACY_MARGIN: f64 = 2.0;
+
+/// Relative tolerance of the AAG's aspect count around the truth's, issue
+/// #15's third 1-DOF target ("within ±25 %"; not a paper symbol).
+pub const TARGET_ASPECT_TOLERANCE: f64 = 0.25;
+
+/// Issue #15's three 1-DOF targets on some data sets, from the tuned
+/// baselines' scores there: site accuracy ≥ the best tuned baseline's +
+/// [`TARGET_ACCURACY_MARGIN`], boundary F1 ±2 ≥ the better tuned
+/// baseline's, the aspect count within [`TARGET_ASPECT_TOLERANCE`] of the
+/// truth's.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Targets {
+    /// The best tuned baseline's mean site accuracy (%).
+    pub baseline_accuracy: f64,
+    /// The better of the tuned baselines' mean boundary F1 ±2.
+    pub baseline_f1: f64,
+}
+
+impl Targets {
+    /// The targets of the baselines tuned to `cfg` whose tuning points are
+    /// `windows` (mode filter) and `lambdas` (Potts), as
+    /// [`tune_circle_baselines`] returns them; `None` when `cfg`'s values
+    /// are not among the points.
+    pub fn of_baselines(
+        cfg: &BaselineConfig,
+        windows: &[TuningPoint],
+        lambdas: &[TuningPoint],
+    ) -> Option<Self> {
+        let w = windows.iter().find(|p| p.value == cfg.mode_window as f64)?;
+        let l = lambdas.iter().find(|p| p.value == cfg.potts_lambda)?;
+        Some(Targets {
+            baseline_accuracy: w.accuracy.max(l.accuracy),
+            baseline_f1: w.f1.max(l.f1),
+        })
+    }
+
+    /// Which of the three targets `p` meets: [accuracy, F1, aspect count].
+    pub fn met(&self, p: &BuilderPoint) -> [bool; 3] {
+        [
+            p.accuracy >= self.baseline_accuracy + TARGET_ACCURACY_MARGIN,
+            p.f1 >= self.baseline_f1,
+            p.aspect_deviation() <= TARGET_ASPECT_TOLERANCE,
+        ]
+    }
+
+    /// How many of the three targets `p` meets.
+    pub fn count(&self, p: &BuilderPoint) -> usize {
+        self.met(p).iter().filter(|&&m| m).count()
+    }
+}
+
+/// How [`tune_builder_by`] chooses among the builder points.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum BuilderCriterion {
+    /// The baselines' own criterion: the highest mean site accuracy.
+    Accuracy,
+    /// Issue #15's targets: the most of the three 1-DOF targets met
+    /// ([`Targets::count`]), then the highest mean site accuracy.
+    Targets(Targets),
+}
+
+impl BuilderCriterion {
+    /// True when `p` is strictly preferred to `q`.
+    fn prefers(&self, p: &BuilderPoint, q: &BuilderPoint) -> bool {
+        match self {
+            BuilderCriterion::Accuracy => p.accuracy > q.accuracy,
+            BuilderCriterion::Targets(t) => (t.count(p), p.accuracy) > (t.count(q), q.accuracy),
+        }
+    }
+}
+
+/// The points of `pts` on the frontier of site accuracy (higher), boundary
+/// F1 (higher) and relative aspect-count error (lower): no other point is
+/// at least as good on all three and better on one. Indices into `pts`,
+/// by descending accuracy (ties: grid order).
+pub fn builder_frontier(pts: &[BuilderPoint]) -> Vec<usize> {
+    let key = |p: &BuilderPoint| [p.accuracy, p.f1, -p.aspect_deviation()];
+    let dominates = |a: [f64; 3], b: [f64; 3]| {
+        a.iter().zip(&b).all(|(x, y)| x >= y) && a.iter().zip(&b).any(|(x, y)| x > y)
+    };
+    let mut out: Vec<usize> = (0..pts.len())
+        .filter(|&i| {
+            let ki = key(&pts[i]);
+            !pts.iter().any(|q| dominates(key(q), ki))
+        })
+        .collect();
+    out.sort_by(|&a, &b| pts[b].accuracy.total_cmp(&pts[a].accuracy));
+    out
 }
 
 /// The grid the builder is tuned over (issue #15, one protocol for every
@@ -411,8 +518,13 @@ pub fn builder_grid(prior: Option<&crate::aag::AssocPrior>) -> Vec<BuilderConfig
             decoders.push((R::AssocDecode, false, Some(p.clone())));
             decoders.push((R::AssocDecode, true, Some(p.clone())));
         }
+        let short: Vec<(R, bool, Option<crate::aag::AssocPrior>)> = decoders
+            .iter()
+            .filter(|(rule, fact, _)| *rule == R::AssocDecode && !fact)
+            .cloned()
+            .collect();
         for (rule, fact, prior) in decoders {
-            for pen in [1.0, 2.0, 4.0, 6.0, 8.0, 12.0, 16.0] {
+            for pen in BUILDER_PENALTY_GRID {
                 out.push(BuilderConfig {
                     decision_rule: rule,
                     decode_penalty: pen,
@@ -422,9 +534,34 @@ pub fn builder_grid(prior: Option<&crate::aag::AssocPrior>) -> Vec<BuilderConfig
                 });
             }
         }
+        // Long anchors, shorter decoded aspects between them.
+        for (rule, _, prior) in short {
+            for m in BUILDER_DECODER_EXTENTS {
+                for pen in BUILDER_PENALTY_GRID {
+                    out.push(BuilderConfig {
+                        decision_rule: rule,
+                        decode_penalty: pen,
+                        decode_min_extent: Some(m),
+                        assoc_prior: prior.clone(),
+                        ..at.clone()
+                    });
+                }
+            }
+        }
     }
     out
 }
+
+/// The decoders' λ_d values the builder is tuned over (−ln units per
+/// aspect change).
+pub const BUILDER_PENALTY_GRID: [f64; 7] = [1.0, 2.0, 4.0, 6.0, 8.0, 12.0, 16.0];
+
+/// The decoder's own minimum extents (sites, `decode_min_extent`) tried
+/// with each Θmin of [`BUILDER_THETA_GRID`] by the whole-column ASSOC
+/// decoder (with and without the prior): anchors of Θmin, shorter decoded
+/// aspects between them (issue #15: the truth's aspects are mostly
+/// shorter than any Θmin that finds anchors).
+pub const BUILDER_DECODER_EXTENTS: [usize; 2] = [1, 2];
 
 /// The tuned parameters of `c`, for tables.
 pub fn describe_builder(c: &BuilderConfig) -> String {
@@ -441,6 +578,9 @@ pub fn describe_builder(c: &BuilderConfig) -> String {
         if c.decode_factorised {
             s.push_str(", factorised");
         }
+        if let Some(m) = c.decode_min_extent {
+            s.push_str(&format!(", decoder Θmin {m}"));
+        }
         if c.assoc_prior.is_some() {
             s.push_str(", prior");
         }
@@ -450,12 +590,13 @@ pub fn describe_builder(c: &BuilderConfig) -> String {
     s
 }
 
-/// Mean site accuracy (%) and boundary F1 of the AAG labels of `out`
-/// (and of its pass without ASSOC) against `mb`'s truth; `None` without a
-/// truth.
-fn aag_scores(mb: &ModelBase, out: &BuildOutput) -> Option<[f64; 4]> {
+/// The AAG labels of `out` against `mb`'s truth: mean site accuracy (%),
+/// boundary F1, the pass without ASSOC's site accuracy, and, summed over
+/// the objects, the aspect-count error, the aspects and the truth's
+/// aspects; `None` without a truth.
+fn aag_scores(mb: &ModelBase, out: &BuildOutput) -> Option<[f64; 6]> {
     let m = mb.objects.len().max(1) as f64;
-    let mut s = [0.0; 4];
+    let mut s = [0.0; 6];
     for (raw, o) in mb.objects.iter().zip(&out.objects) {
         let truth: &[ClassCandidate] = raw.truth.as_deref()?;
         let t: Vec<Option<&ClassCandidate>> = truth.iter().map(Some).collect();
@@ -466,24 +607,38 @@ fn aag_scores(mb: &ModelBase, out: &BuildOutput) -> Option<[f64; 4]> {
         s[0] += site_accuracy(&l, &t) / m;
         s[1] += boundary_f1(&l, &t, BOUNDARY_TOLERANCE) / m;
         s[2] += site_accuracy(&as_vec(&o.labels_without_assoc), &t) / m;
-        s[3] += circular_runs(&l).abs_diff(circular_runs(&t)) as f64;
+        let (a, b) = (circular_runs(&l), circular_runs(&t));
+        s[3] += a.abs_diff(b) as f64;
+        s[4] += a as f64;
+        s[5] += b as f64;
     }
     Some(s)
 }
 
 /// The builder's parameters chosen on `sets` (the tuning data sets, never
-/// the reported ones) by the baselines' criterion: the highest mean site
-/// accuracy against the truth (ties: the earlier grid point). Returns the
-/// choice and every point tried.
+/// the reported ones) by the baselines' criterion, the highest mean site
+/// accuracy against the truth: [`tune_builder_by`] with
+/// [`BuilderCriterion::Accuracy`].
+pub fn tune_builder(
+    sets: &[ModelBase],
+    grid: &[BuilderConfig],
+) -> Result<(BuilderConfig, Vec<BuilderPoint>)> {
+    tune_builder_by(sets, grid, &BuilderCriterion::Accuracy)
+}
+
+/// The builder's parameters chosen on `sets` (the tuning data sets, never
+/// the reported ones) by `criterion` (ties: the earlier grid point).
+/// Returns the choice and every point tried.
 ///
 /// A point with a prior ASSOC (learned from these sets' truth) is scored
 /// on each set with the prior learned again from the *other* sets
 /// ([`cross_fitted_priors`]), so that its score, like the report seeds',
 /// is on noise the prior never saw; the choice keeps the prior of all the
 /// sets. With one set the prior is scored in-sample.
-pub fn tune_builder(
+pub fn tune_builder_by(
     sets: &[ModelBase],
     grid: &[BuilderConfig],
+    criterion: &BuilderCriterion,
 ) -> Result<(BuilderConfig, Vec<BuilderPoint>)> {
     for c in grid {
         c.validate()?;
@@ -491,43 +646,95 @@ pub fn tune_builder(
     let priors = cross_fitted_priors(sets);
     let pts: Vec<BuilderPoint> = grid
         .par_iter()
-        .map(|cfg| {
-            let n = sets.len().max(1) as f64;
-            let (mut acc, mut f1) = (0.0, 0.0);
-            for (k, mb) in sets.iter().enumerate() {
-                let refit;
-                let cfg = match (&cfg.assoc_prior, priors.get(k)) {
-                    (Some(_), Some(p)) => {
-                        refit = BuilderConfig {
-                            assoc_prior: Some(p.clone()),
-                            ..cfg.clone()
-                        };
-                        &refit
-                    }
-                    _ => cfg,
-                };
-                let out = build_model_base(mb, cfg)?;
-                if let Some(s) = aag_scores(mb, &out) {
-                    acc += s[0] / n;
-                    f1 += s[1] / n;
-                }
-            }
-            Ok(BuilderPoint {
-                label: describe_builder(cfg),
-                config: cfg.clone(),
-                accuracy: acc,
-                f1,
-            })
-        })
+        .map(|cfg| builder_point(sets, cfg, &priors))
         .collect::<Result<_>>()?;
-    let best = pts
-        .iter()
-        .fold(None::<&BuilderPoint>, |b, p| match b {
-            Some(q) if q.accuracy >= p.accuracy => Some(q),
-            _ => Some(p),
-        })
-        .map_or_else(BuilderConfig::default, |p| p.config.clone());
+    let best = choose_builder(&pts, criterion)
+        .map_or_else(BuilderConfig::default, |i| pts[i].config.clone());
     Ok((best, pts))
+}
+
+/// The builder's tuning on some data sets and its frontier scored on
+/// others ([`tune_builder_with_frontier`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BuilderTuning {
+    /// The chosen configuration.
+    pub chosen: BuilderConfig,
+    /// Every point on the tuning sets.
+    pub points: Vec<BuilderPoint>,
+    /// The criterion of the choice.
+    pub criterion: BuilderCriterion,
+    /// The frontier ([`builder_frontier`], indices into `points`), each
+    /// point scored on the reported sets (not used for the choice).
+    pub frontier: Vec<(usize, BuilderPoint)>,
+}
+
+/// [`tune_builder_by`] on `tuning`, then the frontier of the points
+/// scored on `report` with their own priors.
+pub fn tune_builder_with_frontier(
+    tuning: &[ModelBase],
+    report: &[ModelBase],
+    grid: &[BuilderConfig],
+    criterion: BuilderCriterion,
+) -> Result<BuilderTuning> {
+    let (chosen, points) = tune_builder_by(tuning, grid, &criterion)?;
+    let frontier = builder_frontier(&points)
+        .into_par_iter()
+        .map(|i| Ok((i, builder_point(report, &points[i].config, &[])?)))
+        .collect::<Result<Vec<_>>>()?;
+    Ok(BuilderTuning {
+        chosen,
+        points,
+        criterion,
+        frontier,
+    })
+}
+
+/// The index of the point of `pts` that `criterion` chooses (ties: the
+/// earlier point); `None` for no points.
+pub fn choose_builder(pts: &[BuilderPoint], criterion: &BuilderCriterion) -> Option<usize> {
+    (0..pts.len()).fold(None, |b, i| match b {
+        Some(q) if !criterion.prefers(&pts[i], &pts[q]) => Some(q),
+        _ => Some(i),
+    })
+}
+
+/// The scores of the builder `cfg` on `sets` (means over the sets); a
+/// point with a prior is scored on set k with `priors[k]` when given
+/// (cross-fitting, [`tune_builder_by`]), with its own prior otherwise.
+pub fn builder_point(
+    sets: &[ModelBase],
+    cfg: &BuilderConfig,
+    priors: &[crate::aag::AssocPrior],
+) -> Result<BuilderPoint> {
+    let n = sets.len().max(1) as f64;
+    let mut sum = [0.0; 6];
+    for (k, mb) in sets.iter().enumerate() {
+        let refit;
+        let cfg = match (&cfg.assoc_prior, priors.get(k)) {
+            (Some(_), Some(p)) => {
+                refit = BuilderConfig {
+                    assoc_prior: Some(p.clone()),
+                    ..cfg.clone()
+                };
+                &refit
+            }
+            _ => cfg,
+        };
+        let out = build_model_base(mb, cfg)?;
+        if let Some(s) = aag_scores(mb, &out) {
+            for (a, b) in sum.iter_mut().zip(s) {
+                *a += b / n;
+            }
+        }
+    }
+    Ok(BuilderPoint {
+        label: describe_builder(cfg),
+        config: cfg.clone(),
+        accuracy: sum[0],
+        f1: sum[1],
+        aspects: sum[4],
+        truth_aspects: sum[5],
+    })
 }
 
 /// For each of `sets`, the prior ASSOC learned from the truth of the
@@ -773,6 +980,86 @@ mod tests {
         );
         // One set: nothing to cross-fit, the prior is scored in-sample.
         assert!(cross_fitted_priors(&sets[..1]).is_empty());
+    }
+
+    /// A literal point: site accuracy, F1, aspects (the truth has 100).
+    fn point(accuracy: f64, f1: f64, aspects: f64) -> BuilderPoint {
+        BuilderPoint {
+            label: String::new(),
+            config: BuilderConfig::default(),
+            accuracy,
+            f1,
+            aspects,
+            truth_aspects: 100.0,
+        }
+    }
+
+    #[test]
+    fn the_frontier_keeps_the_points_no_other_beats_on_all_three() {
+        let pts = [
+            point(50.0, 0.1, 10.0),   // the most accurate
+            point(40.0, 0.5, 90.0),   // the best F1
+            point(39.0, 0.4, 80.0),   // worse than the one before on all three
+            point(50.0, 0.1, 5.0),    // as the first, with a worse count
+            point(45.0, 0.05, 100.0), // the exact count
+        ];
+        assert_eq!(builder_frontier(&pts), vec![0, 4, 1]);
+        assert!(builder_frontier(&[]).is_empty());
+    }
+
+    #[test]
+    fn the_targets_criterion_prefers_more_targets_met_then_accuracy() {
+        // The best baseline: 48 % site accuracy, F1 0.3 (so the accuracy
+        // target is 50 %); the truth has 100 aspects (75..=125 meet it).
+        let t = Targets {
+            baseline_accuracy: 48.0,
+            baseline_f1: 0.3,
+        };
+        let pts = [
+            point(50.0, 0.1, 10.0),   // accuracy only
+            point(40.0, 0.5, 90.0),   // F1 and count
+            point(45.0, 0.05, 100.0), // count only
+            point(41.0, 0.5, 125.0),  // F1 and count (on the edge), more accurate
+        ];
+        assert_eq!(t.met(&pts[0]), [true, false, false]);
+        assert_eq!(t.met(&pts[1]), [false, true, true]);
+        assert_eq!(t.met(&pts[3]), [false, true, true]);
+        assert_eq!(t.met(&point(49.99, 0.29, 74.0)), [false, false, false]);
+        assert_eq!(choose_builder(&pts, &BuilderCriterion::Accuracy), Some(0));
+        assert_eq!(choose_builder(&pts, &BuilderCriterion::Targets(t)), Some(3));
+        // Equal on both: the earlier point.
+        let tie = [point(40.0, 0.5, 90.0), point(40.0, 0.6, 100.0)];
+        assert_eq!(choose_builder(&tie, &BuilderCriterion::Targets(t)), Some(0));
+        assert_eq!(choose_builder(&[], &BuilderCriterion::Accuracy), None);
+    }
+
+    #[test]
+    fn the_targets_come_from_the_tuned_baselines_points() {
+        let tp = |value, accuracy, f1| TuningPoint {
+            value,
+            accuracy,
+            f1,
+        };
+        let windows = [tp(3.0, 40.0, 0.5), tp(9.0, 45.0, 0.3)];
+        let lambdas = [tp(1.0, 44.0, 0.2), tp(8.0, 47.0, 0.0)];
+        let cfg = BaselineConfig {
+            mode_window: 9,
+            potts_lambda: 8.0,
+        };
+        // Accuracy: the better of the chosen two (Potts λ 8); F1: the
+        // better of theirs (the mode filter at w 9), not the best window's.
+        assert_eq!(
+            Targets::of_baselines(&cfg, &windows, &lambdas),
+            Some(Targets {
+                baseline_accuracy: 47.0,
+                baseline_f1: 0.3,
+            })
+        );
+        let other = BaselineConfig {
+            mode_window: 5,
+            ..cfg
+        };
+        assert_eq!(Targets::of_baselines(&other, &windows, &lambdas), None);
     }
 
     #[test]

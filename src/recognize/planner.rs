@@ -28,6 +28,16 @@ use serde::{Deserialize, Serialize};
 use super::knowledge::KnowledgeBase;
 use crate::error::{Error, Result};
 
+/// Default most views in one recognition: a budget, not part of the
+/// decision (the paper stops at its threshold and names no budget). 12:
+/// on the tuning seed 1000 (Model Base I, 100 trials,
+/// `scripts/tune-max-views.sh 100 1000 12`) the smallest budget that cuts
+/// off at most 1 % of the
+/// trials of either knowledge base; at the former 6 it cut off 13 % of the
+/// AAG's, which decides more slowly than raw and wrongly half as often
+/// (docs/tables.md, "Table IV").
+pub const DEFAULT_MAX_VIEWS: usize = 12;
+
 /// Parameters of recognition and of the next-view planner.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
@@ -60,7 +70,7 @@ impl Default for PlannerConfig {
     fn default() -> Self {
         PlannerConfig {
             threshold: 0.95,
-            max_views: 6,
+            max_views: DEFAULT_MAX_VIEWS,
             depth: 2,
             beam: 3,
             moves_per_turn: 40,
