@@ -11,6 +11,8 @@
 # benchmark id) with `--profile-time 1` under callgrind collecting only
 # inside FUNCTION (a demangled name, as callgrind_annotate prints it), and
 # prints the calls made and the instructions per call. Needs valgrind.
+# With ICOUNT_EXE=PATH set, runs that bench executable instead of building
+# one (a binary of another commit kept aside, for before/after figures).
 # With ICOUNT_STAGES=N set, also prints the N costliest `aag::` functions
 # inside FUNCTION, inclusive, in instructions per call of FUNCTION (the
 # per-stage tables of docs/results.md).
@@ -19,13 +21,18 @@ bench=${1:?usage: scripts/bench-icount.sh BENCH FUNCTION FILTER...}
 fn=${2:?usage: scripts/bench-icount.sh BENCH FUNCTION FILTER...}
 shift 2
 root=$(cd "$(dirname "$0")/.." && pwd)
-exe=$(cd "$root" && cargo bench --no-run --bench "$bench" 2>&1 |
-  sed -n "s/.*Executable benches\/$bench.rs (\(.*\))/\1/p" | tail -1)
-[[ -x "$root/$exe" ]] || { echo "no bench executable for $bench" >&2; exit 1; }
+if [[ -n "${ICOUNT_EXE:-}" ]]; then
+  # A bench executable built before (another commit's, kept aside).
+  exe=$(realpath "$ICOUNT_EXE")
+else
+  exe=$root/$(cd "$root" && cargo bench --no-run --bench "$bench" 2>&1 |
+    sed -n "s/.*Executable benches\/$bench.rs (\(.*\))/\1/p" | tail -1)
+fi
+[[ -f "$exe" && -x "$exe" ]] || { echo "no bench executable for $bench" >&2; exit 1; }
 for f in "$@"; do
   out=$(mktemp)
   (cd "$root" && valgrind --tool=callgrind --callgrind-out-file="$out" \
-    --toggle-collect="$fn" "$root/$exe" --bench --profile-time 1 "^$f\$" >/dev/null 2>&1)
+    --toggle-collect="$fn" "$exe" --bench --profile-time 1 "^$f\$" >/dev/null 2>&1)
   # The function's id: the first `fn=(id) NAME` or `cfn=(id) NAME` line
   # naming exactly FUNCTION (not a longer name it is a prefix of, such as
   # aag::features::detect_planes_rust for aag::features::detect).

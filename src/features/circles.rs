@@ -80,6 +80,11 @@ pub fn detect(
     if w == 0 || h == 0 || grad.width as usize != w || grad.height as usize != h {
         return Vec::new();
     }
+    // The vote cells are u32s (with the spare one past the image); an
+    // image of 2³² pixels or more (a 16 GiB accumulator) has no circles.
+    if w as u64 * h as u64 >= u64::from(u32::MAX) {
+        return Vec::new();
+    }
     let (rmin, rmax) = radius_range(edge.width(), edge.height(), cfg, t);
     if rmax < rmin {
         return Vec::new();
@@ -95,18 +100,7 @@ pub fn detect(
     let mut acc = vec![0u32; w * h + 1];
     let n_r = ((rmax - rmin) / RADIUS_STEP_PX).floor() as usize + 1;
     let radii: Vec<f64> = (0..n_r).map(|k| rmin + k as f64 * RADIUS_STEP_PX).collect();
-    let mut cells = vec![0usize; 2 * n_r];
-    for &(x, y, ux, uy) in &pts {
-        for (c, &r) in cells.chunks_exact_mut(2).zip(&radii) {
-            // x ± r·ux: the same value as x + (±1 · r) · ux.
-            let (du, dv) = (r * ux, r * uy);
-            c[0] = vote_cell(x - du, y - dv, w, h);
-            c[1] = vote_cell(x + du, y + dv, w, h);
-        }
-        for &c in &cells {
-            acc[c] += 1;
-        }
-    }
+    vote(&mut acc, &pts, &radii, w, h);
     acc.truncate(w * h);
     // 3×3 box smoothing (votes of a real centre scatter by rounding),
     // clamped at the border: separable integer sums, the same totals.
@@ -180,28 +174,70 @@ pub fn detect(
     verify(&pts, &centres, rmin, rmax, t)
 }
 
+/// Step 1's votes of every edge point `pts` at every radius into `acc`
+/// (`w`·`h` cells and the spare one): the AVX2 build of [`vote_plain`]
+/// where the CPU has it ([`crate::features::edges::has_avx2`]; the same
+/// f64 operations, so the same cells).
+fn vote(acc: &mut [u32], pts: &[(f64, f64, f64, f64)], radii: &[f64], w: usize, h: usize) {
+    #[cfg(target_arch = "x86_64")]
+    if super::edges::has_avx2() {
+        // SAFETY: the CPU has AVX2 (checked at run time).
+        return unsafe { vote_avx2(acc, pts, radii, w, h) };
+    }
+    vote_plain(acc, pts, radii, w, h)
+}
+
+/// [`vote_plain`] compiled with AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn vote_avx2(acc: &mut [u32], pts: &[(f64, f64, f64, f64)], radii: &[f64], w: usize, h: usize) {
+    vote_plain(acc, pts, radii, w, h)
+}
+
+/// [`vote`] for any CPU: per edge point, the cells of all its votes
+/// first (branch-free, [`vote_cell`]), then the increments.
+#[inline(always)]
+fn vote_plain(acc: &mut [u32], pts: &[(f64, f64, f64, f64)], radii: &[f64], w: usize, h: usize) {
+    let mut cells = vec![0u32; 2 * radii.len()];
+    let spare = (acc.len() - 1) as u32;
+    for &(x, y, ux, uy) in pts {
+        for (c, &r) in cells.chunks_exact_mut(2).zip(radii) {
+            // x ± r·ux: the same value as x + (±1 · r) · ux.
+            let (du, dv) = (r * ux, r * uy);
+            c[0] = vote_cell(x - du, y - dv, w, h, spare);
+            c[1] = vote_cell(x + du, y + dv, w, h, spare);
+        }
+        for &c in &cells {
+            acc[c as usize] += 1;
+        }
+    }
+}
+
 /// The accumulator cell of a vote at (vx, vy), `w`×`h` row-major, or
-/// `w · h` when it falls outside: the cell of (`round_i64(vx)`,
+/// `spare` (the cell past them, `w · h`) when it falls outside: the cell of (`round_i64(vx)`,
 /// `round_i64(vy)`) when both are in the image. Rounding half away from
 /// zero puts v in [0, n) exactly when −½ < v < n − ½ (both bounds exact
 /// in f64); there v.max(0) truncated is t ≥ 0 and the rounding is t plus
 /// one when the fraction reaches ½ (for −½ < v < 0 both give 0). No
 /// branch, so that the vote loop does not mispredict on the border.
-#[inline]
-fn vote_cell(vx: f64, vy: f64, w: usize, h: usize) -> usize {
+#[inline(always)]
+fn vote_cell(vx: f64, vy: f64, w: usize, h: usize, spare: u32) -> u32 {
     let inside = vx > -0.5 && vy > -0.5 && vx < w as f64 - 0.5 && vy < h as f64 - 0.5;
     let round = |v: f64, n: usize| {
         // Clamped into [0, n) first so that the conversion is exact and
         // in range also for the votes outside (their cell is discarded).
         let c = v.max(0.0).min(n as f64 - 1.0);
-        let t = c as usize;
-        (t + usize::from(c - t as f64 >= 0.5)).min(n - 1)
+        // SAFETY: `c` is a number in [0, n − 1] (`max` returns 0 for
+        // NaN) and n is an image side (< 2³¹): its truncation fits an
+        // i32. Unlike the checked cast, this converts four lanes at once.
+        let t = unsafe { c.to_int_unchecked::<i32>() };
+        (t + i32::from(c - t as f64 >= 0.5)).min(n as i32 - 1) as u32
     };
-    let cell = round(vy, h) * w + round(vx, w);
+    let cell = round(vy, h) * w as u32 + round(vx, w);
     if inside {
         cell
     } else {
-        w * h
+        spare
     }
 }
 
@@ -396,8 +432,61 @@ mod tests {
                 } else {
                     w * h
                 };
-                assert_eq!(vote_cell(vx, vy, w, h), want, "{vx} {vy}");
+                assert_eq!(
+                    vote_cell(vx, vy, w, h, (w * h) as u32),
+                    want as u32,
+                    "{vx} {vy}"
+                );
             }
+        }
+    }
+
+    /// Step 1 as it was: usize cells from `round_i64` and a bounds test
+    /// per vote (the reference of the test below).
+    fn vote_reference(pts: &[(f64, f64, f64, f64)], radii: &[f64], w: usize, h: usize) -> Vec<u32> {
+        let mut acc = vec![0u32; w * h + 1];
+        for &(x, y, ux, uy) in pts {
+            for &r in radii {
+                for s in [-1.0, 1.0] {
+                    let (vx, vy) = (round_i64(x + s * r * ux), round_i64(y + s * r * uy));
+                    let inside = vx >= 0 && vy >= 0 && vx < w as i64 && vy < h as i64;
+                    acc[if inside {
+                        vy as usize * w + vx as usize
+                    } else {
+                        w * h
+                    }] += 1;
+                }
+            }
+        }
+        acc
+    }
+
+    proptest::proptest! {
+        /// The branch-free votes (AVX2 where the CPU has it, and the
+        /// baseline loop) fill the accumulator as the plain rounding and
+        /// bounds test did: random edge points and directions, votes in
+        /// and out of the image.
+        #[test]
+        fn votes_are_the_rounded_votes(seed in 0u64..2_000, n in 1usize..60, w in 1usize..50, h in 1usize..40) {
+            let mut s = seed;
+            let mut u = || {
+                s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                (s >> 11) as f64 / (1u64 << 53) as f64
+            };
+            let pts: Vec<(f64, f64, f64, f64)> = (0..n)
+                .map(|_| {
+                    let a = u() * std::f64::consts::TAU;
+                    ((u() * w as f64).floor(), (u() * h as f64).floor(), a.cos(), a.sin())
+                })
+                .collect();
+            let radii: Vec<f64> = (0..25).map(|k| 2.0 + k as f64 * 0.75).collect();
+            let want = vote_reference(&pts, &radii, w, h);
+            let mut acc = vec![0u32; w * h + 1];
+            vote(&mut acc, &pts, &radii, w, h);
+            proptest::prop_assert_eq!(&acc, &want);
+            let mut plain = vec![0u32; w * h + 1];
+            vote_plain(&mut plain, &pts, &radii, w, h);
+            proptest::prop_assert_eq!(&plain, &want);
         }
     }
 

@@ -18,13 +18,75 @@ use super::tuning::DetectorTuning;
 
 /// The grey image of any decoded image (colour or grey, any depth).
 pub fn grey(img: &DynamicImage) -> GrayImage {
-    img.to_luma8()
+    match img {
+        DynamicImage::ImageRgb8(c) => grey_of_rgb(c),
+        _ => img.to_luma8(),
+    }
 }
 
 /// The grey of a colour image, exactly as [`grey`] of the decoded image
 /// (`imageops::grayscale` rounds differently).
 pub fn grey_of_rgb(img: &RgbImage) -> GrayImage {
-    DynamicImage::ImageRgb8(img.clone()).to_luma8()
+    let (w, h) = img.dimensions();
+    let k = image_luma();
+    let grey = img
+        .as_raw()
+        .chunks_exact(3)
+        .map(|p| luma_u8(p[0], p[1], p[2], k))
+        .collect();
+    GrayImage::from_raw(w, h, grey).unwrap_or_else(|| GrayImage::new(w, h))
+}
+
+/// The luminance weights `image` 0.25's `to_luma8` applies to an sRGB
+/// colour image, bit for bit: derived by moxcms from the BT.709 primaries
+/// and the D65 white (`Cicp::derived_luminance`), so not exactly 0.2126,
+/// 0.7152 and 0.0722. Read once from `image` itself: its unrounded grey
+/// (`to_luma32f`) of each primary, whose channel value 255 times the f32
+/// nearest 1/255 is exactly 1.0, is the weight (0 + 1 · k = k).
+fn image_luma() -> [f32; 3] {
+    static WEIGHTS: std::sync::OnceLock<[f32; 3]> = std::sync::OnceLock::new();
+    *WEIGHTS.get_or_init(|| {
+        let img = RgbImage::from_fn(3, 1, |x, _| {
+            let mut p = [0u8; 3];
+            p[x as usize] = 255;
+            image::Rgb(p)
+        });
+        let l = DynamicImage::ImageRgb8(img).to_luma32f();
+        let l = l.as_raw();
+        [l[0], l[1], l[2]]
+    })
+}
+
+/// `image`'s grey of one sRGB pixel (its `to_luma8` of an RGB8 image)
+/// with the weights `k` ([`image_luma`]):
+/// each channel times the f32 nearest 1/255, the weighted sum
+/// accumulated from 0 in channel order with a separate multiply and add
+/// (`image` fuses them only when built for a target with FMA, which the
+/// baseline x86-64 target is not), times 255, rounded half away from zero
+/// and saturated to 8 bits — without `f32::round`, a libm call on the
+/// baseline target, so that the loops calling it vectorise.
+#[inline(always)]
+fn luma_u8(r: u8, g: u8, b: u8, k: [f32; 3]) -> u8 {
+    const INV: f32 = 1.0 / 255.0;
+    let l = (r as f32 * INV) * k[0];
+    let l = l + (g as f32 * INV) * k[1];
+    let l = l + (b as f32 * INV) * k[2];
+    round_saturate_u8(l * 255.0)
+}
+
+/// `x.round() as u8` (round half away from zero, then the saturating
+/// conversion: 0 below, 255 above, 0 for NaN) without a libm call or a
+/// scalar conversion: the value clamped to [0, 255] first (`max` gives 0
+/// for NaN, as the cast does), its truncation t, plus one when the exact
+/// fraction reaches ½. Clamping before rounding changes nothing: every x
+/// ≥ 254.5 rounds to at least 255 and every x < 0.5 to at most 0.
+#[inline(always)]
+#[allow(clippy::manual_clamp)]
+fn round_saturate_u8(x: f32) -> u8 {
+    let c = x.max(0.0).min(255.0);
+    // SAFETY: `c` is a number in [0, 255], so its truncation fits an i32.
+    let t = unsafe { c.to_int_unchecked::<i32>() };
+    (t + i32::from(c - t as f32 >= 0.5)) as u8
 }
 
 /// The planes the detectors read: the three colour channels of a colour
@@ -38,17 +100,19 @@ pub fn planes_of_rgb(img: &RgbImage) -> Vec<GrayImage> {
         let grey = raw.chunks_exact(3).map(|p| p[0]).collect();
         return vec![GrayImage::from_raw(w, h, grey).unwrap_or_else(|| GrayImage::new(w, h))];
     }
-    // One pass over the interleaved pixels into three planes.
+    // One pass over the interleaved pixels into three planes (written
+    // through zipped slices, not pushed: no capacity test per byte).
     let n = raw.len() / 3;
-    let (mut r, mut g, mut b) = (
-        Vec::with_capacity(n),
-        Vec::with_capacity(n),
-        Vec::with_capacity(n),
-    );
-    for p in raw.chunks_exact(3) {
-        r.push(p[0]);
-        g.push(p[1]);
-        b.push(p[2]);
+    let (mut r, mut g, mut b) = (vec![0u8; n], vec![0u8; n], vec![0u8; n]);
+    for (((p, r), g), b) in raw
+        .chunks_exact(3)
+        .zip(r.iter_mut())
+        .zip(g.iter_mut())
+        .zip(b.iter_mut())
+    {
+        *r = p[0];
+        *g = p[1];
+        *b = p[2];
     }
     [r, g, b]
         .into_iter()
@@ -92,33 +156,42 @@ pub fn strongest(per_plane: &[(Vec<f32>, Vec<f32>)]) -> (Vec<f32>, Vec<f32>) {
 }
 
 /// The Rec. 709 grey of three colour planes (the `image` crate's
-/// conversion, so it equals the grey of the decoded colour image).
+/// conversion, so it equals the grey of the decoded colour image): one
+/// pass over the planes ([`luma_u8`]; `tests::luma_is_images_to_luma8_for_every_colour`
+/// checks all 2²⁴ colours against `to_luma8`).
 pub fn luma_of(planes: &[GrayImage]) -> GrayImage {
     let [r, g, b] = planes else {
         return planes.first().cloned().unwrap_or_default();
     };
     let (w, h) = r.dimensions();
-    let mut rgb = vec![0u8; r.len() * 3];
-    for (px, ((&r, &g), &b)) in rgb
-        .chunks_exact_mut(3)
-        .zip(r.iter().zip(g.iter()).zip(b.iter()))
-    {
-        px.copy_from_slice(&[r, g, b]);
+    if g.dimensions() != (w, h) || b.dimensions() != (w, h) {
+        return GrayImage::new(w, h);
     }
-    // The image crate's own conversion (moved, not cloned), so that the
-    // grey is exactly the decoded colour image's.
-    RgbImage::from_raw(w, h, rgb)
-        .map(|c| DynamicImage::ImageRgb8(c).to_luma8())
-        .unwrap_or_else(|| GrayImage::new(w, h))
+    let mut out = vec![0u8; r.len()];
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2() {
+        // SAFETY: the CPU has AVX2 (checked at run time).
+        unsafe { luma_planes_avx2(&mut out, r, g, b) };
+        return GrayImage::from_raw(w, h, out).unwrap_or_else(|| GrayImage::new(w, h));
+    }
+    luma_planes(&mut out, r, g, b);
+    GrayImage::from_raw(w, h, out).unwrap_or_else(|| GrayImage::new(w, h))
 }
 
-/// `x.round() as u8` for 0 ≤ x < 256 without a libm call (`f32::round`
-/// is one on the baseline x86-64 target): the truncation t, plus one when
-/// the fraction x − t (exact in f32 below 2²³) is at least ½ — round half
-/// away from zero, the same value.
-fn round_u8(x: f32) -> u8 {
-    let t = x as u8;
-    t + u8::from(x - t as f32 >= 0.5)
+/// [`luma_u8`] of each pixel of three planes.
+#[inline(always)]
+fn luma_planes(out: &mut [u8], r: &[u8], g: &[u8], b: &[u8]) {
+    let k = image_luma();
+    for (o, ((&r, &g), &b)) in out.iter_mut().zip(r.iter().zip(g.iter()).zip(b.iter())) {
+        *o = luma_u8(r, g, b, k);
+    }
+}
+
+/// [`luma_planes`] compiled with AVX2 ([`has_avx2`]).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn luma_planes_avx2(out: &mut [u8], r: &[u8], g: &[u8], b: &[u8]) {
+    luma_planes(out, r, g, b)
 }
 
 /// Added to r + g + b (0–765) before dividing by it in [`chromaticity`],
@@ -136,20 +209,42 @@ pub fn chromaticity(planes: &[GrayImage]) -> Vec<GrayImage> {
     let (w, h) = r.dimensions();
     let mut cr = vec![0u8; r.len()];
     let mut cg = vec![0u8; r.len()];
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2() {
+        // SAFETY: the CPU has AVX2 (checked at run time).
+        unsafe { chromaticity_planes_avx2([&mut cr, &mut cg], [r, g, b]) };
+    } else {
+        chromaticity_planes([&mut cr, &mut cg], [r, g, b]);
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    chromaticity_planes([&mut cr, &mut cg], [r, g, b]);
+    [cr, cg]
+        .into_iter()
+        .map(|v| GrayImage::from_raw(w, h, v).unwrap_or_else(|| GrayImage::new(w, h)))
+        .collect()
+}
+
+/// The two [`chromaticity`] planes of three colour planes.
+#[inline(always)]
+fn chromaticity_planes([cr, cg]: [&mut [u8]; 2], [r, g, b]: [&[u8]; 3]) {
     for ((or, og), ((&r, &g), &b)) in cr
         .iter_mut()
         .zip(cg.iter_mut())
         .zip(r.iter().zip(g.iter()).zip(b.iter()))
     {
         let s = r as f32 + g as f32 + b as f32 + CHROMA_DARK_OFFSET;
-        // 255 · r / s < 255 (s > r): in range for `round_u8`.
-        *or = round_u8(255.0 * r as f32 / s);
-        *og = round_u8(255.0 * g as f32 / s);
+        // 255 · r / s is in [0, 255) (s > r), where the clamp of
+        // `round_saturate_u8` changes nothing.
+        *or = round_saturate_u8(255.0 * r as f32 / s);
+        *og = round_saturate_u8(255.0 * g as f32 / s);
     }
-    [cr, cg]
-        .into_iter()
-        .map(|v| GrayImage::from_raw(w, h, v).unwrap_or_else(|| GrayImage::new(w, h)))
-        .collect()
+}
+
+/// [`chromaticity_planes`] compiled with AVX2 ([`has_avx2`]).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn chromaticity_planes_avx2(out: [&mut [u8]; 2], planes: [&[u8]; 3]) {
+    chromaticity_planes(out, planes)
 }
 
 /// The planes whose gradients a view's gradient is the strongest of, with
@@ -229,19 +324,19 @@ fn gaussian_kernel(sigma: f32) -> Vec<f32> {
 /// Clamp to [0, 255] and truncate, as imageproc's `Clamp<f32> for u8`
 /// (255 for NaN, as there: `min` returns the number), without branches so
 /// that the loops calling it vectorise.
-#[inline]
+#[inline(always)]
 fn to_u8(x: f32) -> u8 {
     clamp_truncate(x) as u8
 }
 
 /// [`to_u8`] as an f32 (the intermediate image of [`separable_blur_u8`]).
-#[inline]
+#[inline(always)]
 fn to_u8_f32(x: f32) -> f32 {
     clamp_truncate(x) as f32
 }
 
 /// `x` clamped to [0, 255] (255 for NaN) and truncated towards zero.
-#[inline]
+#[inline(always)]
 // Not `f32::clamp`: it returns NaN for NaN, and the unchecked conversion
 // below needs a number.
 #[allow(clippy::manual_clamp)]
@@ -279,6 +374,37 @@ pub fn gaussian(img: &GrayImage, sigma: f32) -> GrayImage {
 /// inner loops vectorise. Hand-written: imageproc's generic filter is
 /// several times slower and no maintained crate has this exact rounding.
 pub fn separable_blur_u8(src: &[u8], w: usize, h: usize, ch: usize, kernel: &[f32]) -> Vec<u8> {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2() {
+        // SAFETY: the CPU has AVX2 (checked at run time).
+        return unsafe { separable_blur_u8_avx2(src, w, h, ch, kernel) };
+    }
+    separable_blur_u8_plain(src, w, h, ch, kernel)
+}
+
+/// True when the CPU running this has AVX2 (x86-64 only; detected once
+/// and cached by the standard library). The hot loops of the view
+/// pipeline are compiled twice, for the baseline target and with AVX2,
+/// and run the second where it can: the same operations in the same
+/// order on wider vectors (integer arithmetic and separate IEEE multiplies
+/// and adds — no FMA is enabled, so nothing is fused), hence the same
+/// bits; each pair has a test comparing them.
+#[cfg(target_arch = "x86_64")]
+#[inline]
+pub(crate) fn has_avx2() -> bool {
+    std::arch::is_x86_feature_detected!("avx2")
+}
+
+/// [`separable_blur_u8_plain`] compiled with AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn separable_blur_u8_avx2(src: &[u8], w: usize, h: usize, ch: usize, kernel: &[f32]) -> Vec<u8> {
+    separable_blur_u8_plain(src, w, h, ch, kernel)
+}
+
+/// [`separable_blur_u8`] for any x86-64 (or other) CPU.
+#[inline(always)]
+fn separable_blur_u8_plain(src: &[u8], w: usize, h: usize, ch: usize, kernel: &[f32]) -> Vec<u8> {
     let n = w * ch;
     if n == 0 || h == 0 || src.len() != n * h || kernel.is_empty() {
         return src.to_vec();
@@ -335,6 +461,7 @@ const MAX_TAPS: usize = 33;
 /// block of [`BLOCK_LANES`] outputs at a time with the block's sums kept
 /// in registers over all taps, so that it vectorises without storing and
 /// reloading the accumulators once per tap.
+#[inline(always)]
 fn weighted_sum(out: &mut [f32], src: &[f32], starts: &[usize], kernel: &[f32]) {
     let n = out.len();
     let mut taps = [&src[..0]; MAX_TAPS];
@@ -394,6 +521,7 @@ fn sobel_as<T: Copy + Default>(img: &GrayImage, f: impl Fn(i32) -> T) -> (Vec<T>
 }
 
 /// Row `y` of [`sobel_as`] (`ox`, `oy`: that row, `w` long).
+#[inline(always)]
 fn sobel_row<T>(img: &GrayImage, y: usize, ox: &mut [T], oy: &mut [T], f: &impl Fn(i32) -> T) {
     let (w, h) = (img.width() as usize, img.height() as usize);
     let p = img.as_raw();
@@ -430,6 +558,24 @@ fn sobel_row<T>(img: &GrayImage, y: usize, ox: &mut [T], oy: &mut [T], f: &impl 
 /// to f32, scaled by its weight when that is not 1, the first plane of
 /// largest squared magnitude), without a full-size gradient per plane.
 fn strongest_sobel(planes: &[GrayImage], weights: &[f32]) -> Gradient {
+    #[cfg(target_arch = "x86_64")]
+    if has_avx2() {
+        // SAFETY: the CPU has AVX2 (checked at run time).
+        return unsafe { strongest_sobel_avx2(planes, weights) };
+    }
+    strongest_sobel_plain(planes, weights)
+}
+
+/// [`strongest_sobel_plain`] compiled with AVX2 ([`has_avx2`]).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn strongest_sobel_avx2(planes: &[GrayImage], weights: &[f32]) -> Gradient {
+    strongest_sobel_plain(planes, weights)
+}
+
+/// [`strongest_sobel`] for any CPU.
+#[inline(always)]
+fn strongest_sobel_plain(planes: &[GrayImage], weights: &[f32]) -> Gradient {
     let (w, h) = planes.first().map(|p| p.dimensions()).unwrap_or((0, 0));
     let (wu, hu) = (w as usize, h as usize);
     let mut gx = vec![0.0f32; wu * hu];
@@ -717,6 +863,71 @@ mod tests {
     }
     use image::Luma;
 
+    /// Every 8-bit colour, one per pixel of a 4096 × 4096 image.
+    fn all_colours() -> RgbImage {
+        RgbImage::from_fn(4096, 4096, |x, y| {
+            let v = y * 4096 + x;
+            image::Rgb([(v >> 16) as u8, (v >> 8) as u8, v as u8])
+        })
+    }
+
+    #[test]
+    fn luma_weights_are_near_rec_709s() {
+        for (k, want) in image_luma().into_iter().zip([0.2126, 0.7152, 0.0722]) {
+            assert!((k - want).abs() < 1e-4, "{k} against {want}");
+        }
+    }
+
+    #[test]
+    fn luma_is_images_to_luma8_for_every_colour() {
+        let img = all_colours();
+        let theirs = DynamicImage::ImageRgb8(img.clone()).to_luma8();
+        assert_eq!(grey_of_rgb(&img), theirs);
+        let p = planes_of_rgb(&img);
+        assert_eq!(luma_of(&p), theirs);
+        // The baseline loop too (the dispatched one may be AVX2's).
+        let mut plain = vec![0u8; p[0].len()];
+        luma_planes(&mut plain, &p[0], &p[1], &p[2]);
+        assert_eq!(plain, theirs.as_raw().as_slice());
+        assert_eq!(grey(&DynamicImage::ImageRgb8(img)), theirs);
+    }
+
+    #[test]
+    fn chromaticity_is_the_rounded_ratio_for_every_colour() {
+        let img = all_colours();
+        let p = planes_of_rgb(&img);
+        let c = chromaticity(&p);
+        let (mut pr, mut pg) = (vec![0u8; p[0].len()], vec![0u8; p[0].len()]);
+        chromaticity_planes([&mut pr, &mut pg], [&p[0], &p[1], &p[2]]);
+        assert_eq!(
+            (pr.as_slice(), pg.as_slice()),
+            (c[0].as_raw().as_slice(), c[1].as_raw().as_slice())
+        );
+        for (i, px) in img.pixels().enumerate() {
+            let [r, g, b] = px.0.map(|v| v as f32);
+            let s = r + g + b + CHROMA_DARK_OFFSET;
+            let want = [(255.0 * r / s).round() as u8, (255.0 * g / s).round() as u8];
+            assert_eq!([c[0].as_raw()[i], c[1].as_raw()[i]], want, "{:?}", px.0);
+        }
+    }
+
+    #[test]
+    fn saturating_rounding_is_round_then_cast() {
+        let mut vals = vec![f32::NAN, f32::INFINITY, f32::NEG_INFINITY, -0.0, 0.0];
+        for k in -4..=260 {
+            let h = k as f32 + 0.5;
+            vals.extend([h.next_down(), h, h.next_up(), k as f32]);
+        }
+        let mut x = -3.0f32;
+        while x < 260.0 {
+            vals.push(x);
+            x += 0.001_7;
+        }
+        for v in vals {
+            assert_eq!(round_saturate_u8(v), v.round() as u8, "{v}");
+        }
+    }
+
     #[test]
     fn a_step_has_a_horizontal_gradient_and_an_edge() {
         // Left half 0, right half 200: the Sobel x-response at the step is
@@ -801,6 +1012,36 @@ mod tests {
     }
 
     proptest::proptest! {
+        /// The dispatched blur and strongest gradient (AVX2 where the CPU
+        /// has it) are the baseline code's, bit for bit: random images of
+        /// one and three channels, kernels of 3 to 41 taps (past
+        /// `MAX_TAPS`, the tap-by-tap path), weights 1 and others.
+        #[test]
+        fn dispatched_loops_are_the_plain_ones(
+            w in 1usize..70, h in 1usize..20, seed in 0u64..1000,
+            ch in proptest::sample::select(vec![1usize, 3]),
+            sigma in proptest::sample::select(vec![0.5f32, 0.8, 1.4, 2.7, 10.0]),
+            wt in proptest::sample::select(vec![1.0f32, 0.5, 2.5]),
+        ) {
+            let mut s = seed;
+            let mut byte = || {
+                s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                (s >> 56) as u8
+            };
+            let src: Vec<u8> = (0..w * h * ch).map(|_| byte()).collect();
+            let k = gaussian_kernel(sigma);
+            proptest::prop_assert_eq!(
+                separable_blur_u8(&src, w, h, ch, &k),
+                separable_blur_u8_plain(&src, w, h, ch, &k)
+            );
+            let planes: Vec<GrayImage> = (0..3)
+                .map(|_| GrayImage::from_fn(w as u32, h as u32, |_, _| Luma([byte()])))
+                .collect();
+            let weights = [1.0, wt, wt];
+            let (a, b) = (strongest_sobel(&planes, &weights), strongest_sobel_plain(&planes, &weights));
+            proptest::prop_assert_eq!((a.gx, a.gy), (b.gx, b.gy));
+        }
+
         /// The row-at-a-time strongest gradient is the per-plane Sobel
         /// gradients' [`strongest_weighted`], bit for bit (random planes
         /// and weights, one to three planes, weight 1 included).

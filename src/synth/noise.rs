@@ -208,23 +208,58 @@ pub fn add_noise(img: &mut RgbImage, sigma: f64, rng: &mut ChaCha8Rng) {
     // four uniforms (16 bits each, one 64-bit draw), scaled to unit
     // variance — indistinguishable here and ten times cheaper than
     // Box–Muller.
-    const SCALE: f32 = 1.732_050_8 / 65535.0; // √3 = 1/σ(sum of 4 U(0,1))
-    let sigma = sigma as f32 * SCALE;
-    // The draws a block at a time (`fill` yields the same stream as one
-    // `random::<u64>()` per value: ChaCha's words in order, little-endian),
-    // so that the arithmetic loop has no generator call in it.
-    const BLOCK: usize = 1024;
-    let mut draws = [0u64; BLOCK];
+    let sigma = sigma as f32 * NOISE_SCALE;
+    // The draws a block at a time, as 32-bit words: `fill` yields the
+    // stream of one `random::<u64>()` per value (ChaCha's words in order,
+    // little-endian), and the words of a [u32] fill are the same bytes,
+    // the low half of each u64 first. The arithmetic loop has no
+    // generator call in it and vectorises.
+    let mut draws = [0u32; 2 * NOISE_BLOCK];
     let data: &mut [u8] = img;
-    for chunk in data.chunks_mut(BLOCK) {
-        let draws = &mut draws[..chunk.len()];
+    for chunk in data.chunks_mut(NOISE_BLOCK) {
+        let draws = &mut draws[..2 * chunk.len()];
         rng.fill(draws);
-        for (v, &r) in chunk.iter_mut().zip(draws.iter()) {
-            let sum = (r & 0xffff) + ((r >> 16) & 0xffff) + ((r >> 32) & 0xffff) + (r >> 48);
-            let z = sum as f32 - 2.0 * 65535.0;
-            let x = *v as f32 + 0.5 + sigma * z;
-            *v = x.clamp(0.0, 255.0) as u8;
+        #[cfg(target_arch = "x86_64")]
+        if crate::features::edges::has_avx2() {
+            // SAFETY: the CPU has AVX2 (checked at run time).
+            unsafe { add_noise_block_avx2(chunk, draws, sigma) };
+            continue;
         }
+        add_noise_block(chunk, draws, sigma);
+    }
+}
+
+/// [`add_noise_block`] compiled with AVX2 (the same IEEE operations,
+/// nothing fused: the same bytes).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn add_noise_block_avx2(chunk: &mut [u8], draws: &[u32], sigma: f32) {
+    add_noise_block(chunk, draws, sigma)
+}
+
+/// √3 / 65 535: the unit variance of the sum of four 16-bit uniforms
+/// (1/σ of the sum of four U(0, 1)), per 16-bit step.
+const NOISE_SCALE: f32 = 1.732_050_8 / 65535.0;
+
+/// Samples whose draws are made at once.
+const NOISE_BLOCK: usize = 1024;
+
+/// One block of [`add_noise`]: sample k gets the draw of words 2k (low)
+/// and 2k + 1 (high). The Irwin–Hall sum fits 18 bits, so it goes to f32
+/// through i32 (exact either way, and a vector conversion, unlike u64's);
+/// the clamp is `max`/`min` (0 for NaN, as `clamp` then the saturating
+/// cast gave) and the conversion unchecked, so the loop vectorises.
+#[inline(always)]
+#[allow(clippy::manual_clamp)]
+fn add_noise_block(chunk: &mut [u8], draws: &[u32], sigma: f32) {
+    let half = |w: u32| (w & 0xffff) + (w >> 16);
+    for (v, d) in chunk.iter_mut().zip(draws.chunks_exact(2)) {
+        let sum = half(d[0]) + half(d[1]);
+        let z = sum as i32 as f32 - 2.0 * 65535.0;
+        let x = *v as f32 + 0.5 + sigma * z;
+        let c = x.max(0.0).min(255.0);
+        // SAFETY: `c` is a number in [0, 255]: its truncation fits an i32.
+        *v = unsafe { c.to_int_unchecked::<i32>() } as u8;
     }
 }
 
@@ -250,7 +285,57 @@ pub fn jpeg_round_trip(img: &RgbImage, q: u8) -> Result<RgbImage> {
 mod tests {
     use super::*;
 
+    /// [`add_noise`] as it was: one u64 draw per sample, the sum through
+    /// u64, `clamp` and the saturating cast (the reference of the test
+    /// below).
+    fn add_noise_reference(img: &mut RgbImage, sigma: f64, rng: &mut ChaCha8Rng) {
+        if sigma <= 0.0 {
+            return;
+        }
+        let sigma = sigma as f32 * NOISE_SCALE;
+        let mut draws = [0u64; NOISE_BLOCK];
+        let data: &mut [u8] = img;
+        for chunk in data.chunks_mut(NOISE_BLOCK) {
+            let draws = &mut draws[..chunk.len()];
+            rng.fill(draws);
+            for (v, &r) in chunk.iter_mut().zip(draws.iter()) {
+                let sum = (r & 0xffff) + ((r >> 16) & 0xffff) + ((r >> 32) & 0xffff) + (r >> 48);
+                let z = sum as f32 - 2.0 * 65535.0;
+                let x = *v as f32 + 0.5 + sigma * z;
+                *v = x.clamp(0.0, 255.0) as u8;
+            }
+        }
+    }
+
     proptest::proptest! {
+        /// The vectorised noise is the per-u64 loop's, byte for byte, and
+        /// leaves the generator at the same place (random images of 1 to
+        /// 3 000 pixels, so blocks end anywhere; sensor levels' σ and a
+        /// huge one that saturates).
+        #[test]
+        fn noise_is_the_per_draw_loop(
+            n in 1usize..3_000, seed in 0u64..1000,
+            sigma in proptest::sample::select(vec![0.5f64, 2.0, 5.0, 10.0, 128.0]),
+        ) {
+            use rand::SeedableRng;
+            let mut s = seed;
+            let img = RgbImage::from_fn(n as u32, 1, |_, _| {
+                let mut px = [0u8; 3];
+                for c in &mut px {
+                    s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                    *c = (s >> 56) as u8;
+                }
+                image::Rgb(px)
+            });
+            let (mut a, mut b) = (img.clone(), img);
+            let mut ra = ChaCha8Rng::seed_from_u64(seed);
+            let mut rb = ChaCha8Rng::seed_from_u64(seed);
+            add_noise(&mut a, sigma, &mut ra);
+            add_noise_reference(&mut b, sigma, &mut rb);
+            proptest::prop_assert_eq!(a.as_raw(), b.as_raw());
+            proptest::prop_assert_eq!(ra.random::<u64>(), rb.random::<u64>());
+        }
+
         /// The row-wise blur is imageproc's, byte for byte (random colour
         /// images, including ones narrower or lower than the kernel, at
         /// the sensor levels' σ and others).

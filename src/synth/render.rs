@@ -98,6 +98,12 @@ enum ToMap<'a> {
 
 struct ShadowMap {
     buf: Buffers,
+    /// `buf.depth` inside a border of one texel of +∞ on every side
+    /// ((N + 2)² texels, row-major), so that [`ShadowMap::light`] reads the
+    /// four texels of a 2×2 block on or beside the map without a bounds
+    /// test per texel (a texel off the map is lit, and +∞ is lit for every
+    /// depth but NaN, which takes the plain path).
+    padded: Vec<f32>,
     u: Vec3,
     v: Vec3,
     w: Vec3,
@@ -120,6 +126,7 @@ impl ShadowMap {
         let texel = 2.0 * half / n as f64;
         let mut sm = ShadowMap {
             buf: Buffers::depth_only(n, n),
+            padded: Vec::new(),
             u,
             v,
             w,
@@ -131,6 +138,15 @@ impl ShadowMap {
             let p = tri.v.map(|i| pts[i as usize]);
             sm.buf.draw(p, 0);
         }
+        let mut padded = vec![f32::INFINITY; (n + 2) * (n + 2)];
+        for (dst, src) in padded
+            .chunks_exact_mut(n + 2)
+            .skip(1)
+            .zip(sm.buf.depth.chunks_exact(n))
+        {
+            dst[1..=n].copy_from_slice(src);
+        }
+        sm.padded = padded;
         sm
     }
 
@@ -195,6 +211,21 @@ impl ShadowMap {
         let (tx, ty) = (fx - ix as f32, fy - iy as f32);
         let (ix, iy) = (ix - OFF as i32, iy - OFF as i32);
         let db = d - bias;
+        if !db.is_nan() {
+            // The block's texels (ix, iy) … (ix + 1, iy + 1) in the padded
+            // map: −1 ≤ ix, iy ≤ N − 1 by the test above.
+            const P: usize = SHADOW_MAP_SIZE + 2;
+            let base = (iy + 1) as usize * P + (ix + 1) as usize;
+            let z = &self.padded[base..base + P + 2];
+            let lit = |z: f32| if db <= z { 1.0f32 } else { 0.0 };
+            let (l00, l10, l01, l11) = (lit(z[0]), lit(z[1]), lit(z[P]), lit(z[P + 1]));
+            if l00 + l10 + l01 + l11 == 4.0 {
+                return 1.0;
+            }
+            let top = l00 * (1.0 - tx) + l10 * tx;
+            let bot = l01 * (1.0 - tx) + l11 * tx;
+            return 1.0 - SHADOW_OPACITY * (1.0 - (top * (1.0 - ty) + bot * ty));
+        }
         let lit = |i: i32, j: i32| -> f32 {
             if i < 0 || j < 0 || i >= N || j >= N {
                 return 1.0;
@@ -238,6 +269,12 @@ impl Gamma {
         }
         Gamma(t)
     }
+    /// [`Gamma::apply`] of each channel.
+    #[inline(always)]
+    fn encode(&self, c: [f32; 3]) -> [u8; 3] {
+        [self.apply(c[0]), self.apply(c[1]), self.apply(c[2])]
+    }
+    #[inline(always)]
     fn apply(&self, x: f32) -> u8 {
         // In [0, 4096] (or NaN, which casts to 0 either way): an i32
         // conversion truncates as the saturating usize one does, in fewer
@@ -492,7 +529,12 @@ impl<'a> Scene<'a> {
     /// The lit ground at sample (x, y) of depth `d`.
     #[inline(always)]
     fn ground_colour(&self, m: &ToMap, x: f32, y: f32, d: f32) -> [f32; 3] {
-        let lit = self.shadow.light(m, x, y, d, self.ground_bias);
+        self.ground_lit(self.shadow.light(m, x, y, d, self.ground_bias))
+    }
+
+    /// The ground receiving the fraction `lit` of the key light.
+    #[inline(always)]
+    fn ground_lit(&self, lit: f32) -> [f32; 3] {
         let e = AMBIENT + lit * self.ground_key + self.ground_fill;
         let g = GROUND_ALBEDO;
         [g[0] * e, g[1] * e, g[2] * e]
@@ -548,42 +590,57 @@ impl<'a> Scene<'a> {
         let rows = self.ground_rows(width, height);
         let (ss, w) = (self.ss, self.w);
         let inv = 1.0 / (ss * ss) as f32;
+        // The encoded colour of the wholly lit ground (`lit` is exactly 1
+        // on most of it, and 1 · key = key), and below that of the
+        // backdrop of each pixel row: the same bytes as encoding them per
+        // pixel.
+        let lit_ground = gamma.encode(self.ground_lit(1.0));
         let mut img = RgbImage::new(width, height);
-        for (py, row) in img.rows_mut().enumerate() {
-            for (px, pixel) in row.enumerate() {
-                let i0 = py * ss * w + px * ss;
-                let first = buf.id[i0];
+        let row_bytes = width as usize * 3;
+        if row_bytes == 0 {
+            return img;
+        }
+        let raw: &mut [u8] = &mut img;
+        for (py, row) in raw.chunks_exact_mut(row_bytes).enumerate() {
+            let cy = ((py as f32) + 0.5) * ss as f32;
+            let backdrop = gamma.encode(self.backdrop_at(cy));
+            // The pixel row's `ss` rows of samples.
+            let ids = &buf.id[py * ss * w..][..ss * w];
+            for (px, pixel) in row.chunks_exact_mut(3).enumerate() {
+                let first = ids[px * ss];
                 let uniform = if ss == 2 {
-                    let row = &buf.id[i0..i0 + w + 2];
-                    row[1] == first && row[w] == first && row[w + 1] == first
+                    let (a, b) = (&ids[2 * px..][..2], &ids[w + 2 * px..][..2]);
+                    a[1] == first && b[0] == first && b[1] == first
                 } else {
-                    (0..ss).all(|sy| {
-                        let i = (py * ss + sy) * w + px * ss;
-                        buf.id[i..i + ss].iter().all(|&id| id == first)
-                    })
+                    ids.chunks_exact(w)
+                        .all(|r| r[px * ss..][..ss].iter().all(|&id| id == first))
                 };
+                let cx = ((px as f32) + 0.5) * ss as f32;
                 let c = if !uniform {
-                    self.edge_pixel(&m, buf, px, py)
-                } else {
-                    let cx = ((px as f32) + 0.5) * ss as f32;
-                    let cy = ((py as f32) + 0.5) * ss as f32;
-                    if first != NONE {
-                        let mut depth_sum = 0.0f32;
-                        for sy in 0..ss {
-                            let i = (py * ss + sy) * w + px * ss;
-                            depth_sum += buf.depth[i..i + ss].iter().sum::<f32>();
-                        }
-                        self.shade_object(&m, first as usize, cx, cy, depth_sum * inv)
-                    } else if let Some(r) = &rows {
-                        match r.depth[py] {
-                            Some(d) if r.column[px] => self.ground_colour(&m, cx, cy, d),
-                            _ => self.backdrop_at(cy),
-                        }
-                    } else {
-                        self.background(&m, cx, cy)
+                    gamma.encode(self.edge_pixel(&m, buf, px, py))
+                } else if first != NONE {
+                    let mut depth_sum = 0.0f32;
+                    for sy in 0..ss {
+                        let i = (py * ss + sy) * w + px * ss;
+                        depth_sum += buf.depth[i..i + ss].iter().sum::<f32>();
                     }
+                    gamma.encode(self.shade_object(&m, first as usize, cx, cy, depth_sum * inv))
+                } else if let Some(r) = &rows {
+                    match r.depth[py] {
+                        Some(d) if r.column[px] => {
+                            let lit = self.shadow.light(&m, cx, cy, d, self.ground_bias);
+                            if lit == 1.0 {
+                                lit_ground
+                            } else {
+                                gamma.encode(self.ground_lit(lit))
+                            }
+                        }
+                        _ => backdrop,
+                    }
+                } else {
+                    gamma.encode(self.background(&m, cx, cy))
                 };
-                *pixel = image::Rgb(c.map(|v| gamma.apply(v)));
+                pixel.copy_from_slice(&c);
             }
         }
         img
@@ -612,5 +669,100 @@ impl<'a> Scene<'a> {
         }
         let inv = 1.0 / (ss * ss) as f32;
         acc.map(|v| v * inv)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// [`ShadowMap::light`] as it was before the padded map: a bounds test
+    /// per texel (the reference of the test below).
+    fn light_bounded(sm: &ShadowMap, m: &ToMap, x: f32, y: f32, depth: f32, bias: f32) -> f32 {
+        let [x, y, d] = match m {
+            ToMap::Affine(m) => {
+                let at = |r: &[f32; 4]| r[0] * x + r[1] * y + r[2] * depth + r[3];
+                [at(&m[0]), at(&m[1]), at(&m[2])]
+            }
+            ToMap::Exact(proj) => sm.to_map(&proj.unproject(x as f64, y as f64, depth as f64)),
+        };
+        const OFF: f32 = 4096.0;
+        const N: i32 = SHADOW_MAP_SIZE as i32;
+        let (fx, fy) = (x - 0.5 + OFF, y - 0.5 + OFF);
+        if !(fx >= OFF - 1.0 && fy >= OFF - 1.0 && fx < OFF + N as f32 && fy < OFF + N as f32) {
+            return 1.0;
+        }
+        let (ix, iy) = (fx as i32, fy as i32);
+        let (tx, ty) = (fx - ix as f32, fy - iy as f32);
+        let (ix, iy) = (ix - OFF as i32, iy - OFF as i32);
+        let db = d - bias;
+        let lit = |i: i32, j: i32| -> f32 {
+            if i < 0 || j < 0 || i >= N || j >= N {
+                return 1.0;
+            }
+            if db <= sm.buf.depth[(j * N + i) as usize] {
+                1.0
+            } else {
+                0.0
+            }
+        };
+        let (l00, l10, l01, l11) = (
+            lit(ix, iy),
+            lit(ix + 1, iy),
+            lit(ix, iy + 1),
+            lit(ix + 1, iy + 1),
+        );
+        if l00 + l10 + l01 + l11 == 4.0 {
+            return 1.0;
+        }
+        let top = l00 * (1.0 - tx) + l10 * tx;
+        let bot = l01 * (1.0 - tx) + l11 * tx;
+        1.0 - SHADOW_OPACITY * (1.0 - (top * (1.0 - ty) + bot * ty))
+    }
+
+    proptest::proptest! {
+        #![proptest_config(proptest::prelude::ProptestConfig::with_cases(24))]
+        /// The padded map's lookup is the bounded one, bit for bit: every
+        /// sample of a view's ground (shadowed and lit, on and off the
+        /// map) and random depths, including NaN, for both cameras.
+        #[test]
+        fn padded_shadow_lookup_is_the_bounded_one(
+            seed in 0u64..1_000, theta in 0.0f64..6.3, perspective in proptest::bool::ANY,
+            name in proptest::sample::select(vec!["plane_2", "O6", "biplane"]),
+        ) {
+            let model = crate::synth::model_by_name(name).expect("built-in model");
+            let mut cam = TurntableCamera { width: 80, height: 60, ..Default::default() };
+            if perspective {
+                cam.projection = crate::synth::Projection::Perspective;
+            }
+            let light = Lighting::studio(0.0, 0.0, 1.0);
+            let scene = Scene::new(&model, &cam, theta, &light);
+            let m = scene.shadow.map_from(&scene.proj);
+            let mut s = seed;
+            let mut u = || {
+                s = s.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+                (s >> 11) as f64 / (1u64 << 53) as f64
+            };
+            let mut shadowed = 0;
+            for y in 0..scene.h {
+                for x in 0..scene.w {
+                    let (sx, sy) = (x as f32 + 0.5, y as f32 + 0.5);
+                    let depths = [
+                        scene.ground_depth(sx as f64, sy as f64).unwrap_or(0.0),
+                        (u() * 8.0 - 4.0) as f32,
+                        f32::NAN,
+                    ];
+                    for d in depths {
+                        for bias in [scene.ground_bias, scene.tri_bias[0]] {
+                            let a = scene.shadow.light(&m, sx, sy, d, bias);
+                            let b = light_bounded(&scene.shadow, &m, sx, sy, d, bias);
+                            proptest::prop_assert_eq!(a.to_bits(), b.to_bits(), "{} {} {}", sx, sy, d);
+                            shadowed += usize::from(a < 1.0);
+                        }
+                    }
+                }
+            }
+            proptest::prop_assert!(shadowed > 0, "no sample in shadow: the test tests nothing");
+        }
     }
 }

@@ -111,6 +111,7 @@ impl Quantiser {
     /// call: |c / 8| ≤ 1 024, so x = (c / 8) / Q is either a half-integer
     /// exactly (then both round away from zero) or at least 1 / (2Q)
     /// from one, far more than the f32 rounding of x and of |x| + 0.5.
+    #[inline(always)]
     fn round_trip(&self, block: &mut [i32; 64]) -> usize {
         // One branch-free pass the compiler vectorises; the zig-zag
         // position of each non-zero AC coefficient (0 elsewhere) is kept
@@ -140,6 +141,25 @@ impl Quantiser {
 /// (1–100) by `image`'s encoder and read by zune-jpeg: the same bytes as
 /// encoding and decoding, without either.
 pub(crate) fn round_trip(img: &RgbImage, quality: u8) -> RgbImage {
+    #[cfg(target_arch = "x86_64")]
+    if crate::features::edges::has_avx2() {
+        // SAFETY: the CPU has AVX2 (checked at run time).
+        return unsafe { round_trip_avx2(img, quality) };
+    }
+    round_trip_plain(img, quality)
+}
+
+/// [`round_trip_plain`] compiled with AVX2 (integer arithmetic and one
+/// IEEE division per coefficient: the same bits on any CPU).
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn round_trip_avx2(img: &RgbImage, quality: u8) -> RgbImage {
+    round_trip_plain(img, quality)
+}
+
+/// [`round_trip`] for any CPU.
+#[inline(always)]
+fn round_trip_plain(img: &RgbImage, quality: u8) -> RgbImage {
     let (w, h) = (img.width() as usize, img.height() as usize);
     let luma = Quantiser::new(&STD_LUMA_QTABLE, quality);
     let chroma = Quantiser::new(&STD_CHROMA_QTABLE, quality);
@@ -176,6 +196,7 @@ pub(crate) fn round_trip(img: &RgbImage, quality: u8) -> RgbImage {
 /// The block at (`bx`, `by`) as Y, Cb and Cr samples, positions past the
 /// image taking the nearest pixel inside it (`image`'s
 /// `pixel_at_or_near`).
+#[inline(always)]
 fn gather_ycbcr(src: &[u8], w: usize, h: usize, bx: usize, by: usize, planes: &mut [[u8; 64]; 3]) {
     // Eight pixels of one block row at a time, as arrays the compiler
     // vectorises (the arithmetic is `rgb_to_ycbcr`'s, lane by lane).
@@ -206,7 +227,7 @@ fn gather_ycbcr(src: &[u8], w: usize, h: usize, bx: usize, by: usize, planes: &m
 
 /// `image`'s encoder colour conversion (BT.601 full range, 16-bit fixed
 /// point with rounding) of eight pixels, R, G and B planes in.
-#[inline]
+#[inline(always)]
 fn rgb_to_ycbcr8(rgb: &[[i32; 8]; 3]) -> [[u8; 8]; 3] {
     let mut out = [[0u8; 8]; 3];
     for x in 0..8 {
@@ -220,7 +241,7 @@ fn rgb_to_ycbcr8(rgb: &[[i32; 8]; 3]) -> [[u8; 8]; 3] {
 
 /// `image`'s encoder colour conversion of one pixel (`image`'s
 /// `rgb_to_ycbcr`).
-#[inline]
+#[inline(always)]
 fn rgb_to_ycbcr(r: i32, g: i32, b: i32) -> (u8, u8, u8) {
     const C_YR: i32 = 19595;
     const C_YG: i32 = 38469;
@@ -241,7 +262,7 @@ fn rgb_to_ycbcr(r: i32, g: i32, b: i32) -> (u8, u8, u8) {
 
 /// zune-jpeg's colour conversion (14-bit fixed point) of eight pixels,
 /// R, G and B planes out (lane by lane, so the compiler vectorises it).
-#[inline]
+#[inline(always)]
 fn ycbcr_to_rgb8(y: &[i16; 8], cb: &[i16; 8], cr: &[i16; 8]) -> [[u8; 8]; 3] {
     let mut out = [[0u8; 8]; 3];
     for x in 0..8 {
@@ -254,7 +275,7 @@ fn ycbcr_to_rgb8(y: &[i16; 8], cb: &[i16; 8], cr: &[i16; 8]) -> [[u8; 8]; 3] {
 }
 
 /// zune-jpeg's colour conversion (14-bit fixed point), one pixel.
-#[inline]
+#[inline(always)]
 fn ycbcr_to_rgb(y: i16, cb: i16, cr: i16) -> [u8; 3] {
     const Y_CF: i32 = 16384;
     const CR_CF: i32 = 22970;
@@ -288,6 +309,7 @@ const FIX_3_072711026: i32 = 25_172;
 
 /// IJG's `jfdctint` forward DCT (`image`'s `transform::fdct`): the
 /// coefficients of the level-shifted samples, scaled by 8.
+#[inline(always)]
 fn fdct(samples: &[u8; 64], coeffs: &mut [i32; 64]) {
     // Pass 1: rows, results scaled by sqrt(8) · 2^PASS1_BITS.
     for y in 0..8 {
@@ -331,7 +353,7 @@ fn fdct(samples: &[u8; 64], coeffs: &mut [i32; 64]) {
 /// `shift`. jfdctint's fudge factor is 2^(CONST_BITS − PASS1_BITS − 1)
 /// in both passes (so, as in `image`'s code, not half of the second
 /// pass's shift).
-#[inline]
+#[inline(always)]
 fn odd_part(t0: i32, t1: i32, t2: i32, t3: i32, shift: i32) -> [i32; 4] {
     let (t12, t13) = (t0 + t2, t1 + t3);
     let z1 = (t12 + t13) * FIX_1_175875602 + (1 << (CONST_BITS - PASS1_BITS - 1));
@@ -348,6 +370,7 @@ fn odd_part(t0: i32, t1: i32, t2: i32, t3: i32, shift: i32) -> [i32; 4] {
 
 /// zune-jpeg's choice of inverse DCT by the zig-zag length `len` of the
 /// block (`mcu.rs`): DC only, the upper 4×4, or the whole block.
+#[inline(always)]
 fn idct(coeffs: &mut [i32; 64], out: &mut [i16; 64], len: usize) {
     // Dequantised coefficients are non-zero exactly where the quantised
     // ones are (Q ≥ 1), so `len` ≤ 1 is "all AC coefficients zero", the
@@ -366,18 +389,20 @@ fn idct(coeffs: &mut [i32; 64], out: &mut [i16; 64], len: usize) {
 const SCALE_BITS: i32 = 512 + 65536 + (128 << 17);
 
 /// Clamps to a sample.
-#[inline]
+#[inline(always)]
 fn clamp(a: i32) -> i16 {
     a.clamp(0, 255) as i16
 }
 
 /// zune-jpeg's `idct_int_1x1`.
+#[inline(always)]
 fn idct_1x1(dc: i32, out: &mut [i16; 64]) {
     out.fill(((dc.wrapping_add(4).wrapping_add(1024) >> 3).clamp(0, 255)) as i16);
 }
 
 /// zune-jpeg's `idct_int` (stb_image's integer IDCT), in wrapping
 /// arithmetic as there.
+#[inline(always)]
 fn idct_8x8(v: &mut [i32; 64], out: &mut [i16; 64]) {
     // Vertical pass.
     for p in 0..8 {
@@ -450,6 +475,7 @@ fn idct_1d(s: [i32; 8], bias: i32) -> [i32; 8] {
 
 /// zune-jpeg's `idct4x4`: the inverse DCT when only the upper-left 4×4
 /// coefficients can be non-zero.
+#[inline(always)]
 fn idct_4x4(v: &mut [i32; 64], out: &mut [i16; 64]) {
     let (wa, ws, wm) = (i32::wrapping_add, i32::wrapping_sub, i32::wrapping_mul);
     // Vertical pass over the first four columns.
@@ -571,6 +597,18 @@ mod tests {
             let ours = round_trip(&img, q);
             let theirs = codec_round_trip(&img, q);
             proptest::prop_assert_eq!(ours.as_raw(), theirs.as_raw());
+        }
+    }
+
+    #[test]
+    fn the_dispatched_round_trip_is_the_plain_one() {
+        for (w, h, kind, q) in [(320, 240, 0u8, 85u8), (67, 41, 2, 60), (9, 13, 1, 1)] {
+            let img = image(w, h, 3, kind);
+            assert_eq!(
+                round_trip(&img, q).as_raw(),
+                round_trip_plain(&img, q).as_raw(),
+                "{w}×{h} kind {kind}, quality {q}"
+            );
         }
     }
 
