@@ -23,6 +23,14 @@
 //!   distance to the floor given);
 //! - `small`: a truth face whose pixels went to components the detector did
 //!   not count (below the min area after its boundary pixels are taken).
+//!
+//! With `--own-lights` (a set of `aag synth`, whose manifest gives the
+//! noise and the seed): the truth's regions are also read under each
+//! view's own lights (`synth::ViewJitter`: the key light's jitter the view
+//! was rendered with; and, as a second reading, with the turntable's error
+//! too), and the summary says how many views' r would differ from the
+//! truth's (nominal lights) and how many of the detector's wrong views
+//! those explain: the part of the r miss no detector can fix.
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -42,7 +50,8 @@ fn main() {
             .and_then(|i| args.get(i + 1).cloned())
     };
     if let Some(set) = flag("--set") {
-        diagnose_set(Path::new(&set), flag("--shades").as_deref(), &cfg);
+        let own = args.iter().any(|a| a == "--own-lights");
+        diagnose_set(Path::new(&set), flag("--shades").as_deref(), own, &cfg);
         return;
     }
     let png = flag("--png");
@@ -161,11 +170,45 @@ fn mode(v: &[u32], on: impl Fn(usize) -> bool) -> Option<u32> {
         .map(|(x, _)| x)
 }
 
-fn diagnose_set(dir: &Path, shades_dir: Option<&str>, cfg: &ExtractorConfig) {
+/// The truth's r under each view's own lights against the nominal truth's
+/// and the detector's (`--own-lights`): counts of views.
+#[derive(Default)]
+struct OwnLights {
+    /// Views whose r under their own lights (alone; with the turntable's
+    /// error too) differs from the truth's.
+    differ: [u32; 2],
+    /// ... of them, with more regions than the truth's.
+    more: [u32; 2],
+    /// Views with too many regions whose own-lights r is the detector's
+    /// (alone; with the turntable's error).
+    over_explained: [u32; 2],
+    /// Views with too few regions whose own-lights r is the detector's.
+    under_explained: [u32; 2],
+    /// Views the detector counts right that the own-lights r makes wrong.
+    right_made_wrong: [u32; 2],
+    /// Views whose detected r is the own-lights r.
+    agree: [u32; 2],
+}
+
+/// The r of a region map (its labels of at least the min area).
+fn map_r(m: &synth::RegionMap, min_area: u32) -> i64 {
+    m.areas.iter().skip(1).filter(|&&a| a >= min_area).count() as i64
+}
+
+fn diagnose_set(dir: &Path, shades_dir: Option<&str>, own_lights: bool, cfg: &ExtractorConfig) {
     let manifest: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap();
     let cam: TurntableCamera = serde_json::from_value(manifest["camera"].clone()).unwrap();
     let det = &cfg.detector;
+    let own = own_lights.then(|| {
+        let noise: synth::SensorNoise = serde_json::from_value(manifest["noise"].clone())
+            .expect("--own-lights: the manifest's noise (a set of `aag synth`)");
+        let seed = manifest["seed"]
+            .as_u64()
+            .expect("--own-lights: the manifest's seed");
+        (noise, seed)
+    });
+    let mut lights = OwnLights::default();
     let mut causes: HashMap<&'static str, u32> = HashMap::new();
     let (mut views, mut wrong, mut over, mut under) = (0, 0, 0, 0);
     let mut errs: HashMap<i64, u32> = HashMap::new();
@@ -202,6 +245,31 @@ fn diagnose_set(dir: &Path, shades_dir: Option<&str>, cfg: &ExtractorConfig) {
             let r = d.counted.len() as i64;
             views += 1;
             *errs.entry(r - truth_r).or_default() += 1;
+            if let Some((noise, seed)) = &own {
+                let as_rendered = synth::ViewJitter::of_view(noise, *seed, name, step);
+                let lights_only = synth::ViewJitter {
+                    turntable_deg: 0.0,
+                    ..as_rendered
+                };
+                for (k, j) in [lights_only, as_rendered].iter().enumerate() {
+                    let m = synth::region_map_as_rendered(&model, &cam, step, det, j);
+                    let own_r = map_r(&m, det.min_region_area_px);
+                    if own_r != truth_r {
+                        lights.differ[k] += 1;
+                        lights.more[k] += u32::from(own_r > truth_r);
+                        if k == 0 {
+                            println!(
+                                "{name} step {step}: own lights r = {own_r}, truth {truth_r}, detector {r}"
+                            );
+                        }
+                    }
+                    let explained = own_r == r && r != truth_r;
+                    lights.over_explained[k] += u32::from(explained && r > truth_r);
+                    lights.under_explained[k] += u32::from(explained && r < truth_r);
+                    lights.right_made_wrong[k] += u32::from(r == truth_r && own_r != r);
+                    lights.agree[k] += u32::from(own_r == r);
+                }
+            }
             if r == truth_r {
                 continue;
             }
@@ -227,6 +295,21 @@ fn diagnose_set(dir: &Path, shades_dir: Option<&str>, cfg: &ExtractorConfig) {
             .collect::<Vec<_>>()
             .join(" ")
     );
+    if own.is_some() {
+        let l = &lights;
+        for (k, what) in ["own lights", "own lights and turntable error"]
+            .iter()
+            .enumerate()
+        {
+            println!(
+                "{what}: {} views' truth r differs ({} more regions); of the {over} views with too many, {} have the own-lights r, of the {under} with too few, {}; {} views counted right would be wrong; r right against it in {} of {views} views ({:.1} %, against the truth {:.1} %)",
+                l.differ[k], l.more[k], l.over_explained[k], l.under_explained[k], l.right_made_wrong[k],
+                l.agree[k],
+                100.0 * l.agree[k] as f64 / views.max(1) as f64,
+                100.0 * (views - wrong) as f64 / views.max(1) as f64
+            );
+        }
+    }
     let mut causes: Vec<_> = causes.into_iter().collect();
     causes.sort_by(|a, b| b.1.cmp(&a.1).then(a.0.cmp(b.0)));
     for (c, n) in causes {

@@ -38,8 +38,8 @@ pub use export::FaceShades;
 pub use mesh::{Mesh, Vec3};
 pub use noise::{NoiseLevel, SensorNoise};
 pub use truth::{
-    colour_distance, merge_collinear, region_map, rem_180, truth_detail, truth_detail_with,
-    RegionMap, Segment, TruthDetail, ViewShades,
+    colour_distance, merge_collinear, region_map, region_map_as_rendered, rem_180, truth_detail,
+    truth_detail_with, RegionMap, Segment, TruthDetail, ViewShades,
 };
 
 use crate::error::Result;
@@ -230,16 +230,44 @@ pub fn render_view(
     camera.validate()?;
     noise.validate()?;
     let mut rng = ChaCha8Rng::seed_from_u64(view_seed(seed, &model.name, step));
-    // Draw every jitter even when its knob is 0, so that turning one knob
-    // does not change the others' draws.
-    let table = noise::standard_normal(&mut rng) * noise.turntable_jitter_deg;
-    let gain = 1.0 + noise::standard_normal(&mut rng) * noise.light_intensity_jitter;
-    let d_az = noise::standard_normal(&mut rng) * noise.light_direction_jitter_deg;
-    let d_el = noise::standard_normal(&mut rng) * noise.light_direction_jitter_deg;
-    let theta = camera.angle(step) + table.to_radians();
-    let light = render::Lighting::studio(d_az, d_el, gain);
-    let img = render::shade_view(model, camera, theta, &light);
+    let jitter = ViewJitter::draw(noise, &mut rng);
+    let theta = camera.angle(step) + jitter.turntable_deg.to_radians();
+    let img = render::shade_view(model, camera, theta, &jitter.light);
     noise::apply_sensor(img, noise, &mut rng)
+}
+
+/// The rig's jitter of one rendered view: the turntable's position error
+/// and the lights the view was lit by ([`render_view`]'s draws).
+#[derive(Debug, Clone, Copy)]
+pub struct ViewJitter {
+    /// Turntable position error (degrees) added to the step's angle.
+    pub turntable_deg: f64,
+    /// The view's lights: the studio lights with the key light's jitter.
+    pub light: render::Lighting,
+}
+
+impl ViewJitter {
+    /// The jitter [`render_view`] draws for view `step` of `object` with
+    /// `noise` and data-set `seed` (read-only: for measuring what the
+    /// truth's nominal lights and angle cost, `examples/region_diagnosis.rs`).
+    pub fn of_view(noise: &SensorNoise, seed: u64, object: &str, step: u32) -> Self {
+        let mut rng = ChaCha8Rng::seed_from_u64(view_seed(seed, object, step));
+        Self::draw(noise, &mut rng)
+    }
+
+    /// The first draws of a view's generator. Every jitter is drawn even
+    /// when its knob is 0, so that turning one knob does not change the
+    /// others' draws.
+    fn draw(noise: &SensorNoise, rng: &mut ChaCha8Rng) -> Self {
+        let table = noise::standard_normal(rng) * noise.turntable_jitter_deg;
+        let gain = 1.0 + noise::standard_normal(rng) * noise.light_intensity_jitter;
+        let d_az = noise::standard_normal(rng) * noise.light_direction_jitter_deg;
+        let d_el = noise::standard_normal(rng) * noise.light_direction_jitter_deg;
+        ViewJitter {
+            turntable_deg: table,
+            light: render::Lighting::studio(d_az, d_el, gain),
+        }
+    }
 }
 
 /// The exact feature vector of view `step` of `model`: ⟨h v c⟩ for

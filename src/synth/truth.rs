@@ -322,7 +322,7 @@ pub fn truth_detail_with(
     shades: Option<&ViewShades>,
 ) -> TruthDetail {
     let proj = Projector::new(cam, cam.angle(step), model.centre, model.radius, 1);
-    let view = RasterView::new(model, cam, &proj, shades);
+    let view = RasterView::new(model, cam, &proj, shades, &Lighting::studio(0.0, 0.0, 1.0));
     let vis = Visibility {
         buf: &view.buf,
         eps: proj.depth_tolerance(VISIBILITY_DEPTH_TOLERANCE_PX),
@@ -367,6 +367,7 @@ impl RasterView {
         cam: &TurntableCamera,
         proj: &Projector,
         shades: Option<&ViewShades>,
+        light: &Lighting,
     ) -> Self {
         let mesh = &model.mesh;
         let turned: Vec<Vec3> = mesh.vertices.iter().map(|v| proj.turn(v)).collect();
@@ -394,10 +395,10 @@ impl RasterView {
             }
         }
         // Contrast: the renderer's unshadowed shading of each front triangle
-        // under the nominal studio lights, the background the turntable top;
-        // or the measured shades (NaN: unknown, always in contrast).
-        let light = Lighting::studio(0.0, 0.0, 1.0);
-        let ground = shades.map_or_else(|| ground_colour(&light), ViewShades::ground);
+        // under `light` (the truth's: the nominal studio lights), the
+        // background the turntable top; or the measured shades (NaN:
+        // unknown, always in contrast).
+        let ground = shades.map_or_else(|| ground_colour(light), ViewShades::ground);
         let tri_colour: Vec<Colour> = (0..mesh.triangles.len())
             .map(|t| {
                 if !front[t] {
@@ -407,7 +408,7 @@ impl RasterView {
                 } else {
                     let n = proj.turn_vector(&model.face_normals[t]).normalize();
                     let m = &mesh.materials[model.tri_material[t]];
-                    surface_colour(m, &n, &light, &tri_view[t])
+                    surface_colour(m, &n, light, &tri_view[t])
                 }
             })
             .collect();
@@ -667,7 +668,25 @@ pub fn region_map(
     shades: Option<&ViewShades>,
 ) -> RegionMap {
     let proj = Projector::new(cam, cam.angle(step), model.centre, model.radius, 1);
-    let view = RasterView::new(model, cam, &proj, shades);
+    let view = RasterView::new(model, cam, &proj, shades, &Lighting::studio(0.0, 0.0, 1.0));
+    view.region_map(model, cam, cfg)
+}
+
+/// The region map of view `step` as it was rendered (`jitter`: the
+/// turntable's error and the view's own lights, [`super::ViewJitter`])
+/// instead of the truth's nominal angle and lights: a measurement of what
+/// the truth's nominal reading costs (issue #14; the truth itself stays
+/// nominal, [`region_map`]).
+pub fn region_map_as_rendered(
+    model: &Model,
+    cam: &TurntableCamera,
+    step: u32,
+    cfg: &DetectorConfig,
+    jitter: &super::ViewJitter,
+) -> RegionMap {
+    let angle = cam.angle(step) + jitter.turntable_deg.to_radians();
+    let proj = Projector::new(cam, angle, model.centre, model.radius, 1);
+    let view = RasterView::new(model, cam, &proj, None, &jitter.light);
     view.region_map(model, cam, cfg)
 }
 
@@ -795,6 +814,37 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn the_region_map_as_rendered_is_the_truths_without_jitter_and_follows_the_lights() {
+        // No jitter (noise `none`): the nominal map at every step. The
+        // view's own lights change the faces' colours; a key light turned
+        // far enough changes some view's regions.
+        use crate::synth::{SensorNoise, ViewJitter};
+        let cfg = DetectorConfig::default();
+        let model = crate::synth::model_by_name("O1").unwrap();
+        let cam = TurntableCamera {
+            steps: 8,
+            ..TurntableCamera::default()
+        };
+        let mut changed = 0;
+        for step in 0..cam.steps {
+            let none = ViewJitter::of_view(&SensorNoise::none(), 1, "O1", step);
+            let nominal = region_map(&model, &cam, step, &cfg, None);
+            assert_eq!(
+                region_map_as_rendered(&model, &cam, step, &cfg, &none),
+                nominal
+            );
+            let turned = ViewJitter {
+                turntable_deg: 0.0,
+                light: Lighting::studio(40.0, -20.0, 1.3),
+            };
+            let lit = region_map_as_rendered(&model, &cam, step, &cfg, &turned);
+            assert_ne!(lit.patch_colours, nominal.patch_colours, "step {step}");
+            changed += usize::from(lit.labels != nominal.labels);
+        }
+        assert!(changed > 0, "no view's regions changed");
     }
 
     #[test]
