@@ -363,22 +363,68 @@ fn adjacent_pairs(labels: &[u32], w: usize, h: usize) -> Vec<(u32, u32)> {
     pairs
 }
 
-/// Colour sums on the two sides of one boundary and its number of
-/// crossings ([`boundary_sides`]).
-type Sides = ([f64; 3], [f64; 3], u32);
+/// Colour sums on the two sides of one boundary ([`boundary_sides`]):
+/// sampled [`BOUNDARY_SAMPLE_DEPTH_PX`] into each side (`a`, `b`) and
+/// [`SOFT_EDGE_FAR_DEPTH_PX`] into each (`far_a`, `far_b`), and the number
+/// of crossings.
+#[derive(Debug, Clone, Copy, Default)]
+struct Sides {
+    a: [f64; 3],
+    b: [f64; 3],
+    far_a: [f64; 3],
+    far_b: [f64; 3],
+    n: u32,
+}
+
+impl Sides {
+    /// These sums with the two sides exchanged.
+    fn swapped(self) -> Self {
+        Sides {
+            a: self.b,
+            b: self.a,
+            far_a: self.far_b,
+            far_b: self.far_a,
+            n: self.n,
+        }
+    }
+
+    fn add(&mut self, o: &Sides) {
+        for c in 0..3 {
+            self.a[c] += o.a[c];
+            self.b[c] += o.b[c];
+            self.far_a[c] += o.far_a[c];
+            self.far_b[c] += o.far_b[c];
+        }
+        self.n += o.n;
+    }
+
+    /// The mean colours (near a, near b, far a, far b).
+    fn means(&self) -> [[f32; 3]; 4] {
+        let n = self.n.max(1) as f64;
+        [self.a, self.b, self.far_a, self.far_b].map(|s| s.map(|x| (x / n) as f32))
+    }
+}
 
 /// Depth (pixels) into each side at which [`boundary_sides`] samples the
 /// colour across a boundary: past the blended pixels of the crease.
 pub const BOUNDARY_SAMPLE_DEPTH_PX: usize = 2;
 
+/// Second, farther depth (pixels) into each side at which
+/// [`boundary_sides`] samples the colour (the last pixel of a thinner
+/// component): across a crease the colour is the same there as at
+/// [`BOUNDARY_SAMPLE_DEPTH_PX`]; across a soft edge (a penumbra, shading
+/// across one face) it goes on changing ([`join_soft_edges`]).
+pub const SOFT_EDGE_FAR_DEPTH_PX: usize = 12;
+
 /// The colour on the two sides of the boundary between each pair of
 /// neighbouring components (a < b, as [`adjacent_pairs`]): sums of the
-/// planes at [`BOUNDARY_SAMPLE_DEPTH_PX`] into a's side and into b's side
-/// (the last pixel of that component before it when the component is
-/// thinner), over every row and column crossing of that boundary, and
-/// the number of crossings. What the step across the shared boundary is,
-/// as against the difference of the two components' means (which an area
-/// light's fall-off across one face makes large).
+/// planes at [`BOUNDARY_SAMPLE_DEPTH_PX`] and at [`SOFT_EDGE_FAR_DEPTH_PX`]
+/// into a's side and into b's side (the last pixel of that component
+/// before it when the component is thinner), over every row and column
+/// crossing of that boundary, and the number of crossings. What the step
+/// across the shared boundary is, as against the difference of the two
+/// components' means (which an area light's fall-off across one face
+/// makes large).
 fn boundary_sides(
     labels: &[u32],
     w: usize,
@@ -386,7 +432,7 @@ fn boundary_sides(
     planes: &[&[u8]],
 ) -> HashMap<(u32, u32), Sides, FixedState> {
     let mut out: HashMap<(u32, u32), Sides, FixedState> = HashMap::default();
-    let d = BOUNDARY_SAMPLE_DEPTH_PX;
+    let (d, far) = (BOUNDARY_SAMPLE_DEPTH_PX, SOFT_EDGE_FAR_DEPTH_PX);
     let colour = |i: usize| -> [f64; 3] {
         let m = |c: usize| planes[c.min(planes.len() - 1)][i] as f64;
         [m(0), m(1), m(2)]
@@ -403,36 +449,55 @@ fn boundary_sides(
                 continue;
             }
             if last != 0 && l != last && gap <= REGION_ADJACENCY_PX {
-                // Step back into `last` and forward into `l` by d pixels,
-                // staying on each component.
-                let mut back = last_at;
-                for j in (last_at.saturating_sub(d)..last_at).rev() {
-                    if labels[idx[j]] != last {
-                        break;
+                // Step back into `last` and forward into `l` by d (and
+                // far) pixels, staying on each component.
+                // The far walk passes boundary pixels inside the
+                // component's region (the Canny edges of its grain when
+                // `labels` are joined regions) and stops at another label.
+                let (mut back, mut back_far, mut near_open) = (last_at, last_at, true);
+                for j in (last_at.saturating_sub(far)..last_at).rev() {
+                    let lj = labels[idx[j]];
+                    if lj != last {
+                        near_open = false;
+                        if lj != 0 {
+                            break;
+                        }
+                        continue;
                     }
-                    back = j;
+                    if near_open && last_at - j <= d {
+                        back = j;
+                    }
+                    back_far = j;
                 }
-                let mut fwd = k;
+                let (mut fwd, mut fwd_far, mut near_open) = (k, k, true);
                 for (j, &q) in idx
                     .iter()
                     .enumerate()
-                    .take((k + d + 1).min(idx.len()))
+                    .take((k + far + 1).min(idx.len()))
                     .skip(k + 1)
                 {
                     if labels[q] != l {
-                        break;
+                        near_open = false;
+                        if labels[q] != 0 {
+                            break;
+                        }
+                        continue;
                     }
-                    fwd = j;
+                    if near_open && j - k <= d {
+                        fwd = j;
+                    }
+                    fwd_far = j;
                 }
-                let (ca, cb) = (colour(idx[back]), colour(idx[fwd]));
+                let sides = Sides {
+                    a: colour(idx[back]),
+                    b: colour(idx[fwd]),
+                    far_a: colour(idx[back_far]),
+                    far_b: colour(idx[fwd_far]),
+                    n: 1,
+                };
                 let key = (last.min(l), last.max(l));
-                let (sa, sb) = if last < l { (ca, cb) } else { (cb, ca) };
-                let e = out.entry(key).or_insert(([0.0; 3], [0.0; 3], 0));
-                for c in 0..3 {
-                    e.0[c] += sa[c];
-                    e.1[c] += sb[c];
-                }
-                e.2 += 1;
+                let sides = if last < l { sides } else { sides.swapped() };
+                out.entry(key).or_default().add(&sides);
             }
             last = l;
             last_at = k;
@@ -451,6 +516,128 @@ fn boundary_sides(
         scan(&idx);
     }
     out
+}
+
+/// The sums of [`boundary_sides`] between each pair of joined regions
+/// (`root`: the root of every component; keys (smaller, larger) root),
+/// over every pair of components between the two.
+fn root_sides(
+    labels: &[u32],
+    (w, h): (usize, usize),
+    planes: &[&[u8]],
+    root: &[usize],
+) -> HashMap<(usize, usize), Sides, FixedState> {
+    let mut sides: HashMap<(usize, usize), Sides, FixedState> = HashMap::default();
+    for ((a, b), s) in boundary_sides(labels, w, h, planes) {
+        let (ra, rb) = (root[a as usize], root[b as usize]);
+        if ra == rb {
+            continue;
+        }
+        let (key, s) = if ra < rb {
+            ((ra, rb), s)
+        } else {
+            ((rb, ra), s.swapped())
+        };
+        sides.entry(key).or_default().add(&s);
+    }
+    sides
+}
+
+/// The planes of a view as slices of the labelling's size (at most three).
+fn plane_slices(planes: &[GrayImage], len: usize) -> Vec<&[u8]> {
+    planes
+        .iter()
+        .take(3)
+        .map(|p| p.as_raw().as_slice())
+        .filter(|p| p.len() == len)
+        .collect()
+}
+
+/// Joins, after the merges, the neighbouring object regions (neither
+/// background) whose shared boundary is a soft edge, not a crease
+/// (`region_soft_edge_ratio`): the step across it sampled
+/// [`BOUNDARY_SAMPLE_DEPTH_PX`] into each side is at most
+/// `region_soft_edge_ratio` of the step sampled [`SOFT_EDGE_FAR_DEPTH_PX`]
+/// into each side, which is at least `region_merge_contrast` (the truth's
+/// `min_contrast_grey`), over at least `region_boundary_min_px` crossings;
+/// in colour views the two have the same chromaticity
+/// (`shadow_chroma_tolerance`) and the darker at least `shadow_min_ratio`
+/// of the brighter's brightness. Two faces meet at a crease, where the
+/// colour steps within a pixel or two; a shadow cast on a face (its
+/// penumbra) or the shading across one face changes gradually: a darker
+/// region of a face's paint behind a gradual edge is that face. `root` is
+/// updated.
+fn join_soft_edges(
+    comps: &mut [Component],
+    root: &mut [usize],
+    labels: &[u32],
+    (w, h): (usize, usize),
+    planes: &[GrayImage],
+    t: &DetectorTuning,
+) {
+    if t.region_soft_edge_ratio <= 0.0 || t.region_boundary_min_px == 0 {
+        return;
+    }
+    let p = plane_slices(planes, labels.len());
+    if p.is_empty() {
+        return;
+    }
+    let colour_view = p.len() == 3;
+    let np = if colour_view { 3 } else { 1 };
+    let grey = |c: [f32; 3]| if colour_view { luma(c) } else { c[0] };
+    let mut parent: Vec<usize> = (0..comps.len()).collect();
+    fn find(p: &mut [usize], mut x: usize) -> usize {
+        while p[x] != x {
+            p[x] = p[p[x]];
+            x = p[x];
+        }
+        x
+    }
+    // The sides of the joined regions: a region's grain edges do not stop
+    // the far samples.
+    let joined: Vec<u32> = labels
+        .iter()
+        .map(|&l| if l == 0 { 0 } else { root[l as usize] as u32 })
+        .collect();
+    let mut soft: Vec<(usize, usize)> = boundary_sides(&joined, w, h, &p)
+        .into_iter()
+        .map(|((a, b), s)| ((a as usize, b as usize), s))
+        .filter(|&((a, b), ref s)| {
+            if s.n < t.region_boundary_min_px || comps[a].background || comps[b].background {
+                return false;
+            }
+            let [na, nb, fa, fb] = s.means();
+            let (near, far) = ((grey(na) - grey(nb)).abs(), (grey(fa) - grey(fb)).abs());
+            if far < t.region_merge_contrast || near > t.region_soft_edge_ratio * far {
+                return false;
+            }
+            if !colour_view {
+                return true;
+            }
+            let (ma, mb) = (comps[a].mean(np), comps[b].mean(np));
+            let (dark, light) = if luma(ma) <= luma(mb) {
+                (ma, mb)
+            } else {
+                (mb, ma)
+            };
+            is_shadow_of(dark, light, t)
+        })
+        .map(|(k, _)| k)
+        .collect();
+    soft.sort_unstable();
+    for (a, b) in soft {
+        let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));
+        if ra == rb {
+            continue;
+        }
+        let (keep, gone) = (ra.min(rb), ra.max(rb));
+        let g = std::mem::take(&mut comps[gone]);
+        comps[keep].absorb(g);
+        parent[gone] = keep;
+    }
+    for r in root.iter_mut() {
+        *r = find(&mut parent, *r);
+    }
 }
 
 /// Joins, after [`merge_low_contrast`], the neighbouring regions whose
@@ -472,34 +659,12 @@ fn merge_boundary_contrast(
     if t.region_merge_contrast <= 0.0 || t.region_boundary_min_px == 0 {
         return;
     }
-    let p: Vec<&[u8]> = planes
-        .iter()
-        .take(3)
-        .map(|p| p.as_raw().as_slice())
-        .filter(|p| p.len() == labels.len())
-        .collect();
+    let p = plane_slices(planes, labels.len());
     if p.is_empty() {
         return;
     }
     let colour_view = p.len() == 3;
-    let mut sides: HashMap<(usize, usize), Sides, FixedState> = HashMap::default();
-    for ((a, b), (sa, sb, n)) in boundary_sides(labels, w, h, &p) {
-        let (ra, rb) = (root[a as usize], root[b as usize]);
-        if ra == rb {
-            continue;
-        }
-        let (key, sa, sb) = if ra < rb {
-            ((ra, rb), sa, sb)
-        } else {
-            ((rb, ra), sb, sa)
-        };
-        let e = sides.entry(key).or_insert(([0.0; 3], [0.0; 3], 0));
-        for c in 0..3 {
-            e.0[c] += sa[c];
-            e.1[c] += sb[c];
-        }
-        e.2 += n;
-    }
+    let sides = root_sides(labels, (w, h), &p, root);
     let grey = |c: [f32; 3]| if colour_view { luma(c) } else { c[0] };
     let chroma_close = |a: [f32; 3], b: [f32; 3]| {
         if !colour_view {
@@ -513,10 +678,9 @@ fn merge_boundary_contrast(
     };
     let mut order: Vec<(f32, usize, usize)> = sides
         .iter()
-        .filter(|(_, v)| v.2 >= t.region_boundary_min_px)
-        .filter_map(|(&(a, b), &(sa, sb, n))| {
-            let ma = sa.map(|x| (x / n as f64) as f32);
-            let mb = sb.map(|x| (x / n as f64) as f32);
+        .filter(|(_, v)| v.n >= t.region_boundary_min_px)
+        .filter_map(|(&(a, b), s)| {
+            let [ma, mb, _, _] = s.means();
             if colour_view && t.region_merge_colour_rule {
                 // The truth's colour rule on the boundary samples.
                 let d = crate::synth::colour_distance(ma, mb);
@@ -1055,6 +1219,15 @@ fn classify_unshadowed(
         }
         root
     };
+    let mut root = root;
+    join_soft_edges(
+        &mut comps,
+        &mut root,
+        labels,
+        (w as usize, h as usize),
+        planes,
+        t,
+    );
     classify_background(
         comps,
         root,
@@ -1797,6 +1970,60 @@ mod tests {
             count_labelled(&labels, 3, (w, h), &[crease], None, &cfg, &t),
             2
         );
+    }
+
+    #[test]
+    fn a_soft_edge_of_one_paint_is_one_surface_and_a_crease_two() {
+        // 40×16 by hand: the border floor (label 1, grey) around two
+        // components of one paint (2: x 2..=15, 3: x 17..=37, rows 2..=13)
+        // with one boundary column (x = 16). A ramp of 4 levels a column
+        // across both (a penumbra): the step 2 px into each side is 24,
+        // 12 px into each 104, the means 74 apart. The same means as two
+        // flat faces: a crease.
+        let (w, h) = (40u32, 16u32);
+        let paint = |v: f32| [v, v, 0.7 * v].map(|c| c as u8);
+        let view = |ramp: bool| {
+            labelled_rgb(w, h, |x, y| {
+                let v = |flat: f32| {
+                    if ramp {
+                        200.0 - 4.0 * (x as f32 - 2.0)
+                    } else {
+                        flat
+                    }
+                };
+                match (x, y) {
+                    (2..=15, 2..=13) => (2, paint(v(174.0))),
+                    (17..=37, 2..=13) => (3, paint(v(100.0))),
+                    (16, 2..=13) => (0, [0, 0, 0]),
+                    _ => (1, [120, 120, 120]),
+                }
+            })
+        };
+        let cfg = DetectorConfig {
+            min_region_area_px: 1,
+            ..Default::default()
+        };
+        let soft = DetectorTuning {
+            region_soft_edge_ratio: 0.6,
+            ..DetectorTuning::default()
+        };
+        let off = DetectorTuning::default();
+        let count = |(labels, planes): &(Vec<u32>, Vec<GrayImage>), t: &DetectorTuning| {
+            count_labelled(labels, 3, (w, h), planes, None, &cfg, t)
+        };
+        let (ramp, crease) = (view(true), view(false));
+        assert_eq!(count(&ramp, &soft), 1);
+        assert_eq!(count(&ramp, &off), 2);
+        assert_eq!(count(&crease, &soft), 2);
+        // Another paint (redder) behind the soft edge: two regions.
+        let (labels, mut planes) = view(true);
+        for (i, &l) in labels.iter().enumerate() {
+            if l == 3 {
+                let px: &mut [u8] = &mut planes[0];
+                px[i] = px[i].saturating_add(60);
+            }
+        }
+        assert_eq!(count(&(labels, planes), &soft), 2);
     }
 
     #[test]

@@ -279,6 +279,18 @@ pub struct DetectorTuning {
     /// it was its "shadow" (left-out Mitsuba O8, seed 2: whole objects
     /// lost).
     pub shadow_against_floor: bool,
+    /// Soft edges (`regions::join_soft_edges`): two neighbouring object
+    /// regions are one surface when the step across their boundary
+    /// sampled `regions::BOUNDARY_SAMPLE_DEPTH_PX` into each side is at
+    /// most this fraction of the step `regions::SOFT_EDGE_FAR_DEPTH_PX`
+    /// into each side (at least `region_merge_contrast`, the truth's
+    /// `min_contrast_grey`), and, in colour views, the darker has the
+    /// brighter's chromaticity and at least `shadow_min_ratio` of its
+    /// brightness: a shadow cast on a face, or its shading, changes
+    /// gradually, two faces meet at a crease (the paper's ⟨r⟩ counts
+    /// faces; it names no such threshold). 0 turns it off (until issue
+    /// #14 session 11).
+    pub region_soft_edge_ratio: f32,
 }
 
 /// How the boundary-step merge reads the step between two neighbouring
@@ -362,6 +374,7 @@ impl Default for DetectorTuning {
             floor_from_border: false,
             region_area_share_px: 1,
             shadow_against_floor: true,
+            region_soft_edge_ratio: 0.0,
         }
     }
 }
@@ -392,6 +405,12 @@ impl DetectorTuning {
         check("line_vote_fraction", self.line_vote_fraction, 0.05, 10.0)?;
         check("line_band_px", self.line_band_px, 0.0, 20.0)?;
         check("line_min_contrast", self.line_min_contrast, 0.0, 10.0)?;
+        check(
+            "region_soft_edge_ratio",
+            self.region_soft_edge_ratio as f64,
+            0.0,
+            1.0,
+        )?;
         check(
             "region_area_share_px",
             self.region_area_share_px as f64,
