@@ -430,6 +430,7 @@ pub fn segments_on(
             runs,
             t.line_bridge_gap * cfg.line_merge_gap_px,
             t.line_bridge_min_support,
+            cfg.line_merge_angle_deg,
             |a, b| {
                 (max_hop <= 0.0 || (across(a) - across(b)).abs() <= max_hop)
                     && gap_shows_edge(grad, a, b, [cos, sin], t)
@@ -458,6 +459,7 @@ fn bridge_runs(
     runs: Vec<Vec<(f64, [f64; 2])>>,
     max_gap: f64,
     min_support: f64,
+    max_angle_deg: f64,
     continues: impl Fn(&[f64; 2], &[f64; 2]) -> bool,
 ) -> Vec<Vec<(f64, [f64; 2])>> {
     let mut out: Vec<Vec<(f64, [f64; 2])>> = Vec::new();
@@ -473,6 +475,7 @@ fn bridge_runs(
                 && hits >= min_support * span / WALK_STEP_PX
                 && continues(&cur[cur.len() - 1].1, &r[0].1)
                 && straight(cur, &r)
+                && same_direction(cur, &r, max_angle_deg)
             {
                 cur.extend(r);
                 continue;
@@ -530,6 +533,44 @@ fn gap_has_no_junction(
 /// axis ([`bridge_runs`]): pixel rounding of one straight edge stays
 /// within about 0.7 px.
 const BRIDGE_MAX_RESIDUAL_PX: f64 = 1.0;
+
+/// A run at least this long (pixels along the line) has a direction of
+/// its own that [`same_direction`] compares; a shorter one (a Canny
+/// fragment of a few pixels) has none worth the name (±1 px over 8 px is
+/// ±7°).
+const BRIDGE_ANGLE_MIN_PX: f64 = 8.0;
+
+/// The direction (radians, modulo π) of the principal axis of `points`.
+fn axis_angle(points: impl Iterator<Item = [f64; 2]> + Clone) -> f64 {
+    let n = points.clone().count().max(1) as f64;
+    let (mx, my) = points
+        .clone()
+        .fold((0.0, 0.0), |(x, y), p| (x + p[0] / n, y + p[1] / n));
+    let (mut sxx, mut syy, mut sxy) = (0.0, 0.0, 0.0);
+    for p in points {
+        let (dx, dy) = (p[0] - mx, p[1] - my);
+        sxx += dx * dx;
+        syy += dy * dy;
+        sxy += dx * dy;
+    }
+    0.5 * (2.0 * sxy).atan2(sxx - syy)
+}
+
+/// Whether each of `a` and `b` that is at least [`BRIDGE_ANGLE_MIN_PX`]
+/// long points within `max_angle_deg` (the truth's
+/// `line_merge_angle_deg`, the angle within which it merges two pieces)
+/// of the direction of the two together: pieces of one straight edge, not
+/// a straight edge and the facets of a curved outline beyond a gap, whose
+/// hits may still lie within [`BRIDGE_MAX_RESIDUAL_PX`] of one axis.
+fn same_direction(a: &[(f64, [f64; 2])], b: &[(f64, [f64; 2])], max_angle_deg: f64) -> bool {
+    let joined = axis_angle(a.iter().chain(b).map(|h| h.1)).to_degrees();
+    [a, b].iter().all(|r| {
+        let span = r[r.len() - 1].0 - r[0].0;
+        span < BRIDGE_ANGLE_MIN_PX
+            || angle_gap_deg(axis_angle(r.iter().map(|h| h.1)).to_degrees(), joined)
+                <= max_angle_deg
+    })
+}
 
 /// Whether the hits of `a` and `b` together lie within
 /// [`BRIDGE_MAX_RESIDUAL_PX`] of their principal axis.
@@ -960,6 +1001,16 @@ mod tests {
         assert_eq!(kept.len(), 2);
     }
 
+    /// The defaults with the walk of issue #14 session 10: no gap
+    /// bridging, no hop cut (the rules those tests are about).
+    fn plain_walk() -> DetectorTuning {
+        DetectorTuning {
+            line_bridge_gap: 0.0,
+            line_walk_max_hop_px: 0.0,
+            ..Default::default()
+        }
+    }
+
     /// A `width` × 12 edge map with edge pixels on row y = 5 at `xs`, and
     /// the vertical gradient of a horizontal edge everywhere.
     fn row_edges(width: u32, xs: impl Iterator<Item = u32>) -> (GrayImage, Gradient) {
@@ -987,9 +1038,18 @@ mod tests {
             &g,
             &hl(90.0, 5.0),
             &DetectorConfig::default(),
-            &DetectorTuning::default(),
+            &plain_walk(),
         );
         assert_eq!(segs.len(), 2);
+        // Bridged by default (10 px ≤ 4 × the merge gap): one.
+        let bridged = segments_on(
+            &e,
+            &g,
+            &hl(90.0, 5.0),
+            &DetectorConfig::default(),
+            &DetectorTuning::default(),
+        );
+        assert_eq!(bridged.len(), 1, "{bridged:?}");
         for s in &segs {
             assert!((s.length() - 29.0).abs() <= 1.0, "{s:?}");
         }
@@ -1002,7 +1062,7 @@ mod tests {
         // 43..79; extended by 2 px at each end the 3 px hole closes and
         // they merge into one line of ~83 px (79 + 2 + 2).
         let (e, g) = row_edges(100, (0..20).chain(21..40).chain(43..80));
-        let t = DetectorTuning::default();
+        let t = plain_walk();
         let cfg = DetectorConfig::default();
         let pieces = segments_on(&e, &g, &hl(90.0, 5.0), &cfg, &t);
         assert_eq!(pieces.len(), 2, "{pieces:?}");
@@ -1033,7 +1093,7 @@ mod tests {
         // (89 + 2 + 2).
         let (e, g) = row_edges(100, (0..40).chain(50..90));
         let cfg = DetectorConfig::default();
-        let off = DetectorTuning::default();
+        let off = plain_walk();
         let on = DetectorTuning {
             line_bridge_gap: 4.0,
             line_bridge_min_support: 0.6,
@@ -1070,6 +1130,30 @@ mod tests {
     }
 
     #[test]
+    fn bridging_joins_pieces_of_one_direction_only() {
+        // A straight piece (t 0..=29 on y = 5) and, beyond an 8 px gap, a
+        // piece of 15 px (t 38..=52): on y = 5 it is one edge; turned 4°
+        // (a facet of a curved outline, within 0.8 px of the joined axis,
+        // so the straightness test alone passes it) it is not. A piece
+        // under 8 px has no direction of its own and joins either way.
+        let run = |t0: i32, t1: i32, deg: f64| -> Vec<(f64, [f64; 2])> {
+            let k = deg.to_radians().tan();
+            (t0..=t1)
+                .map(|t| (t as f64, [t as f64, 5.0 + (t - t0) as f64 * k]))
+                .collect()
+        };
+        let joined = |b: Vec<(f64, [f64; 2])>| {
+            bridge_runs(vec![run(0, 29, 0.0), b], 16.0, 0.75, 2.0, |_, _| true).len()
+        };
+        assert_eq!(joined(run(38, 52, 0.0)), 1);
+        assert_eq!(joined(run(38, 52, 4.0)), 2);
+        assert_eq!(joined(run(38, 43, 4.0)), 1);
+        // The angle test alone: the turned piece is within the residual.
+        assert!(straight(&run(0, 29, 0.0), &run(38, 52, 4.0)));
+        assert!(!same_direction(&run(0, 29, 0.0), &run(38, 52, 4.0), 2.0));
+    }
+
+    #[test]
     fn a_run_that_hops_to_a_parallel_edge_is_cut() {
         // Two horizontal edges 3 px apart (rows 4 and 7): x in 0..=29 on
         // row 4, 30..=59 on row 7. The walk along y = 5.5 (band widened
@@ -1092,7 +1176,7 @@ mod tests {
         let cfg = DetectorConfig::default();
         let t = DetectorTuning {
             line_band_px: 2.0,
-            ..Default::default()
+            ..plain_walk()
         };
         let l = hl(90.0, 5.5);
         let joined = segments_on(&e, &g, &l, &cfg, &t);

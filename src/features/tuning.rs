@@ -171,17 +171,22 @@ pub struct DetectorTuning {
     /// walk whose gap is at most this multiple of the truth's
     /// `line_merge_gap_px` (so it scales with the image) are one piece,
     /// when the joined span is supported on at least
-    /// `line_bridge_min_support` of its length. 0 turns it off (until
-    /// issue #14 session 10).
+    /// `line_bridge_min_support` of its length, the joined hits lie on
+    /// one straight line and each piece 8 px or longer points within the
+    /// truth's `line_merge_angle_deg` of the joined line
+    /// (`lines::bridge_runs`). 4 since issue #14 session 11 (chosen on the
+    /// seed-1 sum, docs/features.md "Lines (h, v), session 11"); 0 turns
+    /// it off (as until session 10).
     pub line_bridge_gap: f64,
     /// The walk along a Hough line also cuts its run where two
     /// consecutive support pixels lie more than this many pixels apart
     /// across the line: the run has hopped from one edge to a parallel
     /// one (the two outlines of a wing's thin side face), and one run
-    /// over both would fit a chord at neither edge's angle. 0 turns it
-    /// off (until issue #14 session 10).
+    /// over both would fit a chord at neither edge's angle. 1.5 since
+    /// issue #14 session 11; 0 turns it off (as until session 10).
     pub line_walk_max_hop_px: f64,
-    /// ... the fraction of the joined span with support pixels.
+    /// ... the fraction of the joined span with support pixels (0.75
+    /// since issue #14 session 11; 0.6 before, when bridging was off).
     pub line_bridge_min_support: f64,
     /// ... and, when above 0, the gap itself still shows the edge: on
     /// at least `line_bridge_min_support` of the gap's samples the
@@ -343,9 +348,9 @@ impl Default for DetectorTuning {
             line_cluster_fraction: 1.0,
             line_duplicate_fraction: 1.0,
             line_angle_from_gradient: false,
-            line_bridge_gap: 0.0,
-            line_walk_max_hop_px: 0.0,
-            line_bridge_min_support: 0.6,
+            line_bridge_gap: 4.0,
+            line_walk_max_hop_px: 1.5,
+            line_bridge_min_support: 0.75,
             line_bridge_min_gradient: 0.0,
             region_segmentation: RegionSegmentation::Edges,
             graph_k: 300.0,
@@ -531,6 +536,20 @@ impl DetectorTuning {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn lines_bridge_gaps_and_cut_hops_by_default() {
+        // Issue #14 session 11: gap bridging (4 × the truth's merge gap,
+        // support 0.75) and the hop cut (1.5 px) are the defaults.
+        let t = DetectorTuning::default();
+        assert_eq!(t.line_bridge_gap, 4.0);
+        assert_eq!(t.line_bridge_min_support, 0.75);
+        assert_eq!(t.line_walk_max_hop_px, 1.5);
+        // A config that names none of them keeps them.
+        let parsed: DetectorTuning = serde_json::from_str(r#"{"canny_low": 12}"#).unwrap();
+        assert_eq!(parsed.line_bridge_gap, 4.0);
+        assert_eq!(parsed.line_walk_max_hop_px, 1.5);
+    }
 
     #[test]
     fn default_is_valid_and_inverted_canny_is_not() {
