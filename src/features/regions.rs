@@ -585,14 +585,6 @@ fn join_soft_edges(
     let colour_view = p.len() == 3;
     let np = if colour_view { 3 } else { 1 };
     let grey = |c: [f32; 3]| if colour_view { luma(c) } else { c[0] };
-    let mut parent: Vec<usize> = (0..comps.len()).collect();
-    fn find(p: &mut [usize], mut x: usize) -> usize {
-        while p[x] != x {
-            p[x] = p[p[x]];
-            x = p[x];
-        }
-        x
-    }
     // The sides of the joined regions: a region's grain edges do not stop
     // the far samples.
     let joined: Vec<u32> = labels
@@ -625,19 +617,7 @@ fn join_soft_edges(
         .map(|(k, _)| k)
         .collect();
     soft.sort_unstable();
-    for (a, b) in soft {
-        let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));
-        if ra == rb {
-            continue;
-        }
-        let (keep, gone) = (ra.min(rb), ra.max(rb));
-        let g = std::mem::take(&mut comps[gone]);
-        comps[keep].absorb(g);
-        parent[gone] = keep;
-    }
-    for r in root.iter_mut() {
-        *r = find(&mut parent, *r);
-    }
+    join_in_order(comps, root, soft);
 }
 
 /// Joins, after [`merge_low_contrast`], the neighbouring regions whose
@@ -691,27 +671,7 @@ fn merge_boundary_contrast(
         })
         .collect();
     order.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
-    fn find(p: &mut [usize], mut x: usize) -> usize {
-        while p[x] != x {
-            p[x] = p[p[x]];
-            x = p[x];
-        }
-        x
-    }
-    let mut parent: Vec<usize> = (0..comps.len()).collect();
-    for (_, a, b) in order {
-        let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));
-        if ra == rb {
-            continue;
-        }
-        let (keep, gone) = (ra.min(rb), ra.max(rb));
-        let g = std::mem::take(&mut comps[gone]);
-        comps[keep].absorb(g);
-        parent[gone] = keep;
-    }
-    for r in root.iter_mut() {
-        *r = find(&mut parent, *r);
-    }
+    join_in_order(comps, root, order.into_iter().map(|(_, a, b)| (a, b)));
 }
 
 /// The crossings of one boundary ([`boundary_crossings`]): their number
@@ -866,15 +826,42 @@ fn merge_boundary_fit(
             }
         }
     }
-    fn find(p: &mut [usize], mut x: usize) -> usize {
-        while p[x] != x {
-            p[x] = p[p[x]];
-            x = p[x];
+    for r in root.iter_mut() {
+        *r = find_root(&mut parent, *r);
+    }
+}
+
+/// The root of `x` in the union-find forest `p` (path halving).
+fn find_root(p: &mut [usize], mut x: usize) -> usize {
+    while p[x] != x {
+        p[x] = p[p[x]];
+        x = p[x];
+    }
+    x
+}
+
+/// Joins the components of each pair, in the given order, into the lower
+/// of their two roots (the later-numbered component is absorbed), then
+/// maps `root` through the joins: the step shared by the boundary-contrast
+/// and soft-edge merges.
+fn join_in_order(
+    comps: &mut [Component],
+    root: &mut [usize],
+    pairs: impl IntoIterator<Item = (usize, usize)>,
+) {
+    let mut parent: Vec<usize> = (0..comps.len()).collect();
+    for (a, b) in pairs {
+        let (ra, rb) = (find_root(&mut parent, a), find_root(&mut parent, b));
+        if ra == rb {
+            continue;
         }
-        x
+        let (keep, gone) = (ra.min(rb), ra.max(rb));
+        let g = std::mem::take(&mut comps[gone]);
+        comps[keep].absorb(g);
+        parent[gone] = keep;
     }
     for r in root.iter_mut() {
-        *r = find(&mut parent, *r);
+        *r = find_root(&mut parent, *r);
     }
 }
 
@@ -922,13 +909,6 @@ fn merge_low_contrast(
     if t.region_merge_contrast <= 0.0 {
         return parent;
     }
-    fn find(p: &mut [usize], mut x: usize) -> usize {
-        while p[x] != x {
-            p[x] = p[p[x]];
-            x = p[x];
-        }
-        x
-    }
     let grey = |c: &Component| {
         let m = c.mean(planes);
         if planes == 3 {
@@ -969,7 +949,7 @@ fn merge_low_contrast(
         .collect();
     order.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
     for (_, a, b) in order {
-        let (ra, rb) = (find(&mut parent, a), find(&mut parent, b));
+        let (ra, rb) = (find_root(&mut parent, a), find_root(&mut parent, b));
         if ra == rb {
             continue;
         }
@@ -984,7 +964,9 @@ fn merge_low_contrast(
         comps[keep].absorb(g);
         parent[gone] = keep;
     }
-    (0..comps.len()).map(|i| find(&mut parent, i)).collect()
+    (0..comps.len())
+        .map(|i| find_root(&mut parent, i))
+        .collect()
 }
 
 /// Rows per band of the floor model: the floor's brightness changes down
